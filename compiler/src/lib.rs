@@ -1,0 +1,1 @@
+//! The model compiler: checked model -> lattice -> symbolic bilinear model -> code.

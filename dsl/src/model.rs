@@ -1,0 +1,277 @@
+//! The checked model: what the front end hands to the compiler.
+//!
+//! Everything here has been parsed, name-resolved, unit-checked and evaluated.
+//! Geometry (spacing, planform, body size) is plain numbers: the lattice must be
+//! known at compile time. Physical coefficients are [`Quantity`]s: a value at the
+//! declared defaults plus an expression that keeps `tunable` parameters symbolic
+//! (every `param` is already folded into numbers).
+
+use serde::{Deserialize, Serialize};
+
+/// A checked `.wing` model (MODEL.md sections 1-4 give the meaning of each field).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Model {
+    /// The name after `model`; a valid identifier, used as a prefix in emitted code.
+    pub name: String,
+    /// Every declared parameter in declaration order, with its value and unit.
+    pub params: Vec<ParamInfo>,
+    /// The tunable parameters, in declaration order; `ParamExpr::Tunable(i)` indexes this list.
+    pub tunables: Vec<Tunable>,
+    /// The rigid body.
+    pub body: Body,
+    /// The wings in declaration order (a mirrored wing is already expanded).
+    pub wings: Vec<Wing>,
+    /// Defaults for gait commands, from the optional `gait` block.
+    pub gait: GaitSpec,
+}
+
+/// A declared parameter, as `wingc check` reports it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParamInfo {
+    /// Parameter name.
+    pub name: String,
+    /// Value in SI units (at the defaults of all tunables).
+    pub value: f64,
+    /// The unit as written in the source, normalized (e.g. `kg/m^3`); empty when dimensionless.
+    pub unit: String,
+    /// True for `tunable`, false for `param`.
+    pub tunable: bool,
+}
+
+/// A parameter that stays a symbol all the way into the generated code.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tunable {
+    /// Parameter name, a valid identifier in Rust and C.
+    pub name: String,
+    /// Default value in SI units.
+    pub default: f64,
+    /// The unit, normalized as in [`ParamInfo::unit`].
+    pub unit: String,
+}
+
+/// An expression over tunable parameters (params are folded to numbers).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ParamExpr {
+    /// A number.
+    Num(f64),
+    /// The tunable parameter with this index in [`Model::tunables`].
+    Tunable(usize),
+    /// Sum.
+    Add(Box<ParamExpr>, Box<ParamExpr>),
+    /// Difference.
+    Sub(Box<ParamExpr>, Box<ParamExpr>),
+    /// Product.
+    Mul(Box<ParamExpr>, Box<ParamExpr>),
+    /// Quotient.
+    Div(Box<ParamExpr>, Box<ParamExpr>),
+    /// Power `a ^ b`.
+    Pow(Box<ParamExpr>, Box<ParamExpr>),
+    /// Negation.
+    Neg(Box<ParamExpr>),
+    /// A function of one argument.
+    Func(Func, Box<ParamExpr>),
+}
+
+/// Functions of one argument available in `.wing` expressions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Func {
+    /// Square root.
+    Sqrt,
+    /// Sine (radians).
+    Sin,
+    /// Cosine (radians).
+    Cos,
+    /// Tangent (radians).
+    Tan,
+    /// Natural exponential.
+    Exp,
+    /// Natural logarithm.
+    Ln,
+    /// Absolute value.
+    Abs,
+}
+
+impl Func {
+    /// Applies the function to a number.
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Func::Sqrt => x.sqrt(),
+            Func::Sin => x.sin(),
+            Func::Cos => x.cos(),
+            Func::Tan => x.tan(),
+            Func::Exp => x.exp(),
+            Func::Ln => x.ln(),
+            Func::Abs => x.abs(),
+        }
+    }
+
+    /// The name as written in `.wing` source (and in C's math.h).
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sqrt => "sqrt",
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Abs => "abs",
+        }
+    }
+}
+
+impl ParamExpr {
+    /// Evaluates the expression with the given tunable values.
+    pub fn eval(&self, tunables: &[f64]) -> f64 {
+        match self {
+            ParamExpr::Num(x) => *x,
+            ParamExpr::Tunable(i) => tunables[*i],
+            ParamExpr::Add(a, b) => a.eval(tunables) + b.eval(tunables),
+            ParamExpr::Sub(a, b) => a.eval(tunables) - b.eval(tunables),
+            ParamExpr::Mul(a, b) => a.eval(tunables) * b.eval(tunables),
+            ParamExpr::Div(a, b) => a.eval(tunables) / b.eval(tunables),
+            ParamExpr::Pow(a, b) => a.eval(tunables).powf(b.eval(tunables)),
+            ParamExpr::Neg(a) => -a.eval(tunables),
+            ParamExpr::Func(f, a) => f.apply(a.eval(tunables)),
+        }
+    }
+
+    /// True when the expression mentions no tunable parameter.
+    pub fn is_constant(&self) -> bool {
+        match self {
+            ParamExpr::Num(_) => true,
+            ParamExpr::Tunable(_) => false,
+            ParamExpr::Add(a, b)
+            | ParamExpr::Sub(a, b)
+            | ParamExpr::Mul(a, b)
+            | ParamExpr::Div(a, b)
+            | ParamExpr::Pow(a, b) => a.is_constant() && b.is_constant(),
+            ParamExpr::Neg(a) | ParamExpr::Func(_, a) => a.is_constant(),
+        }
+    }
+}
+
+/// A physical coefficient: its value at the defaults and its expression over tunables.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Quantity {
+    /// Value at the default tunable values, SI units.
+    pub value: f64,
+    /// The expression; `ParamExpr::Num(value)` when no tunable is involved.
+    pub expr: ParamExpr,
+}
+
+impl Quantity {
+    /// A quantity that does not depend on any tunable.
+    pub fn constant(value: f64) -> Self {
+        Quantity { value, expr: ParamExpr::Num(value) }
+    }
+}
+
+/// The rigid body (MODEL.md section 1): a box centred on the body-frame origin.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Body {
+    /// Extent `(w_b, l_b, h_b)` along body x, y, z, metres.
+    pub size: [f64; 3],
+    /// Mass `m_b`, kg (from `mass`, or `density` times the box volume).
+    pub mass: Quantity,
+    /// Principal moments of inertia about body x, y, z, kg m^2 (default: uniform box).
+    pub inertia: [Quantity; 3],
+    /// Body drag coefficients `(a_bx, a_by, a_bz)` in the body frame, N s/m.
+    pub drag: [Quantity; 3],
+    /// True when the orientation `phi = (yaw, roll, pitch)` is free.
+    pub rotation_free: bool,
+    /// Which translation axes (x, y, z) are free.
+    pub free_axes: [bool; 3],
+}
+
+/// Which side of the body a wing is on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Side {
+    /// `s = +1`, the wing extends along +x.
+    Right,
+    /// `s = -1`, the wing extends along -x.
+    Left,
+}
+
+impl Side {
+    /// The sign `s` of MODEL.md section 1.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Right => 1.0,
+            Side::Left => -1.0,
+        }
+    }
+}
+
+/// Which joints of a wing carry actuators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Actuation {
+    /// Every spanwise joint, root joints included (the default; `l = n`).
+    Spanwise,
+    /// Only the root joint of each spanwise row.
+    Root,
+    /// No actuators on this wing.
+    None,
+}
+
+/// A wing (MODEL.md section 1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Wing {
+    /// The wing's name.
+    pub name: String,
+    /// Its side.
+    pub side: Side,
+    /// Lattice spacing `d`, metres (> 0).
+    pub spacing: f64,
+    /// Planform polygon in (span, chord) = (sp, y) coordinates, metres, as written
+    /// (a rectangle `rectangle(span, chord)` becomes `(0,-c/2), (span,-c/2), (span,c/2), (0,c/2)`).
+    pub planform: Vec<[f64; 2]>,
+    /// Mass of each point mass `m_i`, kg.
+    pub point_mass: Quantity,
+    /// Stiffness of the spanwise joints (root joints included), N m/rad.
+    pub stiffness_span: Quantity,
+    /// Stiffness of the chordwise joints, N m/rad.
+    pub stiffness_chord: Quantity,
+    /// Normal drag coefficient `c_n`, N s/m.
+    pub drag_normal: Quantity,
+    /// Tangential drag coefficient `c_t`, N s/m.
+    pub drag_tangential: Quantity,
+    /// Which joints are actuated.
+    pub actuate: Actuation,
+    /// `Some(other)` when declared as `mirror(other)`.
+    pub mirror_of: Option<String>,
+    /// Where the wing's planform is written (for the compiler's lattice errors).
+    pub planform_span: Span,
+}
+
+/// A byte range `[start, end)` in the model's source text.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Span {
+    /// First byte.
+    pub start: usize,
+    /// One past the last byte.
+    pub end: usize,
+}
+
+/// The cost criterion of the optimal gait (Theorem 1's `Pi`), as a weighted sum.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CostSpec {
+    /// Weight of the actuation effort `mean(u^T u)`.
+    pub effort: f64,
+    /// Weight of the curvature amplitude `mean(|T_c z|^2)`.
+    pub curvature: f64,
+    /// Weight of the dissipated power `mean(theta'^T D theta')`.
+    pub power: f64,
+}
+
+/// Defaults for gait commands, from the optional `gait` block.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct GaitSpec {
+    /// Target swimming speed `v_y`, m/s.
+    pub velocity: Option<Quantity>,
+    /// Cost criterion.
+    pub cost: Option<CostSpec>,
+    /// A fixed frequency, rad/s.
+    pub omega: Option<f64>,
+    /// A search range `(lo, hi)`, rad/s.
+    pub search: Option<(f64, f64)>,
+}

@@ -1,0 +1,1 @@
+//! The paper's models, compiled into Rust by build.rs.

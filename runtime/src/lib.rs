@@ -1,0 +1,17 @@
+//! The run-time side of flapping-wing rectifier models.
+//!
+//! - [`model::BilinearModel`]: the bilinear model (7) of MODEL.md, from generated
+//!   code or from the compiler in-process;
+//! - [`nonlinear`]: an independent numeric implementation of the full nonlinear
+//!   model (6), the oracle of the tests and the nonlinear simulator;
+//! - [`modes`], [`gait`]: natural modes, the basic gait (8), Theorem 1;
+//! - [`simulate`]: time simulation of (10), (7) and (6);
+//! - [`output`], [`plot`]: JSON/CSV/NPY files and SVG/PNG figures.
+
+pub mod geometry;
+pub mod model;
+pub mod nonlinear;
+pub mod sparse;
+
+pub use geometry::Geometry;
+pub use model::{BilinearModel, BilinearParts};
