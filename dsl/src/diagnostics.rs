@@ -43,7 +43,11 @@ impl Diagnostics {
         Diagnostics {
             file_name: file_name.to_string(),
             source: String::new(),
-            items: vec![Diagnostic { message: format!("cannot read `{file_name}`: {err}"), labels: vec![], notes: vec![] }],
+            items: vec![Diagnostic {
+                message: format!("cannot read `{file_name}`: {err}"),
+                labels: vec![],
+                notes: vec![],
+            }],
         }
     }
 
@@ -51,7 +55,10 @@ impl Diagnostics {
     pub fn render(&self, color: bool) -> String {
         use codespan_reporting::diagnostic::{Diagnostic as CsDiag, Label};
         use codespan_reporting::files::SimpleFile;
-        use codespan_reporting::term::{self, termcolor::{Ansi, NoColor}};
+        use codespan_reporting::term::{
+            self,
+            termcolor::{Ansi, NoColor},
+        };
         let file = SimpleFile::new(self.file_name.as_str(), self.source.as_str());
         let config = term::Config::default();
         let mut out: Vec<u8> = Vec::new();
@@ -67,7 +74,8 @@ impl Diagnostics {
                     label.with_message(text.clone())
                 })
                 .collect();
-            let diag = CsDiag::error().with_message(item.message.clone()).with_labels(labels).with_notes(item.notes.clone());
+            let diag =
+                CsDiag::error().with_message(item.message.clone()).with_labels(labels).with_notes(item.notes.clone());
             let result = if color {
                 term::emit(&mut Ansi::new(&mut out), &config, &file, &diag)
             } else {

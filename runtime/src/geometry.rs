@@ -154,7 +154,8 @@ impl Geometry {
         for (wi, w) in self.wings.iter().enumerate() {
             let partner = self.wings.iter().enumerate().find(|(pj, p)| {
                 *pj != wi
-                    && (p.mirror_of.as_deref() == Some(w.name.as_str()) || w.mirror_of.as_deref() == Some(p.name.as_str()))
+                    && (p.mirror_of.as_deref() == Some(w.name.as_str())
+                        || w.mirror_of.as_deref() == Some(p.name.as_str()))
                     && p.side == -w.side
                     && p.n_masses == w.n_masses
             })?;
@@ -162,7 +163,8 @@ impl Geometry {
             for i in 0..w.n_masses {
                 let a = &self.masses[w.first_mass + i];
                 let b = &self.masses[self.wings[pj].first_mass + i];
-                let same = a.row == b.row && a.span_index == b.span_index && (a.position[1] - b.position[1]).abs() < 1e-12;
+                let same =
+                    a.row == b.row && a.span_index == b.span_index && (a.position[1] - b.position[1]).abs() < 1e-12;
                 if !same || (a.position[0] + b.position[0]).abs() > 1e-12 {
                     return None;
                 }
