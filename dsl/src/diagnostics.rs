@@ -51,13 +51,31 @@ impl Diagnostics {
         }
     }
 
+    /// Most diagnostics kept from one run; the rest are summarized in one line.
+    pub const MAX_ITEMS: usize = 50;
+
+    /// Collects diagnostics for a source: sorted by position (stable), at most [`Self::MAX_ITEMS`].
+    pub fn from_items(file_name: &str, source: &str, mut items: Vec<Diagnostic>) -> Self {
+        items.sort_by_key(|d| d.labels.first().map_or(0, |(s, _)| s.start));
+        if items.len() > Self::MAX_ITEMS {
+            let dropped = items.len() - Self::MAX_ITEMS;
+            items.truncate(Self::MAX_ITEMS);
+            items.push(Diagnostic {
+                message: format!("{dropped} more errors not shown"),
+                labels: vec![],
+                notes: vec![],
+            });
+        }
+        Diagnostics { file_name: file_name.to_string(), source: source.to_string(), items }
+    }
+
     /// Renders every diagnostic like rustc does; `color` adds ANSI colours.
     pub fn render(&self, color: bool) -> String {
         use codespan_reporting::diagnostic::{Diagnostic as CsDiag, Label};
         use codespan_reporting::files::SimpleFile;
         use codespan_reporting::term::{
             self,
-            termcolor::{Ansi, NoColor},
+            termcolor::Ansi,
         };
         let file = SimpleFile::new(self.file_name.as_str(), self.source.as_str());
         let config = term::Config::default();
@@ -77,9 +95,9 @@ impl Diagnostics {
             let diag =
                 CsDiag::error().with_message(item.message.clone()).with_labels(labels).with_notes(item.notes.clone());
             let result = if color {
-                term::emit(&mut Ansi::new(&mut out), &config, &file, &diag)
+                term::emit_to_write_style(&mut Ansi::new(&mut out), &config, &file, &diag)
             } else {
-                term::emit(&mut NoColor::new(&mut out), &config, &file, &diag)
+                term::emit_to_io_write(&mut out, &config, &file, &diag)
             };
             if result.is_err() {
                 out.extend_from_slice(format!("error: {}\n", item.message).as_bytes());

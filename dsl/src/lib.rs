@@ -12,8 +12,13 @@
 //! assert_eq!(model.wings.len(), 2);
 //! ```
 
+pub mod ast;
 pub mod diagnostics;
+pub mod eval;
 pub mod model;
+pub mod parse;
+pub mod resolve;
+pub mod units;
 
 pub use diagnostics::{Diagnostic, Diagnostics};
 pub use model::Model;
@@ -22,8 +27,179 @@ pub use model::Model;
 ///
 /// `file_name` is used only in diagnostics. Never panics, on any input.
 pub fn compile_source(file_name: &str, source: &str) -> Result<Model, Diagnostics> {
-    let _ = (file_name, source);
-    todo!("front end")
+    let mut diags = Vec::new();
+    let model = front_end(source, &mut diags);
+    match model {
+        Some(m) if diags.is_empty() => Ok(m),
+        _ => {
+            if diags.is_empty() {
+                // Unreachable by construction (every failure reports); keep the contract anyway.
+                diags.push(Diagnostic::new("the model could not be built", model::Span::default(), "here"));
+            }
+            Err(Diagnostics::from_items(file_name, source, diags))
+        }
+    }
+}
+
+/// The stages of [`compile_source`]; `None` or a non-empty `diags` is a failure.
+fn front_end(source: &str, diags: &mut Vec<Diagnostic>) -> Option<Model> {
+    use ast::DeclKind;
+    use model::Span;
+    let parsed = parse::parse(source, diags);
+    let file = &parsed.file;
+    let broken_kw = |k: &str| parsed.broken_keywords.iter().any(|b| b == k);
+    let resolved = resolve::resolve(file, &parsed.broken_names, diags);
+    let mut ev = eval::Evaluator::new(&resolved, &parsed.broken_names, diags);
+
+    // `model NAME` first, exactly once.
+    let mut name = None;
+    for (i, decl) in file.decls.iter().enumerate() {
+        if let DeclKind::Model(id) = &decl.kind {
+            if name.is_some() {
+                ev_err(&mut ev, Diagnostic::new("`model` is declared twice", id.span, "second `model`"));
+            } else if i != 0 || broken_kw_before(source, decl.span.start) {
+                ev_err(
+                    &mut ev,
+                    Diagnostic::new("`model NAME` must come first in the file", decl.span, "not the first declaration"),
+                );
+                name = Some(id.name.clone());
+            } else {
+                name = Some(id.name.clone());
+            }
+        }
+    }
+    if name.is_none() && !broken_kw("model") {
+        ev_err(
+            &mut ev,
+            Diagnostic::new("missing `model NAME` at the start of the file", Span { start: 0, end: 0 }, "expected here")
+                .with_note("help: start the file with a line like `model triangular`"),
+        );
+    }
+
+    let mut body = None;
+    let mut body_seen: Option<Span> = None;
+    let mut gait = None;
+    let mut gait_seen: Option<Span> = None;
+    // (name, span, Some(wing) | None when it failed, mirror target)
+    let mut wings: Vec<(&ast::Ident, Option<model::Wing>, Option<&ast::Ident>)> = Vec::new();
+    for decl in &file.decls {
+        match &decl.kind {
+            DeclKind::Body(block) => {
+                if let Some(first) = body_seen {
+                    ev_err(&mut ev, dup("body", decl.span, first));
+                    continue;
+                }
+                body_seen = Some(decl.span);
+                body = ev.body(block).ok();
+            }
+            DeclKind::Gait(block) => {
+                if let Some(first) = gait_seen {
+                    ev_err(&mut ev, dup("gait", decl.span, first));
+                    continue;
+                }
+                gait_seen = Some(decl.span);
+                gait = ev.gait(block).ok();
+            }
+            DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. } if wings.iter().any(|w| w.0.name == name.name) => {
+                let first = wings.iter().find(|w| w.0.name == name.name).map_or(name.span, |w| w.0.span);
+                ev_err(
+                    &mut ev,
+                    Diagnostic {
+                        message: format!("wing `{}` is declared twice", name.name),
+                        labels: vec![(name.span, "declared again here".into()), (first, "first declared here".into())],
+                        notes: vec!["help: give each wing its own name".into()],
+                    },
+                );
+            }
+            DeclKind::Wing { name, block } => {
+                let w = ev.wing(name, block).ok();
+                wings.push((name, w, None));
+            }
+            DeclKind::Mirror { name, of } => wings.push((name, None, Some(of))),
+            _ => {}
+        }
+    }
+    if body_seen.is_none() && !broken_kw("body") {
+        ev_err(
+            &mut ev,
+            Diagnostic::new("missing `body { ... }` block", Span { start: 0, end: 0 }, "in this file")
+                .with_note("help: add `body { size = (w_b, l_b, h_b); density = rho; ... }`"),
+        );
+    }
+    // Expand mirrors: a copy of the other wing on the other side.
+    let originals: Vec<(String, Option<model::Wing>, bool)> =
+        wings.iter().map(|(n, w, m)| (n.name.clone(), w.clone(), m.is_some())).collect();
+    let mut out_wings = Vec::new();
+    let mut failed = false;
+    for (name, wing, mirror) in wings {
+        match (wing, mirror) {
+            (Some(w), None) => out_wings.push(w),
+            (None, None) => failed = true,
+            (_, Some(of)) => {
+                failed |= match originals.iter().find(|o| o.0 == of.name) {
+                    Some((_, _, true)) => {
+                        ev_err(
+                            &mut ev,
+                            Diagnostic::new(format!("`{}` is itself a mirror", of.name), of.span, "mirror of a mirror")
+                                .with_note("help: mirror the wing that has a `{ ... }` block"),
+                        );
+                        true
+                    }
+                    Some((_, Some(other), false)) => {
+                        let side = match other.side {
+                            model::Side::Right => model::Side::Left,
+                            model::Side::Left => model::Side::Right,
+                        };
+                        out_wings.push(model::Wing {
+                            name: name.name.clone(),
+                            side,
+                            mirror_of: Some(other.name.clone()),
+                            ..other.clone()
+                        });
+                        false
+                    }
+                    Some((_, None, false)) => true,
+                    None if parsed.broken_names.iter().any(|b| *b == of.name) => true,
+                    None => {
+                        let mut d = Diagnostic::new(format!("mirror of unknown wing `{}`", of.name), of.span, "no such wing");
+                        let names: Vec<&str> = originals.iter().filter(|o| !o.2).map(|o| o.0.as_str()).collect();
+                        if let Some(h) = resolve::hint(&of.name, names.iter().copied()) {
+                            d = d.with_note(h);
+                        }
+                        ev_err(&mut ev, d);
+                        true
+                    }
+                };
+            }
+        }
+    }
+    if originals.is_empty() && !broken_kw("wing") {
+        ev_err(&mut ev, Diagnostic::new("the model has no wing", Span { start: 0, end: 0 }, "in this file"));
+    }
+    let params = ev.param_infos();
+    let tunables = ev.tunables();
+    drop(ev);
+    if failed || !diags.is_empty() {
+        return None;
+    }
+    Some(Model { name: name?, params, tunables, body: body?, wings: out_wings, gait: gait.unwrap_or_default() })
+}
+
+fn ev_err(ev: &mut eval::Evaluator<'_, '_>, d: Diagnostic) {
+    ev.report(d);
+}
+
+fn dup(what: &str, again: model::Span, first: model::Span) -> Diagnostic {
+    Diagnostic {
+        message: format!("`{what}` block is given twice"),
+        labels: vec![(again, "given again here".into()), (first, "first given here".into())],
+        notes: vec![],
+    }
+}
+
+/// True when something other than whitespace and comments precedes `pos` (a declaration lost to a syntax error).
+fn broken_kw_before(source: &str, pos: usize) -> bool {
+    parse::skip_trivia(source, 0) < pos
 }
 
 /// Reads and compiles a `.wing` file; an unreadable file is a diagnostic too.

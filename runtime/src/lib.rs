@@ -8,9 +8,13 @@
 //! - [`simulate`]: time simulation of (10), (7) and (6);
 //! - [`output`], [`plot`]: JSON/CSV/NPY files and SVG/PNG figures.
 
+pub mod gait;
 pub mod geometry;
 pub mod model;
+pub mod modes;
 pub mod nonlinear;
+pub mod output;
+pub mod plot;
 pub mod sparse;
 
 pub use geometry::Geometry;

@@ -1,0 +1,286 @@
+//! The lattice of point masses and joints (MODEL.md sections 1 and 3).
+//!
+//! Pure geometry: which lattice points are masses, their order, neighbours,
+//! root points, and the joint stencils (rows of `T_tau`). Coefficients that may
+//! be tunable (masses, drag, stiffness) are attached later, per wing.
+
+use wing_dsl::model::{Actuation, Model, Wing};
+use wing_dsl::Diagnostic;
+use wing_runtime::geometry::JointKind;
+
+/// One point mass of the lattice.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LatticeMass {
+    /// Wing index (declaration order).
+    pub wing: usize,
+    /// Row index within the wing (0 = smallest y among rows with masses).
+    pub row: usize,
+    /// Chordwise lattice index `k` (y = y0 + (k + 1/2) d).
+    pub k: i64,
+    /// Spanwise index `i >= 1`.
+    pub span_index: usize,
+    /// Nominal body-frame position.
+    pub position: [f64; 3],
+    /// Root point of the row, `(s w_b / 2, y, 0)`.
+    pub root_point: [f64; 3],
+    /// Neighbour `(i-1, k)`, `None` for `i == 1` (the root point).
+    pub span_in: Option<usize>,
+    /// Neighbour `(i+1, k)`, `None` at the tip.
+    pub span_out: Option<usize>,
+    /// Neighbour `(i, k-1)`.
+    pub chord_prev: Option<usize>,
+    /// Neighbour `(i, k+1)`.
+    pub chord_next: Option<usize>,
+}
+
+/// One joint: a row of `T_tau`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LatticeJoint {
+    /// Root, spanwise interior, or chordwise.
+    pub kind: JointKind,
+    /// Wing index.
+    pub wing: usize,
+    /// The mass it sits at.
+    pub mass: usize,
+    /// `a = sum coeff * z_mass`, ascending mass index.
+    pub stencil: Vec<(usize, f64)>,
+    /// Whether an actuator acts here.
+    pub actuated: bool,
+}
+
+/// The whole lattice of a model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lattice {
+    /// Masses in theta order.
+    pub masses: Vec<LatticeMass>,
+    /// Joints in MODEL.md order.
+    pub joints: Vec<LatticeJoint>,
+    /// For each wing, `(first mass, number of masses)`.
+    pub wing_ranges: Vec<(usize, usize)>,
+}
+
+impl Lattice {
+    /// Number of spanwise joints (root joints included).
+    pub fn n_spanwise_joints(&self) -> usize {
+        self.joints.iter().filter(|j| j.kind != JointKind::Chord).count()
+    }
+
+    /// Number of chordwise joints.
+    pub fn n_chordwise_joints(&self) -> usize {
+        self.joints.iter().filter(|j| j.kind == JointKind::Chord).count()
+    }
+
+    /// Number of actuated joints `l`.
+    pub fn n_actuators(&self) -> usize {
+        self.joints.iter().filter(|j| j.actuated).count()
+    }
+}
+
+/// Distance from point `p` to segment `a b`.
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let ap = [p[0] - a[0], p[1] - a[1]];
+    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let q = [a[0] + t * ab[0] - p[0], a[1] + t * ab[1] - p[1]];
+    (q[0] * q[0] + q[1] * q[1]).sqrt()
+}
+
+/// Inside or on the polygon, with tolerance `tol` on the boundary.
+pub fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]], tol: f64) -> bool {
+    let n = poly.len();
+    for i in 0..n {
+        if segment_distance(p, poly[i], poly[(i + 1) % n]) <= tol {
+            return true;
+        }
+    }
+    // even-odd ray casting along +sp
+    let mut inside = false;
+    for i in 0..n {
+        let a = poly[i];
+        let b = poly[(i + 1) % n];
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if x > p[0] {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// The smallest y of the planform's root chord (its intersection with sp = 0).
+fn root_chord_start(poly: &[[f64; 2]], tol: f64) -> Option<f64> {
+    let n = poly.len();
+    let mut best: Option<f64> = None;
+    let mut consider = |y: f64| best = Some(best.map_or(y, |b: f64| b.min(y)));
+    for i in 0..n {
+        let a = poly[i];
+        let b = poly[(i + 1) % n];
+        if a[0].abs() <= tol {
+            consider(a[1]);
+        }
+        if (a[0] < -tol && b[0] > tol) || (a[0] > tol && b[0] < -tol) {
+            let t = a[0] / (a[0] - b[0]);
+            consider(a[1] + t * (b[1] - a[1]));
+        }
+    }
+    best
+}
+
+/// Builds the lattice of every wing of a checked model.
+///
+/// Errors (each pointing at the wing's planform): a planform that does not reach
+/// the root line, a wing without masses, and a mass not connected to the root
+/// along its spanwise row (naming the first offending mass).
+pub fn build(model: &Model) -> Result<Lattice, Vec<Diagnostic>> {
+    let mut masses: Vec<LatticeMass> = Vec::new();
+    let mut joints: Vec<LatticeJoint> = Vec::new();
+    let mut wing_ranges = Vec::new();
+    let mut errors = Vec::new();
+    let half_width = model.body.size[0] / 2.0;
+    for (w, wing) in model.wings.iter().enumerate() {
+        match wing_lattice(w, wing, half_width, masses.len()) {
+            Ok((wm, wj)) => {
+                wing_ranges.push((masses.len(), wm.len()));
+                masses.extend(wm);
+                joints.extend(wj);
+            }
+            Err(e) => {
+                wing_ranges.push((masses.len(), 0));
+                errors.push(e);
+            }
+        }
+    }
+    // joints of all wings: per wing, spanwise first then chordwise (wing_lattice orders them)
+    if errors.is_empty() {
+        Ok(Lattice { masses, joints, wing_ranges })
+    } else {
+        Err(errors)
+    }
+}
+
+fn wing_lattice(
+    w: usize,
+    wing: &Wing,
+    half_width: f64,
+    offset: usize,
+) -> Result<(Vec<LatticeMass>, Vec<LatticeJoint>), Diagnostic> {
+    let d = wing.spacing;
+    let s = wing.side.sign();
+    let tol = 1e-9 * d;
+    let poly = &wing.planform;
+    let here = |msg: String, label: &str| Diagnostic::new(msg, wing.planform_span, label);
+    if !(d.is_finite() && d > 0.0) {
+        return Err(here(format!("wing `{}` has spacing {d}, which is not positive", wing.name), "in this wing"));
+    }
+    let Some(y0) = root_chord_start(poly, tol) else {
+        return Err(here(format!("the planform of wing `{}` does not touch the root line sp = 0", wing.name), "this planform")
+            .with_note("help: a wing is attached to the body along sp = 0; give the polygon a vertex or edge there"));
+    };
+    let sp_max = poly.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+    let y_min = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+    let y_max = poly.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+    let i_max = (sp_max / d + 1e-9).floor() as i64;
+    let k_lo = ((y_min - y0) / d - 0.5 - 1e-9).floor() as i64;
+    let k_hi = ((y_max - y0) / d - 0.5 + 1e-9).ceil() as i64;
+    let cells = (i_max.max(0) as f64) * ((k_hi - k_lo + 1).max(0) as f64);
+    if cells > 5.0e7 {
+        return Err(here(
+            format!("wing `{}` would have up to {cells:.0} lattice points; the limit is 5e7", wing.name),
+            "this planform",
+        )
+        .with_note("help: increase the spacing or shrink the planform"));
+    }
+    // rows: (k, list of i present)
+    let mut rows: Vec<(i64, Vec<usize>)> = Vec::new();
+    for k in k_lo..=k_hi {
+        let y = y0 + (k as f64 + 0.5) * d;
+        let present: Vec<usize> =
+            (1..=i_max.max(0) as usize).filter(|&i| point_in_polygon([i as f64 * d, y], poly, tol)).collect();
+        if !present.is_empty() {
+            // connectivity: i must be 1, 2, 3, ... without gaps
+            for (expected, &i) in (1..).zip(&present) {
+                if i != expected {
+                    return Err(here(
+                        format!(
+                            "mass (i = {i}, y = {y:.6}) of wing `{}` is not connected to the root: mass (i = {}) of its row is missing",
+                            wing.name,
+                            i - 1
+                        ),
+                        "this planform",
+                    )
+                    .with_note("help: every mass needs its inner spanwise neighbour; the planform must be convex along each row from sp = 0"));
+                }
+            }
+            rows.push((k, present));
+        }
+    }
+    if rows.is_empty() {
+        return Err(here(format!("wing `{}` has no masses: no lattice point lies in its planform", wing.name), "this planform")
+            .with_note(format!("help: the lattice points sit at sp = i*d (i >= 1) with d = {d}; make the planform larger or the spacing smaller")));
+    }
+    let mut masses = Vec::new();
+    // index lookup (row index, i) -> global mass index
+    let mut index_of = std::collections::HashMap::new();
+    for (r, (k, present)) in rows.iter().enumerate() {
+        let y = y0 + (*k as f64 + 0.5) * d;
+        for &i in present {
+            index_of.insert((*k, i), offset + masses.len());
+            masses.push(LatticeMass {
+                wing: w,
+                row: r,
+                k: *k,
+                span_index: i,
+                position: [s * (half_width + i as f64 * d), y, 0.0],
+                root_point: [s * half_width, y, 0.0],
+                span_in: None,
+                span_out: None,
+                chord_prev: None,
+                chord_next: None,
+            });
+        }
+    }
+    for m in masses.iter_mut() {
+        let (k, i) = (m.k, m.span_index);
+        m.span_in = if i > 1 { index_of.get(&(k, i - 1)).copied() } else { None };
+        m.span_out = index_of.get(&(k, i + 1)).copied();
+        m.chord_prev = index_of.get(&(k - 1, i)).copied();
+        m.chord_next = index_of.get(&(k + 1, i)).copied();
+    }
+    let inv_d = 1.0 / d;
+    let span_actuated = wing.actuate == Actuation::Spanwise;
+    let root_actuated = wing.actuate != Actuation::None;
+    let mut joints = Vec::new();
+    for (k, present) in &rows {
+        let row_len = present.len();
+        let at = |i: usize| index_of[&(*k, i)];
+        joints.push(LatticeJoint {
+            kind: JointKind::Root,
+            wing: w,
+            mass: at(1),
+            stencil: vec![(at(1), inv_d)],
+            actuated: root_actuated,
+        });
+        for i in 1..row_len {
+            let mut stencil = vec![(at(i), -2.0 * inv_d), (at(i + 1), inv_d)];
+            if i > 1 {
+                stencil.insert(0, (at(i - 1), inv_d));
+            }
+            joints.push(LatticeJoint { kind: JointKind::Span, wing: w, mass: at(i), stencil, actuated: span_actuated });
+        }
+    }
+    for (local, m) in masses.iter().enumerate() {
+        if let (Some(p), Some(n)) = (m.chord_prev, m.chord_next) {
+            let c = offset + local;
+            joints.push(LatticeJoint {
+                kind: JointKind::Chord,
+                wing: w,
+                mass: c,
+                stencil: vec![(p, inv_d), (c, -2.0 * inv_d), (n, inv_d)],
+                actuated: false,
+            });
+        }
+    }
+    Ok((masses, joints))
+}

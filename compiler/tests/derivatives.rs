@@ -1,0 +1,186 @@
+//! The symbolic bilinear model against finite differences of the independent
+//! numeric nonlinear model (`wing_runtime::nonlinear`), MODEL.md section 5.
+
+mod common;
+
+use common::{model, Spec};
+use wing_runtime::nonlinear::NonlinearModel;
+use wing_runtime::BilinearModel;
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Asserts `a == b` to `tol` relative to the larger magnitude of the two (and `floor`).
+fn assert_close(name: &str, a: &[f64], b: &[f64], tol: f64, floor: f64) {
+    assert_eq!(a.len(), b.len(), "{name}: sizes differ");
+    let scale = max_abs(a).max(max_abs(b)).max(floor);
+    let err = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    assert!(err <= tol * scale, "{name}: max error {err:e} vs scale {scale:e}");
+}
+
+struct Check {
+    bil: BilinearModel,
+    nl: NonlinearModel,
+}
+
+fn setup(spec: &Spec) -> Check {
+    let m = model(spec);
+    let bil = wing_compiler::build_bilinear(&m).expect("compiles");
+    let nl = NonlinearModel::new(&bil.parts.geometry);
+    Check { bil, nl }
+}
+
+fn theta_block(full: &[f64], nq: usize, nt: usize) -> Vec<f64> {
+    let mut out = Vec::with_capacity(nt * nt);
+    for r in 0..nt {
+        out.extend_from_slice(&full[r * nq..r * nq + nt]);
+    }
+    out
+}
+
+/// Step for central differences: theta entries vary on the scale of the spacing.
+const H: f64 = 1e-6;
+
+fn check_all(spec: &Spec) {
+    let Check { bil, nl } = setup(spec);
+    let p = &bil.parts;
+    let nt = bil.n_theta();
+    let nr = nl.n_r();
+    let nq = nt + nr;
+    let zero = vec![0.0; nt];
+    // J0 and D
+    let m0 = nl.inertia(&zero);
+    assert_close("J0", &bil.dense(&p.j0), &theta_block(&m0, nq, nt), 1e-10, 0.0);
+    let r0 = nl.damping(&zero);
+    assert_close("D", &bil.dense(&p.d), &theta_block(&r0, nq, nt), 1e-10, 0.0);
+    // K and B exactly
+    assert_close("K", &bil.dense(&p.k), &nl.stiffness(), 1e-12, 0.0);
+    assert_close("B", &p.b.to_dense(), &nl.input_matrix(), 1e-12, 0.0);
+    // L(0) and R_rr(0)
+    assert_close("L0", &p.l0.to_dense(&p.mu), &nl.damping_theta_r(&zero), 1e-10, 0.0);
+    assert_close("R_rr(0)", &p.r0, &nl.damping_rr(&zero), 1e-10, 0.0);
+    // L1 (Lambda for the y axis) and the gradient of R_rr: central differences
+    let mut l1_fd = vec![vec![0.0; nt * nt]; nr];
+    let mut grad_fd = vec![vec![0.0; nt]; nr * nr];
+    let mut hess_fd = vec![vec![0.0; nt * nt]; nr * nr];
+    let mut th = zero.clone();
+    let rr0 = nl.damping_rr(&zero);
+    let mut rr_plus = Vec::new();
+    let mut rr_minus = Vec::new();
+    for b in 0..nt {
+        th[b] = H;
+        let lp = nl.damping_theta_r(&th);
+        rr_plus.push(nl.damping_rr(&th));
+        th[b] = -H;
+        let lm = nl.damping_theta_r(&th);
+        rr_minus.push(nl.damping_rr(&th));
+        th[b] = 0.0;
+        for c in 0..nr {
+            for a in 0..nt {
+                l1_fd[c][a * nt + b] = (lp[a * nr + c] - lm[a * nr + c]) / (2.0 * H);
+            }
+        }
+        for pq in 0..nr * nr {
+            grad_fd[pq][b] = (rr_plus[b][pq] - rr_minus[b][pq]) / (2.0 * H);
+            hess_fd[pq][b * nt + b] = (rr_plus[b][pq] - 2.0 * rr0[pq] + rr_minus[b][pq]) / (H * H);
+        }
+    }
+    for c in 0..nr {
+        let scale = max_abs(&bil.dense(&p.d)) / spec.spacing;
+        assert_close(&format!("L1[{c}]"), &bil.dense(&p.l1[c]), &l1_fd[c], 1e-6, scale);
+    }
+    let d_scale = max_abs(&bil.dense(&p.d));
+    for pq in 0..nr * nr {
+        assert_close(&format!("grad R_rr[{pq}]"), &p.r_grad[pq], &grad_fd[pq], 1e-6, d_scale / spec.spacing);
+    }
+    // Hessian of R_rr: fourth-order differences (step 1e-5; Richardson on the mixed ones)
+    let hh = 4e-5;
+    let rr_at = |pairs: &[(usize, f64)]| {
+        let mut t = zero.clone();
+        for &(k, v) in pairs {
+            t[k] += v;
+        }
+        nl.damping_rr(&t)
+    };
+    let sample: Vec<(usize, usize)> =
+        (0..nt).flat_map(|a| (a + 1..nt).map(move |b| (a, b))).step_by(7).take(60).collect();
+    let diag_fd: Vec<Vec<f64>> = (0..nt)
+        .map(|a| {
+            let (p1, m1) = (rr_at(&[(a, hh)]), rr_at(&[(a, -hh)]));
+            let (p2, m2) = (rr_at(&[(a, 2.0 * hh)]), rr_at(&[(a, -2.0 * hh)]));
+            (0..nr * nr)
+                .map(|k| (-p2[k] + 16.0 * p1[k] - 30.0 * rr0[k] + 16.0 * m1[k] - m2[k]) / (12.0 * hh * hh))
+                .collect()
+        })
+        .collect();
+    let mixed = |a: usize, b: usize, h: f64| -> Vec<f64> {
+        let pp = rr_at(&[(a, h), (b, h)]);
+        let pm = rr_at(&[(a, h), (b, -h)]);
+        let mp = rr_at(&[(a, -h), (b, h)]);
+        let mm = rr_at(&[(a, -h), (b, -h)]);
+        (0..nr * nr).map(|k| (pp[k] - pm[k] - mp[k] + mm[k]) / (4.0 * h * h)).collect()
+    };
+    let mixed_fd: Vec<Vec<f64>> = sample
+        .iter()
+        .map(|&(a, b)| {
+            let (d1, d2) = (mixed(a, b, hh), mixed(a, b, 2.0 * hh));
+            d1.iter().zip(&d2).map(|(x, y)| (4.0 * x - y) / 3.0).collect()
+        })
+        .collect();
+    let _ = &hess_fd;
+    for pq in 0..nr * nr {
+        let sym = bil.dense(&p.r_hess[pq]);
+        let scale = d_scale / (spec.spacing * spec.spacing);
+        let diag_sym: Vec<f64> = (0..nt).map(|a| sym[a * nt + a]).collect();
+        let diag_num: Vec<f64> = (0..nt).map(|a| diag_fd[a][pq]).collect();
+        assert_close(&format!("diag hess R_rr[{pq}]"), &diag_sym, &diag_num, 1e-6, scale);
+        let s_vals: Vec<f64> = sample.iter().map(|&(a, b)| sym[a * nt + b]).collect();
+        let f_vals: Vec<f64> = mixed_fd.iter().map(|v| v[pq]).collect();
+        assert_close(&format!("offdiag hess R_rr[{pq}]"), &s_vals, &f_vals, 1e-6, scale);
+    }
+    // structure: symmetric matrices, kinetic block diagonal, m_t on r_t
+    for (name, m) in [("J0", &p.j0), ("D", &p.d), ("K", &p.k), ("Q_y", &bil.q_y)] {
+        let dm = bil.dense(m);
+        let t: Vec<f64> = (0..nt * nt).map(|k| dm[(k % nt) * nt + k / nt]).collect();
+        assert_close(&format!("{name} symmetric"), &dm, &t, 1e-13, 0.0);
+    }
+}
+
+#[test]
+fn triangular_two_wings_free_body_matches_oracle() {
+    check_all(&Spec::triangular(0.05));
+}
+
+#[test]
+fn single_wing_y_only_matches_oracle() {
+    let mut s = Spec::rectangle(5, 6);
+    s.two_wings = false;
+    s.rotation_free = false;
+    s.free_axes = [false, true, false];
+    check_all(&s);
+}
+
+#[test]
+fn small_rectangle_pair_all_free_matches_oracle() {
+    check_all(&Spec::rectangle(3, 4));
+}
+
+#[test]
+fn mixed_axes_rotation_fixed_matches_oracle() {
+    let mut s = Spec::rectangle(4, 3);
+    s.rotation_free = false;
+    s.free_axes = [true, true, false];
+    s.body_drag = [0.3, 0.2, 0.1];
+    check_all(&s);
+}
+
+#[test]
+fn rotation_free_some_axes_fixed_matches_oracle() {
+    let mut s = Spec::rectangle(3, 3);
+    s.free_axes = [false, true, true];
+    s.body_drag = [0.3, 0.2, 0.1];
+    s.two_wings = false;
+    check_all(&s);
+}
+

@@ -1,0 +1,350 @@
+//! Dense linear algebra shared by the gait solvers and the modes: conversions from the
+//! structured model matrices, generalized symmetric/Hermitian eigenproblems reduced by a
+//! Cholesky factor, and a Lanczos iteration for the largest eigenpair of a Hermitian operator.
+
+use crate::model::BilinearModel;
+use crate::sparse::{ComMatrix, Csc};
+use faer::linalg::solvers::{Llt, SelfAdjointEigen};
+use faer::{c64, Mat, Side};
+
+/// Dense real copy of a structured matrix of `model` (multiplies out `E^T C E`).
+pub fn dense_real(model: &BilinearModel, m: &ComMatrix) -> Mat<f64> {
+    let n = m.dim();
+    let rm = model.dense(m);
+    Mat::from_fn(n, n, |i, j| rm[i * n + j])
+}
+
+/// Dense real copy of a sparse matrix.
+pub fn dense_csc(a: &Csc) -> Mat<f64> {
+    let mut out = Mat::zeros(a.nrows, a.ncols);
+    for (r, c, v) in a.iter() {
+        out[(r, c)] += v;
+    }
+    out
+}
+
+/// Largest absolute entry of a real matrix.
+pub fn max_abs(a: &Mat<f64>) -> f64 {
+    let mut m: f64 = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            m = m.max(a[(i, j)].abs());
+        }
+    }
+    m
+}
+
+/// Largest absolute entry of a complex matrix.
+pub fn max_abs_c(a: &Mat<c64>) -> f64 {
+    let mut m: f64 = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            m = m.max(a[(i, j)].norm());
+        }
+    }
+    m
+}
+
+/// Why a dense factorization failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LinalgError {
+    /// The matrix that must be positive definite (named) is not.
+    NotPositiveDefinite(&'static str),
+    /// The eigenvalue iteration did not converge.
+    EigenFailed,
+}
+
+impl std::fmt::Display for LinalgError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LinalgError::NotPositiveDefinite(what) => write!(f, "{what} is not positive definite"),
+            LinalgError::EigenFailed => write!(f, "the eigenvalue iteration did not converge"),
+        }
+    }
+}
+
+impl std::error::Error for LinalgError {}
+
+/// Solution of a generalized symmetric-definite eigenproblem `A x = lambda B x`,
+/// eigenvalues ascending, eigenvectors B-orthonormal (columns).
+pub struct GenEigen<T> {
+    /// Eigenvalues, ascending.
+    pub values: Vec<f64>,
+    /// Eigenvectors as columns, `x_i^H B x_j = delta_ij`.
+    pub vectors: Mat<T>,
+}
+
+/// Real `A x = lambda B x` with `A` symmetric and `B` symmetric positive definite:
+/// `B = L L^T`, then the standard problem `L^{-1} A L^{-T}` (never `B^{-1}` explicitly).
+pub fn gen_sym_eigen_real(a: &Mat<f64>, b: &Mat<f64>, b_name: &'static str) -> Result<GenEigen<f64>, LinalgError> {
+    let llt = Llt::new(b.as_ref(), Side::Lower).map_err(|_| LinalgError::NotPositiveDefinite(b_name))?;
+    let l = llt.L();
+    // W = L^{-1} A, then C = L^{-1} W^T = L^{-1} A L^{-T} (A symmetric)
+    let mut w = a.clone();
+    l.solve_lower_triangular_in_place(w.as_mut());
+    let mut c = w.transpose().to_owned();
+    l.solve_lower_triangular_in_place(c.as_mut());
+    let n = c.nrows();
+    let cs = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    let eig = SelfAdjointEigen::new(cs.as_ref(), Side::Lower).map_err(|_| LinalgError::EigenFailed)?;
+    let values: Vec<f64> = (0..n).map(|i| eig.S().column_vector()[i]).collect();
+    let mut vectors = eig.U().to_owned();
+    l.transpose().solve_upper_triangular_in_place(vectors.as_mut());
+    Ok(GenEigen { values, vectors })
+}
+
+/// Complex Hermitian `A x = lambda B x` with `B` Hermitian positive definite, reduced
+/// by `B = L L^H` to `L^{-1} A L^{-H}`.
+pub fn gen_herm_eigen(a: &Mat<c64>, b: &Mat<c64>, b_name: &'static str) -> Result<GenEigen<c64>, LinalgError> {
+    let llt = Llt::new(b.as_ref(), Side::Lower).map_err(|_| LinalgError::NotPositiveDefinite(b_name))?;
+    let l = llt.L();
+    let mut w = a.clone();
+    l.solve_lower_triangular_in_place(w.as_mut());
+    let mut c = w.adjoint().to_owned();
+    l.solve_lower_triangular_in_place(c.as_mut());
+    let n = c.nrows();
+    let cs = hermitian_part(&c);
+    let eig = SelfAdjointEigen::new(cs.as_ref(), Side::Lower).map_err(|_| LinalgError::EigenFailed)?;
+    let values: Vec<f64> = (0..n).map(|i| eig.S().column_vector()[i].re).collect();
+    let mut vectors = eig.U().to_owned();
+    l.adjoint().solve_upper_triangular_in_place(vectors.as_mut());
+    debug_assert_eq!(values.len(), n);
+    Ok(GenEigen { values, vectors })
+}
+
+/// `(C + C^H) / 2`.
+pub fn hermitian_part(c: &Mat<c64>) -> Mat<c64> {
+    let n = c.nrows();
+    Mat::from_fn(n, n, |i, j| (c[(i, j)] + c[(j, i)].conj()) * 0.5)
+}
+
+/// Standard Hermitian eigendecomposition, eigenvalues ascending.
+pub fn herm_eigen(a: &Mat<c64>) -> Result<GenEigen<c64>, LinalgError> {
+    let n = a.nrows();
+    let eig = SelfAdjointEigen::new(hermitian_part(a).as_ref(), Side::Lower).map_err(|_| LinalgError::EigenFailed)?;
+    let values: Vec<f64> = (0..n).map(|i| eig.S().column_vector()[i].re).collect();
+    Ok(GenEigen { values, vectors: eig.U().to_owned() })
+}
+
+/// `x^H y`.
+pub fn cdot(x: &[c64], y: &[c64]) -> c64 {
+    x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
+}
+
+/// Euclidean norm of a complex vector.
+pub fn cnorm(x: &[c64]) -> f64 {
+    x.iter().map(|a| a.norm_sqr()).sum::<f64>().sqrt()
+}
+
+/// A deterministic pseudo-random complex vector (xorshift), entries in the unit square.
+/// Used as the Lanczos start so that no eigenvector is systematically missed.
+pub fn pseudo_random_vector(m: usize, seed: u64) -> Vec<c64> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    (0..m).map(|_| c64::new(next(), next())).collect()
+}
+
+/// Largest eigenpair of a Hermitian operator found by [`lanczos_max`].
+#[derive(Clone, Debug)]
+pub struct TopEigen {
+    /// The Rayleigh quotient of `vector` (the eigenvalue estimate).
+    pub value: f64,
+    /// Unit eigenvector.
+    pub vector: Vec<c64>,
+    /// `||op(v) - value v||` for the returned unit vector.
+    pub residual: f64,
+    /// Largest |Ritz value| seen: an estimate of the operator norm.
+    pub norm_estimate: f64,
+    /// Operator applications used.
+    pub matvecs: usize,
+}
+
+/// Largest (algebraic) eigenpair of the Hermitian operator `op` on `C^m` by Lanczos
+/// with full reorthogonalization and explicit restarts from the best Ritz vector.
+///
+/// Converged when the residual is at most `tol * max(|lambda_max|, 1e-3 ||op||)`:
+/// relative to the wanted eigenvalue, so that `1/lambda_max` (the gait cost) is accurate
+/// even when the operator has much larger negative eigenvalues. Returns `None` when it
+/// does not converge; callers then fall back to a dense eigendecomposition.
+pub fn lanczos_max(
+    m: usize,
+    op: &mut dyn FnMut(&[c64], &mut [c64]),
+    start: &[c64],
+    tol: f64,
+    max_dim: usize,
+    max_restarts: usize,
+) -> Option<TopEigen> {
+    if m == 0 {
+        return None;
+    }
+    let kmax = max_dim.min(m).max(1);
+    let mut v0 = start.to_vec();
+    let mut matvecs = 0usize;
+    let mut norm_est: f64 = 0.0;
+    for _restart in 0..=max_restarts {
+        let nv = cnorm(&v0);
+        if !(nv > 0.0 && nv.is_finite()) {
+            return None;
+        }
+        let mut basis: Vec<Vec<c64>> = Vec::with_capacity(kmax);
+        basis.push(v0.iter().map(|x| x / nv).collect());
+        let mut alpha: Vec<f64> = Vec::with_capacity(kmax);
+        let mut beta: Vec<f64> = Vec::with_capacity(kmax);
+        let mut w = vec![c64::new(0.0, 0.0); m];
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        let mut done = false;
+        for j in 0..kmax {
+            op(&basis[j], &mut w);
+            matvecs += 1;
+            let a = cdot(&basis[j], &w).re;
+            alpha.push(a);
+            // full reorthogonalization, twice (classical Gram-Schmidt is not enough alone)
+            for _ in 0..2 {
+                for q in basis.iter() {
+                    let h = cdot(q, &w);
+                    for (wi, qi) in w.iter_mut().zip(q) {
+                        *wi -= h * qi;
+                    }
+                }
+            }
+            let b = cnorm(&w);
+            let k = j + 1;
+            let check = k == kmax || k % 4 == 0 || b == 0.0 || k == m;
+            if check {
+                let (theta, s) = tridiag_max(&alpha, &beta);
+                norm_est = norm_est.max(tridiag_norm_estimate(&alpha, &beta));
+                let res_est = b * s[k - 1].abs();
+                let scale = theta.abs().max(1e-3 * norm_est);
+                best = Some((theta, s));
+                if res_est <= tol * scale || b <= 1e-14 * norm_est.max(f64::MIN_POSITIVE) || k == m {
+                    done = true;
+                }
+            }
+            if done || k == kmax {
+                break;
+            }
+            beta.push(b);
+            basis.push(w.iter().map(|x| x / b).collect());
+        }
+        let (_, s) = best?;
+        let mut x = vec![c64::new(0.0, 0.0); m];
+        for (q, sj) in basis.iter().zip(&s) {
+            for (xi, qi) in x.iter_mut().zip(q) {
+                *xi += qi * *sj;
+            }
+        }
+        let nx = cnorm(&x);
+        for xi in x.iter_mut() {
+            *xi /= nx;
+        }
+        op(&x, &mut w);
+        matvecs += 1;
+        let value = cdot(&x, &w).re;
+        let residual = w.iter().zip(&x).map(|(wi, xi)| (wi - xi * value).norm_sqr()).sum::<f64>().sqrt();
+        let scale = value.abs().max(1e-3 * norm_est);
+        if residual <= 10.0 * tol * scale || (done && residual <= 1e3 * tol * scale) {
+            return Some(TopEigen { value, vector: x, residual, norm_estimate: norm_est, matvecs });
+        }
+        v0 = x;
+    }
+    None
+}
+
+/// Largest eigenvalue and its unit eigenvector of the symmetric tridiagonal matrix
+/// with diagonal `alpha` and off-diagonal `beta` (length `alpha.len() - 1`).
+fn tridiag_max(alpha: &[f64], beta: &[f64]) -> (f64, Vec<f64>) {
+    let k = alpha.len();
+    let t = Mat::from_fn(k, k, |i, j| {
+        if i == j {
+            alpha[i]
+        } else if i == j + 1 {
+            beta[j]
+        } else if j == i + 1 {
+            beta[i]
+        } else {
+            0.0
+        }
+    });
+    match SelfAdjointEigen::new(t.as_ref(), Side::Lower) {
+        Ok(e) => {
+            let theta = e.S().column_vector()[k - 1];
+            let s = (0..k).map(|i| e.U()[(i, k - 1)]).collect();
+            (theta, s)
+        }
+        Err(_) => (f64::NAN, vec![0.0; k]),
+    }
+}
+
+/// Gershgorin bound of the tridiagonal matrix: an upper estimate of the operator norm seen so far.
+fn tridiag_norm_estimate(alpha: &[f64], beta: &[f64]) -> f64 {
+    let k = alpha.len();
+    (0..k)
+        .map(|i| {
+            let left = if i > 0 { beta[i - 1].abs() } else { 0.0 };
+            let right = if i < beta.len() { beta[i].abs() } else { 0.0 };
+            alpha[i].abs() + left + right
+        })
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn random_herm(n: usize, seed: u64) -> Mat<c64> {
+        let v = pseudo_random_vector(n * n, seed);
+        let a = Mat::from_fn(n, n, |i, j| v[i * n + j]);
+        hermitian_part(&a)
+    }
+
+    #[test]
+    fn lanczos_matches_dense_largest_eigenvalue() {
+        for (n, seed) in [(5usize, 1u64), (40, 2), (150, 3)] {
+            let a = random_herm(n, seed);
+            let dense = herm_eigen(&a).expect("eigen");
+            let mut op = |x: &[c64], y: &mut [c64]| {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi = (0..n).map(|j| a[(i, j)] * x[j]).sum();
+                }
+            };
+            let start = pseudo_random_vector(n, 99);
+            let top = lanczos_max(n, &mut op, &start, 1e-12, 80, 20).expect("converged");
+            let want = dense.values[n - 1];
+            assert!((top.value - want).abs() <= 1e-9 * want.abs().max(1.0), "n={n}: {} vs {want}", top.value);
+            assert!(top.residual <= 1e-8 * want.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn generalized_reduction_satisfies_the_equation() {
+        let n = 12;
+        let a = random_herm(n, 5);
+        let g = random_herm(n, 6);
+        // B = G^H G + I is Hermitian positive definite
+        let b = &g.adjoint() * &g + Mat::<c64>::identity(n, n);
+        let e = gen_herm_eigen(&a, &b, "B").expect("eigen");
+        for k in 0..n {
+            let x = e.vectors.col(k).to_owned();
+            let ax = &a * &x;
+            let bx = &b * &x;
+            let mut r: f64 = 0.0;
+            for i in 0..n {
+                r = r.max((ax[i] - bx[i] * e.values[k]).norm());
+            }
+            assert!(r < 1e-10, "residual {r}");
+        }
+        let real_a = Mat::from_fn(n, n, |i, j| a[(i, j)].re);
+        let real_b = Mat::from_fn(n, n, |i, j| b[(i, j)].re);
+        let er = gen_sym_eigen_real(&real_a, &real_b, "B").expect("eigen");
+        for k in 0..n {
+            let x = er.vectors.col(k).to_owned();
+            let r = (&real_a * &x - (&real_b * &x) * er.values[k]).norm_max();
+            assert!(r < 1e-10);
+        }
+    }
+}

@@ -1,0 +1,246 @@
+//! The optimal gait as a [`GaitResult`]: Theorem 1 at a fixed frequency or at the global
+//! optimum of a search, with branches, checks and the reporting conventions of MODEL.md 6.
+
+use super::basic::BasicGait;
+use super::cost::Cost;
+use super::linalg::cdot;
+use super::result::{phase_reference, BasicInfo, BranchValues, Checks, GaitResult, ShapeReport};
+use super::search::{search_curve, Curve, SearchOptions};
+use super::system::{GaitError, GaitSystem};
+use super::theorem1::{solve_factored, Branch, Factored, Method, Theorem1Point};
+use faer::{c64, Mat};
+use serde::{Deserialize, Serialize};
+
+/// Which inputs to optimize over (the command line's `--branch`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BranchChoice {
+    /// Both branches of a mirror-symmetric model (the better is the gait); the full problem otherwise.
+    Both,
+    /// Symmetric inputs only.
+    Sym,
+    /// Antisymmetric inputs only.
+    Anti,
+    /// All inputs, no branch split.
+    Full,
+}
+
+impl std::str::FromStr for BranchChoice {
+    type Err = String;
+
+    /// `both`, `sym`, `anti` or `full`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "both" => Ok(BranchChoice::Both),
+            "sym" | "symmetric" => Ok(BranchChoice::Sym),
+            "anti" | "antisymmetric" => Ok(BranchChoice::Anti),
+            "full" => Ok(BranchChoice::Full),
+            other => Err(format!("unknown branch `{other}` (expected sym, anti, both or full)")),
+        }
+    }
+}
+
+impl BranchChoice {
+    /// The branches to optimize over for `sys` (errors for sym/anti on a model without mirror symmetry).
+    pub fn branches(&self, sys: &GaitSystem) -> Result<Vec<Branch>, GaitError> {
+        Ok(match self {
+            BranchChoice::Both if sys.symmetry.is_some() => vec![Branch::Symmetric, Branch::Antisymmetric],
+            BranchChoice::Both | BranchChoice::Full => vec![Branch::Full],
+            BranchChoice::Sym => {
+                sys.require_symmetry()?;
+                vec![Branch::Symmetric]
+            }
+            BranchChoice::Anti => {
+                sys.require_symmetry()?;
+                vec![Branch::Antisymmetric]
+            }
+        })
+    }
+}
+
+/// The optimal gait at frequency `w`.
+pub fn optimal_gait(
+    sys: &GaitSystem,
+    w: f64,
+    cost: &Cost,
+    choice: BranchChoice,
+    method: Method,
+) -> Result<GaitResult, GaitError> {
+    let branches = choice.branches(sys)?;
+    let mut fac = Factored::new(sys, w)?;
+    let mut points: Vec<Theorem1Point> = Vec::new();
+    for &b in &branches {
+        points.push(solve_factored(sys, &mut fac, cost, b, method)?);
+    }
+    let chosen = points
+        .iter()
+        .filter(|p| p.gamma.is_some())
+        .min_by(|a, b| a.gamma.unwrap_or(f64::INFINITY).total_cmp(&b.gamma.unwrap_or(f64::INFINITY)))
+        .cloned()
+        .unwrap_or_else(|| points[0].clone());
+    let branch_values = if let Some(_sym) = sys.symmetry.as_ref() {
+        let mut get = |b: Branch| -> Result<Option<f64>, GaitError> {
+            match points.iter().find(|p| p.branch == b) {
+                Some(p) => Ok(p.gamma),
+                None => Ok(solve_factored(sys, &mut fac, cost, b, method)?.gamma),
+            }
+        };
+        let gamma_sym = get(Branch::Symmetric)?;
+        let gamma_anti = get(Branch::Antisymmetric)?;
+        let optimal = match (gamma_sym, gamma_anti) {
+            (Some(s), Some(a)) => Some(if s <= a { Branch::Symmetric } else { Branch::Antisymmetric }),
+            (Some(_), None) => Some(Branch::Symmetric),
+            (None, Some(_)) => Some(Branch::Antisymmetric),
+            (None, None) => None,
+        };
+        let gamma_full = solve_factored(sys, &mut fac, cost, Branch::Full, method)?.gamma;
+        Some(BranchValues {
+            gamma_sym,
+            gamma_anti,
+            gamma_full,
+            optimal,
+            symmetry_defect: sys.symmetry_defect().unwrap_or(0.0),
+        })
+    } else {
+        None
+    };
+    Ok(report(sys, &mut fac, cost, &chosen, branch_values, None))
+}
+
+/// Searches `[opts.lo, opts.hi]` and returns the optimal gait at the global optimum with the curve.
+/// When nothing in the range is feasible, the result has `gamma = None` at `opts.lo`.
+pub fn optimal_search(
+    sys: &GaitSystem,
+    opts: &SearchOptions,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<GaitResult, GaitError> {
+    let curve = search_curve(sys, opts, progress)?;
+    let w = curve.optimum_omega.unwrap_or(opts.lo);
+    let choice = match curve.optimum_branch {
+        Some(Branch::Symmetric) if opts.branches.len() == 1 => BranchChoice::Sym,
+        Some(Branch::Antisymmetric) if opts.branches.len() == 1 => BranchChoice::Anti,
+        Some(Branch::Full) => BranchChoice::Full,
+        _ => BranchChoice::Both,
+    };
+    let mut result = optimal_gait(sys, w, &opts.cost, choice, opts.method)?;
+    result.curve = Some(curve);
+    Ok(result)
+}
+
+/// Builds the report of a Theorem-1 point (phase-normalized, with checks).
+fn report(
+    sys: &GaitSystem,
+    fac: &mut Factored,
+    cost: &Cost,
+    point: &Theorem1Point,
+    branches: Option<BranchValues>,
+    curve: Option<Curve>,
+) -> GaitResult {
+    let w = point.omega;
+    let base = GaitResult {
+        model: sys.name.clone(),
+        kind: "optimal".into(),
+        omega: w,
+        period: 2.0 * std::f64::consts::PI / w,
+        v_y: sys.v_y,
+        cost_criterion: Some(cost.to_string()),
+        branch: point.branch,
+        gamma: point.gamma,
+        basic: None,
+        inputs: Vec::new(),
+        theta: ShapeReport::new(sys, &vec![c64::new(0.0, 0.0); sys.n_theta], Some(w)),
+        checks: None,
+        branches,
+        curve,
+    };
+    if point.gamma.is_none() {
+        return base;
+    }
+    let (r, _) = phase_reference(&point.theta, sys.n_masses);
+    let rc = r.conj();
+    let th: Vec<c64> = point.theta.iter().map(|x| x * rc).collect();
+    let z: Vec<c64> = point.z.iter().map(|x| x * rc).collect();
+    let checks = checks(sys, fac, cost, &z, &th, point.eigen_residual);
+    GaitResult {
+        inputs: GaitResult::input_entries(sys, &z),
+        theta: ShapeReport::new(sys, &th, Some(w)),
+        checks: Some(checks),
+        ..base
+    }
+}
+
+/// `z^H Y z`, `mean(u^T u)`, `z^H X z` and the steady speed of `th`, computed afresh.
+fn checks(sys: &GaitSystem, fac: &mut Factored, cost: &Cost, z: &[c64], th: &[c64], eigen_residual: f64) -> Checks {
+    let w = fac.omega;
+    let mut yz = vec![c64::new(0.0, 0.0); z.len()];
+    fac.apply_y(sys, z, &mut yz);
+    let z_y_z = cdot(z, &yz).re;
+    let zz = cdot(z, z).re;
+    let cost_value = if cost.is_effort_only() {
+        0.5 * cost.effort * zz
+    } else {
+        let x = cost.matrix(sys, w, fac.p(sys));
+        let xz: Vec<c64> = (0..x.nrows()).map(|i| (0..x.ncols()).map(|j| x[(i, j)] * z[j]).sum()).collect();
+        cdot(z, &xz).re
+    };
+    let speed = steady_speed(sys, w, th);
+    Checks { z_y_z, mean_u_u: 0.5 * zz, cost: cost_value, eigen_residual, speed }
+}
+
+/// The steady speed of the averaged rectifier equation (10) for the harmonic shape `th`:
+/// `v = th^H S(w) th / (2 a_y + th^H Q_y th)`.
+pub fn steady_speed(sys: &GaitSystem, w: f64, th: &[c64]) -> f64 {
+    let n = sys.n_theta;
+    let mut thrust = 0.0;
+    let mut drag = 0.0;
+    for i in 0..n {
+        let mut si = c64::new(0.0, 0.0);
+        let mut qi = c64::new(0.0, 0.0);
+        for j in 0..n {
+            si += th[j] * c64::new(0.0, w * sys.s[(i, j)]);
+            qi += th[j] * sys.q_y[(i, j)];
+        }
+        thrust += (th[i].conj() * si).re;
+        drag += (th[i].conj() * qi).re;
+    }
+    thrust / (2.0 * sys.a_y + drag)
+}
+
+/// The basic gait as a [`GaitResult`]: at `w` scaled to swim at `v_y` when possible, else
+/// (no `w`, or `w` at or below the shape's minimum frequency) the unit shape.
+pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> GaitResult {
+    let scale = w.and_then(|w| basic.scale_at(sys, w));
+    let mut th: Vec<c64> = basic.shape.iter().map(|x| x * scale.unwrap_or(1.0)).collect();
+    th.resize(sys.n_theta, c64::new(0.0, 0.0));
+    let omega = w.unwrap_or(0.0);
+    let info = BasicInfo {
+        lambda_o: basic.lambda_o,
+        ratio: basic.ratio(omega),
+        min_omega: basic.min_omega,
+        scale,
+        speed: scale.map(|_| steady_speed(sys, omega, &th)),
+        eigen_residual: basic.eigen_residual,
+    };
+    GaitResult {
+        model: sys.name.clone(),
+        kind: "basic".into(),
+        omega,
+        period: if omega > 0.0 { 2.0 * std::f64::consts::PI / omega } else { 0.0 },
+        v_y: sys.v_y,
+        cost_criterion: None,
+        branch: Branch::Full,
+        gamma: None,
+        basic: Some(info),
+        inputs: Vec::new(),
+        theta: ShapeReport::new(sys, &th, w),
+        checks: None,
+        branches: None,
+        curve: None,
+    }
+}
+
+/// `P(w)` for callers that need it (simulation, exports).
+pub fn transfer_matrix(sys: &GaitSystem, w: f64) -> Result<Mat<c64>, GaitError> {
+    let mut fac = Factored::new(sys, w)?;
+    Ok(fac.p(sys).clone())
+}

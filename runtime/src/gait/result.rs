@@ -1,0 +1,387 @@
+//! The gait result written to `gait.json` (issue 5), following the reporting conventions of
+//! MODEL.md section 6.
+//!
+//! Every complex amplitude `x` is reported as `amplitude = |x|` (metres for masses, radians
+//! for angles, the input's unit for actuators) and `phase = arg(x) / (2 pi)` in `[0, 1)`,
+//! after one global phase rotation shared by `theta` and `z`: the first mass (theta order)
+//! whose amplitude is within `1e-9` relative of the largest gets phase 0. The time signal
+//! is `x(t) = amplitude cos(w t + 2 pi phase) = Re[x e^{j w t}]`.
+
+use super::search::Curve;
+use super::system::{GaitSystem, Symmetry};
+use super::theorem1::Branch;
+use crate::geometry::{JointKind, ANGLE_NAMES};
+use faer::c64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The unit factor `r` and the largest amplitude of `th[..n_masses]`: dividing by `r` gives the
+/// first mass within `1e-9` relative of the largest amplitude phase 0 (MODEL.md 6).
+pub fn phase_reference(th: &[c64], n_masses: usize) -> (c64, f64) {
+    let amax = th[..n_masses].iter().map(|x| x.norm()).fold(0.0, f64::max);
+    if amax == 0.0 {
+        return (c64::new(1.0, 0.0), 0.0);
+    }
+    let i = th[..n_masses].iter().position(|x| x.norm() >= amax * (1.0 - 1e-9)).unwrap_or(0);
+    (th[i] / th[i].norm(), amax)
+}
+
+/// `arg(x) / (2 pi)` in `[0, 1)`.
+pub fn phase_cycles(x: c64) -> f64 {
+    let p = x.arg() / (2.0 * PI);
+    let p = if p < 0.0 { p + 1.0 } else { p };
+    if p >= 1.0 {
+        0.0
+    } else {
+        p
+    }
+}
+
+/// One complex amplitude in the reporting convention.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Harmonic {
+    /// `|x|`.
+    pub amplitude: f64,
+    /// `arg(x) / (2 pi)` in `[0, 1)`.
+    pub phase: f64,
+    /// `Re x` (after the global phase rotation).
+    pub re: f64,
+    /// `Im x`.
+    pub im: f64,
+}
+
+impl Harmonic {
+    /// Amplitude and phase of `x`.
+    pub fn of(x: c64) -> Harmonic {
+        Harmonic { amplitude: x.norm(), phase: phase_cycles(x), re: x.re, im: x.im }
+    }
+
+    /// The complex amplitude back.
+    pub fn complex(&self) -> c64 {
+        c64::new(self.re, self.im)
+    }
+}
+
+/// One mass of `theta-hat`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MassEntry {
+    /// Index in theta.
+    pub index: usize,
+    /// Wing index (declaration order).
+    pub wing: usize,
+    /// Chordwise row `k` within the wing (0 = smallest y).
+    pub row: usize,
+    /// Spanwise index `i >= 1`.
+    pub span_index: usize,
+    /// Nominal body-frame position, metres.
+    pub position: [f64; 3],
+    /// The vertical displacement `z_i`.
+    #[serde(flatten)]
+    pub value: Harmonic,
+}
+
+/// One orientation angle of `theta-hat`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AngleEntry {
+    /// `yaw`, `roll` or `pitch`.
+    pub name: String,
+    /// The angle, radians.
+    #[serde(flatten)]
+    pub value: Harmonic,
+}
+
+/// One actuator input of `z`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputEntry {
+    /// Index in `u`.
+    pub index: usize,
+    /// Index of its joint (row of `T_tau`).
+    pub joint: usize,
+    /// Kind of joint.
+    pub kind: JointKind,
+    /// The mass the joint sits at.
+    pub mass: usize,
+    /// Wing index.
+    pub wing: usize,
+    /// The torque `u_j`, N m.
+    #[serde(flatten)]
+    pub value: Harmonic,
+}
+
+/// Chordwise wave count at one spanwise station (MODEL.md 6): the phase unwrapped from tail
+/// (smallest y) to head, `phase_head - phase_tail` in cycles, positive for a wave running head to tail.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WaveCount {
+    /// Wing index.
+    pub wing: usize,
+    /// `root` (span index 1) or `mid` (span index `(N + 1) / 2`, N the largest on the wing).
+    pub station: String,
+    /// The span index of the station.
+    pub span_index: usize,
+    /// Masses on the station.
+    pub n_masses: usize,
+    /// Waves along the chord.
+    pub waves: f64,
+}
+
+/// `theta(t)` at one instant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// `t` as a fraction of the period (0, 0.25, 0.5, 0.75).
+    pub fraction: f64,
+    /// `t`, seconds.
+    pub t: f64,
+    /// `Re[th e^{j w t}]`, theta order (metres, then radians).
+    pub theta: Vec<f64>,
+}
+
+/// The harmonic shape `theta-hat` reported per MODEL.md 6.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShapeReport {
+    /// Masses in theta order.
+    pub masses: Vec<MassEntry>,
+    /// Orientation angles (empty when rotation is fixed).
+    pub angles: Vec<AngleEntry>,
+    /// Body roll amplitude (radians), when rotation is free.
+    pub roll: Option<f64>,
+    /// Body pitch amplitude.
+    pub pitch: Option<f64>,
+    /// Body yaw amplitude.
+    pub yaw: Option<f64>,
+    /// Symmetric fraction of `sum |z_i|^2` (mirror-symmetric models).
+    pub symmetric_fraction: Option<f64>,
+    /// Antisymmetric fraction of `sum |z_i|^2`.
+    pub antisymmetric_fraction: Option<f64>,
+    /// Chordwise wave counts at the root and mid-span station of every wing.
+    pub wave_counts: Vec<WaveCount>,
+    /// `theta(t)` at `t = 0, T/4, T/2, 3T/4` (`T = 2 pi / w`; omitted for a shape without frequency).
+    pub snapshots: Vec<Snapshot>,
+}
+
+impl ShapeReport {
+    /// Reports `th` (already phase-normalized), with snapshots when `w > 0`.
+    pub fn new(sys: &GaitSystem, th: &[c64], w: Option<f64>) -> ShapeReport {
+        let g = &sys.geometry;
+        let n = sys.n_masses;
+        let masses = g
+            .masses
+            .iter()
+            .enumerate()
+            .map(|(i, m)| MassEntry {
+                index: i,
+                wing: m.wing,
+                row: m.row,
+                span_index: m.span_index,
+                position: m.position,
+                value: Harmonic::of(th[i]),
+            })
+            .collect();
+        let angles: Vec<AngleEntry> = if g.rotation_free && th.len() >= n + 3 {
+            (0..3).map(|a| AngleEntry { name: ANGLE_NAMES[a].to_string(), value: Harmonic::of(th[n + a]) }).collect()
+        } else {
+            Vec::new()
+        };
+        let amp = |name: &str| angles.iter().find(|a| a.name == name).map(|a| a.value.amplitude);
+        let (roll, pitch, yaw) = (amp("roll"), amp("pitch"), amp("yaw"));
+        let fr = sys.symmetry.as_ref().and_then(|s: &Symmetry| s.fractions(th));
+        let snapshots = match w {
+            Some(w) if w > 0.0 => {
+                let period = 2.0 * PI / w;
+                // e^{j w t} at t = kT/4 is j^k
+                let rot = [c64::new(1.0, 0.0), c64::new(0.0, 1.0), c64::new(-1.0, 0.0), c64::new(0.0, -1.0)];
+                (0..4)
+                    .map(|k| Snapshot {
+                        fraction: k as f64 / 4.0,
+                        t: period * k as f64 / 4.0,
+                        theta: th.iter().map(|x| (x * rot[k]).re).collect(),
+                    })
+                    .collect()
+            }
+            _ => Vec::new(),
+        };
+        ShapeReport {
+            masses,
+            angles,
+            roll,
+            pitch,
+            yaw,
+            symmetric_fraction: fr.map(|f| f.0),
+            antisymmetric_fraction: fr.map(|f| f.1),
+            wave_counts: wave_counts(sys, th),
+            snapshots,
+        }
+    }
+
+    /// The complex amplitudes of theta back (theta order).
+    pub fn theta(&self) -> Vec<c64> {
+        self.masses.iter().map(|m| m.value.complex()).chain(self.angles.iter().map(|a| a.value.complex())).collect()
+    }
+}
+
+/// The wave counts of `th` at the root and mid-span stations of every wing.
+pub fn wave_counts(sys: &GaitSystem, th: &[c64]) -> Vec<WaveCount> {
+    let g = &sys.geometry;
+    let mut out = Vec::new();
+    for (wi, w) in g.wings.iter().enumerate() {
+        let range = w.first_mass..w.first_mass + w.n_masses;
+        let n_span = range.clone().map(|i| g.masses[i].span_index).max().unwrap_or(0);
+        if n_span == 0 {
+            continue;
+        }
+        let mid = (n_span + 1) / 2;
+        for (station, si) in [("root", 1usize), ("mid", mid)] {
+            let mut along: Vec<usize> = range.clone().filter(|&i| g.masses[i].span_index == si).collect();
+            along.sort_by(|&a, &b| g.masses[a].position[1].total_cmp(&g.masses[b].position[1]));
+            let phases: Vec<f64> = along.iter().map(|&i| phase_cycles(th[i])).collect();
+            out.push(WaveCount {
+                wing: wi,
+                station: station.to_string(),
+                span_index: si,
+                n_masses: along.len(),
+                waves: unwrapped_span(&phases),
+            });
+        }
+    }
+    out
+}
+
+/// `p_last - p_first` after unwrapping the phase sequence `p` (cycles): every step is
+/// taken in `[-1/2, 1/2)`.
+pub fn unwrapped_span(p: &[f64]) -> f64 {
+    let mut total = 0.0;
+    for w in p.windows(2) {
+        let mut d = w[1] - w[0];
+        d -= (d + 0.5).floor();
+        total += d;
+    }
+    total
+}
+
+/// The residual checks of an optimal gait.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Checks {
+    /// `z^H Y z` (1 by normalization).
+    pub z_y_z: f64,
+    /// `mean(u^T u) = z^H z / 2` (equals gamma for the effort criterion).
+    pub mean_u_u: f64,
+    /// `z^H X z`, the cost of the returned gait (equals gamma).
+    pub cost: f64,
+    /// `||Y z - lambda X z|| / (|lambda| ||X z||)`.
+    pub eigen_residual: f64,
+    /// The steady speed of the averaged rectifier equation for this gait,
+    /// `th^H S(w) th / (2 a_y + th^H Q_y th)` (equals `v_y`).
+    pub speed: f64,
+}
+
+/// The two branches of a mirror-symmetric model at the gait's frequency.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BranchValues {
+    /// `gamma_sym(w)` (`None`: infeasible).
+    pub gamma_sym: Option<f64>,
+    /// `gamma_anti(w)`.
+    pub gamma_anti: Option<f64>,
+    /// `gamma(w)` over all inputs (equals the better branch for an exactly symmetric model).
+    pub gamma_full: Option<f64>,
+    /// The cheaper one (`None` when both are infeasible).
+    pub optimal: Option<Branch>,
+    /// Largest relative coupling of the model matrices between the symmetric and antisymmetric
+    /// subspaces (0 for an exactly symmetric model: then the full optimum is the better branch).
+    pub symmetry_defect: f64,
+}
+
+/// Figures of a basic gait (8).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BasicInfo {
+    /// `lambda_o`: the ratio of thrust to curvature is `w lambda_o`.
+    pub lambda_o: f64,
+    /// `w lambda_o` at the gait's frequency.
+    pub ratio: f64,
+    /// Frequency below which no amplitude of this shape reaches `v_y`.
+    pub min_omega: f64,
+    /// The scale `s` applied to the unit shape (`None`: below `min_omega`, the unit shape is reported).
+    pub scale: Option<f64>,
+    /// Steady speed of the scaled shape (equals `v_y` when `scale` is set).
+    pub speed: Option<f64>,
+    /// Eigen-residual of `(j S) th = lambda Y_c th`.
+    pub eigen_residual: f64,
+}
+
+/// `gait.json`: an optimal (Theorem 1) or basic gait with its checks and the cost curve.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct GaitResult {
+    /// Model name.
+    pub model: String,
+    /// `optimal` (Theorem 1) or `basic` (8).
+    pub kind: String,
+    /// Frequency `w`, rad/s.
+    pub omega: f64,
+    /// Period `2 pi / w`, s.
+    pub period: f64,
+    /// Target speed `v_y`, m/s.
+    pub v_y: f64,
+    /// The cost criterion (optimal gaits).
+    pub cost_criterion: Option<String>,
+    /// The inputs optimized over.
+    pub branch: Branch,
+    /// `gamma(w)`, the minimal cost to swim at `v_y` (optimal gaits).
+    pub gamma: Option<f64>,
+    /// The basic gait's figures (basic gaits).
+    pub basic: Option<BasicInfo>,
+    /// The inputs `z` (optimal gaits; empty for basic).
+    pub inputs: Vec<InputEntry>,
+    /// `theta-hat`.
+    pub theta: ShapeReport,
+    /// Residual checks (optimal gaits).
+    pub checks: Option<Checks>,
+    /// Both branches at `w` (mirror-symmetric models).
+    pub branches: Option<BranchValues>,
+    /// The cost curve `gamma(w)` when the gait came from a search.
+    pub curve: Option<Curve>,
+}
+
+impl GaitResult {
+    /// Input entries of `z` (phase-normalized).
+    pub fn input_entries(sys: &GaitSystem, z: &[c64]) -> Vec<InputEntry> {
+        let g = &sys.geometry;
+        g.actuated_joints()
+            .into_iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let joint = &g.joints[j];
+                InputEntry {
+                    index: i,
+                    joint: j,
+                    kind: joint.kind,
+                    mass: joint.mass,
+                    wing: joint.wing,
+                    value: Harmonic::of(z[i]),
+                }
+            })
+            .collect()
+    }
+
+    /// The complex inputs `z` back.
+    pub fn z(&self) -> Vec<c64> {
+        self.inputs.iter().map(|e| e.value.complex()).collect()
+    }
+
+    /// Amplitudes of `z` (for CSV/NPY writers).
+    pub fn input_amplitudes(&self) -> Vec<f64> {
+        self.inputs.iter().map(|e| e.value.amplitude).collect()
+    }
+
+    /// Phases of `z` in cycles.
+    pub fn input_phases(&self) -> Vec<f64> {
+        self.inputs.iter().map(|e| e.value.phase).collect()
+    }
+
+    /// Amplitudes of theta (masses then angles).
+    pub fn theta_amplitudes(&self) -> Vec<f64> {
+        self.theta.masses.iter().map(|m| m.value.amplitude).chain(self.theta.angles.iter().map(|a| a.value.amplitude)).collect()
+    }
+
+    /// Phases of theta in cycles.
+    pub fn theta_phases(&self) -> Vec<f64> {
+        self.theta.masses.iter().map(|m| m.value.phase).chain(self.theta.angles.iter().map(|a| a.value.phase)).collect()
+    }
+}

@@ -1,0 +1,383 @@
+//! The global search of `gamma(w)` over a frequency range (issue 5): a coarse logarithmic
+//! grid evaluated in parallel (rayon), every local minimum of the grid bracketed and refined
+//! by Brent's method in `ln w` to `1e-6` relative in `w`; the branch crossings of a
+//! mirror-symmetric model located by bisection to the same tolerance.
+
+use super::cost::Cost;
+use super::system::{GaitError, GaitSystem};
+use super::theorem1::{solve_factored, Branch, Factored, Method};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// One frequency of the cost curve. `None` means no gait reaches `v_y` there (or `A(w)` is singular).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    /// Frequency `w`, rad/s.
+    pub omega: f64,
+    /// `gamma(w)` over all inputs (`None`: infeasible, or not computed because the branches were).
+    pub gamma: Option<f64>,
+    /// `gamma_sym(w)` (mirror-symmetric models).
+    pub gamma_sym: Option<f64>,
+    /// `gamma_anti(w)`.
+    pub gamma_anti: Option<f64>,
+}
+
+impl CurvePoint {
+    /// The best cost at this frequency over what was computed.
+    pub fn best(&self) -> Option<f64> {
+        [self.gamma, self.gamma_sym, self.gamma_anti].into_iter().flatten().reduce(f64::min)
+    }
+}
+
+/// A refined local minimum of one branch.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LocalMinimum {
+    /// The branch it belongs to.
+    pub branch: Branch,
+    /// Where.
+    pub omega: f64,
+    /// `gamma` there.
+    pub gamma: f64,
+    /// Whether it sits at an end of the search range.
+    pub at_boundary: bool,
+}
+
+/// The cost curve and what the search found on it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Curve {
+    /// Lower end of the range.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Grid points (log spaced, ascending).
+    pub points: Vec<CurvePoint>,
+    /// Refined local minima, best first.
+    pub local_minima: Vec<LocalMinimum>,
+    /// Frequencies where `gamma_sym = gamma_anti` (mirror-symmetric models), ascending.
+    pub crossings: Vec<f64>,
+    /// The global optimum frequency (`None` when nothing in the range is feasible).
+    pub optimum_omega: Option<f64>,
+    /// `gamma` at the optimum.
+    pub optimum_gamma: Option<f64>,
+    /// The branch of the optimum.
+    pub optimum_branch: Option<Branch>,
+    /// Theorem-1 evaluations used (grid and refinement).
+    pub evaluations: usize,
+}
+
+/// What to search.
+#[derive(Clone, Debug)]
+pub struct SearchOptions {
+    /// Lower end of the range, rad/s (> 0: `P(w)` is undefined at 0).
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Number of grid points.
+    pub grid: usize,
+    /// Relative tolerance in `w` of the refinement.
+    pub rel_tol: f64,
+    /// The cost criterion.
+    pub cost: Cost,
+    /// The branches to optimize over: `[Full]` for any model; `[Symmetric, Antisymmetric]`
+    /// (or one of them) for a mirror-symmetric model.
+    pub branches: Vec<Branch>,
+    /// The eigenvalue method.
+    pub method: Method,
+}
+
+impl SearchOptions {
+    /// Defaults: 96 grid points, `1e-6` relative, actuation effort, both branches for a
+    /// mirror-symmetric model and the full problem otherwise.
+    pub fn new(sys: &GaitSystem, lo: f64, hi: f64) -> SearchOptions {
+        let branches =
+            if sys.symmetry.is_some() { vec![Branch::Symmetric, Branch::Antisymmetric] } else { vec![Branch::Full] };
+        SearchOptions { lo, hi, grid: 96, rel_tol: 1e-6, cost: Cost::effort(), branches, method: Method::Auto }
+    }
+
+    fn validate(&self) -> Result<(), GaitError> {
+        if !(self.lo > 0.0 && self.hi > self.lo && self.hi.is_finite()) {
+            return Err(GaitError::InvalidArgument(format!(
+                "the search range must satisfy 0 < lo < hi, got {}..{}",
+                self.lo, self.hi
+            )));
+        }
+        if self.grid < 3 {
+            return Err(GaitError::InvalidArgument(format!("the grid needs at least 3 points, got {}", self.grid)));
+        }
+        if !(self.rel_tol > 0.0 && self.rel_tol < 0.1) {
+            return Err(GaitError::InvalidArgument(format!("bad tolerance {}", self.rel_tol)));
+        }
+        if self.branches.is_empty() {
+            return Err(GaitError::InvalidArgument("no branch to search".into()));
+        }
+        self.cost.validate().map_err(GaitError::InvalidArgument)
+    }
+}
+
+/// `gamma` of each branch at `w` from one factorization of `A(w)`; `None` = infeasible.
+/// A singular `A(w)` counts as infeasible for every branch.
+pub fn gammas_at(
+    sys: &GaitSystem,
+    w: f64,
+    cost: &Cost,
+    branches: &[Branch],
+    method: Method,
+) -> Result<Vec<Option<f64>>, GaitError> {
+    let mut fac = match Factored::new(sys, w) {
+        Ok(f) => f,
+        Err(GaitError::SingularDynamics(_)) => return Ok(vec![None; branches.len()]),
+        Err(e) => return Err(e),
+    };
+    branches.iter().map(|&b| solve_factored(sys, &mut fac, cost, b, method).map(|p| p.gamma)).collect()
+}
+
+fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let (a, b) = (lo.ln(), hi.ln());
+    (0..n).map(|i| if i + 1 == n { hi } else { (a + (b - a) * i as f64 / (n - 1) as f64).exp() }).collect()
+}
+
+fn put(point: &mut CurvePoint, branch: Branch, g: Option<f64>) {
+    match branch {
+        Branch::Full => point.gamma = g,
+        Branch::Symmetric => point.gamma_sym = g,
+        Branch::Antisymmetric => point.gamma_anti = g,
+    }
+}
+
+fn get(point: &CurvePoint, branch: Branch) -> Option<f64> {
+    match branch {
+        Branch::Full => point.gamma,
+        Branch::Symmetric => point.gamma_sym,
+        Branch::Antisymmetric => point.gamma_anti,
+    }
+}
+
+/// Evaluates the curve on the log grid and refines its minima. `progress(done, total)` is
+/// called as grid points complete (from worker threads).
+pub fn search_curve(
+    sys: &GaitSystem,
+    opts: &SearchOptions,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Curve, GaitError> {
+    opts.validate()?;
+    for &b in &opts.branches {
+        if b != Branch::Full {
+            sys.require_symmetry()?;
+        }
+    }
+    let grid = log_grid(opts.lo, opts.hi, opts.grid);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let values: Vec<Vec<Option<f64>>> = grid
+        .par_iter()
+        .map(|&w| {
+            let r = gammas_at(sys, w, &opts.cost, &opts.branches, opts.method);
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if let Some(p) = progress {
+                p(k, grid.len());
+            }
+            r
+        })
+        .collect::<Result<_, _>>()?;
+    let mut points: Vec<CurvePoint> = grid
+        .iter()
+        .map(|&omega| CurvePoint { omega, gamma: None, gamma_sym: None, gamma_anti: None })
+        .collect();
+    for (p, vals) in points.iter_mut().zip(&values) {
+        for (&b, &g) in opts.branches.iter().zip(vals) {
+            put(p, b, g);
+        }
+    }
+    let mut evaluations = grid.len() * opts.branches.len();
+    let tol_ln = opts.rel_tol.ln_1p();
+    // refine every grid minimum of every branch
+    let mut minima: Vec<LocalMinimum> = Vec::new();
+    for &b in &opts.branches {
+        let f: Vec<f64> = points.iter().map(|p| get(p, b).unwrap_or(f64::INFINITY)).collect();
+        let n = f.len();
+        let brackets: Vec<usize> = (0..n)
+            .filter(|&i| {
+                f[i].is_finite()
+                    && (i == 0 || f[i] <= f[i - 1])
+                    && (i + 1 == n || f[i] <= f[i + 1])
+                    && !(i > 0 && f[i] == f[i - 1])
+            })
+            .collect();
+        let refined: Vec<Result<(LocalMinimum, usize), GaitError>> = brackets
+            .par_iter()
+            .map(|&i| {
+                let a = grid[i.saturating_sub(1)].ln();
+                let c = grid[(i + 1).min(n - 1)].ln();
+                let mut count = 0usize;
+                let mut err = None;
+                let mut obj = |x: f64| -> f64 {
+                    count += 1;
+                    match gammas_at(sys, x.exp(), &opts.cost, &[b], opts.method) {
+                        Ok(v) => v[0].unwrap_or(f64::INFINITY),
+                        Err(e) => {
+                            err = Some(e);
+                            f64::INFINITY
+                        }
+                    }
+                };
+                let (x, fx) = brent_min(&mut obj, a, grid[i].ln(), f[i], c, tol_ln);
+                if let Some(e) = err {
+                    return Err(e);
+                }
+                let omega = x.exp();
+                let at_boundary = (omega / opts.lo - 1.0).abs() <= 2.0 * opts.rel_tol
+                    || (omega / opts.hi - 1.0).abs() <= 2.0 * opts.rel_tol;
+                Ok((LocalMinimum { branch: b, omega, gamma: fx, at_boundary }, count))
+            })
+            .collect();
+        for r in refined {
+            let (m, c) = r?;
+            evaluations += c;
+            minima.push(m);
+        }
+    }
+    minima.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
+    // crossings of the two branches
+    let mut crossings = Vec::new();
+    if opts.branches.contains(&Branch::Symmetric) && opts.branches.contains(&Branch::Antisymmetric) {
+        for k in 0..points.len() - 1 {
+            let d = |p: &CurvePoint| match (p.gamma_sym, p.gamma_anti) {
+                (Some(s), Some(a)) => Some(s - a),
+                _ => None,
+            };
+            if let (Some(d0), Some(d1)) = (d(&points[k]), d(&points[k + 1])) {
+                if d0 == 0.0 {
+                    crossings.push(points[k].omega);
+                } else if d0 * d1 < 0.0 {
+                    let (mut a, mut b) = (points[k].omega.ln(), points[k + 1].omega.ln());
+                    let mut da = d0;
+                    while b - a > tol_ln {
+                        let m = 0.5 * (a + b);
+                        let g = gammas_at(sys, m.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
+                        evaluations += 2;
+                        match (g[0], g[1]) {
+                            (Some(s), Some(an)) if (s - an) * da > 0.0 => {
+                                a = m;
+                                da = s - an;
+                            }
+                            (Some(_), Some(_)) => b = m,
+                            // a branch became infeasible inside the bracket: no clean crossing
+                            _ => break,
+                        }
+                    }
+                    crossings.push((0.5 * (a + b)).exp());
+                }
+            }
+        }
+    }
+    let best = minima.first().cloned();
+    Ok(Curve {
+        lo: opts.lo,
+        hi: opts.hi,
+        points,
+        crossings,
+        optimum_omega: best.as_ref().map(|m| m.omega),
+        optimum_gamma: best.as_ref().map(|m| m.gamma),
+        optimum_branch: best.as_ref().map(|m| m.branch),
+        local_minima: minima,
+        evaluations,
+    })
+}
+
+/// Brent's minimization (golden section with parabolic steps) of `f` on `[a, c]` starting
+/// from `b` with `f(b) = fb`; stops when the bracket is within `tol` (absolute, in the
+/// variable). Infinite values (infeasible points) force golden-section steps.
+pub fn brent_min(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, fb: f64, c: f64, tol: f64) -> (f64, f64) {
+    const CGOLD: f64 = 0.381_966_011_250_105;
+    let (mut lo, mut hi) = if a < c { (a, c) } else { (c, a) };
+    let (mut x, mut w, mut v) = (b, b, b);
+    let (mut fx, mut fw, mut fv) = (fb, fb, fb);
+    let mut d: f64 = 0.0;
+    let mut e: f64 = 0.0;
+    for _ in 0..200 {
+        let xm = 0.5 * (lo + hi);
+        let tol1 = 0.5 * tol;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (hi - lo) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let etemp = e;
+            e = d;
+            if p.abs() < (0.5 * q * etemp).abs() && p > q * (lo - x) && p < q * (hi - x) {
+                d = p / q;
+                let u = x + d;
+                if u - lo < tol2 || hi - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { lo - x } else { hi - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+        let fu = f(u);
+        if fu <= fx {
+            if u >= x {
+                lo = x;
+            } else {
+                hi = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                lo = u;
+            } else {
+                hi = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
+        }
+    }
+    (x, fx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_known_minima() {
+        // smooth, asymmetric: minimum of (x - 0.3)^2 + 0.1 (x - 0.3)^3 near 0.3
+        let mut f = |x: f64| (x - 0.3).powi(2) + 0.1 * (x - 0.3).powi(3);
+        let f0 = f(0.0);
+        let (x, _) = brent_min(&mut f, -1.0, 0.0, f0, 1.0, 1e-9);
+        assert!((x - 0.3).abs() < 1e-7, "{x}");
+        // minimum at the boundary of the bracket
+        let mut g = |x: f64| x;
+        let (x, _) = brent_min(&mut g, 0.0, 0.1, 0.1, 1.0, 1e-9);
+        assert!(x < 1e-8, "{x}");
+        // infeasible (infinite) region inside the bracket
+        let mut h = |x: f64| if x > 0.6 { f64::INFINITY } else { (x - 0.5).abs().powf(1.5) };
+        let h0 = h(0.2);
+        let (x, _) = brent_min(&mut h, 0.0, 0.2, h0, 1.0, 1e-9);
+        assert!((x - 0.5).abs() < 1e-6, "{x}");
+    }
+}

@@ -1,0 +1,318 @@
+//! The dense per-model data every gait computation reads (MODEL.md sections 5 and 6):
+//! `J0, K, D, Lambda, S = (Lambda - Lambda^T)/2, Q_y, B`, the curvature matrix `Y_c`,
+//! and the mirror symmetry of the model when it has one.
+
+use super::linalg::{dense_csc, dense_real, max_abs};
+use super::sparse_op::SparseSystem;
+use crate::geometry::{Geometry, JointKind};
+use crate::model::BilinearModel;
+use faer::{c64, Mat};
+use std::collections::HashMap;
+
+/// Why a gait or modal computation cannot be carried out.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GaitError {
+    /// `a_y <= 0` or `v_y <= 0`: the rectifier equation has no positive steady speed.
+    BadSpeedModel {
+        /// `a_y` of the model.
+        a_y: f64,
+        /// `v_y` of the model.
+        v_y: f64,
+    },
+    /// The model has no actuators (`l = 0`).
+    NoActuators,
+    /// A matrix that must be positive definite is not (named).
+    NotPositiveDefinite(String),
+    /// `A(w)` is singular at this frequency (e.g. `w = 0` with neutral directions).
+    SingularDynamics(f64),
+    /// The cost matrix X is singular and inputs in its null space produce thrust at no cost.
+    DegenerateCost(String),
+    /// A symmetric/antisymmetric branch was asked for but the model is not mirror-symmetric.
+    NotMirrorSymmetric(String),
+    /// Bad arguments (frequency range, grid size, ...).
+    InvalidArgument(String),
+    /// An eigenvalue computation failed.
+    EigenFailed,
+}
+
+impl std::fmt::Display for GaitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GaitError::BadSpeedModel { a_y, v_y } => {
+                write!(f, "the rectifier equation needs a_y > 0 and v_y > 0 (a_y = {a_y}, v_y = {v_y})")
+            }
+            GaitError::NoActuators => write!(f, "the model has no actuated joints"),
+            GaitError::NotPositiveDefinite(what) => write!(f, "{what} is not positive definite"),
+            GaitError::SingularDynamics(w) => write!(
+                f,
+                "A(w) = v_y Lambda + K + j w D - w^2 J0 is singular at w = {w} rad/s (no harmonic response)"
+            ),
+            GaitError::DegenerateCost(why) => write!(f, "degenerate cost criterion: {why}"),
+            GaitError::NotMirrorSymmetric(why) => write!(f, "the model is not mirror-symmetric: {why}"),
+            GaitError::InvalidArgument(why) => write!(f, "{why}"),
+            GaitError::EigenFailed => write!(f, "the eigenvalue computation did not converge"),
+        }
+    }
+}
+
+impl std::error::Error for GaitError {}
+
+/// The mirror symmetry of a two-sided model, as orthonormal bases of the symmetric and
+/// antisymmetric subspaces of theta and of the input space u (MODEL.md section 6:
+/// symmetric means `z_left = z_right, yaw = roll = 0`; antisymmetric `z_left = -z_right, pitch = 0`).
+#[derive(Clone, Debug)]
+pub struct Symmetry {
+    /// Mirror image of each mass (theta index).
+    pub mass_mirror: Vec<usize>,
+    /// Mirror image of each input (index into u).
+    pub input_mirror: Vec<usize>,
+    /// Orthonormal basis of the symmetric inputs, `l x l_s`.
+    pub input_sym: Mat<f64>,
+    /// Orthonormal basis of the antisymmetric inputs, `l x l_a`.
+    pub input_anti: Mat<f64>,
+    /// Orthonormal basis of the symmetric theta, `n_theta x n_s`.
+    pub theta_sym: Mat<f64>,
+    /// Orthonormal basis of the antisymmetric theta, `n_theta x n_a`.
+    pub theta_anti: Mat<f64>,
+}
+
+/// Orthonormal bases `(sym, anti)` of the subspaces of `R^m` on which the involution
+/// `mirror` acts as `+1` and `-1`; `extra_sym`/`extra_anti` are coordinates (beyond the
+/// mirrored range `0..mirror.len()`) belonging entirely to one of them.
+fn involution_bases(m: usize, mirror: &[usize], extra_sym: &[usize], extra_anti: &[usize]) -> (Mat<f64>, Mat<f64>) {
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let mut sym: Vec<Vec<(usize, f64)>> = Vec::new();
+    let mut anti: Vec<Vec<(usize, f64)>> = Vec::new();
+    for (i, &j) in mirror.iter().enumerate() {
+        if j == i {
+            sym.push(vec![(i, 1.0)]);
+        } else if i < j {
+            sym.push(vec![(i, h), (j, h)]);
+            anti.push(vec![(i, h), (j, -h)]);
+        }
+    }
+    sym.extend(extra_sym.iter().map(|&i| vec![(i, 1.0)]));
+    anti.extend(extra_anti.iter().map(|&i| vec![(i, 1.0)]));
+    let build = |cols: &[Vec<(usize, f64)>]| {
+        let mut b = Mat::zeros(m, cols.len());
+        for (c, entries) in cols.iter().enumerate() {
+            for &(r, v) in entries {
+                b[(r, c)] = v;
+            }
+        }
+        b
+    };
+    (build(&sym), build(&anti))
+}
+
+impl Symmetry {
+    /// The symmetry of `geometry`, or why it has none.
+    pub fn of(geometry: &Geometry) -> Result<Symmetry, String> {
+        let mass_mirror = geometry.mirror_map().ok_or("no wing has a mirror partner with the same lattice")?;
+        if mass_mirror.iter().enumerate().any(|(i, &j)| j >= mass_mirror.len() || mass_mirror[j] != i) {
+            return Err("the mass mirror map is not an involution".into());
+        }
+        let key = |kind: JointKind, mass: usize| -> (u8, usize) {
+            let k = match kind {
+                JointKind::Root => 0,
+                JointKind::Span => 1,
+                JointKind::Chord => 2,
+            };
+            (k, mass)
+        };
+        let mut by_key: HashMap<(u8, usize), usize> = HashMap::new();
+        for (j, joint) in geometry.joints.iter().enumerate() {
+            by_key.insert(key(joint.kind, joint.mass), j);
+        }
+        let actuated = geometry.actuated_joints();
+        let input_of: HashMap<usize, usize> = actuated.iter().enumerate().map(|(i, &j)| (j, i)).collect();
+        let mut input_mirror = Vec::with_capacity(actuated.len());
+        for &j in &actuated {
+            let joint = &geometry.joints[j];
+            let mj = by_key
+                .get(&key(joint.kind, mass_mirror[joint.mass]))
+                .ok_or_else(|| format!("joint {j} has no mirror joint"))?;
+            let mi = input_of.get(mj).ok_or_else(|| format!("joint {j} is actuated but its mirror joint {mj} is not"))?;
+            input_mirror.push(*mi);
+        }
+        let n = geometry.n_masses();
+        let n_theta = geometry.n_theta();
+        let (extra_sym, extra_anti): (Vec<usize>, Vec<usize>) =
+            if geometry.rotation_free { (vec![n + 2], vec![n, n + 1]) } else { (vec![], vec![]) };
+        let (theta_sym, theta_anti) = involution_bases(n_theta, &mass_mirror, &extra_sym, &extra_anti);
+        let (input_sym, input_anti) = involution_bases(actuated.len(), &input_mirror, &[], &[]);
+        Ok(Symmetry { mass_mirror, input_mirror, input_sym, input_anti, theta_sym, theta_anti })
+    }
+
+    /// Fractions `(symmetric, antisymmetric)` of `sum |z_i|^2` over the masses (MODEL.md 6).
+    /// `None` when all mass displacements vanish.
+    pub fn fractions(&self, th: &[c64]) -> Option<(f64, f64)> {
+        let mut total = 0.0;
+        let mut sym = 0.0;
+        for (i, &j) in self.mass_mirror.iter().enumerate() {
+            total += th[i].norm_sqr();
+            sym += ((th[i] + th[j]) * 0.5).norm_sqr();
+        }
+        if total > 0.0 {
+            let fs = sym / total;
+            Some((fs, 1.0 - fs))
+        } else {
+            None
+        }
+    }
+}
+
+/// Dense data of one model for the gait solvers, built once.
+#[derive(Clone, Debug)]
+pub struct GaitSystem {
+    /// Model name.
+    pub name: String,
+    /// Geometry tables.
+    pub geometry: Geometry,
+    /// Number of theta coordinates.
+    pub n_theta: usize,
+    /// Number of masses (the shape coordinates `z` are theta's first `n_masses` entries).
+    pub n_masses: usize,
+    /// Number of actuators `l`.
+    pub n_inputs: usize,
+    /// Target speed `v_y`.
+    pub v_y: f64,
+    /// `a_y = R_yy(0)`.
+    pub a_y: f64,
+    /// `J0`.
+    pub j0: Mat<f64>,
+    /// `K`.
+    pub k: Mat<f64>,
+    /// `D`.
+    pub d: Mat<f64>,
+    /// `Lambda`.
+    pub lambda: Mat<f64>,
+    /// `S = (Lambda - Lambda^T) / 2`.
+    pub s: Mat<f64>,
+    /// `Q_y`.
+    pub q_y: Mat<f64>,
+    /// `B`, `n_theta x l`.
+    pub b: Mat<f64>,
+    /// `Y_c = T_c^T T_c`, `T_c = T_tau / d` over all joints (masses only).
+    pub y_c: Mat<f64>,
+    /// The mirror symmetry, when the model has one.
+    pub symmetry: Option<Symmetry>,
+    /// Why the model is not mirror-symmetric (when `symmetry` is `None`).
+    pub no_symmetry_reason: Option<String>,
+    /// The sparse bordered form of `A(w)` (see [`super::sparse_op`]); `None` selects dense LU.
+    pub sparse: Option<std::sync::Arc<SparseSystem>>,
+}
+
+impl GaitSystem {
+    /// Dense matrices of `model` at its target speed `parts.v_y`.
+    pub fn new(model: &BilinearModel) -> Result<GaitSystem, GaitError> {
+        let p = &model.parts;
+        let v_y = p.v_y;
+        let a_y = model.a_y;
+        if !(a_y > 0.0 && v_y > 0.0) {
+            return Err(GaitError::BadSpeedModel { a_y, v_y });
+        }
+        let n_theta = model.n_theta();
+        let n_masses = model.n_masses();
+        let n_inputs = model.n_inputs();
+        if n_inputs == 0 {
+            return Err(GaitError::NoActuators);
+        }
+        let lambda = dense_real(model, &model.lambda);
+        let s = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (lambda[(i, j)] - lambda[(j, i)]));
+        let q_raw = dense_real(model, &model.q_y);
+        let q_y = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (q_raw[(i, j)] + q_raw[(j, i)]));
+        let geometry = p.geometry.clone();
+        let y_c = curvature_matrix(&geometry);
+        let (symmetry, no_symmetry_reason) = match Symmetry::of(&geometry) {
+            Ok(s) => (Some(s), None),
+            Err(why) => (None, Some(why)),
+        };
+        Ok(GaitSystem {
+            name: p.name.clone(),
+            geometry,
+            n_theta,
+            n_masses,
+            n_inputs,
+            v_y,
+            a_y,
+            j0: dense_real(model, &p.j0),
+            k: dense_real(model, &p.k),
+            d: dense_real(model, &p.d),
+            lambda,
+            s,
+            q_y,
+            b: dense_csc(&p.b),
+            y_c,
+            symmetry,
+            no_symmetry_reason,
+            // the dense LU remains available when the symbolic analysis fails
+            sparse: SparseSystem::new(model).ok().map(std::sync::Arc::new),
+        })
+    }
+
+    /// The same system with the sparse path switched off (every `A(w)` factored densely):
+    /// for benchmarks and cross-checks.
+    pub fn dense_only(mut self) -> GaitSystem {
+        self.sparse = None;
+        self
+    }
+
+    /// `A(w) = v_y Lambda + K + j w D - w^2 J0` (the operator of the shape equation (10)).
+    pub fn dynamic_matrix(&self, w: f64) -> Mat<c64> {
+        let (v, w2) = (self.v_y, w * w);
+        Mat::from_fn(self.n_theta, self.n_theta, |i, j| {
+            c64::new(v * self.lambda[(i, j)] + self.k[(i, j)] - w2 * self.j0[(i, j)], w * self.d[(i, j)])
+        })
+    }
+
+    /// `H(w) = S(w) - v_y Q_y` with `S(w) = j w S`: Hermitian, the thrust form of Theorem 1.
+    pub fn thrust_matrix(&self, w: f64) -> Mat<c64> {
+        Mat::from_fn(self.n_theta, self.n_theta, |i, j| c64::new(-self.v_y * self.q_y[(i, j)], w * self.s[(i, j)]))
+    }
+
+    /// `B` as a complex matrix.
+    pub fn b_complex(&self) -> Mat<c64> {
+        Mat::from_fn(self.n_theta, self.n_inputs, |i, j| c64::new(self.b[(i, j)], 0.0))
+    }
+
+    /// The mirror symmetry or an error naming why there is none.
+    pub fn require_symmetry(&self) -> Result<&Symmetry, GaitError> {
+        self.symmetry.as_ref().ok_or_else(|| {
+            GaitError::NotMirrorSymmetric(self.no_symmetry_reason.clone().unwrap_or_else(|| "unknown".into()))
+        })
+    }
+
+    /// Largest relative asymmetry of the model's matrices in the mirror basis:
+    /// `max |V_s^T M V_a| / max |M|` over `J0, K, D, S, Q_y` (zero for an exactly symmetric model).
+    pub fn symmetry_defect(&self) -> Option<f64> {
+        let sym = self.symmetry.as_ref()?;
+        let mut worst: f64 = 0.0;
+        for m in [&self.j0, &self.k, &self.d, &self.s, &self.q_y] {
+            let scale = max_abs(m);
+            if scale == 0.0 {
+                continue;
+            }
+            let c = sym.theta_sym.transpose() * m * &sym.theta_anti;
+            let c2 = sym.theta_anti.transpose() * m * &sym.theta_sym;
+            worst = worst.max(max_abs(&c) / scale).max(max_abs(&c2) / scale);
+        }
+        Some(worst)
+    }
+}
+
+/// `Y_c = T_c^T T_c` over the masses, `T_c = T_tau / d` (each joint divided by its wing's spacing):
+/// the curvature at every joint, spanwise (root included) and chordwise (MODEL.md section 6).
+pub fn curvature_matrix(geometry: &Geometry) -> Mat<f64> {
+    let n = geometry.n_masses();
+    let mut y = Mat::zeros(n, n);
+    for joint in &geometry.joints {
+        let d = geometry.wings[joint.wing].spacing;
+        for &(a, ca) in &joint.stencil {
+            for &(b, cb) in &joint.stencil {
+                y[(a, b)] += ca * cb / (d * d);
+            }
+        }
+    }
+    y
+}

@@ -1,0 +1,691 @@
+//! Tests of the gait solvers and the modes on small synthetic bilinear models built from
+//! dense matrices: random but valid (J0 SPD, K = T^T diag(k) T, D PSD, Q_y symmetric), with
+//! a real lattice geometry (MODEL.md section 1 and 3), optionally mirror-symmetric.
+
+use super::linalg::{cdot, pseudo_random_vector};
+use super::*;
+use crate::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
+use crate::model::{BilinearModel, BilinearParts};
+use crate::sparse::{ComMatrix, ComRows, Csc};
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+
+/// Deterministic uniform numbers in [-1, 1).
+pub(crate) struct Rng(u64);
+
+impl Rng {
+    pub(crate) fn new(seed: u64) -> Rng {
+        Rng(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) | 1)
+    }
+    pub(crate) fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        2.0 * ((self.0 >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    }
+    fn normal_c(&mut self) -> c64 {
+        c64::new(self.next(), self.next())
+    }
+}
+
+/// A lattice geometry: `wings` rectangular wings of `rows x span` masses (two wings are
+/// mirror images, right then left), joints and actuators as MODEL.md section 3 says.
+pub(crate) fn lattice(wings: usize, rows: usize, span: usize, rotation_free: bool) -> Geometry {
+    let d = 0.1;
+    let wb = 0.2;
+    let mut winfo = Vec::new();
+    let mut masses = Vec::new();
+    let mut joints = Vec::new();
+    for w in 0..wings {
+        let side = if w == 0 { 1.0 } else { -1.0 };
+        let first = masses.len();
+        let idx = |k: usize, i: usize| first + k * span + (i - 1);
+        for k in 0..rows {
+            for i in 1..=span {
+                let y = -0.5 * rows as f64 * d + (k as f64 + 0.5) * d;
+                masses.push(MassInfo {
+                    wing: w,
+                    row: k,
+                    span_index: i,
+                    position: [side * (wb / 2.0 + i as f64 * d), y, 0.0],
+                    root_point: [side * wb / 2.0, y, 0.0],
+                    mass: 0.05,
+                    c_n: 0.3,
+                    c_t: 0.01,
+                    span_in: if i > 1 { Some(idx(k, i - 1)) } else { None },
+                    span_out: if i < span { Some(idx(k, i + 1)) } else { None },
+                    chord_prev: if k > 0 { Some(idx(k - 1, i)) } else { None },
+                    chord_next: if k + 1 < rows { Some(idx(k + 1, i)) } else { None },
+                });
+            }
+        }
+        for k in 0..rows {
+            joints.push(JointInfo {
+                kind: JointKind::Root,
+                wing: w,
+                mass: idx(k, 1),
+                stencil: vec![(idx(k, 1), 1.0 / d)],
+                stiffness: 0.4,
+                actuated: true,
+            });
+            for i in 1..span {
+                let mut st = Vec::new();
+                if i > 1 {
+                    st.push((idx(k, i - 1), 1.0 / d));
+                }
+                st.push((idx(k, i), -2.0 / d));
+                st.push((idx(k, i + 1), 1.0 / d));
+                joints.push(JointInfo { kind: JointKind::Span, wing: w, mass: idx(k, i), stencil: st, stiffness: 0.4, actuated: true });
+            }
+        }
+        // chordwise joints in mass order
+        for k in 0..rows {
+            for i in 1..=span {
+                if k > 0 && k + 1 < rows {
+                    joints.push(JointInfo {
+                        kind: JointKind::Chord,
+                        wing: w,
+                        mass: idx(k, i),
+                        stencil: vec![(idx(k - 1, i), 1.0 / d), (idx(k, i), -2.0 / d), (idx(k + 1, i), 1.0 / d)],
+                        stiffness: 0.25,
+                        actuated: false,
+                    });
+                }
+            }
+        }
+        winfo.push(WingInfo {
+            name: if w == 0 { "right".into() } else { "left".into() },
+            side,
+            spacing: d,
+            first_mass: first,
+            n_masses: rows * span,
+            planform: vec![[0.0, -0.5 * rows as f64 * d], [0.0, 0.5 * rows as f64 * d], [span as f64 * d, 0.0]],
+            mirror_of: if w == 1 { Some("right".into()) } else { None },
+        });
+    }
+    Geometry {
+        wings: winfo,
+        masses,
+        joints,
+        body: BodyInfo { size: [wb, 0.4, 0.1], mass: 1.0, inertia: [0.01, 0.01, 0.01], drag: [0.0, 0.1, 0.0] },
+        rotation_free,
+        free_axes: [false, true, false],
+    }
+}
+
+fn dense_to_vec(m: &Mat<f64>) -> Vec<f64> {
+    let n = m.nrows();
+    let mut v = vec![0.0; n * m.ncols()];
+    for i in 0..n {
+        for j in 0..m.ncols() {
+            v[i * m.ncols() + j] = m[(i, j)];
+        }
+    }
+    v
+}
+
+/// The mirror representation on theta: `z_i -> z_mirror(i)`, yaw, roll -> -yaw, -roll, pitch -> pitch.
+fn mirror_matrix(g: &Geometry) -> Option<Mat<f64>> {
+    let map = g.mirror_map()?;
+    let n = g.n_masses();
+    let nt = g.n_theta();
+    let mut r = Mat::zeros(nt, nt);
+    for (i, &j) in map.iter().enumerate() {
+        r[(i, j)] = 1.0;
+    }
+    if g.rotation_free {
+        r[(n, n)] = -1.0;
+        r[(n + 1, n + 1)] = -1.0;
+        r[(n + 2, n + 2)] = 1.0;
+    }
+    Some(r)
+}
+
+/// Options of a synthetic model.
+#[derive(Clone, Copy)]
+pub(crate) struct Synth {
+    pub wings: usize,
+    pub rows: usize,
+    pub span: usize,
+    pub rotation_free: bool,
+    pub seed: u64,
+    /// Rank of D (full when >= n_theta).
+    pub d_rank: usize,
+    /// Scale of Q_y relative to S.
+    pub q_scale: f64,
+    /// Make Q_y positive definite (drag grows with any shape): low frequencies become infeasible.
+    pub q_definite: bool,
+}
+
+impl Default for Synth {
+    fn default() -> Self {
+        Synth { wings: 2, rows: 3, span: 3, rotation_free: true, seed: 1, d_rank: 1000, q_scale: 0.05, q_definite: false }
+    }
+}
+
+/// A random valid bilinear model on the lattice of `opts`, mirror-symmetrized when it has two wings.
+pub(crate) fn synthetic(opts: Synth) -> BilinearModel {
+    let g = lattice(opts.wings, opts.rows, opts.span, opts.rotation_free);
+    let n = g.n_masses();
+    let nt = g.n_theta();
+    let mut rng = Rng::new(opts.seed);
+    let mut rand = |r: usize, c: usize, s: f64| Mat::from_fn(r, c, |_, _| s * rng.next());
+    let gj = rand(nt, nt, 0.02);
+    let mut j0 = &gj * gj.transpose();
+    for i in 0..nt {
+        j0[(i, i)] += if i < n { g.masses[i].mass } else { 0.01 };
+    }
+    let mut k = Mat::<f64>::zeros(nt, nt);
+    for j in &g.joints {
+        for &(a, ca) in &j.stencil {
+            for &(b, cb) in &j.stencil {
+                k[(a, b)] += j.stiffness * ca * cb;
+            }
+        }
+    }
+    let rank = opts.d_rank.min(nt);
+    let hd = rand(nt, rank, 0.5);
+    let mut d = &hd * hd.transpose();
+    if rank >= nt {
+        for i in 0..nt {
+            d[(i, i)] += 0.05;
+        }
+    }
+    let lam = rand(nt, nt, 1.0);
+    let qr = rand(nt, nt, opts.q_scale);
+    let mut q = if opts.q_definite {
+        let mut q = &qr * qr.transpose();
+        for i in 0..nt {
+            q[(i, i)] += opts.q_scale;
+        }
+        q
+    } else {
+        Mat::from_fn(nt, nt, |i, j| 0.5 * (qr[(i, j)] + qr[(j, i)]))
+    };
+    let (mut j0, mut d, mut lam) = (j0.clone(), d.clone(), lam.clone());
+    if let Some(r) = mirror_matrix(&g) {
+        let sym = |m: &Mat<f64>| {
+            let t = &r * m * &r;
+            Mat::from_fn(nt, nt, |i, j| 0.5 * (m[(i, j)] + t[(i, j)]))
+        };
+        j0 = sym(&j0);
+        d = sym(&d);
+        lam = sym(&lam);
+        q = sym(&q);
+        k = sym(&k);
+    }
+    let actuated = g.actuated_joints();
+    let mut bt = Vec::new();
+    for (c, &j) in actuated.iter().enumerate() {
+        for &(m, v) in &g.joints[j].stencil {
+            bt.push((m, c, v));
+        }
+    }
+    let b = Csc::from_triplets(nt, actuated.len(), &bt);
+    let mut mu = vec![0.0; nt];
+    let m_t = g.total_mass();
+    for i in 0..n {
+        mu[i] = g.masses[i].mass / m_t;
+    }
+    // centre-of-mass coupling in the cores (row/column zeta): c mu mu^T and mu a^T, a^T mu
+    // terms with mirror-invariant a, so that the structured path is exercised as in real models
+    let a_vec: Vec<f64> = (0..nt)
+        .map(|i| if i < n { 0.3 * (g.masses[i].row as f64 + 1.0) - 0.1 * g.masses[i].span_index as f64 } else { 0.0 })
+        .collect();
+    let with_com = |m: &Mat<f64>, c: f64, a: f64, b: f64| {
+        let base = ComMatrix::from_dense(nt, &dense_to_vec(m));
+        let mut t: Vec<(usize, usize, f64)> = base.core.iter().collect();
+        t.push((nt, nt, c));
+        for (i, &ai) in a_vec.iter().enumerate() {
+            if ai != 0.0 {
+                t.push((i, nt, a * ai));
+                t.push((nt, i, b * ai));
+            }
+        }
+        ComMatrix { core: Csc::from_triplets(nt + 1, nt + 1, &t) }
+    };
+    let cm = |m: &Mat<f64>| ComMatrix::from_dense(nt, &dense_to_vec(m));
+    let q2 = Mat::from_fn(nt, nt, |i, j| 2.0 * q[(i, j)]);
+    let parts = BilinearParts {
+        name: "synthetic".into(),
+        geometry: g,
+        mu,
+        m_t,
+        v_y: 0.3,
+        j0: with_com(&j0, 0.5, 0.0, 0.0),
+        k: cm(&k),
+        d: with_com(&d, 0.2, 0.0, 0.0),
+        b,
+        l0: ComRows { core: Csc::zeros(nt + 1, 1) },
+        l1: vec![with_com(&lam, 0.1, 0.7, -0.4)],
+        r0: vec![0.5],
+        r_grad: vec![vec![0.0; nt]],
+        r_hess: vec![with_com(&q2, 0.0, 0.05, 0.05)],
+    };
+    BilinearModel::new(parts).expect("y is free")
+}
+
+fn mv(a: &Mat<c64>, x: &[c64]) -> Vec<c64> {
+    (0..a.nrows()).map(|i| (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum()).collect()
+}
+
+/// `Y(w)` formed independently of the solver: dense LU solve for P, explicit products.
+fn reference_y(sys: &GaitSystem, w: f64) -> (Mat<c64>, Mat<c64>) {
+    let a = sys.dynamic_matrix(w);
+    let p = a.full_piv_lu().solve(sys.b_complex());
+    let h = sys.thrust_matrix(w);
+    let y = p.adjoint() * &h * &p;
+    let s = 1.0 / (2.0 * sys.a_y * sys.v_y);
+    (Mat::from_fn(y.nrows(), y.ncols(), |i, j| y[(i, j)] * s), p)
+}
+
+fn quad(a: &Mat<c64>, z: &[c64]) -> f64 {
+    cdot(z, &mv(a, z)).re
+}
+
+#[test]
+fn theorem1_normalization_cost_and_speed() {
+    for rotation_free in [true, false] {
+        let model = synthetic(Synth { rotation_free, seed: 3, ..Default::default() });
+        let sys = GaitSystem::new(&model).expect("system");
+        for &w in &[0.7, 2.0, 9.0] {
+            let (y, _) = reference_y(&sys, w);
+            for method in [Method::Dense, Method::Lanczos] {
+                let p = solve_at(&sys, w, &Cost::effort(), Branch::Full, method).expect("solves");
+                let gamma = p.gamma.expect("feasible");
+                let zyz = quad(&y, &p.z);
+                let uu = 0.5 * cdot(&p.z, &p.z).re;
+                assert!((zyz - 1.0).abs() < 1e-10, "z^H Y z = {zyz}");
+                assert!((uu - gamma).abs() < 1e-10 * gamma, "mean u^T u {uu} vs gamma {gamma}");
+                assert!(p.eigen_residual < 1e-8, "eigen residual {}", p.eigen_residual);
+                assert_eq!(p.lanczos, method == Method::Lanczos);
+                // the averaged rectifier equation gives exactly v_y
+                let v = steady_speed(&sys, w, &p.theta);
+                assert!((v - sys.v_y).abs() < 1e-9 * sys.v_y, "speed {v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn sparse_bordered_factorization_matches_dense() {
+    for rotation_free in [true, false] {
+        let model = synthetic(Synth { rotation_free, seed: 91, ..Default::default() });
+        let sys = GaitSystem::new(&model).expect("system");
+        assert!(sys.sparse.is_some(), "the sparse path is available");
+        let dense = sys.clone().dense_only();
+        let mut rng = Rng::new(3);
+        let z: Vec<c64> = (0..sys.n_inputs).map(|_| rng.normal_c()).collect();
+        for &w in &[0.5, 3.0, 11.0] {
+            let mut fs = Factored::new(&sys, w).expect("sparse");
+            let mut fd = Factored::new(&dense, w).expect("dense");
+            assert!(fs.is_sparse() && !fd.is_sparse());
+            let (ts, td) = (fs.response(&sys, &z), fd.response(&dense, &z));
+            let scale = td.iter().map(|x| x.norm()).fold(0.0, f64::max);
+            assert!(ts.iter().zip(&td).all(|(a, b)| (a - b).norm() < 1e-10 * scale));
+            let mut ys = vec![c64::new(0.0, 0.0); sys.n_inputs];
+            let mut yd = ys.clone();
+            fs.apply_y(&sys, &z, &mut ys);
+            fd.apply_y(&dense, &z, &mut yd);
+            let scale = yd.iter().map(|x| x.norm()).fold(0.0, f64::max);
+            assert!(ys.iter().zip(&yd).all(|(a, b)| (a - b).norm() < 1e-9 * scale));
+            let (ps, pd) = (fs.p(&sys).clone(), fd.p(&dense).clone());
+            assert!((&ps - &pd).norm_max() < 1e-10 * pd.norm_max());
+            let gs = solve_at(&sys, w, &Cost::effort(), Branch::Full, Method::Lanczos).expect("s").gamma;
+            let gd = solve_at(&dense, w, &Cost::effort(), Branch::Full, Method::Dense).expect("d").gamma;
+            assert!((gs.expect("feasible") - gd.expect("feasible")).abs() < 1e-9 * gd.expect("feasible"));
+        }
+    }
+}
+
+#[test]
+fn dense_and_lanczos_agree() {
+    let model = synthetic(Synth { seed: 11, rows: 4, span: 4, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    for &w in &[0.3, 1.5, 4.0, 20.0] {
+        for branch in [Branch::Full, Branch::Symmetric, Branch::Antisymmetric] {
+            let a = solve_at(&sys, w, &Cost::effort(), branch, Method::Dense).expect("dense");
+            let b = solve_at(&sys, w, &Cost::effort(), branch, Method::Lanczos).expect("lanczos");
+            match (a.gamma, b.gamma) {
+                (Some(x), Some(y)) => assert!((x - y).abs() < 1e-9 * x, "w={w} {branch}: {x} vs {y}"),
+                (None, None) => {}
+                other => panic!("feasibility differs at w={w}: {other:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn no_random_input_beats_gamma() {
+    let model = synthetic(Synth { seed: 5, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let w = 3.0;
+    let p = solve_at(&sys, w, &Cost::effort(), Branch::Full, Method::Lanczos).expect("solves");
+    let gamma = p.gamma.expect("feasible");
+    let (y, _) = reference_y(&sys, w);
+    let mut rng = Rng::new(77);
+    let l = sys.n_inputs;
+    let mut tried = 0;
+    let mut best = f64::INFINITY;
+    let mut k = 0;
+    while tried < 1500 {
+        k += 1;
+        // half fully random, half perturbations of the optimum of decreasing size
+        let z: Vec<c64> = if k % 2 == 0 {
+            (0..l).map(|_| rng.normal_c()).collect()
+        } else {
+            let eps = 10f64.powi(-((k % 7) as i32));
+            p.z.iter().map(|zi| zi + rng.normal_c() * eps).collect()
+        };
+        let q = quad(&y, &z);
+        if q <= 0.0 {
+            continue;
+        }
+        // scale to satisfy the averaged velocity constraint z^H Y z = 1
+        let s = 1.0 / q.sqrt();
+        let cost = 0.5 * cdot(&z, &z).re * s * s;
+        best = best.min(cost);
+        tried += 1;
+        assert!(cost >= gamma * (1.0 - 1e-10), "random input cost {cost} < gamma {gamma}");
+    }
+    assert!(best < gamma * 1.001, "perturbations near the optimum should come close: {best} vs {gamma}");
+}
+
+#[test]
+fn local_optimizer_never_finds_lower() {
+    let model = synthetic(Synth { seed: 8, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let w = 5.0;
+    let gamma = solve_at(&sys, w, &Cost::effort(), Branch::Full, Method::Lanczos).expect("solves").gamma.expect("feasible");
+    let (y, _) = reference_y(&sys, w);
+    let ynorm = super::linalg::max_abs_c(&y) * y.nrows() as f64;
+    let l = sys.n_inputs;
+    for start in 0..10u64 {
+        let mut z = pseudo_random_vector(l, 1000 + start);
+        // gradient ascent on the Rayleigh quotient R(z) = z^H Y z / z^H X z, X = I/2
+        let mut r_best = f64::NEG_INFINITY;
+        for _ in 0..3000 {
+            let yz = mv(&y, &z);
+            let zz = cdot(&z, &z).re;
+            let r = cdot(&z, &yz).re / (0.5 * zz);
+            r_best = r_best.max(r);
+            // grad of R wrt conj(z): (Y z - (R/2) z) / (z^H z / 2)... step along it
+            let step = 0.5 / ynorm;
+            for (zi, yi) in z.iter_mut().zip(&yz) {
+                *zi += (yi - *zi * (0.5 * r)) * step * 2.0;
+            }
+            let nz = cdot(&z, &z).re.sqrt();
+            for zi in z.iter_mut() {
+                *zi /= nz;
+            }
+        }
+        if r_best > 0.0 {
+            let cost = 1.0 / r_best;
+            assert!(cost >= gamma * (1.0 - 1e-9), "local optimizer found {cost} < gamma {gamma}");
+        }
+    }
+}
+
+#[test]
+fn mirror_branches_split_the_problem() {
+    let model = synthetic(Synth { seed: 21, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    assert!(sys.symmetry_defect().expect("mirror") < 1e-12);
+    for &w in &[1.0, 4.0, 12.0] {
+        let full = solve_at(&sys, w, &Cost::effort(), Branch::Full, Method::Dense).expect("full");
+        let s = solve_at(&sys, w, &Cost::effort(), Branch::Symmetric, Method::Dense).expect("sym");
+        let a = solve_at(&sys, w, &Cost::effort(), Branch::Antisymmetric, Method::Dense).expect("anti");
+        let best = [s.gamma, a.gamma].into_iter().flatten().fold(f64::INFINITY, f64::min);
+        let g = full.gamma.expect("feasible");
+        assert!((g - best).abs() < 1e-9 * g, "full {g} vs best branch {best}");
+        let sym = sys.symmetry.as_ref().expect("mirror");
+        if s.gamma.is_some() {
+            let (fs, _) = sym.fractions(&s.theta).expect("moves");
+            assert!((fs - 1.0).abs() < 1e-10, "symmetric branch has sym fraction {fs}");
+            let n = sys.n_masses;
+            // yaw and roll vanish on the symmetric branch
+            assert!(s.theta[n].norm() < 1e-10 * s.theta[n + 2].norm().max(1e-300) + 1e-14);
+            assert!(s.theta[n + 1].norm() < 1e-12 + 1e-10 * s.theta[n + 2].norm());
+        }
+        if a.gamma.is_some() {
+            let (fs, fa) = sym.fractions(&a.theta).expect("moves");
+            assert!(fs < 1e-10 && (fa - 1.0).abs() < 1e-10);
+            assert!(a.theta[sys.n_masses + 2].norm() < 1e-12 + 1e-10 * a.theta[sys.n_masses + 1].norm());
+        }
+    }
+    // a model without a mirror partner has no branches
+    let single = synthetic(Synth { wings: 1, seed: 2, ..Default::default() });
+    let sys1 = GaitSystem::new(&single).expect("system");
+    assert!(matches!(
+        solve_at(&sys1, 1.0, &Cost::effort(), Branch::Symmetric, Method::Auto),
+        Err(GaitError::NotMirrorSymmetric(_))
+    ));
+}
+
+#[test]
+fn other_costs_are_optimal_too() {
+    let model = synthetic(Synth { seed: 31, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let w = 2.5;
+    let (y, p) = reference_y(&sys, w);
+    for cost in [Cost::curvature(), Cost::power(), Cost { effort: 0.3, curvature: 0.2, power: 1.0 }] {
+        let pt = solve_at(&sys, w, &cost, Branch::Full, Method::Auto).expect("solves");
+        assert!(!pt.lanczos);
+        let gamma = pt.gamma.expect("feasible");
+        let x = cost.matrix(&sys, w, &p);
+        assert!((quad(&y, &pt.z) - 1.0).abs() < 1e-9);
+        assert!((quad(&x, &pt.z) - gamma).abs() < 1e-9 * gamma, "{cost}");
+        assert!(pt.eigen_residual < 1e-7);
+        let mut rng = Rng::new(9);
+        for k in 0..400 {
+            let eps = if k % 2 == 0 { 1.0 } else { 1e-3 };
+            let z: Vec<c64> = pt.z.iter().map(|zi| zi * (1.0 - eps) + rng.normal_c() * eps).collect();
+            let q = quad(&y, &z);
+            if q > 0.0 {
+                assert!(quad(&x, &z) / q >= gamma * (1.0 - 1e-9), "{cost}");
+            }
+        }
+    }
+}
+
+#[test]
+fn singular_cost_matrix_is_handled() {
+    // D of rank 2: the power cost alone has a large null space, on which Y is indefinite
+    let model = synthetic(Synth { seed: 41, d_rank: 2, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    match solve_at(&sys, 2.0, &Cost::power(), Branch::Full, Method::Auto) {
+        Err(GaitError::DegenerateCost(msg)) => assert!(msg.contains("null space"), "{msg}"),
+        other => panic!("expected a degenerate-cost error, got {other:?}"),
+    }
+    // the Schur-complement path: X singular, Y negative definite on its null space
+    let m = 6;
+    let mut rng = Rng::new(4);
+    let g = Mat::from_fn(m, m, |_, _| rng.normal_c());
+    let y0 = super::linalg::hermitian_part(&g);
+    let mut y = y0.clone();
+    let (r, _nul) = (4usize, 2usize);
+    for i in r..m {
+        y[(i, i)] -= c64::new(10.0, 0.0);
+    }
+    let mut x = Mat::<c64>::zeros(m, m);
+    for i in 0..r {
+        x[(i, i)] = c64::new(1.0 + i as f64, 0.0);
+    }
+    let (lambda, z) = super::theorem1::top_generalized(&y, &x).expect("range restriction");
+    let yz = quad(&y, &z);
+    let xz = quad(&x, &z);
+    assert!((yz / xz - lambda).abs() < 1e-9 * lambda.abs(), "returned vector attains lambda");
+    // it is the supremum: regularized problems approach it from below
+    let mut xe = x.clone();
+    for i in 0..m {
+        xe[(i, i)] += c64::new(1e-9, 0.0);
+    }
+    let e = super::linalg::gen_herm_eigen(&y, &xe, "X").expect("pd");
+    assert!((e.values[m - 1] - lambda).abs() < 1e-6 * lambda.abs(), "{} vs {lambda}", e.values[m - 1]);
+}
+
+#[test]
+fn basic_gait_maximizes_the_ratio() {
+    let model = synthetic(Synth { wings: 1, rows: 4, span: 4, rotation_free: false, seed: 13, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let bg = basic_gait(&sys).expect("basic gait");
+    let n = sys.n_masses;
+    assert!(bg.eigen_residual < 1e-10);
+    let amax = bg.shape.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    let top = bg.shape.iter().position(|x| x.norm() >= amax * (1.0 - 1e-9)).expect("some");
+    assert!((bg.shape[top] - c64::new(1.0, 0.0)).norm() < 1e-12, "largest entry is 1");
+    let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, sys.s[(i, j)]));
+    let yc = Mat::from_fn(n, n, |i, j| c64::new(sys.y_c[(i, j)], 0.0));
+    let ratio = |t: &[c64]| quad(&js, t) / quad(&yc, t);
+    assert!((ratio(&bg.shape) - bg.lambda_o).abs() < 1e-10 * bg.lambda_o);
+    let mut rng = Rng::new(17);
+    for k in 0..2000 {
+        let eps = 10f64.powi(-((k % 6) as i32));
+        let t: Vec<c64> = bg.shape.iter().map(|x| x + rng.normal_c() * eps).collect();
+        assert!(ratio(&t) <= bg.lambda_o * (1.0 + 1e-12), "perturbation raised the ratio");
+    }
+    // amplitude scaling reaches v_y exactly above min_omega, and is impossible below
+    let w_ok = bg.min_omega.max(0.1) * 3.0;
+    let th = bg.theta_at(&sys, w_ok).expect("feasible");
+    assert!((steady_speed(&sys, w_ok, &th) - sys.v_y).abs() < 1e-10 * sys.v_y);
+    if bg.min_omega > 0.0 {
+        assert!(bg.scale_at(&sys, 0.99 * bg.min_omega).is_none());
+        assert!(bg.scale_at(&sys, 1.01 * bg.min_omega).is_some());
+    }
+    let report = basic_result(&sys, &bg, Some(w_ok));
+    let info = report.basic.as_ref().expect("basic info");
+    assert!((info.speed.expect("scaled") - sys.v_y).abs() < 1e-10);
+    assert!(serde_json::to_string(&report).is_ok());
+}
+
+#[test]
+fn search_refines_the_global_minimum() {
+    let model = synthetic(Synth { seed: 51, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let mut opts = SearchOptions::new(&sys, 0.2, 50.0);
+    opts.grid = 40;
+    let curve = search_curve(&sys, &opts, None).expect("search");
+    let w = curve.optimum_omega.expect("feasible somewhere");
+    let g = curve.optimum_gamma.expect("value");
+    for p in &curve.points {
+        if let Some(b) = p.best() {
+            assert!(g <= b * (1.0 + 1e-12), "grid point {} has {b} < optimum {g}", p.omega);
+        }
+    }
+    // locally optimal to the tolerance: nearby frequencies are not cheaper
+    let branches = opts.branches.clone();
+    for f in [1.0 - 1e-4, 1.0 + 1e-4, 1.0 - 1e-3, 1.0 + 1e-3] {
+        let wf = (w * f).clamp(opts.lo, opts.hi);
+        let v = super::search::gammas_at(&sys, wf, &opts.cost, &branches, Method::Dense).expect("eval");
+        let b = v.into_iter().flatten().fold(f64::INFINITY, f64::min);
+        assert!(b >= g * (1.0 - 1e-9), "w*{f}: {b} < {g}");
+    }
+    // crossings really are crossings
+    for &c in &curve.crossings {
+        let v = super::search::gammas_at(&sys, c, &opts.cost, &branches, Method::Dense).expect("eval");
+        let (s, a) = (v[0].expect("sym"), v[1].expect("anti"));
+        assert!((s - a).abs() < 1e-4 * s.max(a), "crossing at {c}: {s} vs {a}");
+    }
+    // the reported gait at the optimum
+    let res = optimal_search(&sys, &opts, None).expect("gait");
+    assert!((res.gamma.expect("feasible") - g).abs() < 1e-9 * g);
+    let checks = res.checks.as_ref().expect("checks");
+    assert!((checks.z_y_z - 1.0).abs() < 1e-10);
+    assert!((checks.mean_u_u - g).abs() < 1e-10 * g);
+    assert!((checks.speed - sys.v_y).abs() < 1e-9);
+    let bv = res.branches.as_ref().expect("mirror model reports branches");
+    assert!((bv.gamma_full.expect("feasible") - g).abs() < 1e-8 * g);
+    let json = serde_json::to_string(&res).expect("serializes");
+    assert!(!json.contains("NaN") && !json.contains("null,\"gamma_sym\":null,\"gamma_anti\":null}x"));
+}
+
+#[test]
+fn infeasible_frequencies_are_reported_not_nan() {
+    // a large Q_y makes the drag win at low frequency: no gait reaches v_y there
+    let model = synthetic(Synth { seed: 61, q_scale: 1.0, q_definite: true, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let mut opts = SearchOptions::new(&sys, 0.01, 100.0);
+    opts.grid = 30;
+    opts.branches = vec![Branch::Full];
+    let curve = search_curve(&sys, &opts, None).expect("search");
+    let infeasible = curve.points.iter().filter(|p| p.gamma.is_none()).count();
+    assert!(infeasible > 0, "expected some infeasible frequencies");
+    let json = serde_json::to_string(&curve).expect("serializes");
+    assert!(!json.contains("NaN"));
+    for p in curve.points.iter().filter(|p| p.gamma.is_none()) {
+        let pt = solve_at(&sys, p.omega, &Cost::effort(), Branch::Full, Method::Dense).expect("solves");
+        assert!(pt.gamma.is_none() && pt.lambda_max <= 0.0 + 1e-9 * pt.lambda_max.abs().max(1.0));
+    }
+}
+
+#[test]
+fn wave_counts_follow_the_phase_convention() {
+    let model = synthetic(Synth { wings: 1, rows: 6, span: 3, rotation_free: false, seed: 1, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let g = &sys.geometry;
+    // a wave running head to tail: the phase grows with y by 0.15 cycles per row
+    let th: Vec<c64> = g
+        .masses
+        .iter()
+        .map(|m| {
+            let p = 0.15 * m.row as f64 * 2.0 * std::f64::consts::PI;
+            c64::from_polar(1.0 + m.span_index as f64, p)
+        })
+        .collect();
+    let wc = super::result::wave_counts(&sys, &th);
+    assert_eq!(wc.len(), 2);
+    for w in &wc {
+        assert_eq!(w.n_masses, 6);
+        assert!((w.waves - 0.75).abs() < 1e-12, "{w:?}");
+    }
+    let rev: Vec<c64> = th.iter().map(|x| x.conj()).collect();
+    assert!(super::result::wave_counts(&sys, &rev).iter().all(|w| (w.waves + 0.75).abs() < 1e-12));
+    assert!((super::result::unwrapped_span(&[0.9, 0.1, 0.3]) - 0.4).abs() < 1e-12);
+    assert_eq!(super::result::phase_cycles(c64::new(-1.0, -0.0)), 0.5);
+    assert!(super::result::phase_cycles(c64::new(1.0, -1e-300)) < 1.0);
+}
+
+#[test]
+fn reported_gait_follows_the_conventions() {
+    let model = synthetic(Synth { seed: 71, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let res = optimal_gait(&sys, 3.0, &Cost::effort(), BranchChoice::Both, Method::Auto).expect("gait");
+    let th = res.theta.theta();
+    let amax = res.theta.masses.iter().map(|m| m.value.amplitude).fold(0.0, f64::max);
+    let first = res.theta.masses.iter().find(|m| m.value.amplitude >= amax * (1.0 - 1e-9)).expect("some");
+    assert!(first.value.phase.abs() < 1e-12 || (first.value.phase - 1.0).abs() < 1e-12);
+    assert!(res.theta.masses.iter().all(|m| (0.0..1.0).contains(&m.value.phase)));
+    // snapshots are Re[th e^{jwt}] at t = kT/4
+    assert_eq!(res.theta.snapshots.len(), 4);
+    for s in &res.theta.snapshots {
+        for (i, v) in s.theta.iter().enumerate() {
+            let want = (th[i] * c64::from_polar(1.0, 3.0 * s.t)).re;
+            assert!((v - want).abs() < 1e-12 * (1.0 + want.abs()));
+        }
+    }
+    let bv = res.branches.as_ref().expect("branches");
+    assert_eq!(bv.optimal, Some(res.branch));
+    let fs = res.theta.symmetric_fraction.expect("mirror");
+    let fa = res.theta.antisymmetric_fraction.expect("mirror");
+    assert!((fs + fa - 1.0).abs() < 1e-12);
+    assert!(fs.min(fa) < 1e-10, "a branch gait is purely one class: {fs} {fa}");
+    assert_eq!(res.inputs.len(), sys.n_inputs);
+    // the reported z reproduces theta through P
+    let z = res.z();
+    let p = transfer_matrix(&sys, 3.0).expect("P");
+    let pz = mv(&p, &z);
+    for (a, b) in pz.iter().zip(&th) {
+        assert!((a - b).norm() < 1e-9 * (1.0 + b.norm()));
+    }
+}
+
+#[test]
+fn singular_dynamics_and_bad_arguments_are_errors() {
+    let model = synthetic(Synth { seed: 81, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    assert!(matches!(solve_at(&sys, f64::NAN, &Cost::effort(), Branch::Full, Method::Auto), Err(GaitError::InvalidArgument(_))));
+    let opts = SearchOptions { lo: 5.0, hi: 1.0, ..SearchOptions::new(&sys, 1.0, 2.0) };
+    assert!(matches!(search_curve(&sys, &opts, None), Err(GaitError::InvalidArgument(_))));
+    let bad = Cost { effort: 0.0, curvature: 0.0, power: 0.0 };
+    assert!(solve_at(&sys, 1.0, &bad, Branch::Full, Method::Auto).is_err());
+}

@@ -1,0 +1,470 @@
+//! Theorem 1 at one frequency: `P(w) = A(w)^{-1} B`, `Y(w) = P^H (S(w) - v_y Q_y) P / (2 a_y v_y)`,
+//! `X(w)` from the cost, `gamma(w) = 1 / lambda_max(Y, X)` (MODEL.md section 6).
+//!
+//! Two methods give the same answer:
+//! - `Dense`: `P` by a complex LU with `l` right-hand sides, `Y` and `X` formed, the
+//!   generalized problem reduced by a Cholesky factor of `X` and solved by a full
+//!   Hermitian eigendecomposition; any cost criterion; singular `X` handled on its range.
+//! - `Lanczos` (actuation effort only, `X = c I`): only the largest eigenpair is wanted, so
+//!   Lanczos runs on the operator `z -> B^T A^{-H} H A^{-1} B z / (2 a_y v_y)` applied with
+//!   the LU factors of `A(w)`; neither `P` nor `Y` is ever formed.
+//!
+//! Branches restrict `z` to the symmetric or antisymmetric inputs of a mirror-symmetric
+//! model (an orthonormal basis `U`: `Y_U = U^T Y U`, `X_U = U^T X U`).
+
+use super::cost::Cost;
+use super::linalg::{cdot, cnorm, gen_herm_eigen, herm_eigen, hermitian_part, lanczos_max, pseudo_random_vector};
+use super::sparse_op::SparseFactored;
+use super::system::GaitSystem;
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{c64, Mat};
+use serde::{Deserialize, Serialize};
+
+/// Which inputs the optimization ranges over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Branch {
+    /// All inputs.
+    Full,
+    /// Mirror-symmetric inputs `u_left = u_right` (mirror-symmetric models only).
+    Symmetric,
+    /// Mirror-antisymmetric inputs `u_left = -u_right`.
+    Antisymmetric,
+}
+
+impl std::fmt::Display for Branch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Branch::Full => "full",
+            Branch::Symmetric => "sym",
+            Branch::Antisymmetric => "anti",
+        })
+    }
+}
+
+/// How the largest generalized eigenpair is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Lanczos for actuation effort, dense otherwise (falls back to dense if Lanczos stalls).
+    Auto,
+    /// Formed `P`, `Y`, `X` and a full eigendecomposition.
+    Dense,
+    /// Lanczos on the factored operator (actuation effort only; dense fallback).
+    Lanczos,
+}
+
+/// The optimal gait of Theorem 1 at one frequency (and one branch).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Theorem1Point {
+    /// Frequency `w`, rad/s.
+    pub omega: f64,
+    /// The inputs optimized over.
+    pub branch: Branch,
+    /// `lambda_max(Y, X)`; `gamma = 1 / lambda_max` when positive.
+    pub lambda_max: f64,
+    /// `gamma(w)`; `None` when no gait reaches `v_y` at this frequency.
+    pub gamma: Option<f64>,
+    /// `z_o` (length `l`), normalized `z^H Y z = 1`; empty when infeasible.
+    pub z: Vec<c64>,
+    /// `th = P z_o` (length `n_theta`); empty when infeasible.
+    pub theta: Vec<c64>,
+    /// `||Y z - lambda X z|| / (|lambda| ||X z||)`.
+    pub eigen_residual: f64,
+    /// Whether the Lanczos path produced it (else dense).
+    pub lanczos: bool,
+}
+
+/// The factorization of `A(w)` at one frequency, shared by all branches at `w`: the sparse
+/// bordered LU of [`super::sparse_op`] when the model has one, else a dense complex LU.
+pub struct Factored<'a> {
+    /// Frequency.
+    pub omega: f64,
+    sparse: Option<SparseFactored<'a>>,
+    dense: Option<PartialPivLu<c64>>,
+    /// `H(w)` dense, formed on demand.
+    h: Option<Mat<c64>>,
+    /// `P(w) = A^{-1} B`, formed on demand (dense path).
+    p: Option<Mat<c64>>,
+}
+
+impl<'a> Factored<'a> {
+    /// Factors `A(w)`; errors when it is singular.
+    pub fn new(sys: &'a GaitSystem, w: f64) -> Result<Factored<'a>, super::GaitError> {
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(super::GaitError::InvalidArgument(format!("frequency must be finite and >= 0, got {w}")));
+        }
+        if let Some(sp) = sys.sparse.as_ref() {
+            let f = sp.factor(w)?;
+            return Ok(Factored { omega: w, sparse: Some(f), dense: None, h: None, p: None });
+        }
+        Self::new_dense(sys, w)
+    }
+
+    /// Factors `A(w)` densely (complex LU with partial pivoting), whatever the model offers.
+    pub fn new_dense(sys: &'a GaitSystem, w: f64) -> Result<Factored<'a>, super::GaitError> {
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(super::GaitError::InvalidArgument(format!("frequency must be finite and >= 0, got {w}")));
+        }
+        let a = sys.dynamic_matrix(w);
+        let lu = a.partial_piv_lu();
+        let u = lu.U();
+        let n = u.nrows();
+        let mut dmin = f64::INFINITY;
+        let mut dmax: f64 = 0.0;
+        for i in 0..n {
+            let v = u[(i, i)].norm();
+            dmin = dmin.min(v);
+            dmax = dmax.max(v);
+        }
+        // a pivot this small relative to the largest means A(w) is numerically singular
+        if !(dmin > 1e-13 * dmax) {
+            return Err(super::GaitError::SingularDynamics(w));
+        }
+        Ok(Factored { omega: w, sparse: None, dense: Some(lu), h: None, p: None })
+    }
+
+    /// Whether the sparse bordered factorization is in use.
+    pub fn is_sparse(&self) -> bool {
+        self.sparse.is_some()
+    }
+
+    /// `P(w) = A^{-1} B`, formed once.
+    pub fn p(&mut self, sys: &GaitSystem) -> &Mat<c64> {
+        if self.p.is_none() {
+            let p = match (&self.sparse, &self.dense) {
+                (Some(sp), _) => sp.p_matrix(),
+                (None, Some(lu)) => lu.solve(sys.b_complex()),
+                (None, None) => unreachable!("a Factored always holds a factorization"),
+            };
+            self.p = Some(p);
+        }
+        self.p.as_ref().expect("just set")
+    }
+
+    /// `th = A^{-1} B z`.
+    pub fn response(&self, sys: &GaitSystem, z: &[c64]) -> Vec<c64> {
+        if let Some(sp) = &self.sparse {
+            return sp.response(z);
+        }
+        let mut rhs = Mat::<c64>::zeros(sys.n_theta, 1);
+        for i in 0..sys.n_theta {
+            let mut s = c64::new(0.0, 0.0);
+            for (j, zj) in z.iter().enumerate() {
+                let bij = sys.b[(i, j)];
+                if bij != 0.0 {
+                    s += zj * bij;
+                }
+            }
+            rhs[(i, 0)] = s;
+        }
+        if let Some(lu) = &self.dense {
+            lu.solve_in_place(rhs.as_mut());
+        }
+        (0..sys.n_theta).map(|i| rhs[(i, 0)]).collect()
+    }
+
+    /// `Y(w) z = B^T A^{-H} H A^{-1} B z / (2 a_y v_y)` without forming `P`.
+    pub fn apply_y(&mut self, sys: &GaitSystem, z: &[c64], out: &mut [c64]) {
+        if let Some(sp) = &self.sparse {
+            sp.apply_y(z, out);
+            return;
+        }
+        let th = self.response(sys, z);
+        let n = sys.n_theta;
+        let h = self.h(sys);
+        let mut ht = Mat::<c64>::zeros(n, 1);
+        for j in 0..n {
+            let tj = th[j];
+            if tj == c64::new(0.0, 0.0) {
+                continue;
+            }
+            for i in 0..n {
+                ht[(i, 0)] += h[(i, j)] * tj;
+            }
+        }
+        if let Some(lu) = &self.dense {
+            lu.solve_adjoint_in_place(ht.as_mut());
+        }
+        let scale = 1.0 / (2.0 * sys.a_y * sys.v_y);
+        for (j, o) in out.iter_mut().enumerate() {
+            let mut s = c64::new(0.0, 0.0);
+            for i in 0..n {
+                let bij = sys.b[(i, j)];
+                if bij != 0.0 {
+                    s += ht[(i, 0)] * bij;
+                }
+            }
+            *o = s * scale;
+        }
+    }
+
+    fn h(&mut self, sys: &GaitSystem) -> &Mat<c64> {
+        if self.h.is_none() {
+            self.h = Some(sys.thrust_matrix(self.omega));
+        }
+        self.h.as_ref().expect("just set")
+    }
+
+    /// The dense `Y(w)`, Hermitian `l x l`.
+    pub fn y_matrix(&mut self, sys: &GaitSystem) -> Mat<c64> {
+        let scale = c64::new(1.0 / (2.0 * sys.a_y * sys.v_y), 0.0);
+        let h = self.h(sys).clone();
+        let p = self.p(sys);
+        let hp = &h * p;
+        let y = p.adjoint() * hp * faer::Scale(scale);
+        hermitian_part(&y)
+    }
+}
+
+/// The basis of a branch's inputs (`None` for the full space).
+fn branch_basis(sys: &GaitSystem, branch: Branch) -> Result<Option<&Mat<f64>>, super::GaitError> {
+    Ok(match branch {
+        Branch::Full => None,
+        Branch::Symmetric => Some(&sys.require_symmetry()?.input_sym),
+        Branch::Antisymmetric => Some(&sys.require_symmetry()?.input_anti),
+    })
+}
+
+fn to_complex(u: &Mat<f64>) -> Mat<c64> {
+    Mat::from_fn(u.nrows(), u.ncols(), |i, j| c64::new(u[(i, j)], 0.0))
+}
+
+/// `U a` for a real basis `U` and complex coefficients `a`.
+fn expand(u: Option<&Mat<f64>>, a: &[c64]) -> Vec<c64> {
+    match u {
+        None => a.to_vec(),
+        Some(u) => (0..u.nrows()).map(|i| (0..u.ncols()).map(|j| a[j] * u[(i, j)]).sum()).collect(),
+    }
+}
+
+/// `U^T x`.
+fn restrict(u: Option<&Mat<f64>>, x: &[c64]) -> Vec<c64> {
+    match u {
+        None => x.to_vec(),
+        Some(u) => (0..u.ncols()).map(|j| (0..u.nrows()).map(|i| x[i] * u[(i, j)]).sum()).collect(),
+    }
+}
+
+/// Solves Theorem 1 at `fac.omega` on `branch`.
+pub fn solve_factored(
+    sys: &GaitSystem,
+    fac: &mut Factored<'_>,
+    cost: &Cost,
+    branch: Branch,
+    method: Method,
+) -> Result<Theorem1Point, super::GaitError> {
+    cost.validate().map_err(super::GaitError::InvalidArgument)?;
+    let use_lanczos = match method {
+        Method::Auto | Method::Lanczos => cost.is_effort_only(),
+        Method::Dense => false,
+    };
+    if use_lanczos {
+        if let Some(point) = solve_lanczos(sys, fac, cost, branch)? {
+            return Ok(point);
+        }
+    }
+    solve_dense(sys, fac, cost, branch)
+}
+
+/// Theorem 1 at `w` on `branch` (factors `A(w)` itself).
+pub fn solve_at(
+    sys: &GaitSystem,
+    w: f64,
+    cost: &Cost,
+    branch: Branch,
+    method: Method,
+) -> Result<Theorem1Point, super::GaitError> {
+    let mut fac = Factored::new(sys, w)?;
+    solve_factored(sys, &mut fac, cost, branch, method)
+}
+
+fn infeasible(w: f64, branch: Branch, lambda_max: f64, lanczos: bool) -> Theorem1Point {
+    Theorem1Point {
+        omega: w,
+        branch,
+        lambda_max,
+        gamma: None,
+        z: Vec::new(),
+        theta: Vec::new(),
+        eigen_residual: 0.0,
+        lanczos,
+    }
+}
+
+/// Lanczos on `U^T Y U` (effort only, `X = (effort/2) I`). `None` when it did not converge.
+fn solve_lanczos(
+    sys: &GaitSystem,
+    fac: &mut Factored<'_>,
+    cost: &Cost,
+    branch: Branch,
+) -> Result<Option<Theorem1Point>, super::GaitError> {
+    let u = branch_basis(sys, branch)?;
+    let m = u.map_or(sys.n_inputs, |u| u.ncols());
+    if m == 0 {
+        return Ok(Some(infeasible(fac.omega, branch, 0.0, true)));
+    }
+    let mut buf = vec![c64::new(0.0, 0.0); sys.n_inputs];
+    let mut op = |x: &[c64], y: &mut [c64]| {
+        let full = expand(u, x);
+        fac.apply_y(sys, &full, &mut buf);
+        let r = restrict(u, &buf);
+        y.copy_from_slice(&r);
+    };
+    let start = pseudo_random_vector(m, 0x5eed ^ m as u64);
+    let Some(top) = lanczos_max(m, &mut op, &start, 1e-12, 90, 6) else {
+        return Ok(None);
+    };
+    let c = 0.5 * cost.effort;
+    let lambda = top.value / c;
+    if !(top.value > 1e-12 * top.norm_estimate) {
+        return Ok(Some(infeasible(fac.omega, branch, lambda, true)));
+    }
+    // z^H Y z = 1 for z = x / sqrt(x^H Y x), x a unit vector
+    let scale = 1.0 / top.value.sqrt();
+    let zu: Vec<c64> = top.vector.iter().map(|x| x * scale).collect();
+    let z = expand(u, &zu);
+    let theta = fac.response(sys, &z);
+    Ok(Some(Theorem1Point {
+        omega: fac.omega,
+        branch,
+        lambda_max: lambda,
+        gamma: Some(1.0 / lambda),
+        z,
+        theta,
+        eigen_residual: top.residual / top.value.abs(),
+        lanczos: true,
+    }))
+}
+
+/// The dense path: `Y`, `X` formed; singular `X` handled on its range.
+fn solve_dense(
+    sys: &GaitSystem,
+    fac: &mut Factored<'_>,
+    cost: &Cost,
+    branch: Branch,
+) -> Result<Theorem1Point, super::GaitError> {
+    let w = fac.omega;
+    let u = branch_basis(sys, branch)?;
+    let y_full = fac.y_matrix(sys);
+    let x_full = cost.matrix(sys, w, fac.p(sys));
+    let (y, x) = match u {
+        None => (y_full, x_full),
+        Some(u) => {
+            let uc = to_complex(u);
+            (
+                hermitian_part(&(uc.adjoint() * &y_full * &uc)),
+                hermitian_part(&(uc.adjoint() * &x_full * &uc)),
+            )
+        }
+    };
+    let m = y.nrows();
+    if m == 0 {
+        return Ok(infeasible(w, branch, 0.0, false));
+    }
+    let (lambda, zu) = top_generalized(&y, &x)?;
+    let y_scale = super::linalg::max_abs_c(&y);
+    if !(lambda > 0.0) || lambda * super::linalg::max_abs_c(&x) <= 1e-12 * y_scale {
+        return Ok(infeasible(w, branch, lambda, false));
+    }
+    let yz = matvec(&y, &zu);
+    let xz = matvec(&x, &zu);
+    let zyz = cdot(&zu, &yz).re;
+    let zxz = cdot(&zu, &xz).re;
+    if !(zyz > 0.0 && zxz > 0.0) {
+        return Ok(infeasible(w, branch, lambda, false));
+    }
+    // the reported eigenvalue is the Rayleigh quotient of the returned vector, so that
+    // gamma = z^H X z exactly (to rounding) once z^H Y z = 1
+    let lambda_rq = zyz / zxz;
+    let res: Vec<c64> = yz.iter().zip(&xz).map(|(a, b)| a - b * lambda_rq).collect();
+    let eigen_residual = cnorm(&res) / (lambda_rq.abs() * cnorm(&xz));
+    let s = 1.0 / zyz.sqrt();
+    let zu: Vec<c64> = zu.iter().map(|a| a * s).collect();
+    let z = expand(u, &zu);
+    let theta = fac.response(sys, &z);
+    Ok(Theorem1Point {
+        omega: w,
+        branch,
+        lambda_max: lambda_rq,
+        gamma: Some(1.0 / lambda_rq),
+        z,
+        theta,
+        eigen_residual,
+        lanczos: false,
+    })
+}
+
+fn matvec(a: &Mat<c64>, x: &[c64]) -> Vec<c64> {
+    (0..a.nrows()).map(|i| (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum()).collect()
+}
+
+/// Largest eigenpair of `Y z = lambda X z`, `X` Hermitian positive semidefinite.
+///
+/// `X` positive definite: Cholesky reduction. Otherwise `X = V diag(s) V^H` is split into its
+/// range `R` and null space `N`. The quotient `z^H Y z / z^H X z` is unbounded (gamma = 0,
+/// an error) unless `Y` is negative definite on `N`; then the null-space part is eliminated
+/// exactly (`b = -Y_NN^{-1} Y_NR a`), leaving the Schur complement `Y_RR - Y_RN Y_NN^{-1} Y_NR` on the range.
+pub fn top_generalized(y: &Mat<c64>, x: &Mat<c64>) -> Result<(f64, Vec<c64>), super::GaitError> {
+    let m = y.nrows();
+    if let Ok(e) = gen_herm_eigen(y, x, "X") {
+        let v = (0..m).map(|i| e.vectors[(i, m - 1)]).collect();
+        return Ok((e.values[m - 1], v));
+    }
+    let ex = herm_eigen(x).map_err(|_| super::GaitError::EigenFailed)?;
+    let smax = ex.values.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    if smax == 0.0 {
+        return Err(super::GaitError::DegenerateCost("the cost matrix X(w) vanishes".into()));
+    }
+    let tol = 1e-10 * smax;
+    if ex.values.iter().any(|&s| s < -tol) {
+        return Err(super::GaitError::DegenerateCost("the cost matrix X(w) is indefinite".into()));
+    }
+    let range: Vec<usize> = (0..m).filter(|&i| ex.values[i] > tol).collect();
+    let null: Vec<usize> = (0..m).filter(|&i| ex.values[i] <= tol).collect();
+    let v = &ex.vectors;
+    let vr = Mat::from_fn(m, range.len(), |i, j| v[(i, range[j])]);
+    let vn = Mat::from_fn(m, null.len(), |i, j| v[(i, null[j])]);
+    let y_rr = vr.adjoint() * y * &vr;
+    let y_nr = vn.adjoint() * y * &vr;
+    let y_nn = hermitian_part(&(vn.adjoint() * y * &vn));
+    let ynn_eig = herm_eigen(&y_nn).map_err(|_| super::GaitError::EigenFailed)?;
+    let y_scale = super::linalg::max_abs_c(y);
+    let top_nn = ynn_eig.values.last().copied().unwrap_or(f64::NEG_INFINITY);
+    if top_nn > -1e-12 * y_scale {
+        return Err(super::GaitError::DegenerateCost(format!(
+            "X(w) has a {}-dimensional null space on which Y(w) is not negative definite: \
+             inputs there produce thrust at no cost (gamma = 0); add some actuation effort to the cost",
+            null.len()
+        )));
+    }
+    // Y_NN^{-1} Y_NR from the eigendecomposition of Y_NN (negative definite, so invertible)
+    let un = &ynn_eig.vectors;
+    let k = null.len();
+    let mut t = un.adjoint() * &y_nr;
+    for i in 0..k {
+        let inv = 1.0 / ynn_eig.values[i];
+        for j in 0..t.ncols() {
+            t[(i, j)] *= inv;
+        }
+    }
+    let ynn_inv_ynr = un * t;
+    let schur = hermitian_part(&(&y_rr - y_nr.adjoint() * &ynn_inv_ynr));
+    let x_rr = Mat::from_fn(range.len(), range.len(), |i, j| {
+        if i == j {
+            c64::new(ex.values[range[i]], 0.0)
+        } else {
+            c64::new(0.0, 0.0)
+        }
+    });
+    let e = gen_herm_eigen(&schur, &x_rr, "X on its range").map_err(|_| super::GaitError::EigenFailed)?;
+    let r = range.len();
+    let a: Vec<c64> = (0..r).map(|i| e.vectors[(i, r - 1)]).collect();
+    let b: Vec<c64> = matvec(&ynn_inv_ynr, &a).into_iter().map(|x| -x).collect();
+    let z: Vec<c64> = (0..m).map(|i| matvec_row(&vr, i, &a) + matvec_row(&vn, i, &b)).collect();
+    Ok((e.values[r - 1], z))
+}
+
+fn matvec_row(a: &Mat<c64>, i: usize, x: &[c64]) -> c64 {
+    (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum()
+}

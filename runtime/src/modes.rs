@@ -1,0 +1,268 @@
+//! Undamped natural modes, `(K - w^2 J0) x = 0` (MODEL.md sections 5 and 7.3).
+//!
+//! `J0` is symmetric positive definite, so the generalized problem is reduced by its
+//! Cholesky factor. Rigid modes (zero frequency) are counted by the number the model must
+//! have (the three rotations of a rotation-free model, which `K` does not restrain) and
+//! also detected with a relative threshold; both counts are reported. For a mirror-symmetric
+//! model the problem is solved separately on the symmetric and the antisymmetric subspace of
+//! theta (the model's symmetry makes `K` and `J0` block-diagonal there), so every mode is
+//! cleanly one or the other even where frequencies coincide; the full problem is solved too
+//! and must give the same frequencies.
+
+use crate::gait::linalg::{dense_real, gen_sym_eigen_real};
+use crate::gait::system::{GaitError, Symmetry};
+use crate::model::BilinearModel;
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+/// Mirror class of a mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeClass {
+    /// `z_left = z_right`, yaw = roll = 0.
+    Symmetric,
+    /// `z_left = -z_right`, pitch = 0.
+    Antisymmetric,
+}
+
+/// One undamped mode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mode {
+    /// Position in ascending frequency (0-based).
+    pub index: usize,
+    /// Angular frequency `w`, rad/s (0 for rigid modes).
+    pub omega: f64,
+    /// The eigenvalue `w^2` as computed (may be a rounding-level negative for rigid modes).
+    pub omega_squared: f64,
+    /// Frequency in Hz, `w / (2 pi)`.
+    pub hertz: f64,
+    /// Whether it is one of the expected rigid modes (counted, not thresholded).
+    pub rigid: bool,
+    /// Mirror class (mirror-symmetric models).
+    pub class: Option<ModeClass>,
+    /// Symmetric fraction of `sum z_i^2` of the shape (of the angles, pitch vs yaw+roll, when
+    /// the masses do not move).
+    pub symmetric_fraction: Option<f64>,
+    /// The mode shape over theta, scaled so that its largest entry (masses, or angles when
+    /// the masses do not move) is +1.
+    pub shape: Vec<f64>,
+}
+
+/// All natural modes of a model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModesResult {
+    /// Model name.
+    pub model: String,
+    /// Number of theta coordinates (= number of modes).
+    pub n_theta: usize,
+    /// Rigid modes the model must have: 3 for rotation-free models (yaw, roll, pitch), else 0.
+    pub rigid_expected: usize,
+    /// Modes with `|w^2| <= 1e-9 max w^2` (should equal `rigid_expected`).
+    pub rigid_detected: usize,
+    /// Whether the modes were computed per mirror subspace.
+    pub mirror_symmetric: bool,
+    /// `max |w^2_full - w^2_subspaces| / max w^2`: agreement of the full and split problems.
+    pub split_check: Option<f64>,
+    /// The modes, ascending in `w^2`.
+    pub modes: Vec<Mode>,
+}
+
+impl ModesResult {
+    /// The elastic (non-rigid) modes, ascending.
+    pub fn elastic(&self) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(|m| !m.rigid)
+    }
+
+    /// The lowest non-rigid frequency (the calibration target of MODEL.md 7.3).
+    pub fn first_elastic_omega(&self) -> Option<f64> {
+        self.elastic().next().map(|m| m.omega)
+    }
+}
+
+/// Scales `x` so that its largest-magnitude mass entry (or angle entry when the masses do
+/// not move) is +1.
+fn normalize_shape(x: &mut [f64], n_masses: usize) {
+    let pick = |r: std::ops::Range<usize>, x: &[f64]| {
+        r.clone().map(|i| (i, x[i].abs())).fold((usize::MAX, 0.0f64), |a, b| if b.1 > a.1 * (1.0 + 1e-9) { b } else { a })
+    };
+    let norm: f64 = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let (mut i, mut a) = pick(0..n_masses, x);
+    if a <= 1e-9 * norm {
+        let (j, b) = pick(n_masses..x.len(), x);
+        i = j;
+        a = b;
+    }
+    if i != usize::MAX && a > 0.0 {
+        let s = x[i];
+        for v in x.iter_mut() {
+            *v /= s;
+        }
+    }
+}
+
+fn symmetric_fraction(sym: &Symmetry, x: &[f64], n_masses: usize) -> Option<f64> {
+    let (mut total, mut s) = (0.0, 0.0);
+    for (i, &j) in sym.mass_mirror.iter().enumerate() {
+        total += x[i] * x[i];
+        s += 0.25 * (x[i] + x[j]).powi(2);
+    }
+    let norm: f64 = x.iter().map(|v| v * v).sum();
+    if total > 1e-18 * norm {
+        return Some(s / total);
+    }
+    if x.len() >= n_masses + 3 {
+        let (yaw, roll, pitch) = (x[n_masses], x[n_masses + 1], x[n_masses + 2]);
+        let t = yaw * yaw + roll * roll + pitch * pitch;
+        if t > 0.0 {
+            return Some(pitch * pitch / t);
+        }
+    }
+    None
+}
+
+/// Natural modes of `model` from `(K - w^2 J0) x = 0`.
+pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
+    let g = &model.parts.geometry;
+    let n = model.n_theta();
+    let nm = model.n_masses();
+    let j0 = dense_real(model, &model.parts.j0);
+    let k = dense_real(model, &model.parts.k);
+    let j0 = Mat::from_fn(n, n, |i, j| 0.5 * (j0[(i, j)] + j0[(j, i)]));
+    let k = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
+    let full = gen_sym_eigen_real(&k, &j0, "J0")
+        .map_err(|_| GaitError::NotPositiveDefinite("the inertia matrix J0".into()))?;
+    let rigid_expected = if g.rotation_free { 3 } else { 0 };
+    let lmax = full.values.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let rigid_detected = full.values.iter().filter(|v| v.abs() <= 1e-9 * lmax).count();
+    let symmetry = Symmetry::of(g).ok();
+    // (w^2, rigid, class, shape) in ascending w^2
+    let mut list: Vec<(f64, bool, Option<ModeClass>, Vec<f64>)> = Vec::with_capacity(n);
+    let mut split_check = None;
+    match &symmetry {
+        Some(sym) => {
+            let mut split_values = Vec::with_capacity(n);
+            for (basis, class, rigid_count) in [
+                (&sym.theta_sym, ModeClass::Symmetric, if g.rotation_free { 1 } else { 0 }),
+                (&sym.theta_anti, ModeClass::Antisymmetric, if g.rotation_free { 2 } else { 0 }),
+            ] {
+                if basis.ncols() == 0 {
+                    continue;
+                }
+                let ks = basis.transpose() * &k * basis;
+                let js = basis.transpose() * &j0 * basis;
+                let ks = Mat::from_fn(ks.nrows(), ks.ncols(), |i, j| 0.5 * (ks[(i, j)] + ks[(j, i)]));
+                let js = Mat::from_fn(js.nrows(), js.ncols(), |i, j| 0.5 * (js[(i, j)] + js[(j, i)]));
+                let e = gen_sym_eigen_real(&ks, &js, "J0 on a mirror subspace")
+                    .map_err(|_| GaitError::NotPositiveDefinite("the inertia matrix J0".into()))?;
+                let x = basis * &e.vectors;
+                for (c, &v) in e.values.iter().enumerate() {
+                    split_values.push(v);
+                    list.push((v, c < rigid_count, Some(class), (0..n).map(|i| x[(i, c)]).collect()));
+                }
+            }
+            split_values.sort_by(f64::total_cmp);
+            let d = full.values.iter().zip(&split_values).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            split_check = Some(if lmax > 0.0 { d / lmax } else { d });
+        }
+        None => {
+            for c in 0..n {
+                list.push((full.values[c], c < rigid_expected, None, (0..n).map(|i| full.vectors[(i, c)]).collect()));
+            }
+        }
+    }
+    // rigid modes first (they are the lowest by construction), then ascending w^2
+    list.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.total_cmp(&b.0)));
+    let modes = list
+        .into_iter()
+        .enumerate()
+        .map(|(index, (w2, rigid, class, mut shape))| {
+            normalize_shape(&mut shape, nm);
+            let omega = if rigid { 0.0 } else { w2.max(0.0).sqrt() };
+            Mode {
+                index,
+                omega,
+                omega_squared: w2,
+                hertz: omega / (2.0 * std::f64::consts::PI),
+                rigid,
+                class,
+                symmetric_fraction: symmetry.as_ref().and_then(|s| symmetric_fraction(s, &shape, nm)),
+                shape,
+            }
+        })
+        .collect();
+    Ok(ModesResult {
+        model: model.parts.name.clone(),
+        n_theta: n,
+        rigid_expected,
+        rigid_detected,
+        mirror_symmetric: symmetry.is_some(),
+        split_check,
+        modes,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::tests::{synthetic, Synth};
+
+    fn check_modes(model: &BilinearModel, r: &ModesResult) {
+        let n = model.n_theta();
+        let j0 = dense_real(model, &model.parts.j0);
+        let k = dense_real(model, &model.parts.k);
+        let kscale = k.norm_max();
+        assert_eq!(r.modes.len(), n);
+        for m in &r.modes {
+            let x = Mat::from_fn(n, 1, |i, _| m.shape[i]);
+            let res = (&k * &x - (&j0 * &x) * m.omega_squared).norm_max();
+            assert!(res < 1e-9 * kscale * x.norm_max(), "mode {}: residual {res}", m.index);
+        }
+        for w in r.modes.windows(2) {
+            assert!(w[0].rigid >= w[1].rigid);
+            if w[0].rigid == w[1].rigid {
+                assert!(w[0].omega_squared <= w[1].omega_squared);
+            }
+        }
+    }
+
+    #[test]
+    fn modes_of_a_mirror_symmetric_free_body() {
+        let model = synthetic(Synth { seed: 4, ..Default::default() });
+        let r = natural_modes(&model).expect("modes");
+        check_modes(&model, &r);
+        assert_eq!(r.rigid_expected, 3);
+        assert_eq!(r.rigid_detected, 3);
+        assert!(r.mirror_symmetric);
+        assert!(r.split_check.expect("split") < 1e-10);
+        let nm = model.n_masses();
+        for m in &r.modes {
+            let fs = m.symmetric_fraction.expect("classified");
+            match m.class.expect("class") {
+                ModeClass::Symmetric => assert!((fs - 1.0).abs() < 1e-10),
+                ModeClass::Antisymmetric => assert!(fs < 1e-10),
+            }
+            if m.rigid {
+                // K does not restrain the rotations, and only them: rigid modes move no mass
+                assert!(m.shape[..nm].iter().all(|v| v.abs() < 1e-9));
+                assert_eq!(m.omega, 0.0);
+            } else {
+                assert!(m.omega > 0.0);
+            }
+        }
+        let rigid: Vec<_> = r.modes.iter().filter(|m| m.rigid).map(|m| m.class).collect();
+        assert_eq!(rigid.iter().filter(|c| **c == Some(ModeClass::Symmetric)).count(), 1);
+        assert!(r.first_elastic_omega().expect("elastic") > 0.0);
+        assert!(serde_json::to_string(&r).is_ok());
+    }
+
+    #[test]
+    fn modes_of_a_fixed_single_wing() {
+        let model = synthetic(Synth { wings: 1, rotation_free: false, seed: 6, ..Default::default() });
+        let r = natural_modes(&model).expect("modes");
+        check_modes(&model, &r);
+        assert_eq!(r.rigid_expected, 0);
+        assert_eq!(r.rigid_detected, 0);
+        assert!(!r.mirror_symmetric);
+        assert!(r.modes.iter().all(|m| m.class.is_none() && !m.rigid && m.omega > 0.0));
+    }
+}

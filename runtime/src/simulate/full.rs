@@ -1,0 +1,126 @@
+//! The full nonlinear equations (6) in midpoint form, O(n) per Newton iteration.
+
+use super::linsolve::{Column, LowRankSystem, SparseLu};
+use super::{Dynamics, SimError};
+use crate::nonlinear::NonlinearModel;
+
+/// `M(theta) q'' + h(theta, q') + K theta + R(theta) q' = B u` over `q' = (theta', r_t')`.
+///
+/// Newton matrix `M(theta_m) + h/2 R(theta_m) + h^2/4 K` in the structured form of
+/// [`crate::nonlinear::StructuredMatrix`]: its sparse part (mass and normal-drag diagonal at
+/// the nominal shape, stiffness stencils, 1 on the angle and translation rows) is factored
+/// once; the `H` and `C_g` terms are refreshed every step. Only the drift of the diagonal
+/// drag with the normals is left out of the matrix (the residual is exact).
+pub(crate) struct Full {
+    nl: NonlinearModel,
+    n: usize,
+    nt: usize,
+    nq: usize,
+    k: usize,
+    axes: Vec<usize>,
+    sys: LowRankSystem,
+    /// `Pi^T e_j` as vectors over q (fixed columns 0..k).
+    pi_cols: Vec<Vec<f64>>,
+}
+
+impl Full {
+    /// Factors the constant sparse part of the Newton matrix for step `h`.
+    pub(crate) fn new(nl: NonlinearModel, h: f64) -> Result<Self, SimError> {
+        let n = nl.n_masses();
+        let nt = nl.n_theta();
+        let nq = nl.n_q();
+        let k = nl.n_global();
+        let s0 = nl.structured(&vec![0.0; nt], 1.0, 0.5 * h);
+        let mut trip: Vec<(usize, usize, f64)> = Vec::new();
+        for (i, d) in s0.diag.iter().enumerate().take(n) {
+            trip.push((i, i, *d));
+        }
+        for i in n..nq {
+            trip.push((i, i, 1.0));
+        }
+        let w = 0.25 * h * h;
+        for (stencil, kj) in nl.joint_stencils() {
+            for &(a, ca) in stencil {
+                for &(b, cb) in stencil {
+                    trip.push((a, b, w * kj * ca * cb));
+                }
+            }
+        }
+        let base = SparseLu::new(nq, &trip)?;
+        let mut pi_cols = Vec::with_capacity(k);
+        let mut p0 = vec![0.0; nq];
+        p0[..n].copy_from_slice(nl.mu());
+        pi_cols.push(p0);
+        for j in 1..k {
+            let mut e = vec![0.0; nq];
+            e[n + j - 1] = 1.0;
+            pi_cols.push(e);
+        }
+        let axes = nl.free_axes().to_vec();
+        let sys = LowRankSystem::new(base, &pi_cols);
+        Ok(Full { nl, n, nt, nq, k, axes, sys, pi_cols })
+    }
+}
+
+impl Dynamics for Full {
+    fn n_theta(&self) -> usize {
+        self.nt
+    }
+
+    fn v_axes(&self) -> &[usize] {
+        &self.axes
+    }
+
+    fn prepare(&mut self, theta_m: &[f64], _x_m: &[f64], h: f64) -> Result<(), SimError> {
+        let (n, k, nq) = (self.n, self.k, self.nq);
+        let s = self.nl.structured(theta_m, 1.0, 0.5 * h);
+        let mut terms = Vec::with_capacity(2 * k);
+        for j in 0..k {
+            let mut hj = vec![0.0; nq];
+            for i in 0..n {
+                hj[i] = s.h[i * k + j];
+            }
+            // Pi^T (C_g - P) Pi, P = 1 on the rows the sparse part already holds as identity
+            let mut v = hj.clone();
+            for l in 0..k {
+                let c = s.cg[j * k + l] - if j == l && j > 0 { 1.0 } else { 0.0 };
+                if c != 0.0 {
+                    for (vi, pi) in v.iter_mut().zip(&self.pi_cols[l]) {
+                        *vi += c * pi;
+                    }
+                }
+            }
+            terms.push((Column::Dynamic(hj), self.pi_cols[j].clone()));
+            terms.push((Column::Fixed(j), v));
+        }
+        self.sys.set_terms(terms)
+    }
+
+    fn solve(&self, r: &mut [f64]) {
+        self.sys.solve_in_place(r);
+    }
+
+    fn residual(&self, theta_m: &[f64], x_m: &[f64], delta: &[f64], bu: &[f64], h: f64) -> Vec<f64> {
+        let mut r = self.nl.inertia_mul(theta_m, delta);
+        let hv = self.nl.velocity_force(theta_m, x_m);
+        let rq = self.nl.damping_mul(theta_m, x_m);
+        let kt = self.nl.stiffness_mul(theta_m);
+        for i in 0..self.nq {
+            let (k_i, b_i) = if i < self.nt { (kt[i], bu[i]) } else { (0.0, 0.0) };
+            r[i] += h * (hv[i] + rq[i] + k_i - b_i);
+        }
+        r
+    }
+
+    fn input_force(&self, u: &[f64]) -> Vec<f64> {
+        self.nl.input_mul(u)
+    }
+
+    fn stored_energy(&self, theta: &[f64], x: &[f64]) -> f64 {
+        self.nl.kinetic_energy(theta, x) + self.nl.potential_energy(theta)
+    }
+
+    fn dissipation(&self, theta: &[f64], x: &[f64]) -> f64 {
+        self.nl.dissipation_rate(theta, x)
+    }
+}

@@ -1,0 +1,203 @@
+//! Linear solves `(A + sum_k u_k v_k^T) x = b` with `A` sparse and factored once.
+//!
+//! The Newton matrices of all three integrators are a constant sparse part (inertia
+//! diagonal, damping diagonal, stiffness stencils) plus a few dense rank-one terms
+//! (the centre-of-mass coupling through `zeta = mu^T z`, the orientation, the
+//! translation velocities). The sparse part is LU-factored once per simulation; each
+//! step then costs one sparse solve per *changing* rank-one column plus a small dense
+//! capacitance solve (Woodbury without inverting anything but the capacitance).
+
+use super::SimError;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Lu;
+use faer::sparse::{SparseColMat, Triplet};
+use nalgebra::DMatrix;
+
+/// A sparse LU factorization of an `n x n` matrix.
+pub(crate) struct SparseLu {
+    lu: Lu<usize, f64>,
+    n: usize,
+}
+
+impl SparseLu {
+    /// Factors the matrix given by `(row, col, value)` triplets (duplicates summed).
+    pub(crate) fn new(n: usize, triplets: &[(usize, usize, f64)]) -> Result<Self, SimError> {
+        let t: Vec<Triplet<usize, usize, f64>> = triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
+        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t)
+            .map_err(|e| SimError::Linear(format!("sparse matrix: {e:?}")))?;
+        let lu = mat.sp_lu().map_err(|e| SimError::Linear(format!("sparse LU: {e:?}")))?;
+        Ok(SparseLu { lu, n })
+    }
+
+    /// Overwrites `b` with `A^{-1} b`.
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
+        let m = faer::MatMut::from_column_major_slice_mut(b, self.n, 1);
+        self.lu.solve_in_place(m);
+    }
+
+    fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let mut x = b.to_vec();
+        self.solve_in_place(&mut x);
+        x
+    }
+}
+
+/// The `u` of a rank-one term: a fixed column (whose `A^{-1} u` was computed once) or a new one.
+pub(crate) enum Column {
+    /// Index into the fixed columns given to [`LowRankSystem::new`].
+    Fixed(usize),
+    /// A column that changes from step to step.
+    Dynamic(Vec<f64>),
+}
+
+/// `A + sum_k u_k v_k^T` ready to solve (see the module docs).
+pub(crate) struct LowRankSystem {
+    base: SparseLu,
+    fixed: Vec<Vec<f64>>,
+    /// `A^{-1} u_k` of the current terms.
+    z: Vec<Vec<f64>>,
+    /// `v_k` of the current terms.
+    v: Vec<Vec<f64>>,
+    /// LU of the capacitance `I + V^T A^{-1} U`.
+    cap: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl LowRankSystem {
+    /// Factors the sparse part and precomputes `A^{-1} u` for the fixed columns.
+    pub(crate) fn new(base: SparseLu, fixed_columns: &[Vec<f64>]) -> Self {
+        let fixed = fixed_columns.iter().map(|u| base.solve(u)).collect();
+        LowRankSystem { base, fixed, z: Vec::new(), v: Vec::new(), cap: None }
+    }
+
+    /// Sets the rank-one terms `u_k v_k^T` for the following solves.
+    pub(crate) fn set_terms(&mut self, terms: Vec<(Column, Vec<f64>)>) -> Result<(), SimError> {
+        self.z.clear();
+        self.v.clear();
+        for (u, v) in terms {
+            let z = match u {
+                Column::Fixed(i) => self.fixed[i].clone(),
+                Column::Dynamic(u) => self.base.solve(&u),
+            };
+            self.z.push(z);
+            self.v.push(v);
+        }
+        let k = self.z.len();
+        if k == 0 {
+            self.cap = None;
+            return Ok(());
+        }
+        let mut c = DMatrix::<f64>::identity(k, k);
+        for r in 0..k {
+            for s in 0..k {
+                c[(r, s)] += dot(&self.v[r], &self.z[s]);
+            }
+        }
+        let lu = c.lu();
+        if !lu.is_invertible() {
+            return Err(SimError::Linear("singular capacitance matrix in the Newton step".into()));
+        }
+        self.cap = Some(lu);
+        Ok(())
+    }
+
+    /// Overwrites `b` with `(A + U V^T)^{-1} b`.
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
+        self.base.solve_in_place(b);
+        if let Some(cap) = &self.cap {
+            let t = nalgebra::DVector::from_iterator(self.v.len(), self.v.iter().map(|v| dot(v, b)));
+            if let Some(s) = cap.solve(&t) {
+                for (zk, sk) in self.z.iter().zip(s.iter()) {
+                    for (bi, zi) in b.iter_mut().zip(zk) {
+                        *bi -= zi * sk;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Sums weighted structured matrices `sum_w w E^T C E` into a sparse part (the `n x n`
+/// block of the cores) placed at offset 0 of a system of size `n_total`, and the two
+/// rank-one terms of the `zeta` row and column:
+/// `E^T C E = C_11 + c_12 mu^T + mu (c_21 + c_22 mu)^T`.
+///
+/// Returns `(triplets, [(c_12, mu), (mu, c_21 + c_22 mu)])` with vectors of length `n_total`.
+pub(crate) fn structured_sum(
+    parts: &[(f64, &crate::sparse::ComMatrix)],
+    mu: &[f64],
+    n_total: usize,
+) -> (Vec<(usize, usize, f64)>, Vec<(Vec<f64>, Vec<f64>)>) {
+    let n = mu.len();
+    let mut trip = Vec::new();
+    let mut c12 = vec![0.0; n_total];
+    let mut c21 = vec![0.0; n_total];
+    let mut c22 = 0.0;
+    for &(w, m) in parts {
+        for (r, c, v) in m.core.iter() {
+            let v = w * v;
+            match (r < n, c < n) {
+                (true, true) => trip.push((r, c, v)),
+                (true, false) => c12[r] += v,
+                (false, true) => c21[c] += v,
+                (false, false) => c22 += v,
+            }
+        }
+    }
+    let mut mu_full = vec![0.0; n_total];
+    mu_full[..n].copy_from_slice(mu);
+    let mut row = c21;
+    for (r, m) in row.iter_mut().zip(&mu_full) {
+        *r += c22 * m;
+    }
+    let mut terms = Vec::new();
+    if c12.iter().any(|v| *v != 0.0) {
+        terms.push((c12, mu_full.clone()));
+    }
+    if row.iter().any(|v| *v != 0.0) {
+        terms.push((mu_full, row));
+    }
+    (trip, terms)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn low_rank_solve_matches_dense() {
+        let n = 7;
+        let mut trip = Vec::new();
+        for i in 0..n {
+            trip.push((i, i, 3.0 + i as f64));
+            if i + 1 < n {
+                trip.push((i, i + 1, -1.0));
+                trip.push((i + 1, i, -0.5));
+            }
+        }
+        let base = SparseLu::new(n, &trip).expect("factor");
+        let u1: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let u2: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
+        let v1: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();
+        let v2: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let mut sys = LowRankSystem::new(base, std::slice::from_ref(&u1));
+        sys.set_terms(vec![(Column::Fixed(0), v1.clone()), (Column::Dynamic(u2.clone()), v2.clone())]).expect("terms");
+        let mut dense = DMatrix::<f64>::zeros(n, n);
+        for &(r, c, v) in &trip {
+            dense[(r, c)] += v;
+        }
+        for r in 0..n {
+            for c in 0..n {
+                dense[(r, c)] += u1[r] * v1[c] + u2[r] * v2[c];
+            }
+        }
+        let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let mut x = b.clone();
+        sys.solve_in_place(&mut x);
+        let res = &dense * nalgebra::DVector::from_vec(x) - nalgebra::DVector::from_vec(b);
+        assert!(res.norm() < 1e-12, "residual {}", res.norm());
+    }
+}

@@ -1,0 +1,495 @@
+//! Time simulation of the reduced model (10), the bilinear model (7) and the full
+//! nonlinear equations (6) of MODEL.md, driven by a harmonic input `u(t) = Re[z e^{j w t}]`.
+//!
+//! All three use the implicit midpoint rule on the first-order form
+//! `(theta, theta', v)` (`v = r_t'`, the free translation velocities; the reduced model
+//! keeps only `v_y`): A-stable, so the stiff and lightly damped lattice modes (up to
+//! about 1300 rad/s) do not limit the step, and for the reduced and bilinear models,
+//! whose stored energy is quadratic, the discrete energy balance
+//! `E_{n+1} - E_n = h (actuator power - dissipation)` at the midpoint holds exactly up to
+//! the Newton tolerance. The input is ramped in with a C2 smoothstep over the first
+//! `ramp_periods` periods so that the stiff modes stay quiet.
+//!
+//! Each step solves the midpoint equations by a simplified Newton iteration whose matrix
+//! is a constant sparse part (factored once: inertia and damping diagonals plus the
+//! stiffness stencils) plus a few rank-one terms refreshed every step (centre-of-mass
+//! coupling `zeta = mu^T z`, orientation, translation velocities); see [`linsolve`].
+//! For the nonlinear model the residual is evaluated exactly in O(n) from
+//! [`crate::nonlinear::NonlinearModel`] (configuration-dependent inertia, velocity-product
+//! forces from Lagrange's equations, exact normals and rotation).
+
+mod bilinear;
+mod full;
+mod linsolve;
+mod reduced;
+
+#[cfg(test)]
+mod tests;
+
+use crate::geometry::Geometry;
+use crate::model::BilinearModel;
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+/// Which equations to integrate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    /// The reduced model (10) with `v_y` a state.
+    Reduced,
+    /// The bilinear model (7) with every free translation velocity a state.
+    Bilinear,
+    /// The full nonlinear equations (6).
+    Nonlinear,
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ModelKind::Reduced => "reduced",
+            ModelKind::Bilinear => "bilinear",
+            ModelKind::Nonlinear => "nonlinear",
+        })
+    }
+}
+
+/// The harmonic input `u(t) = S ramp(t) Re[z e^{j w t}]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Drive {
+    /// Angular frequency `w`, rad/s.
+    pub omega: f64,
+    /// Complex amplitude of each actuator torque (N m), in joint order.
+    pub z: Vec<Complex64>,
+    /// Scale `S` applied to `z` (the amplitude study uses 1/8 .. 1).
+    pub amplitude_scale: f64,
+    /// Length of the smooth ramp, in periods (1 by default; 0 switches the input on at once).
+    pub ramp_periods: f64,
+}
+
+impl Drive {
+    /// A drive with the default ramp of one period.
+    pub fn new(omega: f64, z: Vec<Complex64>, amplitude_scale: f64) -> Self {
+        Drive { omega, z, amplitude_scale, ramp_periods: 1.0 }
+    }
+
+    /// The period `2 pi / w`.
+    pub fn period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.omega
+    }
+
+    /// The ramp factor at time `t`: C2 smoothstep `6x^5 - 15x^4 + 10x^3` of `t / (ramp T)`.
+    pub fn ramp(&self, t: f64) -> f64 {
+        let len = self.ramp_periods * self.period();
+        if len <= 0.0 || t >= len {
+            return 1.0;
+        }
+        let x = (t / len).max(0.0);
+        x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+    }
+
+    /// `u(t)`, one torque per actuator.
+    pub fn input(&self, t: f64) -> Vec<f64> {
+        let f = self.amplitude_scale * self.ramp(t);
+        let e = Complex64::from_polar(1.0, self.omega * t);
+        self.z.iter().map(|zj| f * (zj * e).re).collect()
+    }
+}
+
+/// Integration settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimOptions {
+    /// Number of periods to simulate.
+    pub periods: usize,
+    /// Time steps per period.
+    pub steps_per_period: usize,
+    /// The mean velocity is taken over this many last periods.
+    pub average_periods: usize,
+    /// Keep every this many steps in the time series (1 = all).
+    pub record_every: usize,
+    /// Masses whose `z` is recorded (indices in theta); `None` picks a few (tips and roots of mid rows).
+    pub recorded_masses: Option<Vec<usize>>,
+    /// Initial forward velocity `v_y(0)` (the shape starts at rest, `theta = 0`).
+    pub initial_forward_velocity: f64,
+    /// Relative tolerance of the Newton iteration on the velocity increments.
+    pub newton_tol: f64,
+    /// Maximum Newton iterations per step.
+    pub max_newton: usize,
+    /// The target velocity to report; `None` takes the bilinear model's `v_y` where there is one.
+    pub target_velocity: Option<f64>,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            periods: 10,
+            steps_per_period: 200,
+            average_periods: 2,
+            record_every: 1,
+            recorded_masses: None,
+            initial_forward_velocity: 0.0,
+            newton_tol: 1e-11,
+            max_newton: 30,
+            target_velocity: None,
+        }
+    }
+}
+
+/// Sampled trajectories.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimeSeries {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Forward velocity `v_y` (0 when y is fixed), m/s.
+    pub forward_velocity: Vec<f64>,
+    /// Velocity of the system centre of mass `r_t'` (x, y, z; 0 on fixed axes).
+    pub velocity: Vec<[f64; 3]>,
+    /// Position of the system centre of mass `r_t` (x, y, z; 0 on fixed axes).
+    pub position: Vec<[f64; 3]>,
+    /// Orientation (yaw, roll, pitch), rad (0 when rotation is fixed).
+    pub orientation: Vec<[f64; 3]>,
+    /// Indices (in theta) of the recorded masses.
+    pub mass_ids: Vec<usize>,
+    /// Body-frame displacement `z` of each recorded mass, one row per sample.
+    pub mass_z: Vec<Vec<f64>>,
+}
+
+/// The energy balance over the whole run: actuator work = dissipation + change of stored energy.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergyBalance {
+    /// Actuator work `int u^T (T_a theta') dt`, J.
+    pub actuator_work: f64,
+    /// Dissipated energy `int q'^T R q' dt` (the damping of the simulated model), J.
+    pub dissipated: f64,
+    /// Stored (kinetic + elastic) energy at the start, J.
+    pub stored_initial: f64,
+    /// Stored energy at the end, J.
+    pub stored_final: f64,
+    /// `actuator_work - dissipated - (stored_final - stored_initial)`, J.
+    pub residual: f64,
+    /// `|residual| / max(|actuator_work|, dissipated)` (0 when nothing happened).
+    pub relative_residual: f64,
+}
+
+/// Result of one simulation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimResult {
+    /// The equations integrated.
+    pub model: ModelKind,
+    /// Drive frequency, rad/s.
+    pub omega: f64,
+    /// Amplitude scale `S`.
+    pub amplitude_scale: f64,
+    /// Periods simulated.
+    pub periods: usize,
+    /// Time step, s.
+    pub step: f64,
+    /// Mean forward velocity over the last `average_periods` periods, m/s.
+    pub mean_velocity: f64,
+    /// Periods the mean is taken over.
+    pub average_periods: usize,
+    /// The target velocity (the gait's `v_y`), when known.
+    pub target_velocity: Option<f64>,
+    /// Energy bookkeeping.
+    pub energy: EnergyBalance,
+    /// Total Newton iterations.
+    pub newton_iterations: usize,
+    /// Largest Newton iteration count of one step.
+    pub max_newton_per_step: usize,
+    /// The time series.
+    pub series: TimeSeries,
+}
+
+/// Why a simulation failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    /// Bad drive or options.
+    Invalid(String),
+    /// The forward axis y is fixed (the reduced model needs it).
+    ForwardAxisFixed,
+    /// A factorization failed.
+    Linear(String),
+    /// The Newton iteration did not converge at time `t`.
+    NoConvergence {
+        /// Simulation time of the failing step.
+        t: f64,
+        /// Iterations made.
+        iterations: usize,
+    },
+}
+
+impl std::fmt::Display for SimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SimError::Invalid(s) => write!(f, "invalid simulation input: {s}"),
+            SimError::ForwardAxisFixed => write!(f, "the forward axis y is fixed; the reduced model (10) needs it free"),
+            SimError::Linear(s) => write!(f, "linear algebra failure: {s}"),
+            SimError::NoConvergence { t, iterations } => write!(
+                f,
+                "the implicit step did not converge at t = {t:.6} s after {iterations} iterations \
+                 (try more steps per period or a smaller amplitude)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+/// One model's equations in midpoint form, over `x = (theta', v)` (see the module docs).
+pub(crate) trait Dynamics {
+    /// Number of theta coordinates.
+    fn n_theta(&self) -> usize;
+    /// Inertial axis (0, 1, 2) of each velocity unknown after theta'.
+    fn v_axes(&self) -> &[usize];
+    /// Prepares the Newton matrix at the predicted midpoint.
+    fn prepare(&mut self, theta_m: &[f64], x_m: &[f64], h: f64) -> Result<(), SimError>;
+    /// Overwrites `r` with the Newton matrix's inverse applied to it.
+    fn solve(&self, r: &mut [f64]);
+    /// `h` times the residual of the midpoint equations for the increment `delta = x_1 - x_0`,
+    /// with `bu = B u(t_m)`.
+    fn residual(&self, theta_m: &[f64], x_m: &[f64], delta: &[f64], bu: &[f64], h: f64) -> Vec<f64>;
+    /// `B u` over theta.
+    fn input_force(&self, u: &[f64]) -> Vec<f64>;
+    /// Stored (kinetic + elastic) energy.
+    fn stored_energy(&self, theta: &[f64], x: &[f64]) -> f64;
+    /// Dissipation rate `x^T R x`.
+    fn dissipation(&self, theta: &[f64], x: &[f64]) -> f64;
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
+}
+
+/// A few masses worth recording: per wing, the root and tip masses of the middle row.
+pub fn default_recorded_masses(geometry: &Geometry) -> Vec<usize> {
+    let mut out = Vec::new();
+    for (w, wing) in geometry.wings.iter().enumerate() {
+        let rows: Vec<usize> = geometry.masses.iter().filter(|m| m.wing == w).map(|m| m.row).collect();
+        let (Some(lo), Some(hi)) = (rows.iter().min(), rows.iter().max()) else { continue };
+        let mid = (lo + hi) / 2;
+        let in_row: Vec<usize> = (wing.first_mass..wing.first_mass + wing.n_masses)
+            .filter(|&i| geometry.masses[i].row == mid)
+            .collect();
+        if let (Some(&a), Some(&b)) = (in_row.first(), in_row.last()) {
+            out.push(a);
+            if b != a {
+                out.push(b);
+            }
+        }
+    }
+    out
+}
+
+fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) -> Result<(), SimError> {
+    if !(drive.omega.is_finite() && drive.omega > 0.0) {
+        return Err(SimError::Invalid(format!("omega must be positive, got {}", drive.omega)));
+    }
+    if drive.z.len() != n_inputs {
+        return Err(SimError::Invalid(format!("{} input amplitudes for {} actuators", drive.z.len(), n_inputs)));
+    }
+    if drive.z.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) || !drive.amplitude_scale.is_finite() {
+        return Err(SimError::Invalid("input amplitudes must be finite".into()));
+    }
+    if !(drive.ramp_periods.is_finite() && drive.ramp_periods >= 0.0) {
+        return Err(SimError::Invalid("ramp_periods must be >= 0".into()));
+    }
+    if opts.periods == 0 || opts.steps_per_period < 4 || opts.record_every == 0 || opts.max_newton == 0 {
+        return Err(SimError::Invalid("need periods >= 1, steps_per_period >= 4, record_every >= 1".into()));
+    }
+    if opts.average_periods == 0 || opts.average_periods > opts.periods {
+        return Err(SimError::Invalid(format!(
+            "average_periods must be in 1..={} (the simulated periods)",
+            opts.periods
+        )));
+    }
+    if let Some(ids) = &opts.recorded_masses {
+        if let Some(bad) = ids.iter().find(|&&i| i >= n_masses) {
+            return Err(SimError::Invalid(format!("recorded mass {bad} out of range (n = {n_masses})")));
+        }
+    }
+    if !(opts.newton_tol > 0.0 && opts.initial_forward_velocity.is_finite()) {
+        return Err(SimError::Invalid("newton_tol must be positive and the initial velocity finite".into()));
+    }
+    Ok(())
+}
+
+/// The common time loop: implicit midpoint with simplified Newton.
+fn run(
+    kind: ModelKind,
+    dyn_: &mut dyn Dynamics,
+    geometry: &Geometry,
+    drive: &Drive,
+    opts: &SimOptions,
+    target: Option<f64>,
+) -> Result<SimResult, SimError> {
+    let n_masses = geometry.n_masses();
+    let nt = dyn_.n_theta();
+    let axes = dyn_.v_axes().to_vec();
+    let nx = nt + axes.len();
+    let h = drive.period() / opts.steps_per_period as f64;
+    let total = opts.periods * opts.steps_per_period;
+    let avg_from = (opts.periods - opts.average_periods) * opts.steps_per_period;
+    let ids = opts.recorded_masses.clone().unwrap_or_else(|| default_recorded_masses(geometry));
+    let rotation = nt > n_masses;
+
+    let mut theta = vec![0.0; nt];
+    let mut x = vec![0.0; nx];
+    let mut pos = [0.0f64; 3];
+    if let Some(iy) = axes.iter().position(|&a| a == 1) {
+        x[nt + iy] = opts.initial_forward_velocity;
+    }
+    let mut series = TimeSeries { mass_ids: ids.clone(), ..Default::default() };
+    let record = |series: &mut TimeSeries, t: f64, theta: &[f64], x: &[f64], pos: &[f64; 3]| {
+        let mut vel = [0.0; 3];
+        for (c, &a) in axes.iter().enumerate() {
+            vel[a] = x[nt + c];
+        }
+        series.t.push(t);
+        series.forward_velocity.push(vel[1]);
+        series.velocity.push(vel);
+        series.position.push(*pos);
+        series.orientation.push(if rotation {
+            [theta[n_masses], theta[n_masses + 1], theta[n_masses + 2]]
+        } else {
+            [0.0; 3]
+        });
+        series.mass_z.push(ids.iter().map(|&i| theta[i]).collect());
+    };
+    record(&mut series, 0.0, &theta, &x, &pos);
+
+    let stored_initial = dyn_.stored_energy(&theta, &x);
+    let (mut work, mut diss) = (0.0, 0.0);
+    let mut sum_v = 0.0;
+    let mut delta = vec![0.0; nx];
+    let (mut iters_total, mut iters_max) = (0usize, 0usize);
+    let mut theta_m = vec![0.0; nt];
+    let mut x_m = vec![0.0; nx];
+    let midpoint = |delta: &[f64], theta: &[f64], x: &[f64], theta_m: &mut [f64], x_m: &mut [f64]| {
+        for i in 0..nt {
+            theta_m[i] = theta[i] + 0.5 * h * x[i] + 0.25 * h * delta[i];
+        }
+        for i in 0..nx {
+            x_m[i] = x[i] + 0.5 * delta[i];
+        }
+    };
+    for step in 0..total {
+        let t_m = (step as f64 + 0.5) * h;
+        let bu = dyn_.input_force(&drive.input(t_m));
+        // the previous increment is the predictor (smooth solutions)
+        midpoint(&delta, &theta, &x, &mut theta_m, &mut x_m);
+        dyn_.prepare(&theta_m, &x_m, h)?;
+        let mut converged = false;
+        let mut it = 0;
+        while it < opts.max_newton {
+            it += 1;
+            let mut r = dyn_.residual(&theta_m, &x_m, &delta, &bu, h);
+            dyn_.solve(&mut r);
+            for (d, c) in delta.iter_mut().zip(&r) {
+                *d -= c;
+            }
+            midpoint(&delta, &theta, &x, &mut theta_m, &mut x_m);
+            let scale = x.iter().zip(&delta).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
+            let corr = max_abs(&r);
+            if !corr.is_finite() {
+                break;
+            }
+            if corr <= opts.newton_tol * scale || corr == 0.0 {
+                converged = true;
+                break;
+            }
+        }
+        iters_total += it;
+        iters_max = iters_max.max(it);
+        if !converged {
+            return Err(SimError::NoConvergence { t: t_m, iterations: it });
+        }
+        work += h * x_m[..nt].iter().zip(&bu).map(|(a, b)| a * b).sum::<f64>();
+        diss += h * dyn_.dissipation(&theta_m, &x_m);
+        for (c, &a) in axes.iter().enumerate() {
+            pos[a] += h * x_m[nt + c];
+        }
+        for i in 0..nt {
+            theta[i] += h * x_m[i];
+        }
+        for (xi, d) in x.iter_mut().zip(&delta) {
+            *xi += d;
+        }
+        if step >= avg_from {
+            if let Some(iy) = axes.iter().position(|&a| a == 1) {
+                sum_v += h * x_m[nt + iy];
+            }
+        }
+        if (step + 1) % opts.record_every == 0 || step + 1 == total {
+            record(&mut series, (step + 1) as f64 * h, &theta, &x, &pos);
+        }
+    }
+    let stored_final = dyn_.stored_energy(&theta, &x);
+    let residual = work - diss - (stored_final - stored_initial);
+    let denom = work.abs().max(diss.abs());
+    let energy = EnergyBalance {
+        actuator_work: work,
+        dissipated: diss,
+        stored_initial,
+        stored_final,
+        residual,
+        relative_residual: if denom > 0.0 { residual.abs() / denom } else { 0.0 },
+    };
+    let avg_time = (total - avg_from) as f64 * h;
+    Ok(SimResult {
+        model: kind,
+        omega: drive.omega,
+        amplitude_scale: drive.amplitude_scale,
+        periods: opts.periods,
+        step: h,
+        mean_velocity: sum_v / avg_time,
+        average_periods: opts.average_periods,
+        target_velocity: opts.target_velocity.or(target),
+        energy,
+        newton_iterations: iters_total,
+        max_newton_per_step: iters_max,
+        series,
+    })
+}
+
+/// Simulates the reduced model (10): `J0 theta'' + D theta' + (K + v_y Lambda) theta = B u`,
+/// `m_t v_y' + (a_y + theta^T Q_y theta) v_y + theta^T Lambda^T theta' = 0`, with `v_y` a state.
+pub fn simulate_reduced(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+    validate(drive, opts, model.n_inputs(), model.n_masses())?;
+    let h = drive.period() / opts.steps_per_period as f64;
+    let mut d = reduced::Reduced::new(model, h)?;
+    run(ModelKind::Reduced, &mut d, &model.parts.geometry, drive, opts, Some(model.parts.v_y))
+}
+
+/// Simulates the bilinear model (7) with every free translation velocity a state:
+/// `J0 theta'' + K theta + D theta' + L(theta) v = B u`, `m_t v' + L(theta)^T theta' + Q(theta) v = 0`.
+pub fn simulate_bilinear(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+    validate(drive, opts, model.n_inputs(), model.n_masses())?;
+    let h = drive.period() / opts.steps_per_period as f64;
+    let mut d = bilinear::Bilinear::new(model, h)?;
+    run(ModelKind::Bilinear, &mut d, &model.parts.geometry, drive, opts, Some(model.parts.v_y))
+}
+
+/// Simulates the full nonlinear equations (6) of the model with this geometry:
+/// `M(theta) q'' + h(theta, q') + K theta + R(theta) q' = B u` (Lagrange's equations,
+/// [`crate::nonlinear::NonlinearModel::velocity_force`] for `h`). O(n) per Newton iteration
+/// apart from the sparse solves with the constant factored part.
+pub fn simulate_nonlinear(geometry: &Geometry, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+    let nl = crate::nonlinear::NonlinearModel::new(geometry);
+    validate(drive, opts, nl.n_inputs(), geometry.n_masses())?;
+    let h = drive.period() / opts.steps_per_period as f64;
+    let mut d = full::Full::new(nl, h)?;
+    run(ModelKind::Nonlinear, &mut d, geometry, drive, opts, None)
+}
+
+/// Simulates `kind` for a bilinear model (the nonlinear model is rebuilt from its geometry;
+/// its target velocity is the bilinear model's `v_y` unless the options give one).
+pub fn simulate(kind: ModelKind, model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+    match kind {
+        ModelKind::Reduced => simulate_reduced(model, drive, opts),
+        ModelKind::Bilinear => simulate_bilinear(model, drive, opts),
+        ModelKind::Nonlinear => {
+            let mut r = simulate_nonlinear(&model.parts.geometry, drive, opts)?;
+            r.target_velocity = opts.target_velocity.or(Some(model.parts.v_y));
+            Ok(r)
+        }
+    }
+}

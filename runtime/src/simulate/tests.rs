@@ -1,0 +1,235 @@
+//! Checks of the three integrators on small hand-built lattices.
+
+use super::*;
+use crate::model::BilinearParts;
+use crate::nonlinear::testing::{lattice_geometry, LatticeSpec};
+use crate::nonlinear::NonlinearModel;
+use crate::sparse::{ComMatrix, ComRows, Csc};
+
+/// TEST ONLY: a bilinear model (7) from central finite differences of the nonlinear
+/// oracle at theta = 0 (plain dense cores, no zeta structure). Stands in for the
+/// compiler's symbolic derivation in these unit tests.
+fn fd_bilinear(geometry: &Geometry, v_y: f64) -> BilinearModel {
+    let nl = NonlinearModel::new(geometry);
+    let nt = nl.n_theta();
+    let nr = nl.n_r();
+    let nq = nl.n_q();
+    let zero = vec![0.0; nt];
+    let block = |full: &[f64]| -> Vec<f64> {
+        let mut out = vec![0.0; nt * nt];
+        for a in 0..nt {
+            out[a * nt..(a + 1) * nt].copy_from_slice(&full[a * nq..a * nq + nt]);
+        }
+        out
+    };
+    let j0 = ComMatrix::from_dense(nt, &block(&nl.inertia(&zero)));
+    let d = ComMatrix::from_dense(nt, &block(&nl.damping(&zero)));
+    let k = ComMatrix::from_dense(nt, &nl.stiffness());
+    let b = Csc::from_dense(nt, nl.n_inputs(), &nl.input_matrix());
+    let mut l0 = nl.damping_theta_r(&zero);
+    l0.extend(vec![0.0; nr]);
+    let l0 = ComRows { core: Csc::from_dense(nt + 1, nr, &l0) };
+    let eps = 1e-6;
+    let shifted = |a: usize, s: f64| {
+        let mut t = zero.clone();
+        t[a] += s;
+        t
+    };
+    let mut l1 = vec![vec![0.0; nt * nt]; nr];
+    for bcol in 0..nt {
+        let p = nl.damping_theta_r(&shifted(bcol, eps));
+        let m = nl.damping_theta_r(&shifted(bcol, -eps));
+        for c in 0..nr {
+            for a in 0..nt {
+                l1[c][a * nt + bcol] = (p[a * nr + c] - m[a * nr + c]) / (2.0 * eps);
+            }
+        }
+    }
+    let r0 = nl.damping_rr(&zero);
+    let mut r_grad = vec![vec![0.0; nt]; nr * nr];
+    for a in 0..nt {
+        let p = nl.damping_rr(&shifted(a, eps));
+        let m = nl.damping_rr(&shifted(a, -eps));
+        for e in 0..nr * nr {
+            r_grad[e][a] = (p[e] - m[e]) / (2.0 * eps);
+        }
+    }
+    let he = 1e-4;
+    let mut r_hess = vec![vec![0.0; nt * nt]; nr * nr];
+    for a in 0..nt {
+        for bb in a..nt {
+            let at = |sa: f64, sb: f64| {
+                let mut t = zero.clone();
+                t[a] += sa;
+                t[bb] += sb;
+                nl.damping_rr(&t)
+            };
+            let (pp, pm, mp, mm) = (at(he, he), at(he, -he), at(-he, he), at(-he, -he));
+            for e in 0..nr * nr {
+                let v = (pp[e] - pm[e] - mp[e] + mm[e]) / (4.0 * he * he);
+                r_hess[e][a * nt + bb] = v;
+                r_hess[e][bb * nt + a] = v;
+            }
+        }
+    }
+    let mut mu = nl.mu().to_vec();
+    mu.resize(nt, 0.0);
+    let parts = BilinearParts {
+        name: "fd-test".into(),
+        geometry: geometry.clone(),
+        mu,
+        m_t: nl.total_mass(),
+        v_y,
+        j0,
+        k,
+        d,
+        b,
+        l0,
+        l1: l1.iter().map(|m| ComMatrix::from_dense(nt, m)).collect(),
+        r0,
+        r_grad,
+        r_hess: r_hess.iter().map(|m| ComMatrix::from_dense(nt, m)).collect(),
+    };
+    BilinearModel::new(parts).expect("y is free")
+}
+
+/// A travelling-wave input: every spanwise joint of row k gets phase -pi k / n_chord
+/// (mirrored wings flap in phase), amplitude `amp`.
+fn wave_input(g: &Geometry, amp: f64) -> Vec<Complex64> {
+    g.actuated_joints()
+        .iter()
+        .map(|&j| {
+            let row = g.masses[g.joints[j].mass].row as f64;
+            Complex64::from_polar(amp, -std::f64::consts::PI * row / 4.0)
+        })
+        .collect()
+}
+
+fn small_spec() -> LatticeSpec {
+    let mut s = LatticeSpec::small(3, 4, true);
+    s.k = 0.02;
+    s
+}
+
+fn opts(periods: usize) -> SimOptions {
+    SimOptions { periods, steps_per_period: 100, average_periods: 1, ..Default::default() }
+}
+
+#[test]
+fn zero_input_stays_at_rest() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, vec![Complex64::new(0.0, 0.0); bm.n_inputs()], 1.0);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+        let r = simulate(kind, &bm, &drive, &opts(2)).expect("simulates");
+        assert!(r.series.mass_z.iter().flatten().all(|z| *z == 0.0), "{kind}: shape moved");
+        assert!(r.series.velocity.iter().flatten().all(|v| *v == 0.0), "{kind}: body moved");
+        assert!(r.series.orientation.iter().flatten().all(|v| *v == 0.0), "{kind}: body turned");
+        assert_eq!(r.energy.actuator_work, 0.0);
+    }
+}
+
+#[test]
+fn energy_balance_closes() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 2e-3), 1.0);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear] {
+        let r = simulate(kind, &bm, &drive, &opts(3)).expect("simulates");
+        assert!(r.energy.actuator_work > 0.0);
+        // midpoint rule with a quadratic stored energy: exact up to the Newton tolerance
+        assert!(r.energy.relative_residual < 1e-9, "{kind}: {:?}", r.energy);
+    }
+    // the nonlinear stored energy is not quadratic: second-order accurate, so the residual
+    // must be small and fall about fourfold when the step is halved
+    let mut res = Vec::new();
+    for spp in [100, 200] {
+        let o = SimOptions { steps_per_period: spp, ..opts(3) };
+        let r = simulate(ModelKind::Nonlinear, &bm, &drive, &o).expect("simulates");
+        assert!(r.energy.actuator_work > 0.0);
+        res.push(r.energy.relative_residual);
+    }
+    assert!(res[0] < 1e-3, "{res:?}");
+    assert!(res[1] < res[0] / 3.0, "energy residual not second order: {res:?}");
+}
+
+#[test]
+fn reduced_equals_bilinear_for_symmetric_y_only_model() {
+    // with rotation fixed and only y free, a symmetric model has L(0) e_y = 0 and g = 0,
+    // so (7) and (10) are the same equations
+    let mut spec = small_spec();
+    spec.rotation_free = false;
+    spec.free_axes = [false, true, false];
+    let g = lattice_geometry(&spec);
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 2e-3), 1.0);
+    let a = simulate(ModelKind::Reduced, &bm, &drive, &opts(3)).expect("reduced");
+    let b = simulate(ModelKind::Bilinear, &bm, &drive, &opts(3)).expect("bilinear");
+    let vmax = b.series.forward_velocity.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(vmax > 0.0);
+    for (x, y) in a.series.forward_velocity.iter().zip(&b.series.forward_velocity) {
+        assert!((x - y).abs() <= 1e-7 * vmax, "{x} vs {y}");
+    }
+    assert!((a.mean_velocity - b.mean_velocity).abs() <= 1e-7 * vmax);
+}
+
+#[test]
+fn nonlinear_approaches_bilinear_at_small_amplitude() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let mut rel = Vec::new();
+    for s in [0.5, 0.25] {
+        let drive = Drive::new(20.0, wave_input(&g, 4e-3), s);
+        let b = simulate(ModelKind::Bilinear, &bm, &drive, &opts(3)).expect("bilinear");
+        let n = simulate(ModelKind::Nonlinear, &bm, &drive, &opts(3)).expect("nonlinear");
+        assert!(b.mean_velocity.abs() > 0.0);
+        rel.push((n.mean_velocity - b.mean_velocity).abs() / b.mean_velocity.abs());
+    }
+    // relative difference falls at least linearly with the amplitude
+    assert!(rel[1] <= 0.55 * rel[0], "relative differences {rel:?}");
+}
+
+#[test]
+fn rotation_fixed_matches_rotation_free_with_locked_body() {
+    // a body with enormous inertia does not turn: the rotation-free model, restricted
+    // to that motion, is the rotation-fixed one
+    let mut spec = small_spec();
+    spec.jitter = 0.1;
+    let mut free = lattice_geometry(&spec);
+    for j in &mut free.body.inertia {
+        *j *= 1e10;
+    }
+    spec.rotation_free = false;
+    let fixed = lattice_geometry(&spec);
+    let drive = Drive::new(20.0, wave_input(&fixed, 3e-3), 1.0);
+    let a = simulate_nonlinear(&free, &drive, &opts(2)).expect("free");
+    let b = simulate_nonlinear(&fixed, &drive, &opts(2)).expect("fixed");
+    let ang = a.series.orientation.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(ang < 1e-9, "locked body turned by {ang}");
+    let zmax = b.series.mass_z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(zmax > 1e-5);
+    for (ra, rb) in a.series.mass_z.iter().zip(&b.series.mass_z) {
+        for (x, y) in ra.iter().zip(rb) {
+            assert!((x - y).abs() <= 1e-6 * zmax, "{x} vs {y}");
+        }
+    }
+    let vmax = b.series.velocity.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (va, vb) in a.series.velocity.iter().zip(&b.series.velocity) {
+        for c in 0..3 {
+            assert!((va[c] - vb[c]).abs() <= 1e-6 * vmax);
+        }
+    }
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let short = Drive::new(20.0, vec![Complex64::new(1.0, 0.0); 2], 1.0);
+    assert!(matches!(simulate(ModelKind::Bilinear, &bm, &short, &opts(2)), Err(SimError::Invalid(_))));
+    let neg = Drive::new(-1.0, wave_input(&g, 1e-3), 1.0);
+    assert!(matches!(simulate(ModelKind::Nonlinear, &bm, &neg, &opts(2)), Err(SimError::Invalid(_))));
+    let ok = Drive::new(20.0, wave_input(&g, 1e-3), 1.0);
+    let bad = SimOptions { average_periods: 5, ..opts(2) };
+    assert!(matches!(simulate(ModelKind::Reduced, &bm, &ok, &bad), Err(SimError::Invalid(_))));
+}
