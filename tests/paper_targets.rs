@@ -38,6 +38,36 @@ fn explore() {
         let full = optimal_gait(&sys, w, &Cost::effort(), BranchChoice::Full, Method::Dense).expect("gait");
         println!("   full dense gamma {:?} sym {:?}", full.gamma, full.theta.symmetric_fraction);
     }
+    {
+        let sp = sys.sparse.as_ref().unwrap();
+        let t = Instant::now();
+        let f = sp.factor(4.0).unwrap();
+        println!("sparse factor {:?}", t.elapsed());
+        let mut x = vec![num_complex::Complex64::new(1.0, 0.0); sys.n_theta];
+        let t = Instant::now();
+        for _ in 0..100 { f.solve(&mut x); }
+        println!("solve {:?}", t.elapsed() / 100);
+        let mut y = x.clone();
+        let t = Instant::now();
+        for _ in 0..100 { f.apply_h(&x, &mut y); }
+        println!("apply_h {:?}", t.elapsed() / 100);
+        println!("lambda core nnz {} q core nnz {} j0 {} d {} k {}", m.lambda.core.nnz(), m.q_y.core.nnz(), m.parts.j0.core.nnz(), m.parts.d.core.nnz(), m.parts.k.core.nnz());
+    }
+    for w in [0.3, 4.0, 8.0, 40.0] {
+        let t = Instant::now();
+        let mut fac = Factored::new(&sys, w).unwrap();
+        let t1 = t.elapsed();
+        let z = vec![num_complex::Complex64::new(1.0, 0.0); sys.n_inputs];
+        let mut out = z.clone();
+        let t = Instant::now();
+        for _ in 0..10 { fac.apply_y(&sys, &z, &mut out); }
+        let t2 = t.elapsed() / 10;
+        let t = Instant::now();
+        let p = wing_runtime::gait::theorem1::solve_factored(&sys, &mut fac, &Cost::effort(), Branch::Symmetric, Method::Lanczos).unwrap();
+        let t3 = t.elapsed();
+        println!("w {w}: factor {t1:?} apply_y {t2:?} lanczos sym {t3:?} lanczos? {} res {}", p.lanczos, p.eigen_residual);
+    }
+    if std::env::var("H3_SEARCH").is_err() { return; }
     let t = Instant::now();
     let mut opts = SearchOptions::new(&sys, 0.2, 50.0);
     let r = optimal_search(&sys, &opts, None).expect("search");

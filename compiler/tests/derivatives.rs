@@ -58,8 +58,10 @@ fn check_all(spec: &Spec) {
     assert_close("K", &bil.dense(&p.k), &nl.stiffness(), 1e-12, 0.0);
     assert_close("B", &p.b.to_dense(), &nl.input_matrix(), 1e-12, 0.0);
     // L(0) and R_rr(0)
-    assert_close("L0", &p.l0.to_dense(&p.mu), &nl.damping_theta_r(&zero), 1e-10, 0.0);
-    assert_close("R_rr(0)", &p.r0, &nl.damping_rr(&zero), 1e-10, 0.0);
+    // entries that vanish by symmetry are compared against the scale of D
+    let d_floor = max_abs(&bil.dense(&p.d));
+    assert_close("L0", &p.l0.to_dense(&p.mu), &nl.damping_theta_r(&zero), 1e-10, d_floor);
+    assert_close("R_rr(0)", &p.r0, &nl.damping_rr(&zero), 1e-10, d_floor);
     // L1 (Lambda for the y axis) and the gradient of R_rr: central differences
     let mut l1_fd = vec![vec![0.0; nt * nt]; nr];
     let mut grad_fd = vec![vec![0.0; nt]; nr * nr];
@@ -184,3 +186,48 @@ fn rotation_free_some_axes_fixed_matches_oracle() {
     check_all(&s);
 }
 
+
+mod random_models {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn spec_strategy() -> impl Strategy<Value = Spec> {
+        (
+            (2usize..5, 2usize..5, 0usize..3),
+            (any::<bool>(), any::<bool>(), any::<[bool; 3]>()),
+            (0.05f64..1.0, 0.01f64..0.5, 0.5f64..2.0, 0.0f64..0.2),
+            (0.0f64..0.5, 0.0f64..0.5, 0.0f64..0.5),
+        )
+            .prop_filter("the forward axis must be free", |(_, (_, _, axes), _, _)| axes[1])
+            .prop_map(|((ns, nc, shape), (two, rot, axes), (c_n, c_t, mass_scale, k), drag)| {
+                let d = 0.01;
+                let (span, chord) = (ns as f64 * d, nc as f64 * d);
+                let mut s = Spec::rectangle(ns, nc);
+                s.planform = match shape {
+                    0 => s.planform,
+                    // a triangle with its apex at the tip
+                    1 => vec![[0.0, -chord / 2.0], [0.0, chord / 2.0], [span + 0.3 * d, 0.1 * d]],
+                    // a tapered, swept trapezoid (tapering inward keeps every row connected to the root)
+                    _ => vec![[0.0, -chord / 2.0], [span, -chord / 2.0 + 0.6 * d], [span, 0.2 * d], [0.0, chord / 2.0]],
+                };
+                s.two_wings = two;
+                s.rotation_free = rot;
+                s.free_axes = axes;
+                s.c_n = c_n;
+                s.c_t = c_t;
+                s.mass *= mass_scale;
+                s.k_span = k;
+                s.k_chord = 0.5 * k;
+                s.body_drag = [drag.0, drag.1, drag.2];
+                s
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+        #[test]
+        fn random_models_match_oracle(spec in spec_strategy()) {
+            check_all(&spec);
+        }
+    }
+}

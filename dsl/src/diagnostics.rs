@@ -73,10 +73,7 @@ impl Diagnostics {
     pub fn render(&self, color: bool) -> String {
         use codespan_reporting::diagnostic::{Diagnostic as CsDiag, Label};
         use codespan_reporting::files::SimpleFile;
-        use codespan_reporting::term::{
-            self,
-            termcolor::Ansi,
-        };
+        use codespan_reporting::term::{self, termcolor::Ansi};
         let file = SimpleFile::new(self.file_name.as_str(), self.source.as_str());
         let config = term::Config::default();
         let mut out: Vec<u8> = Vec::new();

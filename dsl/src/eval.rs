@@ -58,6 +58,9 @@ pub struct Reported;
 
 type R<T> = Result<T, Reported>;
 
+/// A constructor of a binary [`ParamExpr`] node.
+type MakeNode = fn(Box<ParamExpr>, Box<ParamExpr>) -> ParamExpr;
+
 /// The dimension a field expects, with its unit as shown in messages.
 #[derive(Clone, Copy, Debug)]
 pub struct FieldUnit {
@@ -123,10 +126,9 @@ impl<'a, 'd> Evaluator<'a, 'd> {
             if p.tunable {
                 if let Some(t) = ev.first_tunable(&v) {
                     let msg = format!("the default of tunable `{}` depends on tunable `{t}`", p.name.name);
-                    ev.diags.push(
-                        Diagnostic::new(msg, p.value.span, "not a constant")
-                            .with_note("help: a tunable's default must be a constant; tunables are independent at run time"),
-                    );
+                    ev.diags.push(Diagnostic::new(msg, p.value.span, "not a constant").with_note(
+                        "help: a tunable's default must be a constant; tunables are independent at run time",
+                    ));
                     continue;
                 }
                 let t = ev.tunable_of[i].unwrap_or(0);
@@ -197,13 +199,12 @@ impl<'a, 'd> Evaluator<'a, 'd> {
         }
         let t = find(v.expr.as_ref()?)?;
         // Tunables are numbered by declaration order among the tunable parameters.
-        let names: Vec<&str> =
-            self.res.params.iter().filter(|p| p.tunable).map(|p| p.name.name.as_str()).collect();
+        let names: Vec<&str> = self.res.params.iter().filter(|p| p.tunable).map(|p| p.name.name.as_str()).collect();
         Some(names.get(t).copied().unwrap_or("?").to_string())
     }
 
     /// Combines two values into an expression over tunables, bounded in size.
-    fn combine(&mut self, a: &Val, b: &Val, value: f64, dim: Dim, span: Span, f: fn(Box<ParamExpr>, Box<ParamExpr>) -> ParamExpr) -> R<Val> {
+    fn combine(&mut self, a: &Val, b: &Val, value: f64, dim: Dim, span: Span, f: MakeNode) -> R<Val> {
         if a.expr.is_none() && b.expr.is_none() {
             return Ok(Val::num(value, dim));
         }
@@ -248,7 +249,9 @@ impl<'a, 'd> Evaluator<'a, 'd> {
                 let v = self.expr(a)?;
                 Ok(match v.expr {
                     None => Val::num(-v.value, v.dim),
-                    Some(x) => Val { value: -v.value, dim: v.dim, expr: Some(ParamExpr::Neg(Box::new(x))), size: v.size + 1 },
+                    Some(x) => {
+                        Val { value: -v.value, dim: v.dim, expr: Some(ParamExpr::Neg(Box::new(x))), size: v.size + 1 }
+                    }
                 })
             }
             ExprKind::Bin(op, a, b) => {
@@ -258,10 +261,12 @@ impl<'a, 'd> Evaluator<'a, 'd> {
             }
             ExprKind::Call(name, arg) => {
                 let Some(func) = FUNCS.iter().copied().find(|f| f.name() == name.name) else {
-                    let mut d = Diagnostic::new(format!("unknown function `{}`", name.name), name.span, "not a function");
-                    d = d.with_note(hint(&name.name, FUNCS.iter().map(|f| f.name())).unwrap_or_else(|| {
-                        "help: the functions are sqrt, sin, cos, tan, exp, ln and abs".to_string()
-                    }));
+                    let mut d =
+                        Diagnostic::new(format!("unknown function `{}`", name.name), name.span, "not a function");
+                    d =
+                        d.with_note(hint(&name.name, FUNCS.iter().map(|f| f.name())).unwrap_or_else(|| {
+                            "help: the functions are sqrt, sin, cos, tan, exp, ln and abs".to_string()
+                        }));
                     let _ = self.expr(arg);
                     return Err(self.err(d));
                 };
@@ -321,7 +326,7 @@ impl<'a, 'd> Evaluator<'a, 'd> {
                         notes: vec!["help: both sides of `+` and `-` must have the same dimension".into()],
                     }));
                 }
-                let (value, f): (f64, fn(Box<ParamExpr>, Box<ParamExpr>) -> ParamExpr) = if op == BinOp::Add {
+                let (value, f): (f64, MakeNode) = if op == BinOp::Add {
                     (l.value + r.value, ParamExpr::Add)
                 } else {
                     (l.value - r.value, ParamExpr::Sub)
@@ -354,7 +359,9 @@ impl<'a, 'd> Evaluator<'a, 'd> {
                 if let Some(t) = self.first_tunable(r) {
                     return Err(self.err(
                         Diagnostic::new(format!("the exponent of `^` depends on tunable `{t}`"), rs, "not a constant")
-                            .with_note("help: exponents must be constants, so that the dimension of the result is known"),
+                            .with_note(
+                                "help: exponents must be constants, so that the dimension of the result is known",
+                            ),
                     ));
                 }
                 let dim = if l.dim.is_none() {
@@ -428,7 +435,11 @@ impl<'a, 'd> Evaluator<'a, 'd> {
     /// A scalar field value with the field's dimension (a dimensionless value is read in SI).
     fn scalar(&mut self, v: &Value, what: &str, unit: FieldUnit) -> R<Val> {
         let ValueKind::Expr(eu) = &v.kind else {
-            return Err(self.err(Diagnostic::new(format!("`{what}` needs a single value"), v.span, "not a single value")));
+            return Err(self.err(Diagnostic::new(
+                format!("`{what}` needs a single value"),
+                v.span,
+                "not a single value",
+            )));
         };
         let val = self.expr_unit(eu)?;
         if val.dim.is_none() || val.dim == unit.dim {
@@ -459,7 +470,11 @@ impl<'a, 'd> Evaluator<'a, 'd> {
     fn positive(&mut self, x: f64, v: &Value, what: &str, strict: bool) -> R<f64> {
         if (strict && x <= 0.0) || (!strict && x < 0.0) {
             let need = if strict { "positive" } else { "zero or positive" };
-            return Err(self.err(Diagnostic::new(format!("`{what}` must be {need}, found {x}"), v.span, format!("must be {need}"))));
+            return Err(self.err(Diagnostic::new(
+                format!("`{what}` must be {need}, found {x}"),
+                v.span,
+                format!("must be {need}"),
+            )));
         }
         Ok(x)
     }
@@ -513,11 +528,16 @@ impl<'a, 'd> Evaluator<'a, 'd> {
                 match labels.iter().position(|x| *x == l.name) {
                     Some(i) if out[i].is_none() => out[i] = Some(&e.value),
                     Some(_) => {
-                        self.diags.push(Diagnostic::new(format!("`{}` is given twice in `{what}`", l.name), l.span, "again here"));
+                        self.diags.push(Diagnostic::new(
+                            format!("`{}` is given twice in `{what}`", l.name),
+                            l.span,
+                            "again here",
+                        ));
                         bad = true;
                     }
                     None => {
-                        let mut d = Diagnostic::new(format!("unknown label `{}` in `{what}`", l.name), l.span, "unknown label");
+                        let mut d =
+                            Diagnostic::new(format!("unknown label `{}` in `{what}`", l.name), l.span, "unknown label");
                         if let Some(h) = hint(&l.name, labels.iter().copied()) {
                             d = d.with_note(h);
                         }
@@ -552,7 +572,11 @@ impl<'a> Fields<'a> {
         let mut map: HashMap<&'static str, &'a Field> = HashMap::new();
         for f in &block.fields {
             let Some(&key) = allowed.iter().find(|a| **a == f.name.name) else {
-                let mut d = Diagnostic::new(format!("unknown field `{}` in `{kind}`", f.name.name), f.name.span, "unknown field");
+                let mut d = Diagnostic::new(
+                    format!("unknown field `{}` in `{kind}`", f.name.name),
+                    f.name.span,
+                    "unknown field",
+                );
                 d = d.with_note(hint(&f.name.name, allowed.iter().copied()).unwrap_or_else(|| {
                     let list: Vec<String> = allowed.iter().map(|a| format!("`{a}`")).collect();
                     format!("help: the fields of `{kind}` are {}", list.join(", "))
@@ -563,7 +587,10 @@ impl<'a> Fields<'a> {
             if let Some(first) = map.get(key) {
                 diags.push(Diagnostic {
                     message: format!("field `{key}` is given twice"),
-                    labels: vec![(f.name.span, "given again here".into()), (first.name.span, "first given here".into())],
+                    labels: vec![
+                        (f.name.span, "given again here".into()),
+                        (first.name.span, "first given here".into()),
+                    ],
                     notes: vec![],
                 });
                 continue;
@@ -594,17 +621,30 @@ fn collect<T>(results: Vec<R<T>>) -> R<Vec<T>> {
 impl Evaluator<'_, '_> {
     /// Evaluates a `body` block.
     pub fn body(&mut self, block: &Block) -> R<Body> {
-        let f = Fields::new(block, "body", &["size", "density", "mass", "inertia", "drag", "rotation", "translation"], self.diags);
+        let f = Fields::new(
+            block,
+            "body",
+            &["size", "density", "mass", "inertia", "drag", "rotation", "translation"],
+            self.diags,
+        );
         let size = match f.require("size", self.diags) {
             Some(v) => self.tuple(v, "size", 3, "(x, y, z)").and_then(|els| {
-                let xs = collect(els.iter().map(|e| self.constant(e, "size", U_M).and_then(|x| self.positive(x, e, "size", true))).collect())?;
+                let xs = collect(
+                    els.iter()
+                        .map(|e| self.constant(e, "size", U_M).and_then(|x| self.positive(x, e, "size", true)))
+                        .collect(),
+                )?;
                 Ok([xs[0], xs[1], xs[2]])
             }),
             None => Err(Reported),
         };
         let volume = size.as_ref().map(|s| s[0] * s[1] * s[2]).unwrap_or(f64::NAN);
         let mass = match (f.get("density"), f.get("mass")) {
-            (Some(_), Some(m)) => Err(self.err(Diagnostic::new("give either `density` or `mass` of the body, not both", m.span, "second way to give the mass"))),
+            (Some(_), Some(m)) => Err(self.err(Diagnostic::new(
+                "give either `density` or `mass` of the body, not both",
+                m.span,
+                "second way to give the mass",
+            ))),
             (Some(d), None) => self.scalar(d, "density", U_DENSITY).and_then(|v| {
                 self.positive(v.value, d, "density", true)?;
                 if size.is_err() {
@@ -618,16 +658,26 @@ impl Evaluator<'_, '_> {
                 Ok(v)
             }),
             (None, None) => {
-                self.diags.push(Diagnostic::new("missing field `density` or `mass` in `body`", Span { start: block.span.start, end: block.span.start + 1 }, "in this block"));
+                self.diags.push(Diagnostic::new(
+                    "missing field `density` or `mass` in `body`",
+                    Span { start: block.span.start, end: block.span.start + 1 },
+                    "in this block",
+                ));
                 Err(Reported)
             }
         };
         let inertia = match f.get("inertia") {
             Some(v) => self.tuple(v, "inertia", 3, "(Jx, Jy, Jz)").and_then(|els| {
-                let js = collect(els.iter().map(|e| self.scalar(e, "inertia", U_INERTIA).and_then(|j| {
-                    self.positive(j.value, e, "inertia", true)?;
-                    Ok(j.quantity())
-                })).collect())?;
+                let js = collect(
+                    els.iter()
+                        .map(|e| {
+                            self.scalar(e, "inertia", U_INERTIA).and_then(|j| {
+                                self.positive(j.value, e, "inertia", true)?;
+                                Ok(j.quantity())
+                            })
+                        })
+                        .collect(),
+                )?;
                 Ok([js[0].clone(), js[1].clone(), js[2].clone()])
             }),
             // The uniform box of MODEL.md section 1.
@@ -635,10 +685,15 @@ impl Evaluator<'_, '_> {
                 (Ok(m), Ok(s)) => {
                     let [w, l, h] = *s;
                     let k = [(l * l + h * h) / 12.0, (w * w + h * h) / 12.0, (w * w + l * l) / 12.0];
-                    let js = collect(k.iter().map(|&k| {
-                        let kv = Val::num(k, Dim::new(0, 2, 0));
-                        self.combine(m, &kv, m.value * k, U_INERTIA.dim, block.span, ParamExpr::Mul).map(|v| v.quantity())
-                    }).collect())?;
+                    let js = collect(
+                        k.iter()
+                            .map(|&k| {
+                                let kv = Val::num(k, Dim::new(0, 2, 0));
+                                self.combine(m, &kv, m.value * k, U_INERTIA.dim, block.span, ParamExpr::Mul)
+                                    .map(|v| v.quantity())
+                            })
+                            .collect(),
+                    )?;
                     Ok([js[0].clone(), js[1].clone(), js[2].clone()])
                 }
                 _ => Err(Reported),
@@ -646,10 +701,16 @@ impl Evaluator<'_, '_> {
         };
         let drag = match f.get("drag") {
             Some(v) => self.tuple(v, "drag", 3, "(x, y, z)").and_then(|els| {
-                let ds = collect(els.iter().map(|e| self.scalar(e, "drag", U_DRAG).and_then(|d| {
-                    self.positive(d.value, e, "drag", false)?;
-                    Ok(d.quantity())
-                })).collect())?;
+                let ds = collect(
+                    els.iter()
+                        .map(|e| {
+                            self.scalar(e, "drag", U_DRAG).and_then(|d| {
+                                self.positive(d.value, e, "drag", false)?;
+                                Ok(d.quantity())
+                            })
+                        })
+                        .collect(),
+                )?;
                 Ok([ds[0].clone(), ds[1].clone(), ds[2].clone()])
             }),
             None => Ok([Quantity::constant(0.0), Quantity::constant(0.0), Quantity::constant(0.0)]),
@@ -662,7 +723,14 @@ impl Evaluator<'_, '_> {
             Some(v) => self.axes(v),
             None => Ok([true; 3]),
         };
-        Ok(Body { size: size?, mass: mass?.quantity(), inertia: inertia?, drag: drag?, rotation_free: rotation_free?, free_axes: free_axes? })
+        Ok(Body {
+            size: size?,
+            mass: mass?.quantity(),
+            inertia: inertia?,
+            drag: drag?,
+            rotation_free: rotation_free?,
+            free_axes: free_axes?,
+        })
     }
 
     fn axes(&mut self, v: &Value) -> R<[bool; 3]> {
@@ -721,17 +789,26 @@ impl Evaluator<'_, '_> {
                 "the point mass is given here",
             ))),
             (None, Some(rho), Some(t)) => {
-                let rho_v = self.scalar(rho, "density", U_DENSITY).and_then(|v| self.positive(v.value, rho, "density", true).map(|_| v));
-                let t_v = self.scalar(t, "thickness", U_M).and_then(|v| self.positive(v.value, t, "thickness", true).map(|_| v));
+                let rho_v = self
+                    .scalar(rho, "density", U_DENSITY)
+                    .and_then(|v| self.positive(v.value, rho, "density", true).map(|_| v));
+                let t_v = self
+                    .scalar(t, "thickness", U_M)
+                    .and_then(|v| self.positive(v.value, t, "thickness", true).map(|_| v));
                 let (rho_v, t_v, d) = (rho_v?, t_v?, spacing.as_ref().map_err(|_| Reported)?);
                 // m_i = rho * d^2 * t_w (MODEL.md section 1).
                 let area = Val::num(d * d, Dim::new(0, 2, 0));
-                let ra = self.combine(&rho_v, &area, rho_v.value * d * d, Dim::new(1, -1, 0), rho.span, ParamExpr::Mul)?;
+                let ra =
+                    self.combine(&rho_v, &area, rho_v.value * d * d, Dim::new(1, -1, 0), rho.span, ParamExpr::Mul)?;
                 self.combine(&ra, &t_v, ra.value * t_v.value, U_KG.dim, t.span, ParamExpr::Mul).map(|v| v.quantity())
             }
             (None, Some(_), None) | (None, None, Some(_)) => {
                 let at = f.get("density").or(f.get("thickness")).map_or(block.span, |v| v.span);
-                Err(self.err(Diagnostic::new("`density` and `thickness` go together: the point mass is density * spacing^2 * thickness", at, "the other one is missing")))
+                Err(self.err(Diagnostic::new(
+                    "`density` and `thickness` go together: the point mass is density * spacing^2 * thickness",
+                    at,
+                    "the other one is missing",
+                )))
             }
             (None, None, None) => {
                 self.diags.push(Diagnostic::new(
@@ -744,8 +821,12 @@ impl Evaluator<'_, '_> {
         };
         let stiffness = f.require("stiffness", self.diags).ok_or(Reported).and_then(|v| {
             let [a, b] = self.labelled(v, "stiffness", ["span", "chord"], true)?;
-            let ka = self.scalar(a, "stiffness", U_STIFF).and_then(|k| self.positive(k.value, a, "stiffness", false).map(|_| k));
-            let kb = self.scalar(b, "stiffness", U_STIFF).and_then(|k| self.positive(k.value, b, "stiffness", false).map(|_| k));
+            let ka = self
+                .scalar(a, "stiffness", U_STIFF)
+                .and_then(|k| self.positive(k.value, a, "stiffness", false).map(|_| k));
+            let kb = self
+                .scalar(b, "stiffness", U_STIFF)
+                .and_then(|k| self.positive(k.value, b, "stiffness", false).map(|_| k));
             Ok((ka?.quantity(), kb?.quantity()))
         });
         let drag = f.require("drag", self.diags).ok_or(Reported).and_then(|v| {
@@ -763,7 +844,8 @@ impl Evaluator<'_, '_> {
             None => Ok(Actuation::Spanwise),
         };
         let planform_span = f.get("planform").map_or(block.span, |v| v.span);
-        let (planform, (stiffness_span, stiffness_chord), (drag_normal, drag_tangential)) = (planform?, stiffness?, drag?);
+        let (planform, (stiffness_span, stiffness_chord), (drag_normal, drag_tangential)) =
+            (planform?, stiffness?, drag?);
         Ok(Wing {
             name: name.name.clone(),
             side: side?,
@@ -790,7 +872,11 @@ impl Evaluator<'_, '_> {
             )));
         };
         if let Some(l) = args.iter().find_map(|a| a.label.as_ref()) {
-            return Err(self.err(Diagnostic::new(format!("unexpected label `{}` in `{}`", l.name, kind.name), l.span, "no labels here")));
+            return Err(self.err(Diagnostic::new(
+                format!("unexpected label `{}` in `{}`", l.name, kind.name),
+                l.span,
+                "no labels here",
+            )));
         }
         let pts: Vec<[f64; 2]> = if kind.name == "rectangle" {
             if args.len() != 2 {
@@ -800,8 +886,12 @@ impl Evaluator<'_, '_> {
                     "expected rectangle(span, chord)",
                 )));
             }
-            let span = self.constant(&args[0].value, "planform", U_M).and_then(|x| self.positive(x, &args[0].value, "span", true));
-            let chord = self.constant(&args[1].value, "planform", U_M).and_then(|x| self.positive(x, &args[1].value, "chord", true));
+            let span = self
+                .constant(&args[0].value, "planform", U_M)
+                .and_then(|x| self.positive(x, &args[0].value, "span", true));
+            let chord = self
+                .constant(&args[1].value, "planform", U_M)
+                .and_then(|x| self.positive(x, &args[1].value, "chord", true));
             let (s, c) = (span?, chord?);
             vec![[0.0, -c / 2.0], [s, -c / 2.0], [s, c / 2.0], [0.0, c / 2.0]]
         } else {
@@ -825,8 +915,12 @@ impl Evaluator<'_, '_> {
                     (Ok(sp), Ok(y)) => {
                         if sp < 0.0 {
                             self.diags.push(
-                                Diagnostic::new(format!("planform vertex has negative span {sp}"), a.value.span, "span must be >= 0")
-                                    .with_note("help: span is measured outward from the root line, so sp >= 0"),
+                                Diagnostic::new(
+                                    format!("planform vertex has negative span {sp}"),
+                                    a.value.span,
+                                    "span must be >= 0",
+                                )
+                                .with_note("help: span is measured outward from the root line, so sp >= 0"),
                             );
                             failed = true;
                         }
@@ -854,13 +948,20 @@ impl Evaluator<'_, '_> {
             )));
         }
         let scale = pts.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
-        let area = 0.5 * (0..n).map(|i| {
-            let (a, b) = (pts[i], pts[(i + 1) % n]);
-            a[0] * b[1] - b[0] * a[1]
-        }).sum::<f64>();
+        let area = 0.5
+            * (0..n)
+                .map(|i| {
+                    let (a, b) = (pts[i], pts[(i + 1) % n]);
+                    a[0] * b[1] - b[0] * a[1]
+                })
+                .sum::<f64>();
         // All vertices on one line: an empty planform (checked before crossings, which it would also show).
         let far = pts.iter().copied().fold(pts[0], |f, p| {
-            if (p[0] - pts[0][0]).hypot(p[1] - pts[0][1]) > (f[0] - pts[0][0]).hypot(f[1] - pts[0][1]) { p } else { f }
+            if (p[0] - pts[0][0]).hypot(p[1] - pts[0][1]) > (f[0] - pts[0][0]).hypot(f[1] - pts[0][1]) {
+                p
+            } else {
+                f
+            }
         });
         let collinear = pts.iter().all(|p| {
             ((far[0] - pts[0][0]) * (p[1] - pts[0][1]) - (far[1] - pts[0][1]) * (p[0] - pts[0][0])).abs()
@@ -904,7 +1005,10 @@ impl Evaluator<'_, '_> {
         }
         if d.is_finite() && area.abs() / (d * d) > MAX_MASSES_PER_WING {
             return Err(self.err(Diagnostic::new(
-                format!("about {:.0} masses in this wing (the limit is {MAX_MASSES_PER_WING:.0})", area.abs() / (d * d)),
+                format!(
+                    "about {:.0} masses in this wing (the limit is {MAX_MASSES_PER_WING:.0})",
+                    area.abs() / (d * d)
+                ),
                 span,
                 "planform area / spacing^2 is too large",
             )));
@@ -916,12 +1020,12 @@ impl Evaluator<'_, '_> {
     pub fn gait(&mut self, block: &Block) -> R<GaitSpec> {
         let f = Fields::new(block, "gait", &["velocity", "cost", "omega", "search"], self.diags);
         let velocity = f.get("velocity").map(|v| {
-            self.scalar(v, "velocity", U_VEL).and_then(|x| self.positive(x.value, v, "velocity", true).map(|_| x.quantity()))
+            self.scalar(v, "velocity", U_VEL)
+                .and_then(|x| self.positive(x.value, v, "velocity", true).map(|_| x.quantity()))
         });
         let cost = f.get("cost").map(|v| self.cost(v));
-        let omega = f.get("omega").map(|v| {
-            self.constant(v, "omega", U_FREQ).and_then(|w| self.positive(w, v, "omega", true))
-        });
+        let omega =
+            f.get("omega").map(|v| self.constant(v, "omega", U_FREQ).and_then(|w| self.positive(w, v, "omega", true)));
         let search = f.get("search").map(|v| {
             let ValueKind::Range(lo, hi) = &v.kind else {
                 return Err(self.err(Diagnostic::new("`search` needs a range `LO .. HI`", v.span, "not a range")));
@@ -951,7 +1055,11 @@ impl Evaluator<'_, '_> {
     fn cost(&mut self, v: &Value) -> R<CostSpec> {
         const WORDS: [&str; 3] = ["effort", "curvature", "power"];
         let ValueKind::Expr(ExprUnit { expr, unit: None, .. }) = &v.kind else {
-            return Err(self.err(Diagnostic::new("`cost` must be a weighted sum of effort, curvature and power", v.span, "not a cost")));
+            return Err(self.err(Diagnostic::new(
+                "`cost` must be a weighted sum of effort, curvature and power",
+                v.span,
+                "not a cost",
+            )));
         };
         // Flatten the sum along its left spine.
         let mut terms: Vec<(f64, &Expr)> = Vec::new();
@@ -981,7 +1089,11 @@ impl Evaluator<'_, '_> {
                 ExprKind::Bin(BinOp::Mul, a, b) if is_word(b) => (Some(&**a), &**b),
                 ExprKind::Bin(BinOp::Mul, a, b) if is_word(a) => (Some(&**b), &**a),
                 _ => {
-                    let mut d = Diagnostic::new("each term of `cost` must be `WEIGHT * effort`, `curvature` or `power`", t.span, "not a cost term");
+                    let mut d = Diagnostic::new(
+                        "each term of `cost` must be `WEIGHT * effort`, `curvature` or `power`",
+                        t.span,
+                        "not a cost term",
+                    );
                     if let ExprKind::Ref(n) = &t.kind {
                         if let Some(h) = hint(n, WORDS) {
                             d = d.with_note(h);
@@ -995,13 +1107,21 @@ impl Evaluator<'_, '_> {
                 Some(e) => {
                     let val = self.expr(e)?;
                     if !val.dim.is_none() || val.expr.is_some() {
-                        return Err(self.err(Diagnostic::new("a cost weight must be a dimensionless constant", e.span, "not a plain number")));
+                        return Err(self.err(Diagnostic::new(
+                            "a cost weight must be a dimensionless constant",
+                            e.span,
+                            "not a plain number",
+                        )));
                     }
                     val.value
                 }
             } * sign;
             if w < 0.0 {
-                return Err(self.err(Diagnostic::new(format!("cost weight {w} is negative"), t.span, "weights must be >= 0")));
+                return Err(self.err(Diagnostic::new(
+                    format!("cost weight {w} is negative"),
+                    t.span,
+                    "weights must be >= 0",
+                )));
             }
             let ExprKind::Ref(n) = &word.kind else { continue };
             match n.as_str() {

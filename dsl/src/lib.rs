@@ -71,8 +71,12 @@ fn front_end(source: &str, diags: &mut Vec<Diagnostic>) -> Option<Model> {
     if name.is_none() && !broken_kw("model") {
         ev_err(
             &mut ev,
-            Diagnostic::new("missing `model NAME` at the start of the file", Span { start: 0, end: 0 }, "expected here")
-                .with_note("help: start the file with a line like `model triangular`"),
+            Diagnostic::new(
+                "missing `model NAME` at the start of the file",
+                Span { start: 0, end: 0 },
+                "expected here",
+            )
+            .with_note("help: start the file with a line like `model triangular`"),
         );
     }
 
@@ -100,7 +104,9 @@ fn front_end(source: &str, diags: &mut Vec<Diagnostic>) -> Option<Model> {
                 gait_seen = Some(decl.span);
                 gait = ev.gait(block).ok();
             }
-            DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. } if wings.iter().any(|w| w.0.name == name.name) => {
+            DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. }
+                if wings.iter().any(|w| w.0.name == name.name) =>
+            {
                 let first = wings.iter().find(|w| w.0.name == name.name).map_or(name.span, |w| w.0.span);
                 ev_err(
                     &mut ev,
@@ -159,9 +165,10 @@ fn front_end(source: &str, diags: &mut Vec<Diagnostic>) -> Option<Model> {
                         false
                     }
                     Some((_, None, false)) => true,
-                    None if parsed.broken_names.iter().any(|b| *b == of.name) => true,
+                    None if parsed.broken_names.contains(&of.name) => true,
                     None => {
-                        let mut d = Diagnostic::new(format!("mirror of unknown wing `{}`", of.name), of.span, "no such wing");
+                        let mut d =
+                            Diagnostic::new(format!("mirror of unknown wing `{}`", of.name), of.span, "no such wing");
                         let names: Vec<&str> = originals.iter().filter(|o| !o.2).map(|o| o.0.as_str()).collect();
                         if let Some(h) = resolve::hint(&of.name, names.iter().copied()) {
                             d = d.with_note(h);

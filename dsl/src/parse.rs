@@ -67,7 +67,7 @@ fn keyword_at(src: &str, pos: usize) -> Option<&'static str> {
     let rest = &src.as_bytes()[pos..];
     KEYWORDS
         .iter()
-        .find(|k| rest.starts_with(k.as_bytes()) && rest.get(k.len()).map_or(true, |&b| !ident_byte(b)))
+        .find(|k| rest.starts_with(k.as_bytes()) && !matches!(rest.get(k.len()), Some(&b) if ident_byte(b)))
         .copied()
 }
 
@@ -218,7 +218,8 @@ fn describe_at(src: &str, pos: usize) -> String {
         return "end of line".to_string();
     }
     if c.is_ascii_alphanumeric() || c == '_' {
-        let word: String = rest.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '.').take(30).collect();
+        let word: String =
+            rest.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '.').take(30).collect();
         return format!("`{word}`");
     }
     if c.is_control() {
@@ -248,7 +249,13 @@ pub fn parse(src: &str, diags: &mut Vec<Diagnostic>) -> Parsed {
     pest::set_error_detail(true);
     let mut pos = skip_trivia(src, 0);
     while pos < src.len() {
-        let rest = &src[pos..];
+        // A declaration ends before the next line that starts with a keyword, so pest
+        // only sees that slice (it indexes the lines of its whole input on every call).
+        let end_guess = next_decl_line(src, pos, pos);
+        let rest = &src[pos..end_guess];
+        if diags.len() > 4 * crate::diagnostics::Diagnostics::MAX_ITEMS {
+            break;
+        }
         match WingParser::parse(Rule::item, rest) {
             Ok(mut pairs) => {
                 let Some(item) = pairs.next() else { break };
@@ -270,7 +277,8 @@ pub fn parse(src: &str, diags: &mut Vec<Diagnostic>) -> Parsed {
                     out.broken_keywords.push(k.to_string());
                     // `param NAME`, `tunable NAME`, `wing NAME`: remember NAME so its uses are not reported.
                     let after = skip_trivia(src, pos + k.len());
-                    let name: String = src[after..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+                    let name: String =
+                        src[after..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
                     if !name.is_empty() {
                         out.broken_names.push(name);
                     }
@@ -357,7 +365,11 @@ impl Converter<'_> {
                 let mut it = p.into_inner();
                 match (it.next(), it.next()) {
                     (Some(a), Some(b)) => ValueKind::Range(self.expr_unit(a), self.expr_unit(b)),
-                    _ => ValueKind::Expr(ExprUnit { expr: Expr { kind: ExprKind::Invalid, span: sp }, unit: None, span: sp }),
+                    _ => ValueKind::Expr(ExprUnit {
+                        expr: Expr { kind: ExprKind::Invalid, span: sp },
+                        unit: None,
+                        span: sp,
+                    }),
                 }
             }
             Rule::tuple => ValueKind::Tuple(p.into_inner().map(|e| self.element(e)).collect()),
@@ -377,7 +389,11 @@ impl Converter<'_> {
             let mut it = p.into_inner();
             let label = it.next().map(|l| self.ident(l));
             let value = it.next().map(|v| self.value(v)).unwrap_or(Value {
-                kind: ValueKind::Expr(ExprUnit { expr: Expr { kind: ExprKind::Invalid, span: sp }, unit: None, span: sp }),
+                kind: ValueKind::Expr(ExprUnit {
+                    expr: Expr { kind: ExprKind::Invalid, span: sp },
+                    unit: None,
+                    span: sp,
+                }),
                 span: sp,
             });
             Element { label, value }
@@ -483,21 +499,23 @@ impl Converter<'_> {
                 acc
             }
             Rule::unary | Rule::pow_arg => {
-                let mut negs = Vec::new();
+                // `- - x` is `x`: only the parity of the minus signs matters, and keeping
+                // one node bounds the tree's depth however many signs are written.
+                let mut negs = 0usize;
                 let mut inner = None;
                 for q in p.into_inner() {
                     if q.as_rule() == Rule::neg {
-                        negs.push(span(&q, self.offset).start);
+                        negs += 1;
                     } else {
                         inner = Some(self.expr(q));
                     }
                 }
-                let mut e = inner.unwrap_or(Expr { kind: ExprKind::Invalid, span: sp });
-                for start in negs.into_iter().rev() {
-                    let s = Span { start, end: e.span.end };
-                    e = Expr { kind: ExprKind::Neg(Box::new(e)), span: s };
+                let e = inner.unwrap_or(Expr { kind: ExprKind::Invalid, span: sp });
+                if negs % 2 == 1 {
+                    Expr { kind: ExprKind::Neg(Box::new(e)), span: sp }
+                } else {
+                    e
                 }
-                e
             }
             Rule::power => {
                 let mut it = p.into_inner();

@@ -51,17 +51,20 @@ impl Rational {
     }
 
     /// Sum, `None` on overflow.
-    pub fn add(self, o: Self) -> Option<Self> {
-        Rational::new(self.num.checked_mul(o.den)?.checked_add(o.num.checked_mul(self.den)?)?, self.den.checked_mul(o.den)?)
+    pub fn checked_add(self, o: Self) -> Option<Self> {
+        Rational::new(
+            self.num.checked_mul(o.den)?.checked_add(o.num.checked_mul(self.den)?)?,
+            self.den.checked_mul(o.den)?,
+        )
     }
 
     /// Product, `None` on overflow.
-    pub fn mul(self, o: Self) -> Option<Self> {
+    pub fn checked_mul(self, o: Self) -> Option<Self> {
         Rational::new(self.num.checked_mul(o.num)?, self.den.checked_mul(o.den)?)
     }
 
     /// Negation.
-    pub fn neg(self) -> Self {
+    pub fn negated(self) -> Self {
         Rational { num: -self.num, den: self.den }
     }
 
@@ -116,7 +119,7 @@ impl Dim {
 
     /// Product of two dimensions (exponents add); `None` on overflow.
     pub fn mul(&self, o: &Dim) -> Option<Dim> {
-        Some(Dim([self.0[0].add(o.0[0])?, self.0[1].add(o.0[1])?, self.0[2].add(o.0[2])?]))
+        Some(Dim([self.0[0].checked_add(o.0[0])?, self.0[1].checked_add(o.0[1])?, self.0[2].checked_add(o.0[2])?]))
     }
 
     /// Quotient of two dimensions; `None` on overflow.
@@ -126,7 +129,7 @@ impl Dim {
 
     /// The dimension raised to a rational power; `None` on overflow.
     pub fn pow(&self, p: Rational) -> Option<Dim> {
-        Some(Dim([self.0[0].mul(p)?, self.0[1].mul(p)?, self.0[2].mul(p)?]))
+        Some(Dim([self.0[0].checked_mul(p)?, self.0[1].checked_mul(p)?, self.0[2].checked_mul(p)?]))
     }
 }
 
@@ -142,7 +145,8 @@ impl std::fmt::Display for Dim {
             }
         };
         let num: Vec<String> = (0..3).filter(|&i| self.0[i].num > 0).map(|i| part(self.0[i], NAMES[i])).collect();
-        let den: Vec<String> = (0..3).filter(|&i| self.0[i].num < 0).map(|i| part(self.0[i].neg(), NAMES[i])).collect();
+        let den: Vec<String> =
+            (0..3).filter(|&i| self.0[i].num < 0).map(|i| part(self.0[i].negated(), NAMES[i])).collect();
         let top = if num.is_empty() { "1".to_string() } else { num.join("*") };
         if den.is_empty() {
             f.write_str(&top)
@@ -221,7 +225,8 @@ mod tests {
         assert_eq!(s, 1.0);
         assert_eq!(d, Dim::new(1, 0, -1));
         assert_eq!(d.to_string(), "kg/s");
-        let (_, torque) = eval_unit(&unit(&[(false, Some("N"), 1), (false, Some("m"), 1), (true, Some("rad"), 1)])).unwrap();
+        let (_, torque) =
+            eval_unit(&unit(&[(false, Some("N"), 1), (false, Some("m"), 1), (true, Some("rad"), 1)])).unwrap();
         assert_eq!(torque, Dim::new(1, 2, -2));
         assert_eq!(torque.to_string(), "kg*m^2/s^2");
     }

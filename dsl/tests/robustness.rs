@@ -4,7 +4,8 @@
 
 use proptest::prelude::*;
 
-const MODELS: [&str; 5] = ["triangular", "high_aspect_single", "low_aspect_single", "high_aspect_pair", "low_aspect_pair"];
+const MODELS: [&str; 5] =
+    ["triangular", "high_aspect_single", "low_aspect_single", "high_aspect_pair", "low_aspect_pair"];
 
 fn model_text(i: usize) -> String {
     let path = format!("{}/../models/{}.wing", env!("CARGO_MANIFEST_DIR"), MODELS[i % MODELS.len()]);
@@ -31,7 +32,13 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Mutation::Flip(i, b)),
         (any::<usize>(), 1usize..40).prop_map(|(i, n)| Mutation::Delete(i, n)),
-        (any::<usize>(), proptest::collection::vec(prop_oneof![Just(b'('), Just(b')'), Just(b'['), Just(b'#'), Just(b'\n'), any::<u8>()], 1..20))
+        (
+            any::<usize>(),
+            proptest::collection::vec(
+                prop_oneof![Just(b'('), Just(b')'), Just(b'['), Just(b'#'), Just(b'\n'), any::<u8>()],
+                1..20
+            )
+        )
             .prop_map(|(i, v)| Mutation::Insert(i, v)),
         (any::<usize>(), 1usize..80, any::<usize>()).prop_map(|(i, n, j)| Mutation::Duplicate(i, n, j)),
     ]

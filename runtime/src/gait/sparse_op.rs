@@ -45,29 +45,47 @@ fn com_mul_add(m: &ComMatrix, mu: &[f64], x: &[c64], alpha: c64, transpose: bool
     }
 }
 
-/// The per-model data of the sparse path: the union pattern of the bordered cores and
-/// its symbolic LU.
+/// The per-model data of the sparse path: the bordered pattern split into its sparse
+/// part (the masses: local stencils) and the few dense rows and columns (orientation
+/// angles, `zeta`, `eta`, and any index coupled to many others), with the symbolic LU of
+/// the sparse part.
+///
+/// A dense row would make LU with partial pivoting fill completely (its structure is bounded
+/// by that of `M^T M`), so the dense indices `G` are eliminated by a Schur complement instead:
+/// `M = [M_SS M_SG; M_GS M_GG]`, `S_G = M_GG - M_GS M_SS^{-1} M_SG` (a few by a few).
 #[derive(Debug)]
 pub struct SparseSystem {
     n: usize,
     mu: Vec<f64>,
     v_y: f64,
     a_y: f64,
+    /// Position of each bordered index in the sparse block (`usize::MAX` for dense ones).
+    s_index: Vec<usize>,
+    /// Position of each bordered index among the dense ones (`usize::MAX` for sparse ones).
+    g_index: Vec<usize>,
+    /// Dense bordered indices.
+    g_list: Vec<usize>,
     symbolic_mat: SymbolicSparseColMat<usize>,
     symbolic_lu: SymbolicLu<usize>,
-    /// Values of each matrix on the bordered pattern: `(lambda, k, d, j0)` plus constants.
-    vals: [Vec<f64>; 4],
-    border: Vec<f64>,
+    /// Entries of the sparse block: `[lambda, k, d, j0]` coefficients and a constant, in CSC order.
+    ss_vals: Vec<([f64; 4], f64)>,
+    /// Entries outside the sparse block: `(row, col, coefficients, constant)` (bordered indices).
+    other: Vec<(usize, usize, [f64; 4], f64)>,
     lambda: ComMatrix,
     q_y: ComMatrix,
     b: Csc,
 }
 
+fn entry_value(coef: &[f64; 4], constant: f64, v: f64, w: f64) -> c64 {
+    c64::new(v * coef[0] + coef[1] - w * w * coef[3] + constant, w * coef[2])
+}
+
 impl SparseSystem {
-    /// Builds the bordered pattern and its symbolic factorization.
+    /// Builds the bordered pattern, splits off the dense indices and analyses the sparse block.
     pub fn new(model: &BilinearModel) -> Result<SparseSystem, GaitError> {
         let p = &model.parts;
         let n = model.n_theta();
+        let nm = model.n_masses();
         let mu = p.mu.clone();
         let mats = [&model.lambda, &p.k, &p.d, &p.j0];
         // (row, col, which, value): which 0..4 = matrix, 4 = constant border entry
@@ -88,40 +106,68 @@ impl SparseSystem {
         }
         t.push((n, n + 1, 4, -1.0));
         t.push((n + 1, n, 4, -1.0));
-        // structural zero on the diagonal so every column/row has an entry
-        t.push((n + 1, n + 1, 4, 0.0));
-        t.push((n, n, 4, 0.0));
-        for i in 0..n {
+        // structural diagonal, so that the sparse block has every pivot position
+        for i in 0..n + 2 {
             t.push((i, i, 4, 0.0));
         }
         t.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
-        let nb = n + 2;
-        let mut col_ptr = vec![0usize; nb + 1];
-        let mut row_idx: Vec<usize> = Vec::new();
-        let mut vals: [Vec<f64>; 4] = Default::default();
-        let mut border: Vec<f64> = Vec::new();
-        let mut last = None;
+        let mut merged: Vec<(usize, usize, [f64; 4], f64)> = Vec::new();
         for &(r, c, w, v) in &t {
-            if last != Some((r, c)) {
-                row_idx.push(r);
-                col_ptr[c + 1] += 1;
-                for vv in vals.iter_mut() {
-                    vv.push(0.0);
-                }
-                border.push(0.0);
-                last = Some((r, c));
+            if merged.last().map(|e| (e.0, e.1)) != Some((r, c)) {
+                merged.push((r, c, [0.0; 4], 0.0));
             }
-            let k = row_idx.len() - 1;
+            let e = merged.last_mut().expect("just pushed");
             if w < 4 {
-                vals[w][k] += v;
+                e.2[w] += v;
             } else {
-                border[k] += v;
+                e.3 += v;
             }
         }
-        for j in 0..nb {
+        let nb = n + 2;
+        let mut row_count = vec![0usize; nb];
+        let mut col_count = vec![0usize; nb];
+        for e in &merged {
+            row_count[e.0] += 1;
+            col_count[e.1] += 1;
+        }
+        // dense: the angles, zeta, eta, and anything coupled to many indices
+        let dense_limit = 32.max(nb / 8);
+        let is_dense: Vec<bool> =
+            (0..nb).map(|i| i >= nm || row_count[i] > dense_limit || col_count[i] > dense_limit).collect();
+        let mut s_index = vec![usize::MAX; nb];
+        let mut g_index = vec![usize::MAX; nb];
+        let mut g_list = Vec::new();
+        let mut ns = 0;
+        for i in 0..nb {
+            if is_dense[i] {
+                g_index[i] = g_list.len();
+                g_list.push(i);
+            } else {
+                s_index[i] = ns;
+                ns += 1;
+            }
+        }
+        if ns == 0 {
+            return Err(GaitError::InvalidArgument("no sparse part to factor".into()));
+        }
+        let mut col_ptr = vec![0usize; ns + 1];
+        let mut row_idx: Vec<usize> = Vec::new();
+        let mut ss_vals = Vec::new();
+        let mut other = Vec::new();
+        // merged is in (col, row) order, and s_index is monotone, so the sparse block comes out in CSC order
+        for &(r, c, coef, constant) in &merged {
+            if s_index[r] != usize::MAX && s_index[c] != usize::MAX {
+                row_idx.push(s_index[r]);
+                col_ptr[s_index[c] + 1] += 1;
+                ss_vals.push((coef, constant));
+            } else {
+                other.push((r, c, coef, constant));
+            }
+        }
+        for j in 0..ns {
             col_ptr[j + 1] += col_ptr[j];
         }
-        let symbolic_mat = SymbolicSparseColMat::new_checked(nb, nb, col_ptr, None, row_idx);
+        let symbolic_mat = SymbolicSparseColMat::new_checked(ns, ns, col_ptr, None, row_idx);
         let symbolic_lu = SymbolicLu::try_new(symbolic_mat.as_ref())
             .map_err(|e| GaitError::InvalidArgument(format!("symbolic LU failed: {e:?}")))?;
         Ok(SparseSystem {
@@ -129,10 +175,13 @@ impl SparseSystem {
             mu,
             v_y: p.v_y,
             a_y: model.a_y,
+            s_index,
+            g_index,
+            g_list,
             symbolic_mat,
             symbolic_lu,
-            vals,
-            border,
+            ss_vals,
+            other,
             lambda: model.lambda.clone(),
             q_y: model.q_y.clone(),
             b: p.b.clone(),
@@ -141,23 +190,42 @@ impl SparseSystem {
 
     /// Number of stored entries of the bordered matrix.
     pub fn nnz(&self) -> usize {
-        self.border.len()
+        self.ss_vals.len() + self.other.len()
+    }
+
+    /// Number of indices eliminated densely (angles, `zeta`, `eta`, ...).
+    pub fn n_dense(&self) -> usize {
+        self.g_list.len()
     }
 
     /// Factors the bordered `A(w)`; `SingularDynamics` when it is (numerically) singular.
     pub fn factor(&self, w: f64) -> Result<SparseFactored<'_>, GaitError> {
-        let (v, w2) = (self.v_y, w * w);
-        let values: Vec<c64> = (0..self.border.len())
-            .map(|k| {
-                c64::new(
-                    v * self.vals[0][k] + self.vals[1][k] - w2 * self.vals[3][k] + self.border[k],
-                    w * self.vals[2][k],
-                )
-            })
-            .collect();
+        let v = self.v_y;
+        let values: Vec<c64> = self.ss_vals.iter().map(|(coef, k)| entry_value(coef, *k, v, w)).collect();
         let mat = SparseColMatRef::new(self.symbolic_mat.as_ref(), &values);
         let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat).map_err(|_| GaitError::SingularDynamics(w))?;
-        let f = SparseFactored { sys: self, lu, omega: w };
+        let n_s = self.symbolic_mat.nrows();
+        let g = self.g_list.len();
+        let mut m_sg = Mat::<c64>::zeros(n_s, g);
+        let mut m_gs = Mat::<c64>::zeros(g, n_s);
+        let mut m_gg = Mat::<c64>::zeros(g, g);
+        for &(r, c, coef, k) in &self.other {
+            let val = entry_value(&coef, k, v, w);
+            match (self.s_index[r], self.s_index[c]) {
+                (usize::MAX, usize::MAX) => m_gg[(self.g_index[r], self.g_index[c])] += val,
+                (usize::MAX, sc) => m_gs[(self.g_index[r], sc)] += val,
+                (sr, usize::MAX) => m_sg[(sr, self.g_index[c])] += val,
+                _ => unreachable!("sparse-block entries are stored apart"),
+            }
+        }
+        // W = M_SS^{-1} M_SG, W' = M_SS^{-H} M_GS^H, S_G = M_GG - M_GS W
+        let mut wmat = m_sg.clone();
+        lu.solve_in_place(wmat.as_mut());
+        let mut wadj = m_gs.adjoint().to_owned();
+        lu.solve_adjoint_in_place(wadj.as_mut());
+        let schur = &m_gg - &m_gs * &wmat;
+        let schur_lu = schur.partial_piv_lu();
+        let f = SparseFactored { sys: self, lu, m_sg, m_gs, wmat, wadj, schur_lu, omega: w };
         // a residual check on one solve detects a numerically singular A(w) (tiny pivots)
         let x0 = super::linalg::pseudo_random_vector(self.n, 7);
         let mut x = x0.clone();
@@ -173,10 +241,16 @@ impl SparseSystem {
     }
 }
 
-/// The sparse LU of the bordered `A(w)` at one frequency.
+/// The factorization of the bordered `A(w)` at one frequency: sparse LU of the mass block and
+/// the dense Schur complement of the few dense indices.
 pub struct SparseFactored<'a> {
     sys: &'a SparseSystem,
     lu: Lu<usize, c64>,
+    m_sg: Mat<c64>,
+    m_gs: Mat<c64>,
+    wmat: Mat<c64>,
+    wadj: Mat<c64>,
+    schur_lu: faer::linalg::solvers::PartialPivLu<c64>,
     /// Frequency.
     pub omega: f64,
 }
@@ -192,19 +266,42 @@ impl SparseFactored<'_> {
         self.solve_impl(x, true)
     }
 
+    /// Block elimination: `y = M_SS^{-1} b_S`, `x_G = S_G^{-1} (b_G - M_GS y)`, `x_S = y - W x_G`
+    /// (and the same with adjoints, `S_G^H` being the Schur complement of `M^H`).
     fn solve_impl(&self, x: &mut [c64], adjoint: bool) {
-        let n = self.sys.n;
-        let mut rhs = Mat::<c64>::zeros(n + 2, 1);
+        let s = self.sys;
+        let n = s.n;
+        let n_s = s.symbolic_mat.nrows();
+        let g = s.g_list.len();
+        let mut ys = Mat::<c64>::zeros(n_s, 1);
+        let mut bg = Mat::<c64>::zeros(g, 1);
         for i in 0..n {
-            rhs[(i, 0)] = x[i];
+            if s.s_index[i] != usize::MAX {
+                ys[(s.s_index[i], 0)] = x[i];
+            } else {
+                bg[(s.g_index[i], 0)] = x[i];
+            }
         }
         if adjoint {
-            self.lu.solve_adjoint_in_place(rhs.as_mut());
+            self.lu.solve_adjoint_in_place(ys.as_mut());
+            // b_G - M_SG^H y
+            let t = self.m_sg.adjoint() * &ys;
+            let mut xg = &bg - t;
+            self.schur_lu.solve_adjoint_in_place(xg.as_mut());
+            let corr = &self.wadj * &xg;
+            ys -= corr;
+            bg = xg;
         } else {
-            self.lu.solve_in_place(rhs.as_mut());
+            self.lu.solve_in_place(ys.as_mut());
+            let t = &self.m_gs * &ys;
+            let mut xg = &bg - t;
+            self.schur_lu.solve_in_place(xg.as_mut());
+            let corr = &self.wmat * &xg;
+            ys -= corr;
+            bg = xg;
         }
         for i in 0..n {
-            x[i] = rhs[(i, 0)];
+            x[i] = if s.s_index[i] != usize::MAX { ys[(s.s_index[i], 0)] } else { bg[(s.g_index[i], 0)] };
         }
     }
 
@@ -212,25 +309,34 @@ impl SparseFactored<'_> {
     pub fn apply_a(&self, x: &[c64], y: &mut [c64]) {
         let s = self.sys;
         let w = self.omega;
-        y.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
-        // the core values are not kept per matrix as ComMatrix here, so go through the pattern
         let n = s.n;
-        let sym = s.symbolic_mat.as_ref();
-        let col_ptr = sym.col_ptr();
-        let row_idx = sym.row_idx();
         let mut ext = vec![c64::new(0.0, 0.0); n + 2];
         ext[..n].copy_from_slice(x);
         ext[n] = x.iter().zip(&s.mu).map(|(a, b)| a * b).sum();
-        // eta = c21^T x + c22 zeta is obtained from the middle row of the core itself
+        // rows 0..=n of the core applied to (x, zeta); eta (column n+1) is not part of A
         let mut out = vec![c64::new(0.0, 0.0); n + 2];
-        for c in 0..=n {
-            for k in col_ptr[c]..col_ptr[c + 1] {
-                let r = row_idx[k];
-                if r > n {
-                    continue;
+        let sym = s.symbolic_mat.as_ref();
+        let col_ptr = sym.col_ptr();
+        let row_idx = sym.row_idx();
+        let mut s_inv = vec![usize::MAX; sym.nrows()];
+        for (i, &si) in s.s_index.iter().enumerate() {
+            if si != usize::MAX {
+                s_inv[si] = i;
+            }
+        }
+        for sc in 0..sym.ncols() {
+            let c = s_inv[sc];
+            for k in col_ptr[sc]..col_ptr[sc + 1] {
+                let r = s_inv[row_idx[k]];
+                let (coef, _) = &s.ss_vals[k];
+                if r <= n && c <= n {
+                    out[r] += entry_value(coef, 0.0, s.v_y, w) * ext[c];
                 }
-                let v = c64::new(s.v_y * s.vals[0][k] + s.vals[1][k] - w * w * s.vals[3][k], w * s.vals[2][k]);
-                out[r] += v * ext[c];
+            }
+        }
+        for &(r, c, coef, _) in &s.other {
+            if r <= n && c <= n {
+                out[r] += entry_value(&coef, 0.0, s.v_y, w) * ext[c];
             }
         }
         for i in 0..n {
@@ -273,16 +379,23 @@ impl SparseFactored<'_> {
         }
     }
 
-    /// `P(w) = A^{-1} B` (dense `n_theta x l`).
+    /// `P(w) = A^{-1} B` (dense `n_theta x l`), column by column.
     pub fn p_matrix(&self) -> Mat<c64> {
         let s = self.sys;
         let n = s.n;
         let l = s.b.ncols;
-        let mut rhs = Mat::<c64>::zeros(n + 2, l);
-        for (r, c, v) in s.b.iter() {
-            rhs[(r, c)] += c64::new(v, 0.0);
+        let mut p = Mat::<c64>::zeros(n, l);
+        let mut col = vec![c64::new(0.0, 0.0); n];
+        for j in 0..l {
+            col.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
+            for k in s.b.col_ptr[j]..s.b.col_ptr[j + 1] {
+                col[s.b.row_idx[k]] += c64::new(s.b.values[k], 0.0);
+            }
+            self.solve(&mut col);
+            for i in 0..n {
+                p[(i, j)] = col[i];
+            }
         }
-        self.lu.solve_in_place(rhs.as_mut());
-        Mat::from_fn(n, l, |i, j| rhs[(i, j)])
+        p
     }
 }

@@ -397,11 +397,8 @@ impl NonlinearModel {
 
     fn velocities_at(&self, pose: &Pose, theta: &[f64], qdot: &[f64]) -> Velocities {
         let zeta_dot = self.zeta(qdot);
-        let phi_dot = if self.rotation_free {
-            V3::new(qdot[self.n], qdot[self.n + 1], qdot[self.n + 2])
-        } else {
-            V3::zeros()
-        };
+        let phi_dot =
+            if self.rotation_free { V3::new(qdot[self.n], qdot[self.n + 1], qdot[self.n + 2]) } else { V3::zeros() };
         let omega = pose.e * phi_dot;
         let mut rt_dot = V3::zeros();
         for (c, &a) in self.free_list.iter().enumerate() {
@@ -480,9 +477,8 @@ impl NonlinearModel {
         let zeta_dot = self.zeta(qdot);
         let accel = |pt: &V3, zd: f64| wdot0.cross(pt) + w.cross(&w.cross(pt)) + w.cross(&e_z()) * (2.0 * zd);
         let a_b = -(pose.f * pose.rot * accel(&pose.c, zeta_dot));
-        let f: Vec<V3> = (0..self.n)
-            .map(|i| (a_b + pose.rot * accel(&self.body_point(theta, i), qdot[i])) * self.mass[i])
-            .collect();
+        let f: Vec<V3> =
+            (0..self.n).map(|i| (a_b + pose.rot * accel(&self.body_point(theta, i), qdot[i])) * self.mass[i]).collect();
         let jw = self.j_b.component_mul(&w);
         let tau = self.j_b.component_mul(&wdot0) + w.cross(&jw);
         self.generalized_force(&pose, theta, &f, &(a_b * self.m_b), &tau)

@@ -173,7 +173,11 @@ pub fn lattice_geometry(spec: &LatticeSpec) -> Geometry {
     let body = BodyInfo {
         size: [w_b, l_b, h_b],
         mass: m_b,
-        inertia: [m_b * (l_b * l_b + h_b * h_b) / 12.0, m_b * (w_b * w_b + h_b * h_b) / 12.0, m_b * (w_b * w_b + l_b * l_b) / 12.0],
+        inertia: [
+            m_b * (l_b * l_b + h_b * h_b) / 12.0,
+            m_b * (w_b * w_b + h_b * h_b) / 12.0,
+            m_b * (w_b * w_b + l_b * l_b) / 12.0,
+        ],
         drag: spec.body_drag,
     };
     Geometry { wings, masses, joints, body, rotation_free: spec.rotation_free, free_axes: spec.free_axes }

@@ -290,7 +290,12 @@ fn normals_nominal_and_on_a_tilted_wing() {
     for (i, mi) in g.masses.iter().enumerate().filter(|(_, mi)| mi.span_index > 1) {
         let nv = m.normal(&theta, i);
         let norm = (1.0 + slope * slope).sqrt();
-        assert!(mi.span_index > 1 && nv[0].abs() < 1e-14 && (nv[1] + slope / norm).abs() < 1e-14 && (nv[2] - 1.0 / norm).abs() < 1e-14);
+        assert!(
+            mi.span_index > 1
+                && nv[0].abs() < 1e-14
+                && (nv[1] + slope / norm).abs() < 1e-14
+                && (nv[2] - 1.0 / norm).abs() < 1e-14
+        );
     }
 }
 

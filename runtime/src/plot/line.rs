@@ -108,7 +108,7 @@ fn usable(v: f64, log: bool) -> bool {
 /// a multiplicative one on a log axis.
 fn auto_range<'a, I: Iterator<Item = &'a f64>>(values: I, log: bool, margin: f64) -> Option<(f64, f64)> {
     if log {
-        let (lo, hi) = finite_range(values.filter(|v| **v > 0.0).map(|v| v))?;
+        let (lo, hi) = finite_range(values.filter(|v| **v > 0.0))?;
         let (lo, hi) = if lo > 0.0 { (lo, hi) } else { (hi / 10.0, hi) };
         let f = (hi / lo).powf(margin).max(1.0 + 1e-9);
         if hi / lo < 1.0 + 1e-12 {
@@ -252,7 +252,9 @@ impl<'a> LineFigure<'a> {
             let mut runs: Vec<Vec<(f64, f64)>> = vec![vec![]];
             for (&x, &y) in s.x.iter().zip(s.y) {
                 if in_view(x, y) {
-                    runs.last_mut().map(|r| r.push((x, y)));
+                    if let Some(r) = runs.last_mut() {
+                        r.push((x, y));
+                    }
                 } else if runs.last().is_some_and(|r| !r.is_empty()) {
                     runs.push(vec![]);
                 }

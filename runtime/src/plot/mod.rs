@@ -12,6 +12,9 @@
 //! - [`line_plot`]: named series with gaps, linear or logarithmic axes and
 //!   marked points (gamma(w) with its branches, velocity against time).
 //!
+//! [`PlanformLayout`] takes the point positions and outlines from a model's
+//! [`crate::Geometry`] (body frame, or one wing in span/chord coordinates).
+//!
 //! Callers never touch plotters. Text in PNGs is drawn with the DejaVu Sans
 //! font embedded in the library (`runtime/assets/`, its licence beside it), so
 //! figures come out the same on a machine without any system font. Both files
@@ -20,11 +23,13 @@
 mod colormap;
 mod contour;
 mod glyphs;
+mod layout;
 mod line;
 mod surface;
 
 pub use colormap::{ColorMap, ColorScale};
 pub use contour::{contour_over_planform, ContourPanel, Planform};
+pub use layout::PlanformLayout;
 pub use line::{line_plot, LinePlot, Marker, Series, SeriesStyle};
 pub use surface::{surface_snapshots, SurfaceFrame, Surfaces};
 

@@ -88,11 +88,11 @@ impl Bilinear {
 
     /// `Q(theta)` (n_r x n_r, row-major) and, per entry, `r_hess theta`.
     fn q_of(&self, theta: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
-        let mut q = vec![0.0; self.nr * self.nr];
+        let mut q = Vec::with_capacity(self.nr * self.nr);
         let mut ht = Vec::with_capacity(self.nr * self.nr);
-        for e in 0..self.nr * self.nr {
-            let hth = self.r_hess[e].mul_vec(&self.mu, theta);
-            q[e] = self.r0[e] + dot(&self.r_grad[e], theta) + 0.5 * dot(theta, &hth);
+        for ((hess, grad), r0) in self.r_hess.iter().zip(&self.r_grad).zip(&self.r0) {
+            let hth = hess.mul_vec(&self.mu, theta);
+            q.push(r0 + dot(grad, theta) + 0.5 * dot(theta, &hth));
             ht.push(hth);
         }
         (q, ht)

@@ -77,8 +77,8 @@ impl Dynamics for Full {
         let mut terms = Vec::with_capacity(2 * k);
         for j in 0..k {
             let mut hj = vec![0.0; nq];
-            for i in 0..n {
-                hj[i] = s.h[i * k + j];
+            for (i, hi) in hj.iter_mut().enumerate().take(n) {
+                *hi = s.h[i * k + j];
             }
             // Pi^T (C_g - P) Pi, P = 1 on the rows the sparse part already holds as identity
             let mut v = hj.clone();

@@ -120,6 +120,12 @@ impl LowRankSystem {
     }
 }
 
+/// Sparse triplets `(row, col, value)`.
+pub(crate) type Triplets = Vec<(usize, usize, f64)>;
+
+/// Rank-one terms `(u, v)` standing for `u v^T`.
+pub(crate) type RankOne = Vec<(Vec<f64>, Vec<f64>)>;
+
 /// Sums weighted structured matrices `sum_w w E^T C E` into a sparse part (the `n x n`
 /// block of the cores) placed at offset 0 of a system of size `n_total`, and the two
 /// rank-one terms of the `zeta` row and column:
@@ -130,7 +136,7 @@ pub(crate) fn structured_sum(
     parts: &[(f64, &crate::sparse::ComMatrix)],
     mu: &[f64],
     n_total: usize,
-) -> (Vec<(usize, usize, f64)>, Vec<(Vec<f64>, Vec<f64>)>) {
+) -> (Triplets, RankOne) {
     let n = mu.len();
     let mut trip = Vec::new();
     let mut c12 = vec![0.0; n_total];

@@ -221,7 +221,9 @@ impl std::fmt::Display for SimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             SimError::Invalid(s) => write!(f, "invalid simulation input: {s}"),
-            SimError::ForwardAxisFixed => write!(f, "the forward axis y is fixed; the reduced model (10) needs it free"),
+            SimError::ForwardAxisFixed => {
+                write!(f, "the forward axis y is fixed; the reduced model (10) needs it free")
+            }
             SimError::Linear(s) => write!(f, "linear algebra failure: {s}"),
             SimError::NoConvergence { t, iterations } => write!(
                 f,
@@ -266,9 +268,8 @@ pub fn default_recorded_masses(geometry: &Geometry) -> Vec<usize> {
         let rows: Vec<usize> = geometry.masses.iter().filter(|m| m.wing == w).map(|m| m.row).collect();
         let (Some(lo), Some(hi)) = (rows.iter().min(), rows.iter().max()) else { continue };
         let mid = (lo + hi) / 2;
-        let in_row: Vec<usize> = (wing.first_mass..wing.first_mass + wing.n_masses)
-            .filter(|&i| geometry.masses[i].row == mid)
-            .collect();
+        let in_row: Vec<usize> =
+            (wing.first_mass..wing.first_mass + wing.n_masses).filter(|&i| geometry.masses[i].row == mid).collect();
         if let (Some(&a), Some(&b)) = (in_row.first(), in_row.last()) {
             out.push(a);
             if b != a {
@@ -482,7 +483,12 @@ pub fn simulate_nonlinear(geometry: &Geometry, drive: &Drive, opts: &SimOptions)
 
 /// Simulates `kind` for a bilinear model (the nonlinear model is rebuilt from its geometry;
 /// its target velocity is the bilinear model's `v_y` unless the options give one).
-pub fn simulate(kind: ModelKind, model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+pub fn simulate(
+    kind: ModelKind,
+    model: &BilinearModel,
+    drive: &Drive,
+    opts: &SimOptions,
+) -> Result<SimResult, SimError> {
     match kind {
         ModelKind::Reduced => simulate_reduced(model, drive, opts),
         ModelKind::Bilinear => simulate_bilinear(model, drive, opts),

@@ -50,8 +50,8 @@ fn fd_bilinear(geometry: &Geometry, v_y: f64) -> BilinearModel {
     for a in 0..nt {
         let p = nl.damping_rr(&shifted(a, eps));
         let m = nl.damping_rr(&shifted(a, -eps));
-        for e in 0..nr * nr {
-            r_grad[e][a] = (p[e] - m[e]) / (2.0 * eps);
+        for (e, row) in r_grad.iter_mut().enumerate() {
+            row[a] = (p[e] - m[e]) / (2.0 * eps);
         }
     }
     let he = 1e-4;
@@ -232,4 +232,43 @@ fn bad_inputs_are_errors() {
     let ok = Drive::new(20.0, wave_input(&g, 1e-3), 1.0);
     let bad = SimOptions { average_periods: 5, ..opts(2) };
     assert!(matches!(simulate(ModelKind::Reduced, &bm, &ok, &bad), Err(SimError::Invalid(_))));
+}
+
+#[test]
+#[ignore]
+fn debug_print() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    for s in [1.0, 0.5, 0.25, 0.125] {
+        let drive = Drive::new(20.0, wave_input(&g, 4e-3), s);
+        for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+            let r = simulate(kind, &bm, &drive, &opts(3)).expect("sim");
+            let zmax = r.series.mass_z.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+            let ang = r.series.orientation.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+            println!("S={s} {kind}: mean v {:.6e} zmax {zmax:.3e} ang {ang:.3e} energy rel {:.2e} work {:.3e} newton {} max {}",
+                r.mean_velocity, r.energy.relative_residual, r.energy.actuator_work, r.newton_iterations, r.max_newton_per_step);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn debug_timing() {
+    for (ns, nc) in [(7, 7), (14, 14), (28, 28), (56, 56)] {
+        let mut spec = LatticeSpec::small(ns, nc, true);
+        spec.d = 0.14 / ns as f64;
+        let g = lattice_geometry(&spec);
+        let z = wave_input(&g, 1e-3);
+        let drive = Drive::new(4.0, z, 1.0);
+        let o = SimOptions { periods: 1, steps_per_period: 100, average_periods: 1, ..Default::default() };
+        let t0 = std::time::Instant::now();
+        let r = simulate_nonlinear(&g, &drive, &o).expect("sim");
+        let dt = t0.elapsed().as_secs_f64();
+        println!(
+            "n = {} : {dt:.3} s/period, newton {}, {:.2} us per mass-iteration",
+            g.n_masses(),
+            r.newton_iterations,
+            dt / (g.n_masses() as f64 * r.newton_iterations as f64) * 1e6
+        );
+    }
 }
