@@ -31,7 +31,7 @@ pub struct SymbolicMatrix {
 impl SymbolicMatrix {
     /// Builds from `(row, col) -> value` entries (already merged, any order).
     pub fn from_entries(nrows: usize, ncols: usize, mut entries: Vec<((usize, usize), ExprId)>) -> Self {
-        entries.sort_by_key(|((r, c), _)| (*c, *r));
+        entries.sort_unstable_by_key(|((r, c), _)| (*c, *r));
         let mut col_ptr = vec![0usize; ncols + 1];
         let mut row_idx = Vec::with_capacity(entries.len());
         let mut values = Vec::with_capacity(entries.len());

@@ -12,7 +12,9 @@
 //! println!("a_y = {}", bilinear.a_y);
 //! ```
 
+pub mod build;
 pub mod derive;
+pub mod emit;
 pub mod ir;
 pub mod lattice;
 pub mod symbolic;

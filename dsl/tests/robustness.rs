@@ -128,3 +128,22 @@ fn huge_inputs_are_bounded() {
     let err = wing_dsl::compile_source("garbage.wing", &garbage).unwrap_err();
     assert!(err.items.len() <= wing_dsl::Diagnostics::MAX_ITEMS + 1);
 }
+
+#[test]
+fn longest_expressions_evaluate_on_a_test_thread_stack() {
+    // Just under the parser's node limit, over a tunable (so the tree is kept) and over numbers.
+    let n = wing_dsl::parse::MAX_EXPR_NODES / 2 - 1;
+    for term in ["k", "1"] {
+        let src = model_text(0) + &format!("param long = 1{}\n", format!(" + {term}").repeat(n));
+        check(&src);
+        let src = model_text(0) + &format!("param long = 1{}\n", format!(" - -{term} * 2").repeat(n / 3));
+        check(&src);
+    }
+    // Tunable expressions that would grow exponentially by substitution are bounded.
+    let mut src = model_text(0) + "param q0 = k\n";
+    for i in 1..40 {
+        src.push_str(&format!("param q{i} = q{} * q{}\n", i - 1, i - 1));
+    }
+    let err = wing_dsl::compile_source("blowup.wing", &src).unwrap_err();
+    assert!(err.render(false).contains("too large"));
+}

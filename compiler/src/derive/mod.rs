@@ -19,7 +19,7 @@ use crate::symbolic::jet::{self, Jet};
 use crate::symbolic::tape::Tape;
 use crate::symbolic::{Arena, ExprId};
 use kinematics::{slot, var, JVec};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use wing_dsl::model::{Func as DslFunc, Model, ParamExpr};
 use wing_runtime::geometry::JointKind;
 
@@ -438,7 +438,7 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     }
 
     // --- the masses: one template per (wing, span kind, chord kind) ---
-    let mut templates: HashMap<(usize, SpanKind, ChordKind), Template> = HashMap::new();
+    let mut templates: HashMap<(usize, SpanKind, ChordKind), Template> = HashMap::default();
     let mut scratch = Vec::new();
     let mut outv = Vec::new();
     let mut inputs: Vec<f64> = model.tunables.iter().map(|t| t.default).collect();
@@ -532,10 +532,10 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     }
 
     // --- collect ---
-    let mut by_matrix: HashMap<u32, Vec<((usize, usize), ExprId)>> = HashMap::new();
-    let mut keys: Vec<_> = acc.entries.into_iter().collect();
-    keys.sort_by_key(|(k, _)| *k);
-    for ((m, r, c), (x, syms)) in keys {
+    let mut by_matrix: HashMap<u32, Vec<((usize, usize), ExprId)>> = HashMap::default();
+    // FxHashMap iterates in a deterministic order for the same insertions, so the
+    // arena (and the emitted code) stays byte-identical run to run
+    for ((m, r, c), (x, syms)) in acc.entries {
         let mut items = syms;
         items.push(ar.num(x));
         let v = ar.add_many(&items);

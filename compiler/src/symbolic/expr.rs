@@ -7,7 +7,7 @@
 //! sums and products are flattened and sorted, so equal expressions built in
 //! different orders share one node.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// A handle to an expression in an [`Arena`]; cheap to copy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -353,7 +353,7 @@ impl Arena {
 
     /// Exact derivative `d e / d s` for the symbol expression `s`.
     pub fn diff(&mut self, e: ExprId, s: ExprId) -> ExprId {
-        let mut memo = HashMap::new();
+        let mut memo = HashMap::default();
         self.diff_memo(e, s, &mut memo)
     }
 
@@ -436,7 +436,7 @@ impl Arena {
 
     /// Numeric value with `symbols[k]` for symbol `k`.
     pub fn eval(&self, e: ExprId, symbols: &[f64]) -> f64 {
-        let mut memo = HashMap::new();
+        let mut memo = HashMap::default();
         self.eval_memo(e, symbols, &mut memo)
     }
 

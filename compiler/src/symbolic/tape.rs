@@ -5,7 +5,7 @@
 //! symbolically, substituting per-mass numbers while tunables stay symbols.
 
 use super::expr::{Arena, ExprId, Func, Node};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 #[derive(Clone, Debug)]
 enum Op {
@@ -27,7 +27,7 @@ pub struct Tape {
 impl Tape {
     /// Compiles the expressions (shared subexpressions are computed once).
     pub fn compile(ar: &Arena, outputs: &[ExprId]) -> Tape {
-        let mut slot: HashMap<ExprId, u32> = HashMap::new();
+        let mut slot: HashMap<ExprId, u32> = HashMap::default();
         let mut ops = Vec::new();
         // iterative post-order walk
         for &root in outputs {

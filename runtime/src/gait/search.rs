@@ -248,23 +248,9 @@ pub fn search_curve(
                 if d0 == 0.0 {
                     crossings.push(points[k].omega);
                 } else if d0 * d1 < 0.0 {
-                    let (mut a, mut b) = (points[k].omega.ln(), points[k + 1].omega.ln());
-                    let mut da = d0;
-                    while b - a > tol_ln {
-                        let m = 0.5 * (a + b);
-                        let g = gammas_at(sys, m.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
-                        evaluations += 2;
-                        match (g[0], g[1]) {
-                            (Some(s), Some(an)) if (s - an) * da > 0.0 => {
-                                a = m;
-                                da = s - an;
-                            }
-                            (Some(_), Some(_)) => b = m,
-                            // a branch became infeasible inside the bracket: no clean crossing
-                            _ => break,
-                        }
-                    }
-                    crossings.push((0.5 * (a + b)).exp());
+                    let (c, used) = crossing(sys, opts, points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1, tol_ln)?;
+                    evaluations += used;
+                    crossings.push(c);
                 }
             }
         }
@@ -281,6 +267,64 @@ pub fn search_curve(
         local_minima: minima,
         evaluations,
     })
+}
+
+/// The root of `gamma_sym - gamma_anti` between `ln w = a` and `b` (values `da`, `db` of
+/// opposite signs) by the Illinois variant of regula falsi, to `tol` in `ln w`. Returns the
+/// crossing frequency and the number of evaluations used.
+fn crossing(
+    sys: &GaitSystem,
+    opts: &SearchOptions,
+    mut a: f64,
+    mut da: f64,
+    mut b: f64,
+    mut db: f64,
+    tol: f64,
+) -> Result<(f64, usize), GaitError> {
+    let mut used = 0;
+    let mut side = 0i32;
+    for _ in 0..100 {
+        if b - a <= tol {
+            break;
+        }
+        // false position, kept well inside the bracket
+        let mut m = (a * db - b * da) / (db - da);
+        let margin = 0.01 * (b - a);
+        if !(m > a + margin && m < b - margin) {
+            m = 0.5 * (a + b);
+        }
+        let g = gammas_at(sys, m.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
+        used += 2;
+        let dm = match (g[0], g[1]) {
+            (Some(s), Some(an)) => s - an,
+            // a branch became infeasible inside the bracket: no clean crossing to refine
+            _ => break,
+        };
+        if dm == 0.0 {
+            return Ok((m.exp(), used));
+        }
+        if dm * da > 0.0 {
+            a = m;
+            da = dm;
+            if side == -1 {
+                db *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = m;
+            db = dm;
+            if side == 1 {
+                da *= 0.5;
+            }
+            side = 1;
+        }
+        // stop once the interpolated root is pinned to the tolerance
+        let next = (a * db - b * da) / (db - da);
+        if (next - m).abs() <= 0.25 * tol {
+            return Ok((next.exp(), used));
+        }
+    }
+    Ok(((0.5 * (a + b)).exp(), used))
 }
 
 /// Brent's minimization (golden section with parabolic steps) of `f` on `[a, c]` starting

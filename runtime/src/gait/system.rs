@@ -74,12 +74,24 @@ pub struct Symmetry {
     pub theta_sym: Mat<f64>,
     /// Orthonormal basis of the antisymmetric theta, `n_theta x n_a`.
     pub theta_anti: Mat<f64>,
+    /// `input_sym` column by column as `(row, value)` lists (one or two entries each).
+    pub input_sym_cols: Vec<Vec<(usize, f64)>>,
+    /// `input_anti` column by column.
+    pub input_anti_cols: Vec<Vec<(usize, f64)>>,
 }
+
+/// A basis matrix with one or two entries per column, kept as column lists.
+pub type SparseBasis = Vec<Vec<(usize, f64)>>;
 
 /// Orthonormal bases `(sym, anti)` of the subspaces of `R^m` on which the involution
 /// `mirror` acts as `+1` and `-1`; `extra_sym`/`extra_anti` are coordinates (beyond the
 /// mirrored range `0..mirror.len()`) belonging entirely to one of them.
-fn involution_bases(m: usize, mirror: &[usize], extra_sym: &[usize], extra_anti: &[usize]) -> (Mat<f64>, Mat<f64>) {
+fn involution_bases(
+    m: usize,
+    mirror: &[usize],
+    extra_sym: &[usize],
+    extra_anti: &[usize],
+) -> (Mat<f64>, Mat<f64>, SparseBasis, SparseBasis) {
     let h = std::f64::consts::FRAC_1_SQRT_2;
     let mut sym: Vec<Vec<(usize, f64)>> = Vec::new();
     let mut anti: Vec<Vec<(usize, f64)>> = Vec::new();
@@ -102,7 +114,7 @@ fn involution_bases(m: usize, mirror: &[usize], extra_sym: &[usize], extra_anti:
         }
         b
     };
-    (build(&sym), build(&anti))
+    (build(&sym), build(&anti), sym, anti)
 }
 
 impl Symmetry {
@@ -139,9 +151,19 @@ impl Symmetry {
         let n_theta = geometry.n_theta();
         let (extra_sym, extra_anti): (Vec<usize>, Vec<usize>) =
             if geometry.rotation_free { (vec![n + 2], vec![n, n + 1]) } else { (vec![], vec![]) };
-        let (theta_sym, theta_anti) = involution_bases(n_theta, &mass_mirror, &extra_sym, &extra_anti);
-        let (input_sym, input_anti) = involution_bases(actuated.len(), &input_mirror, &[], &[]);
-        Ok(Symmetry { mass_mirror, input_mirror, input_sym, input_anti, theta_sym, theta_anti })
+        let (theta_sym, theta_anti, _, _) = involution_bases(n_theta, &mass_mirror, &extra_sym, &extra_anti);
+        let (input_sym, input_anti, input_sym_cols, input_anti_cols) =
+            involution_bases(actuated.len(), &input_mirror, &[], &[]);
+        Ok(Symmetry {
+            mass_mirror,
+            input_mirror,
+            input_sym,
+            input_anti,
+            theta_sym,
+            theta_anti,
+            input_sym_cols,
+            input_anti_cols,
+        })
     }
 
     /// Fractions `(symmetric, antisymmetric)` of `sum |z_i|^2` over the masses (MODEL.md 6).

@@ -15,7 +15,7 @@
 use super::cost::Cost;
 use super::linalg::{cdot, cnorm, gen_herm_eigen, herm_eigen, hermitian_part, lanczos_max, pseudo_random_vector};
 use super::sparse_op::SparseFactored;
-use super::system::GaitSystem;
+use super::system::{GaitSystem, SparseBasis};
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
 use serde::{Deserialize, Serialize};
@@ -217,12 +217,21 @@ impl<'a> Factored<'a> {
     }
 }
 
-/// The basis of a branch's inputs (`None` for the full space).
-fn branch_basis(sys: &GaitSystem, branch: Branch) -> Result<Option<&Mat<f64>>, super::GaitError> {
+/// The basis of a branch's inputs (`None` for the full space), dense and as column lists.
+fn branch_basis(
+    sys: &GaitSystem,
+    branch: Branch,
+) -> Result<Option<(&Mat<f64>, &SparseBasis)>, super::GaitError> {
     Ok(match branch {
         Branch::Full => None,
-        Branch::Symmetric => Some(&sys.require_symmetry()?.input_sym),
-        Branch::Antisymmetric => Some(&sys.require_symmetry()?.input_anti),
+        Branch::Symmetric => {
+            let s = sys.require_symmetry()?;
+            Some((&s.input_sym, &s.input_sym_cols))
+        }
+        Branch::Antisymmetric => {
+            let s = sys.require_symmetry()?;
+            Some((&s.input_anti, &s.input_anti_cols))
+        }
     })
 }
 
@@ -230,19 +239,27 @@ fn to_complex(u: &Mat<f64>) -> Mat<c64> {
     Mat::from_fn(u.nrows(), u.ncols(), |i, j| c64::new(u[(i, j)], 0.0))
 }
 
-/// `U a` for a real basis `U` and complex coefficients `a`.
-fn expand(u: Option<&Mat<f64>>, a: &[c64]) -> Vec<c64> {
+/// `U a` for a basis `U` (column lists over `m` rows) and coefficients `a`.
+fn expand(u: Option<&SparseBasis>, m: usize, a: &[c64]) -> Vec<c64> {
     match u {
         None => a.to_vec(),
-        Some(u) => (0..u.nrows()).map(|i| (0..u.ncols()).map(|j| a[j] * u[(i, j)]).sum()).collect(),
+        Some(cols) => {
+            let mut out = vec![c64::new(0.0, 0.0); m];
+            for (col, aj) in cols.iter().zip(a) {
+                for &(i, v) in col {
+                    out[i] += aj * v;
+                }
+            }
+            out
+        }
     }
 }
 
 /// `U^T x`.
-fn restrict(u: Option<&Mat<f64>>, x: &[c64]) -> Vec<c64> {
+fn restrict(u: Option<&SparseBasis>, x: &[c64]) -> Vec<c64> {
     match u {
         None => x.to_vec(),
-        Some(u) => (0..u.ncols()).map(|j| (0..u.nrows()).map(|i| x[i] * u[(i, j)]).sum()).collect(),
+        Some(cols) => cols.iter().map(|col| col.iter().map(|&(i, v)| x[i] * v).sum()).collect(),
     }
 }
 
@@ -299,14 +316,15 @@ fn solve_lanczos(
     cost: &Cost,
     branch: Branch,
 ) -> Result<Option<Theorem1Point>, super::GaitError> {
-    let u = branch_basis(sys, branch)?;
-    let m = u.map_or(sys.n_inputs, |u| u.ncols());
+    let u = branch_basis(sys, branch)?.map(|b| b.1);
+    let l = sys.n_inputs;
+    let m = u.map_or(l, |u| u.len());
     if m == 0 {
         return Ok(Some(infeasible(fac.omega, branch, 0.0, true)));
     }
-    let mut buf = vec![c64::new(0.0, 0.0); sys.n_inputs];
+    let mut buf = vec![c64::new(0.0, 0.0); l];
     let mut op = |x: &[c64], y: &mut [c64]| {
-        let full = expand(u, x);
+        let full = expand(u, l, x);
         fac.apply_y(sys, &full, &mut buf);
         let r = restrict(u, &buf);
         y.copy_from_slice(&r);
@@ -323,7 +341,7 @@ fn solve_lanczos(
     // z^H Y z = 1 for z = x / sqrt(x^H Y x), x a unit vector
     let scale = 1.0 / top.value.sqrt();
     let zu: Vec<c64> = top.vector.iter().map(|x| x * scale).collect();
-    let z = expand(u, &zu);
+    let z = expand(u, l, &zu);
     let theta = fac.response(sys, &z);
     Ok(Some(Theorem1Point {
         omega: fac.omega,
@@ -345,7 +363,8 @@ fn solve_dense(
     branch: Branch,
 ) -> Result<Theorem1Point, super::GaitError> {
     let w = fac.omega;
-    let u = branch_basis(sys, branch)?;
+    let basis = branch_basis(sys, branch)?;
+    let u = basis.map(|b| b.0);
     let y_full = fac.y_matrix(sys);
     let x_full = cost.matrix(sys, w, fac.p(sys));
     let (y, x) = match u {
@@ -381,7 +400,7 @@ fn solve_dense(
     let eigen_residual = cnorm(&res) / (lambda_rq.abs() * cnorm(&xz));
     let s = 1.0 / zyz.sqrt();
     let zu: Vec<c64> = zu.iter().map(|a| a * s).collect();
-    let z = expand(u, &zu);
+    let z = expand(basis.map(|b| b.1), sys.n_inputs, &zu);
     let theta = fac.response(sys, &z);
     Ok(Theorem1Point {
         omega: w,

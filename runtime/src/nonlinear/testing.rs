@@ -2,17 +2,31 @@
 //!
 //! Independent of the compiler, so that tests of the compiler, the nonlinear model
 //! and the simulator can use small models without a `.wing` file. [`LatticeSpec`]
-//! describes a body and one or two rectangular wings (`n_span x n_chord` masses each,
-//! the second the mirror image of the first); [`lattice_geometry`] places the masses,
+//! describes a body and one or two wings (the second the mirror image of the first),
+//! rectangular (`n_span x n_chord` masses) or triangular like the paper's third model
+//! (root chord `n_chord d`, span `n_span d`, apex at mid-chord);
+//! [`lattice_geometry`] places the masses,
 //! neighbours, joints (root, spanwise interior, chordwise) and actuators exactly as
 //! MODEL.md sections 1 and 3 prescribe. `jitter` perturbs masses and drag
 //! coefficients deterministically (so that tests do not rely on uniformity).
 
 use crate::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
+use std::collections::HashMap;
+
+/// Planform of the test wings.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Planform {
+    /// `sp in [0, n_span d]`, `y in [-l_b/2, l_b/2]`.
+    Rectangle,
+    /// The triangle `(0, -l_b/2), (0, l_b/2), (n_span d, 0)`.
+    Triangle,
+}
 
 /// A body with one or two rectangular wings (MODEL.md section 1), for tests.
 #[derive(Clone, Debug)]
 pub struct LatticeSpec {
+    /// Planform shape.
+    pub planform: Planform,
     /// Masses along the span (`i = 1..=n_span`).
     pub n_span: usize,
     /// Masses along the chord (rows `k = 0..n_chord`); the root chord, and the body length, is `n_chord d`.
@@ -57,6 +71,7 @@ impl LatticeSpec {
         let v_o: f64 = 0.1;
         let mu_f: f64 = 1e-3;
         LatticeSpec {
+            planform: Planform::Rectangle,
             n_span,
             n_chord,
             two_wings,
@@ -90,84 +105,106 @@ pub fn lattice_geometry(spec: &LatticeSpec) -> Geometry {
     let l_b = spec.n_chord as f64 * d;
     let l_w = spec.n_span as f64 * d;
     let y0 = -l_b / 2.0;
+    let tol = 1e-9 * d;
+    let inside = |sp: f64, y: f64| match spec.planform {
+        Planform::Rectangle => sp <= l_w + tol && y.abs() <= l_b / 2.0 + tol,
+        Planform::Triangle => y.abs() <= 0.5 * l_b * (1.0 - sp / l_w) + tol,
+    };
+    let planform = match spec.planform {
+        Planform::Rectangle => vec![[0.0, -l_b / 2.0], [0.0, l_b / 2.0], [l_w, l_b / 2.0], [l_w, -l_b / 2.0]],
+        Planform::Triangle => vec![[0.0, -l_b / 2.0], [0.0, l_b / 2.0], [l_w, 0.0]],
+    };
     let sides: Vec<f64> = if spec.two_wings { vec![1.0, -1.0] } else { vec![1.0] };
     let mut wings = Vec::new();
-    let mut masses = Vec::new();
+    let mut masses: Vec<MassInfo> = Vec::new();
     let mut joints = Vec::new();
-    let (ns, nc) = (spec.n_span, spec.n_chord);
     for (w, &s) in sides.iter().enumerate() {
         let first = masses.len();
-        let index = |k: usize, i: usize| first + k * ns + (i - 1);
+        // lattice points inside the planform, rows by y ascending, then span index
+        let mut index: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut points = Vec::new();
+        for k in 0..spec.n_chord {
+            let y = y0 + (k as f64 + 0.5) * d;
+            let mut i = 1;
+            while inside(i as f64 * d, y) {
+                index.insert((k, i), first + points.len());
+                points.push((k, i, y));
+                i += 1;
+            }
+        }
         wings.push(WingInfo {
             name: if w == 0 { "right".into() } else { "left".into() },
             side: s,
             spacing: d,
             first_mass: first,
-            n_masses: ns * nc,
-            planform: vec![[0.0, -l_b / 2.0], [0.0, l_b / 2.0], [l_w, l_b / 2.0], [l_w, -l_b / 2.0]],
+            n_masses: points.len(),
+            planform: planform.clone(),
             mirror_of: if w == 1 { Some("right".into()) } else { None },
         });
-        for k in 0..nc {
-            let y = y0 + (k as f64 + 0.5) * d;
-            for i in 1..=ns {
-                let idx = index(k, i);
-                let mass = spec.rho * d * d * spec.t_w * jitter_factor(spec.jitter, idx, 0.3);
-                masses.push(MassInfo {
-                    wing: w,
-                    row: k,
-                    span_index: i,
-                    position: [s * (spec.w_b / 2.0 + i as f64 * d), y, 0.0],
-                    root_point: [s * spec.w_b / 2.0, y, 0.0],
-                    mass,
-                    c_n: spec.c_n * jitter_factor(spec.jitter, idx, 1.1),
-                    c_t: spec.c_t * jitter_factor(spec.jitter, idx, 2.9),
-                    span_in: if i > 1 { Some(index(k, i - 1)) } else { None },
-                    span_out: if i < ns { Some(index(k, i + 1)) } else { None },
-                    chord_prev: if k > 0 { Some(index(k - 1, i)) } else { None },
-                    chord_next: if k + 1 < nc { Some(index(k + 1, i)) } else { None },
-                });
-            }
+        let at = |k: Option<usize>, i: usize| k.and_then(|k| index.get(&(k, i)).copied());
+        for &(k, i, y) in &points {
+            let idx = index[&(k, i)];
+            masses.push(MassInfo {
+                wing: w,
+                row: k,
+                span_index: i,
+                position: [s * (spec.w_b / 2.0 + i as f64 * d), y, 0.0],
+                root_point: [s * spec.w_b / 2.0, y, 0.0],
+                mass: spec.rho * d * d * spec.t_w * jitter_factor(spec.jitter, idx, 0.3),
+                c_n: spec.c_n * jitter_factor(spec.jitter, idx, 1.1),
+                c_t: spec.c_t * jitter_factor(spec.jitter, idx, 2.9),
+                span_in: if i > 1 { at(Some(k), i - 1) } else { None },
+                span_out: at(Some(k), i + 1),
+                chord_prev: at(k.checked_sub(1), i),
+                chord_next: at(Some(k + 1), i),
+            });
         }
-        for k in 0..nc {
+        let row_len = |k: usize| (1..).take_while(|&i| index.contains_key(&(k, i))).count();
+        for k in 0..spec.n_chord {
+            let n_row = row_len(k);
+            if n_row == 0 {
+                continue;
+            }
+            let m1 = index[&(k, 1)];
             joints.push(JointInfo {
                 kind: JointKind::Root,
                 wing: w,
-                mass: index(k, 1),
-                stencil: vec![(index(k, 1), 1.0 / d)],
+                mass: m1,
+                stencil: vec![(m1, 1.0 / d)],
                 stiffness: spec.k,
                 actuated: true,
             });
-            for i in 1..ns {
+            for i in 1..n_row {
                 let mut stencil = Vec::new();
                 if i > 1 {
-                    stencil.push((index(k, i - 1), 1.0 / d));
+                    stencil.push((index[&(k, i - 1)], 1.0 / d));
                 }
-                stencil.push((index(k, i), -2.0 / d));
-                stencil.push((index(k, i + 1), 1.0 / d));
+                stencil.push((index[&(k, i)], -2.0 / d));
+                stencil.push((index[&(k, i + 1)], 1.0 / d));
                 joints.push(JointInfo {
                     kind: JointKind::Span,
                     wing: w,
-                    mass: index(k, i),
+                    mass: index[&(k, i)],
                     stencil,
                     stiffness: spec.k,
                     actuated: true,
                 });
             }
         }
-        for k in 1..nc.saturating_sub(1) {
-            for i in 1..=ns {
+        for m in first..masses.len() {
+            let mi = &masses[m];
+            if let (Some(a), Some(b)) = (mi.chord_prev, mi.chord_next) {
                 joints.push(JointInfo {
                     kind: JointKind::Chord,
                     wing: w,
-                    mass: index(k, i),
-                    stencil: vec![(index(k - 1, i), 1.0 / d), (index(k, i), -2.0 / d), (index(k + 1, i), 1.0 / d)],
+                    mass: m,
+                    stencil: vec![(a, 1.0 / d), (m, -2.0 / d), (b, 1.0 / d)],
                     stiffness: spec.k,
                     actuated: false,
                 });
             }
         }
     }
-    // chordwise joints must come in mass order: rows k ascending then i, which the loop gives
     let m_b = spec.rho * l_b * spec.w_b * spec.h_b;
     let (w_b, h_b) = (spec.w_b, spec.h_b);
     let body = BodyInfo {

@@ -436,3 +436,35 @@ fn rotation_is_yaw_roll_pitch_in_that_order() {
     let dw = (euler_rate_matrix(&(phi + rate * h)) * rate - euler_rate_matrix(&(phi - rate * h)) * rate) / (2.0 * h);
     assert!((dw - euler_rate_bias(&phi, &rate)).norm() < 1e-8);
 }
+
+#[test]
+fn lattice_builder_reproduces_the_paper_mass_counts() {
+    use super::testing::Planform;
+    let mut tri = LatticeSpec::small(20, 20, true);
+    tri.planform = Planform::Triangle;
+    let g = lattice_geometry(&tri);
+    assert_eq!(g.wings[0].n_masses, 200, "MODEL.md: the triangular wing has 200 masses");
+    assert_eq!(g.n_masses(), 400);
+    let rect = lattice_geometry(&LatticeSpec::small(8, 26, false));
+    assert_eq!(rect.n_masses(), 208, "MODEL.md: the low-aspect wing has 8 x 26 masses");
+    // every spanwise joint is actuated: one per mass (root joint of a row + interior ones)
+    assert_eq!(g.actuated_joints().len(), g.n_masses());
+    for (i, m) in g.masses.iter().enumerate() {
+        if let Some(j) = m.span_in {
+            assert_eq!(g.masses[j].span_out, Some(i));
+            assert_eq!(g.masses[j].span_index + 1, m.span_index);
+        } else {
+            assert_eq!(m.span_index, 1);
+        }
+        if let Some(j) = m.chord_next {
+            assert_eq!(g.masses[j].chord_prev, Some(i));
+        }
+    }
+    // the triangular model's normals are +e_z at the nominal shape too (short rows, tips)
+    let nl = NonlinearModel::new(&g);
+    let zero = vec![0.0; nl.n_theta()];
+    for i in 0..nl.n_masses() {
+        let nv = nl.normal(&zero, i);
+        assert!((nv[2] - 1.0).abs() < 1e-15, "{i}: {nv:?}");
+    }
+}

@@ -88,7 +88,7 @@ impl ColorScale {
     }
 
     /// The colour of value `v`: clamped to the ends of the scale (wrapped for a
-    /// cyclic map), [`MISSING`] grey for NaN.
+    /// cyclic map), a neutral grey for NaN.
     pub fn color(&self, v: f64) -> RGBColor {
         if v.is_nan() {
             return MISSING;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 /// Where the values of a [`contour_over_planform`] figure sit: the lattice
 /// points of one or two wings, seen from above.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Planform<'a> {
     /// Horizontal coordinate of each point, metres: the span `sp` for one wing,
     /// or the body-frame `x` for two wings side by side.

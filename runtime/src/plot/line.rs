@@ -49,8 +49,9 @@ pub struct Marker<'a> {
     pub y: f64,
 }
 
-/// A line plot: title, axis labels with units, series and markers.
-#[derive(Clone, Copy, Debug)]
+/// A line plot: title, axis labels with units, series and markers. `Default`
+/// is an empty plot with linear axes, for `..Default::default()`.
+#[derive(Clone, Copy, Debug, Default)]
 pub struct LinePlot<'a> {
     /// Figure title.
     pub title: &'a str,
@@ -456,27 +457,21 @@ mod tests {
     fn bad_input_is_an_error() {
         let dir = temp_dir();
         let stem = dir.path().join("bad");
-        let mk = |series: &'static [Series<'static>]| LinePlot {
-            title: "t",
-            x_label: "x",
-            y_label: "y",
-            series,
-            markers: &[],
-            log_x: true,
-            log_y: false,
-            x_range: None,
-            y_range: None,
-        };
-        static MISMATCH: [Series<'static>; 1] =
-            [Series { name: "a", x: &[1.0, 2.0], y: &[1.0], style: SeriesStyle::Line }];
-        static NOTHING: [Series<'static>; 1] =
-            [Series { name: "a", x: &[-1.0, 0.0], y: &[1.0, 2.0], style: SeriesStyle::Line }];
-        assert!(matches!(line_plot(&stem, &mk(&MISMATCH)), Err(OutputError::Data(_))));
+        let mismatch = [Series { name: "a", x: &[1.0, 2.0], y: &[1.0], style: SeriesStyle::Line }];
+        let plot = LinePlot { title: "t", series: &mismatch, ..Default::default() };
+        assert!(matches!(line_plot(&stem, &plot), Err(OutputError::Data(_))));
         // Non-positive x on a log axis: nothing to draw.
-        assert!(matches!(line_plot(&stem, &mk(&NOTHING)), Err(OutputError::Data(_))));
-        let neg = LinePlot { x_range: Some((-1.0, 1.0)), ..mk(&NOTHING) };
+        let nothing = [Series { name: "a", x: &[-1.0, 0.0], y: &[1.0, 2.0], style: SeriesStyle::Line }];
+        let plot = LinePlot { title: "t", series: &nothing, log_x: true, ..Default::default() };
+        assert!(matches!(line_plot(&stem, &plot), Err(OutputError::Data(_))));
+        let neg = LinePlot { x_range: Some((-1.0, 1.0)), ..plot };
         assert!(line_plot(&stem, &neg).is_err());
-        assert!(!stem.with_extension("png").exists());
+        // Nothing was written by the failed calls.
+        assert!(!dir.path().join("bad.svg").exists() && !dir.path().join("bad.png").exists());
+        // An empty plot with explicit ranges is drawable.
+        let empty =
+            LinePlot { title: "empty", x_range: Some((0.0, 1.0)), y_range: Some((0.0, 1.0)), ..Default::default() };
+        assert_eq!(line_plot(&stem, &empty).unwrap().len(), 2);
     }
 
     #[test]

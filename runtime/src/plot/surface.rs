@@ -22,7 +22,7 @@ pub struct SurfaceFrame<'a> {
 
 /// Wing surface(s) `z(x, y)` at several instants, drawn as shaded meshes in 3D
 /// on one common z range (the paper's snapshots at t = 0, T/4, T/2, 3T/4).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Surfaces<'a> {
     /// Figure title.
     pub title: &'a str,

@@ -1,0 +1,257 @@
+//! The `build.rs` entry point, in the style of `prost-build` and `lalrpop`.
+//!
+//! ```no_run
+//! // build.rs of a crate with `.wing` models
+//! fn main() {
+//!     if let Err(e) = wing_compiler::build::Config::new().file("models/triangular.wing").compile() {
+//!         eprintln!("{e}");
+//!         std::process::exit(1);
+//!     }
+//! }
+//! // src/lib.rs
+//! // pub mod triangular { include!(concat!(env!("OUT_DIR"), "/triangular.rs")); }
+//! ```
+//!
+//! Each `.wing` file is parsed, checked and compiled; the Rust module of the model
+//! is written to `<out_dir>/<model name>.rs` (and, when asked, the C header to
+//! `<model name>.h`). Every input gets a `cargo:rerun-if-changed=` line. Errors are
+//! rendered like rustc's (file:line:column, the source line, a caret).
+
+use crate::emit::{self, Options};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use wing_dsl::Diagnostics;
+
+/// Why a build step failed; its `Display` is the readable message for the build log.
+#[derive(Debug)]
+pub enum BuildError {
+    /// No output directory was set and `OUT_DIR` is not defined (not run by cargo).
+    NoOutDir,
+    /// A file or directory could not be read or written.
+    Io {
+        /// The path involved.
+        path: PathBuf,
+        /// The error.
+        error: std::io::Error,
+    },
+    /// A `.wing` file has errors (already rendered diagnostics, one per file).
+    Model(Vec<Diagnostics>),
+    /// Two files declare the same model name (their outputs would overwrite each other).
+    DuplicateModel {
+        /// The model name.
+        name: String,
+        /// The files declaring it.
+        files: [PathBuf; 2],
+    },
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::NoOutDir => {
+                write!(f, "error: no output directory: call `Config::out_dir` or run from a cargo build script")
+            }
+            BuildError::Io { path, error } => write!(f, "error: {}: {error}", path.display()),
+            BuildError::Model(diags) => {
+                for d in diags {
+                    f.write_str(&d.render(false))?;
+                }
+                let n: usize = diags.iter().map(|d| d.items.len()).sum();
+                write!(f, "error: could not compile the model{} ({n} error{})", plural(diags.len()), plural(n))
+            }
+            BuildError::DuplicateModel { name, files } => write!(
+                f,
+                "error: model `{name}` is declared in both {} and {}",
+                files[0].display(),
+                files[1].display()
+            ),
+        }
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+/// One compiled model: its name and generated code.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Emitted {
+    /// The model's name (from `model NAME`): the file stem of the outputs.
+    pub name: String,
+    /// The `.wing` file it came from.
+    pub source: PathBuf,
+    /// The Rust module.
+    pub rust: String,
+    /// The C header.
+    pub c: Option<String>,
+}
+
+/// Compiles one `.wing` file to Rust (and C when `with_c`); the header names only the file name,
+/// so the output does not depend on where the file lives.
+pub fn emit_file(path: &Path, with_c: bool) -> Result<Emitted, BuildError> {
+    let text = std::fs::read_to_string(path).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })?;
+    let display = path.display().to_string();
+    let model = wing_dsl::compile_source(&display, &text).map_err(|d| BuildError::Model(vec![d]))?;
+    let symbolic = crate::compile(&model).map_err(|e| {
+        let items = match e {
+            crate::CompileError::Lattice(items) => items,
+            crate::CompileError::Model(err) => {
+                vec![wing_dsl::Diagnostic::new(err.to_string(), wing_dsl::model::Span::default(), "in this model")]
+            }
+        };
+        BuildError::Model(vec![Diagnostics::from_items(&display, &text, items)])
+    })?;
+    let options = Options { source_name: path.file_name().map(|n| n.to_string_lossy().into_owned()) };
+    Ok(Emitted {
+        name: model.name.clone(),
+        source: path.to_path_buf(),
+        rust: emit::rust::emit_with(&symbolic, &options),
+        c: with_c.then(|| emit::c::emit_with(&symbolic, &options)),
+    })
+}
+
+/// The `.wing` files of a directory, sorted by name (deterministic order).
+pub fn wing_files(dir: &Path) -> Result<Vec<PathBuf>, BuildError> {
+    let io = |error| BuildError::Io { path: dir.to_path_buf(), error };
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(io)? {
+        let path = entry.map_err(io)?.path();
+        if path.extension().is_some_and(|e| e == "wing") && path.is_file() {
+            files.push(path);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// Writes `<name>.rs` and `<name>.h` into `out_dir` for every `.wing` file of `models_dir`
+/// (what the checked-in `generated/` holds); returns the paths written.
+pub fn regenerate(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, BuildError> {
+    let files = wing_files(models_dir)?;
+    let mut config = Config::new().out_dir(out_dir).c_header(true).quiet(true);
+    for f in files {
+        config = config.file(f);
+    }
+    config.compile_and_list()
+}
+
+/// The builder: add `.wing` files, set the output directory, compile.
+#[derive(Clone, Debug, Default)]
+pub struct Config {
+    files: Vec<PathBuf>,
+    out_dir: Option<PathBuf>,
+    c_header: bool,
+    quiet: bool,
+}
+
+impl Config {
+    /// No files yet, output to `OUT_DIR`, Rust only.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a `.wing` file.
+    pub fn file(mut self, path: impl AsRef<Path>) -> Self {
+        self.files.push(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Adds several `.wing` files.
+    pub fn files<P: AsRef<Path>>(mut self, paths: impl IntoIterator<Item = P>) -> Self {
+        self.files.extend(paths.into_iter().map(|p| p.as_ref().to_path_buf()));
+        self
+    }
+
+    /// Adds every `.wing` file of a directory (sorted); the directory itself is watched
+    /// too, so adding a file reruns the build script.
+    pub fn dir(self, dir: impl AsRef<Path>) -> Result<Self, BuildError> {
+        let dir = dir.as_ref();
+        let files = wing_files(dir)?;
+        if !self.quiet {
+            println!("cargo:rerun-if-changed={}", dir.display());
+        }
+        Ok(self.files(files))
+    }
+
+    /// Where the outputs go (default: the `OUT_DIR` cargo gives build scripts).
+    pub fn out_dir(mut self, path: impl AsRef<Path>) -> Self {
+        self.out_dir = Some(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Also write the C header `<name>.h` next to `<name>.rs`.
+    pub fn c_header(mut self, yes: bool) -> Self {
+        self.c_header = yes;
+        self
+    }
+
+    /// Do not print `cargo:` lines (when not run from a build script).
+    pub fn quiet(mut self, yes: bool) -> Self {
+        self.quiet = yes;
+        self
+    }
+
+    /// Compiles every file and writes the outputs; all files are checked before anything is
+    /// written, and the diagnostics of every failing file are reported together.
+    pub fn compile(self) -> Result<(), BuildError> {
+        self.compile_and_list().map(|_| ())
+    }
+
+    /// As [`Config::compile`], returning the paths written.
+    pub fn compile_and_list(self) -> Result<Vec<PathBuf>, BuildError> {
+        let out_dir = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(BuildError::NoOutDir)?,
+        };
+        let mut emitted: Vec<Emitted> = Vec::new();
+        let mut failures = Vec::new();
+        for f in &self.files {
+            if !self.quiet {
+                println!("cargo:rerun-if-changed={}", f.display());
+            }
+            match emit_file(f, self.c_header) {
+                Ok(e) => {
+                    if let Some(first) = emitted.iter().find(|o| o.name == e.name) {
+                        return Err(BuildError::DuplicateModel {
+                            name: e.name,
+                            files: [first.source.clone(), f.clone()],
+                        });
+                    }
+                    emitted.push(e)
+                }
+                Err(BuildError::Model(d)) => failures.extend(d),
+                Err(other) => return Err(other),
+            }
+        }
+        if !failures.is_empty() {
+            return Err(BuildError::Model(failures));
+        }
+        std::fs::create_dir_all(&out_dir).map_err(|error| BuildError::Io { path: out_dir.clone(), error })?;
+        let mut written = Vec::new();
+        for e in emitted {
+            let mut outputs = vec![(out_dir.join(format!("{}.rs", e.name)), e.rust)];
+            if let Some(c) = e.c {
+                outputs.push((out_dir.join(format!("{}.h", e.name)), c));
+            }
+            for (path, text) in outputs {
+                write_if_changed(&path, &text)?;
+                written.push(path);
+            }
+        }
+        Ok(written)
+    }
+}
+
+/// Writes a file unless it already holds exactly `text` (keeps mtimes, avoids needless rebuilds).
+fn write_if_changed(path: &Path, text: &str) -> Result<(), BuildError> {
+    if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
+        return Ok(());
+    }
+    std::fs::write(path, text).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })
+}

@@ -1,0 +1,267 @@
+//! Lays out the Rust module: prepares every line, the template arranges them.
+
+use super::keywords;
+use crate::emit::{arrays, axis_names, expression, float_literal, lower, operand, wrap_list, ArrayKind, Dialect, Options, GENERATED_MARKER};
+use crate::ir::SymbolicBilinear;
+use crate::symbolic::Func;
+use askama::Template;
+use wing_runtime::geometry::JointKind;
+
+struct RustDialect {
+    fields: Vec<String>,
+}
+
+impl Dialect for RustDialect {
+    fn param(&self, k: usize) -> String {
+        format!("p.{}", self.fields[k])
+    }
+    fn num(&self, x: f64) -> String {
+        match float_literal(x).as_str() {
+            "NAN" => "f64::NAN".into(),
+            "INFINITY" => "f64::INFINITY".into(),
+            "-INFINITY" => "f64::NEG_INFINITY".into(),
+            s => s.to_string(),
+        }
+    }
+    fn powi(&self, x: &str, n: i32) -> String {
+        format!("{x}.powi({n})")
+    }
+    fn func(&self, f: Func, x: &str) -> String {
+        let m = match f {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Sqrt => "sqrt",
+            Func::Tan => "tan",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Abs => "abs",
+        };
+        format!("{x}.{m}()")
+    }
+    fn powf(&self, a: &str, b: &str) -> String {
+        format!("{a}.powf({b})")
+    }
+    fn invalid(&self, k: u32) -> String {
+        format!("compile_error!(\"wingc internal error: symbol {k} is not a tunable\")")
+    }
+}
+
+/// One emitted array.
+struct RArray {
+    upper: String,
+    lower: String,
+    doc: String,
+    csc: Option<(usize, usize)>,
+    len: usize,
+    col_ptr: Vec<String>,
+    row_idx: Vec<String>,
+    base: Vec<String>,
+    uses_params: bool,
+    body: Vec<String>,
+}
+
+struct Field {
+    name: String,
+    quoted: String,
+    default: String,
+    doc: String,
+}
+
+#[derive(Template)]
+#[template(path = "rust_module.rs.txt", escape = "none")]
+struct RustModule {
+    header: Vec<String>,
+    name: String,
+    consts: Vec<(String, String, String, String)>,
+    fields: Vec<Field>,
+    masses: Vec<String>,
+    joints: Vec<String>,
+    wings: Vec<String>,
+    actuators: Vec<String>,
+    body_size: String,
+    arrays: Vec<RArray>,
+    l1: Vec<String>,
+    r_grad: Vec<String>,
+    r_hess: Vec<String>,
+}
+
+fn opt(x: Option<usize>) -> String {
+    x.map_or_else(|| "None".to_string(), |i| format!("Some({i})"))
+}
+
+fn vec3(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", float_literal(v[0]), float_literal(v[1]), float_literal(v[2]))
+}
+
+fn rust_string(s: &str) -> String {
+    format!("{s:?}")
+}
+
+pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
+    let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
+    let dialect = RustDialect { fields: fields.clone() };
+    let n_r = axis_names(s).len();
+    let mut header = vec![format!("@{GENERATED_MARKER}.")];
+    match &options.source_name {
+        Some(src) => header.push(format!("Model `{}` compiled by wingc from `{src}`.", s.model.name)),
+        None => header.push(format!("Model `{}` compiled by wingc.", s.model.name)),
+    }
+    header.push("Contract: docs/generated-code.md. Regenerate instead of editing.".into());
+    let consts = vec![
+        ("NAME", "&str", rust_string(&s.model.name), "The model's name."),
+        ("N_MASSES", "usize", s.n_masses().to_string(), "Number of point masses `n`."),
+        ("N_THETA", "usize", s.n_theta().to_string(), "Number of shape/orientation coordinates theta."),
+        ("N_INPUTS", "usize", s.b.ncols.to_string(), "Number of actuators `l` (inputs u)."),
+        ("N_JOINTS", "usize", s.lattice.joints.len().to_string(), "Number of joints (rows of `T_tau`)."),
+        ("N_WINGS", "usize", s.model.wings.len().to_string(), "Number of wings."),
+        ("N_FREE_AXES", "usize", n_r.to_string(), "Number of free translation axes `n_r`."),
+        ("N_TUNABLES", "usize", s.tunables.len().to_string(), "Number of tunable parameters."),
+        ("ROTATION_FREE", "bool", s.model.body.rotation_free.to_string(), "Whether (yaw, roll, pitch) are coordinates."),
+        (
+            "FREE_AXES",
+            "[bool; 3]",
+            format!("{:?}", s.model.body.free_axes),
+            "Which translation axes (x, y, z) are free.",
+        ),
+    ]
+    .into_iter()
+    .map(|(a, b, c, d)| (a.to_string(), b.to_string(), c, d.to_string()))
+    .collect();
+    let params = s
+        .tunables
+        .iter()
+        .zip(&fields)
+        .map(|(t, f)| Field {
+            name: f.clone(),
+            quoted: rust_string(&t.name),
+            default: float_literal(t.default),
+            doc: if t.unit.is_empty() {
+                format!("Tunable `{}` (dimensionless).", t.name)
+            } else {
+                format!("Tunable `{}` [{}].", t.name, t.unit)
+            },
+        })
+        .collect();
+    let masses = s
+        .lattice
+        .masses
+        .iter()
+        .map(|m| {
+            format!(
+                "Mass {{ wing: {}, row: {}, span_index: {}, position: {}, root_point: {}, span_in: {}, span_out: {}, chord_prev: {}, chord_next: {} }},",
+                m.wing,
+                m.row,
+                m.span_index,
+                vec3(m.position),
+                vec3(m.root_point),
+                opt(m.span_in),
+                opt(m.span_out),
+                opt(m.chord_prev),
+                opt(m.chord_next)
+            )
+        })
+        .collect();
+    let joints = s
+        .lattice
+        .joints
+        .iter()
+        .map(|j| {
+            let kind = match j.kind {
+                JointKind::Root => "Root",
+                JointKind::Span => "Span",
+                JointKind::Chord => "Chord",
+            };
+            let st: Vec<String> = j.stencil.iter().map(|(m, c)| format!("({m}, {})", float_literal(*c))).collect();
+            format!(
+                "Joint {{ kind: JointKind::{kind}, wing: {}, mass: {}, stencil: &[{}], actuated: {} }},",
+                j.wing,
+                j.mass,
+                st.join(", "),
+                j.actuated
+            )
+        })
+        .collect();
+    let wings = s
+        .model
+        .wings
+        .iter()
+        .enumerate()
+        .map(|(w, wing)| {
+            let pl: Vec<String> =
+                wing.planform.iter().map(|p| format!("[{}, {}]", float_literal(p[0]), float_literal(p[1]))).collect();
+            format!(
+                "Wing {{ name: {}, side: {}, spacing: {}, first_mass: {}, n_masses: {}, planform: &[{}], mirror_of: {} }},",
+                rust_string(&wing.name),
+                float_literal(wing.side.sign()),
+                float_literal(wing.spacing),
+                s.lattice.wing_ranges[w].0,
+                s.lattice.wing_ranges[w].1,
+                pl.join(", "),
+                wing.mirror_of.as_ref().map_or_else(|| "None".to_string(), |m| format!("Some({})", rust_string(m)))
+            )
+        })
+        .collect();
+    let act: Vec<String> =
+        s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();
+    let actuators = wrap_list(&act, 4, 116);
+    let mut out_arrays = Vec::new();
+    let (mut l1, mut r_grad, mut r_hess) = (Vec::new(), Vec::new(), Vec::new());
+    for a in arrays(s) {
+        let block = lower(&s.arena, &a.values, s.tunables.len());
+        let mut body = Vec::new();
+        for (i, op) in block.temps.iter().enumerate() {
+            body.push(format!("let t{i} = {};", expression(&dialect, op)));
+        }
+        for (i, o) in &block.computed {
+            body.push(format!("v[{i}] = {};", operand(&dialect, *o)));
+        }
+        let base: Vec<String> = block.base.iter().map(|x| dialect.num(*x)).collect();
+        let (csc, col_ptr, row_idx) = match &a.kind {
+            ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
+                Some((*nrows, *ncols)),
+                wrap_list(&col_ptr.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116),
+                wrap_list(&row_idx.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116),
+            ),
+            ArrayKind::Dense => (None, vec![], vec![]),
+        };
+        if a.name.starts_with("l1_") {
+            l1.push(a.name.clone());
+        } else if a.name.starts_with("r_grad_") {
+            r_grad.push(a.name.clone());
+        } else if a.name.starts_with("r_hess_") {
+            r_hess.push(a.name.clone());
+        }
+        out_arrays.push(RArray {
+            upper: a.name.to_uppercase(),
+            lower: a.name.clone(),
+            doc: a.doc.clone(),
+            csc,
+            len: a.values.len(),
+            col_ptr,
+            row_idx,
+            base: wrap_list(&base, 4, 116),
+            uses_params: block.uses_params(),
+            body,
+        });
+    }
+    let module = RustModule {
+        header,
+        name: s.model.name.clone(),
+        consts,
+        fields: params,
+        masses,
+        joints,
+        wings,
+        actuators,
+        body_size: vec3(s.model.body.size),
+        arrays: out_arrays,
+        l1,
+        r_grad,
+        r_hess,
+    };
+    match module.render() {
+        Ok(text) => text,
+        // rendering into a String cannot fail; keep the failure visible in the output anyway
+        Err(e) => format!("compile_error!(\"wingc: template error: {e}\");\n"),
+    }
+}
