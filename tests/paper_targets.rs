@@ -30,7 +30,15 @@ fn explore() {
     let modes = natural_modes(&m).expect("modes");
     println!("kc {kc}: first modes {:?}", modes.elastic().take(6).map(|x| (x.omega, x.class)).collect::<Vec<_>>());
     let sys = GaitSystem::new(&m).expect("sys");
-    println!("n_theta {} l {} a_y {} v_y {} sparse nnz {:?} defect {:?}", sys.n_theta, sys.n_inputs, sys.a_y, sys.v_y, sys.sparse.as_ref().map(|s| s.nnz()), sys.symmetry_defect());
+    println!(
+        "n_theta {} l {} a_y {} v_y {} sparse nnz {:?} defect {:?}",
+        sys.n_theta,
+        sys.n_inputs,
+        sys.a_y,
+        sys.v_y,
+        sys.sparse.as_ref().map(|s| s.nnz()),
+        sys.symmetry_defect()
+    );
     for w in [4.0, 8.0] {
         let t = Instant::now();
         let r = optimal_gait(&sys, w, &Cost::effort(), BranchChoice::Both, Method::Auto).expect("gait");
@@ -45,13 +53,24 @@ fn explore() {
         println!("sparse factor {:?}", t.elapsed());
         let mut x = vec![num_complex::Complex64::new(1.0, 0.0); sys.n_theta];
         let t = Instant::now();
-        for _ in 0..100 { f.solve(&mut x); }
+        for _ in 0..100 {
+            f.solve(&mut x);
+        }
         println!("solve {:?}", t.elapsed() / 100);
         let mut y = x.clone();
         let t = Instant::now();
-        for _ in 0..100 { f.apply_h(&x, &mut y); }
+        for _ in 0..100 {
+            f.apply_h(&x, &mut y);
+        }
         println!("apply_h {:?}", t.elapsed() / 100);
-        println!("lambda core nnz {} q core nnz {} j0 {} d {} k {}", m.lambda.core.nnz(), m.q_y.core.nnz(), m.parts.j0.core.nnz(), m.parts.d.core.nnz(), m.parts.k.core.nnz());
+        println!(
+            "lambda core nnz {} q core nnz {} j0 {} d {} k {}",
+            m.lambda.core.nnz(),
+            m.q_y.core.nnz(),
+            m.parts.j0.core.nnz(),
+            m.parts.d.core.nnz(),
+            m.parts.k.core.nnz()
+        );
     }
     for w in [0.3, 4.0, 8.0, 40.0] {
         let t = Instant::now();
@@ -60,26 +79,57 @@ fn explore() {
         let z = vec![num_complex::Complex64::new(1.0, 0.0); sys.n_inputs];
         let mut out = z.clone();
         let t = Instant::now();
-        for _ in 0..10 { fac.apply_y(&sys, &z, &mut out); }
+        for _ in 0..10 {
+            fac.apply_y(&sys, &z, &mut out);
+        }
         let t2 = t.elapsed() / 10;
         let t = Instant::now();
-        let p = wing_runtime::gait::theorem1::solve_factored(&sys, &mut fac, &Cost::effort(), Branch::Symmetric, Method::Lanczos).unwrap();
+        let p = wing_runtime::gait::theorem1::solve_factored(
+            &sys,
+            &mut fac,
+            &Cost::effort(),
+            Branch::Symmetric,
+            Method::Lanczos,
+        )
+        .unwrap();
         let t3 = t.elapsed();
-        println!("w {w}: factor {t1:?} apply_y {t2:?} lanczos sym {t3:?} lanczos? {} res {}", p.lanczos, p.eigen_residual);
+        println!(
+            "w {w}: factor {t1:?} apply_y {t2:?} lanczos sym {t3:?} lanczos? {} res {}",
+            p.lanczos, p.eigen_residual
+        );
     }
-    if std::env::var("H3_SEARCH").is_err() { return; }
+    if std::env::var("H3_SEARCH").is_err() {
+        return;
+    }
+    if std::env::var("H3_SEQ").is_ok() {
+        faer::set_global_parallelism(faer::Par::Seq);
+    }
     let t = Instant::now();
     let mut opts = SearchOptions::new(&sys, 0.2, 50.0);
     let r = optimal_search(&sys, &opts, None).expect("search");
     let c = r.curve.as_ref().unwrap();
-    println!("search {:?}: w* {:?} gamma {:?} branch {:?} minima {:?} crossings {:?} evals {}", t.elapsed(), c.optimum_omega, c.optimum_gamma, c.optimum_branch, c.local_minima, c.crossings, c.evaluations);
-    for p in &c.points { println!("  {:.4} {:?} {:?}", p.omega, p.gamma_sym, p.gamma_anti); }
+    println!(
+        "search {:?}: w* {:?} gamma {:?} branch {:?} minima {:?} crossings {:?} evals {}",
+        t.elapsed(),
+        c.optimum_omega,
+        c.optimum_gamma,
+        c.optimum_branch,
+        c.local_minima,
+        c.crossings,
+        c.evaluations
+    );
+    for p in &c.points {
+        println!("  {:.4} {:?} {:?}", p.omega, p.gamma_sym, p.gamma_anti);
+    }
     opts.grid = 24;
     for name in ["high_aspect_single.wing", "low_aspect_single.wing"] {
         let m = load(name, None);
         let sys = GaitSystem::new(&m).expect("sys");
         let bg = basic_gait(&sys).expect("basic");
         let r = basic_result(&sys, &bg, Some(4.0));
-        println!("{name}: lambda {} min_omega {} waves {:?} info {:?}", bg.lambda_o, bg.min_omega, r.theta.wave_counts, r.basic);
+        println!(
+            "{name}: lambda {} min_omega {} waves {:?} info {:?}",
+            bg.lambda_o, bg.min_omega, r.theta.wave_counts, r.basic
+        );
     }
 }

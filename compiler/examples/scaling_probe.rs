@@ -11,6 +11,13 @@ fn main() {
         let t1 = t.elapsed();
         let bil = sym.evaluate(&sym.default_params()).unwrap();
         let t2 = t.elapsed();
-        println!("n={} derive {:?} total {:?} entries {} arena {}", bil.n_masses(), t1, t2, bil.stored_entries(), sym.arena.len());
+        println!(
+            "n={} derive {:?} total {:?} entries {} arena {}",
+            bil.n_masses(),
+            t1,
+            t2,
+            bil.stored_entries(),
+            sym.arena.len()
+        );
     }
 }

@@ -59,12 +59,9 @@ impl fmt::Display for BuildError {
                 let n: usize = diags.iter().map(|d| d.items.len()).sum();
                 write!(f, "error: could not compile the model{} ({n} error{})", plural(diags.len()), plural(n))
             }
-            BuildError::DuplicateModel { name, files } => write!(
-                f,
-                "error: model `{name}` is declared in both {} and {}",
-                files[0].display(),
-                files[1].display()
-            ),
+            BuildError::DuplicateModel { name, files } => {
+                write!(f, "error: model `{name}` is declared in both {} and {}", files[0].display(), files[1].display())
+            }
         }
     }
 }

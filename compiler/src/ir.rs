@@ -52,7 +52,13 @@ impl SymbolicMatrix {
     }
 
     fn with_values(&self, values: Vec<f64>) -> Csc {
-        Csc { nrows: self.nrows, ncols: self.ncols, col_ptr: self.col_ptr.clone(), row_idx: self.row_idx.clone(), values }
+        Csc {
+            nrows: self.nrows,
+            ncols: self.ncols,
+            col_ptr: self.col_ptr.clone(),
+            row_idx: self.row_idx.clone(),
+            values,
+        }
     }
 }
 

@@ -175,8 +175,11 @@ fn wing_lattice(
         return Err(here(format!("wing `{}` has spacing {d}, which is not positive", wing.name), "in this wing"));
     }
     let Some(y0) = root_chord_start(poly, tol) else {
-        return Err(here(format!("the planform of wing `{}` does not touch the root line sp = 0", wing.name), "this planform")
-            .with_note("help: a wing is attached to the body along sp = 0; give the polygon a vertex or edge there"));
+        return Err(here(
+            format!("the planform of wing `{}` does not touch the root line sp = 0", wing.name),
+            "this planform",
+        )
+        .with_note("help: a wing is attached to the body along sp = 0; give the polygon a vertex or edge there"));
     };
     let sp_max = poly.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
     let y_min = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);

@@ -186,7 +186,6 @@ fn rotation_free_some_axes_fixed_matches_oracle() {
     check_all(&s);
 }
 
-
 mod random_models {
     use super::*;
     use proptest::prelude::*;

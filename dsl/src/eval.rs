@@ -1253,7 +1253,8 @@ mod tests {
     #[test]
     fn tunables_stay_symbolic() {
         let body = "body { size = (0.06, 0.2, 0.06); density = rho; drag = (0, 3 * v, 0) }\n";
-        let m = compile("tunable rho = 1000 [kg/m^3]\ntunable v = 0.4 [N*s/m]", body, WING).unwrap_or_else(|e| panic!("{e}"));
+        let m = compile("tunable rho = 1000 [kg/m^3]\ntunable v = 0.4 [N*s/m]", body, WING)
+            .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(m.tunables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>(), ["rho", "v"]);
         let vol = 0.06 * 0.2 * 0.06;
         assert!((m.body.mass.value - 1000.0 * vol).abs() < 1e-12);
@@ -1290,7 +1291,8 @@ mod tests {
 
     #[test]
     fn body_variants() {
-        let body = "body { size = (0.06, 0.2, 0.06); mass = 2; inertia = (1, 2, 3); rotation = fixed; translation = none }\n";
+        let body =
+            "body { size = (0.06, 0.2, 0.06); mass = 2; inertia = (1, 2, 3); rotation = fixed; translation = none }\n";
         let m = compile("", body, WING).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(m.body.mass.value, 2.0);
         assert_eq!(m.body.inertia.iter().map(|q| q.value).collect::<Vec<_>>(), [1.0, 2.0, 3.0]);

@@ -83,7 +83,9 @@ impl ModesResult {
 /// not move) is +1.
 fn normalize_shape(x: &mut [f64], n_masses: usize) {
     let pick = |r: std::ops::Range<usize>, x: &[f64]| {
-        r.clone().map(|i| (i, x[i].abs())).fold((usize::MAX, 0.0f64), |a, b| if b.1 > a.1 * (1.0 + 1e-9) { b } else { a })
+        r.clone()
+            .map(|i| (i, x[i].abs()))
+            .fold((usize::MAX, 0.0f64), |a, b| if b.1 > a.1 * (1.0 + 1e-9) { b } else { a })
     };
     let norm: f64 = x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let (mut i, mut a) = pick(0..n_masses, x);

@@ -153,12 +153,10 @@ pub fn orientation(ar: &mut Arena, rotation_free: bool, free_axes: [bool; 3]) ->
         let msa = jet::scale(ar, m1, &sa);
         let msb = jet::scale(ar, m1, &sb);
         let msg = jet::scale(ar, m1, &sg);
-        let rz: JMat =
-            [[ca.clone(), msa, nil.clone()], [sa, ca, nil.clone()], [nil.clone(), nil.clone(), one.clone()]];
+        let rz: JMat = [[ca.clone(), msa, nil.clone()], [sa, ca, nil.clone()], [nil.clone(), nil.clone(), one.clone()]];
         let ry: JMat =
             [[cb.clone(), nil.clone(), sb.clone()], [nil.clone(), one.clone(), nil.clone()], [msb, nil.clone(), cb]];
-        let rx: JMat =
-            [[one.clone(), nil.clone(), nil.clone()], [nil.clone(), cg.clone(), msg], [nil.clone(), sg, cg]];
+        let rx: JMat = [[one.clone(), nil.clone(), nil.clone()], [nil.clone(), cg.clone(), msg], [nil.clone(), sg, cg]];
         let rzy = mat_mul(ar, &rz, &ry);
         let rot = mat_mul(ar, &rzy, &rx);
         // w = Rx^T Ry^T e_z yaw' + Rx^T e_y roll' + e_x pitch'

@@ -349,9 +349,11 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     for (w, (_, count)) in lattice.wing_ranges.iter().enumerate() {
         let wm = ar.scale(*count as f64, wings[w].mass);
         m_t = ar.add(m_t, wm);
-        let (sx, sy) = lattice.masses.iter().filter(|m| m.wing == w).fold((0.0, 0.0), |acc, m| {
-            (acc.0 + m.position[0], acc.1 + m.position[1])
-        });
+        let (sx, sy) = lattice
+            .masses
+            .iter()
+            .filter(|m| m.wing == w)
+            .fold((0.0, 0.0), |acc, m| (acc.0 + m.position[0], acc.1 + m.position[1]));
         let tx = ar.scale(sx, wings[w].mass);
         let ty = ar.scale(sy, wings[w].mass);
         sum_px = ar.add(sum_px, tx);
@@ -459,15 +461,19 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
         let key = (m.wing, span, chord);
         if !templates.contains_key(&key) {
             let wing = &model.wings[m.wing];
-            let tpl = mass_template(&mut ar, MassShape { span, chord, side: wing.side.sign(), d: wing.spacing }, &MassContext {
-                px,
-                py,
-                coeffs: &wings[m.wing],
-                base_cols: &base_cols,
-                omega_cols: &orient.omega_cols,
-                free_axes,
-                n_tunables: n_tun,
-            });
+            let tpl = mass_template(
+                &mut ar,
+                MassShape { span, chord, side: wing.side.sign(), d: wing.spacing },
+                &MassContext {
+                    px,
+                    py,
+                    coeffs: &wings[m.wing],
+                    base_cols: &base_cols,
+                    omega_cols: &orient.omega_cols,
+                    free_axes,
+                    n_tunables: n_tun,
+                },
+            );
             templates.insert(key, tpl);
         }
         let tpl = &templates[&key];
@@ -541,7 +547,8 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
         let v = ar.add_many(&items);
         by_matrix.entry(m).or_default().push(((r, c), v));
     }
-    let mut take = |id: u32, nr: usize, nc: usize| SymbolicMatrix::from_entries(nr, nc, by_matrix.remove(&id).unwrap_or_default());
+    let mut take =
+        |id: u32, nr: usize, nc: usize| SymbolicMatrix::from_entries(nr, nc, by_matrix.remove(&id).unwrap_or_default());
     let ext = n_theta + 1;
     let j0 = take(M_J0, ext, ext);
     let d = take(M_D, ext, ext);

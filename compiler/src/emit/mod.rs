@@ -94,12 +94,12 @@ pub fn arrays(s: &SymbolicBilinear) -> Vec<NamedArray> {
     let mut body = vec![s.body.mass];
     body.extend(s.body.inertia);
     body.extend(s.body.drag);
+    out.push(dense("body_coefficients", "Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz).", body));
     out.push(dense(
-        "body_coefficients",
-        "Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz).",
-        body,
+        "mu",
+        "mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta.",
+        s.mu.clone(),
     ));
-    out.push(dense("mu", "mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta.", s.mu.clone()));
     out.push(dense("total_mass", "Total mass m_t = m_b + sum m_i.", vec![s.m_t]));
     out.push(dense("target_speed", "The target forward speed v_y the model is built for (m/s).", vec![s.v_y]));
     out.push(csc("j0", "Core of J0 = J(0), (n_theta+1)^2 (structured form E^T C E).".into(), &s.j0));
@@ -109,7 +109,11 @@ pub fn arrays(s: &SymbolicBilinear) -> Vec<NamedArray> {
     out.push(csc("l0", "Core of R_theta,r(0), (n_theta+1) x n_r (form E^T C).".into(), &s.l0));
     for (c, m) in s.l1.iter().enumerate() {
         let a = axes.get(c).copied().unwrap_or("?");
-        out.push(csc(&format!("l1_{a}"), format!("Core of d R_theta,r_{a} / d theta (0): the linear part of L, axis {a}."), m));
+        out.push(csc(
+            &format!("l1_{a}"),
+            format!("Core of d R_theta,r_{a} / d theta (0): the linear part of L, axis {a}."),
+            m,
+        ));
     }
     out.push(dense("r0", "R_rr(0), n_r x n_r row-major.", s.r0.clone()));
     let n_r = axes.len();

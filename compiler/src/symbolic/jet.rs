@@ -59,7 +59,12 @@ impl Jet {
     }
 }
 
-fn merge<K: Ord + Copy>(ar: &mut Arena, a: &BTreeMap<K, ExprId>, b: &BTreeMap<K, ExprId>, sb: f64) -> BTreeMap<K, ExprId> {
+fn merge<K: Ord + Copy>(
+    ar: &mut Arena,
+    a: &BTreeMap<K, ExprId>,
+    b: &BTreeMap<K, ExprId>,
+    sb: f64,
+) -> BTreeMap<K, ExprId> {
     let mut out = a.clone();
     for (k, &v) in b {
         let v = ar.scale(sb, v);

@@ -248,7 +248,9 @@ pub fn lanczos_max(
         let residual = w.iter().zip(&x).map(|(wi, xi)| (wi - xi * value).norm_sqr()).sum::<f64>().sqrt();
         let scale = value.abs().max(1e-3 * norm_est);
         if residual <= 10.0 * tol * scale || (done && residual <= 1e3 * tol * scale) {
-            if std::env::var("H3_DEBUG").is_ok() { eprintln!("lanczos matvecs {matvecs} res {residual} value {value} norm {norm_est}"); }
+            if std::env::var("H3_DEBUG").is_ok() {
+                eprintln!("lanczos matvecs {matvecs} res {residual} value {value} norm {norm_est}");
+            }
             return Some(TopEigen { value, vector: x, residual, norm_estimate: norm_est, matvecs });
         }
         v0 = x;
@@ -257,28 +259,111 @@ pub fn lanczos_max(
 }
 
 /// Largest eigenvalue and its unit eigenvector of the symmetric tridiagonal matrix
-/// with diagonal `alpha` and off-diagonal `beta` (length `alpha.len() - 1`).
+/// with diagonal `alpha` and off-diagonal `beta` (length `alpha.len() - 1`): Sturm-sequence
+/// bisection for the value, then inverse iteration for the vector, both O(k) per step
+/// (a full eigendecomposition at every convergence check would cost O(k^3)).
 fn tridiag_max(alpha: &[f64], beta: &[f64]) -> (f64, Vec<f64>) {
     let k = alpha.len();
-    let t = Mat::from_fn(k, k, |i, j| {
-        if i == j {
-            alpha[i]
-        } else if i == j + 1 {
-            beta[j]
-        } else if j == i + 1 {
-            beta[i]
-        } else {
-            0.0
-        }
-    });
-    match SelfAdjointEigen::new(t.as_ref(), Side::Lower) {
-        Ok(e) => {
-            let theta = e.S().column_vector()[k - 1];
-            let s = (0..k).map(|i| e.U()[(i, k - 1)]).collect();
-            (theta, s)
-        }
-        Err(_) => (f64::NAN, vec![0.0; k]),
+    if k == 1 {
+        return (alpha[0], vec![1.0]);
     }
+    let bound = tridiag_norm_estimate(alpha, beta).max(f64::MIN_POSITIVE);
+    // number of eigenvalues below x (Sturm count of the LDL^T pivots)
+    let below = |x: f64| -> usize {
+        let mut count = 0;
+        let mut q = alpha[0] - x;
+        if q < 0.0 {
+            count += 1;
+        }
+        for i in 1..k {
+            let qp = if q == 0.0 { f64::EPSILON * bound } else { q };
+            q = alpha[i] - x - beta[i - 1] * beta[i - 1] / qp;
+            if q < 0.0 {
+                count += 1;
+            }
+        }
+        count
+    };
+    let (mut lo, mut hi) = (-bound, bound);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if below(mid) == k {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let theta = 0.5 * (lo + hi);
+    // inverse iteration with a shift a hair above the eigenvalue
+    let shift = theta + 4.0 * f64::EPSILON * bound;
+    let mut s = vec![1.0; k];
+    for _ in 0..3 {
+        s = tridiag_solve(alpha, beta, shift, &s);
+        let nrm = s.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(nrm > 0.0 && nrm.is_finite()) {
+            return (f64::NAN, vec![0.0; k]);
+        }
+        s.iter_mut().for_each(|v| *v /= nrm);
+    }
+    (theta, s)
+}
+
+/// Solves `(T - shift I) x = rhs` for the symmetric tridiagonal `T` by Gaussian elimination
+/// with partial pivoting (LAPACK `gttrf`/`gttrs`); zero pivots are replaced by a tiny one.
+fn tridiag_solve(alpha: &[f64], beta: &[f64], shift: f64, rhs: &[f64]) -> Vec<f64> {
+    let n = alpha.len();
+    let tiny = f64::EPSILON * tridiag_norm_estimate(alpha, beta).max(f64::MIN_POSITIVE);
+    let mut d: Vec<f64> = alpha.iter().map(|a| a - shift).collect();
+    let mut dl: Vec<f64> = beta.to_vec();
+    let mut du: Vec<f64> = beta.to_vec();
+    let mut du2 = vec![0.0; n.saturating_sub(2)];
+    let mut swap = vec![false; n.saturating_sub(1)];
+    for i in 0..n - 1 {
+        if d[i].abs() >= dl[i].abs() {
+            if d[i] == 0.0 {
+                d[i] = tiny;
+            }
+            let fact = dl[i] / d[i];
+            dl[i] = fact;
+            d[i + 1] -= fact * du[i];
+        } else {
+            let fact = d[i] / dl[i];
+            d[i] = dl[i];
+            dl[i] = fact;
+            let temp = du[i];
+            du[i] = d[i + 1];
+            d[i + 1] = temp - fact * d[i + 1];
+            if i + 2 < n {
+                du2[i] = du[i + 1];
+                du[i + 1] = -fact * du[i + 1];
+            }
+            swap[i] = true;
+        }
+    }
+    if d[n - 1] == 0.0 {
+        d[n - 1] = tiny;
+    }
+    let mut x = rhs.to_vec();
+    for i in 0..n - 1 {
+        if swap[i] {
+            x.swap(i, i + 1);
+        }
+        x[i + 1] -= dl[i] * x[i];
+    }
+    for i in (0..n).rev() {
+        let mut v = x[i];
+        if i + 1 < n {
+            v -= du[i] * x[i + 1];
+        }
+        if i + 2 < n {
+            v -= du2[i] * x[i + 2];
+        }
+        x[i] = v / d[i];
+    }
+    x
 }
 
 /// Gershgorin bound of the tridiagonal matrix: an upper estimate of the operator norm seen so far.
@@ -318,6 +403,33 @@ mod tests {
             let want = dense.values[n - 1];
             assert!((top.value - want).abs() <= 1e-9 * want.abs().max(1.0), "n={n}: {} vs {want}", top.value);
             assert!(top.residual <= 1e-8 * want.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn tridiagonal_top_eigenpair_matches_dense() {
+        for (k, seed) in [(1usize, 1u64), (2, 2), (7, 3), (40, 4), (90, 5)] {
+            let v = pseudo_random_vector(2 * k, seed);
+            let alpha: Vec<f64> = (0..k).map(|i| v[i].re * 3.0).collect();
+            let beta: Vec<f64> = (0..k.saturating_sub(1)).map(|i| v[k + i].im + 0.6).collect();
+            let (theta, s) = tridiag_max(&alpha, &beta);
+            let t = Mat::from_fn(k, k, |i, j| {
+                if i == j {
+                    alpha[i]
+                } else if i == j + 1 {
+                    beta[j]
+                } else if j == i + 1 {
+                    beta[i]
+                } else {
+                    0.0
+                }
+            });
+            let e = SelfAdjointEigen::new(t.as_ref(), Side::Lower).expect("eigen");
+            let want = e.S().column_vector()[k - 1];
+            assert!((theta - want).abs() < 1e-12 * want.abs().max(1.0), "k={k}: {theta} vs {want}");
+            let x = Mat::from_fn(k, 1, |i, _| s[i]);
+            let r = (&t * &x - &x * faer::Scale(theta)).norm_max();
+            assert!(r < 1e-10, "k={k}: residual {r}");
         }
     }
 

@@ -377,7 +377,12 @@ impl GaitResult {
 
     /// Amplitudes of theta (masses then angles).
     pub fn theta_amplitudes(&self) -> Vec<f64> {
-        self.theta.masses.iter().map(|m| m.value.amplitude).chain(self.theta.angles.iter().map(|a| a.value.amplitude)).collect()
+        self.theta
+            .masses
+            .iter()
+            .map(|m| m.value.amplitude)
+            .chain(self.theta.angles.iter().map(|a| a.value.amplitude))
+            .collect()
     }
 
     /// Phases of theta in cycles.

@@ -178,10 +178,8 @@ pub fn search_curve(
             r
         })
         .collect::<Result<_, _>>()?;
-    let mut points: Vec<CurvePoint> = grid
-        .iter()
-        .map(|&omega| CurvePoint { omega, gamma: None, gamma_sym: None, gamma_anti: None })
-        .collect();
+    let mut points: Vec<CurvePoint> =
+        grid.iter().map(|&omega| CurvePoint { omega, gamma: None, gamma_sym: None, gamma_anti: None }).collect();
     for (p, vals) in points.iter_mut().zip(&values) {
         for (&b, &g) in opts.branches.iter().zip(vals) {
             put(p, b, g);
@@ -248,7 +246,8 @@ pub fn search_curve(
                 if d0 == 0.0 {
                     crossings.push(points[k].omega);
                 } else if d0 * d1 < 0.0 {
-                    let (c, used) = crossing(sys, opts, points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1, tol_ln)?;
+                    let (c, used) =
+                        crossing(sys, opts, points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1, tol_ln)?;
                     evaluations += used;
                     crossings.push(c);
                 }

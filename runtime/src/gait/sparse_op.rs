@@ -203,7 +203,8 @@ impl SparseSystem {
         let v = self.v_y;
         let values: Vec<c64> = self.ss_vals.iter().map(|(coef, k)| entry_value(coef, *k, v, w)).collect();
         let mat = SparseColMatRef::new(self.symbolic_mat.as_ref(), &values);
-        let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat).map_err(|_| GaitError::SingularDynamics(w))?;
+        let lu =
+            Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat).map_err(|_| GaitError::SingularDynamics(w))?;
         let n_s = self.symbolic_mat.nrows();
         let g = self.g_list.len();
         let mut m_sg = Mat::<c64>::zeros(n_s, g);

@@ -43,10 +43,9 @@ impl std::fmt::Display for GaitError {
             }
             GaitError::NoActuators => write!(f, "the model has no actuated joints"),
             GaitError::NotPositiveDefinite(what) => write!(f, "{what} is not positive definite"),
-            GaitError::SingularDynamics(w) => write!(
-                f,
-                "A(w) = v_y Lambda + K + j w D - w^2 J0 is singular at w = {w} rad/s (no harmonic response)"
-            ),
+            GaitError::SingularDynamics(w) => {
+                write!(f, "A(w) = v_y Lambda + K + j w D - w^2 J0 is singular at w = {w} rad/s (no harmonic response)")
+            }
             GaitError::DegenerateCost(why) => write!(f, "degenerate cost criterion: {why}"),
             GaitError::NotMirrorSymmetric(why) => write!(f, "the model is not mirror-symmetric: {why}"),
             GaitError::InvalidArgument(why) => write!(f, "{why}"),
@@ -144,7 +143,8 @@ impl Symmetry {
             let mj = by_key
                 .get(&key(joint.kind, mass_mirror[joint.mass]))
                 .ok_or_else(|| format!("joint {j} has no mirror joint"))?;
-            let mi = input_of.get(mj).ok_or_else(|| format!("joint {j} is actuated but its mirror joint {mj} is not"))?;
+            let mi =
+                input_of.get(mj).ok_or_else(|| format!("joint {j} is actuated but its mirror joint {mj} is not"))?;
             input_mirror.push(*mi);
         }
         let n = geometry.n_masses();

@@ -75,7 +75,14 @@ pub(crate) fn lattice(wings: usize, rows: usize, span: usize, rotation_free: boo
                 }
                 st.push((idx(k, i), -2.0 / d));
                 st.push((idx(k, i + 1), 1.0 / d));
-                joints.push(JointInfo { kind: JointKind::Span, wing: w, mass: idx(k, i), stencil: st, stiffness: 0.4, actuated: true });
+                joints.push(JointInfo {
+                    kind: JointKind::Span,
+                    wing: w,
+                    mass: idx(k, i),
+                    stencil: st,
+                    stiffness: 0.4,
+                    actuated: true,
+                });
             }
         }
         // chordwise joints in mass order
@@ -159,7 +166,16 @@ pub(crate) struct Synth {
 
 impl Default for Synth {
     fn default() -> Self {
-        Synth { wings: 2, rows: 3, span: 3, rotation_free: true, seed: 1, d_rank: 1000, q_scale: 0.05, q_definite: false }
+        Synth {
+            wings: 2,
+            rows: 3,
+            span: 3,
+            rotation_free: true,
+            seed: 1,
+            d_rank: 1000,
+            q_scale: 0.05,
+            q_definite: false,
+        }
     }
 }
 
@@ -396,7 +412,8 @@ fn local_optimizer_never_finds_lower() {
     let model = synthetic(Synth { seed: 8, ..Default::default() });
     let sys = GaitSystem::new(&model).expect("system");
     let w = 5.0;
-    let gamma = solve_at(&sys, w, &Cost::effort(), Branch::Full, Method::Lanczos).expect("solves").gamma.expect("feasible");
+    let gamma =
+        solve_at(&sys, w, &Cost::effort(), Branch::Full, Method::Lanczos).expect("solves").gamma.expect("feasible");
     let (y, _) = reference_y(&sys, w);
     let ynorm = super::linalg::max_abs_c(&y) * y.nrows() as f64;
     let l = sys.n_inputs;
@@ -683,7 +700,10 @@ fn reported_gait_follows_the_conventions() {
 fn singular_dynamics_and_bad_arguments_are_errors() {
     let model = synthetic(Synth { seed: 81, ..Default::default() });
     let sys = GaitSystem::new(&model).expect("system");
-    assert!(matches!(solve_at(&sys, f64::NAN, &Cost::effort(), Branch::Full, Method::Auto), Err(GaitError::InvalidArgument(_))));
+    assert!(matches!(
+        solve_at(&sys, f64::NAN, &Cost::effort(), Branch::Full, Method::Auto),
+        Err(GaitError::InvalidArgument(_))
+    ));
     let opts = SearchOptions { lo: 5.0, hi: 1.0, ..SearchOptions::new(&sys, 1.0, 2.0) };
     assert!(matches!(search_curve(&sys, &opts, None), Err(GaitError::InvalidArgument(_))));
     let bad = Cost { effort: 0.0, curvature: 0.0, power: 0.0 };

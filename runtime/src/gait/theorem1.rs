@@ -218,10 +218,7 @@ impl<'a> Factored<'a> {
 }
 
 /// The basis of a branch's inputs (`None` for the full space), dense and as column lists.
-fn branch_basis(
-    sys: &GaitSystem,
-    branch: Branch,
-) -> Result<Option<(&Mat<f64>, &SparseBasis)>, super::GaitError> {
+fn branch_basis(sys: &GaitSystem, branch: Branch) -> Result<Option<(&Mat<f64>, &SparseBasis)>, super::GaitError> {
     Ok(match branch {
         Branch::Full => None,
         Branch::Symmetric => {
@@ -371,10 +368,7 @@ fn solve_dense(
         None => (y_full, x_full),
         Some(u) => {
             let uc = to_complex(u);
-            (
-                hermitian_part(&(uc.adjoint() * &y_full * &uc)),
-                hermitian_part(&(uc.adjoint() * &x_full * &uc)),
-            )
+            (hermitian_part(&(uc.adjoint() * &y_full * &uc)), hermitian_part(&(uc.adjoint() * &x_full * &uc)))
         }
     };
     let m = y.nrows();

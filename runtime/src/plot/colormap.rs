@@ -46,7 +46,7 @@ fn interpolate(table: &[(u8, u8, u8)], t: f64) -> RGBColor {
 
 impl ColorMap {
     /// The colour at `t` in [0, 1] (clamped; wrapped for [`ColorMap::Cyclic`]).
-    pub fn at(self, t: f64) -> RGBColor {
+    pub(crate) fn at(self, t: f64) -> RGBColor {
         match self {
             ColorMap::Viridis => interpolate(&VIRIDIS, t),
             ColorMap::Cyclic => interpolate(&CYCLIC, t.rem_euclid(1.0)),
@@ -89,7 +89,7 @@ impl ColorScale {
 
     /// The colour of value `v`: clamped to the ends of the scale (wrapped for a
     /// cyclic map), a neutral grey for NaN.
-    pub fn color(&self, v: f64) -> RGBColor {
+    pub(crate) fn color(&self, v: f64) -> RGBColor {
         if v.is_nan() {
             return MISSING;
         }

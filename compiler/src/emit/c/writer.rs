@@ -1,1 +1,287 @@
-pub(crate) fn write(_s: &crate::ir::SymbolicBilinear, _o: &crate::emit::Options) -> String { String::new() }
+//! Lays out the C header: prepares every line, the template arranges them.
+
+use super::keywords;
+use crate::emit::{
+    arrays, axis_names, expression, float_literal, lower, operand, wrap_list, ArrayKind, Dialect, Options,
+    GENERATED_MARKER,
+};
+use crate::ir::SymbolicBilinear;
+use crate::symbolic::Func;
+use askama::Template;
+use wing_runtime::geometry::JointKind;
+
+struct CDialect {
+    fields: Vec<String>,
+    prefix: String,
+}
+
+impl Dialect for CDialect {
+    fn param(&self, k: usize) -> String {
+        format!("p->{}", self.fields[k])
+    }
+    fn num(&self, x: f64) -> String {
+        float_literal(x)
+    }
+    fn powi(&self, x: &str, n: i32) -> String {
+        format!("{}_powi({x}, {n})", self.prefix)
+    }
+    fn func(&self, f: Func, x: &str) -> String {
+        format!("{}({x})", f.name())
+    }
+    fn powf(&self, a: &str, b: &str) -> String {
+        format!("pow({a}, {b})")
+    }
+    fn invalid(&self, k: u32) -> String {
+        format!("wingc_internal_error_symbol_{k}_is_not_a_tunable")
+    }
+}
+
+struct CArray {
+    name: String,
+    upper: String,
+    doc: String,
+    csc: Option<(usize, usize)>,
+    len: usize,
+    col_ptr: Vec<String>,
+    row_idx: Vec<String>,
+    base: Vec<String>,
+    uses_params: bool,
+    body: Vec<String>,
+}
+
+struct CField {
+    name: String,
+    quoted: String,
+    default: String,
+    doc: String,
+}
+
+#[derive(Template)]
+#[template(path = "c_header.h.txt", escape = "none")]
+struct CHeader {
+    header: Vec<String>,
+    name: String,
+    p: String,
+    up: String,
+    guard: String,
+    defines: Vec<(String, String, String)>,
+    fields: Vec<CField>,
+    masses: Vec<String>,
+    stencil_mass: Vec<String>,
+    stencil_coeff: Vec<String>,
+    joints: Vec<String>,
+    actuators: Vec<String>,
+    n_act: usize,
+    planform: Vec<String>,
+    wings: Vec<String>,
+    body_size: String,
+    arrays: Vec<CArray>,
+}
+
+fn idx(x: Option<usize>) -> String {
+    x.map_or_else(|| "-1".to_string(), |i| i.to_string())
+}
+
+fn vec3(v: [f64; 3]) -> String {
+    format!("{{{}, {}, {}}}", float_literal(v[0]), float_literal(v[1]), float_literal(v[2]))
+}
+
+/// A C string literal (names are identifiers, but escape anyway).
+fn c_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for ch in s.chars() {
+        match ch {
+            '"' | '\\' => {
+                out.push('\\');
+                out.push(ch)
+            }
+            c if c.is_ascii_graphic() || c == ' ' => out.push(c),
+            c => out.push_str(&format!("\\x{:02x}", c as u32 & 0xff)),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Items of a C array initializer; C forbids empty arrays, so an empty one holds a single 0.
+fn nonempty(items: Vec<String>) -> Vec<String> {
+    if items.is_empty() {
+        vec!["0".into()]
+    } else {
+        items
+    }
+}
+
+pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
+    let p = keywords::escape(&s.model.name);
+    let up = p.to_uppercase();
+    let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
+    let dialect = CDialect { fields: fields.clone(), prefix: p.clone() };
+    let mut header = vec![format!("{GENERATED_MARKER}.")];
+    match &options.source_name {
+        Some(src) => header.push(format!("Model `{}` compiled by wingc from `{src}`.", s.model.name)),
+        None => header.push(format!("Model `{}` compiled by wingc.", s.model.name)),
+    }
+    header.push("Contract: docs/generated-code.md. Regenerate instead of editing.".into());
+    let n_r = axis_names(s).len();
+    let all = arrays(s);
+    let mut defines: Vec<(String, String, String)> = vec![
+        ("N_MASSES", s.n_masses().to_string(), "number of point masses n"),
+        ("N_THETA", s.n_theta().to_string(), "number of shape/orientation coordinates theta"),
+        ("N_INPUTS", s.b.ncols.to_string(), "number of actuators l (inputs u)"),
+        ("N_JOINTS", s.lattice.joints.len().to_string(), "number of joints (rows of T_tau)"),
+        ("N_WINGS", s.model.wings.len().to_string(), "number of wings"),
+        ("N_FREE_AXES", n_r.to_string(), "number of free translation axes n_r"),
+        ("N_TUNABLES", s.tunables.len().to_string(), "number of tunable parameters"),
+        (
+            "ROTATION_FREE",
+            u8::from(s.model.body.rotation_free).to_string(),
+            "1 when (yaw, roll, pitch) are coordinates",
+        ),
+        ("FREE_X", u8::from(s.model.body.free_axes[0]).to_string(), "1 when translation x is free"),
+        ("FREE_Y", u8::from(s.model.body.free_axes[1]).to_string(), "1 when translation y is free"),
+        ("FREE_Z", u8::from(s.model.body.free_axes[2]).to_string(), "1 when translation z is free"),
+        ("N_ARRAYS", all.len().to_string(), "number of entries of the array table"),
+    ]
+    .into_iter()
+    .map(|(a, b, c)| (a.to_string(), b, c.to_string()))
+    .collect();
+    let stencil_len: usize = s.lattice.joints.iter().map(|j| j.stencil.len()).sum();
+    defines.push(("N_STENCIL".into(), stencil_len.to_string(), "length of the joint stencil arrays".into()));
+    let planform_len: usize = s.model.wings.iter().map(|w| w.planform.len()).sum();
+    defines.push(("N_PLANFORM".into(), planform_len.to_string(), "number of planform vertices, all wings".into()));
+    let cfields = s
+        .tunables
+        .iter()
+        .zip(&fields)
+        .map(|(t, f)| CField {
+            name: f.clone(),
+            quoted: c_string(&t.name),
+            default: float_literal(t.default),
+            doc: if t.unit.is_empty() { t.name.clone() } else { format!("{} [{}]", t.name, t.unit) },
+        })
+        .collect();
+    let masses = s
+        .lattice
+        .masses
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            format!(
+                "{{{}, {}, {}, {}, {}, {}, {}, {}, {}}}, /* {i} */",
+                m.wing,
+                m.row,
+                m.span_index,
+                vec3(m.position),
+                vec3(m.root_point),
+                idx(m.span_in),
+                idx(m.span_out),
+                idx(m.chord_prev),
+                idx(m.chord_next)
+            )
+        })
+        .collect();
+    let mut stencil_mass = Vec::new();
+    let mut stencil_coeff = Vec::new();
+    let mut joints = Vec::new();
+    for (i, j) in s.lattice.joints.iter().enumerate() {
+        let kind = match j.kind {
+            JointKind::Root => "ROOT",
+            JointKind::Span => "SPAN",
+            JointKind::Chord => "CHORD",
+        };
+        joints.push(format!(
+            "{{{up}_JOINT_{kind}, {}, {}, {}, {}, {}}}, /* {i} */",
+            j.wing,
+            j.mass,
+            stencil_mass.len(),
+            j.stencil.len(),
+            u8::from(j.actuated)
+        ));
+        for (m, c) in &j.stencil {
+            stencil_mass.push(m.to_string());
+            stencil_coeff.push(float_literal(*c));
+        }
+    }
+    let act: Vec<String> =
+        s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();
+    let mut planform = Vec::new();
+    let mut wings = Vec::new();
+    for (w, wing) in s.model.wings.iter().enumerate() {
+        wings.push(format!(
+            "{{{}, {}, {}, {}, {}, {}, {}, {}}},",
+            c_string(&wing.name),
+            float_literal(wing.side.sign()),
+            float_literal(wing.spacing),
+            s.lattice.wing_ranges[w].0,
+            s.lattice.wing_ranges[w].1,
+            planform.len(),
+            wing.planform.len(),
+            wing.mirror_of.as_ref().map_or_else(|| "NULL".to_string(), |m| c_string(m))
+        ));
+        planform.extend(wing.planform.iter().map(|v| format!("{{{}, {}}}", float_literal(v[0]), float_literal(v[1]))));
+    }
+    let mut out_arrays = Vec::new();
+    let mut max_len = 1;
+    for a in all {
+        let block = lower(&s.arena, &a.values, s.tunables.len());
+        let mut body = Vec::new();
+        for (i, op) in block.temps.iter().enumerate() {
+            body.push(format!("const double t{i} = {};", expression(&dialect, op)));
+        }
+        for (i, o) in &block.computed {
+            body.push(format!("out[{i}] = {};", operand(&dialect, *o)));
+        }
+        let base: Vec<String> = block.base.iter().map(|x| float_literal(*x)).collect();
+        let (csc, col_ptr, row_idx) = match &a.kind {
+            ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
+                Some((*nrows, *ncols)),
+                wrap_list(&nonempty(col_ptr.iter().map(usize::to_string).collect()), 4, 116),
+                wrap_list(&nonempty(row_idx.iter().map(usize::to_string).collect()), 4, 116),
+            ),
+            ArrayKind::Dense => (None, vec![], vec![]),
+        };
+        max_len = max_len.max(a.values.len());
+        out_arrays.push(CArray {
+            upper: format!("{up}_{}", a.name.to_uppercase()),
+            name: a.name.clone(),
+            doc: a.doc.clone(),
+            csc,
+            len: a.values.len(),
+            col_ptr,
+            row_idx,
+            base: wrap_list(&nonempty(base), 4, 116),
+            uses_params: block.uses_params(),
+            body,
+        });
+    }
+    defines.push((
+        "MAX_ARRAY_LEN".into(),
+        max_len.to_string(),
+        "length of the longest array (a buffer for any of them)".into(),
+    ));
+    let guard = format!("WINGC_{up}_H");
+    let doc = CHeader {
+        header,
+        name: s.model.name.clone(),
+        p,
+        up: up.clone(),
+        guard,
+        defines: defines.into_iter().map(|(a, b, c)| (format!("{up}_{a}"), b, c)).collect(),
+        fields: cfields,
+        masses: nonempty(masses),
+        stencil_mass: wrap_list(&nonempty(stencil_mass), 4, 116),
+        stencil_coeff: wrap_list(&nonempty(stencil_coeff), 4, 116),
+        joints: nonempty(joints),
+        n_act: act.len().max(1),
+        actuators: wrap_list(&nonempty(act), 4, 116),
+        planform: wrap_list(&nonempty(planform), 4, 116),
+        wings,
+        body_size: vec3(s.model.body.size),
+        arrays: out_arrays,
+    };
+    match doc.render() {
+        Ok(text) => text,
+        Err(e) => format!("#error \"wingc: template error: {e}\"\n"),
+    }
+}

@@ -1,7 +1,10 @@
 //! Lays out the Rust module: prepares every line, the template arranges them.
 
 use super::keywords;
-use crate::emit::{arrays, axis_names, expression, float_literal, lower, operand, wrap_list, ArrayKind, Dialect, Options, GENERATED_MARKER};
+use crate::emit::{
+    arrays, axis_names, expression, float_literal, lower, operand, wrap_list, ArrayKind, Dialect, Options,
+    GENERATED_MARKER,
+};
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
 use askama::Template;
@@ -116,7 +119,12 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         ("N_WINGS", "usize", s.model.wings.len().to_string(), "Number of wings."),
         ("N_FREE_AXES", "usize", n_r.to_string(), "Number of free translation axes `n_r`."),
         ("N_TUNABLES", "usize", s.tunables.len().to_string(), "Number of tunable parameters."),
-        ("ROTATION_FREE", "bool", s.model.body.rotation_free.to_string(), "Whether (yaw, roll, pitch) are coordinates."),
+        (
+            "ROTATION_FREE",
+            "bool",
+            s.model.body.rotation_free.to_string(),
+            "Whether (yaw, roll, pitch) are coordinates.",
+        ),
         (
             "FREE_AXES",
             "[bool; 3]",

@@ -1,0 +1,79 @@
+//! Subcommands of `wingc`, one module each; [`run`] dispatches.
+
+mod calibrate;
+mod check;
+mod error;
+mod export;
+mod load;
+mod modes;
+
+pub use error::CliError;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Compile flapping-wing rectifier models (.wing) and find their optimal gaits.
+///
+/// MODEL is a path to a .wing file or the name of a model compiled into wingc
+/// (high_aspect_single, low_aspect_single, high_aspect_pair, low_aspect_pair, triangular).
+#[derive(Debug, Parser)]
+#[command(name = "wingc", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// Never colour the diagnostics.
+    #[arg(long, global = true)]
+    pub no_color: bool,
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check a model and print a summary (masses, joints, coordinates, parameters).
+    Check {
+        /// The .wing file or compiled-in model name.
+        model: String,
+    },
+    /// Write the bilinear model's matrices as .npy and model.json for Python/MATLAB.
+    Export {
+        /// The .wing file or compiled-in model name.
+        model: String,
+        /// Output directory.
+        #[arg(long, short)]
+        out: PathBuf,
+    },
+    /// Undamped natural frequencies from (K - w^2 J0) x = 0.
+    Modes {
+        /// The .wing file or compiled-in model name.
+        model: String,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// How many elastic modes to list in the table.
+        #[arg(long, default_value_t = 12)]
+        count: usize,
+    },
+    /// Calibrate a tunable stiffness so the lowest elastic mode sits at a frequency (MODEL.md 7.3).
+    Calibrate {
+        /// The .wing file or compiled-in model name.
+        model: String,
+        /// The tunable parameter every joint stiffness is proportional to.
+        #[arg(long, default_value = "k")]
+        param: String,
+        /// Target frequency of the lowest elastic mode, rad/s.
+        #[arg(long, default_value_t = 4.0)]
+        omega: f64,
+    },
+}
+
+/// Runs one parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    let color = !cli.no_color && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    match cli.command {
+        Command::Check { model } => check::run(&model, color),
+        Command::Export { model, out } => export::run(&model, &out, color),
+        Command::Modes { model, json, count } => modes::run(&model, json, count, color),
+        Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
+    }
+}
