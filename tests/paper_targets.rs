@@ -29,6 +29,17 @@ fn explore() {
     let m = load("triangular.wing", Some(kc));
     let modes = natural_modes(&m).expect("modes");
     println!("kc {kc}: first modes {:?}", modes.elastic().take(6).map(|x| (x.omega, x.class)).collect::<Vec<_>>());
+    std::fs::write("/tmp/h3scratch/triangular.json", serde_json::to_string(&m).unwrap()).unwrap();
+    if std::env::var("H3_REFINED").is_ok() {
+        let mr = wing_dsl::compile_file(std::path::Path::new("/tmp/h3scratch/triangular_d005.wing")).expect("checks");
+        let sym = wing_compiler::compile(&mr).expect("compiles");
+        let mut p = sym.default_params();
+        let i = sym.tunables.iter().position(|t| t.name == "k").expect("k");
+        p[i] = kc;
+        let mr = sym.evaluate(&p).unwrap();
+        println!("refined n_theta {}", mr.n_theta());
+        std::fs::write("/tmp/h3scratch/triangular_d005.json", serde_json::to_string(&mr).unwrap()).unwrap();
+    }
     let sys = GaitSystem::new(&m).expect("sys");
     println!(
         "n_theta {} l {} a_y {} v_y {} sparse nnz {:?} defect {:?}",

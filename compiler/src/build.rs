@@ -1,14 +1,12 @@
 //! The `build.rs` entry point, in the style of `prost-build` and `lalrpop`.
 //!
 //! ```no_run
-//! // build.rs of a crate with `.wing` models
-//! fn main() {
-//!     if let Err(e) = wing_compiler::build::Config::new().file("models/triangular.wing").compile() {
-//!         eprintln!("{e}");
-//!         std::process::exit(1);
-//!     }
+//! // the `main` of build.rs in a crate with `.wing` models:
+//! if let Err(e) = wing_compiler::build::Config::new().file("models/triangular.wing").compile() {
+//!     eprintln!("{e}");
+//!     std::process::exit(1);
 //! }
-//! // src/lib.rs
+//! // and in src/lib.rs:
 //! // pub mod triangular { include!(concat!(env!("OUT_DIR"), "/triangular.rs")); }
 //! ```
 //!

@@ -37,8 +37,25 @@ pub struct Parsed {
 
 const KEYWORDS: [&str; 6] = ["model", "param", "tunable", "body", "wing", "gait"];
 
+/// The span of a pair without the whitespace and comments pest consumed after it
+/// (so that a label underlines `d`, not `d  # lattice spacing` and the next line).
 fn span(p: &Pair<'_, Rule>, offset: usize) -> Span {
-    Span { start: p.as_span().start() + offset, end: p.as_span().end() + offset }
+    let start = p.as_span().start();
+    let mut text = p.as_str();
+    loop {
+        let trimmed = text.trim_end();
+        // `#` only ever starts a comment (the language has no strings), so a `#` on the
+        // last line of the text begins a trailing comment.
+        let last_line = trimmed.rfind('\n').map_or(0, |i| i + 1);
+        match trimmed[last_line..].find('#') {
+            Some(h) => text = &trimmed[..last_line + h],
+            None => {
+                text = trimmed;
+                break;
+            }
+        }
+    }
+    Span { start: start + offset, end: start + text.len() + offset }
 }
 
 /// Skips whitespace and comments from `pos`; returns the first other byte's position.
@@ -185,7 +202,12 @@ fn syntax_error(err: &pest::error::Error<Rule>, src: &str, offset: usize) -> Dia
             // `ParsingToken` is not exported by pest; its Display is the literal token.
             let token = tok.to_string();
             // Keywords, character ranges and whitespace are covered by the rule words.
-            if token.chars().any(|c| c.is_ascii_alphanumeric() || c == '_') || token.trim().is_empty() || token == "#" {
+            // `.` only continues a number.
+            if token.chars().any(|c| c.is_ascii_alphanumeric() || c == '_')
+                || token.trim().is_empty()
+                || token == "#"
+                || token == "."
+            {
                 continue;
             }
             let op = matches!(token.as_str(), "+" | "-" | "*" | "/" | "^");
@@ -664,6 +686,13 @@ mod tests {
         let DeclKind::Param { name, value, .. } = &f.decls[1].kind else { panic!() };
         assert_eq!(&src[name.span.start..name.span.end], "rho");
         assert_eq!(&src[value.span.start..value.span.end], "1000 [kg/m^3]");
+        // Trailing whitespace and comments are not part of a span.
+        let src = "body {\n  spacing = d   # lattice spacing\n  # more\n  mass = 2\n}";
+        let f = parse_ok(src);
+        let DeclKind::Body(b) = &f.decls[0].kind else { panic!() };
+        let v = b.fields[0].value.span;
+        assert_eq!(&src[v.start..v.end], "d");
+        assert_eq!(&src[b.fields[0].span.start..b.fields[0].span.end], "spacing = d");
     }
 
     #[test]

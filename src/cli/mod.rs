@@ -4,8 +4,10 @@ mod calibrate;
 mod check;
 mod error;
 mod export;
+mod gait;
 mod load;
 mod modes;
+mod reproduce;
 
 pub use error::CliError;
 
@@ -65,6 +67,15 @@ pub enum Command {
         #[arg(long, default_value_t = 4.0)]
         omega: f64,
     },
+    /// Gaits: the basic gait (8) and the optimal gait of Theorem 1 (docs/solver.md).
+    #[command(subcommand)]
+    Gait(gait::GaitCommand),
+    /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
+    Reproduce {
+        /// Output directory.
+        #[arg(long, short, default_value = "out/paper")]
+        out: PathBuf,
+    },
 }
 
 /// Runs one parsed command line.
@@ -75,5 +86,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Export { model, out } => export::run(&model, &out, color),
         Command::Modes { model, json, count } => modes::run(&model, json, count, color),
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
+        Command::Gait(cmd) => gait::run(cmd, color),
+        Command::Reproduce { out } => reproduce::run(&out),
     }
 }

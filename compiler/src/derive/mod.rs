@@ -205,18 +205,23 @@ fn derive_template(ar: &mut Arena, phys: &StencilPhysics, free_axes: [bool; 3], 
     Template { targets: out.into_iter().map(|p| p.0).collect(), tape: Tape::compile(ar, &exprs), symbolic }
 }
 
-/// Accumulates contributions per `(matrix, row, col)`: a number and symbolic parts.
+/// Accumulates contributions per `(matrix, row, col)`: numbers, and the rare
+/// symbolic parts apart (keeps the common numeric entry at 12 + 8 bytes).
 #[derive(Default)]
 struct Accumulator {
-    entries: HashMap<(u32, usize, usize), (f64, Vec<ExprId>)>,
+    nums: HashMap<(u32, u32, u32), f64>,
+    syms: HashMap<(u32, u32, u32), Vec<ExprId>>,
 }
 
 impl Accumulator {
+    fn key(key: (u32, usize, usize)) -> (u32, u32, u32) {
+        (key.0, key.1 as u32, key.2 as u32)
+    }
     fn add_num(&mut self, key: (u32, usize, usize), x: f64) {
-        self.entries.entry(key).or_default().0 += x;
+        *self.nums.entry(Self::key(key)).or_default() += x;
     }
     fn add_sym(&mut self, key: (u32, usize, usize), e: ExprId) {
-        self.entries.entry(key).or_default().1.push(e);
+        self.syms.entry(Self::key(key)).or_default().push(e);
     }
 }
 
@@ -541,11 +546,21 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     let mut by_matrix: HashMap<u32, Vec<((usize, usize), ExprId)>> = HashMap::default();
     // FxHashMap iterates in a deterministic order for the same insertions, so the
     // arena (and the emitted code) stays byte-identical run to run
-    for ((m, r, c), (x, syms)) in acc.entries {
-        let mut items = syms;
+    let Accumulator { nums, mut syms } = acc;
+    let mut push = |ar: &mut Arena, (m, r, c): (u32, u32, u32), x: f64, extra: Vec<ExprId>| {
+        let mut items = extra;
         items.push(ar.num(x));
         let v = ar.add_many(&items);
-        by_matrix.entry(m).or_default().push(((r, c), v));
+        by_matrix.entry(m).or_default().push(((r as usize, c as usize), v));
+    };
+    for (key, x) in nums {
+        let extra = syms.remove(&key).unwrap_or_default();
+        push(&mut ar, key, x, extra);
+    }
+    let mut rest: Vec<_> = syms.into_iter().collect();
+    rest.sort_unstable_by_key(|(k, _)| *k);
+    for (key, extra) in rest {
+        push(&mut ar, key, 0.0, extra);
     }
     let mut take =
         |id: u32, nr: usize, nc: usize| SymbolicMatrix::from_entries(nr, nc, by_matrix.remove(&id).unwrap_or_default());

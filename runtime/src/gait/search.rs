@@ -166,6 +166,7 @@ pub fn search_curve(
         }
     }
     let grid = log_grid(opts.lo, opts.hi, opts.grid);
+    let dbg_g = std::time::Instant::now();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let values: Vec<Vec<Option<f64>>> = grid
         .par_iter()
@@ -186,6 +187,7 @@ pub fn search_curve(
         }
     }
     let mut evaluations = grid.len() * opts.branches.len();
+    let dbg_t = std::time::Instant::now();
     let tol_ln = opts.rel_tol.ln_1p();
     // refine every grid minimum of every branch
     let mut minima: Vec<LocalMinimum> = Vec::new();
@@ -234,6 +236,7 @@ pub fn search_curve(
         }
     }
     minima.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
+    if std::env::var("H3_DEBUG").is_ok() { eprintln!("refine {:?} evals {evaluations}", dbg_t.elapsed()); }
     // crossings of the two branches
     let mut crossings = Vec::new();
     if opts.branches.contains(&Branch::Symmetric) && opts.branches.contains(&Branch::Antisymmetric) {
@@ -254,6 +257,7 @@ pub fn search_curve(
             }
         }
     }
+    if std::env::var("H3_DEBUG").is_ok() { eprintln!("crossings {:?} evals {evaluations}", dbg_t.elapsed()); }
     let best = minima.first().cloned();
     Ok(Curve {
         lo: opts.lo,

@@ -17,33 +17,12 @@
 
 use super::system::GaitError;
 use crate::model::BilinearModel;
-use crate::sparse::{ComMatrix, Csc};
+use super::system::ThrustForm;
+use crate::sparse::Csc;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{c64, Mat};
-
-/// `y += alpha E^T C E x` (or `E^T C^T E x` when `transpose`) for complex `x`, `alpha`.
-fn com_mul_add(m: &ComMatrix, mu: &[f64], x: &[c64], alpha: c64, transpose: bool, y: &mut [c64]) {
-    let n = mu.len();
-    let zeta: c64 = x.iter().zip(mu).map(|(a, b)| a * b).sum();
-    let ex = |i: usize| if i < n { x[i] } else { zeta };
-    let mut tail = c64::new(0.0, 0.0);
-    for (r, c, v) in m.core.iter() {
-        let (r, c) = if transpose { (c, r) } else { (r, c) };
-        let t = ex(c) * (alpha * v);
-        if r < n {
-            y[r] += t;
-        } else {
-            tail += t;
-        }
-    }
-    if tail != c64::new(0.0, 0.0) {
-        for (yi, mi) in y.iter_mut().zip(mu) {
-            *yi += tail * *mi;
-        }
-    }
-}
 
 /// The per-model data of the sparse path: the bordered pattern split into its sparse
 /// part (the masses: local stencils) and the few dense rows and columns (orientation
@@ -71,9 +50,8 @@ pub struct SparseSystem {
     ss_vals: Vec<([f64; 4], f64)>,
     /// Entries outside the sparse block: `(row, col, coefficients, constant)` (bordered indices).
     other: Vec<(usize, usize, [f64; 4], f64)>,
-    lambda: ComMatrix,
-    q_y: ComMatrix,
     b: Csc,
+    thrust: ThrustForm,
 }
 
 fn entry_value(coef: &[f64; 4], constant: f64, v: f64, w: f64) -> c64 {
@@ -182,9 +160,8 @@ impl SparseSystem {
             symbolic_lu,
             ss_vals,
             other,
-            lambda: model.lambda.clone(),
-            q_y: model.q_y.clone(),
             b: p.b.clone(),
+            thrust: ThrustForm::new(model),
         })
     }
 
@@ -358,12 +335,7 @@ impl SparseFactored<'_> {
 
     /// `H(w) th = j w (Lambda - Lambda^T)/2 th - v_y Q_y th`.
     pub fn apply_h(&self, th: &[c64], out: &mut [c64]) {
-        let s = self.sys;
-        let w = self.omega;
-        out.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
-        com_mul_add(&s.lambda, &s.mu, th, c64::new(0.0, 0.5 * w), false, out);
-        com_mul_add(&s.lambda, &s.mu, th, c64::new(0.0, -0.5 * w), true, out);
-        com_mul_add(&s.q_y, &s.mu, th, c64::new(-s.v_y, 0.0), false, out);
+        self.sys.thrust.apply(self.omega, th, out);
     }
 
     /// `Y(w) z = B^T A^{-H} H A^{-1} B z / (2 a_y v_y)`.

@@ -184,6 +184,84 @@ impl Symmetry {
     }
 }
 
+/// The thrust form `H(w) = j w S - v_y Q_y` in structured form: the union of the cores of
+/// `S = (Lambda - Lambda^T)/2` and `Q_y` over `(theta, zeta)`, applied in O(nnz + n).
+#[derive(Clone, Debug)]
+pub struct ThrustForm {
+    mu: Vec<f64>,
+    v_y: f64,
+    /// `(row, col, S entry, Q_y entry)` of the cores.
+    entries: Vec<(usize, usize, f64, f64)>,
+}
+
+impl ThrustForm {
+    /// Builds the union core of `S` and `Q_y` of `model`.
+    pub fn new(model: &BilinearModel) -> ThrustForm {
+        let mut t: Vec<(usize, usize, f64, f64)> = Vec::new();
+        for (r, c, v) in model.lambda.core.iter() {
+            t.push((r, c, 0.5 * v, 0.0));
+            t.push((c, r, -0.5 * v, 0.0));
+        }
+        for (r, c, v) in model.q_y.core.iter() {
+            // symmetrized, as the dense Q_y is
+            t.push((r, c, 0.0, 0.5 * v));
+            t.push((c, r, 0.0, 0.5 * v));
+        }
+        t.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+        let mut entries: Vec<(usize, usize, f64, f64)> = Vec::with_capacity(t.len());
+        for e in t {
+            match entries.last_mut() {
+                Some(last) if (last.0, last.1) == (e.0, e.1) => {
+                    last.2 += e.2;
+                    last.3 += e.3;
+                }
+                _ => entries.push(e),
+            }
+        }
+        ThrustForm { mu: model.parts.mu.clone(), v_y: model.parts.v_y, entries }
+    }
+
+    /// `out = H(w) x`.
+    pub fn apply(&self, w: f64, x: &[c64], out: &mut [c64]) {
+        let n = self.mu.len();
+        let zeta: c64 = x.iter().zip(&self.mu).map(|(a, b)| a * b).sum();
+        out.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
+        let mut tail = c64::new(0.0, 0.0);
+        for &(r, c, sv, qv) in &self.entries {
+            let xc = if c < n { x[c] } else { zeta };
+            let t = xc * c64::new(-self.v_y * qv, w * sv);
+            if r < n {
+                out[r] += t;
+            } else {
+                tail += t;
+            }
+        }
+        if tail != c64::new(0.0, 0.0) {
+            for (o, m) in out.iter_mut().zip(&self.mu) {
+                *o += tail * *m;
+            }
+        }
+    }
+
+    /// `H(w) P` column by column.
+    pub fn apply_mat(&self, w: f64, p: &Mat<c64>) -> Mat<c64> {
+        let (n, l) = (p.nrows(), p.ncols());
+        let mut out = Mat::<c64>::zeros(n, l);
+        let mut col = vec![c64::new(0.0, 0.0); n];
+        let mut res = vec![c64::new(0.0, 0.0); n];
+        for j in 0..l {
+            for i in 0..n {
+                col[i] = p[(i, j)];
+            }
+            self.apply(w, &col, &mut res);
+            for i in 0..n {
+                out[(i, j)] = res[i];
+            }
+        }
+        out
+    }
+}
+
 /// Dense data of one model for the gait solvers, built once.
 #[derive(Clone, Debug)]
 pub struct GaitSystem {
@@ -223,6 +301,8 @@ pub struct GaitSystem {
     pub no_symmetry_reason: Option<String>,
     /// The sparse bordered form of `A(w)` (see [`super::sparse_op`]); `None` selects dense LU.
     pub sparse: Option<std::sync::Arc<SparseSystem>>,
+    /// `H(w)` in structured form.
+    pub thrust: ThrustForm,
 }
 
 impl GaitSystem {
@@ -270,6 +350,7 @@ impl GaitSystem {
             no_symmetry_reason,
             // the dense LU remains available when the symbolic analysis fails
             sparse: SparseSystem::new(model).ok().map(std::sync::Arc::new),
+            thrust: ThrustForm::new(model),
         })
     }
 

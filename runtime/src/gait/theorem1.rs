@@ -82,8 +82,6 @@ pub struct Factored<'a> {
     pub omega: f64,
     sparse: Option<SparseFactored<'a>>,
     dense: Option<PartialPivLu<c64>>,
-    /// `H(w)` dense, formed on demand.
-    h: Option<Mat<c64>>,
     /// `P(w) = A^{-1} B`, formed on demand (dense path).
     p: Option<Mat<c64>>,
 }
@@ -96,7 +94,7 @@ impl<'a> Factored<'a> {
         }
         if let Some(sp) = sys.sparse.as_ref() {
             let f = sp.factor(w)?;
-            return Ok(Factored { omega: w, sparse: Some(f), dense: None, h: None, p: None });
+            return Ok(Factored { omega: w, sparse: Some(f), dense: None, p: None });
         }
         Self::new_dense(sys, w)
     }
@@ -121,7 +119,7 @@ impl<'a> Factored<'a> {
         if !(dmin > 1e-13 * dmax) {
             return Err(super::GaitError::SingularDynamics(w));
         }
-        Ok(Factored { omega: w, sparse: None, dense: Some(lu), h: None, p: None })
+        Ok(Factored { omega: w, sparse: None, dense: Some(lu), p: None })
     }
 
     /// Whether the sparse bordered factorization is in use.
@@ -172,17 +170,9 @@ impl<'a> Factored<'a> {
         }
         let th = self.response(sys, z);
         let n = sys.n_theta;
-        let h = self.h(sys);
-        let mut ht = Mat::<c64>::zeros(n, 1);
-        for j in 0..n {
-            let tj = th[j];
-            if tj == c64::new(0.0, 0.0) {
-                continue;
-            }
-            for i in 0..n {
-                ht[(i, 0)] += h[(i, j)] * tj;
-            }
-        }
+        let mut hv = vec![c64::new(0.0, 0.0); n];
+        sys.thrust.apply(self.omega, &th, &mut hv);
+        let mut ht = Mat::<c64>::from_fn(n, 1, |i, _| hv[i]);
         if let Some(lu) = &self.dense {
             lu.solve_adjoint_in_place(ht.as_mut());
         }
@@ -199,19 +189,13 @@ impl<'a> Factored<'a> {
         }
     }
 
-    fn h(&mut self, sys: &GaitSystem) -> &Mat<c64> {
-        if self.h.is_none() {
-            self.h = Some(sys.thrust_matrix(self.omega));
-        }
-        self.h.as_ref().expect("just set")
-    }
-
     /// The dense `Y(w)`, Hermitian `l x l`.
     pub fn y_matrix(&mut self, sys: &GaitSystem) -> Mat<c64> {
         let scale = c64::new(1.0 / (2.0 * sys.a_y * sys.v_y), 0.0);
-        let h = self.h(sys).clone();
+        let w = self.omega;
         let p = self.p(sys);
-        let hp = &h * p;
+        // H P in structured form (O(nnz l)); only P^H (H P) is a dense product
+        let hp = sys.thrust.apply_mat(w, p);
         let y = p.adjoint() * hp * faer::Scale(scale);
         hermitian_part(&y)
     }

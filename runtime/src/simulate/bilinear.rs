@@ -41,7 +41,7 @@ impl Bilinear {
         if p.geometry.y_index().is_some() {
             parts.push((0.25 * h * h * p.v_y, &model.lambda));
         }
-        let (mut trip, zeta) = structured_sum(&parts, &p.mu, nx);
+        let (mut trip, zeta) = structured_sum(&parts, &p.mu, p.geometry.n_masses(), nx);
         for c in 0..nr {
             trip.push((nt + c, nt + c, 1.0));
         }

@@ -126,15 +126,20 @@ pub(crate) type Triplets = Vec<(usize, usize, f64)>;
 /// Rank-one terms `(u, v)` standing for `u v^T`.
 pub(crate) type RankOne = Vec<(Vec<f64>, Vec<f64>)>;
 
-/// Sums weighted structured matrices `sum_w w E^T C E` into a sparse part (the `n x n`
-/// block of the cores) placed at offset 0 of a system of size `n_total`, and the two
-/// rank-one terms of the `zeta` row and column:
-/// `E^T C E = C_11 + c_12 mu^T + mu (c_21 + c_22 mu)^T`.
+/// Sums weighted structured matrices `sum_w w E^T C E` over theta into a sparse part and
+/// rank-one terms, for a system of size `n_total >= n_theta` whose first `n_theta`
+/// unknowns are theta.
 ///
-/// Returns `(triplets, [(c_12, mu), (mu, c_21 + c_22 mu)])` with vectors of length `n_total`.
+/// The sparse part is the mass-mass block of the summed core (stencil couplings only) with 1
+/// on the angle diagonal; the rest is rank-one: the `zeta` row and column,
+/// `c_12 mu^T + mu (c_21 + c_22 mu)^T`, and the angle rows and columns (each angle couples
+/// to every mass: dense rows that would fill a sparse factorization),
+/// `sum_a C[m, a] e_a^T + e_a (C[a, :] - e_a)^T`. Indices `>= n_masses` below `n_theta`
+/// are angles. Returns `(triplets, [(u, v)])`, vectors of length `n_total`.
 pub(crate) fn structured_sum(
     parts: &[(f64, &crate::sparse::ComMatrix)],
     mu: &[f64],
+    n_masses: usize,
     n_total: usize,
 ) -> (Triplets, RankOne) {
     let n = mu.len();
@@ -142,10 +147,15 @@ pub(crate) fn structured_sum(
     let mut c12 = vec![0.0; n_total];
     let mut c21 = vec![0.0; n_total];
     let mut c22 = 0.0;
+    let n_ang = n - n_masses;
+    let mut ang_col = vec![vec![0.0; n_total]; n_ang];
+    let mut ang_row = vec![vec![0.0; n_total]; n_ang];
     for &(w, m) in parts {
         for (r, c, v) in m.core.iter() {
             let v = w * v;
             match (r < n, c < n) {
+                (true, true) if r >= n_masses => ang_row[r - n_masses][c] += v,
+                (true, true) if c >= n_masses => ang_col[c - n_masses][r] += v,
                 (true, true) => trip.push((r, c, v)),
                 (true, false) => c12[r] += v,
                 (false, true) => c21[c] += v,
@@ -165,6 +175,15 @@ pub(crate) fn structured_sum(
     }
     if row.iter().any(|v| *v != 0.0) {
         terms.push((mu_full, row));
+    }
+    for (a, (col, mut arow)) in ang_col.into_iter().zip(ang_row).enumerate() {
+        let ia = n_masses + a;
+        trip.push((ia, ia, 1.0));
+        arow[ia] -= 1.0;
+        let mut e = vec![0.0; n_total];
+        e[ia] = 1.0;
+        terms.push((col, e.clone()));
+        terms.push((e, arow));
     }
     (trip, terms)
 }

@@ -110,7 +110,8 @@ pub struct SimOptions {
     pub recorded_masses: Option<Vec<usize>>,
     /// Initial forward velocity `v_y(0)` (the shape starts at rest, `theta = 0`).
     pub initial_forward_velocity: f64,
-    /// Relative tolerance of the Newton iteration on the velocity increments.
+    /// Relative tolerance of the Newton iteration on the velocity increments (an iteration
+    /// that stalls within 300 times this at the rounding floor also counts as converged).
     pub newton_tol: f64,
     /// Maximum Newton iterations per step.
     pub max_newton: usize,
@@ -127,7 +128,7 @@ impl Default for SimOptions {
             record_every: 1,
             recorded_masses: None,
             initial_forward_velocity: 0.0,
-            newton_tol: 1e-11,
+            newton_tol: 1e-10,
             max_newton: 30,
             target_velocity: None,
         }
@@ -380,6 +381,7 @@ fn run(
         dyn_.prepare(&theta_m, &x_m, h)?;
         let mut converged = false;
         let mut it = 0;
+        let mut prev = f64::INFINITY;
         while it < opts.max_newton {
             it += 1;
             let mut r = dyn_.residual(&theta_m, &x_m, &delta, &bu, h);
@@ -393,10 +395,14 @@ fn run(
             if !corr.is_finite() {
                 break;
             }
-            if corr <= opts.newton_tol * scale || corr == 0.0 {
+            // converged, or stalled at the rounding floor of the residual (large stiffness
+            // terms cancel) within a few hundred times the tolerance
+            let stalled = it > 2 && corr > 0.5 * prev && corr <= 300.0 * opts.newton_tol * scale;
+            if corr <= opts.newton_tol * scale || corr == 0.0 || stalled {
                 converged = true;
                 break;
             }
+            prev = corr;
         }
         iters_total += it;
         iters_max = iters_max.max(it);

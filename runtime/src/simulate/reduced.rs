@@ -21,7 +21,7 @@ pub(crate) struct Reduced {
     b: Csc,
     axes: [usize; 1],
     sys: LowRankSystem,
-    /// Rank-one terms of the `zeta` structure: (fixed column index, v).
+    /// Rank-one terms of the structured matrices (`zeta` and angle rows/columns): (fixed column, v).
     zeta_terms: Vec<(usize, Vec<f64>)>,
 }
 
@@ -39,7 +39,7 @@ impl Reduced {
         let nt = model.n_theta();
         let nx = nt + 1;
         let parts = [(1.0, &p.j0), (0.5 * h, &p.d), (0.25 * h * h, &p.k), (0.25 * h * h * p.v_y, &model.lambda)];
-        let (mut trip, zeta) = structured_sum(&parts, &p.mu, nx);
+        let (mut trip, zeta) = structured_sum(&parts, &p.mu, p.geometry.n_masses(), nx);
         trip.push((nt, nt, 1.0));
         let base = SparseLu::new(nx, &trip)?;
         let mut fixed: Vec<Vec<f64>> = zeta.iter().map(|(u, _)| u.clone()).collect();

@@ -1,0 +1,91 @@
+//! The compiled-in (generated) models equal the in-process path entry by entry,
+//! to 1e-14 relative, at the default parameters and at changed tunable parameters.
+
+use serde_json::Value;
+use wing_runtime::BilinearModel;
+
+const TOL: f64 = 1e-14;
+
+/// Walks two serialized models side by side: numbers within `TOL` relative, everything else equal.
+/// Returns the number of numbers compared.
+fn compare(path: &str, a: &Value, b: &Value) -> Result<usize, String> {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            if x == y || (x - y).abs() <= TOL * x.abs().max(y.abs()) {
+                Ok(1)
+            } else {
+                Err(format!("{path}: generated {x:e}, in-process {y:e}"))
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            if x.len() != y.len() {
+                return Err(format!("{path}: length {} generated, {} in-process", x.len(), y.len()));
+            }
+            let mut n = 0;
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                n += compare(&format!("{path}[{i}]"), p, q)?;
+            }
+            Ok(n)
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            if x.keys().ne(y.keys()) {
+                return Err(format!("{path}: different fields"));
+            }
+            let mut n = 0;
+            for (k, p) in x {
+                n += compare(&format!("{path}.{k}"), p, &y[k])?;
+            }
+            Ok(n)
+        }
+        _ if a == b => Ok(0),
+        _ => Err(format!("{path}: generated {a}, in-process {b}")),
+    }
+}
+
+fn check(name: &str, generated: &BilinearModel, in_process: &BilinearModel) -> usize {
+    let a = serde_json::to_value(generated).expect("serializes");
+    let b = serde_json::to_value(in_process).expect("serializes");
+    match compare(name, &a, &b) {
+        Ok(n) => n,
+        Err(e) => panic!("generated and in-process models differ: {e}"),
+    }
+}
+
+fn in_process(name: &str) -> wing_compiler::SymbolicBilinear {
+    let source = wing_models::source(name).expect("registered model");
+    let model = wing_dsl::compile_source(&format!("{name}.wing"), source).expect("model compiles");
+    wing_compiler::compile(&model).expect("model compiles")
+}
+
+#[test]
+fn generated_models_equal_in_process_at_defaults() {
+    assert_eq!(wing_models::names().len(), 5, "the five paper models are compiled in");
+    for name in wing_models::names() {
+        let source = wing_models::source(name).expect("source");
+        let model = wing_dsl::compile_source(&format!("{name}.wing"), source).expect("compiles");
+        let reference = wing_compiler::build_bilinear(&model).expect("builds");
+        let generated = wing_models::bilinear(name).expect("generated model builds");
+        let n = check(name, &generated, &reference);
+        // every stored matrix entry is a compared number
+        assert!(n >= reference.stored_entries(), "{name}: compared {n} numbers");
+    }
+}
+
+#[test]
+fn generated_models_equal_in_process_at_changed_tunables() {
+    for name in wing_models::names() {
+        let symbolic = in_process(name);
+        let defaults = wing_models::default_params(name).expect("params");
+        assert_eq!(defaults, symbolic.default_params(), "{name}: the generated defaults");
+        assert!(!defaults.is_empty(), "{name}: the paper models have tunables");
+        let changed: Vec<f64> = defaults.iter().map(|x| x * 1.5 + 0.01).collect();
+        let generated = wing_models::bilinear_at(name, &changed).expect("known").expect("builds");
+        let reference = symbolic.evaluate(&changed).expect("builds");
+        check(name, &generated, &reference);
+        // the change must reach the matrices, or this test would not test the tunable code
+        let at_default = wing_models::bilinear(name).expect("builds");
+        assert_ne!(at_default.parts.k, generated.parts.k, "{name}: K does not depend on the stiffness tunable");
+        assert_ne!(at_default.a_y, generated.a_y, "{name}: a_y does not depend on v_y");
+    }
+}
