@@ -163,3 +163,39 @@ fn c_numbers_equal_the_in_process_model() {
         eprintln!("{name}: {compared} C values equal to Rust's ({moved} moved with the tunables)");
     }
 }
+
+#[test]
+fn controller_example_builds_and_prints_torques() {
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found (CI installs it); examples/c-controller was not built");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let exe = dir.path().join("controller");
+    let example = root().join("examples/c-controller");
+    let out = Command::new("gcc")
+        .args(FLAGS)
+        .arg("-I")
+        .arg(root().join("generated"))
+        .arg(example.join("main.c"))
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .expect("gcc runs");
+    assert!(out.status.success(), "examples/c-controller:\n{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(&exe).arg("3").output().expect("controller runs");
+    assert!(run.status.success());
+    let text = String::from_utf8_lossy(&run.stdout);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "a header and 3 ticks");
+    let n_inputs = wing_models::triangular::N_INPUTS;
+    assert_eq!(lines[0].split(',').count(), n_inputs + 1);
+    // at t = 0 the torque is amp * cos(2 pi phase): bounded by the largest amplitude, not all zero
+    let u0: Vec<f64> = lines[1].split(',').skip(1).map(|x| x.parse().expect("number")).collect();
+    assert_eq!(u0.len(), n_inputs);
+    assert!(u0.iter().all(|u| u.is_finite() && u.abs() <= 2e-3 * (1.0 + 1e-6)));
+    assert!(u0.iter().any(|u| *u != 0.0));
+    let bad = Command::new(&exe).arg("x").output().expect("controller runs");
+    assert_eq!(bad.status.code(), Some(2), "a bad argument is a usage error");
+}

@@ -72,25 +72,34 @@ pub fn judge(
         let grows = h.outward_growth >= 0.9 && l.outward_growth >= 0.9;
         out.push(claim(
             "7.1b",
-            "Amplitude grows away from the body, roughly radially.",
+            "Amplitude grows smoothly away from the body.",
             format!(
-                "share of spanwise neighbour pairs with growing amplitude: high {} , low {}; correlation of amplitude \
-                 with span sp / with distance from the root-chord midpoint: high {} / {}, low {} / {}",
+                "share of spanwise neighbour pairs whose amplitude grows outward: high-aspect {}, low-aspect {}",
                 num(h.outward_growth),
-                num(l.outward_growth),
+                num(l.outward_growth)
+            ),
+            Some(grows),
+            "holds when at least 90% of the spanwise neighbour pairs grow outward on both wings".into(),
+        ));
+        out.push(claim(
+            "7.1c",
+            "On the high-aspect wing the amplitude grows in a roughly radial manner.",
+            format!(
+                "correlation of the amplitude with the span sp / with the distance from the root-chord midpoint: \
+                 high-aspect {} / {} (low-aspect {} / {})",
                 num(h.corr_span),
                 num(h.corr_radial),
                 num(l.corr_span),
                 num(l.corr_radial)
             ),
-            Some(grows),
-            "holds when at least 90% of the spanwise neighbour pairs grow outward on both wings; the correlations \
-             say whether the growth follows the span or the radial distance"
+            Some(h.corr_radial >= h.corr_span),
+            "holds when the high-aspect amplitude follows the radial distance at least as closely as the span \
+             coordinate (the paper says this of the high-aspect plots only)"
                 .into(),
         ));
         let head_to_tail = [h.waves_root, h.waves_mid, l.waves_root, l.waves_mid].iter().all(|w| *w > 0.0);
         out.push(claim(
-            "7.1c",
+            "7.1d",
             "A travelling wave runs from head to tail (+y to -y).",
             format!(
                 "wave counts (positive = head to tail): high {} / {}, low {} / {}",
@@ -249,9 +258,9 @@ pub fn judge(
         "One joint stiffness k for spanwise and chordwise joints, chosen so that the lowest non-rigid undamped \
          natural frequency of the triangular free-body model is 4 rad/s; report the next ones.",
         format!(
-            "k = {} N m/rad (model file: {}, giving {} rad/s); w1 = {} rad/s after skipping {} rigid modes; next: {}",
-            num(cal.value),
-            num(cal.default_value),
+            "k = {:.6e} N m/rad (model file: {:.6e}, giving {} rad/s); w1 = {} rad/s after skipping {} rigid modes; next: {}",
+            cal.value,
+            cal.default_value,
             num(cal.default_first_omega),
             num(cal.first_omega),
             cal.rigid,

@@ -271,8 +271,9 @@ pub fn curve_figure(
     if !cx.is_empty() {
         series.push(Series { name: "branch crossings", x: &cx, y: &cy, style: SeriesStyle::Points });
     }
-    let opt_label = format!("global optimum ω = {:.3} rad/s ({})", search.optimum_omega, search.optimum_branch);
-    let labels: Vec<String> = optimal.iter().map(|o| format!("ω = {} rad/s ({})", o.0.omega, o.0.branch)).collect();
+    // short labels: they are drawn beside the points as well as in the legend
+    let opt_label = "optimum".to_string();
+    let labels: Vec<String> = optimal.iter().map(|o| format!("ω = {} ({})", o.0.omega, o.0.branch)).collect();
     let mut markers = vec![Marker { label: &opt_label, x: search.optimum_omega, y: search.optimum_gamma }];
     for (o, l) in optimal.iter().zip(&labels) {
         markers.push(Marker { label: l, x: o.0.omega, y: o.0.gamma });

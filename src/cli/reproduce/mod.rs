@@ -484,11 +484,12 @@ pub fn run(out: &Path) -> Result<(), CliError> {
         rerun,
         timing: Vec::new(),
     };
-    p.done("report");
+    // the report's own time is not in its table
     results.timing = p.timing.clone();
     results.timing.push(("total".into(), p.start.elapsed().as_secs_f64()));
     dir.write_json("results.json", &results)?;
     report::write(&mut dir, &results)?;
+    p.done("report");
     println!("wrote {} files to {} in {:.1} s", dir.files().len(), out.display(), p.start.elapsed().as_secs_f64());
     println!("report: {}", dir.path("report.md").display());
     Ok(())

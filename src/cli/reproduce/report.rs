@@ -173,7 +173,7 @@ fn blocks(r: &Results) -> Vec<Block> {
         .claims
         .iter()
         .map(|c| {
-            let figs = match &c.id[..3] {
+            let figs = match c.id.get(..3).unwrap_or("") {
                 "7.1" => fig_ref("basic_"),
                 "7.2" if c.id == "7.2g" || c.id == "7.2h" => fig_ref("gamma_curve"),
                 "7.2" => fig_ref("optimal_"),
@@ -191,16 +191,16 @@ fn blocks(r: &Results) -> Vec<Block> {
     let c = &r.calibration;
     b.push(Heading(2, "Stiffness calibration and natural modes (MODEL.md 7.3)".into()));
     b.push(Para(format!(
-        "The model file gives {} = {} N m/rad, whose lowest elastic mode of the triangular free-body model is at {} rad/s. \
+        "The model file gives {} = {:.6e} N m/rad, whose lowest elastic mode of the triangular free-body model is at {} rad/s. \
          Every joint stiffness is proportional to {}, and `J0` does not depend on it, so w^2 scales with it: \
-         {} = {} N m/rad puts the lowest elastic mode of `(K - w^2 J0) x = 0` at {} rad/s ({} rigid rotation modes \
+         {} = {:.6e} N m/rad puts the lowest elastic mode of `(K - w^2 J0) x = 0` at {} rad/s ({} rigid rotation modes \
          skipped by count). All results below use this value, in every model.",
         c.param,
-        num(c.default_value),
+        c.default_value,
         num(c.default_first_omega),
         c.param,
         c.param,
-        num(c.value),
+        c.value,
         num(c.first_omega),
         c.rigid
     )));
