@@ -23,7 +23,11 @@ fn generated_files_are_fresh() {
             expected.push(path);
         }
     }
-    assert!(stale.is_empty(), "stale or missing generated files: {}\nregenerate them with `{REGENERATE}`", stale.join(", "));
+    assert!(
+        stale.is_empty(),
+        "stale or missing generated files: {}\nregenerate them with `{REGENERATE}`",
+        stale.join(", ")
+    );
     // no leftovers of renamed or removed models
     let mut extra = Vec::new();
     for entry in std::fs::read_dir(root.join("generated")).expect("generated/ exists").flatten() {
@@ -32,7 +36,11 @@ fn generated_files_are_fresh() {
             extra.push(p.display().to_string());
         }
     }
-    assert!(extra.is_empty(), "files in generated/ that no model produces: {}\nremove them and run `{REGENERATE}`", extra.join(", "));
+    assert!(
+        extra.is_empty(),
+        "files in generated/ that no model produces: {}\nremove them and run `{REGENERATE}`",
+        extra.join(", ")
+    );
 }
 
 #[test]

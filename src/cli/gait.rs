@@ -591,6 +591,8 @@ pub fn gait_table_header(r: &GaitResult, sys: &GaitSystem, params: &[(String, f6
     let _ = writeln!(s, "/* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the");
     let _ = writeln!(s, "   order of the model's actuated joints (docs/gait-json.md). */");
     let _ = writeln!(s, "#ifndef GAIT_TABLE_H\n#define GAIT_TABLE_H\n");
+    // model names are identifiers, safe inside a C string literal
+    let _ = writeln!(s, "#define GAIT_MODEL \"{}\"", r.model.replace(['"', '\\'], "_"));
     let _ = writeln!(s, "#define GAIT_OMEGA {:?} /* rad/s */", r.omega);
     let _ = writeln!(s, "#define GAIT_N {} /* actuators (model: {}) */", r.inputs.len(), sys.n_inputs);
     let _ = writeln!(s, "#define GAIT_V_Y {:?} /* target forward speed, m/s */", r.v_y);

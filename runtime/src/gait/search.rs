@@ -166,7 +166,6 @@ pub fn search_curve(
         }
     }
     let grid = log_grid(opts.lo, opts.hi, opts.grid);
-    let dbg_g = std::time::Instant::now();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let values: Vec<Vec<Option<f64>>> = grid
         .par_iter()
@@ -187,7 +186,6 @@ pub fn search_curve(
         }
     }
     let mut evaluations = grid.len() * opts.branches.len();
-    let dbg_t = std::time::Instant::now();
     let tol_ln = opts.rel_tol.ln_1p();
     // refine every grid minimum of every branch
     let mut minima: Vec<LocalMinimum> = Vec::new();
@@ -236,28 +234,33 @@ pub fn search_curve(
         }
     }
     minima.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
-    if std::env::var("H3_DEBUG").is_ok() { eprintln!("refine {:?} evals {evaluations}", dbg_t.elapsed()); }
-    // crossings of the two branches
+    // crossings of the two branches: every sign change of gamma_sym - gamma_anti on the grid,
+    // refined in parallel
     let mut crossings = Vec::new();
     if opts.branches.contains(&Branch::Symmetric) && opts.branches.contains(&Branch::Antisymmetric) {
+        let d = |p: &CurvePoint| match (p.gamma_sym, p.gamma_anti) {
+            (Some(s), Some(a)) => Some(s - a),
+            _ => None,
+        };
+        let mut brackets = Vec::new();
         for k in 0..points.len() - 1 {
-            let d = |p: &CurvePoint| match (p.gamma_sym, p.gamma_anti) {
-                (Some(s), Some(a)) => Some(s - a),
-                _ => None,
-            };
             if let (Some(d0), Some(d1)) = (d(&points[k]), d(&points[k + 1])) {
                 if d0 == 0.0 {
                     crossings.push(points[k].omega);
                 } else if d0 * d1 < 0.0 {
-                    let (c, used) =
-                        crossing(sys, opts, points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1, tol_ln)?;
-                    evaluations += used;
-                    crossings.push(c);
+                    brackets.push((points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1));
                 }
             }
         }
+        let found: Vec<Result<(f64, usize), GaitError>> =
+            brackets.par_iter().map(|&(a, da, b, db)| crossing(sys, opts, a, da, b, db, tol_ln)).collect();
+        for r in found {
+            let (c, used) = r?;
+            evaluations += used;
+            crossings.push(c);
+        }
+        crossings.sort_by(f64::total_cmp);
     }
-    if std::env::var("H3_DEBUG").is_ok() { eprintln!("crossings {:?} evals {evaluations}", dbg_t.elapsed()); }
     let best = minima.first().cloned();
     Ok(Curve {
         lo: opts.lo,
@@ -272,62 +275,94 @@ pub fn search_curve(
     })
 }
 
-/// The root of `gamma_sym - gamma_anti` between `ln w = a` and `b` (values `da`, `db` of
-/// opposite signs) by the Illinois variant of regula falsi, to `tol` in `ln w`. Returns the
-/// crossing frequency and the number of evaluations used.
+/// The root of `gamma_sym - gamma_anti` between `ln w = a` and `b` (values `fa`, `fb` of
+/// opposite signs) by Brent's method (bisection, secant and inverse quadratic steps) to `tol`
+/// in `ln w`, or until the branches agree to `1e-12` relative. Returns the crossing frequency
+/// and the number of branch evaluations used.
 fn crossing(
     sys: &GaitSystem,
     opts: &SearchOptions,
-    mut a: f64,
-    mut da: f64,
-    mut b: f64,
-    mut db: f64,
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
     tol: f64,
 ) -> Result<(f64, usize), GaitError> {
     let mut used = 0;
-    let mut side = 0i32;
+    let mut f = |x: f64| -> Result<Option<(f64, f64)>, GaitError> {
+        used += 2;
+        let g = gammas_at(sys, x.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
+        Ok(match (g[0], g[1]) {
+            (Some(s), Some(an)) => Some((s - an, s.max(an))),
+            _ => None,
+        })
+    };
+    let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
     for _ in 0..100 {
-        if b - a <= tol {
+        if (fb > 0.0) == (fc > 0.0) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol1 = 0.5 * tol;
+        let xm = 0.5 * (c - b);
+        if xm.abs() <= tol1 {
             break;
         }
-        // false position, kept well inside the bracket
-        let mut m = (a * db - b * da) / (db - da);
-        let margin = 0.01 * (b - a);
-        if !(m > a + margin && m < b - margin) {
-            m = 0.5 * (a + b);
-        }
-        let g = gammas_at(sys, m.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
-        used += 2;
-        let dm = match (g[0], g[1]) {
-            (Some(s), Some(an)) => s - an,
-            // a branch became infeasible inside the bracket: no clean crossing to refine
-            _ => break,
-        };
-        if dm == 0.0 {
-            return Ok((m.exp(), used));
-        }
-        if dm * da > 0.0 {
-            a = m;
-            da = dm;
-            if side == -1 {
-                db *= 0.5;
+        if e.abs() >= tol1 && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * xm * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
             }
-            side = -1;
+            if p > 0.0 {
+                q = -q;
+            }
+            p = p.abs();
+            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = xm;
+                e = d;
+            }
         } else {
-            b = m;
-            db = dm;
-            if side == 1 {
-                da *= 0.5;
-            }
-            side = 1;
+            d = xm;
+            e = d;
         }
-        // stop once the interpolated root is pinned to the tolerance
-        let next = (a * db - b * da) / (db - da);
-        if (next - m).abs() <= 0.25 * tol {
-            return Ok((next.exp(), used));
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
+        match f(b)? {
+            Some((v, scale)) => {
+                fb = v;
+                if v.abs() <= 1e-12 * scale {
+                    break;
+                }
+            }
+            // a branch became infeasible inside the bracket: no clean crossing to refine
+            None => break,
         }
     }
-    Ok(((0.5 * (a + b)).exp(), used))
+    Ok((b.exp(), used))
 }
 
 /// Brent's minimization (golden section with parabolic steps) of `f` on `[a, c]` starting
