@@ -24,8 +24,11 @@ fn headers() -> Vec<PathBuf> {
     h
 }
 
+/// Whether gcc runs; with `WINGC_REQUIRE_GCC` set (as `.ci/run` does) a missing gcc fails the test.
 fn gcc_available() -> bool {
-    Command::new("gcc").arg("--version").output().is_ok_and(|o| o.status.success())
+    let found = Command::new("gcc").arg("--version").output().is_ok_and(|o| o.status.success());
+    assert!(found || std::env::var_os("WINGC_REQUIRE_GCC").is_none(), "gcc not found but WINGC_REQUIRE_GCC is set");
+    found
 }
 
 /// Builds `check.c` against one header; returns the executable.

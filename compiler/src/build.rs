@@ -136,6 +136,36 @@ pub fn regenerate(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Bui
     config.compile_and_list()
 }
 
+/// What is out of date in a directory of generated files (such as the checked-in `generated/`)
+/// compared with a fresh emission of every `.wing` file of `models_dir`: files whose text differs
+/// or that are missing, then `.rs` / `.h` files no model produces. Empty when up to date.
+pub fn stale_files(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, BuildError> {
+    let mut expected = Vec::new();
+    let mut stale = Vec::new();
+    for f in wing_files(models_dir)? {
+        let emitted = emit_file(&f, true)?;
+        let outputs = [("rs", Some(emitted.rust)), ("h", emitted.c)];
+        for (ext, text) in outputs {
+            let path = out_dir.join(format!("{}.{ext}", emitted.name));
+            if std::fs::read_to_string(&path).ok() != text {
+                stale.push(path.clone());
+            }
+            expected.push(path);
+        }
+    }
+    let io = |error| BuildError::Io { path: out_dir.to_path_buf(), error };
+    let mut extra = Vec::new();
+    for entry in std::fs::read_dir(out_dir).map_err(io)? {
+        let p = entry.map_err(io)?.path();
+        if p.extension().is_some_and(|e| e == "rs" || e == "h") && !expected.contains(&p) {
+            extra.push(p);
+        }
+    }
+    extra.sort();
+    stale.extend(extra);
+    Ok(stale)
+}
+
 /// The builder: add `.wing` files, set the output directory, compile.
 #[derive(Clone, Debug, Default)]
 pub struct Config {
@@ -249,4 +279,52 @@ fn write_if_changed(path: &Path, text: &str) -> Result<(), BuildError> {
         return Ok(());
     }
     std::fs::write(path, text).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("wingc-build-test-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        dir
+    }
+
+    #[test]
+    fn a_broken_model_fails_with_rendered_diagnostics_and_writes_nothing() {
+        let dir = scratch("broken");
+        let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/triangular.wing");
+        let bad = dir.join("bad.wing");
+        std::fs::write(&bad, "model bad\nparam d = 0.01 [m]\nbody { size = (d, d, dd) }\n").expect("write");
+        let out = dir.join("out");
+        let err = Config::new().out_dir(&out).quiet(true).file(&good).file(&bad).compile().expect_err("must fail");
+        let text = err.to_string();
+        assert!(matches!(err, BuildError::Model(_)));
+        assert!(text.contains("bad.wing:3:"), "file:line:column in {text}");
+        assert!(text.contains("dd"), "the source line in {text}");
+        assert!(text.contains("could not compile"), "{text}");
+        assert!(!out.exists(), "nothing written when a file fails");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn outputs_are_named_after_the_model_and_rewritten_only_on_change() {
+        let dir = scratch("good");
+        let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/triangular.wing");
+        let written =
+            Config::new().out_dir(&dir).quiet(true).c_header(true).file(&good).compile_and_list().expect("ok");
+        assert_eq!(written, vec![dir.join("triangular.rs"), dir.join("triangular.h")]);
+        let before = std::fs::metadata(&written[0]).and_then(|m| m.modified()).expect("mtime");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        Config::new().out_dir(&dir).quiet(true).file(&good).compile().expect("ok");
+        let after = std::fs::metadata(&written[0]).and_then(|m| m.modified()).expect("mtime");
+        assert_eq!(before, after, "an unchanged output is not rewritten");
+        let dup = Config::new().out_dir(&dir).quiet(true).file(&good).file(&good).compile().expect_err("duplicate");
+        assert!(matches!(dup, BuildError::DuplicateModel { .. }));
+        let missing = Config::new().out_dir(&dir).quiet(true).file(dir.join("nope.wing")).compile().expect_err("io");
+        assert!(missing.to_string().contains("nope.wing"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

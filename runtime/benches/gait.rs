@@ -96,7 +96,14 @@ fn triangular_geometry(d: f64) -> Geometry {
                     }
                     st.push((mi, -2.0 / d));
                     st.push((mo, 1.0 / d));
-                    joints.push(JointInfo { kind: JointKind::Span, wing: w, mass: mi, stencil: st, stiffness: k_j, actuated: true });
+                    joints.push(JointInfo {
+                        kind: JointKind::Span,
+                        wing: w,
+                        mass: mi,
+                        stencil: st,
+                        stiffness: k_j,
+                        actuated: true,
+                    });
                 }
                 i += 1;
             }
@@ -131,7 +138,11 @@ fn triangular_geometry(d: f64) -> Geometry {
         body: BodyInfo {
             size: [w_b, l_b, w_b],
             mass: m_b,
-            inertia: [m_b * (l_b * l_b + w_b * w_b) / 12.0, m_b * (2.0 * w_b * w_b) / 12.0, m_b * (w_b * w_b + l_b * l_b) / 12.0],
+            inertia: [
+                m_b * (l_b * l_b + w_b * w_b) / 12.0,
+                m_b * (2.0 * w_b * w_b) / 12.0,
+                m_b * (w_b * w_b + l_b * l_b) / 12.0,
+            ],
             drag: [0.0, 0.03 * 1000.0 * 0.4 * 0.012 / 2.0, 0.0],
         },
         rotation_free: true,

@@ -34,7 +34,7 @@ impl Csc {
     /// only if given (so the pattern does not depend on parameter values).
     pub fn from_triplets(nrows: usize, ncols: usize, triplets: &[(usize, usize, f64)]) -> Self {
         let mut sorted: Vec<(usize, usize, f64)> = triplets.to_vec();
-        sorted.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
+        sorted.sort_by_key(|a| (a.1, a.0));
         let mut col_ptr = vec![0usize; ncols + 1];
         let mut row_idx: Vec<usize> = Vec::with_capacity(sorted.len());
         let mut values: Vec<f64> = Vec::with_capacity(sorted.len());
@@ -93,8 +93,8 @@ impl Csc {
 
     /// `y += alpha * A x`.
     pub fn mul_vec_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        for c in 0..self.ncols {
-            let xc = alpha * x[c];
+        for (c, &xv) in x.iter().enumerate().take(self.ncols) {
+            let xc = alpha * xv;
             if xc == 0.0 {
                 continue;
             }
@@ -106,12 +106,12 @@ impl Csc {
 
     /// `y += alpha * A^T x`.
     pub fn mul_t_vec_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        for c in 0..self.ncols {
+        for (c, yc) in y.iter_mut().enumerate().take(self.ncols) {
             let mut s = 0.0;
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
                 s += self.values[k] * x[self.row_idx[k]];
             }
-            y[c] += alpha * s;
+            *yc += alpha * s;
         }
     }
 

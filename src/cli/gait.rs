@@ -125,10 +125,8 @@ pub fn prepare(args: &ModelArgs, color: bool) -> Result<Prepared, CliError> {
 
 /// Parses `LO..HI` (also `LO:HI`) into a positive, increasing frequency range.
 pub fn parse_range(s: &str) -> Result<(f64, f64), String> {
-    let (a, b) = s
-        .split_once("..")
-        .or_else(|| s.split_once(':'))
-        .ok_or_else(|| format!("expected LO..HI, got `{s}`"))?;
+    let (a, b) =
+        s.split_once("..").or_else(|| s.split_once(':')).ok_or_else(|| format!("expected LO..HI, got `{s}`"))?;
     let lo: f64 = a.trim().parse().map_err(|_| format!("`{}` is not a number", a.trim()))?;
     let hi: f64 = b.trim().parse().map_err(|_| format!("`{}` is not a number", b.trim()))?;
     if !(lo > 0.0 && hi > lo && hi.is_finite()) {
@@ -426,7 +424,12 @@ pub fn table(r: &GaitResult, sys: &GaitSystem, params: &[(String, f64)]) -> Stri
             row(
                 &mut s,
                 "check cost",
-                format!("z^H X z = {:.6e} (rel. err {:.1e}); mean u^T u = {:.6e}", c.cost, rel(c.cost, gamma), c.mean_u_u),
+                format!(
+                    "z^H X z = {:.6e} (rel. err {:.1e}); mean u^T u = {:.6e}",
+                    c.cost,
+                    rel(c.cost, gamma),
+                    c.mean_u_u
+                ),
             );
         }
         row(&mut s, "check eigen-residual", format!("{:.3e}", c.eigen_residual));
@@ -487,7 +490,8 @@ pub fn write_outputs(
     out.write_json("gait.json", r)?;
     let t = &r.theta;
     let n = t.masses.len();
-    let col = |f: &dyn Fn(&wing_runtime::gait::result::MassEntry) -> f64| -> Vec<f64> { t.masses.iter().map(f).collect() };
+    let col =
+        |f: &dyn Fn(&wing_runtime::gait::result::MassEntry) -> f64| -> Vec<f64> { t.masses.iter().map(f).collect() };
     let theta = Table::new()
         .column("index", col(&|m| m.index as f64))
         .column("wing", col(&|m| m.wing as f64))
@@ -532,7 +536,8 @@ pub fn write_outputs(
     }
     if !r.inputs.is_empty() {
         let inputs = &r.inputs;
-        let c = |f: &dyn Fn(&wing_runtime::gait::result::InputEntry) -> f64| -> Vec<f64> { inputs.iter().map(f).collect() };
+        let c =
+            |f: &dyn Fn(&wing_runtime::gait::result::InputEntry) -> f64| -> Vec<f64> { inputs.iter().map(f).collect() };
         let table = Table::new()
             .column("index", c(&|e| e.index as f64))
             .column("joint", c(&|e| e.joint as f64))
@@ -562,11 +567,8 @@ pub fn write_outputs(
             .column("gamma_sym", curve.points.iter().map(|p| nan(p.gamma_sym)).collect::<Vec<_>>())
             .column("gamma_anti", curve.points.iter().map(|p| nan(p.gamma_anti)).collect::<Vec<_>>());
         out.write_csv("curve.csv", &table)?;
-        let flat: Vec<f64> = curve
-            .points
-            .iter()
-            .flat_map(|p| [p.omega, nan(p.gamma), nan(p.gamma_sym), nan(p.gamma_anti)])
-            .collect();
+        let flat: Vec<f64> =
+            curve.points.iter().flat_map(|p| [p.omega, nan(p.gamma), nan(p.gamma_sym), nan(p.gamma_anti)]).collect();
         out.write_npy("curve.npy", &[curve.points.len(), 4], &flat)?;
     }
     Ok(out.files().to_vec())
@@ -578,7 +580,12 @@ pub fn gait_table_header(r: &GaitResult, sys: &GaitSystem, params: &[(String, f6
     use std::fmt::Write;
     let mut s = String::new();
     let params: Vec<String> = params.iter().map(|(n, v)| format!("{n}={}", format_f64(*v))).collect();
-    let _ = writeln!(s, "/* Gait table of model `{}` written by wingc {}. Do not edit. */", r.model, env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(
+        s,
+        "/* Gait table of model `{}` written by wingc {}. Do not edit. */",
+        r.model,
+        env!("CARGO_PKG_VERSION")
+    );
     let _ = writeln!(
         s,
         "/* {} gait, cost {}, inputs {}, v_y = {} m/s, parameters {}. */",
@@ -600,10 +607,9 @@ pub fn gait_table_header(r: &GaitResult, sys: &GaitSystem, params: &[(String, f6
         let _ = writeln!(s, "#define GAIT_GAMMA {gamma:?} /* mean cost of the gait */");
     }
     let _ = writeln!(s);
-    for (name, vals, unit) in [
-        ("gait_amplitude", r.input_amplitudes(), "N m"),
-        ("gait_phase", r.input_phases(), "units of 2 pi, in [0, 1)"),
-    ] {
+    for (name, vals, unit) in
+        [("gait_amplitude", r.input_amplitudes(), "N m"), ("gait_phase", r.input_phases(), "units of 2 pi, in [0, 1)")]
+    {
         let _ = writeln!(s, "/* {unit} */\nstatic const double {name}[GAIT_N] = {{");
         for chunk in vals.chunks(4) {
             let items: Vec<String> = chunk.iter().map(|v| format!("{v:.17e}")).collect();

@@ -2,6 +2,7 @@
 
 mod calibrate;
 mod check;
+mod compile;
 mod error;
 mod export;
 mod gait;
@@ -56,6 +57,17 @@ pub enum Command {
         #[arg(long, default_value_t = 12)]
         count: usize,
     },
+    /// Emit the model as a Rust module and/or a header-only C99 file.
+    Compile {
+        /// The .wing file or compiled-in model name.
+        model: String,
+        /// Write the Rust module here.
+        #[arg(long, value_name = "OUT.rs")]
+        rust: Option<PathBuf>,
+        /// Write the C header here.
+        #[arg(long, value_name = "OUT.h")]
+        c: Option<PathBuf>,
+    },
     /// Calibrate a tunable stiffness so the lowest elastic mode sits at a frequency (MODEL.md 7.3).
     Calibrate {
         /// The .wing file or compiled-in model name.
@@ -85,6 +97,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Check { model } => check::run(&model, color),
         Command::Export { model, out } => export::run(&model, &out, color),
         Command::Modes { model, json, count } => modes::run(&model, json, count, color),
+        Command::Compile { model, rust, c } => compile::run(&model, rust, c, color),
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
         Command::Gait(cmd) => gait::run(cmd, color),
         Command::Reproduce { out } => reproduce::run(&out),

@@ -363,3 +363,71 @@ pub(crate) fn wrap_list(items: &[String], indent: usize, width: usize) -> Vec<St
     }
     lines
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn float_literals_read_back_exactly(bits in any::<u64>()) {
+            let x = f64::from_bits(bits);
+            prop_assume!(x.is_finite());
+            let s = float_literal(x);
+            prop_assert!(s.contains('.') || s.contains('e'), "{s} must be a float literal in C and Rust");
+            prop_assert_eq!(s.parse::<f64>().map(f64::to_bits), Ok(x.to_bits()));
+        }
+    }
+
+    #[test]
+    fn lowering_shares_subexpressions_and_keeps_constants_static() {
+        let mut ar = Arena::new();
+        let k = ar.symbol("k");
+        let v = ar.symbol("v");
+        let kv = ar.mul(k, v);
+        let a = ar.scale(2.0, kv);
+        let one = ar.num(1.0);
+        let b = ar.add(kv, one);
+        let c = ar.num(3.5);
+        let block = lower(&ar, &[a, b, c, k], 2);
+        // k*v once, 2 k v, 1 + k v: three temporaries; the constant is only in `base`
+        assert_eq!(block.temps.len(), 3);
+        assert_eq!(block.base, vec![0.0, 0.0, 3.5, 0.0]);
+        assert_eq!(block.computed.len(), 3);
+        assert_eq!(block.computed[2], (3, Operand::Param(0)));
+        assert!(block.uses_params() && !block.has_invalid());
+        // a symbol that is not a tunable is flagged, never silently evaluated
+        let stray = lower(&ar, &[kv], 1);
+        assert!(stray.has_invalid());
+    }
+
+    #[test]
+    fn sums_keep_the_evaluator_order() {
+        struct D;
+        impl Dialect for D {
+            fn param(&self, k: usize) -> String {
+                format!("p{k}")
+            }
+            fn num(&self, x: f64) -> String {
+                float_literal(x)
+            }
+            fn powi(&self, x: &str, n: i32) -> String {
+                format!("{x}^{n}")
+            }
+            fn func(&self, f: Func, x: &str) -> String {
+                format!("{}({x})", f.name())
+            }
+            fn powf(&self, a: &str, b: &str) -> String {
+                format!("{a}**{b}")
+            }
+            fn invalid(&self, k: u32) -> String {
+                format!("bad{k}")
+            }
+        }
+        let sum = Op::Sum(vec![(Operand::Param(0), -1.0), (Operand::Temp(1), 0.5), (Operand::Param(1), -2.0)], 3.0);
+        assert_eq!(expression(&D, &sum), "3.0 + (-p0 + 0.5 * t1 - 2.0 * p1)");
+        let prod = Op::Prod(vec![(Operand::Param(0), 2), (Operand::Temp(0), -1)]);
+        assert_eq!(expression(&D, &prod), "p0^2 * (1.0 / t0)");
+    }
+}

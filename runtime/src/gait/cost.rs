@@ -119,9 +119,11 @@ impl std::str::FromStr for Cost {
                 "effort" => c.effort += weight,
                 "curvature" => c.curvature += weight,
                 "power" => c.power += weight,
-                other => return Err(format!(
+                other => {
+                    return Err(format!(
                     "unknown cost `{other}` (expected effort, curvature or power, or a sum like effort=1,power=0.5)"
-                )),
+                ))
+                }
             }
         }
         c.validate()?;

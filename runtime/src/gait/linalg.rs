@@ -248,9 +248,6 @@ pub fn lanczos_max(
         let residual = w.iter().zip(&x).map(|(wi, xi)| (wi - xi * value).norm_sqr()).sum::<f64>().sqrt();
         let scale = value.abs().max(1e-3 * norm_est);
         if residual <= 10.0 * tol * scale || (done && residual <= 1e3 * tol * scale) {
-            if std::env::var("H3_DEBUG").is_ok() {
-                eprintln!("lanczos matvecs {matvecs} res {residual} value {value} norm {norm_est}");
-            }
             return Some(TopEigen { value, vector: x, residual, norm_estimate: norm_est, matvecs });
         }
         v0 = x;

@@ -16,8 +16,8 @@
 //! `H(w) = j w (Lambda - Lambda^T)/2 - v_y Q_y` and `B` are applied in structured form too.
 
 use super::system::GaitError;
-use crate::model::BilinearModel;
 use super::system::ThrustForm;
+use crate::model::BilinearModel;
 use crate::sparse::Csc;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};

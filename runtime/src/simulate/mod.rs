@@ -209,6 +209,11 @@ pub enum SimError {
     ForwardAxisFixed,
     /// A factorization failed.
     Linear(String),
+    /// The solution left the range of finite numbers at time `t`.
+    Unstable {
+        /// Simulation time of the failing step.
+        t: f64,
+    },
     /// The Newton iteration did not converge at time `t`.
     NoConvergence {
         /// Simulation time of the failing step.
@@ -226,6 +231,11 @@ impl std::fmt::Display for SimError {
                 write!(f, "the forward axis y is fixed; the reduced model (10) needs it free")
             }
             SimError::Linear(s) => write!(f, "linear algebra failure: {s}"),
+            SimError::Unstable { t } => write!(
+                f,
+                "the solution grew without bound at t = {t:.6} s (the bilinear model's Q(theta) is a \
+                 Taylor polynomial and can lose positivity at large amplitudes; try a smaller amplitude)"
+            ),
             SimError::NoConvergence { t, iterations } => write!(
                 f,
                 "the implicit step did not converge at t = {t:.6} s after {iterations} iterations \
@@ -392,8 +402,8 @@ fn run(
             midpoint(&delta, &theta, &x, &mut theta_m, &mut x_m);
             let scale = x.iter().zip(&delta).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
             let corr = max_abs(&r);
-            if !corr.is_finite() {
-                break;
+            if !(corr.is_finite() && r.iter().all(|v| v.is_finite())) {
+                return Err(SimError::Unstable { t: t_m });
             }
             // converged, or stalled at the rounding floor of the residual (large stiffness
             // terms cancel) within a few hundred times the tolerance

@@ -109,7 +109,8 @@ pub fn judge(
                 num(l.waves_mid)
             ),
             Some(head_to_tail),
-            "holds when the phase lags from head to tail (positive count) at the root and mid-span of both wings".into(),
+            "holds when the phase lags from head to tail (positive count) at the root and mid-span of both wings"
+                .into(),
         ));
     }
 
@@ -278,13 +279,18 @@ pub fn judge(
         "The paper's speed, 2 body lengths per second, asks for large amplitudes.",
         format!(
             "largest |z_i| of the optimal gait: {} (span of the triangular wing: {span} m)",
-            optimal.iter().map(|o| format!("{} m at w = {}", num(o.max_amplitude), o.omega)).collect::<Vec<_>>().join(", ")
+            optimal
+                .iter()
+                .map(|o| format!("{} m at w = {}", num(o.max_amplitude), o.omega))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         Some(big >= 0.25 * span),
         "holds when the largest displacement is at least a quarter of the span, far outside small-amplitude theory"
             .into(),
     ));
-    let full: Vec<&SimRow> = sims.iter().filter(|r| r.model == "nonlinear" && (r.amplitude_scale - 1.0).abs() < 1e-12).collect();
+    let full: Vec<&SimRow> =
+        sims.iter().filter(|r| r.model == "nonlinear" && (r.amplitude_scale - 1.0).abs() < 1e-12).collect();
     if sims.is_empty() {
         out.push(claim(
             "7.4b",

@@ -68,22 +68,28 @@ pub fn basic_figures(
     let mut out = Vec::new();
     for ((sys, _), (sum, r)) in systems.iter().zip(basics) {
         let g = &sys.geometry;
-        let layout = PlanformLayout::wing(g, 0)
-            .ok_or_else(|| CliError::Failed(format!("{} has no wing to draw", sum.model)))?;
+        let layout =
+            PlanformLayout::wing(g, 0).ok_or_else(|| CliError::Failed(format!("{} has no wing to draw", sum.model)))?;
         let w = &g.wings[0];
         let range = w.first_mass..w.first_mass + w.n_masses;
         let amp: Vec<f64> = range.clone().map(|i| r.theta.masses[i].value.amplitude).collect();
         let phase: Vec<f64> = range.clone().map(|i| r.theta.masses[i].value.phase).collect();
         let which = title_case(&sum.model);
         let name = format!("basic_{}_contours", sum.model);
-        let title = format!("Basic gait, {which}: amplitude and phase (w = {} rad/s, v_y = {} m/s)", sum.omega, sum.v_y);
+        let title =
+            format!("Basic gait, {which}: amplitude and phase (w = {} rad/s, v_y = {} m/s)", sum.omega, sum.v_y);
         let files = contour_over_planform(
             &stem(dir, &name),
             &title,
             &layout.planform(),
             &[
                 ContourPanel { title: "amplitude |z|", label: "amplitude [m]", values: &amp, scale: amp_scale },
-                ContourPanel { title: "phase arg(z)/2π", label: "phase [2π]", values: &phase, scale: ColorScale::phase() },
+                ContourPanel {
+                    title: "phase arg(z)/2π",
+                    label: "phase [2π]",
+                    values: &phase,
+                    scale: ColorScale::phase(),
+                },
             ],
         )?;
         out.push(record(
@@ -99,8 +105,7 @@ pub fn basic_figures(
         ));
         let snaps: Vec<Vec<f64>> = r.theta.snapshots.iter().map(|s| s.theta[range.clone()].to_vec()).collect();
         let labels = ["t = 0", "t = T/4", "t = T/2", "t = 3T/4"];
-        let frames: Vec<SurfaceFrame> =
-            snaps.iter().zip(labels).map(|(z, label)| SurfaceFrame { label, z }).collect();
+        let frames: Vec<SurfaceFrame> = snaps.iter().zip(labels).map(|(z, label)| SurfaceFrame { label, z }).collect();
         let name = format!("basic_{}_snapshots", sum.model);
         let title = format!("Basic gait, {which}: snapshots over one period (w = {} rad/s)", sum.omega);
         let files = surface_snapshots(
@@ -147,14 +152,20 @@ pub fn optimal_figures(
         let phase: Vec<f64> = r.theta.masses.iter().map(|m| m.value.phase).collect();
         let scale = ColorScale::new(0.0, sum.max_amplitude.max(f64::MIN_POSITIVE), ColorMap::Viridis);
         let name = format!("optimal_w{w}_contours");
-        let title = format!("Optimal gait, triangular wings, w = {w} rad/s ({} branch): amplitude and phase", sum.branch);
+        let title =
+            format!("Optimal gait, triangular wings, w = {w} rad/s ({} branch): amplitude and phase", sum.branch);
         let files = contour_over_planform(
             &stem(dir, &name),
             &title,
             &layout.planform(),
             &[
                 ContourPanel { title: "amplitude |z|", label: "amplitude [m]", values: &amp, scale },
-                ContourPanel { title: "phase arg(z)/2π", label: "phase [2π]", values: &phase, scale: ColorScale::phase() },
+                ContourPanel {
+                    title: "phase arg(z)/2π",
+                    label: "phase [2π]",
+                    values: &phase,
+                    scale: ColorScale::phase(),
+                },
             ],
         )?;
         out.push(record(
@@ -170,8 +181,7 @@ pub fn optimal_figures(
         ));
         let snaps: Vec<Vec<f64>> = r.theta.snapshots.iter().map(|s| s.theta[..n].to_vec()).collect();
         let labels = ["t = 0", "t = T/4", "t = T/2", "t = 3T/4"];
-        let frames: Vec<SurfaceFrame> =
-            snaps.iter().zip(labels).map(|(z, label)| SurfaceFrame { label, z }).collect();
+        let frames: Vec<SurfaceFrame> = snaps.iter().zip(labels).map(|(z, label)| SurfaceFrame { label, z }).collect();
         let name = format!("optimal_w{w}_snapshots");
         let title = format!("Optimal gait, triangular wings, w = {w} rad/s: snapshots in the body frame");
         let files = surface_snapshots(

@@ -17,7 +17,7 @@ use std::path::Path;
 use std::time::Instant;
 use wing_runtime::gait::result::WaveCount;
 use wing_runtime::gait::{
-    basic_gait, basic_result, search::gammas_at, BranchChoice, Branch, Cost, GaitResult, GaitSystem, Method,
+    basic_gait, basic_result, search::gammas_at, Branch, BranchChoice, Cost, GaitResult, GaitSystem, Method,
 };
 use wing_runtime::modes::{natural_modes, ModeClass};
 use wing_runtime::output::OutputDir;
@@ -356,7 +356,10 @@ pub fn run(out: &Path) -> Result<(), CliError> {
     let (cal, tri) = calibrate()?;
     let kset = format!("--set {STIFFNESS}={:e}", cal.value);
     rerun.push(("calibrated stiffness".into(), format!("wingc calibrate {TRIANGULAR} --param {STIFFNESS} --omega 4")));
-    rerun.push(("natural modes".into(), format!("wingc modes {TRIANGULAR} --json  (at the model file's k; the frequencies scale with sqrt(k))")));
+    rerun.push((
+        "natural modes (at the model file's k; the frequencies scale with sqrt(k))".into(),
+        format!("wingc modes {TRIANGULAR}"),
+    ));
     p.done("calibration and modes");
 
     p.begin("basic gaits of the high- and low-aspect single wings (paper Figs. 4-7)");
@@ -392,7 +395,10 @@ pub fn run(out: &Path) -> Result<(), CliError> {
             },
             r,
         ));
-        rerun.push((format!("basic gait of {name}"), format!("wingc gait basic {name} --omega {w_basic} {kset} --out {sub}")));
+        rerun.push((
+            format!("basic gait of {name}"),
+            format!("wingc gait basic {name} --omega {w_basic} {kset} --out {sub}"),
+        ));
     }
     figs.extend(figures::basic_figures(&mut dir, &basic_sys, &basics)?);
     p.done("basic gaits");
@@ -425,7 +431,10 @@ pub fn run(out: &Path) -> Result<(), CliError> {
             },
             r,
         ));
-        rerun.push((format!("optimal gait at w = {w}"), format!("wingc gait optimal {TRIANGULAR} --omega {w} {kset} --out {sub}")));
+        rerun.push((
+            format!("optimal gait at w = {w}"),
+            format!("wingc gait optimal {TRIANGULAR} --omega {w} {kset} --out {sub}"),
+        ));
     }
     figs.extend(figures::optimal_figures(&mut dir, &sys, &optimal)?);
     p.done("optimal gaits");

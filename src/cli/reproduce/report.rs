@@ -184,7 +184,9 @@ fn blocks(r: &Results) -> Vec<Block> {
         })
         .collect();
     b.push(Table(
-        ["claim", "the paper", "our measurement", "verdict", "criterion / reason", "figures"].map(String::from).to_vec(),
+        ["claim", "the paper", "our measurement", "verdict", "criterion / reason", "figures"]
+            .map(String::from)
+            .to_vec(),
         rows,
     ));
 
@@ -217,9 +219,18 @@ fn blocks(r: &Results) -> Vec<Block> {
         r.basic.first().map(|x| num(x.omega)).unwrap_or_default()
     )));
     b.push(Table(
-        ["model", "lambda_o", "min w [rad/s]", "v_y [m/s]", "largest |z| [m]", "waves root", "waves mid", "outward growth"]
-            .map(String::from)
-            .to_vec(),
+        [
+            "model",
+            "lambda_o",
+            "min w [rad/s]",
+            "v_y [m/s]",
+            "largest |z| [m]",
+            "waves root",
+            "waves mid",
+            "outward growth",
+        ]
+        .map(String::from)
+        .to_vec(),
         r.basic
             .iter()
             .map(|x| {
@@ -302,7 +313,11 @@ fn blocks(r: &Results) -> Vec<Block> {
     )));
     b.push(Table(
         ["local minimum", "branch", "w [rad/s]", "gamma"].map(String::from).to_vec(),
-        s.local_minima.iter().enumerate().map(|(i, m)| vec![(i + 1).to_string(), m.0.clone(), num(m.1), num(m.2)]).collect(),
+        s.local_minima
+            .iter()
+            .enumerate()
+            .map(|(i, m)| vec![(i + 1).to_string(), m.0.clone(), num(m.1), num(m.2)])
+            .collect(),
     ));
     for f in r.figures.iter().filter(|f| f.png.contains("gamma_curve")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
@@ -320,9 +335,19 @@ fn blocks(r: &Results) -> Vec<Block> {
                 .into(),
         ));
         b.push(Table(
-            ["model", "w [rad/s]", "S", "mean v [m/s]", "S^2 v_y [m/s]", "mean v / (S^2 v_y)", "energy residual", "periods", "note"]
-                .map(String::from)
-                .to_vec(),
+            [
+                "model",
+                "w [rad/s]",
+                "S",
+                "mean v [m/s]",
+                "S^2 v_y [m/s]",
+                "mean v / (S^2 v_y)",
+                "energy residual",
+                "periods",
+                "note",
+            ]
+            .map(String::from)
+            .to_vec(),
             r.simulation
                 .iter()
                 .map(|x| {
@@ -376,7 +401,9 @@ mod tests {
 
     #[test]
     fn base64_matches_rfc4648_vectors() {
-        for (i, o) in [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foob", "Zm9vYg=="), ("foobar", "Zm9vYmFy")] {
+        for (i, o) in
+            [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foob", "Zm9vYg=="), ("foobar", "Zm9vYmFy")]
+        {
             assert_eq!(base64(i.as_bytes()), o);
         }
     }
