@@ -63,7 +63,7 @@ static inline high_aspect_pair_params high_aspect_pair_params_default(void)
 {
     high_aspect_pair_params p;
     p.v_y = 0.28;
-    p.k = 0.05;
+    p.k = 0.005692090731;
     return p;
 }
 

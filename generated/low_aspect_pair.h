@@ -63,7 +63,7 @@ static inline low_aspect_pair_params low_aspect_pair_params_default(void)
 {
     low_aspect_pair_params p;
     p.v_y = 0.52;
-    p.k = 0.05;
+    p.k = 0.005692090731;
     return p;
 }
 

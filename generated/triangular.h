@@ -63,7 +63,7 @@ static inline triangular_params triangular_params_default(void)
 {
     triangular_params p;
     p.v_y = 0.4;
-    p.k = 0.05;
+    p.k = 0.005692090731;
     return p;
 }
 

@@ -47,7 +47,7 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             v_y: 0.4,
-            k: 0.05,
+            k: 0.005692090731,
         }
     }
 }

@@ -31,26 +31,36 @@ fn gcc_available() -> bool {
     found
 }
 
-/// Builds `check.c` against one header; returns the executable.
-fn build_check(header: &Path, dir: &Path) -> PathBuf {
-    let name = header.file_stem().and_then(|s| s.to_str()).expect("header name");
-    let exe = dir.join(format!("check_{name}"));
+/// Builds `check.c` against every header at once (the compiles run in parallel); returns the executables.
+fn build_checks(headers: &[PathBuf], dir: &Path) -> Vec<PathBuf> {
     let start = Instant::now();
-    let out = Command::new("gcc")
-        .args(FLAGS)
-        .arg("-I")
-        .arg(root().join("generated"))
-        .arg(format!("-DWING_MODEL={name}"))
-        .arg(format!("-DWING_HEADER=\"{name}.h\""))
-        .arg(root().join("tests/c/check.c"))
-        .arg("-o")
-        .arg(&exe)
-        .arg("-lm")
-        .output()
-        .expect("gcc runs");
-    assert!(out.status.success(), "gcc failed on {}:\n{}", header.display(), String::from_utf8_lossy(&out.stderr));
-    eprintln!("gcc -O2 check.c + {name}.h: {:.2} s", start.elapsed().as_secs_f64());
-    exe
+    let mut jobs = Vec::new();
+    for header in headers {
+        let name = header.file_stem().and_then(|s| s.to_str()).expect("header name");
+        let exe = dir.join(format!("check_{name}"));
+        let child = Command::new("gcc")
+            .args(FLAGS)
+            .arg("-I")
+            .arg(root().join("generated"))
+            .arg(format!("-DWING_MODEL={name}"))
+            .arg(format!("-DWING_HEADER=\"{name}.h\""))
+            .arg(root().join("tests/c/check.c"))
+            .arg("-o")
+            .arg(&exe)
+            .arg("-lm")
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("gcc runs");
+        jobs.push((header, exe, child));
+    }
+    let mut exes = Vec::new();
+    for (header, exe, child) in jobs {
+        let out = child.wait_with_output().expect("gcc finishes");
+        assert!(out.status.success(), "gcc failed on {}:\n{}", header.display(), String::from_utf8_lossy(&out.stderr));
+        exes.push(exe);
+    }
+    eprintln!("gcc -O2 check.c against {} headers: {:.1} s", headers.len(), start.elapsed().as_secs_f64());
+    exes
 }
 
 #[test]
@@ -87,9 +97,13 @@ struct Set {
     values: HashMap<String, Vec<f64>>,
 }
 
-fn parse(stdout: &str) -> (Vec<Set>, HashMap<String, (Vec<usize>, Vec<usize>)>, Vec<String>) {
+/// CSC pattern per array name: `(col_ptr, row_idx)`.
+type Patterns = HashMap<String, (Vec<usize>, Vec<usize>)>;
+
+/// The parameter sets, the patterns, and the array names in the order printed.
+fn parse(stdout: &str) -> (Vec<Set>, Patterns, Vec<String>) {
     let mut sets: Vec<Set> = vec![Set::default(), Set::default()];
-    let mut patterns: HashMap<String, (Vec<usize>, Vec<usize>)> = HashMap::new();
+    let mut patterns: Patterns = HashMap::new();
     let mut order = Vec::new();
     for line in stdout.lines() {
         let f: Vec<&str> = line.split_whitespace().collect();
@@ -127,12 +141,13 @@ fn c_numbers_equal_the_in_process_model() {
         return;
     }
     let dir = tempfile::tempdir().expect("temp dir");
-    for header in headers() {
+    let hs = headers();
+    let exes = build_checks(&hs, dir.path());
+    for (header, exe) in hs.iter().zip(exes) {
         let name = header.file_stem().and_then(|s| s.to_str()).expect("name").to_string();
         let source = wing_models::source(&name).unwrap_or_else(|| panic!("no model source for generated/{name}.h"));
         let model = wing_dsl::compile_source(&format!("{name}.wing"), source).expect("model compiles");
         let symbolic = wing_compiler::compile(&model).expect("model compiles");
-        let exe = build_check(&header, dir.path());
         let run = Command::new(&exe).output().expect("check runs");
         assert!(run.status.success(), "check_{name} failed");
         let (sets, patterns, order) = parse(&String::from_utf8_lossy(&run.stdout));

@@ -4,7 +4,6 @@
 //! (each "how to rerun" command is run and its output compared).
 
 use serde_json::Value;
-use std::path::Path;
 use std::process::Command;
 
 fn wingc(args: &[&str]) -> std::process::Output {

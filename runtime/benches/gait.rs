@@ -12,6 +12,9 @@
 //!
 //! Run: `cargo bench -p wing-runtime --bench gait`.
 
+// the lattice builders index several parallel tables by mass number
+#![allow(clippy::needless_range_loop)]
+
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use faer::linalg::solvers::Solve;
 use faer::Side;

@@ -254,6 +254,50 @@ pub fn lower(arena: &Arena, exprs: &[ExprId], n_tunables: usize) -> Block {
     Block { base, temps, computed }
 }
 
+/// Above this many computed entries an array scatters them from a table instead of one
+/// assignment each: code size (and C/Rust compile time) then grows with the number of
+/// distinct expressions, not with the number of entries.
+pub const SCATTER_THRESHOLD: usize = 16;
+
+/// The computed entries of a [`Block`] as a table: `out[entries[i]] = s[slots[i]]`, where
+/// `s` holds the distinct operands in `operands` (first-use order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scatter {
+    /// The distinct operands (parameters or temporaries) the entries take.
+    pub operands: Vec<Operand>,
+    /// Entry index per computed entry.
+    pub entries: Vec<usize>,
+    /// Index into `operands` per computed entry.
+    pub slots: Vec<usize>,
+}
+
+/// The scatter table of a block, when it has more than [`SCATTER_THRESHOLD`] computed entries
+/// (and no invalid operand, which must stay visible in the code).
+pub fn scatter(block: &Block) -> Option<Scatter> {
+    if block.computed.len() <= SCATTER_THRESHOLD || block.has_invalid() {
+        return None;
+    }
+    let mut operands: Vec<Operand> = Vec::new();
+    let mut index: HashMap<(u8, usize), usize> = HashMap::new();
+    let mut entries = Vec::with_capacity(block.computed.len());
+    let mut slots = Vec::with_capacity(block.computed.len());
+    for (e, o) in &block.computed {
+        let key = match o {
+            Operand::Param(k) => (0, *k),
+            Operand::Temp(k) => (1, *k),
+            // constants are in `base`, invalid symbols excluded above
+            Operand::Num(_) | Operand::Invalid(_) => return None,
+        };
+        let slot = *index.entry(key).or_insert_with(|| {
+            operands.push(*o);
+            operands.len() - 1
+        });
+        entries.push(*e);
+        slots.push(slot);
+    }
+    Some(Scatter { operands, entries, slots })
+}
+
 /// An f64 literal that reads back to exactly the same number, valid in Rust and C
 /// (shortest round-trip digits, always with a `.` or an exponent).
 pub fn float_literal(x: f64) -> String {

@@ -67,7 +67,7 @@ pub fn basic_gait(sys: &GaitSystem) -> Result<BasicGait, GaitError> {
         )
     })?;
     let lambda_o = e.values[n - 1];
-    if !(lambda_o > 0.0) {
+    if lambda_o.is_nan() || lambda_o <= 0.0 {
         return Err(GaitError::InvalidArgument(
             "no shape produces thrust: S = (Lambda - Lambda^T)/2 vanishes on the shape coordinates".into(),
         ));

@@ -335,7 +335,7 @@ fn tridiag_solve(alpha: &[f64], beta: &[f64], shift: f64, rhs: &[f64]) -> Vec<f6
             d[i + 1] = temp - fact * d[i + 1];
             if i + 2 < n {
                 du2[i] = du[i + 1];
-                du[i + 1] = -fact * du[i + 1];
+                du[i + 1] *= -fact;
             }
             swap[i] = true;
         }
@@ -436,7 +436,7 @@ mod tests {
         let a = random_herm(n, 5);
         let g = random_herm(n, 6);
         // B = G^H G + I is Hermitian positive definite
-        let b = &g.adjoint() * &g + Mat::<c64>::identity(n, n);
+        let b = g.adjoint() * &g + Mat::<c64>::identity(n, n);
         let e = gen_herm_eigen(&a, &b, "B").expect("eigen");
         for k in 0..n {
             let x = e.vectors.col(k).to_owned();

@@ -196,9 +196,9 @@ pub fn steady_speed(sys: &GaitSystem, w: f64, th: &[c64]) -> f64 {
     for i in 0..n {
         let mut si = c64::new(0.0, 0.0);
         let mut qi = c64::new(0.0, 0.0);
-        for j in 0..n {
-            si += th[j] * c64::new(0.0, w * sys.s[(i, j)]);
-            qi += th[j] * sys.q_y[(i, j)];
+        for (j, tj) in th.iter().enumerate().take(n) {
+            si += tj * c64::new(0.0, w * sys.s[(i, j)]);
+            qi += tj * sys.q_y[(i, j)];
         }
         thrust += (th[i].conj() * si).re;
         drag += (th[i].conj() * qi).re;

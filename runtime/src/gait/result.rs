@@ -228,7 +228,7 @@ pub fn wave_counts(sys: &GaitSystem, th: &[c64]) -> Vec<WaveCount> {
         if n_span == 0 {
             continue;
         }
-        let mid = (n_span + 1) / 2;
+        let mid = n_span.div_ceil(2);
         for (station, si) in [("root", 1usize), ("mid", mid)] {
             let mut along: Vec<usize> = range.clone().filter(|&i| g.masses[i].span_index == si).collect();
             along.sort_by(|&a, &b| g.masses[a].position[1].total_cmp(&g.masses[b].position[1]));

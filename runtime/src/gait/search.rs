@@ -191,46 +191,15 @@ pub fn search_curve(
     let mut minima: Vec<LocalMinimum> = Vec::new();
     for &b in &opts.branches {
         let f: Vec<f64> = points.iter().map(|p| get(p, b).unwrap_or(f64::INFINITY)).collect();
-        let n = f.len();
-        let brackets: Vec<usize> = (0..n)
-            .filter(|&i| {
-                f[i].is_finite()
-                    && (i == 0 || f[i] <= f[i - 1])
-                    && (i + 1 == n || f[i] <= f[i + 1])
-                    && !(i > 0 && f[i] == f[i - 1])
-            })
-            .collect();
-        let refined: Vec<Result<(LocalMinimum, usize), GaitError>> = brackets
-            .par_iter()
-            .map(|&i| {
-                let a = grid[i.saturating_sub(1)].ln();
-                let c = grid[(i + 1).min(n - 1)].ln();
-                let mut count = 0usize;
-                let mut err = None;
-                let mut obj = |x: f64| -> f64 {
-                    count += 1;
-                    match gammas_at(sys, x.exp(), &opts.cost, &[b], opts.method) {
-                        Ok(v) => v[0].unwrap_or(f64::INFINITY),
-                        Err(e) => {
-                            err = Some(e);
-                            f64::INFINITY
-                        }
-                    }
-                };
-                let (x, fx) = brent_min(&mut obj, a, grid[i].ln(), f[i], c, tol_ln);
-                if let Some(e) = err {
-                    return Err(e);
-                }
-                let omega = x.exp();
-                let at_boundary = (omega / opts.lo - 1.0).abs() <= 2.0 * opts.rel_tol
-                    || (omega / opts.hi - 1.0).abs() <= 2.0 * opts.rel_tol;
-                Ok((LocalMinimum { branch: b, omega, gamma: fx, at_boundary }, count))
-            })
-            .collect();
-        for r in refined {
-            let (m, c) = r?;
-            evaluations += c;
-            minima.push(m);
+        let objective = |w: f64| -> Result<f64, GaitError> {
+            Ok(gammas_at(sys, w, &opts.cost, &[b], opts.method)?[0].unwrap_or(f64::INFINITY))
+        };
+        let (found, used) = refine_grid_minima(&grid, &f, opts.rel_tol, &objective)?;
+        evaluations += used;
+        for (omega, gamma) in found {
+            let at_boundary = (omega / opts.lo - 1.0).abs() <= 2.0 * opts.rel_tol
+                || (omega / opts.hi - 1.0).abs() <= 2.0 * opts.rel_tol;
+            minima.push(LocalMinimum { branch: b, omega, gamma, at_boundary });
         }
     }
     minima.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
@@ -365,6 +334,60 @@ fn crossing(
     Ok((b.exp(), used))
 }
 
+/// Every local minimum of a curve sampled at the ascending `grid` with values `f_grid`
+/// (`+inf` where infeasible), bracketed by its grid neighbours and refined by Brent's method
+/// in `ln w` to `rel_tol` relative in `w`, the brackets in parallel. `f` evaluates the curve.
+/// Returns the `(w, f(w))` of the refined minima (grid order) and the evaluations used.
+pub fn refine_grid_minima(
+    grid: &[f64],
+    f_grid: &[f64],
+    rel_tol: f64,
+    f: &(dyn Fn(f64) -> Result<f64, GaitError> + Sync),
+) -> Result<(Vec<(f64, f64)>, usize), GaitError> {
+    let n = f_grid.len();
+    let tol_ln = rel_tol.ln_1p();
+    // a grid minimum: not above either neighbour; of a flat run only its first point
+    let brackets: Vec<usize> = (0..n)
+        .filter(|&i| {
+            f_grid[i].is_finite()
+                && (i == 0 || f_grid[i] < f_grid[i - 1])
+                && (i + 1 == n || f_grid[i] <= f_grid[i + 1])
+        })
+        .collect();
+    let refined: Vec<Result<(f64, f64, usize), GaitError>> = brackets
+        .par_iter()
+        .map(|&i| {
+            let a = grid[i.saturating_sub(1)].ln();
+            let c = grid[(i + 1).min(n - 1)].ln();
+            let mut count = 0usize;
+            let mut err = None;
+            let mut obj = |x: f64| -> f64 {
+                count += 1;
+                match f(x.exp()) {
+                    Ok(v) => v,
+                    Err(e) => {
+                        err = Some(e);
+                        f64::INFINITY
+                    }
+                }
+            };
+            let (x, fx) = brent_min(&mut obj, a, grid[i].ln(), f_grid[i], c, tol_ln);
+            match err {
+                Some(e) => Err(e),
+                None => Ok((x.exp(), fx, count)),
+            }
+        })
+        .collect();
+    let mut out = Vec::with_capacity(refined.len());
+    let mut used = 0;
+    for r in refined {
+        let (w, v, c) = r?;
+        used += c;
+        out.push((w, v));
+    }
+    Ok((out, used))
+}
+
 /// Brent's minimization (golden section with parabolic steps) of `f` on `[a, c]` starting
 /// from `b` with `f(b) = fb`; stops when the bracket is within `tol` (absolute, in the
 /// variable). Infinite values (infeasible points) force golden-section steps.
@@ -444,6 +467,38 @@ pub fn brent_min(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, fb: f64, c: f64,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grid_refinement_finds_every_minimum_of_a_known_curve() {
+        // two dips (at w = 0.7 and w = 13), an infeasible band between 2 and 3, and a
+        // decreasing end at the upper boundary 50
+        let curve = |w: f64| -> f64 {
+            if (2.0..3.0).contains(&w) {
+                return f64::INFINITY;
+            }
+            let x = w.ln();
+            let dip = |c: f64, depth: f64, width: f64| depth * (-((x - c.ln()) / width).powi(2)).exp();
+            1.0 - dip(0.7, 0.5, 0.3) - dip(13.0, 0.8, 0.2) - 0.3 * (w / 50.0).powi(4)
+        };
+        let grid = log_grid(0.2, 50.0, 40);
+        let values: Vec<f64> = grid.iter().map(|&w| curve(w)).collect();
+        let (found, used) = refine_grid_minima(&grid, &values, 1e-6, &|w| Ok(curve(w))).expect("refines");
+        assert!(used > 0);
+        let ws: Vec<f64> = found.iter().map(|m| m.0).collect();
+        assert_eq!(ws.len(), 3, "{ws:?}");
+        // the dips are shifted a little by the other terms: compare with a fine scan
+        for &w in &ws[..2] {
+            let fine = (0..20001)
+                .map(|k| w * (1.0 + 0.05 * (k as f64 / 10000.0 - 1.0)))
+                .min_by(|a, b| curve(*a).total_cmp(&curve(*b)))
+                .expect("scan");
+            assert!((w / fine - 1.0).abs() < 1e-5, "{w} vs scan {fine}");
+        }
+        assert!((ws[0] / 0.7 - 1.0).abs() < 0.02 && (ws[1] / 13.0 - 1.0).abs() < 0.02);
+        assert!((ws[2] / 50.0 - 1.0).abs() < 1e-6, "boundary minimum at {}", ws[2]);
+        let best = found.iter().min_by(|a, b| a.1.total_cmp(&b.1)).expect("some");
+        assert!((best.0 / 13.0 - 1.0).abs() < 0.02, "global minimum is the deeper dip");
+    }
 
     #[test]
     fn brent_finds_known_minima() {

@@ -88,7 +88,7 @@ impl SparseSystem {
         for i in 0..n + 2 {
             t.push((i, i, 4, 0.0));
         }
-        t.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
+        t.sort_by_key(|a| (a.1, a.0));
         let mut merged: Vec<(usize, usize, [f64; 4], f64)> = Vec::new();
         for &(r, c, w, v) in &t {
             if merged.last().map(|e| (e.0, e.1)) != Some((r, c)) {
@@ -212,7 +212,7 @@ impl SparseSystem {
         f.apply_a(&x, &mut ax);
         let err = ax.iter().zip(&x0).map(|(a, b)| (a - b).norm_sqr()).sum::<f64>().sqrt();
         let scale = super::linalg::cnorm(&x0);
-        if !(err <= 1e-8 * scale) {
+        if err.is_nan() || err > 1e-8 * scale {
             return Err(GaitError::SingularDynamics(w));
         }
         Ok(f)

@@ -207,7 +207,7 @@ impl ThrustForm {
             t.push((r, c, 0.0, 0.5 * v));
             t.push((c, r, 0.0, 0.5 * v));
         }
-        t.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+        t.sort_by_key(|a| (a.0, a.1));
         let mut entries: Vec<(usize, usize, f64, f64)> = Vec::with_capacity(t.len());
         for e in t {
             match entries.last_mut() {

@@ -240,8 +240,8 @@ pub(crate) fn synthetic(opts: Synth) -> BilinearModel {
     let b = Csc::from_triplets(nt, actuated.len(), &bt);
     let mut mu = vec![0.0; nt];
     let m_t = g.total_mass();
-    for i in 0..n {
-        mu[i] = g.masses[i].mass / m_t;
+    for (mi, m) in mu.iter_mut().zip(&g.masses) {
+        *mi = m.mass / m_t;
     }
     // centre-of-mass coupling in the cores (row/column zeta): c mu mu^T and mu a^T, a^T mu
     // terms with mirror-invariant a, so that the structured path is exercised as in real models
@@ -390,7 +390,7 @@ fn no_random_input_beats_gamma() {
         let z: Vec<c64> = if k % 2 == 0 {
             (0..l).map(|_| rng.normal_c()).collect()
         } else {
-            let eps = 10f64.powi(-((k % 7) as i32));
+            let eps = 10f64.powi(-(k % 7));
             p.z.iter().map(|zi| zi + rng.normal_c() * eps).collect()
         };
         let q = quad(&y, &z);
@@ -557,7 +557,7 @@ fn basic_gait_maximizes_the_ratio() {
     assert!((ratio(&bg.shape) - bg.lambda_o).abs() < 1e-10 * bg.lambda_o);
     let mut rng = Rng::new(17);
     for k in 0..2000 {
-        let eps = 10f64.powi(-((k % 6) as i32));
+        let eps = 10f64.powi(-(k % 6));
         let t: Vec<c64> = bg.shape.iter().map(|x| x + rng.normal_c() * eps).collect();
         assert!(ratio(&t) <= bg.lambda_o * (1.0 + 1e-12), "perturbation raised the ratio");
     }

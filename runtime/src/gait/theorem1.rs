@@ -1,13 +1,16 @@
 //! Theorem 1 at one frequency: `P(w) = A(w)^{-1} B`, `Y(w) = P^H (S(w) - v_y Q_y) P / (2 a_y v_y)`,
 //! `X(w)` from the cost, `gamma(w) = 1 / lambda_max(Y, X)` (MODEL.md section 6).
 //!
-//! Two methods give the same answer:
-//! - `Dense`: `P` by a complex LU with `l` right-hand sides, `Y` and `X` formed, the
-//!   generalized problem reduced by a Cholesky factor of `X` and solved by a full
-//!   Hermitian eigendecomposition; any cost criterion; singular `X` handled on its range.
+//! `A(w)` is factored once per frequency ([`Factored`]): by default with the sparse bordered
+//! LU of [`super::sparse_op`] (the structured form `E^T C E` is never multiplied out), or by a
+//! dense complex LU ([`GaitSystem::dense_only`]). Two eigenvalue methods give the same answer:
+//! - `Dense`: `P` with `l` right-hand sides, `Y` and `X` formed, the generalized problem
+//!   reduced by a Cholesky factor of `X` and solved by a full Hermitian eigendecomposition;
+//!   any cost criterion; a singular `X` handled on its range ([`top_generalized`]).
 //! - `Lanczos` (actuation effort only, `X = c I`): only the largest eigenpair is wanted, so
 //!   Lanczos runs on the operator `z -> B^T A^{-H} H A^{-1} B z / (2 a_y v_y)` applied with
-//!   the LU factors of `A(w)`; neither `P` nor `Y` is ever formed.
+//!   the factors of `A(w)` (two solves and one structured product per step); neither `P` nor
+//!   `Y` is formed. It falls back to `Dense` if it does not converge.
 //!
 //! Branches restrict `z` to the symmetric or antisymmetric inputs of a mirror-symmetric
 //! model (an orthonormal basis `U`: `Y_U = U^T Y U`, `X_U = U^T X U`).
@@ -116,7 +119,7 @@ impl<'a> Factored<'a> {
             dmax = dmax.max(v);
         }
         // a pivot this small relative to the largest means A(w) is numerically singular
-        if !(dmin > 1e-13 * dmax) {
+        if dmin.is_nan() || dmin <= 1e-13 * dmax {
             return Err(super::GaitError::SingularDynamics(w));
         }
         Ok(Factored { omega: w, sparse: None, dense: Some(lu), p: None })
@@ -316,7 +319,7 @@ fn solve_lanczos(
     };
     let c = 0.5 * cost.effort;
     let lambda = top.value / c;
-    if !(top.value > 1e-12 * top.norm_estimate) {
+    if top.value.is_nan() || top.value <= 1e-12 * top.norm_estimate {
         return Ok(Some(infeasible(fac.omega, branch, lambda, true)));
     }
     // z^H Y z = 1 for z = x / sqrt(x^H Y x), x a unit vector
@@ -361,7 +364,7 @@ fn solve_dense(
     }
     let (lambda, zu) = top_generalized(&y, &x)?;
     let y_scale = super::linalg::max_abs_c(&y);
-    if !(lambda > 0.0) || lambda * super::linalg::max_abs_c(&x) <= 1e-12 * y_scale {
+    if lambda.is_nan() || lambda <= 0.0 || lambda * super::linalg::max_abs_c(&x) <= 1e-12 * y_scale {
         return Ok(infeasible(w, branch, lambda, false));
     }
     let yz = matvec(&y, &zu);

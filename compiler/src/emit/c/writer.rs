@@ -47,6 +47,8 @@ struct CArray {
     base: Vec<String>,
     uses_params: bool,
     body: Vec<String>,
+    /// `(operands, entry lines, slot lines, count)` of a scatter table.
+    scatter: Option<(String, Vec<String>, Vec<String>, usize)>,
 }
 
 struct CField {
@@ -229,9 +231,17 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         for (i, op) in block.temps.iter().enumerate() {
             body.push(format!("const double t{i} = {};", expression(&dialect, op)));
         }
-        for (i, o) in &block.computed {
-            body.push(format!("out[{i}] = {};", operand(&dialect, *o)));
+        let table = scatter(&block);
+        if table.is_none() {
+            for (i, o) in &block.computed {
+                body.push(format!("out[{i}] = {};", operand(&dialect, *o)));
+            }
         }
+        let table = table.map(|t| {
+            let ops: Vec<String> = t.operands.iter().map(|o| operand(&dialect, *o)).collect();
+            let list = |xs: &[usize]| wrap_list(&xs.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116);
+            (ops.join(", "), list(&t.entries), list(&t.slots), t.entries.len())
+        });
         let base: Vec<String> = block.base.iter().map(|x| float_literal(*x)).collect();
         let (csc, col_ptr, row_idx) = match &a.kind {
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
@@ -253,6 +263,7 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
             base: wrap_list(&nonempty(base), 4, 116),
             uses_params: block.uses_params(),
             body,
+            scatter: table,
         });
     }
     defines.push((

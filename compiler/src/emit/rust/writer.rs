@@ -61,6 +61,8 @@ struct RArray {
     base: Vec<String>,
     uses_params: bool,
     body: Vec<String>,
+    /// `(operands, entry lines, slot lines, count)` of a scatter table.
+    scatter: Option<(String, Vec<String>, Vec<String>, usize)>,
 }
 
 struct Field {
@@ -220,9 +222,17 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         for (i, op) in block.temps.iter().enumerate() {
             body.push(format!("let t{i} = {};", expression(&dialect, op)));
         }
-        for (i, o) in &block.computed {
-            body.push(format!("v[{i}] = {};", operand(&dialect, *o)));
+        let table = scatter(&block);
+        if table.is_none() {
+            for (i, o) in &block.computed {
+                body.push(format!("v[{i}] = {};", operand(&dialect, *o)));
+            }
         }
+        let table = table.map(|t| {
+            let ops: Vec<String> = t.operands.iter().map(|o| operand(&dialect, *o)).collect();
+            let list = |xs: &[usize]| wrap_list(&xs.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116);
+            (ops.join(", "), list(&t.entries), list(&t.slots), t.entries.len())
+        });
         let base: Vec<String> = block.base.iter().map(|x| dialect.num(*x)).collect();
         let (csc, col_ptr, row_idx) = match &a.kind {
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
@@ -250,6 +260,7 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
             base: wrap_list(&base, 4, 116),
             uses_params: block.uses_params(),
             body,
+            scatter: table,
         });
     }
     let module = RustModule {
