@@ -54,6 +54,17 @@ pub fn summary(loaded: &super::load::Loaded) -> String {
     );
     let _ = writeln!(out, "rotation:    {}", if geo.rotation_free { "free" } else { "fixed" });
     let _ = writeln!(out, "total mass:  {} kg (body {} kg)", fmt(geo.total_mass()), fmt(geo.body.mass));
+    if let Ok(bil) = s.evaluate(&s.default_params()) {
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let _ = writeln!(
+            out,
+            "bilinear:    a_y = {} N s/m, v_y = {} m/s, |L(0) e_y| = {}, |g| = {} (both vanish for mirror-symmetric models)",
+            fmt(bil.a_y),
+            fmt(bil.parts.v_y),
+            fmt(norm(&bil.l0_ey)),
+            fmt(norm(&bil.g))
+        );
+    }
     let _ = writeln!(out, "parameters:");
     let width = m.params.iter().map(|p| p.name.len()).max().unwrap_or(0);
     for p in &m.params {

@@ -349,9 +349,7 @@ pub fn refine_grid_minima(
     // a grid minimum: not above either neighbour; of a flat run only its first point
     let brackets: Vec<usize> = (0..n)
         .filter(|&i| {
-            f_grid[i].is_finite()
-                && (i == 0 || f_grid[i] < f_grid[i - 1])
-                && (i + 1 == n || f_grid[i] <= f_grid[i + 1])
+            f_grid[i].is_finite() && (i == 0 || f_grid[i] < f_grid[i - 1]) && (i + 1 == n || f_grid[i] <= f_grid[i + 1])
         })
         .collect();
     let refined: Vec<Result<(f64, f64, usize), GaitError>> = brackets

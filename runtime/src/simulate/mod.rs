@@ -115,6 +115,9 @@ pub struct SimOptions {
     pub newton_tol: f64,
     /// Maximum Newton iterations per step.
     pub max_newton: usize,
+    /// The Newton matrix is refreshed at least every this many steps (and whenever a step
+    /// needed more than 4 iterations or failed with a reused matrix).
+    pub jacobian_reuse: usize,
     /// The target velocity to report; `None` takes the bilinear model's `v_y` where there is one.
     pub target_velocity: Option<f64>,
 }
@@ -130,6 +133,7 @@ impl Default for SimOptions {
             initial_forward_velocity: 0.0,
             newton_tol: 1e-10,
             max_newton: 30,
+            jacobian_reuse: 8,
             target_velocity: None,
         }
     }
@@ -324,6 +328,60 @@ fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) 
     Ok(())
 }
 
+/// `theta_m = theta + h/2 theta' + h/4 delta_theta`, `x_m = x + delta/2` (implicit midpoint).
+fn midpoint(h: f64, nt: usize, delta: &[f64], theta: &[f64], x: &[f64], theta_m: &mut [f64], x_m: &mut [f64]) {
+    for i in 0..nt {
+        theta_m[i] = theta[i] + 0.5 * h * x[i] + 0.25 * h * delta[i];
+    }
+    for ((m, xi), d) in x_m.iter_mut().zip(x).zip(delta) {
+        *m = xi + 0.5 * d;
+    }
+}
+
+/// The unknowns of one step's Newton iteration.
+struct NewtonState<'a> {
+    delta: &'a mut Vec<f64>,
+    theta_m: &'a mut Vec<f64>,
+    x_m: &'a mut Vec<f64>,
+}
+
+/// Simplified Newton on the midpoint equations with the prepared matrix: `(converged, iterations)`.
+#[allow(clippy::too_many_arguments)]
+fn newton(
+    dyn_: &dyn Dynamics,
+    theta: &[f64],
+    x: &[f64],
+    st: &mut NewtonState,
+    bu: &[f64],
+    h: f64,
+    opts: &SimOptions,
+    t_m: f64,
+) -> Result<(bool, usize), SimError> {
+    let nt = theta.len();
+    let mut prev = f64::INFINITY;
+    for it in 1..=opts.max_newton {
+        let mut r = dyn_.residual(st.theta_m, st.x_m, st.delta, bu, h);
+        dyn_.solve(&mut r);
+        for (d, c) in st.delta.iter_mut().zip(&r) {
+            *d -= c;
+        }
+        midpoint(h, nt, st.delta, theta, x, st.theta_m, st.x_m);
+        let scale = x.iter().zip(st.delta.iter()).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
+        let corr = max_abs(&r);
+        if !(corr.is_finite() && r.iter().all(|v| v.is_finite())) {
+            return Err(SimError::Unstable { t: t_m });
+        }
+        // converged, or stalled at the rounding floor of the residual (large stiffness
+        // terms cancel) within a few hundred times the tolerance
+        let stalled = it > 2 && corr > 0.5 * prev && corr <= 300.0 * opts.newton_tol * scale;
+        if corr <= opts.newton_tol * scale || corr == 0.0 || stalled {
+            return Ok((true, it));
+        }
+        prev = corr;
+    }
+    Ok((false, opts.max_newton))
+}
+
 /// The common time loop: implicit midpoint with simplified Newton.
 fn run(
     kind: ModelKind,
@@ -375,45 +433,32 @@ fn run(
     let (mut iters_total, mut iters_max) = (0usize, 0usize);
     let mut theta_m = vec![0.0; nt];
     let mut x_m = vec![0.0; nx];
-    let midpoint = |delta: &[f64], theta: &[f64], x: &[f64], theta_m: &mut [f64], x_m: &mut [f64]| {
-        for i in 0..nt {
-            theta_m[i] = theta[i] + 0.5 * h * x[i] + 0.25 * h * delta[i];
-        }
-        for i in 0..nx {
-            x_m[i] = x[i] + 0.5 * delta[i];
-        }
-    };
+    let (mut age, mut last_it) = (usize::MAX, 0usize);
     for step in 0..total {
         let t_m = (step as f64 + 0.5) * h;
         let bu = dyn_.input_force(&drive.input(t_m));
-        // the previous increment is the predictor (smooth solutions)
-        midpoint(&delta, &theta, &x, &mut theta_m, &mut x_m);
-        dyn_.prepare(&theta_m, &x_m, h)?;
-        let mut converged = false;
-        let mut it = 0;
-        let mut prev = f64::INFINITY;
-        while it < opts.max_newton {
-            it += 1;
-            let mut r = dyn_.residual(&theta_m, &x_m, &delta, &bu, h);
-            dyn_.solve(&mut r);
-            for (d, c) in delta.iter_mut().zip(&r) {
-                *d -= c;
-            }
-            midpoint(&delta, &theta, &x, &mut theta_m, &mut x_m);
-            let scale = x.iter().zip(&delta).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
-            let corr = max_abs(&r);
-            if !(corr.is_finite() && r.iter().all(|v| v.is_finite())) {
-                return Err(SimError::Unstable { t: t_m });
-            }
-            // converged, or stalled at the rounding floor of the residual (large stiffness
-            // terms cancel) within a few hundred times the tolerance
-            let stalled = it > 2 && corr > 0.5 * prev && corr <= 300.0 * opts.newton_tol * scale;
-            if corr <= opts.newton_tol * scale || corr == 0.0 || stalled {
-                converged = true;
-                break;
-            }
-            prev = corr;
+        // the previous increment is the predictor (smooth solutions); the Newton matrix is
+        // reused for a few steps (chord iteration) and refreshed when it slows down
+        let start = delta.clone();
+        midpoint(h, nt, &delta, &theta, &x, &mut theta_m, &mut x_m);
+        if age >= opts.jacobian_reuse.max(1) || last_it > 4 {
+            dyn_.prepare(&theta_m, &x_m, h)?;
+            age = 0;
         }
+        let mut st = NewtonState { delta: &mut delta, theta_m: &mut theta_m, x_m: &mut x_m };
+        let (mut converged, mut it) = newton(dyn_, &theta, &x, &mut st, &bu, h, opts, t_m)?;
+        if !converged && age > 0 {
+            delta.copy_from_slice(&start);
+            midpoint(h, nt, &delta, &theta, &x, &mut theta_m, &mut x_m);
+            dyn_.prepare(&theta_m, &x_m, h)?;
+            age = 0;
+            let mut st = NewtonState { delta: &mut delta, theta_m: &mut theta_m, x_m: &mut x_m };
+            let (c2, it2) = newton(dyn_, &theta, &x, &mut st, &bu, h, opts, t_m)?;
+            converged = c2;
+            it += it2;
+        }
+        age += 1;
+        last_it = it;
         iters_total += it;
         iters_max = iters_max.max(it);
         if !converged {

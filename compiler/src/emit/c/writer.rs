@@ -2,7 +2,7 @@
 
 use super::keywords;
 use crate::emit::{
-    arrays, axis_names, expression, float_literal, lower, operand, wrap_list, ArrayKind, Dialect, Options,
+    arrays, axis_names, expression, float_literal, lower, operand, scatter, wrap_list, ArrayKind, Dialect, Options,
     GENERATED_MARKER,
 };
 use crate::ir::SymbolicBilinear;
