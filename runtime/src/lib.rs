@@ -15,6 +15,7 @@ pub mod modes;
 pub mod nonlinear;
 pub mod output;
 pub mod plot;
+pub mod simulate;
 pub mod sparse;
 
 pub use geometry::Geometry;

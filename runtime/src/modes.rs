@@ -127,6 +127,13 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     let g = &model.parts.geometry;
     let n = model.n_theta();
     let nm = model.n_masses();
+    if n > crate::gait::system::MAX_DENSE_THETA {
+        return Err(GaitError::InvalidArgument(format!(
+            "the model has {n} coordinates; the modal solver is dense and supports at most {} \
+             (use a coarser lattice spacing)",
+            crate::gait::system::MAX_DENSE_THETA
+        )));
+    }
     let j0 = dense_real(model, &model.parts.j0);
     let k = dense_real(model, &model.parts.k);
     let j0 = Mat::from_fn(n, n, |i, j| 0.5 * (j0[(i, j)] + j0[(j, i)]));

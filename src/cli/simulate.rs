@@ -195,7 +195,10 @@ pub fn write_run(
         table.push(*name, ser.orientation.iter().map(|v| v[c]).collect::<Vec<_>>());
     }
     for (k, id) in ser.mass_ids.iter().enumerate() {
-        table.push(format!("z_{id}"), ser.mass_z.iter().map(|row| row.get(k).copied().unwrap_or(f64::NAN)).collect::<Vec<_>>());
+        table.push(
+            format!("z_{id}"),
+            ser.mass_z.iter().map(|row| row.get(k).copied().unwrap_or(f64::NAN)).collect::<Vec<_>>(),
+        );
     }
     out.write_csv("timeseries.csv", &table)?;
     let cols = table.columns();
@@ -206,7 +209,13 @@ pub fn write_run(
     }
     out.write_npy("timeseries.npy", &[n, cols.len()], &flat)?;
     let predicted = s.amplitude_scale * s.amplitude_scale * gait.v_y;
-    let title = format!("{} model, {}: forward velocity (w = {} rad/s, S = {})", r.model, gait.model, format_f64(gait.omega), format_f64(s.amplitude_scale));
+    let title = format!(
+        "{} model, {}: forward velocity (w = {} rad/s, S = {})",
+        r.model,
+        gait.model,
+        format_f64(gait.omega),
+        format_f64(s.amplitude_scale)
+    );
     let flat_line = vec![predicted; ser.t.len()];
     let t_end = ser.t.last().copied().unwrap_or(0.0);
     let t_avg = t_end - r.average_periods as f64 * 2.0 * std::f64::consts::PI / gait.omega;
@@ -219,7 +228,13 @@ pub fn write_run(
     ];
     let files = line_plot(
         &out.path("velocity"),
-        &LinePlot { title: &title, x_label: "t [s]", y_label: "forward velocity [m/s]", series: &series, ..Default::default() },
+        &LinePlot {
+            title: &title,
+            x_label: "t [s]",
+            y_label: "forward velocity [m/s]",
+            series: &series,
+            ..Default::default()
+        },
     )?;
     out.record_all(files);
     let summary = Summary {
@@ -276,10 +291,24 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         println!("{}", wing_runtime::output::json_string(&summary)?.trim_end());
         return Ok(());
     }
-    println!("{} model of {} driven by {} (w = {} rad/s, S = {})", kind, summary.model, summary.gait, format_f64(summary.omega), format_f64(summary.amplitude_scale));
-    println!("  periods {} x {} steps (h = {:.3e} s), mean over the last {}", summary.periods, summary.steps_per_period, summary.step, summary.average_periods);
+    println!(
+        "{} model of {} driven by {} (w = {} rad/s, S = {})",
+        kind,
+        summary.model,
+        summary.gait,
+        format_f64(summary.omega),
+        format_f64(summary.amplitude_scale)
+    );
+    println!(
+        "  periods {} x {} steps (h = {:.3e} s), mean over the last {}",
+        summary.periods, summary.steps_per_period, summary.step, summary.average_periods
+    );
     println!("  mean forward velocity  {:.6e} m/s", summary.mean_velocity);
-    println!("  predicted S^2 v_y      {:.6e} m/s (v_y = {} m/s)", summary.predicted_velocity, format_f64(summary.target_velocity));
+    println!(
+        "  predicted S^2 v_y      {:.6e} m/s (v_y = {} m/s)",
+        summary.predicted_velocity,
+        format_f64(summary.target_velocity)
+    );
     println!("  ratio                  {:.6}", summary.ratio);
     let e = &summary.energy;
     println!(

@@ -2,10 +2,38 @@
 //! MODEL.md section 6.
 //!
 //! Every complex amplitude `x` is reported as `amplitude = |x|` (metres for masses, radians
-//! for angles, the input's unit for actuators) and `phase = arg(x) / (2 pi)` in `[0, 1)`,
-//! after one global phase rotation shared by `theta` and `z`: the first mass (theta order)
-//! whose amplitude is within `1e-9` relative of the largest gets phase 0. The time signal
-//! is `x(t) = amplitude cos(w t + 2 pi phase) = Re[x e^{j w t}]`.
+//! for angles, N m for actuator torques) and `phase = arg(x) / (2 pi)` in `[0, 1)`, after one
+//! global phase rotation shared by `theta` and `z`: the first mass (theta order) whose
+//! amplitude is within `1e-9` relative of the largest gets phase 0. The time signal is
+//! `x(t) = amplitude cos(w t + 2 pi phase) = Re[x e^{j w t}]`; `re`, `im` give `x` itself.
+//!
+//! Layout of [`GaitResult`] (serde field names; `null` marks "not applicable" or
+//! "infeasible", never NaN):
+//!
+//! ```text
+//! { "model", "kind": "optimal" | "basic", "omega", "period", "v_y",
+//!   "cost_criterion": "effort" | "curvature" | "power" | "effort=1,power=0.5" | null,
+//!   "branch": "full" | "symmetric" | "antisymmetric",
+//!   "gamma": minimal mean cost to swim at v_y (null: infeasible at omega, or a basic gait),
+//!   "basic": { lambda_o, ratio, min_omega, scale, speed, eigen_residual } | null,
+//!   "inputs": [ { index, joint, kind, mass, wing, amplitude, phase, re, im } ],  // z, per actuator
+//!   "theta": {
+//!     "masses": [ { index, wing, row, span_index, position, amplitude, phase, re, im } ],
+//!     "angles": [ { name: "yaw" | "roll" | "pitch", amplitude, phase, re, im } ],
+//!     "roll", "pitch", "yaw",                                  // amplitudes, rad
+//!     "symmetric_fraction", "antisymmetric_fraction",          // of sum |z_i|^2
+//!     "wave_counts": [ { wing, station: "root" | "mid", span_index, n_masses, waves } ],
+//!     "snapshots": [ { fraction: 0 | 0.25 | 0.5 | 0.75, t, theta: [..] } ] },
+//!   "checks": { z_y_z, mean_u_u, cost, eigen_residual, speed } | null,
+//!   "branches": { gamma_sym, gamma_anti, gamma_full, optimal, symmetry_defect } | null,
+//!   "curve": { lo, hi, points: [ { omega, gamma, gamma_sym, gamma_anti } ],
+//!              local_minima: [ { branch, omega, gamma, at_boundary } ], crossings: [..],
+//!              optimum_omega, optimum_gamma, optimum_branch, evaluations } | null }
+//! ```
+//!
+//! The flat arrays for CSV/NPY writers are available through [`GaitResult::input_amplitudes`],
+//! [`GaitResult::input_phases`], [`GaitResult::theta_amplitudes`], [`GaitResult::theta_phases`],
+//! [`GaitResult::z`], [`ShapeReport::theta`] and the snapshot vectors.
 
 use super::search::Curve;
 use super::system::{GaitSystem, Symmetry};

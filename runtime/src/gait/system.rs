@@ -262,6 +262,11 @@ impl ThrustForm {
     }
 }
 
+/// Largest `n_theta` for which [`GaitSystem::new`] keeps its dense copies (seven `n_theta^2`
+/// matrices, about 0.9 GB at this size); larger models get a clear error instead of an
+/// allocation failure.
+pub const MAX_DENSE_THETA: usize = 4096;
+
 /// Dense data of one model for the gait solvers, built once.
 #[derive(Clone, Debug)]
 pub struct GaitSystem {
@@ -319,6 +324,12 @@ impl GaitSystem {
         let n_inputs = model.n_inputs();
         if n_inputs == 0 {
             return Err(GaitError::NoActuators);
+        }
+        if n_theta > MAX_DENSE_THETA {
+            return Err(GaitError::InvalidArgument(format!(
+                "the model has {n_theta} coordinates; the gait solvers keep dense copies of the model \
+                 matrices and support at most {MAX_DENSE_THETA} (use a coarser lattice spacing)"
+            )));
         }
         let lambda = dense_real(model, &model.lambda);
         let s = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (lambda[(i, j)] - lambda[(j, i)]));

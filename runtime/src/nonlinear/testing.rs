@@ -191,8 +191,7 @@ pub fn lattice_geometry(spec: &LatticeSpec) -> Geometry {
                 });
             }
         }
-        for m in first..masses.len() {
-            let mi = &masses[m];
+        for (m, mi) in masses.iter().enumerate().skip(first) {
             if let (Some(a), Some(b)) = (mi.chord_prev, mi.chord_next) {
                 joints.push(JointInfo {
                     kind: JointKind::Chord,

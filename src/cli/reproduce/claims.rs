@@ -303,19 +303,32 @@ pub fn judge(
     } else {
         let rows: Vec<String> = sims
             .iter()
-            .filter(|r| (r.omega - 4.0).abs() < 1e-9)
-            .map(|r| format!("{} S={}: {}", r.model, num(r.amplitude_scale), num(r.ratio)))
+            .map(|r| match &r.error {
+                None => format!(
+                    "{} w={} S={}: {} ({} of the reduced model)",
+                    r.model,
+                    num(r.omega),
+                    num(r.amplitude_scale),
+                    num(r.ratio),
+                    num(r.vs_reduced)
+                ),
+                Some(_) => format!("{} w={} S={}: failed", r.model, num(r.omega), num(r.amplitude_scale)),
+            })
             .collect();
-        let verdict = full.first().map(|r| r.ratio.is_finite() && (r.ratio - 1.0).abs() <= SPEED_TOL);
+        let verdict = if full.is_empty() {
+            None
+        } else {
+            Some(full.iter().all(|r| r.ratio.is_finite() && (r.ratio - 1.0).abs() <= SPEED_TOL))
+        };
         out.push(claim(
             "7.4b",
             "The bilinear model assumes small amplitudes; the time simulation measures how far its prediction holds \
              at the paper's speed and at smaller ones.",
-            format!("mean velocity / (S^2 v_y) at w = 4: {}", rows.join("; ")),
+            format!("mean velocity / (S^2 v_y): {}", rows.join("; ")),
             verdict,
             format!(
-                "holds when the nonlinear model at the paper's speed (S = 1) swims within {:.0}% of v_y; the smaller \
-                 S show where the bilinear prediction starts to hold",
+                "holds when the nonlinear model at the paper's speed (S = 1) swims within {:.0}% of v_y at both \
+                 frequencies; the smaller S show where the bilinear prediction starts to hold",
                 SPEED_TOL * 100.0
             ),
         ));

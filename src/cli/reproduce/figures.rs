@@ -28,6 +28,9 @@ pub struct SimRow {
     pub target_velocity: f64,
     /// `mean_velocity / (S^2 v_y)`.
     pub ratio: f64,
+    /// `mean_velocity` over that of the reduced model at the same frequency and scale: the
+    /// approximations alone, without the slow speed-up common to all three models.
+    pub vs_reduced: f64,
     /// Relative residual of the energy balance.
     pub energy_residual: f64,
     /// Periods simulated.

@@ -273,7 +273,8 @@ fn calibrate() -> Result<(Calibration, BilinearModel), CliError> {
     let m = model_at(TRIANGULAR, Some(k))?;
     let modes = natural_modes(&m).map_err(failed("natural modes"))?;
     let w1 = modes.first_elastic_omega().unwrap_or(f64::NAN);
-    if !((w1 - TARGET_FIRST_MODE).abs() <= 1e-6 * TARGET_FIRST_MODE) {
+    // written so that a NaN frequency fails too
+    if (w1 - TARGET_FIRST_MODE).abs().partial_cmp(&(1e-6 * TARGET_FIRST_MODE)) != Some(std::cmp::Ordering::Less) {
         return Err(CliError::Failed(format!(
             "calibration failed: the lowest elastic mode is at {w1} rad/s with k = {k}, not {TARGET_FIRST_MODE}"
         )));

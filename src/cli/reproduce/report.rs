@@ -331,7 +331,8 @@ fn blocks(r: &Results) -> Vec<Block> {
             "The optimal gait's input `u(t) = S Re[z e^{jwt}]`, ramped in over the first period, drives the reduced \
              model (10), the bilinear model (7) and the full nonlinear equations (6). Since the bilinear velocity scales \
              with the square of the amplitude, the mean velocity over the last periods is divided by `S^2 v_y`: 1 means \
-             the gait solver's prediction holds."
+             the gait solver's prediction holds. The last column divides by the reduced model's mean speed at the same \
+             S, which removes the slow speed-up after the ramp that all three models share."
                 .into(),
         ));
         b.push(Table(
@@ -358,6 +359,7 @@ fn blocks(r: &Results) -> Vec<Block> {
                         num(x.mean_velocity),
                         num(x.amplitude_scale.powi(2) * x.target_velocity),
                         num(x.ratio),
+                        num(x.vs_reduced),
                         num(x.energy_residual),
                         x.periods.to_string(),
                         x.error.clone().unwrap_or_default(),
