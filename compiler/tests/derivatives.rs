@@ -1,6 +1,9 @@
 //! The symbolic bilinear model against finite differences of the independent
 //! numeric nonlinear model (`wing_runtime::nonlinear`), MODEL.md section 5.
 
+// index loops read like the formulas here
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::{model, Spec};
@@ -65,7 +68,6 @@ fn check_all(spec: &Spec) {
     // L1 (Lambda for the y axis) and the gradient of R_rr: central differences
     let mut l1_fd = vec![vec![0.0; nt * nt]; nr];
     let mut grad_fd = vec![vec![0.0; nt]; nr * nr];
-    let mut hess_fd = vec![vec![0.0; nt * nt]; nr * nr];
     let mut th = zero.clone();
     let rr0 = nl.damping_rr(&zero);
     let mut rr_plus = Vec::new();
@@ -85,7 +87,6 @@ fn check_all(spec: &Spec) {
         }
         for pq in 0..nr * nr {
             grad_fd[pq][b] = (rr_plus[b][pq] - rr_minus[b][pq]) / (2.0 * H);
-            hess_fd[pq][b * nt + b] = (rr_plus[b][pq] - 2.0 * rr0[pq] + rr_minus[b][pq]) / (H * H);
         }
     }
     for c in 0..nr {
@@ -130,7 +131,6 @@ fn check_all(spec: &Spec) {
             d1.iter().zip(&d2).map(|(x, y)| (4.0 * x - y) / 3.0).collect()
         })
         .collect();
-    let _ = &hess_fd;
     for pq in 0..nr * nr {
         let sym = bil.dense(&p.r_hess[pq]);
         let scale = d_scale / (spec.spacing * spec.spacing);

@@ -99,15 +99,10 @@ pub fn mat_vec(ar: &mut Arena, m: &JMat, v: &JVec) -> JVec {
 
 /// `A B`.
 pub fn mat_mul(ar: &mut Arena, a: &JMat, b: &JMat) -> JMat {
+    let bt = transpose(b);
     let mut out: Vec<Vec<Jet>> = Vec::new();
-    for r in 0..3 {
-        let mut row = Vec::new();
-        for c in 0..3 {
-            let col: JVec = [b[0][c].clone(), b[1][c].clone(), b[2][c].clone()];
-            let rv: JVec = a[r].clone();
-            row.push(dot(ar, &rv, &col));
-        }
-        out.push(row);
+    for a_row in a {
+        out.push(bt.iter().map(|col| dot(ar, a_row, col)).collect());
     }
     to_mat(out)
 }

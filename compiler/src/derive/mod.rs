@@ -302,6 +302,9 @@ fn place(acc: &mut Accumulator, t: Target, p: &Placement, free_index: &[Option<u
     }
 }
 
+/// One stored entry of a matrix: `(row, col)` and its value.
+type Entry = ((usize, usize), ExprId);
+
 #[derive(Clone, Copy)]
 enum Val {
     Num(f64),
@@ -464,7 +467,7 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
             (false, false) => ChordKind::Alone,
         };
         let key = (m.wing, span, chord);
-        if !templates.contains_key(&key) {
+        if let std::collections::hash_map::Entry::Vacant(slot) = templates.entry(key) {
             let wing = &model.wings[m.wing];
             let tpl = mass_template(
                 &mut ar,
@@ -479,7 +482,7 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
                     n_tunables: n_tun,
                 },
             );
-            templates.insert(key, tpl);
+            slot.insert(tpl);
         }
         let tpl = &templates[&key];
         let mut var_ext = [None; var::COUNT];
@@ -543,7 +546,7 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     }
 
     // --- collect ---
-    let mut by_matrix: HashMap<u32, Vec<((usize, usize), ExprId)>> = HashMap::default();
+    let mut by_matrix: HashMap<u32, Vec<Entry>> = HashMap::default();
     // FxHashMap iterates in a deterministic order for the same insertions, so the
     // arena (and the emitted code) stays byte-identical run to run
     let Accumulator { nums, mut syms } = acc;
