@@ -57,7 +57,10 @@ fn main() {
         return;
     }
     println!("text -> bilinear model, triangular model refined (one child process per size)");
-    println!("{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}", "masses", "parse [s]", "derive [s]", "total [s]", "entries", "per mass", "peak MiB");
+    println!(
+        "{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}",
+        "masses", "parse [s]", "derive [s]", "total [s]", "entries", "per mass", "peak MiB"
+    );
     let exe = std::env::current_exe().expect("own path");
     for r in REFINEMENTS {
         let status = Command::new(&exe).env("WING_BENCH_REFINE", r.to_string()).status().expect("child runs");

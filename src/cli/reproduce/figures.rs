@@ -29,7 +29,8 @@ pub struct SimRow {
     /// `mean_velocity / (S^2 v_y)`.
     pub ratio: f64,
     /// `mean_velocity` over that of the reduced model at the same frequency and scale: the
-    /// approximations alone, without the slow speed-up common to all three models.
+    /// approximations of (7) and (6) alone (at S < 1 the reduced model itself falls short of
+    /// `S^2 v_y`, its shape equation using `K + v Lambda` with the simulated speed).
     pub vs_reduced: f64,
     /// Relative residual of the energy balance.
     pub energy_residual: f64,

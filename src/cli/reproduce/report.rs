@@ -331,8 +331,10 @@ fn blocks(r: &Results) -> Vec<Block> {
             "The optimal gait's input `u(t) = S Re[z e^{jwt}]`, ramped in over the first period, drives the reduced \
              model (10), the bilinear model (7) and the full nonlinear equations (6). Since the bilinear velocity scales \
              with the square of the amplitude, the mean velocity over the last periods is divided by `S^2 v_y`: 1 means \
-             the gait solver's prediction holds. The last column divides by the reduced model's mean speed at the same \
-             S, which removes the slow speed-up after the ramp that all three models share."
+             the gait solver's prediction holds. The next column divides by the reduced model's mean speed at the same \
+             S: the reduced model itself falls short at S < 1, because its shape equation uses the simulated speed \
+             (`K + v Lambda`, v near `S^2 v_y`) where the gait was designed with `v_y`, so that ratio isolates the \
+             approximations of the bilinear and nonlinear models."
                 .into(),
         ));
         b.push(Table(

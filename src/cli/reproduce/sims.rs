@@ -14,11 +14,7 @@ use wing_runtime::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use wing_runtime::simulate::{ModelKind, SimResult};
 use wing_runtime::BilinearModel;
 
-const KINDS: [ModelKind; 3] = [
-    ModelKind::Reduced,
-    ModelKind::Bilinear,
-    ModelKind::Nonlinear,
-];
+const KINDS: [ModelKind; 3] = [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear];
 const SCALES: [f64; 4] = [0.125, 0.25, 0.5, 1.0];
 /// 20 periods: the forward speed relaxes with a time constant of a few periods after the
 /// input's ramp; 100 steps per period change the mean speeds by less than 1e-4 relative
@@ -77,9 +73,7 @@ pub fn simulations(
             });
         }
     });
-    let results = results
-        .into_inner()
-        .map_err(|_| CliError::Failed("a simulation thread panicked".into()))?;
+    let results = results.into_inner().map_err(|_| CliError::Failed("a simulation thread panicked".into()))?;
     let mut rows = Vec::new();
     let mut rerun = Vec::new();
     let mut kept: Vec<(usize, ModelKind, SimResult)> = Vec::new();
@@ -99,21 +93,12 @@ pub fn simulations(
                     vs_reduced: f64::NAN,
                     energy_residual: res.energy.relative_residual,
                     periods: res.periods,
-                    error: if res.mean_velocity.is_finite() {
-                        None
-                    } else {
-                        Some("the solution diverged".into())
-                    },
+                    error: if res.mean_velocity.is_finite() { None } else { Some("the solution diverged".into()) },
                 });
                 if s == 1.0 {
                     let sub = format!("sim_w{}_{kind}", o.omega);
-                    let (_, files) = write_run(
-                        &dir.path(&sub),
-                        &res,
-                        gait,
-                        &format!("{}/gait.json", o.dir),
-                        &settings(s),
-                    )?;
+                    let (_, files) =
+                        write_run(&dir.path(&sub), &res, gait, &format!("{}/gait.json", o.dir), &settings(s))?;
                     dir.record_all(files);
                     rerun.push((
                         format!("{kind} simulation of the optimal gait at w = {}", o.omega),
@@ -152,10 +137,7 @@ pub fn simulations(
         .map(|r| (r.omega, r.amplitude_scale, r.mean_velocity))
         .collect();
     for r in rows.iter_mut() {
-        if let Some(&(_, _, v)) = reduced
-            .iter()
-            .find(|x| x.0 == r.omega && x.1 == r.amplitude_scale)
-        {
+        if let Some(&(_, _, v)) = reduced.iter().find(|x| x.0 == r.omega && x.1 == r.amplitude_scale) {
             r.vs_reduced = r.mean_velocity / v;
         }
     }
@@ -174,11 +156,7 @@ pub fn simulations(
                 (
                     format!("{kind} model"),
                     r.series.t.iter().map(|t| t / period).collect(),
-                    r.series
-                        .forward_velocity
-                        .iter()
-                        .map(|v| v / gait.v_y)
-                        .collect(),
+                    r.series.forward_velocity.iter().map(|v| v / gait.v_y).collect(),
                 )
             })
             .collect();
@@ -192,24 +170,12 @@ pub fn simulations(
                 name,
                 x,
                 y,
-                style: if run.1 == ModelKind::Bilinear {
-                    SeriesStyle::Dashed
-                } else {
-                    SeriesStyle::Line
-                },
+                style: if run.1 == ModelKind::Bilinear { SeriesStyle::Dashed } else { SeriesStyle::Line },
             })
             .collect();
-        series.push(Series {
-            name: "target v_y",
-            x: &ones_x,
-            y: &ones_y,
-            style: SeriesStyle::Dashed,
-        });
+        series.push(Series { name: "target v_y", x: &ones_x, y: &ones_y, style: SeriesStyle::Dashed });
         let name = format!("sim_velocity_w{}", o.omega);
-        let title = format!(
-            "Forward velocity driven by the optimal gait at ω = {} rad/s (S = 1)",
-            o.omega
-        );
+        let title = format!("Forward velocity driven by the optimal gait at ω = {} rad/s (S = 1)", o.omega);
         let files = line_plot(
             &dir.path(&format!("figures/{name}")),
             &LinePlot {
@@ -247,10 +213,8 @@ pub fn simulations(
     let study: Vec<(String, Vec<f64>, Vec<f64>)> = KINDS
         .iter()
         .map(|k| {
-            let pts: Vec<&SimRow> = rows
-                .iter()
-                .filter(|r| r.model == k.to_string() && r.omega == w0 && r.ratio.is_finite())
-                .collect();
+            let pts: Vec<&SimRow> =
+                rows.iter().filter(|r| r.model == k.to_string() && r.omega == w0 && r.ratio.is_finite()).collect();
             (
                 format!("{k} model"),
                 pts.iter().map(|r| r.amplitude_scale).collect::<Vec<f64>>(),
@@ -260,15 +224,8 @@ pub fn simulations(
         .filter(|s| !s.1.is_empty())
         .collect();
     if !study.is_empty() {
-        let series: Vec<Series> = study
-            .iter()
-            .map(|(name, x, y)| Series {
-                name,
-                x,
-                y,
-                style: SeriesStyle::LinePoints,
-            })
-            .collect();
+        let series: Vec<Series> =
+            study.iter().map(|(name, x, y)| Series { name, x, y, style: SeriesStyle::LinePoints }).collect();
         let name = "sim_amplitude_study";
         let title = format!("Amplitude study at ω = {w0} rad/s: mean velocity / (S² v_y)");
         let files = line_plot(
@@ -289,10 +246,12 @@ pub fn simulations(
             caption: format!(
                 "The optimal gait at w = {w0} rad/s with its input scaled by S = 1/8, 1/4, 1/2, 1: mean forward \
                  velocity over the last {AVERAGE} of {PERIODS} periods divided by the bilinear prediction S² v_y, per \
-                 model (1: the prediction holds). Missing points: the integration failed or diverged. At small S \
-                 the forward speed relaxes with the time constant m_t / a_y = {tau:.1} s ({:.1} periods), so the \
-                 reduced model itself has not reached its mean speed by the end of the run: compare the models with \
-                 each other at the same S (the report's table lists the ratio to the reduced model).",
+                 model (1: the prediction holds). Missing points: the integration failed or diverged. Even the reduced \
+                 model (10) falls short of 1 at S < 1: its shape equation carries the simulated speed, \
+                 (K + v Lambda) theta, with v near S² v_y instead of the design's v_y, so the scaled input no longer \
+                 produces the designed shape; the report's table also lists each model's speed over the reduced \
+                 model's at the same S, which isolates the approximations of (7) and (6). The forward speed relaxes \
+                 with m_t / a_y = {tau:.1} s ({:.1} periods) at small amplitude, well inside the run.",
                 tau * w0 / (2.0 * std::f64::consts::PI)
             ),
         });
