@@ -27,9 +27,8 @@ struct Check {
     nl: NonlinearModel,
 }
 
-fn setup(spec: &Spec) -> Check {
-    let m = model(spec);
-    let bil = wing_compiler::build_bilinear(&m).expect("compiles");
+fn setup(m: &wing_dsl::Model) -> Check {
+    let bil = wing_compiler::build_bilinear(m).expect("compiles");
     let nl = NonlinearModel::new(&bil.parts.geometry);
     Check { bil, nl }
 }
@@ -46,7 +45,12 @@ fn theta_block(full: &[f64], nq: usize, nt: usize) -> Vec<f64> {
 const H: f64 = 1e-6;
 
 fn check_all(spec: &Spec) {
-    let Check { bil, nl } = setup(spec);
+    check_model(&model(spec), spec.spacing);
+}
+
+/// Every derived matrix of `m` (lattice spacing `spacing`) against the oracle.
+fn check_model(m: &wing_dsl::Model, spacing: f64) {
+    let Check { bil, nl } = setup(m);
     let p = &bil.parts;
     let nt = bil.n_theta();
     let nr = nl.n_r();
@@ -90,12 +94,12 @@ fn check_all(spec: &Spec) {
         }
     }
     for c in 0..nr {
-        let scale = max_abs(&bil.dense(&p.d)) / spec.spacing;
+        let scale = max_abs(&bil.dense(&p.d)) / spacing;
         assert_close(&format!("L1[{c}]"), &bil.dense(&p.l1[c]), &l1_fd[c], 1e-6, scale);
     }
     let d_scale = max_abs(&bil.dense(&p.d));
     for pq in 0..nr * nr {
-        assert_close(&format!("grad R_rr[{pq}]"), &p.r_grad[pq], &grad_fd[pq], 1e-6, d_scale / spec.spacing);
+        assert_close(&format!("grad R_rr[{pq}]"), &p.r_grad[pq], &grad_fd[pq], 1e-6, d_scale / spacing);
     }
     // Hessian of R_rr: fourth-order differences (step 1e-5; Richardson on the mixed ones)
     let hh = 4e-5;
@@ -133,7 +137,7 @@ fn check_all(spec: &Spec) {
         .collect();
     for pq in 0..nr * nr {
         let sym = bil.dense(&p.r_hess[pq]);
-        let scale = d_scale / (spec.spacing * spec.spacing);
+        let scale = d_scale / (spacing * spacing);
         let diag_sym: Vec<f64> = (0..nt).map(|a| sym[a * nt + a]).collect();
         let diag_num: Vec<f64> = (0..nt).map(|a| diag_fd[a][pq]).collect();
         assert_close(&format!("diag hess R_rr[{pq}]"), &diag_sym, &diag_num, 1e-6, scale);
@@ -152,6 +156,15 @@ fn check_all(spec: &Spec) {
 #[test]
 fn triangular_two_wings_free_body_matches_oracle() {
     check_all(&Spec::triangular(0.05));
+}
+
+#[test]
+fn paper_model_files_match_oracle() {
+    for name in ["high_aspect_single", "low_aspect_single", "high_aspect_pair", "low_aspect_pair", "triangular"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models").join(format!("{name}.wing"));
+        let m = wing_dsl::compile_file(&path).expect("the paper model parses");
+        check_model(&m, m.wings[0].spacing);
+    }
 }
 
 #[test]
