@@ -7,10 +7,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn wingc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingc"))
-        .args(args)
-        .output()
-        .expect("wingc runs")
+    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
 }
 
 fn code(o: &Output) -> i32 {
@@ -38,18 +35,8 @@ fn read_json(p: &Path) -> Value {
 fn csv(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(p).expect("CSV file");
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    (
-        header,
-        lines
-            .map(|l| l.split(',').map(String::from).collect())
-            .collect(),
-    )
+    let header = lines.next().expect("header").split(',').map(String::from).collect();
+    (header, lines.map(|l| l.split(',').map(String::from).collect()).collect())
 }
 
 /// The NPY header's shape, e.g. `(400, 8)`.
@@ -67,25 +54,10 @@ fn npy_shape(p: &Path) -> String {
 fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let dir = tmp.path().join("w4");
-    let o = wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "4",
-        "--out",
-        dir.to_str().expect("utf-8"),
-    ]);
+    let o = wingc(&["gait", "optimal", "triangular", "--omega", "4", "--out", dir.to_str().expect("utf-8")]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let table = String::from_utf8_lossy(&o.stdout);
-    for key in [
-        "gamma",
-        "v_y",
-        "sym / anti fraction",
-        "body amplitudes",
-        "chordwise waves",
-        "check z^H Y z",
-    ] {
+    for key in ["gamma", "v_y", "sym / anti fraction", "body amplitudes", "chordwise waves", "check z^H Y z"] {
         assert!(table.contains(key), "the table lacks `{key}`:\n{table}");
     }
     let g = read_json(&dir.join("gait.json"));
@@ -106,50 +78,23 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     let anti = num(&g["theta"]["antisymmetric_fraction"]);
     assert!((sym + anti - 1.0).abs() < 1e-9);
     assert!(g["branches"]["gamma_sym"].is_number() && g["branches"]["gamma_anti"].is_number());
-    assert_eq!(
-        g["theta"]["snapshots"].as_array().expect("snapshots").len(),
-        4
-    );
+    assert_eq!(g["theta"]["snapshots"].as_array().expect("snapshots").len(), 4);
 
     // arrays beside gait.json agree with it
     let (h, rows) = csv(&dir.join("theta.csv"));
-    assert_eq!(
-        h,
-        [
-            "index",
-            "wing",
-            "row",
-            "span_index",
-            "x",
-            "y",
-            "z",
-            "amplitude",
-            "phase",
-            "re",
-            "im"
-        ]
-    );
+    assert_eq!(h, ["index", "wing", "row", "span_index", "x", "y", "z", "amplitude", "phase", "re", "im"]);
     assert_eq!(rows.len(), n_masses);
-    for (row, m) in rows
-        .iter()
-        .zip(g["theta"]["masses"].as_array().expect("masses"))
-    {
+    for (row, m) in rows.iter().zip(g["theta"]["masses"].as_array().expect("masses")) {
         let a: f64 = row[7].parse().expect("amplitude");
         assert!((a - num(&m["amplitude"])).abs() <= 1e-15 * a.abs().max(1e-300));
         assert_eq!(row[3], m["span_index"].to_string());
     }
     let (h, rows) = csv(&dir.join("inputs.csv"));
-    assert_eq!(
-        h[..6],
-        ["index", "joint", "mass", "wing", "amplitude", "phase"]
-    );
+    assert_eq!(h[..6], ["index", "joint", "mass", "wing", "amplitude", "phase"]);
     assert_eq!(rows.len(), n_inputs);
     let (h, rows) = csv(&dir.join("angles.csv"));
     assert_eq!(h[0], "name");
-    assert_eq!(
-        rows.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(),
-        ["yaw", "roll", "pitch"]
-    );
+    assert_eq!(rows.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(), ["yaw", "roll", "pitch"]);
     assert_eq!(npy_shape(&dir.join("theta.npy")), "400,11");
     assert_eq!(npy_shape(&dir.join("theta_amplitude.npy")), "403,");
     assert_eq!(npy_shape(&dir.join("inputs.npy")), "400,8");
@@ -162,17 +107,13 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     assert!(h.contains("#define GAIT_OMEGA 4.0"));
     assert!(h.contains("#define GAIT_N 400"));
     let first_amp = num(&g["inputs"][0]["amplitude"]);
-    assert!(
-        h.contains(&format!("{first_amp:.17e}")),
-        "gait_table.h lacks the first amplitude"
-    );
+    assert!(h.contains(&format!("{first_amp:.17e}")), "gait_table.h lacks the first amplitude");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let main_c = root.join("examples/c-controller/main.c");
     if main_c.is_file() {
         // the C controller compiles against it and prints one period of torques
         std::fs::copy(&main_c, tmp.path().join("main.c")).expect("copy main.c");
-        std::fs::copy(dir.join("gait_table.h"), tmp.path().join("gait_table.h"))
-            .expect("copy table");
+        std::fs::copy(dir.join("gait_table.h"), tmp.path().join("gait_table.h")).expect("copy table");
         let exe = tmp.path().join("controller");
         let cc = Command::new("gcc")
             .args(["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-I"])
@@ -185,58 +126,23 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
             .arg("-lm")
             .output()
             .expect("gcc runs");
-        assert!(
-            cc.status.success(),
-            "the controller does not compile: {}",
-            stderr(&cc)
-        );
-        let run = Command::new(&exe)
-            .arg("2")
-            .output()
-            .expect("controller runs");
+        assert!(cc.status.success(), "the controller does not compile: {}", stderr(&cc));
+        let run = Command::new(&exe).arg("2").output().expect("controller runs");
         assert!(run.status.success());
         let out = String::from_utf8_lossy(&run.stdout);
         let line: Vec<&str> = out.lines().nth(1).expect("first tick").split(',').collect();
         // u_0(0) = amplitude cos(2 pi phase)
         let u0: f64 = line[1].parse().expect("torque");
         let expect = first_amp * (2.0 * std::f64::consts::PI * num(&g["inputs"][0]["phase"])).cos();
-        assert!(
-            (u0 - expect).abs() <= 1e-6 * first_amp,
-            "u_0(0) = {u0}, expected {expect}"
-        );
+        assert!((u0 - expect).abs() <= 1e-6 * first_amp, "u_0(0) = {u0}, expected {expect}");
     }
 }
 
 #[test]
 fn json_output_and_branches() {
-    let full = json(&wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "8",
-        "--json",
-    ]));
-    let anti = json(&wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "8",
-        "--branch",
-        "anti",
-        "--json",
-    ]));
-    let sym = json(&wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "8",
-        "--branch",
-        "sym",
-        "--json",
-    ]));
+    let full = json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--json"]));
+    let anti = json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--branch", "anti", "--json"]));
+    let sym = json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--branch", "sym", "--json"]));
     assert_eq!(anti["branch"], "antisymmetric");
     assert_eq!(sym["branch"], "symmetric");
     // both branches give the better gait
@@ -245,40 +151,15 @@ fn json_output_and_branches() {
     assert!(num(&sym["theta"]["symmetric_fraction"]) > 1.0 - 1e-9);
     assert!(num(&anti["theta"]["antisymmetric_fraction"]) > 1.0 - 1e-9);
     // weighted costs: the criterion is recorded, and adding power can only raise gamma
-    let mixed = json(&wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "8",
-        "--cost",
-        "1*effort+0.1*power",
-        "--json",
-    ]));
+    let mixed =
+        json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--cost", "1*effort+0.1*power", "--json"]));
     assert_eq!(mixed["cost_criterion"], "effort,power=0.1");
     assert!(num(&mixed["gamma"]) > num(&full["gamma"]));
-    let same = json(&wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "8",
-        "--cost",
-        "effort=1,power=0.1",
-        "--json",
-    ]));
+    let same =
+        json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--cost", "effort=1,power=0.1", "--json"]));
     assert_eq!(num(&same["gamma"]), num(&mixed["gamma"]));
     // a tunable override changes the model
-    let stiff = json(&wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "8",
-        "--set",
-        "k=0.05",
-        "--json",
-    ]));
+    let stiff = json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--set", "k=0.05", "--json"]));
     assert!((num(&stiff["gamma"]) - num(&full["gamma"])).abs() > 1e-6 * num(&full["gamma"]));
 }
 
@@ -309,10 +190,7 @@ fn search_gives_the_curve_and_its_minimum() {
     for p in points {
         for key in ["gamma_sym", "gamma_anti"] {
             if let Some(v) = p[key].as_f64() {
-                assert!(
-                    v >= gamma * (1.0 - 1e-9),
-                    "grid point {p} below the optimum {gamma}"
-                );
+                assert!(v >= gamma * (1.0 - 1e-9), "grid point {p} below the optimum {gamma}");
             }
         }
     }
@@ -322,32 +200,14 @@ fn search_gives_the_curve_and_its_minimum() {
     assert_eq!(rows.len(), 16);
     assert_eq!(npy_shape(&dir.join("curve.npy")), "16,4");
     // the model's gait block gives the range when no flag does
-    let o = wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--grid",
-        "8",
-        "--quiet",
-        "--json",
-    ]);
+    let o = wingc(&["gait", "optimal", "triangular", "--grid", "8", "--quiet", "--json"]);
     let g = json(&o);
-    assert_eq!(
-        (num(&g["curve"]["lo"]), num(&g["curve"]["hi"])),
-        (0.2, 50.0)
-    );
+    assert_eq!((num(&g["curve"]["lo"]), num(&g["curve"]["hi"])), (0.2, 50.0));
 }
 
 #[test]
 fn basic_gait_scaled_unit_and_infeasible() {
-    let g = json(&wingc(&[
-        "gait",
-        "basic",
-        "high_aspect_single",
-        "--omega",
-        "20",
-        "--json",
-    ]));
+    let g = json(&wingc(&["gait", "basic", "high_aspect_single", "--omega", "20", "--json"]));
     assert_eq!(g["kind"], "basic");
     let b = &g["basic"];
     assert!(num(&b["lambda_o"]) > 0.0);
@@ -357,12 +217,8 @@ fn basic_gait_scaled_unit_and_infeasible() {
     assert_eq!(w.len(), 2);
     // without a frequency: the unit shape, largest amplitude 1
     let u = json(&wingc(&["gait", "basic", "high_aspect_single", "--json"]));
-    let amax = u["theta"]["masses"]
-        .as_array()
-        .expect("masses")
-        .iter()
-        .map(|m| num(&m["amplitude"]))
-        .fold(0.0, f64::max);
+    let amax =
+        u["theta"]["masses"].as_array().expect("masses").iter().map(|m| num(&m["amplitude"])).fold(0.0, f64::max);
     assert!((amax - 1.0).abs() < 1e-12);
     assert!(u["basic"]["scale"].is_null());
     // below the minimum frequency no amplitude reaches v_y: a clear message, exit 1
@@ -370,99 +226,23 @@ fn basic_gait_scaled_unit_and_infeasible() {
     let below = format!("{}", 0.5 * min_w);
     let o = wingc(&["gait", "basic", "high_aspect_single", "--omega", &below]);
     assert_eq!(code(&o), 1);
-    assert!(
-        stderr(&o).contains("no amplitude of the basic gait"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("no amplitude of the basic gait"), "{}", stderr(&o));
     assert!(o.stdout.is_empty());
 }
 
 #[test]
 fn usage_and_model_errors_have_their_exit_codes() {
     for (args, want) in [
-        (
-            &[
-                "gait",
-                "optimal",
-                "triangular",
-                "--omega",
-                "4",
-                "--search",
-                "1..2",
-            ][..],
-            2,
-        ),
-        (
-            &["gait", "optimal", "triangular", "--search", "5..1"][..],
-            2,
-        ),
-        (
-            &["gait", "optimal", "triangular", "--search", "0..1"][..],
-            2,
-        ),
+        (&["gait", "optimal", "triangular", "--omega", "4", "--search", "1..2"][..], 2),
+        (&["gait", "optimal", "triangular", "--search", "5..1"][..], 2),
+        (&["gait", "optimal", "triangular", "--search", "0..1"][..], 2),
         (&["gait", "optimal", "triangular", "--omega", "-1"][..], 2),
-        (
-            &[
-                "gait",
-                "optimal",
-                "triangular",
-                "--omega",
-                "4",
-                "--cost",
-                "speed",
-            ][..],
-            2,
-        ),
-        (
-            &[
-                "gait",
-                "optimal",
-                "triangular",
-                "--omega",
-                "4",
-                "--branch",
-                "left",
-            ][..],
-            2,
-        ),
-        (
-            &[
-                "gait",
-                "optimal",
-                "triangular",
-                "--omega",
-                "4",
-                "--set",
-                "k",
-            ][..],
-            2,
-        ),
+        (&["gait", "optimal", "triangular", "--omega", "4", "--cost", "speed"][..], 2),
+        (&["gait", "optimal", "triangular", "--omega", "4", "--branch", "left"][..], 2),
+        (&["gait", "optimal", "triangular", "--omega", "4", "--set", "k"][..], 2),
         (&["gait", "optimal", "high_aspect_single"][..], 2),
-        (
-            &[
-                "gait",
-                "optimal",
-                "triangular",
-                "--omega",
-                "4",
-                "--set",
-                "nope=1",
-            ][..],
-            1,
-        ),
-        (
-            &[
-                "gait",
-                "optimal",
-                "high_aspect_single",
-                "--omega",
-                "4",
-                "--branch",
-                "sym",
-            ][..],
-            1,
-        ),
+        (&["gait", "optimal", "triangular", "--omega", "4", "--set", "nope=1"][..], 1),
+        (&["gait", "optimal", "high_aspect_single", "--omega", "4", "--branch", "sym"][..], 1),
         (&["gait", "optimal", "no_such_model", "--omega", "4"][..], 1),
         (&["gait", "basic", "triangular", "--set", "v_y=-1"][..], 1),
     ] {
@@ -476,15 +256,7 @@ fn usage_and_model_errors_have_their_exit_codes() {
 fn simulate_writes_series_summary_and_plot() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let gdir = tmp.path().join("g");
-    let o = wingc(&[
-        "gait",
-        "optimal",
-        "triangular",
-        "--omega",
-        "4",
-        "--out",
-        gdir.to_str().expect("utf-8"),
-    ]);
+    let o = wingc(&["gait", "optimal", "triangular", "--omega", "4", "--out", gdir.to_str().expect("utf-8")]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let gait = gdir.join("gait.json");
     let sdir = tmp.path().join("sim");
@@ -509,56 +281,27 @@ fn simulate_writes_series_summary_and_plot() {
     ]);
     let summary = json(&o);
     assert_eq!(summary, read_json(&sdir.join("summary.json")));
-    for key in [
-        "mean_velocity",
-        "target_velocity",
-        "predicted_velocity",
-        "ratio",
-        "step",
-    ] {
+    for key in ["mean_velocity", "target_velocity", "predicted_velocity", "ratio", "step"] {
         assert!(summary[key].is_number(), "summary.json lacks {key}");
     }
     assert_eq!(summary["equations"], "reduced");
     assert_eq!(num(&summary["target_velocity"]), 0.4);
     assert!((num(&summary["predicted_velocity"]) - 0.25 * 0.4).abs() < 1e-15);
     let e = &summary["energy"];
-    let balance = num(&e["actuator_work"])
-        - num(&e["dissipated"])
-        - (num(&e["stored_final"]) - num(&e["stored_initial"]));
-    assert!(
-        balance.abs() <= 1e-9 * num(&e["actuator_work"]).abs(),
-        "energy balance {e}"
-    );
+    let balance =
+        num(&e["actuator_work"]) - num(&e["dissipated"]) - (num(&e["stored_final"]) - num(&e["stored_initial"]));
+    assert!(balance.abs() <= 1e-9 * num(&e["actuator_work"]).abs(), "energy balance {e}");
     assert!(num(&summary["mean_velocity"]) > 0.0);
     let (h, rows) = csv(&sdir.join("timeseries.csv"));
-    assert_eq!(
-        h[..10],
-        ["t", "v_x", "v_y", "v_z", "x", "y", "z", "yaw", "roll", "pitch"]
-    );
+    assert_eq!(h[..10], ["t", "v_x", "v_y", "v_z", "x", "y", "z", "yaw", "roll", "pitch"]);
     assert_eq!(rows.len(), 3 * 60 + 1);
-    assert_eq!(
-        npy_shape(&sdir.join("timeseries.npy")),
-        format!("{},{}", 3 * 60 + 1, h.len())
-    );
+    assert_eq!(npy_shape(&sdir.join("timeseries.npy")), format!("{},{}", 3 * 60 + 1, h.len()));
     for f in ["velocity.svg", "velocity.png"] {
-        assert!(
-            std::fs::metadata(sdir.join(f))
-                .map(|m| m.len() > 1000)
-                .unwrap_or(false),
-            "{f}"
-        );
+        assert!(std::fs::metadata(sdir.join(f)).map(|m| m.len() > 1000).unwrap_or(false), "{f}");
     }
     // errors: a basic gait has no inputs, a gait of another model, an unknown equation set
     let bdir = tmp.path().join("b");
-    let o = wingc(&[
-        "gait",
-        "basic",
-        "triangular",
-        "--omega",
-        "20",
-        "--out",
-        bdir.to_str().expect("utf-8"),
-    ]);
+    let o = wingc(&["gait", "basic", "triangular", "--omega", "20", "--out", bdir.to_str().expect("utf-8")]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let out = tmp.path().join("x");
     let out_s = out.to_str().expect("utf-8");
@@ -591,31 +334,10 @@ fn simulate_writes_series_summary_and_plot() {
             1,
         ),
         (
-            vec![
-                "simulate",
-                "triangular",
-                "--gait",
-                gait.to_str().expect("utf-8"),
-                "--model",
-                "exact",
-                "--out",
-                out_s,
-            ],
+            vec!["simulate", "triangular", "--gait", gait.to_str().expect("utf-8"), "--model", "exact", "--out", out_s],
             2,
         ),
-        (
-            vec![
-                "simulate",
-                "triangular",
-                "--gait",
-                "/no/such/gait.json",
-                "--model",
-                "reduced",
-                "--out",
-                out_s,
-            ],
-            1,
-        ),
+        (vec!["simulate", "triangular", "--gait", "/no/such/gait.json", "--model", "reduced", "--out", out_s], 1),
         (
             vec![
                 "simulate",

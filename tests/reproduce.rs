@@ -7,10 +7,7 @@ use serde_json::Value;
 use std::process::Command;
 
 fn wingc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wingc"))
-        .args(args)
-        .output()
-        .expect("wingc runs")
+    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
 }
 
 fn num(v: &Value) -> f64 {
@@ -33,8 +30,8 @@ fn fmt(v: f64) -> String {
 
 /// The claims of MODEL.md section 7, split as the report judges them.
 const CLAIMS: [&str; 15] = [
-    "7.1a", "7.1b", "7.1c", "7.1d", "7.2a", "7.2b", "7.2c", "7.2d", "7.2e", "7.2f", "7.2g", "7.2h",
-    "7.3", "7.4a", "7.4b",
+    "7.1a", "7.1b", "7.1c", "7.1d", "7.2a", "7.2b", "7.2c", "7.2d", "7.2e", "7.2f", "7.2g", "7.2h", "7.3", "7.4a",
+    "7.4b",
 ];
 
 #[test]
@@ -42,15 +39,9 @@ fn reproduce_writes_a_complete_consistent_report() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let out = tmp.path().join("paper");
     let o = wingc(&["reproduce", "--out", out.to_str().expect("utf-8 path")]);
-    assert!(
-        o.status.success(),
-        "reproduce failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let results: Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("results.json")).expect("results.json"),
-    )
-    .expect("JSON");
+    assert!(o.status.success(), "reproduce failed: {}", String::from_utf8_lossy(&o.stderr));
+    let results: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("results.json")).expect("JSON");
 
     // every figure: PNG and SVG exist, the PNG decodes and is not blank
     let figures = results["figures"].as_array().expect("figures");
@@ -60,55 +51,22 @@ fn reproduce_writes_a_complete_consistent_report() {
         let png_path = out.join(png_rel);
         let bytes = std::fs::read(&png_path).unwrap_or_else(|e| panic!("{png_rel}: {e}"));
         let img = png::decode(&bytes).unwrap_or_else(|e| panic!("{png_rel} does not decode: {e}"));
-        assert!(
-            img.width >= 300 && img.height >= 200,
-            "{png_rel} is {}x{}",
-            img.width,
-            img.height
-        );
-        assert!(
-            img.distinct_colors() >= 16,
-            "{png_rel} has {} colours",
-            img.distinct_colors()
-        );
+        assert!(img.width >= 300 && img.height >= 200, "{png_rel} is {}x{}", img.width, img.height);
+        assert!(img.distinct_colors() >= 16, "{png_rel} has {} colours", img.distinct_colors());
         let ink = img.inked_fraction();
         assert!(ink > 0.02, "{png_rel} is nearly blank ({ink})");
-        let svg =
-            std::fs::read_to_string(png_path.with_extension("svg")).expect("SVG beside the PNG");
-        assert!(
-            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
-            "{png_rel}: bad SVG"
-        );
-        assert!(
-            !f["caption"].as_str().unwrap_or("").is_empty(),
-            "{png_rel} has no caption"
-        );
+        let svg = std::fs::read_to_string(png_path.with_extension("svg")).expect("SVG beside the PNG");
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{png_rel}: bad SVG");
+        assert!(!f["caption"].as_str().unwrap_or("").is_empty(), "{png_rel} has no caption");
     }
     // the result directories of each part
-    for d in [
-        "basic_high_aspect_single",
-        "basic_low_aspect_single",
-        "optimal_w4",
-        "optimal_w8",
-        "search",
-    ] {
-        for file in [
-            "gait.json",
-            "theta.csv",
-            "theta.npy",
-            "theta_amplitude.npy",
-            "theta_phase.npy",
-        ] {
+    for d in ["basic_high_aspect_single", "basic_low_aspect_single", "optimal_w4", "optimal_w8", "search"] {
+        for file in ["gait.json", "theta.csv", "theta.npy", "theta_amplitude.npy", "theta_phase.npy"] {
             assert!(out.join(d).join(file).is_file(), "missing {d}/{file}");
         }
     }
     for d in ["optimal_w4", "optimal_w8", "search"] {
-        for file in [
-            "inputs.csv",
-            "z_amplitude.npy",
-            "z_phase.npy",
-            "gait_table.h",
-        ] {
+        for file in ["inputs.csv", "z_amplitude.npy", "z_phase.npy", "gait_table.h"] {
             assert!(out.join(d).join(file).is_file(), "missing {d}/{file}");
         }
     }
@@ -117,43 +75,23 @@ fn reproduce_writes_a_complete_consistent_report() {
     // report.md: a row per claim with a verdict, every figure referenced with a caption
     let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
     for id in CLAIMS {
-        let row = md
-            .lines()
-            .find(|l| l.starts_with(&format!("| {id} |")))
-            .unwrap_or_else(|| panic!("no row for {id}"));
+        let row = md.lines().find(|l| l.starts_with(&format!("| {id} |"))).unwrap_or_else(|| panic!("no row for {id}"));
         assert!(
-            ["| holds |", "| differs |", "| cannot be judged |"]
-                .iter()
-                .any(|v| row.contains(v)),
+            ["| holds |", "| differs |", "| cannot be judged |"].iter().any(|v| row.contains(v)),
             "claim {id} has no verdict: {row}"
         );
     }
-    assert_eq!(
-        results["claims"].as_array().expect("claims").len(),
-        CLAIMS.len()
-    );
+    assert_eq!(results["claims"].as_array().expect("claims").len(), CLAIMS.len());
     for (i, f) in figures.iter().enumerate() {
         let png_rel = f["png"].as_str().unwrap_or("");
-        assert!(
-            md.contains(&format!("![Figure {}]({png_rel})", i + 1)),
-            "report.md lacks figure {png_rel}"
-        );
+        assert!(md.contains(&format!("![Figure {}]({png_rel})", i + 1)), "report.md lacks figure {png_rel}");
     }
     // report.html: self-contained, every figure inlined
     let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
-    assert_eq!(
-        html.matches("src=\"data:image/png;base64,").count(),
-        figures.len()
-    );
-    assert!(
-        !html.contains("src=\"figures/"),
-        "report.html links files instead of inlining them"
-    );
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), figures.len());
+    assert!(!html.contains("src=\"figures/"), "report.html links files instead of inlining them");
     for id in CLAIMS {
-        assert!(
-            html.contains(&format!("<td>{id}</td>")),
-            "report.html has no row for {id}"
-        );
+        assert!(html.contains(&format!("<td>{id}</td>")), "report.html has no row for {id}");
     }
 
     // numbers of the report = numbers of the subcommands
@@ -166,10 +104,7 @@ fn reproduce_writes_a_complete_consistent_report() {
         .nth(2)
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("cannot read k from `wingc calibrate`: {text}"));
-    assert!(
-        close(k, k_cal, 1e-8),
-        "calibrated k: report {k}, calibrate {k_cal}"
-    );
+    assert!(close(k, k_cal, 1e-8), "calibrated k: report {k}, calibrate {k_cal}");
     let modes = wingc(&["modes", "triangular", "--json"]);
     assert!(modes.status.success());
     let modes: Value = serde_json::from_slice(&modes.stdout).expect("modes JSON");
@@ -182,22 +117,10 @@ fn reproduce_writes_a_complete_consistent_report() {
         .filter(|m| m["rigid"] == false)
         .map(|m| num(&m["omega"]))
         .collect();
-    for (row, w) in results["calibration"]["modes"]
-        .as_array()
-        .expect("mode rows")
-        .iter()
-        .zip(&elastic)
-    {
+    for (row, w) in results["calibration"]["modes"].as_array().expect("mode rows").iter().zip(&elastic) {
+        assert!(close(num(&row["omega"]), w * (k / k_file).sqrt(), 1e-8), "mode {row} vs {w}");
         assert!(
-            close(num(&row["omega"]), w * (k / k_file).sqrt(), 1e-8),
-            "mode {row} vs {w}"
-        );
-        assert!(
-            md.contains(&format!(
-                "| {} | {} |",
-                row["order"],
-                fmt(num(&row["omega"]))
-            )),
+            md.contains(&format!("| {} | {} |", row["order"], fmt(num(&row["omega"])))),
             "mode row {row} not in report"
         );
     }
@@ -217,57 +140,33 @@ fn reproduce_writes_a_complete_consistent_report() {
         if words.get(1) != Some(&"gait") {
             continue;
         }
-        let pos = words
-            .iter()
-            .position(|w| *w == "--out")
-            .expect("--out in the command");
+        let pos = words.iter().position(|w| *w == "--out").expect("--out in the command");
         let sub = words[pos + 1];
         let fresh = tmp.path().join("rerun").join(sub);
         let mut args: Vec<&str> = words[1..pos].to_vec();
         let fresh_s = fresh.to_str().expect("utf-8 path").to_string();
-        args.extend(
-            ["--out", &fresh_s, "--quiet"]
-                .iter()
-                .filter(|a| **a != "--quiet" || words[2] == "optimal"),
-        );
+        args.extend(["--out", &fresh_s, "--quiet"].iter().filter(|a| **a != "--quiet" || words[2] == "optimal"));
         let o = wingc(&args);
-        assert!(
-            o.status.success(),
-            "`{cmd}` failed: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        let a: Value = serde_json::from_str(
-            &std::fs::read_to_string(out.join(sub).join("gait.json")).expect("gait.json"),
-        )
-        .expect("JSON");
-        let b: Value = serde_json::from_str(
-            &std::fs::read_to_string(fresh.join("gait.json")).expect("rerun gait.json"),
-        )
-        .expect("JSON");
+        assert!(o.status.success(), "`{cmd}` failed: {}", String::from_utf8_lossy(&o.stderr));
+        let a: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("gait.json")).expect("gait.json"))
+                .expect("JSON");
+        let b: Value =
+            serde_json::from_str(&std::fs::read_to_string(fresh.join("gait.json")).expect("rerun gait.json"))
+                .expect("JSON");
         compare_gaits(&a, &b, cmd);
         checked += 1;
     }
-    assert_eq!(
-        checked, 5,
-        "expected 2 basic, 2 optimal and 1 search command"
-    );
+    assert_eq!(checked, 5, "expected 2 basic, 2 optimal and 1 search command");
     // S = 1 for three models at two frequencies (the bilinear one may diverge: no command then)
     assert!(checked_sims >= 4, "only {checked_sims} simulation commands");
     let sims = results["simulation"].as_array().expect("simulation rows");
-    assert_eq!(
-        sims.len(),
-        3 * 4 + 3,
-        "3 models x 4 scales at w = 4, 3 models at w = 8"
-    );
+    assert_eq!(sims.len(), 3 * 4 + 3, "3 models x 4 scales at w = 4, 3 models at w = 8");
     for r in sims {
         if r["error"].is_null() {
             let ratio = num(&r["ratio"]);
             let s = num(&r["amplitude_scale"]);
-            assert!(close(
-                ratio,
-                num(&r["mean_velocity"]) / (s * s * num(&r["target_velocity"])),
-                1e-12
-            ));
+            assert!(close(ratio, num(&r["mean_velocity"]) / (s * s * num(&r["target_velocity"])), 1e-12));
         }
     }
 
@@ -275,42 +174,26 @@ fn reproduce_writes_a_complete_consistent_report() {
     for o in results["optimal"].as_array().expect("optimal") {
         let w = num(&o["omega"]);
         let g: Value = serde_json::from_str(
-            &std::fs::read_to_string(out.join(o["dir"].as_str().expect("dir")).join("gait.json"))
-                .expect("gait.json"),
+            &std::fs::read_to_string(out.join(o["dir"].as_str().expect("dir")).join("gait.json")).expect("gait.json"),
         )
         .expect("JSON");
         assert!(close(num(&g["omega"]), w, 1e-12));
         assert!(close(num(&g["gamma"]), num(&o["gamma"]), 1e-12));
         assert!(close(num(&g["theta"]["pitch"]), num(&o["pitch"]), 1e-12));
         assert!(close(num(&g["theta"]["roll"]), num(&o["roll"]), 1e-12));
-        let row = format!(
-            "| {} | {} | {} |",
-            fmt(w),
-            o["branch"].as_str().unwrap_or(""),
-            fmt(num(&o["gamma"]))
-        );
+        let row = format!("| {} | {} | {} |", fmt(w), o["branch"].as_str().unwrap_or(""), fmt(num(&o["gamma"])));
         assert!(md.contains(&row), "report.md lacks the row starting {row}");
     }
     let s = &results["search"];
-    let g: Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("search/gait.json")).expect("gait.json"),
-    )
-    .expect("JSON");
+    let g: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("search/gait.json")).expect("gait.json")).expect("JSON");
     assert!(close(num(&g["omega"]), num(&s["optimum_omega"]), 1e-12));
-    assert!(
-        md.contains(&fmt(num(&s["optimum_omega"]))) && md.contains(&fmt(num(&s["optimum_gamma"])))
-    );
+    assert!(md.contains(&fmt(num(&s["optimum_omega"]))) && md.contains(&fmt(num(&s["optimum_gamma"]))));
 }
 
 /// Runs a `wingc simulate` rerun command (its gait path taken inside the report's directory)
 /// and compares its summary with the report's simulation row.
-fn check_simulation(
-    out: &std::path::Path,
-    tmp: &std::path::Path,
-    words: &[&str],
-    results: &Value,
-    cmd: &str,
-) {
+fn check_simulation(out: &std::path::Path, tmp: &std::path::Path, words: &[&str], results: &Value, cmd: &str) {
     let mut args: Vec<String> = words[1..].iter().map(|w| w.to_string()).collect();
     let g = args.iter().position(|w| w == "--gait").expect("--gait") + 1;
     args[g] = out.join(&args[g]).to_str().expect("utf-8").to_string();
@@ -320,83 +203,42 @@ fn check_simulation(
     args[o] = fresh.to_str().expect("utf-8").to_string();
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     let run = wingc(&refs);
-    assert!(
-        run.status.success(),
-        "`{cmd}` failed: {}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let mine: Value = serde_json::from_str(
-        &std::fs::read_to_string(fresh.join("summary.json")).expect("summary.json"),
-    )
-    .expect("JSON");
-    let report: Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join(&sub).join("summary.json")).expect("summary.json"),
-    )
-    .expect("JSON");
+    assert!(run.status.success(), "`{cmd}` failed: {}", String::from_utf8_lossy(&run.stderr));
+    let mine: Value = serde_json::from_str(&std::fs::read_to_string(fresh.join("summary.json")).expect("summary.json"))
+        .expect("JSON");
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join(&sub).join("summary.json")).expect("summary.json"))
+            .expect("JSON");
     let kind = mine["equations"].as_str().expect("equations");
     let w = num(&mine["omega"]);
-    assert!(
-        close(
-            num(&mine["mean_velocity"]),
-            num(&report["mean_velocity"]),
-            1e-9
-        ),
-        "{cmd}"
-    );
+    assert!(close(num(&mine["mean_velocity"]), num(&report["mean_velocity"]), 1e-9), "{cmd}");
     let row = results["simulation"]
         .as_array()
         .expect("rows")
         .iter()
-        .find(|r| {
-            r["model"] == kind
-                && close(num(&r["omega"]), w, 1e-12)
-                && num(&r["amplitude_scale"]) == 1.0
-        })
+        .find(|r| r["model"] == kind && close(num(&r["omega"]), w, 1e-12) && num(&r["amplitude_scale"]) == 1.0)
         .unwrap_or_else(|| panic!("no report row for {cmd}"));
-    assert!(
-        close(
-            num(&row["mean_velocity"]),
-            num(&mine["mean_velocity"]),
-            1e-9
-        ),
-        "{cmd}: report row differs"
-    );
+    assert!(close(num(&row["mean_velocity"]), num(&mine["mean_velocity"]), 1e-9), "{cmd}: report row differs");
     let e = num(&mine["energy"]["relative_residual"]);
     // rounding-level residuals differ run to run in their digits, not in their size
     let r = num(&row["energy_residual"]);
-    assert!(
-        (r - e).abs() <= 1e-6 * r.max(e) + 1e-10,
-        "{cmd}: energy residual {e} vs the report's {r}"
-    );
+    assert!((r - e).abs() <= 1e-6 * r.max(e) + 1e-10, "{cmd}: energy residual {e} vs the report's {r}");
 }
 
 /// The same gait: frequency, cost, body angles, fractions and every amplitude, to rounding.
 fn compare_gaits(a: &Value, b: &Value, cmd: &str) {
     let tol = 1e-9;
     for key in ["omega", "v_y"] {
-        assert!(
-            close(num(&a[key]), num(&b[key]), tol),
-            "{cmd}: {key} {} vs {}",
-            a[key],
-            b[key]
-        );
+        assert!(close(num(&a[key]), num(&b[key]), tol), "{cmd}: {key} {} vs {}", a[key], b[key]);
     }
     assert_eq!(a["kind"], b["kind"], "{cmd}");
     assert_eq!(a["branch"], b["branch"], "{cmd}");
     if !a["gamma"].is_null() {
-        assert!(
-            close(num(&a["gamma"]), num(&b["gamma"]), tol),
-            "{cmd}: gamma {} vs {}",
-            a["gamma"],
-            b["gamma"]
-        );
+        assert!(close(num(&a["gamma"]), num(&b["gamma"]), tol), "{cmd}: gamma {} vs {}", a["gamma"], b["gamma"]);
     }
     for key in ["roll", "pitch", "symmetric_fraction"] {
         if let (Some(x), Some(y)) = (a["theta"][key].as_f64(), b["theta"][key].as_f64()) {
-            assert!(
-                (x - y).abs() <= tol * x.abs().max(y.abs()).max(1e-12),
-                "{cmd}: {key} {x} vs {y}"
-            );
+            assert!((x - y).abs() <= tol * x.abs().max(y.abs()).max(1e-12), "{cmd}: {key} {x} vs {y}");
         }
     }
     let ma = a["theta"]["masses"].as_array().expect("masses");
@@ -404,10 +246,7 @@ fn compare_gaits(a: &Value, b: &Value, cmd: &str) {
     assert_eq!(ma.len(), mb.len());
     let amax = ma.iter().map(|m| num(&m["amplitude"])).fold(0.0, f64::max);
     for (x, y) in ma.iter().zip(mb) {
-        assert!(
-            (num(&x["amplitude"]) - num(&y["amplitude"])).abs() <= 1e-8 * amax,
-            "{cmd}: amplitudes differ"
-        );
+        assert!((num(&x["amplitude"]) - num(&y["amplitude"])).abs() <= 1e-8 * amax, "{cmd}: amplitudes differ");
     }
 }
 
@@ -431,11 +270,7 @@ mod png {
         for &b in data {
             c ^= b as u32;
             for _ in 0..8 {
-                c = if c & 1 != 0 {
-                    0xedb8_8320 ^ (c >> 1)
-                } else {
-                    c >> 1
-                };
+                c = if c & 1 != 0 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
             }
         }
         !c
@@ -508,28 +343,20 @@ mod png {
     }
 
     const LEN_BASE: [u16; 29] = [
-        3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115,
-        131, 163, 195, 227, 258,
+        3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227,
+        258,
     ];
-    const LEN_EXTRA: [u8; 29] = [
-        0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0,
-    ];
+    const LEN_EXTRA: [u8; 29] = [0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0];
     const DIST_BASE: [u16; 30] = [
-        1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537,
-        2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577,
+        1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097,
+        6145, 8193, 12289, 16385, 24577,
     ];
-    const DIST_EXTRA: [u8; 30] = [
-        0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12,
-        13, 13,
-    ];
+    const DIST_EXTRA: [u8; 30] =
+        [0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13];
 
     fn inflate(data: &[u8]) -> Result<Vec<u8>, String> {
         let mut out = Vec::new();
-        let mut b = Bits {
-            data,
-            pos: 0,
-            bit: 0,
-        };
+        let mut b = Bits { data, pos: 0, bit: 0 };
         loop {
             let last = b.get(1)?;
             match b.get(2)? {
@@ -560,9 +387,7 @@ mod png {
                         let hlit = b.get(5)? as usize + 257;
                         let hdist = b.get(5)? as usize + 1;
                         let hclen = b.get(4)? as usize + 4;
-                        const ORDER: [usize; 19] = [
-                            16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15,
-                        ];
+                        const ORDER: [usize; 19] = [16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15];
                         let mut cl = [0u8; 19];
                         for &o in ORDER.iter().take(hclen) {
                             cl[o] = b.get(3)? as u8;
@@ -574,8 +399,7 @@ mod png {
                             match sym {
                                 0..=15 => lengths.push(sym as u8),
                                 16 => {
-                                    let prev =
-                                        *lengths.last().ok_or("repeat with no previous length")?;
+                                    let prev = *lengths.last().ok_or("repeat with no previous length")?;
                                     for _ in 0..3 + b.get(2)? {
                                         lengths.push(prev);
                                     }
@@ -590,10 +414,7 @@ mod png {
                                 }
                             }
                         }
-                        (
-                            Huffman::new(&lengths[..hlit]),
-                            Huffman::new(&lengths[hlit..hlit + hdist]),
-                        )
+                        (Huffman::new(&lengths[..hlit]), Huffman::new(&lengths[hlit..hlit + hdist]))
                     };
                     loop {
                         let sym = lit.decode(&mut b)? as usize;
@@ -642,28 +463,19 @@ mod png {
         let mut idat = Vec::new();
         let mut seen_end = false;
         while pos + 12 <= bytes.len() {
-            let len =
-                u32::from_be_bytes(bytes[pos..pos + 4].try_into().map_err(|_| "chunk")?) as usize;
+            let len = u32::from_be_bytes(bytes[pos..pos + 4].try_into().map_err(|_| "chunk")?) as usize;
             let kind = &bytes[pos + 4..pos + 8];
             let body = bytes.get(pos + 8..pos + 8 + len).ok_or("chunk cut")?;
             let crc = u32::from_be_bytes(
-                bytes
-                    .get(pos + 8 + len..pos + 12 + len)
-                    .ok_or("crc cut")?
-                    .try_into()
-                    .map_err(|_| "crc")?,
+                bytes.get(pos + 8 + len..pos + 12 + len).ok_or("crc cut")?.try_into().map_err(|_| "crc")?,
             );
             if crc32(&bytes[pos + 4..pos + 8 + len]) != crc {
-                return Err(format!(
-                    "bad CRC in chunk {}",
-                    String::from_utf8_lossy(kind)
-                ));
+                return Err(format!("bad CRC in chunk {}", String::from_utf8_lossy(kind)));
             }
             match kind {
                 b"IHDR" => {
                     width = u32::from_be_bytes(body[0..4].try_into().map_err(|_| "ihdr")?) as usize;
-                    height =
-                        u32::from_be_bytes(body[4..8].try_into().map_err(|_| "ihdr")?) as usize;
+                    height = u32::from_be_bytes(body[4..8].try_into().map_err(|_| "ihdr")?) as usize;
                     if body[8] != 8 || body[12] != 0 {
                         return Err("only 8-bit non-interlaced images are supported".into());
                     }
@@ -702,32 +514,16 @@ mod png {
         }
         let stride = width * channels;
         if raw.len() != height * (stride + 1) {
-            return Err(format!(
-                "image data has {} bytes, expected {}",
-                raw.len(),
-                height * (stride + 1)
-            ));
+            return Err(format!("image data has {} bytes, expected {}", raw.len(), height * (stride + 1)));
         }
         let mut pixels = vec![0u8; height * stride];
         for y in 0..height {
             let filter = raw[y * (stride + 1)];
             let line = &raw[y * (stride + 1) + 1..(y + 1) * (stride + 1)];
             for x in 0..stride {
-                let left = if x >= channels {
-                    pixels[y * stride + x - channels] as i32
-                } else {
-                    0
-                };
-                let up = if y > 0 {
-                    pixels[(y - 1) * stride + x] as i32
-                } else {
-                    0
-                };
-                let ul = if y > 0 && x >= channels {
-                    pixels[(y - 1) * stride + x - channels] as i32
-                } else {
-                    0
-                };
+                let left = if x >= channels { pixels[y * stride + x - channels] as i32 } else { 0 };
+                let up = if y > 0 { pixels[(y - 1) * stride + x] as i32 } else { 0 };
+                let ul = if y > 0 && x >= channels { pixels[(y - 1) * stride + x - channels] as i32 } else { 0 };
                 let pred = match filter {
                     0 => 0,
                     1 => left,
@@ -749,12 +545,7 @@ mod png {
                 pixels[y * stride + x] = (line[x] as i32 + pred) as u8;
             }
         }
-        Ok(Image {
-            width,
-            height,
-            channels,
-            pixels,
-        })
+        Ok(Image { width, height, channels, pixels })
     }
 
     impl Image {
@@ -769,11 +560,7 @@ mod png {
 
         /// Fraction of pixels that are not white.
         pub fn inked_fraction(&self) -> f64 {
-            let n = self
-                .pixels
-                .chunks_exact(self.channels)
-                .filter(|p| p.iter().take(3).any(|&c| c < 250))
-                .count();
+            let n = self.pixels.chunks_exact(self.channels).filter(|p| p.iter().take(3).any(|&c| c < 250)).count();
             n as f64 / (self.width * self.height) as f64
         }
     }
