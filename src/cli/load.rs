@@ -53,18 +53,9 @@ pub fn load(spec: &str, color: bool) -> Result<Loaded, CliError> {
 
 /// The names of the models compiled into wingc.
 pub fn builtin_names() -> Vec<&'static str> {
-    BUILTIN.iter().map(|b| b.0).collect()
+    wing_models::names().to_vec()
 }
 
-// TODO(integration): take these from wing_models once its registry lands
-const BUILTIN: [(&str, &str); 5] = [
-    ("high_aspect_single", include_str!("../../models/high_aspect_single.wing")),
-    ("low_aspect_single", include_str!("../../models/low_aspect_single.wing")),
-    ("high_aspect_pair", include_str!("../../models/high_aspect_pair.wing")),
-    ("low_aspect_pair", include_str!("../../models/low_aspect_pair.wing")),
-    ("triangular", include_str!("../../models/triangular.wing")),
-];
-
 fn builtin_source(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|b| b.0 == name).map(|b| b.1)
+    wing_models::source(name)
 }
