@@ -271,6 +271,32 @@ pub struct Scatter {
     pub slots: Vec<usize>,
 }
 
+/// A scatter table as template text: `(operands, entry lines, slot lines, count)`.
+pub(crate) type ScatterText = (String, Vec<String>, Vec<String>, usize);
+
+/// The body of one array's value function in a dialect: a declaration per temporary
+/// (`temp_decl t<i> = ...;`), then either one store per computed entry
+/// (`out[<i>] = ...;`) or, for long blocks, the scatter table the template loops over.
+pub(crate) fn array_body(
+    d: &dyn Dialect,
+    block: &Block,
+    temp_decl: &str,
+    out: &str,
+) -> (Vec<String>, Option<ScatterText>) {
+    let mut body: Vec<String> =
+        block.temps.iter().enumerate().map(|(i, op)| format!("{temp_decl} t{i} = {};", expression(d, op))).collect();
+    let table = scatter(block);
+    if table.is_none() {
+        body.extend(block.computed.iter().map(|(i, o)| format!("{out}[{i}] = {};", operand(d, *o))));
+    }
+    let table = table.map(|t| {
+        let ops: Vec<String> = t.operands.iter().map(|o| operand(d, *o)).collect();
+        let list = |xs: &[usize]| wrap_list(&xs.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116);
+        (ops.join(", "), list(&t.entries), list(&t.slots), t.entries.len())
+    });
+    (body, table)
+}
+
 /// The scatter table of a block, when it has more than [`SCATTER_THRESHOLD`] computed entries
 /// (and no invalid operand, which must stay visible in the code).
 pub fn scatter(block: &Block) -> Option<Scatter> {

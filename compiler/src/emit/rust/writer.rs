@@ -2,7 +2,7 @@
 
 use super::keywords;
 use crate::emit::{
-    arrays, axis_names, expression, float_literal, lower, operand, scatter, wrap_list, ArrayKind, Dialect, Options,
+    array_body, arrays, axis_names, float_literal, lower, wrap_list, ArrayKind, Dialect, Options, ScatterText,
     GENERATED_MARKER,
 };
 use crate::ir::SymbolicBilinear;
@@ -62,7 +62,7 @@ struct RArray {
     uses_params: bool,
     body: Vec<String>,
     /// `(operands, entry lines, slot lines, count)` of a scatter table.
-    scatter: Option<(String, Vec<String>, Vec<String>, usize)>,
+    scatter: Option<ScatterText>,
 }
 
 struct Field {
@@ -218,21 +218,7 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let (mut l1, mut r_grad, mut r_hess) = (Vec::new(), Vec::new(), Vec::new());
     for a in arrays(s) {
         let block = lower(&s.arena, &a.values, s.tunables.len());
-        let mut body = Vec::new();
-        for (i, op) in block.temps.iter().enumerate() {
-            body.push(format!("let t{i} = {};", expression(&dialect, op)));
-        }
-        let table = scatter(&block);
-        if table.is_none() {
-            for (i, o) in &block.computed {
-                body.push(format!("v[{i}] = {};", operand(&dialect, *o)));
-            }
-        }
-        let table = table.map(|t| {
-            let ops: Vec<String> = t.operands.iter().map(|o| operand(&dialect, *o)).collect();
-            let list = |xs: &[usize]| wrap_list(&xs.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116);
-            (ops.join(", "), list(&t.entries), list(&t.slots), t.entries.len())
-        });
+        let (body, table) = array_body(&dialect, &block, "let", "v");
         let base: Vec<String> = block.base.iter().map(|x| dialect.num(*x)).collect();
         let (csc, col_ptr, row_idx) = match &a.kind {
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
