@@ -6,11 +6,11 @@
 // sizes, the tunable parameters with their defaults, the geometry tables, and every
 // matrix in compressed sparse column form (pattern arrays plus a function computing the
 // values). Matrices over theta are the cores C of the structured form E^T C E, with
-// E = [I ; mu^T] (see wing_runtime::sparse); they are never multiplied out here.
+// E = [I ; mu^T] (see wing_model::sparse); they are never multiplied out here.
 
-use ::wing_runtime::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
-use ::wing_runtime::model::{BilinearModel, BilinearParts, ModelError};
-use ::wing_runtime::sparse::{expand_vector, ComMatrix, ComRows, Csc};
+use ::wing_model::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
+use ::wing_model::bilinear::{BilinearModel, BilinearParts, ModelError};
+use ::wing_model::sparse::{expand_vector, ComMatrix, ComRows, Csc};
 
 /// The model's name.
 pub const NAME: &str = "triangular";

@@ -3,15 +3,15 @@
 //! Every stored entry is an expression over the tunable parameters (a number
 //! when none is involved). The code generators write this IR out; the
 //! in-process path evaluates it with [`SymbolicBilinear::evaluate`]. Both give
-//! the same [`wing_runtime::BilinearModel`].
+//! the same [`wing_model::BilinearModel`].
 
 use crate::lattice::Lattice;
 use crate::symbolic::tape::Tape;
 use crate::symbolic::{Arena, ExprId};
 use wing_dsl::model::{Model, Tunable};
-use wing_runtime::geometry::{BodyInfo, Geometry, JointInfo, MassInfo, WingInfo};
-use wing_runtime::model::{BilinearModel, BilinearParts, ModelError};
-use wing_runtime::sparse::{ComMatrix, ComRows, Csc};
+use wing_model::bilinear::{BilinearModel, BilinearParts, ModelError};
+use wing_model::geometry::{BodyInfo, Geometry, JointInfo, MassInfo, WingInfo};
+use wing_model::sparse::{ComMatrix, ComRows, Csc};
 
 /// A sparse matrix (CSC) whose values are expressions.
 #[derive(Clone, Debug, PartialEq)]
@@ -91,7 +91,7 @@ pub struct BodyCoefficients {
 /// The bilinear model (7) with symbolic values: what code generation emits.
 ///
 /// Structured matrices are cores over the extended coordinates `(theta, zeta)`
-/// (see `wing_runtime::sparse`); `mu` gives the extra row `zeta = mu^T theta`.
+/// (see `wing_model::sparse`); `mu` gives the extra row `zeta = mu^T theta`.
 #[derive(Clone, Debug)]
 pub struct SymbolicBilinear {
     /// The checked model it was compiled from.
@@ -228,7 +228,7 @@ impl SymbolicBilinear {
                 wing: j.wing,
                 mass: j.mass,
                 stencil: j.stencil.clone(),
-                stiffness: if j.kind == wing_runtime::geometry::JointKind::Chord {
+                stiffness: if j.kind == wing_model::geometry::JointKind::Chord {
                     wing_vals[j.wing][4]
                 } else {
                     wing_vals[j.wing][3]
@@ -278,7 +278,7 @@ impl SymbolicBilinear {
         let r0 = take(self.r0.len());
         let r_grad_ext: Vec<Vec<f64>> = self.r_grad.iter().map(|g| take(g.len())).collect();
         let r_hess: Vec<Csc> = self.r_hess.iter().map(|m| m.with_values(take(m.nnz()))).collect();
-        let r_grad = r_grad_ext.iter().map(|g| wing_runtime::sparse::expand_vector(&mu, g)).collect();
+        let r_grad = r_grad_ext.iter().map(|g| wing_model::sparse::expand_vector(&mu, g)).collect();
         let parts = BilinearParts {
             name: self.model.name.clone(),
             geometry: self.geometry(params),

@@ -6,7 +6,7 @@
 
 use wing_dsl::model::{Actuation, Model, Wing};
 use wing_dsl::Diagnostic;
-use wing_runtime::geometry::JointKind;
+use wing_model::geometry::JointKind;
 
 /// One point mass of the lattice.
 #[derive(Clone, Debug, PartialEq)]

@@ -21,7 +21,7 @@ pub mod symbolic;
 
 pub use ir::SymbolicBilinear;
 use wing_dsl::{Diagnostic, Model};
-use wing_runtime::model::{BilinearModel, ModelError};
+use wing_model::bilinear::{BilinearModel, ModelError};
 
 /// Why a checked model could not be compiled.
 #[derive(Clone, Debug, PartialEq)]

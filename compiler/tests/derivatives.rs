@@ -7,8 +7,8 @@
 mod common;
 
 use common::{model, Spec};
+use wing_model::BilinearModel;
 use wing_runtime::nonlinear::NonlinearModel;
-use wing_runtime::BilinearModel;
 
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))

@@ -5,7 +5,7 @@ mod common;
 use common::{model, Spec};
 use nalgebra::DMatrix;
 
-fn dense(bil: &wing_runtime::BilinearModel, m: &wing_runtime::sparse::ComMatrix) -> DMatrix<f64> {
+fn dense(bil: &wing_model::BilinearModel, m: &wing_model::sparse::ComMatrix) -> DMatrix<f64> {
     let n = bil.n_theta();
     DMatrix::from_row_slice(n, n, &bil.dense(m))
 }

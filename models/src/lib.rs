@@ -11,7 +11,7 @@
 //! assert_eq!(model.n_masses(), wing_models::triangular::N_MASSES);
 //! ```
 
-use wing_runtime::model::{BilinearModel, ModelError};
+use wing_model::bilinear::{BilinearModel, ModelError};
 
 macro_rules! models {
     ($($name:ident),* $(,)?) => {

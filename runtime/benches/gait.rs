@@ -19,11 +19,11 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use faer::linalg::solvers::Solve;
 use faer::Side;
 use std::hint::black_box;
+use wing_runtime::bilinear::{BilinearModel, BilinearParts};
 use wing_runtime::gait::linalg::hermitian_part;
 use wing_runtime::gait::search::gammas_at;
 use wing_runtime::gait::{search_curve, solve_at, Branch, Cost, GaitSystem, Method, SearchOptions};
 use wing_runtime::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
-use wing_runtime::model::{BilinearModel, BilinearParts};
 use wing_runtime::sparse::{ComMatrix, ComRows, Csc};
 
 /// Deterministic numbers in [0, 1).

@@ -15,8 +15,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use num_complex::Complex64;
 use std::hint::black_box;
+use wing_runtime::bilinear::BilinearModel;
 use wing_runtime::geometry::Geometry;
-use wing_runtime::model::BilinearModel;
 use wing_runtime::nonlinear::testing::{lattice_geometry, LatticeSpec, Planform};
 use wing_runtime::simulate::{simulate, simulate_nonlinear, Drive, ModelKind, SimOptions};
 

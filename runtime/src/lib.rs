@@ -9,14 +9,9 @@
 //! - [`output`], [`plot`]: JSON/CSV/NPY files and SVG/PNG figures.
 
 pub mod gait;
-pub mod geometry;
-pub mod model;
 pub mod modes;
 pub mod nonlinear;
-pub mod output;
-pub mod plot;
 pub mod simulate;
-pub mod sparse;
 
-pub use geometry::Geometry;
-pub use model::{BilinearModel, BilinearParts};
+pub use wing_model::{bilinear, geometry, sparse};
+pub use wing_model::{BilinearModel, BilinearParts, Geometry, ModelError};

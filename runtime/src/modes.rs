@@ -9,9 +9,9 @@
 //! cleanly one or the other even where frequencies coincide; the full problem is solved too
 //! and must give the same frequencies.
 
+use crate::bilinear::BilinearModel;
 use crate::gait::linalg::{dense_real, gen_sym_eigen_real};
 use crate::gait::system::{GaitError, Symmetry};
-use crate::model::BilinearModel;
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 

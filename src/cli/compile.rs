@@ -15,7 +15,7 @@ pub fn run(spec: &str, rust: Option<PathBuf>, c: Option<PathBuf>, color: bool) -
     let c_text = c.as_ref().map(|_| wing_compiler::emit::c::emit(&loaded.symbolic));
     for (path, text) in [(rust, rust_text), (c, c_text)] {
         if let (Some(path), Some(text)) = (path, text) {
-            wing_runtime::output::write_atomic(&path, text.as_bytes())?;
+            wing_report::output::write_atomic(&path, text.as_bytes())?;
             println!("wrote {} ({} bytes)", path.display(), text.len());
         }
     }

@@ -30,8 +30,8 @@ impl CliError {
     }
 }
 
-impl From<wing_runtime::output::OutputError> for CliError {
-    fn from(e: wing_runtime::output::OutputError) -> Self {
+impl From<wing_report::output::OutputError> for CliError {
+    fn from(e: wing_report::output::OutputError) -> Self {
         CliError::Failed(e.to_string())
     }
 }

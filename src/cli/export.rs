@@ -4,8 +4,8 @@ use super::load::load;
 use super::CliError;
 use serde::Serialize;
 use std::path::Path;
+use wing_report::output::{npy_f64_bytes, OutputDir};
 use wing_runtime::geometry::JointKind;
-use wing_runtime::output::{npy_f64_bytes, OutputDir};
 
 #[derive(Serialize)]
 struct MassRecord {
@@ -135,7 +135,7 @@ pub fn run(spec: &str, out: &Path, color: bool) -> Result<(), CliError> {
             .collect(),
         arrays: vec!["J0", "K", "D", "Lambda", "Q_y", "B"],
     };
-    let json_text = wing_runtime::output::json_string(&json)?;
+    let json_text = wing_report::output::json_string(&json)?;
     let mut dir = OutputDir::create(out)?;
     for (name, bytes) in &files {
         dir.write_bytes(name, bytes)?;

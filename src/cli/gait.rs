@@ -7,11 +7,11 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use wing_report::output::{format_f64, OutputDir, Table};
 use wing_runtime::gait::{
     basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method,
     SearchOptions,
 };
-use wing_runtime::output::{format_f64, OutputDir, Table};
 use wing_runtime::BilinearModel;
 
 /// The two gait computations.
@@ -320,7 +320,7 @@ fn finish(
         None => Vec::new(),
     };
     if json {
-        println!("{}", wing_runtime::output::json_string(result)?.trim_end());
+        println!("{}", wing_report::output::json_string(result)?.trim_end());
     } else {
         print!("{}", table(result, sys, &prep.params));
         if let Some(dir) = out {

@@ -10,7 +10,7 @@ pub fn run(spec: &str, json: bool, count: usize, color: bool) -> Result<(), CliE
     let bil = loaded.bilinear()?;
     let modes = natural_modes(&bil).map_err(|e| CliError::Failed(e.to_string()))?;
     if json {
-        println!("{}", wing_runtime::output::json_string(&modes)?);
+        println!("{}", wing_report::output::json_string(&modes)?);
         return Ok(());
     }
     println!("natural modes of {} ({} coordinates), (K - w^2 J0) x = 0", modes.model, modes.n_theta);

@@ -8,9 +8,9 @@ use super::CliError;
 use clap::Args;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
+use wing_report::output::{format_f64, OutputDir, Table};
+use wing_report::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use wing_runtime::gait::GaitResult;
-use wing_runtime::output::{format_f64, OutputDir, Table};
-use wing_runtime::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use wing_runtime::simulate::{simulate, Drive, EnergyBalance, ModelKind, SimOptions, SimResult};
 use wing_runtime::BilinearModel;
 
@@ -288,7 +288,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     let r = run_one(kind, &prep.bilinear, &gait, &settings)?;
     let (summary, files) = write_run(&args.out, &r, &gait, &args.gait.display().to_string(), &settings)?;
     if args.json {
-        println!("{}", wing_runtime::output::json_string(&summary)?.trim_end());
+        println!("{}", wing_report::output::json_string(&summary)?.trim_end());
         return Ok(());
     }
     println!(

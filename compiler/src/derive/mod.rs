@@ -21,7 +21,7 @@ use crate::symbolic::{Arena, ExprId};
 use kinematics::{slot, var, JVec};
 use rustc_hash::FxHashMap as HashMap;
 use wing_dsl::model::{Func as DslFunc, Model, ParamExpr};
-use wing_runtime::geometry::JointKind;
+use wing_model::geometry::JointKind;
 
 /// Converts a front-end expression into the arena (tunable `i` is symbol `i`).
 pub fn param_expr(ar: &mut Arena, e: &ParamExpr) -> ExprId {

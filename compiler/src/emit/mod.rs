@@ -10,7 +10,7 @@
 //! to rounding. Output is deterministic: everything is ordered by the IR, never
 //! by hash order, and carries no timestamp.
 //!
-//! - [`rust::emit`]: a Rust module returning a [`wing_runtime::BilinearModel`];
+//! - [`rust::emit`]: a Rust module returning a [`wing_model::BilinearModel`];
 //! - [`c::emit`]: a header-only C99 file, names prefixed by the model's name.
 
 pub mod c;
@@ -81,7 +81,7 @@ fn dense(name: &str, doc: &str, values: Vec<ExprId>) -> NamedArray {
 }
 
 /// Every array the back ends emit, in a fixed order: coefficients, `mu`, scalars,
-/// then the matrices of (7) in the order of [`wing_runtime::BilinearParts`].
+/// then the matrices of (7) in the order of [`wing_model::BilinearParts`].
 pub fn arrays(s: &SymbolicBilinear) -> Vec<NamedArray> {
     let axes = axis_names(s);
     let mut out = Vec::new();

@@ -2,7 +2,7 @@
 //! structured model matrices, generalized symmetric/Hermitian eigenproblems reduced by a
 //! Cholesky factor, and a Lanczos iteration for the largest eigenpair of a Hermitian operator.
 
-use crate::model::BilinearModel;
+use crate::bilinear::BilinearModel;
 use crate::sparse::{ComMatrix, Csc};
 use faer::linalg::solvers::{Llt, SelfAdjointEigen};
 use faer::{c64, Mat, Side};

@@ -17,7 +17,7 @@
 
 use super::system::GaitError;
 use super::system::ThrustForm;
-use crate::model::BilinearModel;
+use crate::bilinear::BilinearModel;
 use crate::sparse::Csc;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};

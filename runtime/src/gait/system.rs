@@ -4,8 +4,8 @@
 
 use super::linalg::{dense_csc, dense_real, max_abs};
 use super::sparse_op::SparseSystem;
+use crate::bilinear::BilinearModel;
 use crate::geometry::{Geometry, JointKind};
-use crate::model::BilinearModel;
 use faer::{c64, Mat};
 use std::collections::HashMap;
 

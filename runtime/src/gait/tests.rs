@@ -4,8 +4,8 @@
 
 use super::linalg::{cdot, pseudo_random_vector};
 use super::*;
+use crate::bilinear::{BilinearModel, BilinearParts};
 use crate::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
-use crate::model::{BilinearModel, BilinearParts};
 use crate::sparse::{ComMatrix, ComRows, Csc};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};

@@ -3,7 +3,7 @@
 use super::linsolve::{structured_sum, Column, LowRankSystem, SparseLu};
 use super::reduced::transpose;
 use super::{Dynamics, SimError};
-use crate::model::BilinearModel;
+use crate::bilinear::BilinearModel;
 use crate::sparse::{dot, ComMatrix, Csc};
 
 /// `J0 theta'' + K theta + D theta' + L(theta) v = B u`, `m_t v' + L(theta)^T theta' + Q(theta) v = 0`,

@@ -26,8 +26,8 @@ mod reduced;
 #[cfg(test)]
 mod tests;
 
+use crate::bilinear::BilinearModel;
 use crate::geometry::Geometry;
-use crate::model::BilinearModel;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 

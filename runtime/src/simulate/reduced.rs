@@ -2,7 +2,7 @@
 
 use super::linsolve::{structured_sum, Column, LowRankSystem, SparseLu};
 use super::{Dynamics, SimError};
-use crate::model::BilinearModel;
+use crate::bilinear::BilinearModel;
 use crate::sparse::{dot, ComMatrix, Csc};
 
 /// `J0 theta'' + D theta' + (K + v Lambda) theta = B u`,

@@ -1,7 +1,7 @@
 //! Checks of the three integrators on small hand-built lattices.
 
 use super::*;
-use crate::model::BilinearParts;
+use crate::bilinear::BilinearParts;
 use crate::nonlinear::testing::{lattice_geometry, LatticeSpec};
 use crate::nonlinear::NonlinearModel;
 use crate::sparse::{ComMatrix, ComRows, Csc};

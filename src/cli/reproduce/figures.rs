@@ -6,12 +6,12 @@ use crate::cli::CliError;
 use serde::Serialize;
 use std::f64::consts::PI;
 use std::path::PathBuf;
-use wing_runtime::gait::{BasicGait, Curve, GaitResult, GaitSystem};
-use wing_runtime::output::OutputDir;
-use wing_runtime::plot::{
+use wing_report::output::OutputDir;
+use wing_report::plot::{
     contour_over_planform, line_plot, surface_snapshots, ColorMap, ColorScale, ContourPanel, LinePlot, Marker,
     PlanformLayout, Series, SeriesStyle, SurfaceFrame, Surfaces,
 };
+use wing_runtime::gait::{BasicGait, Curve, GaitResult, GaitSystem};
 
 /// One time simulation of the study (issue 6).
 #[derive(Clone, Debug, Serialize)]

@@ -15,12 +15,12 @@ use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::Path;
 use std::time::Instant;
+use wing_report::output::OutputDir;
 use wing_runtime::gait::result::WaveCount;
 use wing_runtime::gait::{
     basic_gait, basic_result, search::gammas_at, Branch, BranchChoice, Cost, GaitResult, GaitSystem, Method,
 };
 use wing_runtime::modes::{natural_modes, ModeClass};
-use wing_runtime::output::OutputDir;
 use wing_runtime::BilinearModel;
 
 /// The calibrated model and frequencies of the study (MODEL.md 7.2, 7.3).

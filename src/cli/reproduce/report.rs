@@ -4,7 +4,7 @@
 use super::claims::num;
 use super::Results;
 use crate::cli::CliError;
-use wing_runtime::output::OutputDir;
+use wing_report::output::OutputDir;
 
 /// A piece of the report.
 enum Block {

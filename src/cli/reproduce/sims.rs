@@ -8,9 +8,9 @@ use crate::cli::simulate::{run_one, write_run, Settings};
 use crate::cli::CliError;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+use wing_report::output::OutputDir;
+use wing_report::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use wing_runtime::gait::GaitResult;
-use wing_runtime::output::OutputDir;
-use wing_runtime::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use wing_runtime::simulate::{ModelKind, SimResult};
 use wing_runtime::BilinearModel;
 

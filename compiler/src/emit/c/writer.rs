@@ -8,7 +8,7 @@ use crate::emit::{
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
 use askama::Template;
-use wing_runtime::geometry::JointKind;
+use wing_model::geometry::JointKind;
 
 struct CDialect {
     fields: Vec<String>,

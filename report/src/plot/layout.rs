@@ -1,7 +1,7 @@
 //! Point positions and outlines of a model's masses, for the planform figures.
 
 use super::Planform;
-use crate::geometry::Geometry;
+use wing_model::geometry::Geometry;
 
 /// Where the masses of a model (or of one of its wings) are drawn in
 /// [`super::contour_over_planform`] and [`super::surface_snapshots`], with the
@@ -47,7 +47,7 @@ impl PlanformLayout {
     /// The masses of wing `wing` in its own planform coordinates (span
     /// `sp = i d` outward from the root, chord `y`), in theta order: the values
     /// to draw are the entries `first_mass .. first_mass + n_masses` of the
-    /// wing ([`crate::geometry::WingInfo`]). `None` if there is no such wing.
+    /// wing ([`wing_model::geometry::WingInfo`]). `None` if there is no such wing.
     pub fn wing(g: &Geometry, wing: usize) -> Option<Self> {
         let w = g.wings.get(wing)?;
         let masses = g.masses.get(w.first_mass..w.first_mass + w.n_masses)?;
@@ -87,7 +87,7 @@ fn min_spacing<I: Iterator<Item = f64>>(it: I) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{BodyInfo, MassInfo, WingInfo};
+    use wing_model::geometry::{BodyInfo, MassInfo, WingInfo};
 
     /// Two mirrored rectangular wings of 2 x 2 masses, `d = 0.01`, `w_b = 0.06`.
     fn two_wings() -> Geometry {

@@ -2,7 +2,7 @@
 //!
 //! Numbers only (tunable parameters already evaluated). The compiler builds
 //! them from the lattice of MODEL.md section 1; the numeric nonlinear model
-//! ([`crate::nonlinear`]) and every report read them.
+//! (`wing_runtime::nonlinear`) and every report read them.
 
 use serde::{Deserialize, Serialize};
 

@@ -13,7 +13,7 @@
 //!   marked points (gamma(w) with its branches, velocity against time).
 //!
 //! [`PlanformLayout`] takes the point positions and outlines from a model's
-//! [`crate::Geometry`] (body frame, or one wing in span/chord coordinates).
+//! [`wing_model::Geometry`] (body frame, or one wing in span/chord coordinates).
 //!
 //! Callers never touch plotters. Text in PNGs is drawn with the DejaVu Sans
 //! font embedded in the library (`runtime/assets/`, its licence beside it), so

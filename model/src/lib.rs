@@ -1,0 +1,17 @@
+//! The data that the compiler produces and every consumer reads.
+//!
+//! - [`geometry`]: the geometry tables of a compiled model (masses, joints,
+//!   actuators, body), numbers only;
+//! - [`sparse`]: compressed sparse columns and the centre-of-mass structured
+//!   form `E^T C E` that every matrix over the coordinates keeps;
+//! - [`bilinear`]: the bilinear model, the one type every solver reads.
+//!
+//! This crate depends on serde and nothing else, so that generated code and a
+//! user's `build.rs` stay cheap to compile (see `ARCHITECTURE.md`).
+
+pub mod bilinear;
+pub mod geometry;
+pub mod sparse;
+
+pub use bilinear::{BilinearModel, BilinearParts, ModelError};
+pub use geometry::Geometry;
