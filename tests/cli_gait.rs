@@ -65,7 +65,7 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     assert_eq!(num(&g["omega"]), 4.0);
     let gamma = num(&g["gamma"]);
     assert!(gamma > 0.0);
-    // the residual checks of issue 5, as written
+    // the residual checks of docs/gait-json.md, as written
     let c = &g["checks"];
     assert!((num(&c["z_y_z"]) - 1.0).abs() < 1e-10);
     assert!((num(&c["mean_u_u"]) - gamma).abs() < 1e-10 * gamma);

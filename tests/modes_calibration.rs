@@ -1,4 +1,4 @@
-//! The stiffness calibration of MODEL.md 7.3 holds for the model files as written.
+//! The stiffness calibration of docs/model.md#paper-targets-and-calibration holds for the model files as written.
 
 use std::path::Path;
 

@@ -1,5 +1,5 @@
-//! The paper's qualitative targets (MODEL.md section 7), measured on the paper models as the
-//! compiler builds them and asserted as what the model gives (issue 5).
+//! The paper's qualitative targets (docs/model.md#paper-targets-and-calibration), measured on the paper models as the
+//! compiler builds them and asserted as what the model gives.
 //!
 //! - 7.1: the basic gait of the single high- and low-aspect wings: chordwise wave counts
 //!   (few for the high-aspect wing, more for the low-aspect one, running head to tail) and
@@ -7,13 +7,13 @@
 //! - 7.2: the optimal (minimum-effort) gait of the triangular two-wing free-body model at
 //!   w = 4 and 8 rad/s: symmetric/antisymmetric fractions, body roll and pitch amplitudes,
 //!   phase direction near the body and at the tips; the global optimum over [0.2, 50] rad/s.
-//! - 7.3: the stiffness k is calibrated here as MODEL.md says (lowest non-rigid undamped
+//! - 7.3: the stiffness k is calibrated here as docs/model.md#paper-targets-and-calibration says (lowest non-rigid undamped
 //!   frequency of the triangular model 4 rad/s, the three rigid rotations skipped by count).
 //!   `w^2` is exactly proportional to k (K is linear in the single joint stiffness, J0 does not
 //!   depend on it), so `k = k_file (4 / w_1(k_file))^2`; when the model file already carries
 //!   the calibrated value this changes nothing.
 //!
-//! The numbers asserted are the ones this model gives (see the report of issue 5); they are
+//! The numbers asserted are the ones this model gives (docs/reproduce.md lists them with the paper's words); they are
 //! measured, not tuned.
 
 use wing_runtime::gait::{
@@ -36,7 +36,7 @@ fn load(name: &str, k: Option<f64>) -> BilinearModel {
     symbolic.evaluate(&params).unwrap_or_else(|e| panic!("{name} does not evaluate: {e}"))
 }
 
-/// The triangular model with k calibrated per MODEL.md 7.3, and that k.
+/// The triangular model with k calibrated per docs/model.md#paper-targets-and-calibration, and that k.
 fn calibrated_triangular() -> (BilinearModel, f64) {
     let m0 = load("triangular.wing", None);
     let k0 = m0.parts.geometry.joints[0].stiffness;

@@ -1,5 +1,5 @@
-//! End-to-end test of `wingc reproduce` (issue 7): every file exists, every PNG decodes and
-//! is not blank, report.md has a row per claim of MODEL.md section 7, report.html is
+//! End-to-end test of `wingc reproduce` (docs/reproduce.md): every file exists, every PNG decodes and
+//! is not blank, report.md has a row per claim of the paper (docs/model.md#paper-targets-and-calibration), report.html is
 //! self-contained, and the numbers of the report equal those of the individual subcommands
 //! (each "how to rerun" command is run and its output compared).
 
@@ -28,7 +28,7 @@ fn fmt(v: f64) -> String {
     }
 }
 
-/// The claims of MODEL.md section 7, split as the report judges them.
+/// The paper's claims (docs/model.md#paper-targets-and-calibration), split as the report judges them.
 const CLAIMS: [&str; 15] = [
     "7.1a", "7.1b", "7.1c", "7.1d", "7.2a", "7.2b", "7.2c", "7.2d", "7.2e", "7.2f", "7.2g", "7.2h", "7.3", "7.4a",
     "7.4b",

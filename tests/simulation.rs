@@ -1,5 +1,5 @@
 //! Time simulation of the paper's triangular model driven by its optimal gait
-//! (issue "Time simulation"): the reduced model reaches the target speed, the energy
+//! (docs/simulate.md): the reduced model reaches the target speed, the energy
 //! balance closes, and the nonlinear model approaches the bilinear one as the
 //! amplitude goes to zero.
 

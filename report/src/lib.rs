@@ -1,7 +1,19 @@
-//! Results on disk and on screen.
+//! Results on disk and on screen, and the paper's study.
 //!
 //! - [`output`]: result directories written atomically, JSON/CSV/NPY files;
-//! - [`plot`]: SVG and PNG figures over the planform and over time/frequency.
+//! - [`plot`]: SVG and PNG figures over the planform and over time/frequency;
+//! - [`gait_out`]: a gait's solve, result directory, figures and text summary;
+//! - [`simulation`]: one time simulation driven by a gait and its result directory;
+//! - [`modes`]: natural modes in words and the stiffness calibration;
+//! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
+//! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
+pub mod error;
+pub mod gait_out;
+pub mod modes;
 pub mod output;
 pub mod plot;
+pub mod reproduce;
+pub mod simulation;
+
+pub use error::ReportError;

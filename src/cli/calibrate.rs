@@ -1,50 +1,34 @@
-//! `wingc calibrate MODEL --param k --omega W`: the stiffness calibration of MODEL.md 7.3.
+//! `wingc calibrate MODEL --param k --omega W`: the stiffness calibration
+//! (docs/model.md#paper-targets-and-calibration), by the rule of [`wing_report::modes::calibrate`].
 
 use super::load::load;
+use super::model_args::not_a_tunable;
 use super::CliError;
-use wing_runtime::modes::natural_modes;
+use wing_report::modes::calibrate;
+
+/// Elastic modes above the first listed after the calibration.
+const NEXT_MODES: usize = 6;
 
 /// Finds the value of the tunable `param` that puts the lowest elastic mode at `omega`.
-///
-/// Every joint stiffness is proportional to `param` and `J0` does not depend on it,
-/// so `w^2` scales linearly: one solve gives the value, a second one verifies it.
 pub fn run(spec: &str, param: &str, omega: f64, color: bool) -> Result<(), CliError> {
     if !(omega.is_finite() && omega > 0.0) {
         return Err(CliError::Usage(format!("--omega must be a positive frequency, got {omega}")));
     }
     let loaded = load(spec, color)?;
     let sym = &loaded.symbolic;
-    let Some(index) = sym.tunables.iter().position(|t| t.name == param) else {
-        let names: Vec<&str> = sym.tunables.iter().map(|t| t.name.as_str()).collect();
-        return Err(CliError::Failed(format!(
-            "`{param}` is not a tunable parameter of {} (tunables: {})",
-            loaded.model.name,
-            if names.is_empty() { "none".to_string() } else { names.join(", ") }
-        )));
-    };
-    let mut params = sym.default_params();
-    let first = |params: &[f64]| -> Result<(f64, Vec<f64>), CliError> {
-        let bil = sym.evaluate(params).map_err(|e| CliError::Failed(e.to_string()))?;
-        let modes = natural_modes(&bil).map_err(|e| CliError::Failed(e.to_string()))?;
-        let list: Vec<f64> = modes.elastic().map(|m| m.omega).collect();
-        match list.first() {
-            Some(&w) if w > 0.0 => Ok((w, list)),
-            _ => Err(CliError::Failed(format!("the model has no elastic mode at {param} = {}", params[index]))),
-        }
-    };
-    let (w0, _) = first(&params)?;
+    let index = sym.tunables.iter().position(|t| t.name == param).ok_or_else(|| not_a_tunable(param, &loaded))?;
+    let params = sym.default_params();
     let k0 = params[index];
-    let k = k0 * (omega / w0).powi(2);
-    params[index] = k;
-    let (w1, list) = first(&params)?;
+    let model_at = |k: f64| {
+        let mut p = params.clone();
+        p[index] = k;
+        sym.evaluate(&p).map_err(|e| wing_report::ReportError::Failed(e.to_string()))
+    };
+    let c = calibrate(param, k0, omega, model_at)?;
+    let (k, w0, w1) = (c.value, c.default_first_omega, c.first_omega);
     println!("{param} = {k:.9e}  (from {param} = {k0} giving w1 = {w0:.6} rad/s; w^2 scales with {param})");
     println!("check: lowest elastic mode at {param} = {k:.9e} is w1 = {w1:.9} rad/s (target {omega})");
-    let next: Vec<String> = list.iter().skip(1).take(6).map(|w| format!("{w:.4}")).collect();
+    let next: Vec<String> = c.modes.elastic().skip(1).take(NEXT_MODES).map(|m| format!("{:.4}", m.omega)).collect();
     println!("next elastic modes [rad/s]: {}", next.join(", "));
-    if ((w1 - omega) / omega).abs() > 1e-6 {
-        return Err(CliError::Failed(format!(
-            "w1 does not scale with `{param}` (got {w1} instead of {omega}): the joint stiffness is not proportional to it"
-        )));
-    }
     Ok(())
 }

@@ -35,3 +35,12 @@ impl From<wing_report::output::OutputError> for CliError {
         CliError::Failed(e.to_string())
     }
 }
+
+impl From<wing_report::ReportError> for CliError {
+    fn from(e: wing_report::ReportError) -> Self {
+        match e {
+            wing_report::ReportError::Invalid(m) => CliError::Usage(m),
+            other => CliError::Failed(other.to_string()),
+        }
+    }
+}

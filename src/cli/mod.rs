@@ -7,6 +7,7 @@ mod error;
 mod export;
 mod gait;
 mod load;
+mod model_args;
 mod modes;
 mod reproduce;
 mod simulate;
@@ -69,7 +70,8 @@ pub enum Command {
         #[arg(long, value_name = "OUT.h")]
         c: Option<PathBuf>,
     },
-    /// Calibrate a tunable stiffness so the lowest elastic mode sits at a frequency (MODEL.md 7.3).
+    /// Calibrate a tunable stiffness so the lowest elastic mode sits at a frequency
+    /// (docs/model.md#paper-targets-and-calibration).
     Calibrate {
         /// The .wing file or compiled-in model name.
         model: String,

@@ -1,32 +1,50 @@
-//! `wingc modes MODEL`: undamped natural frequencies.
+//! `wingc modes MODEL`: undamped natural frequencies, `(K - w^2 J0) x = 0`, as the table of
+//! [`wing_report::modes::modes_table`] or JSON; a spinner on a terminal while they are solved.
 
 use super::load::load;
 use super::CliError;
-use wing_runtime::modes::{natural_modes, ModeClass};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::time::Duration;
+use wing_runtime::modes::natural_modes;
 
-/// Prints the natural modes as a table or JSON.
+/// How often the spinner redraws.
+const TICK: Duration = Duration::from_millis(120);
+
+/// A spinner on stderr when it is a terminal, hidden otherwise (pipes and tests stay clean).
+fn spinner() -> ProgressBar {
+    let target =
+        if std::io::stderr().is_terminal() { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
+    let bar = ProgressBar::with_draw_target(None, target);
+    if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} ({elapsed})") {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(TICK);
+    bar
+}
+
+/// Prints the natural modes as a table (`count` elastic modes) or JSON.
 pub fn run(spec: &str, json: bool, count: usize, color: bool) -> Result<(), CliError> {
-    let loaded = load(spec, color)?;
-    let bil = loaded.bilinear()?;
-    let modes = natural_modes(&bil).map_err(|e| CliError::Failed(e.to_string()))?;
+    let bar = spinner();
+    bar.set_message(format!("compiling {spec}"));
+    let loaded = load(spec, color);
+    let bil = loaded.and_then(|l| l.bilinear());
+    let bil = match bil {
+        Ok(b) => b,
+        Err(e) => {
+            bar.finish_and_clear();
+            return Err(e);
+        }
+    };
+    bar.set_message(format!("solving (K - w^2 J0) x = 0 on {} coordinates", bil.n_theta()));
+    let modes = natural_modes(&bil).map_err(|e| CliError::Failed(e.to_string()));
+    bar.finish_and_clear();
+    let modes = modes?;
     if json {
         println!("{}", wing_report::output::json_string(&modes)?);
         return Ok(());
     }
-    println!("natural modes of {} ({} coordinates), (K - w^2 J0) x = 0", modes.model, modes.n_theta);
-    let rigid = modes.modes.iter().filter(|m| m.rigid).count();
-    if rigid > 0 {
-        println!("rigid modes: {rigid} (the free rotations, which no joint restrains)");
-    }
-    println!("{:>4}  {:>12}  {:>10}  {:<14}  {:>10}", "#", "w [rad/s]", "f [Hz]", "class", "sym. frac.");
-    for m in modes.elastic().take(count) {
-        let class = match m.class {
-            Some(ModeClass::Symmetric) => "symmetric",
-            Some(ModeClass::Antisymmetric) => "antisymmetric",
-            None => "-",
-        };
-        let frac = m.symmetric_fraction.map(|f| format!("{f:.4}")).unwrap_or_else(|| "-".into());
-        println!("{:>4}  {:>12.6}  {:>10.6}  {:<14}  {:>10}", m.index, m.omega, m.hertz, class, frac);
-    }
+    let n_translations = bil.parts.geometry.free_axis_list().len();
+    print!("{}", wing_report::modes::modes_table(&modes, n_translations, count));
     Ok(())
 }

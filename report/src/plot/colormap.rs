@@ -77,7 +77,7 @@ impl ColorScale {
         Self { min, max, map }
     }
 
-    /// Phase in units of 2 pi on [0, 1) with the cyclic map (MODEL.md section 6).
+    /// Phase in units of 2 pi on [0, 1) with the cyclic map (docs/model.md#reporting-conventions).
     pub fn phase() -> Self {
         Self::new(0.0, 1.0, ColorMap::Cyclic)
     }

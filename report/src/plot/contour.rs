@@ -45,7 +45,7 @@ pub struct ContourPanel<'a> {
 /// returns their paths.
 ///
 /// Used for the amplitude (metres) and phase (units of 2 pi, cyclic colour map,
-/// [`ColorScale::phase`]) of a gait, MODEL.md section 6.
+/// [`ColorScale::phase`]) of a gait, docs/model.md#reporting-conventions.
 pub fn contour_over_planform(
     stem: &Path,
     title: &str,
@@ -213,7 +213,7 @@ mod tests {
     use super::super::ColorMap;
     use super::*;
 
-    /// A triangular planform of MODEL.md section 1 (tip at span l, root chord l),
+    /// A triangular planform of docs/model.md#frames-body-and-lattice (tip at span l, root chord l),
     /// spacing d: the lattice points and the polygon, in (span, chord).
     fn triangle(l: f64, d: f64) -> (Vec<f64>, Vec<f64>, Vec<[f64; 2]>) {
         let (mut xs, mut ys) = (vec![], vec![]);

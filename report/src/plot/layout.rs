@@ -24,8 +24,8 @@ pub struct PlanformLayout {
 }
 
 impl PlanformLayout {
-    /// Every mass at its nominal body-frame position `(x, y)` (MODEL.md
-    /// section 1: `x = s (w_b/2 + i d)`), in theta order, so that the values of
+    /// Every mass at its nominal body-frame position `(x, y)` (docs/model.md#frames-body-and-lattice:
+    /// `x = s (w_b/2 + i d)`), in theta order, so that the values of
     /// all `n` masses are drawn as they are; outlines: each wing's planform
     /// placed on its side and the body's `w_b x l_b` rectangle.
     pub fn body_frame(g: &Geometry) -> Self {

@@ -5,7 +5,7 @@
 //!   wings as coloured cells of size `d`, one panel per quantity (amplitude in
 //!   metres, phase in units of 2 pi with a cyclic colour map), each with a
 //!   colour bar and a colour scale given by the caller, so that several figures
-//!   can share it (MODEL.md section 6 reporting conventions; the paper's Figs.
+//!   can share it (docs/model.md#reporting-conventions; the paper's Figs.
 //!   5, 7, 9, 11);
 //! - [`surface_snapshots`]: the wing surface(s) `z(x, y)` in 3D at several
 //!   instants (t = 0, T/4, T/2, 3T/4), on a common z range (Figs. 4, 6, 8, 10);

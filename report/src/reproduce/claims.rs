@@ -1,8 +1,8 @@
-//! The claims of MODEL.md section 7 judged against our measurements. Every criterion is
-//! fixed here, before any number is seen, and stated in the claim's reason.
+//! The paper's claims (docs/model.md#paper-targets-and-calibration) judged against our
+//! measurements. Every criterion is fixed here, before any number is seen, and stated in the
+//! claim's reason.
 
-use super::figures::SimRow;
-use super::{BasicSummary, Calibration, Claim, OptimalSummary, SearchSummary};
+use super::{BasicSummary, Calibration, Claim, OptimalSummary, SearchSummary, SimRow};
 
 /// A mirror-split fraction at or above this counts as "symmetric" (or "antisymmetric").
 const PURE: f64 = 0.99;
@@ -41,18 +41,11 @@ pub fn num(v: f64) -> String {
     }
 }
 
-/// Judges every claim of MODEL.md section 7.
-pub fn judge(
-    cal: &Calibration,
-    basic: &[BasicSummary],
-    optimal: &[OptimalSummary],
-    search: &SearchSummary,
-    sims: &[SimRow],
-) -> Vec<Claim> {
+/// 7.1: the basic gaits of the high- and low-aspect single wings.
+fn judge_basic(basic: &[BasicSummary]) -> Vec<Claim> {
     let mut out = Vec::new();
     let high = basic.iter().find(|b| b.model.contains("high"));
     let low = basic.iter().find(|b| b.model.contains("low"));
-
     // 7.1 basic gaits
     if let (Some(h), Some(l)) = (high, low) {
         let more = l.waves_root.abs() > h.waves_root.abs() && l.waves_mid.abs() > h.waves_mid.abs();
@@ -114,9 +107,14 @@ pub fn judge(
         ));
     }
 
+    out
+}
+
+/// 7.2a, b: the optimal gait at w = 4 rad/s.
+fn judge_w4(o: Option<&OptimalSummary>) -> Vec<Claim> {
+    let mut out = Vec::new();
     // 7.2 optimal gaits
-    let at = |w: f64| optimal.iter().find(|o| (o.omega - w).abs() < 1e-9);
-    if let Some(o) = at(4.0) {
+    if let Some(o) = o {
         let sym = o.symmetric_fraction >= PURE;
         out.push(claim(
             "7.2a",
@@ -148,7 +146,13 @@ pub fn judge(
             ),
         ));
     }
-    if let Some(o) = at(8.0) {
+    out
+}
+
+/// 7.2c-e: the optimal gait at w = 8 rad/s.
+fn judge_w8(o: Option<&OptimalSummary>) -> Vec<Claim> {
+    let mut out = Vec::new();
+    if let Some(o) = o {
         let anti = o.antisymmetric_fraction >= PURE;
         out.push(claim(
             "7.2c",
@@ -187,10 +191,16 @@ pub fn judge(
             ),
             Some(o.waves_root < 0.0 && o.waves_mid > 0.0),
             "holds when the wave runs tail to head at the root station (negative count) and head to tail at \
-             mid-span (MODEL.md 6: the tip station of a triangle has too few masses)"
+             mid-span (docs/model.md#reporting-conventions: the tip station of a triangle has too few masses)"
                 .into(),
         ));
     }
+    out
+}
+
+/// 7.2f: the studied frequencies against the natural modes.
+fn judge_modes(cal: &Calibration) -> Vec<Claim> {
+    let mut out = Vec::new();
     let second = cal.modes.get(1);
     if let Some(m2) = second {
         let near = ((m2.omega - 8.0) / 8.0).abs() <= NEAR_MODE;
@@ -209,6 +219,13 @@ pub fn judge(
             format!("holds when the second elastic mode lies within {:.0}% of 8 rad/s", NEAR_MODE * 100.0),
         ));
     }
+    out
+}
+
+/// 7.2g, h: the transition between the branches and the global optimum.
+fn judge_search(optimal: &[OptimalSummary], search: &SearchSummary) -> Vec<Claim> {
+    let mut out = Vec::new();
+    let at = |w: f64| optimal.iter().find(|o| (o.omega - w).abs() < 1e-9);
     if let (Some(a), Some(b)) = (at(4.0), at(8.0)) {
         let between: Vec<String> =
             search.crossings.iter().filter(|c| c.0 > 4.0 && c.0 < 8.0).map(|c| num(c.0)).collect();
@@ -253,6 +270,12 @@ pub fn judge(
         "the paper reports neither the frequency nor the cost of its global optimum".into(),
     ));
 
+    out
+}
+
+/// 7.3: the stiffness calibration.
+fn judge_stiffness(cal: &Calibration) -> Vec<Claim> {
+    let mut out = Vec::new();
     // 7.3 stiffness
     out.push(claim(
         "7.3",
@@ -271,6 +294,12 @@ pub fn judge(
         "a specification, not a finding: holds when the calibration reaches 4 rad/s to 1e-6".into(),
     ));
 
+    out
+}
+
+/// 7.4: the amplitudes and the time simulation.
+fn judge_amplitudes(optimal: &[OptimalSummary], sims: &[SimRow]) -> Vec<Claim> {
+    let mut out = Vec::new();
     // 7.4 amplitudes and the time simulation
     let span = 0.2;
     let big = optimal.iter().map(|o| o.max_amplitude).fold(0.0, f64::max);
@@ -333,5 +362,25 @@ pub fn judge(
             ),
         ));
     }
+    out
+}
+
+/// Judges every claim of the paper (docs/model.md#paper-targets-and-calibration), in the
+/// order of its sections.
+pub fn judge(
+    cal: &Calibration,
+    basic: &[BasicSummary],
+    optimal: &[OptimalSummary],
+    search: &SearchSummary,
+    sims: &[SimRow],
+) -> Vec<Claim> {
+    let at = |w: f64| optimal.iter().find(|o| (o.omega - w).abs() < 1e-9);
+    let mut out = judge_basic(basic);
+    out.extend(judge_w4(at(4.0)));
+    out.extend(judge_w8(at(8.0)));
+    out.extend(judge_modes(cal));
+    out.extend(judge_search(optimal, search));
+    out.extend(judge_stiffness(cal));
+    out.extend(judge_amplitudes(optimal, sims));
     out
 }

@@ -3,8 +3,8 @@
 
 use super::claims::num;
 use super::Results;
-use crate::cli::CliError;
-use wing_report::output::OutputDir;
+use crate::error::ReportError;
+use crate::output::OutputDir;
 
 /// A piece of the report.
 enum Block {
@@ -81,7 +81,7 @@ pub fn base64(bytes: &[u8]) -> String {
     s
 }
 
-fn to_html(blocks: &[Block], dir: &OutputDir) -> Result<String, CliError> {
+fn to_html(blocks: &[Block], dir: &OutputDir) -> Result<String, ReportError> {
     let mut s = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <title>wingc reproduce: flapping-wing rectifier study</title>\n<style>\n\
@@ -123,7 +123,7 @@ fn to_html(blocks: &[Block], dir: &OutputDir) -> Result<String, CliError> {
                 fig += 1;
                 let path = dir.path(png);
                 let bytes = std::fs::read(&path)
-                    .map_err(|e| CliError::Failed(format!("cannot read {}: {e}", path.display())))?;
+                    .map_err(|e| ReportError::Failed(format!("cannot read {}: {e}", path.display())))?;
                 s.push_str(&format!(
                     "<figure>\n<img alt=\"Figure {fig}\" src=\"data:image/png;base64,{}\">\n\
                      <figcaption><b>Figure {fig}.</b> {}</figcaption>\n</figure>\n",
@@ -142,19 +142,25 @@ fn opt(v: Option<f64>) -> String {
     v.map(num).unwrap_or_else(|| "infeasible".into())
 }
 
-fn blocks(r: &Results) -> Vec<Block> {
+/// The title and how the report was made.
+fn intro_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
-    let mut b = Vec::new();
     let total = r.timing.iter().find(|t| t.0 == "total").map(|t| t.1).unwrap_or(f64::NAN);
     b.push(Heading(1, "Flapping-wing rectifiers: the paper's study, reproduced".into()));
     b.push(Para(format!(
         "Written by `wingc reproduce` (wingc {}) in {:.1} s from the models compiled into wingc, following \
-         MODEL.md (Blair & Iwasaki, \"Modeling of Flapping-Wing Rectifier Systems and Optimal Gait Analysis\"). \
+         the model of docs/model.md (after Blair & Iwasaki, \"Modeling of Flapping-Wing Rectifier Systems and Optimal \
+         Gait Analysis\"). \
          Nothing here is tuned to match the paper: every number is what the model as specified gives. The numbers \
          are also in `results.json`; every gait has its own directory with `gait.json`, CSV and NPY files.",
         r.version, total
     )));
-    b.push(Heading(2, "The paper's claims (MODEL.md section 7)".into()));
+}
+
+/// The table of the paper's claims with verdicts and figures.
+fn claims_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
+    b.push(Heading(2, "The paper's claims (docs/model.md, section Paper targets and calibration)".into()));
     let fig_ref = |prefix: &str| -> String {
         let idx: Vec<String> = r
             .figures
@@ -190,8 +196,13 @@ fn blocks(r: &Results) -> Vec<Block> {
         rows,
     ));
 
+}
+
+/// The stiffness calibration and the natural modes.
+fn calibration_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
     let c = &r.calibration;
-    b.push(Heading(2, "Stiffness calibration and natural modes (MODEL.md 7.3)".into()));
+    b.push(Heading(2, "Stiffness calibration and natural modes (docs/model.md#paper-targets-and-calibration)".into()));
     b.push(Para(format!(
         "The model file gives {} = {:.6e} N m/rad, whose lowest elastic mode of the triangular free-body model is at {} rad/s. \
          Every joint stiffness is proportional to {}, and `J0` does not depend on it, so w^2 scales with it: \
@@ -211,7 +222,12 @@ fn blocks(r: &Results) -> Vec<Block> {
         c.modes.iter().map(|m| vec![m.order.to_string(), num(m.omega), num(m.hertz), m.class.clone()]).collect(),
     ));
 
-    b.push(Heading(2, "Basic gait of the single wings (paper Figs. 4-7, MODEL.md 7.1)".into()));
+}
+
+/// The basic gaits of the single wings.
+fn basic_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
+    b.push(Heading(2, "Basic gait of the single wings (paper Figs. 4-7, docs/model.md#the-basic-gait)".into()));
     b.push(Para(format!(
         "One wing, body translating in y only, no rotation; the shape maximizing thrust over curvature, `(j S) th = \
          lambda Y_c th`. The shape does not depend on the frequency; it is scaled to swim at v_y at w = {} rad/s, above \
@@ -251,7 +267,12 @@ fn blocks(r: &Results) -> Vec<Block> {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
 
-    b.push(Heading(2, "Optimal gaits of the triangular wings (paper Figs. 8-11, MODEL.md 7.2)".into()));
+}
+
+/// The optimal gaits of the triangular wings.
+fn optimal_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
+    b.push(Heading(2, "Optimal gaits of the triangular wings (paper Figs. 8-11, docs/model.md#the-optimal-gait-theorem-1)".into()));
     b.push(Para(
         "Two independent wings, body free in all six degrees of freedom, minimum actuation effort `mean(u^T u)` \
          (Theorem 1), both mirror branches solved separately; the gait is the cheaper branch."
@@ -296,6 +317,11 @@ fn blocks(r: &Results) -> Vec<Block> {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
 
+}
+
+/// The cost curve and the global optimum.
+fn search_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
     let s = &r.search;
     b.push(Heading(2, "The cost curve gamma(w) and the global optimum".into()));
     b.push(Para(format!(
@@ -323,7 +349,12 @@ fn blocks(r: &Results) -> Vec<Block> {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
 
-    b.push(Heading(2, "Time simulation of the optimal gaits (MODEL.md 7.4, issue 6)".into()));
+}
+
+/// The time simulation.
+fn simulation_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
+    b.push(Heading(2, "Time simulation of the optimal gaits (docs/simulate.md)".into()));
     if r.simulation.is_empty() {
         b.push(Para("No simulation: the time simulator is not part of this build.".into()));
     } else {
@@ -345,6 +376,7 @@ fn blocks(r: &Results) -> Vec<Block> {
                 "mean v [m/s]",
                 "S^2 v_y [m/s]",
                 "mean v / (S^2 v_y)",
+                "mean v / reduced model's",
                 "energy residual",
                 "periods",
                 "note",
@@ -374,6 +406,11 @@ fn blocks(r: &Results) -> Vec<Block> {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
 
+}
+
+/// How to rerun each part.
+fn rerun_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
     b.push(Heading(2, "How to rerun each part".into()));
     b.push(Para(
         "Each part is one `wingc` subcommand (`cargo run --release -- <subcommand>` from a checkout); the `--set` flag \
@@ -382,16 +419,34 @@ fn blocks(r: &Results) -> Vec<Block> {
             .into(),
     ));
     b.push(Code(r.rerun.iter().map(|(what, cmd)| format!("# {what}\n{cmd}")).collect::<Vec<_>>().join("\n")));
+}
+
+/// The run time of each step.
+fn timing_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
     b.push(Heading(2, "Run time".into()));
     b.push(Table(
         ["step", "seconds"].map(String::from).to_vec(),
         r.timing.iter().map(|(s, t)| vec![s.clone(), format!("{t:.2}")]).collect(),
     ));
+}
+
+fn blocks(r: &Results) -> Vec<Block> {
+    let mut b = Vec::new();
+    intro_blocks(r, &mut b);
+    claims_blocks(r, &mut b);
+    calibration_blocks(r, &mut b);
+    basic_blocks(r, &mut b);
+    optimal_blocks(r, &mut b);
+    search_blocks(r, &mut b);
+    simulation_blocks(r, &mut b);
+    rerun_blocks(r, &mut b);
+    timing_blocks(r, &mut b);
     b
 }
 
 /// Writes `report.md` and `report.html` into `dir`.
-pub fn write(dir: &mut OutputDir, r: &Results) -> Result<(), CliError> {
+pub fn write(dir: &mut OutputDir, r: &Results) -> Result<(), ReportError> {
     let blocks = blocks(r);
     dir.write_text("report.md", &to_markdown(&blocks))?;
     let html = to_html(&blocks, dir)?;

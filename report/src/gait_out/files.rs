@@ -1,0 +1,120 @@
+//! The data files of a gait's result directory (docs/gait-json.md): gait.json, theta.csv/.npy,
+//! angles.csv, inputs.csv/.npy and gait_table.h (optimal gaits), curve.csv/.npy (searches),
+//! snapshots.npy.
+
+use super::c_table::gait_table_header;
+use crate::error::ReportError;
+use crate::output::{format_f64, OutputDir, Table};
+use std::path::PathBuf;
+use wing_runtime::gait::result::{InputEntry, MassEntry};
+use wing_runtime::gait::{Curve, GaitResult, GaitSystem};
+
+/// The table's values row by row, for an NPY array of shape `[rows, columns]`.
+fn row_major(table: &Table) -> Vec<f64> {
+    let cols = table.columns();
+    (0..table.n_rows()).flat_map(|i| cols.iter().map(move |c| c.1[i])).collect()
+}
+
+/// Writes a table as `NAME.csv` and `NAME.npy` (one row per entry, the CSV's columns).
+fn write_table(out: &mut OutputDir, name: &str, table: &Table) -> Result<(), ReportError> {
+    out.write_csv(&format!("{name}.csv"), table)?;
+    out.write_npy(&format!("{name}.npy"), &[table.n_rows(), table.columns().len()], &row_major(table))?;
+    Ok(())
+}
+
+fn theta_table(r: &GaitResult) -> Table {
+    let m = &r.theta.masses;
+    let col = |f: &dyn Fn(&MassEntry) -> f64| -> Vec<f64> { m.iter().map(f).collect() };
+    Table::new()
+        .column("index", col(&|m| m.index as f64))
+        .column("wing", col(&|m| m.wing as f64))
+        .column("row", col(&|m| m.row as f64))
+        .column("span_index", col(&|m| m.span_index as f64))
+        .column("x", col(&|m| m.position[0]))
+        .column("y", col(&|m| m.position[1]))
+        .column("z", col(&|m| m.position[2]))
+        .column("amplitude", col(&|m| m.value.amplitude))
+        .column("phase", col(&|m| m.value.phase))
+        .column("re", col(&|m| m.value.re))
+        .column("im", col(&|m| m.value.im))
+}
+
+fn inputs_table(inputs: &[InputEntry]) -> Table {
+    let c = |f: &dyn Fn(&InputEntry) -> f64| -> Vec<f64> { inputs.iter().map(f).collect() };
+    Table::new()
+        .column("index", c(&|e| e.index as f64))
+        .column("joint", c(&|e| e.joint as f64))
+        .column("mass", c(&|e| e.mass as f64))
+        .column("wing", c(&|e| e.wing as f64))
+        .column("amplitude", c(&|e| e.value.amplitude))
+        .column("phase", c(&|e| e.value.phase))
+        .column("re", c(&|e| e.value.re))
+        .column("im", c(&|e| e.value.im))
+}
+
+fn angles_csv(r: &GaitResult) -> String {
+    let mut s = String::from("name,amplitude,phase,re,im\n");
+    for a in &r.theta.angles {
+        let v = &a.value;
+        let values = [v.amplitude, v.phase, v.re, v.im].map(format_f64);
+        s.push_str(&format!("{},{}\n", a.name, values.join(",")));
+    }
+    s
+}
+
+/// The cost curve: `gamma` is the optimum at each frequency over what was computed (the
+/// better of the two branches when both were solved), beside each branch's own cost;
+/// NaN where infeasible.
+pub fn curve_table(curve: &Curve) -> Table {
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let p = &curve.points;
+    Table::new()
+        .column("omega", p.iter().map(|p| p.omega).collect::<Vec<_>>())
+        .column("gamma", p.iter().map(|p| nan(p.best())).collect::<Vec<_>>())
+        .column("gamma_sym", p.iter().map(|p| nan(p.gamma_sym)).collect::<Vec<_>>())
+        .column("gamma_anti", p.iter().map(|p| nan(p.gamma_anti)).collect::<Vec<_>>())
+}
+
+/// Writes the data files of `r` into `out` (see the module docs).
+pub fn write_data(
+    out: &mut OutputDir,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+) -> Result<(), ReportError> {
+    out.write_json("gait.json", r)?;
+    write_table(out, "theta", &theta_table(r))?;
+    out.write_npy("theta_amplitude.npy", &[r.theta_amplitudes().len()], &r.theta_amplitudes())?;
+    out.write_npy("theta_phase.npy", &[r.theta_phases().len()], &r.theta_phases())?;
+    if !r.theta.angles.is_empty() {
+        out.write_text("angles.csv", &angles_csv(r))?;
+    }
+    let snaps = &r.theta.snapshots;
+    if let Some(first) = snaps.first() {
+        let flat: Vec<f64> = snaps.iter().flat_map(|s| s.theta.iter().copied()).collect();
+        out.write_npy("snapshots.npy", &[snaps.len(), first.theta.len()], &flat)?;
+    }
+    if !r.inputs.is_empty() {
+        write_table(out, "inputs", &inputs_table(&r.inputs))?;
+        out.write_npy("z_amplitude.npy", &[r.inputs.len()], &r.input_amplitudes())?;
+        out.write_npy("z_phase.npy", &[r.inputs.len()], &r.input_phases())?;
+        out.write_text("gait_table.h", &gait_table_header(r, sys, params))?;
+    }
+    if let Some(curve) = &r.curve {
+        write_table(out, "curve", &curve_table(curve))?;
+    }
+    Ok(())
+}
+
+/// Writes DIR/gait.json and its arrays (see the module docs), without figures. Returns the
+/// files written.
+pub fn write_outputs(
+    dir: &std::path::Path,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut out = OutputDir::create(dir)?;
+    write_data(&mut out, r, sys, params)?;
+    Ok(out.files().to_vec())
+}

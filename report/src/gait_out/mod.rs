@@ -1,0 +1,38 @@
+//! A gait's result directory and its screen summary, shared by `wingc gait` and
+//! `wingc reproduce`: the Theorem 1 solve with its branch choice ([`solve`]), the data files
+//! ([`files`], docs/gait-json.md), the C table ([`c_table`]), the figures ([`figures`]) and
+//! the text summary ([`summary`]).
+
+pub mod c_table;
+pub mod figures;
+pub mod files;
+pub mod solve;
+pub mod summary;
+
+pub use files::write_outputs;
+pub use solve::{solve_optimal, SolveOptions, Target, DEFAULT_SEARCH_GRID};
+pub use summary::summary_table;
+
+use crate::error::ReportError;
+use crate::output::OutputDir;
+use std::path::{Path, PathBuf};
+use wing_runtime::gait::{GaitResult, GaitSystem};
+
+/// `basic` or `optimal`: the one place that turns the gait's kind into text.
+pub fn kind_label(r: &GaitResult) -> String {
+    format!("{}", r.kind)
+}
+
+/// Writes DIR/gait.json, its arrays and the figures that fit the gait (contours,
+/// snapshots, body angles, and the gamma curve of a search). Returns the files written.
+pub fn write_gait_dir(
+    dir: &Path,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut out = OutputDir::create(dir)?;
+    files::write_data(&mut out, r, sys, params)?;
+    figures::write_figures(&mut out, r, sys)?;
+    Ok(out.files().to_vec())
+}

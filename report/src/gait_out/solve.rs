@@ -1,0 +1,93 @@
+//! The optimal gait of Theorem 1 at one frequency or searched over a range, with the branch
+//! choice and the infeasibility message shared by `wingc gait optimal` and `wingc reproduce`
+//! (docs/solver.md, docs/model.md#the-optimal-gait-theorem-1).
+
+use crate::error::ReportError;
+use crate::output::format_f64;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use wing_runtime::gait::{optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions};
+
+/// Log-spaced grid points of a frequency search unless the caller asks for another number:
+/// enough to resolve the branch crossings of the paper's models on [0.2, 50] rad/s.
+pub const DEFAULT_SEARCH_GRID: usize = 96;
+
+/// The fewest grid points a search accepts (a local minimum needs two neighbours).
+pub const MIN_SEARCH_GRID: usize = 3;
+
+/// Where to solve Theorem 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// One frequency, rad/s.
+    At(f64),
+    /// The global optimum over `[lo, hi]`, rad/s.
+    Search((f64, f64)),
+}
+
+/// How the optimal gait is solved: the cost, the inputs optimized over, the search grid.
+#[derive(Clone, Copy, Debug)]
+pub struct SolveOptions {
+    /// The cost criterion.
+    pub cost: Cost,
+    /// The inputs optimized over.
+    pub choice: BranchChoice,
+    /// Grid points of a search (at least [`MIN_SEARCH_GRID`]).
+    pub grid: usize,
+    /// Draw a progress bar on stderr during a search.
+    pub show_bar: bool,
+}
+
+impl SolveOptions {
+    /// Actuation effort, both branches, the default grid, no progress bar.
+    pub fn effort() -> Self {
+        SolveOptions { cost: Cost::effort(), choice: BranchChoice::Both, grid: DEFAULT_SEARCH_GRID, show_bar: false }
+    }
+}
+
+/// A progress bar over the grid of a search, drawn on stderr or hidden.
+fn search_bar(grid: usize, (lo, hi): (f64, f64), show: bool) -> ProgressBar {
+    let target = if show { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
+    let bar = ProgressBar::with_draw_target(Some(grid as u64), target);
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frequencies ({elapsed})") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(format!("gamma(w) on [{lo}, {hi}] rad/s"));
+    bar
+}
+
+/// Solves Theorem 1 at `target`. No feasible gait (nothing reaches v_y) is an error naming
+/// the frequency or the range.
+pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> Result<GaitResult, ReportError> {
+    if opts.grid < MIN_SEARCH_GRID {
+        return Err(ReportError::Invalid(format!(
+            "--grid needs at least {MIN_SEARCH_GRID} points, got {}",
+            opts.grid
+        )));
+    }
+    let result = match target {
+        Target::At(w) => optimal_gait(sys, w, &opts.cost, opts.choice, Method::Auto)?,
+        Target::Search(range) => {
+            let mut search = SearchOptions::new(sys, range.0, range.1);
+            search.grid = opts.grid;
+            search.cost = opts.cost;
+            search.branches = opts.choice.branches(sys)?;
+            let bar = search_bar(opts.grid, range, opts.show_bar);
+            let tick = |_done: usize, _total: usize| bar.inc(1);
+            let r = optimal_search(sys, &search, Some(&tick));
+            bar.finish_and_clear();
+            r?
+        }
+    };
+    if result.gamma.is_none() {
+        let where_ = match target {
+            Target::At(w) => format!("at w = {w} rad/s"),
+            Target::Search((lo, hi)) => format!("at any frequency of [{lo}, {hi}] rad/s"),
+        };
+        return Err(ReportError::Failed(format!(
+            "infeasible: no gait of {} reaches v_y = {} m/s {where_} (lambda_max(Y, X) <= 0 for the {} inputs)",
+            sys.name,
+            format_f64(sys.v_y),
+            result.branch
+        )));
+    }
+    Ok(result)
+}

@@ -1,0 +1,157 @@
+//! `wingc reproduce [--out DIR]`: the paper's study from the models compiled into wingc:
+//! the stiffness calibration and natural modes, the basic gait of the high- and low-aspect
+//! single wings, the optimal gait of the triangular model at w = 4 and 8 and the global
+//! search, the time-simulation check (docs/model.md#paper-targets-and-calibration); figures,
+//! `results.json`, `report.md` and a self-contained `report.html` (docs/reproduce.md).
+
+mod claims;
+mod figures;
+mod report;
+mod results;
+mod sims;
+mod steps;
+
+pub use results::{
+    BasicSummary, Calibration, Claim, FigureRef, ModeRow, OptimalSummary, Results, SearchSummary, SimRow,
+};
+
+use crate::error::{failed, ReportError};
+use crate::output::OutputDir;
+use std::path::Path;
+use std::time::Instant;
+use wing_runtime::BilinearModel;
+
+/// The calibrated model of the study.
+const TRIANGULAR: &str = "triangular";
+/// The single wings of the basic-gait part.
+const HIGH: &str = "high_aspect_single";
+const LOW: &str = "low_aspect_single";
+/// The tunable every joint stiffness is proportional to.
+const STIFFNESS: &str = "k";
+/// The calibration target: the lowest elastic mode of the triangular model, rad/s.
+const TARGET_FIRST_MODE: f64 = 4.0;
+/// The frequencies of the paper's optimal-gait figures, rad/s.
+const OPTIMAL_OMEGAS: [f64; 2] = [4.0, 8.0];
+/// The paper's search range, rad/s.
+const SEARCH: (f64, f64) = (0.2, 50.0);
+/// Frequency at which the basic-gait shapes are scaled to swim at v_y (their shape does
+/// not depend on it); raised to twice the larger minimum frequency if that is higher.
+const BASIC_OMEGA: f64 = 20.0;
+/// Elastic modes listed in the report.
+const REPORTED_MODES: usize = 12;
+/// Steps of the study, for the progress lines.
+const STEPS: usize = 7;
+
+/// Progress lines on stdout (a log that reads well in a terminal and in CI).
+struct Progress {
+    step: usize,
+    total: usize,
+    start: Instant,
+    last: Instant,
+    timing: Vec<(String, f64)>,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        let now = Instant::now();
+        Progress { step: 0, total, start: now, last: now, timing: Vec::new() }
+    }
+
+    fn begin(&mut self, what: &str) {
+        self.step += 1;
+        self.last = Instant::now();
+        println!("[{}/{}] {what} ...", self.step, self.total);
+    }
+
+    fn done(&mut self, what: &str) {
+        let dt = self.last.elapsed().as_secs_f64();
+        self.timing.push((what.to_string(), dt));
+        println!("      done in {dt:.2} s");
+    }
+}
+
+/// The compiled-in model `name` with the tunable `k` set to `k` (others at their defaults).
+fn model_at(name: &str, k: Option<f64>) -> Result<BilinearModel, ReportError> {
+    let missing = || ReportError::Failed(format!("`{name}` is not compiled into wingc"));
+    let names = wing_models::tunable_names(name).ok_or_else(missing)?;
+    let mut params = wing_models::default_params(name).ok_or_else(missing)?;
+    if let Some(k) = k {
+        let i = names.iter().position(|n| *n == STIFFNESS).ok_or_else(|| {
+            ReportError::Failed(format!("model `{name}` has no tunable stiffness `{STIFFNESS}` (tunables: {names:?})"))
+        })?;
+        params[i] = k;
+    }
+    match wing_models::bilinear_at(name, &params) {
+        Some(r) => r.map_err(failed(name)),
+        None => Err(ReportError::Failed(format!("`{name}`: wrong number of parameters"))),
+    }
+}
+
+/// The model file's value of the stiffness of `name`.
+fn default_k(name: &str) -> Result<f64, ReportError> {
+    let names = wing_models::tunable_names(name).unwrap_or(&[]);
+    let params = wing_models::default_params(name).unwrap_or_default();
+    names
+        .iter()
+        .position(|n| *n == STIFFNESS)
+        .and_then(|i| params.get(i).copied())
+        .ok_or_else(|| ReportError::Failed(format!("model `{name}` has no tunable stiffness `{STIFFNESS}`")))
+}
+
+/// Runs the study and writes everything into `out`; `show_bar`: a progress bar for the search.
+pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
+    let mut p = Progress::new(STEPS);
+    let mut dir = OutputDir::create(out)?;
+    let mut study = steps::Study::default();
+
+    p.begin("calibrating the stiffness of the triangular model and its natural modes");
+    let (cal, tri) = steps::calibration(&mut study)?;
+    p.done("calibration and modes");
+
+    p.begin("basic gaits of the high- and low-aspect single wings (paper Figs. 4-7)");
+    let basics = steps::basic_gaits(&mut dir, &mut study, &cal)?;
+    p.done("basic gaits");
+
+    p.begin("optimal gaits of the triangular model at w = 4 and 8 rad/s (paper Figs. 8-11)");
+    let (sys, optimal) = steps::optimal_gaits(&mut dir, &mut study, &tri, &cal)?;
+    p.done("optimal gaits");
+
+    p.begin("gamma(w) over [0.2, 50] rad/s with both branches and the global optimum");
+    let search = steps::search(&mut dir, &mut study, &sys, &cal, &optimal, show_bar)?;
+    p.done("search");
+
+    p.begin("time simulation of the optimal gaits (reduced, bilinear, nonlinear) and the amplitude study");
+    let (sim_rows, sim_figs, sim_rerun) = sims::simulations(&mut dir, &tri, &optimal, &study.kset)?;
+    study.figures.extend(sim_figs);
+    study.rerun.extend(sim_rerun);
+    p.done("simulations");
+
+    p.begin("judging the paper's claims");
+    let basic: Vec<BasicSummary> = basics.into_iter().map(|b| b.0).collect();
+    let optimal: Vec<OptimalSummary> = optimal.into_iter().map(|o| o.0).collect();
+    let claims = claims::judge(&cal, &basic, &optimal, &search, &sim_rows);
+    p.done("claims");
+
+    p.begin("writing results.json, report.md and report.html");
+    let mut results = Results {
+        version: env!("CARGO_PKG_VERSION").into(),
+        calibration: cal,
+        basic,
+        optimal,
+        search,
+        simulation: sim_rows,
+        claims,
+        figures: study.figures,
+        rerun: study.rerun,
+        timing: Vec::new(),
+    };
+    // the report's own time is not in its table
+    results.timing = p.timing.clone();
+    results.timing.push(("total".into(), p.start.elapsed().as_secs_f64()));
+    dir.write_json("results.json", &results)?;
+    report::write(&mut dir, &results)?;
+    p.done("report");
+    println!("wrote {} files to {} in {:.1} s", dir.files().len(), out.display(), p.start.elapsed().as_secs_f64());
+    println!("report: {}", dir.path("report.md").display());
+    Ok(())
+}

@@ -1,0 +1,181 @@
+//! One time simulation driven by a gait: reading and checking the gait, running the
+//! reduced (10), bilinear (7) or nonlinear (6) equations, and writing the result directory
+//! (time series, velocity figure, summary.json; docs/simulate.md). Shared by
+//! `wingc simulate` and the study of `wingc reproduce`.
+
+mod output;
+
+pub use output::{recorded_masses, write_run, RecordedMass, Summary};
+
+use crate::error::ReportError;
+use std::path::Path;
+use wing_runtime::gait::GaitResult;
+use wing_runtime::simulate::{simulate, Drive, ModelKind, SimError, SimOptions, SimResult};
+use wing_runtime::BilinearModel;
+
+/// The fewest time steps per period the implicit midpoint rule is run with.
+pub const MIN_STEPS_PER_PERIOD: usize = 4;
+
+/// Simulation settings of a run.
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// Periods.
+    pub periods: usize,
+    /// Steps per period.
+    pub steps_per_period: usize,
+    /// Averaging window, periods.
+    pub average_periods: usize,
+    /// Amplitude scale.
+    pub amplitude_scale: f64,
+    /// Initial forward velocity (`None`: `S^2 v_y`).
+    pub initial_velocity: Option<f64>,
+    /// Keep every this many steps.
+    pub record_every: usize,
+}
+
+impl Settings {
+    /// `S^2 v_y`: the forward speed the bilinear theory predicts for `gait` at this scale.
+    pub fn predicted_velocity(&self, gait: &GaitResult) -> f64 {
+        self.amplitude_scale * self.amplitude_scale * gait.v_y
+    }
+
+    /// Checks the settings; an inconsistent set is [`ReportError::Invalid`].
+    pub fn validate(&self) -> Result<(), ReportError> {
+        let s = self;
+        if !(s.amplitude_scale.is_finite() && s.amplitude_scale >= 0.0) {
+            return Err(ReportError::Invalid(format!("--amplitude-scale must be >= 0, got {}", s.amplitude_scale)));
+        }
+        if let Some(v) = s.initial_velocity.filter(|v| !v.is_finite()) {
+            return Err(ReportError::Invalid(format!("--initial-velocity must be finite, got {v}")));
+        }
+        if s.periods == 0
+            || s.average_periods == 0
+            || s.average_periods > s.periods
+            || s.steps_per_period < MIN_STEPS_PER_PERIOD
+        {
+            return Err(ReportError::Invalid(format!(
+                "need --periods >= 1, 1 <= --average-periods <= --periods and --steps-per-period >= \
+                 {MIN_STEPS_PER_PERIOD} (got {}, {}, {})",
+                s.periods, s.average_periods, s.steps_per_period
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Reads a gait.json and checks that it can drive `bil`.
+pub fn read_gait(path: &Path, bil: &BilinearModel) -> Result<GaitResult, ReportError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ReportError::Failed(format!("cannot read the gait `{}`: {e}", path.display())))?;
+    let gait: GaitResult = serde_json::from_str(&text)
+        .map_err(|e| ReportError::Failed(format!("`{}` is not a gait.json: {e}", path.display())))?;
+    if gait.inputs.is_empty() {
+        return Err(ReportError::Failed(format!(
+            "`{}` holds a {} gait without actuator inputs; simulate needs the inputs z of an optimal gait \
+             (wingc gait optimal ... --out DIR)",
+            path.display(),
+            crate::gait_out::kind_label(&gait)
+        )));
+    }
+    if gait.model != bil.parts.name || gait.inputs.len() != bil.n_inputs() {
+        return Err(ReportError::Failed(format!(
+            "the gait is for model `{}` with {} inputs, the model is `{}` with {}",
+            gait.model,
+            gait.inputs.len(),
+            bil.parts.name,
+            bil.n_inputs()
+        )));
+    }
+    if !(gait.omega.is_finite() && gait.omega > 0.0) {
+        return Err(ReportError::Failed(format!("the gait's frequency {} is not positive", gait.omega)));
+    }
+    Ok(gait)
+}
+
+/// Why a solution of `kind` grows without bound, in terms of that model's equations.
+pub fn divergence_cause(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Reduced => {
+            "the reduced model (10) has the speed-dependent stiffness K + v Lambda, which the simulated speed v can \
+             make indefinite"
+        }
+        ModelKind::Bilinear => {
+            "the bilinear model's Q(theta) is a Taylor polynomial and can lose positivity at large amplitudes"
+        }
+        ModelKind::Nonlinear => {
+            "the nonlinear equations (6) are not truncated, so at this amplitude the large wing displacements \
+             themselves (or a time step too coarse for them) drive the growth"
+        }
+    }
+}
+
+/// The error of a failed run of `kind`, with a cause that fits that model.
+fn sim_error(kind: ModelKind, e: SimError) -> ReportError {
+    match e {
+        SimError::Unstable { t } => ReportError::Failed(format!(
+            "{kind} simulation: the solution grew without bound at t = {t:.6} s ({}; try a smaller amplitude or \
+             more steps per period)",
+            divergence_cause(kind)
+        )),
+        other => ReportError::Failed(format!("{kind} simulation: {other}")),
+    }
+}
+
+/// Runs one simulation of `kind` driven by `gait`.
+pub fn run_one(
+    kind: ModelKind,
+    bil: &BilinearModel,
+    gait: &GaitResult,
+    s: &Settings,
+) -> Result<SimResult, ReportError> {
+    s.validate()?;
+    let drive = Drive::new(gait.omega, gait.z(), s.amplitude_scale);
+    let opts = SimOptions {
+        periods: s.periods,
+        steps_per_period: s.steps_per_period,
+        average_periods: s.average_periods,
+        record_every: s.record_every.max(1),
+        initial_forward_velocity: s.initial_velocity.unwrap_or(s.predicted_velocity(gait)),
+        target_velocity: Some(gait.v_y),
+        ..SimOptions::default()
+    };
+    simulate(kind, bil, &drive, &opts).map_err(|e| sim_error(kind, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn divergence_messages_name_the_model_that_diverged() {
+        for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+            let msg = sim_error(kind, SimError::Unstable { t: 1.5 }).to_string();
+            assert!(msg.starts_with(&format!("{kind} simulation")), "{msg}");
+            // Q(theta) is the bilinear model's Taylor term alone
+            assert_eq!(msg.contains("Q(theta)"), kind == ModelKind::Bilinear, "{msg}");
+        }
+        assert!(divergence_cause(ModelKind::Nonlinear).contains("(6)"));
+    }
+
+    #[test]
+    fn inconsistent_settings_are_invalid_requests() {
+        let ok = Settings {
+            periods: 2,
+            steps_per_period: 10,
+            average_periods: 1,
+            amplitude_scale: 1.0,
+            initial_velocity: None,
+            record_every: 1,
+        };
+        assert!(ok.validate().is_ok());
+        for bad in [
+            Settings { periods: 0, ..ok },
+            Settings { average_periods: 3, ..ok },
+            Settings { steps_per_period: 3, ..ok },
+            Settings { amplitude_scale: -1.0, ..ok },
+            Settings { initial_velocity: Some(f64::NAN), ..ok },
+        ] {
+            assert!(matches!(bad.validate(), Err(ReportError::Invalid(_))), "{bad:?}");
+        }
+    }
+}
