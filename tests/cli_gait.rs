@@ -50,6 +50,23 @@ fn npy_shape(p: &Path) -> String {
     header[start..end].replace(' ', "")
 }
 
+/// `dir/stem.png` decodes as a PNG of a readable size with some content, and
+/// `dir/stem.svg` is an SVG document.
+fn assert_figure(dir: &Path, stem: &str) {
+    let png_path = dir.join(format!("{stem}.png"));
+    let bytes = std::fs::read(&png_path).unwrap_or_else(|e| panic!("{}: {e}", png_path.display()));
+    let mut decoder = png::Decoder::new(bytes.as_slice());
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info().unwrap_or_else(|e| panic!("{stem}.png does not decode: {e}"));
+    let mut pixels = vec![0u8; reader.output_buffer_size()];
+    let frame = reader.next_frame(&mut pixels).unwrap_or_else(|e| panic!("{stem}.png does not decode: {e}"));
+    assert!(frame.width >= 300 && frame.height >= 200, "{stem}.png is {}x{}", frame.width, frame.height);
+    let px = &pixels[..frame.buffer_size()];
+    assert!(px.iter().any(|&c| c < 128), "{stem}.png has no dark pixel");
+    let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).expect("SVG beside the PNG");
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{stem}.svg is not an SVG");
+}
+
 #[test]
 fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     let tmp = tempfile::tempdir().expect("temporary directory");
@@ -100,6 +117,11 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     assert_eq!(npy_shape(&dir.join("inputs.npy")), "400,8");
     assert_eq!(npy_shape(&dir.join("z_phase.npy")), "400,");
     assert_eq!(npy_shape(&dir.join("snapshots.npy")), "4,403");
+    // the figures that fit an optimal gait of a free-body model
+    for stem in ["contours", "snapshots", "body_angles"] {
+        assert_figure(&dir, stem);
+    }
+    assert!(!dir.join("gamma_curve.png").exists(), "a fixed frequency has no cost curve");
 
     // the gait table: the format examples/c-controller reads, same numbers as gait.json
     let h = std::fs::read_to_string(dir.join("gait_table.h")).expect("gait_table.h");
@@ -198,7 +220,18 @@ fn search_gives_the_curve_and_its_minimum() {
     let (h, rows) = csv(&dir.join("curve.csv"));
     assert_eq!(h, ["omega", "gamma", "gamma_sym", "gamma_anti"]);
     assert_eq!(rows.len(), 16);
+    // gamma is the optimum of the two branches at each frequency, NaN only where both are infeasible
+    let parse = |s: &str| -> f64 { s.parse().unwrap_or(f64::NAN) };
+    for row in &rows {
+        let (g, gs, ga) = (parse(&row[1]), parse(&row[2]), parse(&row[3]));
+        let best = gs.min(ga);
+        assert!(g == best || (g.is_nan() && best.is_nan()), "curve.csv row {row:?}: gamma is not min(sym, anti)");
+    }
+    assert!(rows.iter().any(|r| parse(&r[1]).is_finite()), "the gamma column is all NaN");
     assert_eq!(npy_shape(&dir.join("curve.npy")), "16,4");
+    for stem in ["gamma_curve", "contours", "snapshots", "body_angles"] {
+        assert_figure(&dir, stem);
+    }
     // the model's gait block gives the range when no flag does
     let o = wingc(&["gait", "optimal", "triangular", "--grid", "8", "--quiet", "--json"]);
     let g = json(&o);
@@ -228,6 +261,25 @@ fn basic_gait_scaled_unit_and_infeasible() {
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("no amplitude of the basic gait"), "{}", stderr(&o));
     assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn basic_gait_takes_the_same_output_flags_and_writes_its_figures() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let dir = tmp.path().join("b");
+    let o = wingc(&["gait", "basic", "high_aspect_single", "--omega", "20", "-q", "--out", dir.to_str().expect("utf-8")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("basic gait (8)"), "{out}");
+    assert!(!out.contains("wrote"), "-q still reports the files: {out}");
+    for stem in ["contours", "snapshots"] {
+        assert_figure(&dir, stem);
+    }
+    // a single wing with its rotation fixed has no body angles to draw
+    assert!(!dir.join("body_angles.png").exists());
+    // the long forms of the branch names are accepted as well
+    let sym = json(&wingc(&["gait", "optimal", "triangular", "--omega", "8", "--branch", "symmetric", "--json"]));
+    assert_eq!(sym["branch"], "symmetric");
 }
 
 #[test]
@@ -299,6 +351,17 @@ fn simulate_writes_series_summary_and_plot() {
     for f in ["velocity.svg", "velocity.png"] {
         assert!(std::fs::metadata(sdir.join(f)).map(|m| m.len() > 1000).unwrap_or(false), "{f}");
     }
+    assert_figure(&sdir, "velocity");
+    // the recorded masses are named by wing and station, and summary.json says which they are
+    assert_eq!(h[10..], ["z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]);
+    let recorded = summary["recorded"].as_array().expect("recorded");
+    assert_eq!(recorded.len(), 4);
+    for (m, (col, id)) in recorded.iter().zip(h[10..].iter().zip(summary["recorded_masses"].as_array().expect("ids"))) {
+        assert_eq!(m["column"].as_str(), Some(col.as_str()));
+        assert_eq!(&m["index"], id);
+    }
+    let span = |i: usize| num(&recorded[i]["span_index"]);
+    assert!(span(0) < span(1) && span(2) < span(3), "root is nearer the body than tip: {recorded:?}");
     // errors: a basic gait has no inputs, a gait of another model, an unknown equation set
     let bdir = tmp.path().join("b");
     let o = wingc(&["gait", "basic", "triangular", "--omega", "20", "--out", bdir.to_str().expect("utf-8")]);

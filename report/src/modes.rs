@@ -92,8 +92,9 @@ pub fn modes_table(modes: &ModesResult, n_translations: usize, count: usize) -> 
     let _ = writeln!(s, "natural modes of {}, (K - w^2 J0) x = 0", modes.model);
     let _ = writeln!(
         s,
-        "coordinates: {} in all, of which {n_translations} free body translations carry no stiffness and drop out \
-         of the modal problem (their momentum is conserved); the {n} others (shapes and orientation angles) give {n} modes",
+        "coordinates: {} in all, of which {n_translations} free body translations: no force depends on where the \
+         body is, so they enter the bilinear model (7) through their velocities only and (K - w^2 J0) x = 0 is posed \
+         on the {n} others (shapes and orientation angles), giving {n} modes",
         n + n_translations
     );
     if nothing_restrained(modes) {
