@@ -120,3 +120,54 @@ pub fn modes_table(modes: &ModesResult, n_translations: usize, count: usize) -> 
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(name: &str, k: Option<f64>) -> BilinearModel {
+        let mut params = wing_models::default_params(name).expect("compiled-in model");
+        if let Some(k) = k {
+            let i = wing_models::tunable_names(name).and_then(|n| n.iter().position(|n| *n == "k")).expect("k");
+            params[i] = k;
+        }
+        wing_models::bilinear_at(name, &params).expect("parameters").expect("model")
+    }
+
+    #[test]
+    fn class_names() {
+        assert_eq!(mode_class_name(Some(ModeClass::Symmetric)), "symmetric");
+        assert_eq!(mode_class_name(Some(ModeClass::Antisymmetric)), "antisymmetric");
+        assert_eq!(mode_class_name(None), "-");
+    }
+
+    #[test]
+    fn calibration_reaches_the_target_and_refuses_a_bad_one() {
+        let k0 = 1e-2;
+        let c = calibrate("k", k0, 3.0, |k| Ok(model("high_aspect_single", Some(k)))).expect("calibrates");
+        assert!((c.first_omega - 3.0).abs() < CALIBRATION_TOL * 3.0);
+        // w^2 scales with k
+        assert!((c.value / k0 - (3.0 / c.default_first_omega).powi(2)).abs() < 1e-9 * c.value / k0);
+        assert!(matches!(calibrate("k", k0, -1.0, |_| unreachable!()), Err(ReportError::Invalid(_))));
+        // a model whose frequencies do not follow k fails the check
+        let fixed = model("high_aspect_single", Some(k0));
+        let r = calibrate("k", k0, 3.0, |_| Ok(fixed.clone()));
+        assert!(matches!(r, Err(ReportError::Failed(ref m)) if m.contains("not proportional")), "{r:?}");
+    }
+
+    #[test]
+    fn the_table_numbers_elastic_modes_from_one_and_detects_no_stiffness() {
+        let m = model("high_aspect_single", None);
+        let modes = natural_modes(&m).expect("modes");
+        let t = modes_table(&modes, 1, 3);
+        let rows: Vec<&str> = t.lines().skip_while(|l| !l.trim_start().starts_with('#')).skip(1).collect();
+        assert_eq!(rows.len(), 3, "{t}");
+        for (i, r) in rows.iter().enumerate() {
+            assert!(r.trim_start().starts_with(&format!("{} ", i + 1)), "{t}");
+        }
+        assert!(!nothing_restrained(&modes));
+        let loose = natural_modes(&model("high_aspect_single", Some(0.0))).expect("modes");
+        assert!(nothing_restrained(&loose));
+        assert!(modes_table(&loose, 1, 3).contains("nothing is restrained"));
+    }
+}

@@ -91,3 +91,28 @@ pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> R
     }
     Ok(result)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system() -> GaitSystem {
+        let name = "high_aspect_single";
+        let params = wing_models::default_params(name).expect("compiled-in model");
+        let model = wing_models::bilinear_at(name, &params).expect("parameters").expect("model");
+        GaitSystem::new(&model).expect("gait system")
+    }
+
+    #[test]
+    fn the_default_grid_is_the_solvers_default() {
+        // the runtime's SearchOptions::new writes its own default; the two must not drift apart
+        assert_eq!(SearchOptions::new(&system(), 1.0, 2.0).grid, DEFAULT_SEARCH_GRID);
+    }
+
+    #[test]
+    fn a_grid_too_small_is_an_invalid_request() {
+        let opts = SolveOptions { grid: MIN_SEARCH_GRID - 1, ..SolveOptions::effort() };
+        let r = solve_optimal(&system(), Target::Search((1.0, 2.0)), &opts);
+        assert!(matches!(r, Err(ReportError::Invalid(_))), "{r:?}");
+    }
+}

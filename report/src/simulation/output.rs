@@ -205,3 +205,30 @@ pub fn write_run(
     out.write_json("summary.json", &summary)?;
     Ok((summary, out.files().to_vec()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wing_runtime::simulate::default_recorded_masses;
+
+    #[test]
+    fn the_default_masses_are_named_root_and_tip_per_wing() {
+        let params = wing_models::default_params("triangular").expect("compiled-in model");
+        let model = wing_models::bilinear_at("triangular", &params).expect("parameters").expect("model");
+        let g = &model.parts.geometry;
+        let named = recorded_masses(g, &default_recorded_masses(g));
+        let cols: Vec<&str> = named.iter().map(|m| m.column.as_str()).collect();
+        assert_eq!(cols, ["z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]);
+        for pair in named.chunks(2) {
+            assert!(pair[0].span_index < pair[1].span_index && pair[0].row == pair[1].row, "{pair:?}");
+        }
+        // two masses at one station (other rows, same span index) stay apart by their index
+        let root = &g.masses[named[0].index];
+        let other = (0..g.n_masses())
+            .find(|&i| g.masses[i].wing == root.wing && g.masses[i].span_index == root.span_index && i != named[0].index)
+            .expect("another row at the root station");
+        let both = recorded_masses(g, &[named[0].index, other]);
+        assert_ne!(both[0].column, both[1].column);
+        assert!(both.iter().all(|m| m.station == "root"));
+    }
+}
