@@ -267,7 +267,8 @@ fn basic_gait_scaled_unit_and_infeasible() {
 fn basic_gait_takes_the_same_output_flags_and_writes_its_figures() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let dir = tmp.path().join("b");
-    let o = wingc(&["gait", "basic", "high_aspect_single", "--omega", "20", "-q", "--out", dir.to_str().expect("utf-8")]);
+    let o =
+        wingc(&["gait", "basic", "high_aspect_single", "--omega", "20", "-q", "--out", dir.to_str().expect("utf-8")]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("basic gait (8)"), "{out}");

@@ -78,11 +78,8 @@ pub fn draw_snapshots(
     let frames: Vec<SurfaceFrame> =
         snaps.iter().zip(SNAPSHOT_LABELS).map(|(z, label)| SurfaceFrame { label, z }).collect();
     let l = &view.layout;
-    let (x_label, y_label) = if view.is_single_wing() {
-        ("span sp [m]", "chord y [m]")
-    } else {
-        ("body x [m]", "body y [m]")
-    };
+    let (x_label, y_label) =
+        if view.is_single_wing() { ("span sp [m]", "chord y [m]") } else { ("body x [m]", "body y [m]") };
     let surfaces = Surfaces {
         title,
         x: &l.x,
@@ -121,8 +118,12 @@ pub fn draw_body_angles(
         return Ok(None);
     }
     let styles = [SeriesStyle::Line, SeriesStyle::Dashed];
-    let series: Vec<Series> =
-        names.iter().zip(&ys).enumerate().map(|(i, (name, y))| Series { name, x: &t, y, style: styles[i % 2] }).collect();
+    let series: Vec<Series> = names
+        .iter()
+        .zip(&ys)
+        .enumerate()
+        .map(|(i, (name, y))| Series { name, x: &t, y, style: styles[i % 2] })
+        .collect();
     let plot = LinePlot {
         title,
         x_label: "t / T",
@@ -204,7 +205,14 @@ pub fn write_figures(out: &mut OutputDir, r: &GaitResult, sys: &GaitSystem) -> R
         let label = format!("optimum ω = {:.4} ({})", r.omega, r.branch);
         let markers = r.gamma.map(|g| Marker { label: &label, x: r.omega, y: g });
         let title = format!("Minimal cost γ(ω) to swim at v_y, {}", r.model);
-        out.record_all(draw_gamma_curve(&out.path("gamma_curve"), &title, "γ = mean cost", curve, &[], markers.as_slice())?);
+        out.record_all(draw_gamma_curve(
+            &out.path("gamma_curve"),
+            &title,
+            "γ = mean cost",
+            curve,
+            &[],
+            markers.as_slice(),
+        )?);
     }
     Ok(())
 }

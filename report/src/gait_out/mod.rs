@@ -20,7 +20,7 @@ use wing_runtime::gait::{GaitResult, GaitSystem};
 
 /// `basic` or `optimal`: the one place that turns the gait's kind into text.
 pub fn kind_label(r: &GaitResult) -> String {
-    format!("{}", r.kind)
+    r.kind.to_string()
 }
 
 /// Writes DIR/gait.json, its arrays and the figures that fit the gait (contours,

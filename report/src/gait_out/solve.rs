@@ -5,7 +5,9 @@
 use crate::error::ReportError;
 use crate::output::format_f64;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use wing_runtime::gait::{optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions};
+use wing_runtime::gait::{
+    optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
+};
 
 /// Log-spaced grid points of a frequency search unless the caller asks for another number:
 /// enough to resolve the branch crossings of the paper's models on [0.2, 50] rad/s.
@@ -58,10 +60,7 @@ fn search_bar(grid: usize, (lo, hi): (f64, f64), show: bool) -> ProgressBar {
 /// the frequency or the range.
 pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> Result<GaitResult, ReportError> {
     if opts.grid < MIN_SEARCH_GRID {
-        return Err(ReportError::Invalid(format!(
-            "--grid needs at least {MIN_SEARCH_GRID} points, got {}",
-            opts.grid
-        )));
+        return Err(ReportError::Invalid(format!("--grid needs at least {MIN_SEARCH_GRID} points, got {}", opts.grid)));
     }
     let result = match target {
         Target::At(w) => optimal_gait(sys, w, &opts.cost, opts.choice, Method::Auto)?,

@@ -248,20 +248,8 @@ impl<'a> LineFigure<'a> {
         for (si, s) in p.series.iter().enumerate() {
             let color = PALETTE[si % PALETTE.len()];
             let line_style = color.stroke_width(3);
-            let in_view = |x: f64, y: f64| usable(x, p.log_x) && usable(y, p.log_y);
-            // Runs of consecutive drawable points; a gap starts a new run.
-            let mut runs: Vec<Vec<(f64, f64)>> = vec![vec![]];
-            for (&x, &y) in s.x.iter().zip(s.y) {
-                if in_view(x, y) {
-                    if let Some(r) = runs.last_mut() {
-                        r.push((x, y));
-                    }
-                } else if runs.last().is_some_and(|r| !r.is_empty()) {
-                    runs.push(vec![]);
-                }
-            }
             let mut labelled = false;
-            for run in runs.iter().filter(|r| !r.is_empty()) {
+            for run in drawable_runs(s, p.log_x, p.log_y).iter().filter(|r| !r.is_empty()) {
                 let anno = match s.style {
                     SeriesStyle::Line | SeriesStyle::LinePoints => {
                         chart.draw_series(LineSeries::new(run.iter().copied(), line_style)).map_err(de)?
@@ -320,6 +308,22 @@ impl<'a> LineFigure<'a> {
         }
         Ok(())
     }
+}
+
+/// Runs of consecutive drawable points of `s` (finite, and positive on a log axis); a gap
+/// starts a new run, so that a line is broken where the data is missing.
+fn drawable_runs(s: &Series<'_>, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![vec![]];
+    for (&x, &y) in s.x.iter().zip(s.y) {
+        if usable(x, log_x) && usable(y, log_y) {
+            if let Some(r) = runs.last_mut() {
+                r.push((x, y));
+            }
+        } else if runs.last().is_some_and(|r| !r.is_empty()) {
+            runs.push(vec![]);
+        }
+    }
+    runs
 }
 
 /// Labelled and grid-only ticks of a log axis over `lo..hi`: decades, or

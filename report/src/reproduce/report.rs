@@ -195,7 +195,6 @@ fn claims_blocks(r: &Results, b: &mut Vec<Block>) {
             .to_vec(),
         rows,
     ));
-
 }
 
 /// The stiffness calibration and the natural modes.
@@ -221,7 +220,6 @@ fn calibration_blocks(r: &Results, b: &mut Vec<Block>) {
         ["elastic mode", "w [rad/s]", "f [Hz]", "class"].map(String::from).to_vec(),
         c.modes.iter().map(|m| vec![m.order.to_string(), num(m.omega), num(m.hertz), m.class.clone()]).collect(),
     ));
-
 }
 
 /// The basic gaits of the single wings.
@@ -266,13 +264,15 @@ fn basic_blocks(r: &Results, b: &mut Vec<Block>) {
     for f in r.figures.iter().filter(|f| f.png.contains("basic_")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
-
 }
 
 /// The optimal gaits of the triangular wings.
 fn optimal_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
-    b.push(Heading(2, "Optimal gaits of the triangular wings (paper Figs. 8-11, docs/model.md#the-optimal-gait-theorem-1)".into()));
+    b.push(Heading(
+        2,
+        "Optimal gaits of the triangular wings (paper Figs. 8-11, docs/model.md#the-optimal-gait-theorem-1)".into(),
+    ));
     b.push(Para(
         "Two independent wings, body free in all six degrees of freedom, minimum actuation effort `mean(u^T u)` \
          (Theorem 1), both mirror branches solved separately; the gait is the cheaper branch."
@@ -316,7 +316,6 @@ fn optimal_blocks(r: &Results, b: &mut Vec<Block>) {
     for f in r.figures.iter().filter(|f| f.png.contains("optimal_")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
-
 }
 
 /// The cost curve and the global optimum.
@@ -348,7 +347,6 @@ fn search_blocks(r: &Results, b: &mut Vec<Block>) {
     for f in r.figures.iter().filter(|f| f.png.contains("gamma_curve")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
-
 }
 
 /// The time simulation.
@@ -405,7 +403,6 @@ fn simulation_blocks(r: &Results, b: &mut Vec<Block>) {
     for f in r.figures.iter().filter(|f| f.png.contains("sim_")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }
-
 }
 
 /// How to rerun each part.

@@ -166,7 +166,6 @@ pub struct Results {
     pub timing: Vec<(String, f64)>,
 }
 
-
 /// One time simulation of the study (docs/simulate.md).
 #[derive(Clone, Debug, Serialize)]
 pub struct SimRow {
@@ -193,4 +192,3 @@ pub struct SimRow {
     /// Why it failed, when it did.
     pub error: Option<String>,
 }
-

@@ -225,7 +225,9 @@ mod tests {
         // two masses at one station (other rows, same span index) stay apart by their index
         let root = &g.masses[named[0].index];
         let other = (0..g.n_masses())
-            .find(|&i| g.masses[i].wing == root.wing && g.masses[i].span_index == root.span_index && i != named[0].index)
+            .find(|&i| {
+                g.masses[i].wing == root.wing && g.masses[i].span_index == root.span_index && i != named[0].index
+            })
             .expect("another row at the root station");
         let both = recorded_masses(g, &[named[0].index, other]);
         assert_ne!(both[0].column, both[1].column);
