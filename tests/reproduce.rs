@@ -145,7 +145,8 @@ fn reproduce_writes_a_complete_consistent_report() {
         let fresh = tmp.path().join("rerun").join(sub);
         let mut args: Vec<&str> = words[1..pos].to_vec();
         let fresh_s = fresh.to_str().expect("utf-8 path").to_string();
-        args.extend(["--out", &fresh_s, "--quiet"].iter().filter(|a| **a != "--quiet" || words[2] == "optimal"));
+        // both gait commands take the same output flags
+        args.extend(["--out", &fresh_s, "--quiet"]);
         let o = wingc(&args);
         assert!(o.status.success(), "`{cmd}` failed: {}", String::from_utf8_lossy(&o.stderr));
         let a: Value =
