@@ -11,6 +11,7 @@
 pub mod gait;
 pub mod modes;
 pub mod nonlinear;
+pub mod reduce;
 pub mod simulate;
 
 pub use wing_model::{bilinear, geometry, sparse};

@@ -1,0 +1,307 @@
+//! Projection bases: the lowest natural modes, optionally enriched by rational Krylov
+//! vectors `A(w)^{-1} B` at chosen frequencies, J0-orthonormalized and, for a
+//! mirror-symmetric model, each vector kept in one mirror class.
+
+use super::ReduceError;
+use crate::bilinear::BilinearModel;
+use crate::gait::linalg::gen_sym_eigen_real;
+use crate::gait::{Factored, GaitSystem, Symmetry};
+use crate::modes::{natural_modes, ModeClass};
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+/// A candidate whose J0-norm drops below this fraction of its initial norm when
+/// orthogonalized against the basis adds no new direction and is dropped.
+const DEFLATION_TOL: f64 = 1e-10;
+
+/// How the basis vectors are chosen.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BasisKind {
+    /// The lowest `R` natural modes (rigid modes first): plain modal truncation.
+    Modal,
+    /// The lowest modes plus `extra` static-correction shapes `A(0)^{-1} B`
+    /// (`A(0) = K + v_y Lambda`), the part the modes miss, compressed to its dominant directions.
+    Static {
+        /// Number of correction vectors among the `R`.
+        extra: usize,
+    },
+    /// The lowest modes plus `extra` rational Krylov vectors: real and imaginary parts of
+    /// `A(w)^{-1} B` at each frequency of `omegas`, the part the modes miss, compressed to its
+    /// dominant directions.
+    Krylov {
+        /// Number of Krylov vectors among the `R`.
+        extra: usize,
+        /// Expansion frequencies (rad/s).
+        omegas: Vec<f64>,
+    },
+}
+
+impl BasisKind {
+    /// The number of enrichment (non-modal) vectors asked for.
+    pub fn extra(&self) -> usize {
+        match self {
+            BasisKind::Modal => 0,
+            BasisKind::Static { extra } | BasisKind::Krylov { extra, .. } => *extra,
+        }
+    }
+
+    /// The expansion frequencies of the enrichment (empty for a modal basis).
+    pub fn omegas(&self) -> Vec<f64> {
+        match self {
+            BasisKind::Modal => Vec::new(),
+            BasisKind::Static { .. } => vec![0.0],
+            BasisKind::Krylov { omegas, .. } => omegas.clone(),
+        }
+    }
+}
+
+/// A projection basis `V` (`n_theta x R`, `V^T J0 V = I`) with the mirror class of each column.
+#[derive(Clone, Debug)]
+pub struct Basis {
+    /// The columns `V`, J0-orthonormal.
+    pub vectors: Mat<f64>,
+    /// Mirror class of each column (`None` for a model without mirror symmetry).
+    pub classes: Vec<Option<ModeClass>>,
+    /// How many leading columns are natural modes (the rest are enrichment vectors).
+    pub n_modes: usize,
+}
+
+impl Basis {
+    /// Number of columns `R`.
+    pub fn len(&self) -> usize {
+        self.vectors.ncols()
+    }
+
+    /// Whether the basis has no columns (never true for a built basis).
+    pub fn is_empty(&self) -> bool {
+        self.vectors.ncols() == 0
+    }
+}
+
+/// Builds the basis of `kind` with `r` columns for `model` (`sys` is its gait system,
+/// used for the Krylov solves).
+pub fn build_basis(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &BasisKind) -> Result<Basis, ReduceError> {
+    let n = model.n_theta();
+    if r == 0 || r > n {
+        return Err(ReduceError::BadSize { r, n_theta: n });
+    }
+    let extra = kind.extra();
+    if extra >= r {
+        return Err(ReduceError::Invalid(format!(
+            "{extra} enrichment vectors leave no room for the modes in a basis of {r} (need extra < R)"
+        )));
+    }
+    let j0 = symmetric(&sys.j0);
+    let modes = natural_modes(model)?;
+    let symmetry = sys.symmetry.as_ref();
+    let mut gs = J0Basis::new(&j0, symmetry);
+    for m in modes.modes.iter() {
+        if gs.len() == r - extra {
+            break;
+        }
+        gs.push(&m.shape, m.class);
+    }
+    let n_modes = gs.len();
+    if extra > 0 {
+        let candidates = krylov_candidates(sys, &kind.omegas())?;
+        gs.add_compressed(&candidates, r - n_modes)?;
+    }
+    if gs.len() < r {
+        return Err(ReduceError::Invalid(format!(
+            "only {} independent basis vectors could be built, {r} asked for",
+            gs.len()
+        )));
+    }
+    Ok(Basis { vectors: gs.matrix(n), classes: gs.classes, n_modes })
+}
+
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+/// `(M + M^T) / 2`.
+pub(crate) fn symmetric(m: &Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(m.nrows(), m.ncols(), |i, j| 0.5 * (m[(i, j)] + m[(j, i)]))
+}
+
+/// Candidate vectors of one mirror class (or of the whole space).
+struct Candidates {
+    class: Option<ModeClass>,
+    vectors: Vec<Vec<f64>>,
+}
+
+/// Real and imaginary parts of `A(w)^{-1} B U` for each `w`, where `U` spans the symmetric
+/// or antisymmetric inputs (so each response is in one class) or all inputs.
+fn krylov_candidates(sys: &GaitSystem, omegas: &[f64]) -> Result<Vec<Candidates>, ReduceError> {
+    if omegas.is_empty() {
+        return Err(ReduceError::Invalid("a Krylov basis needs at least one expansion frequency".into()));
+    }
+    let classes: Vec<(Option<ModeClass>, Mat<f64>)> = match &sys.symmetry {
+        Some(s) => vec![
+            (Some(ModeClass::Symmetric), s.input_sym.clone()),
+            (Some(ModeClass::Antisymmetric), s.input_anti.clone()),
+        ],
+        None => vec![(None, Mat::identity(sys.n_inputs, sys.n_inputs))],
+    };
+    let mut out: Vec<Candidates> = classes.iter().map(|(c, _)| Candidates { class: *c, vectors: Vec::new() }).collect();
+    for &w in omegas {
+        let mut fac = Factored::new(sys, w)?;
+        let p = fac.p(sys).clone();
+        for (k, (_, u)) in classes.iter().enumerate() {
+            for j in 0..u.ncols() {
+                let mut re = vec![0.0; sys.n_theta];
+                let mut im = vec![0.0; sys.n_theta];
+                for i in 0..sys.n_theta {
+                    for a in 0..u.nrows() {
+                        let c = p[(i, a)] * u[(a, j)];
+                        re[i] += c.re;
+                        im[i] += c.im;
+                    }
+                }
+                out[k].vectors.push(re);
+                if w > 0.0 {
+                    out[k].vectors.push(im);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// A growing J0-orthonormal basis, each vector kept in its mirror class.
+struct J0Basis<'a> {
+    j0: &'a Mat<f64>,
+    symmetry: Option<&'a Symmetry>,
+    columns: Vec<Vec<f64>>,
+    /// `J0 v` of each column, so that projections cost O(n).
+    images: Vec<Vec<f64>>,
+    classes: Vec<Option<ModeClass>>,
+}
+
+impl<'a> J0Basis<'a> {
+    fn new(j0: &'a Mat<f64>, symmetry: Option<&'a Symmetry>) -> Self {
+        J0Basis { j0, symmetry, columns: Vec::new(), images: Vec::new(), classes: Vec::new() }
+    }
+
+    fn len(&self) -> usize {
+        self.columns.len()
+    }
+
+    fn j0_apply(&self, x: &[f64]) -> Vec<f64> {
+        let n = x.len();
+        let mut out = vec![0.0; n];
+        for (j, &xj) in x.iter().enumerate() {
+            if xj != 0.0 {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o += self.j0[(i, j)] * xj;
+                }
+            }
+        }
+        out
+    }
+
+    fn j0_dot(&self, x: &[f64], y: &[f64]) -> f64 {
+        dot(&self.j0_apply(x), y)
+    }
+
+    /// Projects `x` on the subspace of `class` (a mirror-adapted basis of theta has
+    /// orthonormal columns, so `V_c V_c^T x` is the orthogonal projection).
+    fn into_class(&self, x: &[f64], class: Option<ModeClass>) -> Vec<f64> {
+        let basis = match (self.symmetry, class) {
+            (Some(s), Some(ModeClass::Symmetric)) => &s.theta_sym,
+            (Some(s), Some(ModeClass::Antisymmetric)) => &s.theta_anti,
+            _ => return x.to_vec(),
+        };
+        let mut out = vec![0.0; x.len()];
+        for c in 0..basis.ncols() {
+            let a: f64 = (0..x.len()).map(|i| basis[(i, c)] * x[i]).sum();
+            if a != 0.0 {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o += basis[(i, c)] * a;
+                }
+            }
+        }
+        out
+    }
+
+    /// `x` in its class, J0-orthogonalized against the basis (twice, for rounding), and its
+    /// norm relative to the norm before orthogonalization.
+    fn orthogonalize(&self, x: &[f64], class: Option<ModeClass>) -> (Vec<f64>, f64, f64) {
+        let mut v = self.into_class(x, class);
+        let n0 = self.j0_dot(&v, &v).max(0.0).sqrt();
+        for _ in 0..2 {
+            for ((col, img), c) in self.columns.iter().zip(&self.images).zip(&self.classes) {
+                if class.is_some() && *c != class {
+                    continue;
+                }
+                let a = dot(img, &v);
+                for (vi, ci) in v.iter_mut().zip(col) {
+                    *vi -= a * ci;
+                }
+            }
+        }
+        let v = self.into_class(&v, class);
+        let n1 = self.j0_dot(&v, &v).max(0.0).sqrt();
+        (v, n1, n0)
+    }
+
+    /// Adds `x` (normalized) unless it is (numerically) in the span already.
+    fn push(&mut self, x: &[f64], class: Option<ModeClass>) -> bool {
+        let (v, n1, n0) = self.orthogonalize(x, class);
+        if !(n1 > DEFLATION_TOL * n0) || n0 == 0.0 {
+            return false;
+        }
+        let col: Vec<f64> = v.iter().map(|a| a / n1).collect();
+        self.images.push(self.j0_apply(&col));
+        self.columns.push(col);
+        self.classes.push(class);
+        true
+    }
+
+    /// Adds the `count` dominant directions (J0-POD) of the candidates' components outside the
+    /// basis, pooled over the classes by their energy.
+    fn add_compressed(&mut self, candidates: &[Candidates], count: usize) -> Result<(), ReduceError> {
+        // (energy, class, direction) of every POD direction of every class
+        let mut pool: Vec<(f64, Option<ModeClass>, Vec<f64>)> = Vec::new();
+        for cand in candidates {
+            let residual: Vec<Vec<f64>> = cand.vectors.iter().map(|x| self.orthogonalize(x, cand.class).0).collect();
+            let m = residual.len();
+            if m == 0 {
+                continue;
+            }
+            let images: Vec<Vec<f64>> = residual.iter().map(|x| self.j0_apply(x)).collect();
+            let gram = Mat::from_fn(m, m, |a, b| dot(&images[a], &residual[b]));
+            let gram = symmetric(&gram);
+            let eig = gen_sym_eigen_real(&gram, &Mat::identity(m, m), "the identity")
+                .map_err(|e| ReduceError::Invalid(format!("compressing the enrichment vectors: {e}")))?;
+            for k in (0..m).rev() {
+                let energy = eig.values[k];
+                if !(energy > 0.0) {
+                    continue;
+                }
+                let mut dir = vec![0.0; residual[0].len()];
+                for (a, r) in residual.iter().enumerate() {
+                    let c = eig.vectors[(a, k)];
+                    for (d, x) in dir.iter_mut().zip(r) {
+                        *d += c * x;
+                    }
+                }
+                pool.push((energy, cand.class, dir));
+            }
+        }
+        pool.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let target = self.len() + count;
+        for (_, class, dir) in pool {
+            if self.len() == target {
+                break;
+            }
+            self.push(&dir, class);
+        }
+        Ok(())
+    }
+
+    fn matrix(&self, n: usize) -> Mat<f64> {
+        Mat::from_fn(n, self.columns.len(), |i, j| self.columns[j][i])
+    }
+}

@@ -1,0 +1,274 @@
+//! Reduced-order (projection) models: the bilinear model (7) on `R` basis vectors.
+//!
+//! For a basis `V` (`n_theta x R`, `V^T J0 V = I`) every matrix `M` of the model becomes
+//! `V^T M V`, `B` becomes `V^T B` and every vector `g` becomes `V^T g`; the shapes lift back
+//! as `th ~ V th_R` (docs/reduction.md, docs/model.md#beyond-the-paper).
+//!
+//! The result is a [`ReducedModel`]: the basis, the projected matrices, and a
+//! [`GaitSystem`] over the `R` reduced coordinates that every gait solver accepts
+//! (`solve_at`, `optimal_gait`, `search_curve`, ...). It is not a [`BilinearModel`]: that type
+//! carries the lattice geometry, whose coordinates the reduced ones are not (docs/reduction.md
+//! explains the choice).
+
+pub mod accuracy;
+pub mod basis;
+
+pub use accuracy::{accuracy_at, AccuracyPoint};
+pub use basis::{build_basis, Basis, BasisKind};
+
+use crate::bilinear::{BilinearModel, BilinearParts};
+use crate::gait::system::{curvature_matrix, ThrustForm};
+use crate::gait::{GaitError, GaitSystem, Symmetry, Theorem1Point};
+use crate::geometry::Geometry;
+use crate::modes::ModeClass;
+use crate::sparse::{ComMatrix, ComRows, Csc};
+use faer::{c64, Mat};
+
+/// Why a reduced model cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReduceError {
+    /// `R` is 0 or larger than the number of coordinates.
+    BadSize {
+        /// The number of basis vectors asked for.
+        r: usize,
+        /// The number of coordinates of the full model.
+        n_theta: usize,
+    },
+    /// The basis matrix does not fit the model (shape, or not J0-orthonormal).
+    BadBasis(String),
+    /// Other bad arguments.
+    Invalid(String),
+    /// A modal or gait computation on the full model failed.
+    Gait(GaitError),
+}
+
+impl std::fmt::Display for ReduceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ReduceError::BadSize { r, n_theta } => {
+                write!(f, "the number of modes must be between 1 and the number of coordinates {n_theta}, got {r}")
+            }
+            ReduceError::BadBasis(why) => write!(f, "bad projection basis: {why}"),
+            ReduceError::Invalid(why) => write!(f, "{why}"),
+            ReduceError::Gait(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for ReduceError {}
+
+impl From<GaitError> for ReduceError {
+    fn from(e: GaitError) -> Self {
+        ReduceError::Gait(e)
+    }
+}
+
+/// Largest `|V^T J0 V - I|` accepted for a basis given from outside.
+const ORTHONORMALITY_TOL: f64 = 1e-8;
+
+/// The projected matrices, dense, over the reduced coordinates.
+#[derive(Clone, Debug)]
+pub struct ReducedMatrices {
+    /// `V^T J0 V` (the identity up to rounding).
+    pub j0: Mat<f64>,
+    /// `V^T K V`.
+    pub k: Mat<f64>,
+    /// `V^T D V`.
+    pub d: Mat<f64>,
+    /// `V^T Lambda V`.
+    pub lambda: Mat<f64>,
+    /// `V^T Q_y V` (of the symmetrized `Q_y`).
+    pub q_y: Mat<f64>,
+    /// `V^T B`, `R x l`.
+    pub b: Mat<f64>,
+    /// `V_z^T Y_c V_z` (`V_z`: the mass rows of `V`), the curvature form of the cost.
+    pub y_c: Mat<f64>,
+    /// `V^T g` (gradient of `R_yy`).
+    pub g: Vec<f64>,
+    /// `V^T L(0) e_y`.
+    pub l0_ey: Vec<f64>,
+}
+
+/// A bilinear model projected on a basis, ready for the gait solvers.
+#[derive(Clone, Debug)]
+pub struct ReducedModel {
+    /// The basis `V` and the mirror class of each column.
+    pub basis: Basis,
+    /// The projected matrices.
+    pub matrices: ReducedMatrices,
+    /// The gait system over the reduced coordinates (`n_theta = n_masses = R`; its geometry
+    /// keeps the body and the joints, for the input report, but no masses).
+    pub system: GaitSystem,
+    /// Number of coordinates of the full model.
+    pub n_theta_full: usize,
+}
+
+impl ReducedModel {
+    /// Projects `model` (with its gait system `sys`) on a basis of `kind` with `r` vectors.
+    pub fn new(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &BasisKind) -> Result<Self, ReduceError> {
+        let basis = build_basis(model, sys, r, kind)?;
+        Self::from_basis(model, sys, basis)
+    }
+
+    /// Projects `model` on a given basis (checked: right size, J0-orthonormal, classes
+    /// matching the model's symmetry).
+    pub fn from_basis(model: &BilinearModel, sys: &GaitSystem, basis: Basis) -> Result<Self, ReduceError> {
+        let n = model.n_theta();
+        let r = basis.len();
+        if r == 0 || r > n {
+            return Err(ReduceError::BadSize { r, n_theta: n });
+        }
+        if basis.vectors.nrows() != n || basis.classes.len() != r {
+            return Err(ReduceError::BadBasis(format!(
+                "{} x {} with {} classes for a model with {n} coordinates",
+                basis.vectors.nrows(),
+                basis.vectors.ncols(),
+                basis.classes.len()
+            )));
+        }
+        let v = &basis.vectors;
+        let project = |m: &Mat<f64>| v.transpose() * m * v;
+        let j0 = project(&sys.j0);
+        let defect = (0..r)
+            .flat_map(|i| (0..r).map(move |j| (i, j)))
+            .map(|(i, j)| (j0[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs())
+            .fold(0.0, f64::max);
+        if !(defect <= ORTHONORMALITY_TOL) {
+            return Err(ReduceError::BadBasis(format!("V^T J0 V differs from the identity by {defect:e}")));
+        }
+        let nm = model.n_masses();
+        let vz = Mat::from_fn(nm, r, |i, j| v[(i, j)]);
+        let matvec = |x: &[f64]| -> Vec<f64> { (0..r).map(|j| (0..n).map(|i| v[(i, j)] * x[i]).sum()).collect() };
+        let matrices = ReducedMatrices {
+            j0,
+            k: project(&sys.k),
+            d: project(&sys.d),
+            lambda: project(&sys.lambda),
+            q_y: project(&sys.q_y),
+            b: v.transpose() * &sys.b,
+            y_c: vz.transpose() * curvature_matrix(&model.parts.geometry) * &vz,
+            g: matvec(&model.g),
+            l0_ey: matvec(&model.l0_ey),
+        };
+        let system = reduced_system(model, sys, &basis, &matrices)?;
+        Ok(ReducedModel { basis, matrices, system, n_theta_full: n })
+    }
+
+    /// Number of reduced coordinates `R`.
+    pub fn r(&self) -> usize {
+        self.basis.len()
+    }
+
+    /// `th = V th_R`: a reduced shape over the full coordinates.
+    pub fn lift(&self, th_r: &[c64]) -> Vec<c64> {
+        let v = &self.basis.vectors;
+        (0..v.nrows()).map(|i| th_r.iter().enumerate().map(|(j, x)| x * v[(i, j)]).sum()).collect()
+    }
+
+    /// A Theorem-1 point of the reduced system with its shape lifted to the full coordinates.
+    pub fn lift_point(&self, point: &Theorem1Point) -> Theorem1Point {
+        let theta = if point.theta.is_empty() { Vec::new() } else { self.lift(&point.theta) };
+        Theorem1Point { theta, ..point.clone() }
+    }
+}
+
+/// The geometry the reduced system reports with: the body and the joints (the inputs are
+/// the full model's), no wings or masses (the reduced coordinates are not lattice points).
+fn reduced_geometry(g: &Geometry) -> Geometry {
+    Geometry {
+        wings: Vec::new(),
+        masses: Vec::new(),
+        joints: g.joints.clone(),
+        body: g.body.clone(),
+        rotation_free: false,
+        free_axes: g.free_axes,
+    }
+}
+
+/// The mirror symmetry in reduced coordinates: the inputs as in the full model, the
+/// coordinates split by the class of their basis vector.
+fn reduced_symmetry(full: &Symmetry, classes: &[Option<ModeClass>]) -> Symmetry {
+    let select = |want: ModeClass| {
+        let idx: Vec<usize> = (0..classes.len()).filter(|&j| classes[j] == Some(want)).collect();
+        let mut m = Mat::zeros(classes.len(), idx.len());
+        for (c, &j) in idx.iter().enumerate() {
+            m[(j, c)] = 1.0;
+        }
+        m
+    };
+    Symmetry {
+        // the reduced coordinates have no mirror images of their own
+        mass_mirror: Vec::new(),
+        theta_sym: select(ModeClass::Symmetric),
+        theta_anti: select(ModeClass::Antisymmetric),
+        ..full.clone()
+    }
+}
+
+/// The [`GaitSystem`] of the projected matrices (dense LU: `R` is small).
+fn reduced_system(
+    model: &BilinearModel,
+    sys: &GaitSystem,
+    basis: &Basis,
+    m: &ReducedMatrices,
+) -> Result<GaitSystem, ReduceError> {
+    let r = basis.len();
+    let symmetry = match &sys.symmetry {
+        Some(s) if basis.classes.iter().all(|c| c.is_some()) => Some(reduced_symmetry(s, &basis.classes)),
+        Some(_) => return Err(ReduceError::BadBasis("a mirror-symmetric model needs a class for every vector".into())),
+        None => None,
+    };
+    let geometry = reduced_geometry(&model.parts.geometry);
+    let thrust_model = thrust_carrier(model, &geometry, m);
+    let s = Mat::from_fn(r, r, |i, j| 0.5 * (m.lambda[(i, j)] - m.lambda[(j, i)]));
+    Ok(GaitSystem {
+        name: sys.name.clone(),
+        geometry,
+        n_theta: r,
+        n_masses: r,
+        n_inputs: sys.n_inputs,
+        v_y: sys.v_y,
+        a_y: sys.a_y,
+        j0: m.j0.clone(),
+        k: m.k.clone(),
+        d: m.d.clone(),
+        lambda: m.lambda.clone(),
+        s,
+        q_y: m.q_y.clone(),
+        b: m.b.clone(),
+        y_c: m.y_c.clone(),
+        symmetry,
+        no_symmetry_reason: sys.no_symmetry_reason.clone(),
+        sparse: None,
+        thrust: ThrustForm::new(&thrust_model),
+    })
+}
+
+fn to_vec(m: &Mat<f64>) -> Vec<f64> {
+    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
+}
+
+/// A bilinear model over the reduced coordinates (`mu = 0`, dense cores) carrying the
+/// projected `Lambda` and `Q_y`, from which the structured thrust form is built. It lives only
+/// inside [`reduced_system`]: its geometry has no masses, so it is no model to solve on.
+fn thrust_carrier(model: &BilinearModel, geometry: &Geometry, m: &ReducedMatrices) -> BilinearModel {
+    let r = m.j0.nrows();
+    let cm = |x: &Mat<f64>| ComMatrix::from_dense(r, &to_vec(x));
+    let parts = BilinearParts {
+        name: model.parts.name.clone(),
+        geometry: geometry.clone(),
+        mu: vec![0.0; r],
+        m_t: model.parts.m_t,
+        v_y: model.parts.v_y,
+        j0: cm(&m.j0),
+        k: cm(&m.k),
+        d: cm(&m.d),
+        b: Csc::from_dense(r, m.b.ncols(), &to_vec(&m.b)),
+        l0: ComRows { core: Csc::zeros(r + 1, 0) },
+        l1: Vec::new(),
+        r0: Vec::new(),
+        r_grad: Vec::new(),
+        r_hess: Vec::new(),
+    };
+    BilinearModel { parts, lambda: cm(&m.lambda), q_y: cm(&m.q_y), a_y: model.a_y, g: m.g.clone(), l0_ey: m.l0_ey.clone() }
+}
