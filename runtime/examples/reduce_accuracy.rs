@@ -8,6 +8,10 @@ use wing_runtime::reduce::{accuracy_at, BasisKind, ReducedModel};
 
 /// Frequencies of the table, rad/s: two slow gaits and the triangular model's global optimum.
 const OMEGAS: [f64; 3] = [4.0, 8.0, 39.88];
+/// A log grid over 3..48 rad/s that misses the table's frequencies (a basis for a search range).
+const LOG_GRID: [f64; 5] = [3.0, 6.0, 12.0, 24.0, 48.0];
+/// Gait-shape vectors in an enriched basis (at most half of it).
+const GAIT_EXTRA: usize = 14;
 /// Basis sizes of the table.
 const SIZES: [usize; 6] = [8, 16, 24, 32, 48, 64];
 
@@ -27,10 +31,15 @@ fn main() {
     let kinds: Vec<(&str, Box<dyn Fn(usize) -> BasisKind>)> = vec![
         ("modal", Box::new(|_| BasisKind::Modal)),
         ("static", Box::new(|r: usize| BasisKind::Static { extra: r / 4 })),
-        ("krylov", Box::new(|r: usize| BasisKind::Krylov { extra: r / 2, omegas: vec![4.0, 12.0, 40.0] })),
+        ("krylov", Box::new(|r: usize| BasisKind::Krylov { extra: r / 2, omegas: LOG_GRID.to_vec() })),
+        ("gait", Box::new(|r: usize| BasisKind::Gait { extra: GAIT_EXTRA.min(r / 2), omegas: OMEGAS.to_vec() })),
+        ("gait-log", Box::new(|r: usize| BasisKind::Gait { extra: GAIT_EXTRA.min(r / 2), omegas: LOG_GRID.to_vec() })),
     ];
     println!("model {name}, n_theta = {}", sys.n_theta);
-    println!("{:>8} {:>4} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}", "basis", "R", "w=4", "w=8", "w=39.88", "v4", "v8", "v39.88");
+    println!(
+        "{:>8} {:>4} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "basis", "R", "w=4", "w=8", "w=39.88", "v4", "v8", "v39.88"
+    );
     for (label, kind) in &kinds {
         for &r in &SIZES {
             let red = match ReducedModel::new(&model, &sys, r, &kind(r)) {

@@ -35,6 +35,10 @@ fn krylov(extra: usize) -> BasisKind {
     BasisKind::Krylov { extra, omegas: vec![4.0, 12.0, 40.0] }
 }
 
+fn gait(extra: usize, omegas: &[f64]) -> BasisKind {
+    BasisKind::Gait { extra, omegas: omegas.to_vec() }
+}
+
 /// Every projected matrix equals `V^T M V` of the model's structured matrix multiplied out
 /// independently here (`E^T C E` via `ComMatrix::to_dense`), for modal and enriched bases.
 #[test]
@@ -42,7 +46,7 @@ fn reduced_matrices_are_projections_of_the_dense_ones() {
     let m = model("high_aspect_single");
     let sys = GaitSystem::new(&m).expect("system");
     let n = m.n_theta();
-    for kind in [BasisKind::Modal, BasisKind::Static { extra: 3 }, krylov(5)] {
+    for kind in [BasisKind::Modal, BasisKind::Static { extra: 3 }, krylov(5), gait(4, &[5.0])] {
         let red = ReducedModel::new(&m, &sys, 12, &kind).expect("reduced");
         let v = &red.basis.vectors;
         assert_eq!((v.nrows(), v.ncols()), (n, 12));
@@ -111,8 +115,9 @@ fn full_basis_reproduces_gamma() {
     }
 }
 
-/// On the triangular model the error shrinks as R grows, and the enriched basis is within
-/// 0.5 % at w = 4, 8 and the global optimum with R = 24.
+/// On the triangular model the error shrinks as R grows, and the gait-shape basis is within
+/// 0.5 % at w = 4, 8 and the global optimum with R = 24, where modal truncation is not
+/// (and the full model under the reduced input swims within 1 % of v_y).
 #[test]
 fn gamma_converges_as_r_grows() {
     let m = model("triangular");
@@ -126,8 +131,14 @@ fn gamma_converges_as_r_grows() {
     let modal: Vec<f64> = [8, 32, 96].iter().map(|&r| worst(&BasisKind::Modal, r)).collect();
     assert!(modal[2] < modal[0], "modal errors {modal:?}");
     assert!(modal[2] < 1e-3, "modal errors {modal:?}");
-    let enriched = worst(&krylov(12), 24);
-    assert!(enriched < 5e-3, "enriched R = 24: {enriched}");
+    assert!(worst(&BasisKind::Modal, 24) > 5e-3, "modal R = 24 is above 0.5 %");
+    let red = ReducedModel::new(&m, &sys, 24, &gait(14, &omegas)).expect("reduced");
+    for p in accuracy_at(&sys, &red, &omegas).expect("accuracy") {
+        let e = p.rel_error.expect("feasible");
+        assert!(e.abs() < 5e-3, "gait basis R = 24, w = {}: {e}", p.omega);
+        let v = p.speed_error.expect("speed");
+        assert!(v.abs() < 1e-2, "speed error at w = {}: {v}", p.omega);
+    }
 }
 
 /// Every basis vector of a mirror-symmetric model is symmetric or antisymmetric (1e-12).
@@ -137,7 +148,7 @@ fn mirror_classes_are_preserved() {
     let sys = GaitSystem::new(&m).expect("system");
     let mirror = m.parts.geometry.mirror_map().expect("mirror-symmetric");
     let nm = m.n_masses();
-    for kind in [BasisKind::Modal, BasisKind::Static { extra: 8 }, krylov(12)] {
+    for kind in [BasisKind::Modal, BasisKind::Static { extra: 8 }, krylov(12), gait(14, &[4.0, 39.88])] {
         let red = ReducedModel::new(&m, &sys, 24, &kind).expect("reduced");
         let v = &red.basis.vectors;
         let mut seen = [false; 2];
@@ -171,5 +182,7 @@ fn bad_sizes_are_errors() {
     let e = ReducedModel::new(&m, &sys, 4, &krylov(4)).expect_err("no room for modes");
     assert!(matches!(e, ReduceError::Invalid(_)), "{e}");
     let e = ReducedModel::new(&m, &sys, 6, &BasisKind::Krylov { extra: 2, omegas: vec![] }).expect_err("no omegas");
+    assert!(e.to_string().contains("frequency"), "{e}");
+    let e = ReducedModel::new(&m, &sys, 6, &gait(2, &[])).expect_err("no omegas");
     assert!(e.to_string().contains("frequency"), "{e}");
 }

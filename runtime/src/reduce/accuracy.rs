@@ -48,7 +48,11 @@ fn best_point(sys: &GaitSystem, w: f64, cost: &Cost) -> Result<Option<Theorem1Po
 }
 
 /// Compares `reduced` with the full model's system `full` at each frequency of `omegas`.
-pub fn accuracy_at(full: &GaitSystem, reduced: &ReducedModel, omegas: &[f64]) -> Result<Vec<AccuracyPoint>, ReduceError> {
+pub fn accuracy_at(
+    full: &GaitSystem,
+    reduced: &ReducedModel,
+    omegas: &[f64],
+) -> Result<Vec<AccuracyPoint>, ReduceError> {
     let cost = Cost::effort();
     let mut out = Vec::with_capacity(omegas.len());
     for &w in omegas {

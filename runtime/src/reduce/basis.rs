@@ -5,9 +5,11 @@
 use super::ReduceError;
 use crate::bilinear::BilinearModel;
 use crate::gait::linalg::gen_sym_eigen_real;
-use crate::gait::{Factored, GaitSystem, Symmetry};
+use crate::gait::{solve_at, Branch, Cost, Factored, GaitError, GaitSystem, Method, Symmetry};
 use crate::modes::{natural_modes, ModeClass};
+use faer::linalg::solvers::{Llt, Solve};
 use faer::Mat;
+use faer::{c64, Side};
 use serde::{Deserialize, Serialize};
 
 /// A candidate whose J0-norm drops below this fraction of its initial norm when
@@ -20,8 +22,9 @@ const DEFLATION_TOL: f64 = 1e-10;
 pub enum BasisKind {
     /// The lowest `R` natural modes (rigid modes first): plain modal truncation.
     Modal,
-    /// The lowest modes plus `extra` static-correction shapes `A(0)^{-1} B`
-    /// (`A(0) = K + v_y Lambda`), the part the modes miss, compressed to its dominant directions.
+    /// The lowest modes plus `extra` static-correction shapes `(K + sigma J0)^{-1} B` (the
+    /// shift `sigma`, the lowest elastic `w^2`, keeps the rigid rotations regular), the part the
+    /// modes miss, compressed to its dominant directions.
     Static {
         /// Number of correction vectors among the `R`.
         extra: usize,
@@ -35,6 +38,17 @@ pub enum BasisKind {
         /// Expansion frequencies (rad/s).
         omegas: Vec<f64>,
     },
+    /// The lowest modes plus `extra` goal-oriented (two-sided) rational Krylov vectors: real and
+    /// imaginary parts of the full model's optimal gait shape `th_o = A(w)^{-1} B z_o(w)`
+    /// (Theorem 1, actuation effort, each mirror branch) and of its adjoint
+    /// `A(w)^{-H} H(w) th_o`, at each frequency of `omegas`, compressed to their dominant
+    /// directions. With both in the span, `z_o` is an exact eigenvector of the reduced `Y_R(w)`.
+    Gait {
+        /// Number of gait-shape vectors among the `R`.
+        extra: usize,
+        /// Frequencies of the gait shapes (rad/s).
+        omegas: Vec<f64>,
+    },
 }
 
 impl BasisKind {
@@ -42,7 +56,7 @@ impl BasisKind {
     pub fn extra(&self) -> usize {
         match self {
             BasisKind::Modal => 0,
-            BasisKind::Static { extra } | BasisKind::Krylov { extra, .. } => *extra,
+            BasisKind::Static { extra } | BasisKind::Krylov { extra, .. } | BasisKind::Gait { extra, .. } => *extra,
         }
     }
 
@@ -51,7 +65,7 @@ impl BasisKind {
         match self {
             BasisKind::Modal => Vec::new(),
             BasisKind::Static { .. } => vec![0.0],
-            BasisKind::Krylov { omegas, .. } => omegas.clone(),
+            BasisKind::Krylov { omegas, .. } | BasisKind::Gait { omegas, .. } => omegas.clone(),
         }
     }
 }
@@ -104,7 +118,15 @@ pub fn build_basis(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &Bas
     }
     let n_modes = gs.len();
     if extra > 0 {
-        let candidates = krylov_candidates(sys, &kind.omegas())?;
+        let candidates = match kind {
+            BasisKind::Modal => Vec::new(),
+            BasisKind::Static { .. } => {
+                let sigma = modes.first_elastic_omega().unwrap_or(1.0).powi(2);
+                static_candidates(sys, sigma)?
+            }
+            BasisKind::Krylov { omegas, .. } => krylov_candidates(sys, omegas)?,
+            BasisKind::Gait { omegas, .. } => gait_candidates(sys, omegas)?,
+        };
         gs.add_compressed(&candidates, r - n_modes)?;
     }
     if gs.len() < r {
@@ -131,19 +153,74 @@ struct Candidates {
     vectors: Vec<Vec<f64>>,
 }
 
+/// The input bases of the mirror classes (or the identity for a model without symmetry).
+fn input_classes(sys: &GaitSystem) -> Vec<(Option<ModeClass>, Mat<f64>)> {
+    match &sys.symmetry {
+        Some(s) => vec![
+            (Some(ModeClass::Symmetric), s.input_sym.clone()),
+            (Some(ModeClass::Antisymmetric), s.input_anti.clone()),
+        ],
+        None => vec![(None, Mat::identity(sys.n_inputs, sys.n_inputs))],
+    }
+}
+
+/// Columns of `(K + sigma J0)^{-1} B U` for the input basis `U` of each class.
+fn static_candidates(sys: &GaitSystem, sigma: f64) -> Result<Vec<Candidates>, ReduceError> {
+    let n = sys.n_theta;
+    let a = Mat::from_fn(n, n, |i, j| {
+        0.5 * (sys.k[(i, j)] + sys.k[(j, i)]) + sigma * 0.5 * (sys.j0[(i, j)] + sys.j0[(j, i)])
+    });
+    let llt = Llt::new(a.as_ref(), Side::Lower)
+        .map_err(|_| ReduceError::Gait(GaitError::NotPositiveDefinite("K + sigma J0 (static correction)".into())))?;
+    let mut out = Vec::new();
+    for (class, u) in input_classes(sys) {
+        let x = llt.solve(&sys.b * &u);
+        out.push(Candidates { class, vectors: (0..x.ncols()).map(|j| (0..n).map(|i| x[(i, j)]).collect()).collect() });
+    }
+    Ok(out)
+}
+
+/// Real and imaginary parts of the full model's optimal gait shape of each branch at each `w`,
+/// and of its adjoint shape `A^{-H} H th_o` (`Y z_o = B^T A^{-H} H th_o / (2 a_y v_y)`).
+fn gait_candidates(sys: &GaitSystem, omegas: &[f64]) -> Result<Vec<Candidates>, ReduceError> {
+    if omegas.is_empty() {
+        return Err(ReduceError::Invalid("a gait-shape basis needs at least one frequency".into()));
+    }
+    let branches: Vec<(Option<ModeClass>, Branch)> = if sys.symmetry.is_some() {
+        vec![(Some(ModeClass::Symmetric), Branch::Symmetric), (Some(ModeClass::Antisymmetric), Branch::Antisymmetric)]
+    } else {
+        vec![(None, Branch::Full)]
+    };
+    let mut out: Vec<Candidates> =
+        branches.iter().map(|(c, _)| Candidates { class: *c, vectors: Vec::new() }).collect();
+    let n = sys.n_theta;
+    for &w in omegas {
+        // A(w)^H, for the adjoint shapes A^{-H} H th_o that make z_o an exact eigenvector of Y_R
+        let adjoint = sys.dynamic_matrix(w).adjoint().to_owned().partial_piv_lu();
+        for (k, (_, b)) in branches.iter().enumerate() {
+            let p = solve_at(sys, w, &Cost::effort(), *b, Method::Auto)?;
+            if p.theta.is_empty() {
+                continue;
+            }
+            let mut h = vec![c64::new(0.0, 0.0); n];
+            sys.thrust.apply(w, &p.theta, &mut h);
+            let q = adjoint.solve(Mat::from_fn(n, 1, |i, _| h[i]));
+            out[k].vectors.push(p.theta.iter().map(|x| x.re).collect());
+            out[k].vectors.push(p.theta.iter().map(|x| x.im).collect());
+            out[k].vectors.push((0..n).map(|i| q[(i, 0)].re).collect());
+            out[k].vectors.push((0..n).map(|i| q[(i, 0)].im).collect());
+        }
+    }
+    Ok(out)
+}
+
 /// Real and imaginary parts of `A(w)^{-1} B U` for each `w`, where `U` spans the symmetric
 /// or antisymmetric inputs (so each response is in one class) or all inputs.
 fn krylov_candidates(sys: &GaitSystem, omegas: &[f64]) -> Result<Vec<Candidates>, ReduceError> {
     if omegas.is_empty() {
         return Err(ReduceError::Invalid("a Krylov basis needs at least one expansion frequency".into()));
     }
-    let classes: Vec<(Option<ModeClass>, Mat<f64>)> = match &sys.symmetry {
-        Some(s) => vec![
-            (Some(ModeClass::Symmetric), s.input_sym.clone()),
-            (Some(ModeClass::Antisymmetric), s.input_anti.clone()),
-        ],
-        None => vec![(None, Mat::identity(sys.n_inputs, sys.n_inputs))],
-    };
+    let classes = input_classes(sys);
     let mut out: Vec<Candidates> = classes.iter().map(|(c, _)| Candidates { class: *c, vectors: Vec::new() }).collect();
     for &w in omegas {
         let mut fac = Factored::new(sys, w)?;
@@ -249,7 +326,7 @@ impl<'a> J0Basis<'a> {
     /// Adds `x` (normalized) unless it is (numerically) in the span already.
     fn push(&mut self, x: &[f64], class: Option<ModeClass>) -> bool {
         let (v, n1, n0) = self.orthogonalize(x, class);
-        if !(n1 > DEFLATION_TOL * n0) || n0 == 0.0 {
+        if n0 == 0.0 || n1.is_nan() || n1 <= DEFLATION_TOL * n0 {
             return false;
         }
         let col: Vec<f64> = v.iter().map(|a| a / n1).collect();
@@ -265,7 +342,15 @@ impl<'a> J0Basis<'a> {
         // (energy, class, direction) of every POD direction of every class
         let mut pool: Vec<(f64, Option<ModeClass>, Vec<f64>)> = Vec::new();
         for cand in candidates {
-            let residual: Vec<Vec<f64>> = cand.vectors.iter().map(|x| self.orthogonalize(x, cand.class).0).collect();
+            // each candidate at unit norm: the energy left measures what the basis misses of it
+            let residual: Vec<Vec<f64>> = cand
+                .vectors
+                .iter()
+                .filter_map(|x| {
+                    let (v, _, n0) = self.orthogonalize(x, cand.class);
+                    (n0 > 0.0).then(|| v.iter().map(|a| a / n0).collect())
+                })
+                .collect();
             let m = residual.len();
             if m == 0 {
                 continue;
@@ -277,7 +362,7 @@ impl<'a> J0Basis<'a> {
                 .map_err(|e| ReduceError::Invalid(format!("compressing the enrichment vectors: {e}")))?;
             for k in (0..m).rev() {
                 let energy = eig.values[k];
-                if !(energy > 0.0) {
+                if energy.is_nan() || energy <= 0.0 {
                     continue;
                 }
                 let mut dir = vec![0.0; residual[0].len()];

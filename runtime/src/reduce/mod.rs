@@ -133,7 +133,7 @@ impl ReducedModel {
             .flat_map(|i| (0..r).map(move |j| (i, j)))
             .map(|(i, j)| (j0[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs())
             .fold(0.0, f64::max);
-        if !(defect <= ORTHONORMALITY_TOL) {
+        if defect.is_nan() || defect > ORTHONORMALITY_TOL {
             return Err(ReduceError::BadBasis(format!("V^T J0 V differs from the identity by {defect:e}")));
         }
         let nm = model.n_masses();
@@ -270,5 +270,12 @@ fn thrust_carrier(model: &BilinearModel, geometry: &Geometry, m: &ReducedMatrice
         r_grad: Vec::new(),
         r_hess: Vec::new(),
     };
-    BilinearModel { parts, lambda: cm(&m.lambda), q_y: cm(&m.q_y), a_y: model.a_y, g: m.g.clone(), l0_ey: m.l0_ey.clone() }
+    BilinearModel {
+        parts,
+        lambda: cm(&m.lambda),
+        q_y: cm(&m.q_y),
+        a_y: model.a_y,
+        g: m.g.clone(),
+        l0_ey: m.l0_ey.clone(),
+    }
 }
