@@ -20,6 +20,9 @@ fn gait_extra(r: usize) -> usize {
 /// Basis sizes of the table.
 const SIZES: [usize; 6] = [8, 16, 24, 32, 48, 64];
 
+/// The basis kind of a table row for a given `R`.
+type KindOf = Box<dyn Fn(usize) -> BasisKind>;
+
 fn main() {
     let name = std::env::args().nth(1).unwrap_or_else(|| "triangular".into());
     // optional: a comma-separated list of the basis rows to print (default: all)
@@ -35,7 +38,7 @@ fn main() {
             std::process::exit(1);
         }
     };
-    let kinds: Vec<(&str, Box<dyn Fn(usize) -> BasisKind>)> = vec![
+    let kinds: Vec<(&str, KindOf)> = vec![
         ("modal", Box::new(|_| BasisKind::Modal)),
         ("static", Box::new(|r: usize| BasisKind::Static { extra: r / 4 })),
         ("krylov", Box::new(|r: usize| BasisKind::Krylov { extra: r / 2, omegas: LOG_GRID.to_vec() })),

@@ -167,6 +167,14 @@ fn mirror_classes_are_preserved() {
         }
         assert!(seen[0] && seen[1], "both classes present");
     }
+    // a basis whose labels contradict its vectors is refused
+    let mut basis = ReducedModel::new(&m, &sys, 8, &BasisKind::Modal).expect("reduced").basis;
+    basis.classes[5] = match basis.classes[5] {
+        Some(ModeClass::Symmetric) => Some(ModeClass::Antisymmetric),
+        _ => Some(ModeClass::Symmetric),
+    };
+    let e = ReducedModel::from_basis(&m, &sys, basis).expect_err("wrong class");
+    assert!(matches!(e, ReduceError::BadBasis(_)), "{e}");
 }
 
 /// `R = 0`, `R > n_theta` and an enrichment that fills the basis are clear errors.

@@ -60,11 +60,10 @@ impl BasisKind {
         }
     }
 
-    /// The expansion frequencies of the enrichment (empty for a modal basis).
+    /// The expansion frequencies of the enrichment (empty for the modal and static bases).
     pub fn omegas(&self) -> Vec<f64> {
         match self {
-            BasisKind::Modal => Vec::new(),
-            BasisKind::Static { .. } => vec![0.0],
+            BasisKind::Modal | BasisKind::Static { .. } => Vec::new(),
             BasisKind::Krylov { omegas, .. } | BasisKind::Gait { omegas, .. } => omegas.clone(),
         }
     }
@@ -284,7 +283,7 @@ impl<'a> J0Basis<'a> {
 
     /// Projects `x` on the subspace of `class` (a mirror-adapted basis of theta has
     /// orthonormal columns, so `V_c V_c^T x` is the orthogonal projection).
-    fn into_class(&self, x: &[f64], class: Option<ModeClass>) -> Vec<f64> {
+    fn project_class(&self, x: &[f64], class: Option<ModeClass>) -> Vec<f64> {
         let basis = match (self.symmetry, class) {
             (Some(s), Some(ModeClass::Symmetric)) => &s.theta_sym,
             (Some(s), Some(ModeClass::Antisymmetric)) => &s.theta_anti,
@@ -305,7 +304,7 @@ impl<'a> J0Basis<'a> {
     /// `x` in its class, J0-orthogonalized against the basis (twice, for rounding), and its
     /// norm relative to the norm before orthogonalization.
     fn orthogonalize(&self, x: &[f64], class: Option<ModeClass>) -> (Vec<f64>, f64, f64) {
-        let mut v = self.into_class(x, class);
+        let mut v = self.project_class(x, class);
         let n0 = self.j0_dot(&v, &v).max(0.0).sqrt();
         for _ in 0..2 {
             for ((col, img), c) in self.columns.iter().zip(&self.images).zip(&self.classes) {
@@ -318,7 +317,7 @@ impl<'a> J0Basis<'a> {
                 }
             }
         }
-        let v = self.into_class(&v, class);
+        let v = self.project_class(&v, class);
         let n1 = self.j0_dot(&v, &v).max(0.0).sqrt();
         (v, n1, n0)
     }

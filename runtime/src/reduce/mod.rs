@@ -136,6 +136,9 @@ impl ReducedModel {
         if defect.is_nan() || defect > ORTHONORMALITY_TOL {
             return Err(ReduceError::BadBasis(format!("V^T J0 V differs from the identity by {defect:e}")));
         }
+        if let Some(sym) = &sys.symmetry {
+            check_classes(sym, &basis)?;
+        }
         let nm = model.n_masses();
         let vz = Mat::from_fn(nm, r, |i, j| v[(i, j)]);
         let matvec = |x: &[f64]| -> Vec<f64> { (0..r).map(|j| (0..n).map(|i| v[(i, j)] * x[i]).sum()).collect() };
@@ -170,6 +173,32 @@ impl ReducedModel {
         let theta = if point.theta.is_empty() { Vec::new() } else { self.lift(&point.theta) };
         Theorem1Point { theta, ..point.clone() }
     }
+}
+
+/// Largest relative component of a basis vector outside its mirror class.
+const CLASS_TOL: f64 = 1e-10;
+
+/// Every column of `basis` lies in the class it is labelled with.
+fn check_classes(sym: &Symmetry, basis: &Basis) -> Result<(), ReduceError> {
+    let v = &basis.vectors;
+    for (j, class) in basis.classes.iter().enumerate() {
+        let other = match class {
+            Some(ModeClass::Symmetric) => &sym.theta_anti,
+            Some(ModeClass::Antisymmetric) => &sym.theta_sym,
+            None => {
+                return Err(ReduceError::BadBasis("a mirror-symmetric model needs a class for every vector".into()))
+            }
+        };
+        let col = v.col(j);
+        let norm = col.norm_l2();
+        let outside = (other.transpose() * col).norm_l2();
+        if outside.is_nan() || outside > CLASS_TOL * norm {
+            return Err(ReduceError::BadBasis(format!(
+                "vector {j} is labelled {class:?} but {outside:e} of its norm {norm:e} is in the other class"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The geometry the reduced system reports with: the body and the joints (the inputs are
@@ -214,8 +243,8 @@ fn reduced_system(
 ) -> Result<GaitSystem, ReduceError> {
     let r = basis.len();
     let symmetry = match &sys.symmetry {
-        Some(s) if basis.classes.iter().all(|c| c.is_some()) => Some(reduced_symmetry(s, &basis.classes)),
-        Some(_) => return Err(ReduceError::BadBasis("a mirror-symmetric model needs a class for every vector".into())),
+        // the classes were checked in `from_basis`
+        Some(s) => Some(reduced_symmetry(s, &basis.classes)),
         None => None,
     };
     let geometry = reduced_geometry(&model.parts.geometry);
