@@ -153,7 +153,7 @@ impl ReducedModel {
             g: matvec(&model.g),
             l0_ey: matvec(&model.l0_ey),
         };
-        let system = reduced_system(model, sys, &basis, &matrices)?;
+        let system = reduced_system(model, sys, &basis, &matrices);
         Ok(ReducedModel { basis, matrices, system, n_theta_full: n })
     }
 
@@ -235,22 +235,14 @@ fn reduced_symmetry(full: &Symmetry, classes: &[Option<ModeClass>]) -> Symmetry 
 }
 
 /// The [`GaitSystem`] of the projected matrices (dense LU: `R` is small).
-fn reduced_system(
-    model: &BilinearModel,
-    sys: &GaitSystem,
-    basis: &Basis,
-    m: &ReducedMatrices,
-) -> Result<GaitSystem, ReduceError> {
+fn reduced_system(model: &BilinearModel, sys: &GaitSystem, basis: &Basis, m: &ReducedMatrices) -> GaitSystem {
     let r = basis.len();
-    let symmetry = match &sys.symmetry {
-        // the classes were checked in `from_basis`
-        Some(s) => Some(reduced_symmetry(s, &basis.classes)),
-        None => None,
-    };
+    // the classes were checked in `from_basis`
+    let symmetry = sys.symmetry.as_ref().map(|s| reduced_symmetry(s, &basis.classes));
     let geometry = reduced_geometry(&model.parts.geometry);
     let thrust_model = thrust_carrier(model, &geometry, m);
     let s = Mat::from_fn(r, r, |i, j| 0.5 * (m.lambda[(i, j)] - m.lambda[(j, i)]));
-    Ok(GaitSystem {
+    GaitSystem {
         name: sys.name.clone(),
         geometry,
         n_theta: r,
@@ -270,7 +262,7 @@ fn reduced_system(
         no_symmetry_reason: sys.no_symmetry_reason.clone(),
         sparse: None,
         thrust: ThrustForm::new(&thrust_model),
-    })
+    }
 }
 
 fn to_vec(m: &Mat<f64>) -> Vec<f64> {
