@@ -12,8 +12,15 @@
 //!
 //! Each `.wing` file is parsed, checked and compiled; the Rust module of the model
 //! is written to `<out_dir>/<model name>.rs` (and, when asked, the C header to
-//! `<model name>.h`). Every input gets a `cargo:rerun-if-changed=` line. Errors are
-//! rendered like rustc's (file:line:column, the source line, a caret).
+//! `<model name>.h`). Every input, and every directory given to [`Config::dir`], gets
+//! a `cargo:rerun-if-changed=` line (see [`Config::cargo_lines`]), so adding a file
+//! to a watched directory reruns the build script. With [`Config::registry`], a
+//! registry module ([`REGISTRY_FILE`]) lists every model. Errors are rendered like
+//! rustc's (file:line:column, the source line, a caret).
+
+mod registry;
+
+pub use registry::REGISTRY_FILE;
 
 use crate::emit::{self, Options};
 use std::fmt;
@@ -102,7 +109,7 @@ pub fn emit_file(path: &Path, with_c: bool) -> Result<Emitted, BuildError> {
         };
         BuildError::Model(vec![Diagnostics::from_items(&display, &text, items)])
     })?;
-    let options = Options { source_name: path.file_name().map(|n| n.to_string_lossy().into_owned()) };
+    let options = Options::for_source(path);
     Ok(Emitted {
         name: model.name.clone(),
         source: path.to_path_buf(),
@@ -170,8 +177,10 @@ pub fn stale_files(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Bu
 #[derive(Clone, Debug, Default)]
 pub struct Config {
     files: Vec<PathBuf>,
+    dirs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     c_header: bool,
+    registry: bool,
     quiet: bool,
 }
 
@@ -195,13 +204,26 @@ impl Config {
 
     /// Adds every `.wing` file of a directory (sorted); the directory itself is watched
     /// too, so adding a file reruns the build script.
-    pub fn dir(self, dir: impl AsRef<Path>) -> Result<Self, BuildError> {
+    pub fn dir(mut self, dir: impl AsRef<Path>) -> Result<Self, BuildError> {
         let dir = dir.as_ref();
         let files = wing_files(dir)?;
-        if !self.quiet {
-            println!("cargo:rerun-if-changed={}", dir.display());
-        }
+        self.dirs.push(dir.to_path_buf());
         Ok(self.files(files))
+    }
+
+    /// The `cargo:rerun-if-changed=` lines [`Config::compile`] prints: every watched
+    /// directory (cargo then reruns the script when a file is added or removed there),
+    /// then every `.wing` file.
+    pub fn cargo_lines(&self) -> Vec<String> {
+        self.dirs.iter().chain(&self.files).map(|p| format!("cargo:rerun-if-changed={}", p.display())).collect()
+    }
+
+    /// Also write the registry module [`REGISTRY_FILE`]: a `pub mod` per model and the
+    /// functions `names`, `source`, `tunable_names`, `default_params` and `bilinear_at`.
+    /// Include it with `include!(concat!(env!("OUT_DIR"), "/wing-registry.rs"));`.
+    pub fn registry(mut self, yes: bool) -> Self {
+        self.registry = yes;
+        self
     }
 
     /// Where the outputs go (default: the `OUT_DIR` cargo gives build scripts).
@@ -234,12 +256,14 @@ impl Config {
             Some(d) => d.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(BuildError::NoOutDir)?,
         };
+        if !self.quiet {
+            for line in self.cargo_lines() {
+                println!("{line}");
+            }
+        }
         let mut emitted: Vec<Emitted> = Vec::new();
         let mut failures = Vec::new();
         for f in &self.files {
-            if !self.quiet {
-                println!("cargo:rerun-if-changed={}", f.display());
-            }
             match emit_file(f, self.c_header) {
                 Ok(e) => {
                     if let Some(first) = emitted.iter().find(|o| o.name == e.name) {
@@ -259,6 +283,11 @@ impl Config {
         }
         std::fs::create_dir_all(&out_dir).map_err(|error| BuildError::Io { path: out_dir.clone(), error })?;
         let mut written = Vec::new();
+        if self.registry {
+            let path = out_dir.join(REGISTRY_FILE);
+            write_if_changed(&path, &registry::registry(&emitted, &out_dir))?;
+            written.push(path);
+        }
         for e in emitted {
             let mut outputs = vec![(out_dir.join(format!("{}.rs", e.name)), e.rust)];
             if let Some(c) = e.c {
@@ -325,6 +354,31 @@ mod tests {
         assert!(matches!(dup, BuildError::DuplicateModel { .. }));
         let missing = Config::new().out_dir(&dir).quiet(true).file(dir.join("nope.wing")).compile().expect_err("io");
         assert!(missing.to_string().contains("nope.wing"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_watched_directory_and_each_file_get_rerun_lines_and_a_new_file_becomes_a_module() {
+        let dir = scratch("watch");
+        let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/triangular.wing"))
+            .expect("read");
+        let line = |p: &Path| format!("cargo:rerun-if-changed={}", p.display());
+        std::fs::write(dir.join("a.wing"), &text).expect("write");
+        std::fs::write(dir.join("notes.txt"), "not a model").expect("write");
+        let lines = Config::new().dir(&dir).expect("reads").cargo_lines();
+        assert_eq!(lines, vec![line(&dir), line(&dir.join("a.wing"))]);
+        // a new file in the watched directory: picked up with no other change
+        std::fs::write(dir.join("b.wing"), text.replacen("model triangular", "model second", 1)).expect("write");
+        let config = Config::new().dir(&dir).expect("reads");
+        assert_eq!(config.cargo_lines(), vec![line(&dir), line(&dir.join("a.wing")), line(&dir.join("b.wing"))]);
+        let out = dir.join("out");
+        let written = config.out_dir(&out).quiet(true).registry(true).compile_and_list().expect("compiles");
+        assert_eq!(written[0], out.join(REGISTRY_FILE));
+        assert!(written.contains(&out.join("second.rs")) && written.contains(&out.join("triangular.rs")));
+        let registry = std::fs::read_to_string(&written[0]).expect("registry");
+        assert!(registry.contains("pub mod second {") && registry.contains("pub mod triangular {"), "{registry}");
+        assert!(registry.contains(r#"&["second", "triangular"]"#), "names sorted: {registry}");
+        assert!(registry.contains(r#""second" => Some(second::Params::default()"#), "{registry}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
