@@ -1,4 +1,5 @@
-//! The lattice of point masses and joints (MODEL.md sections 1 and 3).
+//! The lattice of point masses and joints (docs/model.md#frames-body-and-lattice and
+//! docs/model.md#energies-joints-and-actuators).
 //!
 //! Pure geometry: which lattice points are masses, their order, neighbours,
 //! root points, and the joint stencils (rows of `T_tau`). Coefficients that may
@@ -53,7 +54,8 @@ pub struct LatticeJoint {
 pub struct Lattice {
     /// Masses in theta order.
     pub masses: Vec<LatticeMass>,
-    /// Joints in MODEL.md order.
+    /// Joints wing by wing: each row's root and spanwise joints from the root out, then the
+    /// wing's chordwise joints in mass order.
     pub joints: Vec<LatticeJoint>,
     /// For each wing, `(first mass, number of masses)`.
     pub wing_ranges: Vec<(usize, usize)>,

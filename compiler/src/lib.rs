@@ -1,9 +1,11 @@
 //! The model compiler: checked model -> lattice -> symbolic bilinear model -> code.
 //!
-//! - [`lattice`]: point masses, neighbours and joints (MODEL.md sections 1, 3);
+//! - [`lattice`]: point masses, neighbours and joints (docs/model.md#frames-body-and-lattice,
+//!   docs/model.md#energies-joints-and-actuators);
 //! - [`symbolic`]: the project's own symbolic engine (hash-consed expressions,
 //!   exact derivatives, truncated Taylor jets, evaluation tapes);
-//! - [`derive`]: the bilinear model (7) by stencil templates (MODEL.md section 5);
+//! - [`derive`]: the bilinear model (7) by stencil templates
+//!   (docs/model.md#the-bilinear-model);
 //! - [`ir`]: the symbolic bilinear model, evaluated in-process or emitted as code.
 //!
 //! ```no_run

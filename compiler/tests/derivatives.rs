@@ -1,5 +1,5 @@
 //! The symbolic bilinear model against finite differences of the independent
-//! numeric nonlinear model (`wing_runtime::nonlinear`), MODEL.md section 5.
+//! numeric nonlinear model (`wing_runtime::nonlinear`), docs/model.md#the-bilinear-model.
 
 // index loops read like the formulas here
 #![allow(clippy::needless_range_loop)]

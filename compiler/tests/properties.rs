@@ -1,4 +1,4 @@
-//! Structural properties of the derived bilinear model (MODEL.md section 5).
+//! Structural properties of the derived bilinear model (docs/model.md#the-bilinear-model).
 
 mod common;
 

@@ -1,5 +1,6 @@
 //! Kinematics of one stencil as jets: rotation, angular velocity, the columns of
-//! the body-frame velocity map, and the surface normal (MODEL.md sections 2-4).
+//! the body-frame velocity map, and the surface normal (docs/model.md#generalized-coordinates,
+//! docs/model.md#fluid-and-body-drag).
 
 use crate::symbolic::jet::{self, Jet};
 use crate::symbolic::{Arena, ExprId};

@@ -2,7 +2,7 @@
 //!
 //! A [`Jet`] is `c0 + sum_i c_i x_i + sum_{i<=j} c_ij x_i x_j`, truncated at
 //! order 2 in the local coordinates `x` (at most 2 is all the bilinear model
-//! needs: MODEL.md section 5). Coefficients are expressions in an [`Arena`], so
+//! needs: docs/model.md#the-bilinear-model). Coefficients are expressions in an [`Arena`], so
 //! the Taylor coefficients are exact derivatives (divided by the usual
 //! factorials), not finite differences.
 

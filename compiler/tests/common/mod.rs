@@ -22,7 +22,7 @@ pub struct Spec {
 }
 
 impl Spec {
-    /// The paper's triangular two-wing model (MODEL.md section 1) with stiffness k.
+    /// The paper's triangular two-wing model (docs/model.md#frames-body-and-lattice) with stiffness k.
     pub fn triangular(k: f64) -> Spec {
         let (rho, d, lb, lw, mu, vo) = (1000.0, 0.01, 0.2, 0.2, 1e-3, 0.1);
         let vy = 2.0 * lb;

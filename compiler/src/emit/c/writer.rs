@@ -3,7 +3,7 @@
 use super::keywords;
 use crate::emit::{
     array_body, arrays, axis_names, float_literal, lower, wrap_list, ArrayKind, Dialect, Options, ScatterText,
-    GENERATED_MARKER,
+    header_lines,
 };
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
@@ -119,12 +119,7 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let up = p.to_uppercase();
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
     let dialect = CDialect { fields: fields.clone(), prefix: p.clone() };
-    let mut header = vec![format!("{GENERATED_MARKER}.")];
-    match &options.source_name {
-        Some(src) => header.push(format!("Model `{}` compiled by wingc from `{src}`.", s.model.name)),
-        None => header.push(format!("Model `{}` compiled by wingc.", s.model.name)),
-    }
-    header.push("Contract: docs/generated-code.md. Regenerate instead of editing.".into());
+    let header = header_lines(&s.model.name, options, "");
     let n_r = axis_names(s).len();
     let all = arrays(s);
     let mut defines: Vec<(String, String, String)> = vec![

@@ -3,7 +3,7 @@
 use super::keywords;
 use crate::emit::{
     array_body, arrays, axis_names, float_literal, lower, wrap_list, ArrayKind, Dialect, Options, ScatterText,
-    GENERATED_MARKER,
+    header_lines,
 };
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
@@ -106,12 +106,7 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
     let dialect = RustDialect { fields: fields.clone() };
     let n_r = axis_names(s).len();
-    let mut header = vec![format!("@{GENERATED_MARKER}.")];
-    match &options.source_name {
-        Some(src) => header.push(format!("Model `{}` compiled by wingc from `{src}`.", s.model.name)),
-        None => header.push(format!("Model `{}` compiled by wingc.", s.model.name)),
-    }
-    header.push("Contract: docs/generated-code.md. Regenerate instead of editing.".into());
+    let header = header_lines(&s.model.name, options, "@");
     let consts = vec![
         ("NAME", "&str", rust_string(&s.model.name), "The model's name."),
         ("N_MASSES", "usize", s.n_masses().to_string(), "Number of point masses `n`."),
