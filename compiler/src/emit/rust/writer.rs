@@ -2,8 +2,8 @@
 
 use super::keywords;
 use crate::emit::{
-    array_body, arrays, axis_names, float_literal, lower, wrap_list, ArrayKind, Dialect, Options, ScatterText,
-    header_lines,
+    array_body, arrays, axis_names, float_literal, header_lines, lower, wrap_list, ArrayKind, Dialect, Options,
+    ScatterText,
 };
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
