@@ -1,7 +1,10 @@
 //! The C back end: one header-only C99 file per model (see docs/generated-code.md).
 
+mod gait_table;
 pub mod keywords;
 mod writer;
+
+pub use gait_table::{gait_table, GaitTable};
 
 use super::Options;
 use crate::ir::SymbolicBilinear;

@@ -1,0 +1,187 @@
+//! A gait as a C99 table (`gait_table.h`) for controllers: the frequency, the target
+//! speed and, per actuator, `u_j(t) = gait_amplitude[j] cos(GAIT_OMEGA t + 2 pi gait_phase[j])`.
+
+use crate::emit::float_literal;
+use askama::Template;
+
+/// Numbers per line in the amplitude and phase arrays.
+const PER_LINE: usize = 4;
+
+/// A gait to write as a C table (plain data, filled in by the caller).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitTable<'a> {
+    /// The model's name (a C identifier).
+    pub model: &'a str,
+    /// One line saying what the gait is, e.g. `optimal gait, cost effort, inputs both,
+    /// v_y = 0.4 m/s, parameters k=0.05` (the table ends it with a period).
+    pub description: String,
+    /// Frequency, rad/s.
+    pub omega: f64,
+    /// Target forward speed, m/s.
+    pub v_y: f64,
+    /// Number of actuators of the model.
+    pub n_model_inputs: usize,
+    /// Mean cost of the gait, when known.
+    pub gamma: Option<f64>,
+    /// Input amplitudes, N m, one per actuator in the order of the actuated joints.
+    pub amplitudes: Vec<f64>,
+    /// Input phases in units of 2 pi, in [0, 1), one per amplitude.
+    pub phases: Vec<f64>,
+    /// The version of wingc writing the table.
+    pub wingc_version: &'a str,
+}
+
+struct CArray {
+    name: &'static str,
+    unit: &'static str,
+    lines: Vec<String>,
+}
+
+#[derive(Template)]
+#[template(path = "gait_table.h.txt", escape = "none")]
+struct GaitHeader {
+    model: String,
+    version: String,
+    description: String,
+    omega: String,
+    v_y: String,
+    n: usize,
+    n_model_inputs: usize,
+    gamma: Option<String>,
+    arrays: Vec<CArray>,
+    needs_math: bool,
+    problems: Vec<String>,
+}
+
+/// Text that can sit inside a C comment or string literal: no comment end, quote or backslash.
+fn c_safe(text: &str) -> String {
+    text.replace("*/", "* /").replace(['"', '\\'], "_")
+}
+
+/// An array element: 17 significant digits in exponent form (reads back exactly),
+/// `NAN` / `INFINITY` (from math.h) when not finite.
+fn element(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.17e}")
+    } else {
+        float_literal(x)
+    }
+}
+
+/// The C99 header `gait_table.h` of a gait. Never fails: inconsistent input (as many
+/// phases as amplitudes is required) becomes an `#error` line, so the header refuses to
+/// compile instead of carrying a wrong table.
+pub fn gait_table(t: &GaitTable) -> String {
+    let n = t.amplitudes.len();
+    let mut problems = Vec::new();
+    if t.phases.len() != n {
+        problems.push(format!("gait table: {n} amplitudes but {} phases", t.phases.len()));
+    }
+    if n == 0 {
+        problems.push("gait table: the gait has no inputs".to_string());
+    }
+    let values = [t.omega, t.v_y].into_iter().chain(t.gamma).chain(t.amplitudes.iter().copied());
+    let needs_math = values.chain(t.phases.iter().copied()).any(|x| !x.is_finite());
+    let lines = |v: &[f64]| -> Vec<String> {
+        v.chunks(PER_LINE).map(|c| c.iter().map(|&x| element(x)).collect::<Vec<_>>().join(", ")).collect()
+    };
+    let arrays = if n == 0 {
+        Vec::new()
+    } else {
+        vec![
+            CArray { name: "gait_amplitude", unit: "N m", lines: lines(&t.amplitudes) },
+            CArray { name: "gait_phase", unit: "units of 2 pi, in [0, 1)", lines: lines(&t.phases) },
+        ]
+    };
+    let header = GaitHeader {
+        model: c_safe(t.model),
+        version: c_safe(t.wingc_version),
+        description: c_safe(&t.description),
+        omega: float_literal(t.omega),
+        v_y: float_literal(t.v_y),
+        n,
+        n_model_inputs: t.n_model_inputs,
+        gamma: t.gamma.map(float_literal),
+        arrays,
+        needs_math,
+        problems,
+    };
+    match header.render() {
+        // the template engine drops the final newline
+        Ok(text) => text + "\n",
+        // rendering into a String cannot fail; keep the failure visible in the output anyway
+        Err(e) => format!("#error \"wingc: template error: {}\"\n", c_safe(&e.to_string())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table() -> GaitTable<'static> {
+        GaitTable {
+            model: "triangular",
+            description: "optimal gait, cost effort, inputs both, v_y = 0.4 m/s, parameters k=0.05".into(),
+            omega: 12.5,
+            v_y: 0.4,
+            n_model_inputs: 6,
+            gamma: Some(0.001),
+            amplitudes: vec![1.0, 0.5, 0.25, 0.125, 2e-7],
+            phases: vec![0.0, 0.25, 0.5, 0.75, 0.1],
+            wingc_version: "0.1.0",
+        }
+    }
+
+    #[test]
+    fn the_table_has_the_macros_and_arrays_of_the_gait() {
+        let expected = "\
+/* Gait table of model `triangular` written by wingc 0.1.0. Do not edit. */
+/* optimal gait, cost effort, inputs both, v_y = 0.4 m/s, parameters k=0.05. */
+/* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the
+   order of the model's actuated joints. */
+#ifndef GAIT_TABLE_H
+#define GAIT_TABLE_H
+
+#define GAIT_MODEL \"triangular\"
+#define GAIT_OMEGA 12.5 /* rad/s */
+#define GAIT_N 5 /* actuators (model: 6) */
+#define GAIT_V_Y 0.4 /* target forward speed, m/s */
+#define GAIT_GAMMA 0.001 /* mean cost of the gait */
+
+/* N m */
+static const double gait_amplitude[GAIT_N] = {
+    1.00000000000000000e0, 5.00000000000000000e-1, 2.50000000000000000e-1, 1.25000000000000000e-1,
+    1.99999999999999991e-7,
+};
+
+/* units of 2 pi, in [0, 1) */
+static const double gait_phase[GAIT_N] = {
+    0.00000000000000000e0, 2.50000000000000000e-1, 5.00000000000000000e-1, 7.50000000000000000e-1,
+    1.00000000000000006e-1,
+};
+
+#endif /* GAIT_TABLE_H */
+";
+        assert_eq!(gait_table(&table()), expected);
+    }
+
+    #[test]
+    fn no_gamma_no_macro_and_bad_input_becomes_an_error_line() {
+        let mut t = table();
+        t.gamma = None;
+        t.description = "a */ b \"c\"".into();
+        let text = gait_table(&t);
+        assert!(!text.contains("GAIT_GAMMA"));
+        assert!(text.contains("/* a * / b _c_. */"), "{text}");
+        assert!(!text.contains("#error") && !text.contains("math.h"));
+        t.phases.pop();
+        t.omega = f64::NAN;
+        let text = gait_table(&t);
+        assert!(text.contains("#error \"gait table: 5 amplitudes but 4 phases\""), "{text}");
+        assert!(text.contains("#include <math.h>") && text.contains("#define GAIT_OMEGA NAN"), "{text}");
+        t.amplitudes.clear();
+        t.phases.clear();
+        let text = gait_table(&t);
+        assert!(text.contains("#error \"gait table: the gait has no inputs\"") && !text.contains("gait_phase[GAIT_N]"));
+    }
+}
