@@ -2,8 +2,8 @@
 
 use super::keywords;
 use crate::emit::{
-    array_body, arrays, axis_names, float_literal, header_lines, lower, wrap_list, ArrayKind, Dialect, Options,
-    ScatterText,
+    array_body, arrays, axis_names, float_literal, header_lines, lower, wrap_list, ArrayKind, Dialect, NamedArray,
+    Options, ScatterText,
 };
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
@@ -120,8 +120,49 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
     let dialect = CDialect { fields: fields.clone(), prefix: p.clone() };
     let header = header_lines(&s.model.name, options, "");
-    let n_r = axis_names(s).len();
     let all = arrays(s);
+    let mut defines = defines(s, all.len());
+    let t = tables(s, &up);
+    let (out_arrays, max_len) = header_arrays(s, all, &dialect, &up);
+    defines.push((
+        "MAX_ARRAY_LEN".into(),
+        max_len.to_string(),
+        "length of the longest array (a buffer for any of them)".into(),
+    ));
+    let guard = format!("WINGC_{up}_H");
+    let doc = CHeader {
+        header,
+        name: s.model.name.clone(),
+        p,
+        up: up.clone(),
+        guard,
+        defines: defines.into_iter().map(|(a, b, c)| (format!("{up}_{a}"), b, c)).collect(),
+        fields: c_fields(s, &fields),
+        masses: nonempty(t.masses),
+        stencil_mass: wrap_list(&nonempty(t.stencil_mass), INDENT, WIDTH),
+        stencil_coeff: wrap_list(&nonempty(t.stencil_coeff), INDENT, WIDTH),
+        joints: nonempty(t.joints),
+        n_act: t.act.len().max(1),
+        actuators: wrap_list(&nonempty(t.act), INDENT, WIDTH),
+        planform: wrap_list(&nonempty(t.planform), INDENT, WIDTH),
+        wings: t.wings,
+        body_size: vec3(s.model.body.size),
+        arrays: out_arrays,
+    };
+    match doc.render() {
+        Ok(text) => text,
+        Err(e) => format!("#error \"wingc: template error: {e}\"\n"),
+    }
+}
+
+/// Indent and width of wrapped number lists.
+const INDENT: usize = 4;
+/// See [`INDENT`].
+const WIDTH: usize = 116;
+
+/// The size macros `(name without prefix, value, comment)`, except `MAX_ARRAY_LEN`.
+fn defines(s: &SymbolicBilinear, n_arrays: usize) -> Vec<(String, String, String)> {
+    let n_r = axis_names(s).len();
     let mut defines: Vec<(String, String, String)> = vec![
         ("N_MASSES", s.n_masses().to_string(), "number of point masses n"),
         ("N_THETA", s.n_theta().to_string(), "number of shape/orientation coordinates theta"),
@@ -138,7 +179,7 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         ("FREE_X", u8::from(s.model.body.free_axes[0]).to_string(), "1 when translation x is free"),
         ("FREE_Y", u8::from(s.model.body.free_axes[1]).to_string(), "1 when translation y is free"),
         ("FREE_Z", u8::from(s.model.body.free_axes[2]).to_string(), "1 when translation z is free"),
-        ("N_ARRAYS", all.len().to_string(), "number of entries of the array table"),
+        ("N_ARRAYS", n_arrays.to_string(), "number of entries of the array table"),
     ]
     .into_iter()
     .map(|(a, b, c)| (a.to_string(), b, c.to_string()))
@@ -147,17 +188,35 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     defines.push(("N_STENCIL".into(), stencil_len.to_string(), "length of the joint stencil arrays".into()));
     let planform_len: usize = s.model.wings.iter().map(|w| w.planform.len()).sum();
     defines.push(("N_PLANFORM".into(), planform_len.to_string(), "number of planform vertices, all wings".into()));
-    let cfields = s
-        .tunables
+    defines
+}
+
+/// The fields of the parameter struct (escaped names in `fields`).
+fn c_fields(s: &SymbolicBilinear, fields: &[String]) -> Vec<CField> {
+    s.tunables
         .iter()
-        .zip(&fields)
+        .zip(fields)
         .map(|(t, f)| CField {
             name: f.clone(),
             quoted: c_string(&t.name),
             default: float_literal(t.default),
             doc: if t.unit.is_empty() { t.name.clone() } else { format!("{} [{}]", t.name, t.unit) },
         })
-        .collect();
+        .collect()
+}
+
+/// The geometry tables, one entry per item (wrapped by the caller).
+struct Tables {
+    masses: Vec<String>,
+    stencil_mass: Vec<String>,
+    stencil_coeff: Vec<String>,
+    joints: Vec<String>,
+    act: Vec<String>,
+    planform: Vec<String>,
+    wings: Vec<String>,
+}
+
+fn tables(s: &SymbolicBilinear, up: &str) -> Tables {
     let masses = s
         .lattice
         .masses
@@ -218,17 +277,22 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         ));
         planform.extend(wing.planform.iter().map(|v| format!("{{{}, {}}}", float_literal(v[0]), float_literal(v[1]))));
     }
+    Tables { masses, stencil_mass, stencil_coeff, joints, act, planform, wings }
+}
+
+/// Every array of the bilinear model, and the length of the longest.
+fn header_arrays(s: &SymbolicBilinear, all: Vec<NamedArray>, dialect: &CDialect, up: &str) -> (Vec<CArray>, usize) {
     let mut out_arrays = Vec::new();
     let mut max_len = 1;
     for a in all {
         let block = lower(&s.arena, &a.values, s.tunables.len());
-        let (body, table) = array_body(&dialect, &block, "const double", "out");
+        let (body, table) = array_body(dialect, &block, "const double", "out");
         let base: Vec<String> = block.base.iter().map(|x| float_literal(*x)).collect();
         let (csc, col_ptr, row_idx) = match &a.kind {
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
                 Some((*nrows, *ncols)),
-                wrap_list(&nonempty(col_ptr.iter().map(usize::to_string).collect()), 4, 116),
-                wrap_list(&nonempty(row_idx.iter().map(usize::to_string).collect()), 4, 116),
+                wrap_list(&nonempty(col_ptr.iter().map(usize::to_string).collect()), INDENT, WIDTH),
+                wrap_list(&nonempty(row_idx.iter().map(usize::to_string).collect()), INDENT, WIDTH),
             ),
             ArrayKind::Dense => (None, vec![], vec![]),
         };
@@ -241,39 +305,11 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
             len: a.values.len(),
             col_ptr,
             row_idx,
-            base: wrap_list(&nonempty(base), 4, 116),
+            base: wrap_list(&nonempty(base), INDENT, WIDTH),
             uses_params: block.uses_params(),
             body,
             scatter: table,
         });
     }
-    defines.push((
-        "MAX_ARRAY_LEN".into(),
-        max_len.to_string(),
-        "length of the longest array (a buffer for any of them)".into(),
-    ));
-    let guard = format!("WINGC_{up}_H");
-    let doc = CHeader {
-        header,
-        name: s.model.name.clone(),
-        p,
-        up: up.clone(),
-        guard,
-        defines: defines.into_iter().map(|(a, b, c)| (format!("{up}_{a}"), b, c)).collect(),
-        fields: cfields,
-        masses: nonempty(masses),
-        stencil_mass: wrap_list(&nonempty(stencil_mass), 4, 116),
-        stencil_coeff: wrap_list(&nonempty(stencil_coeff), 4, 116),
-        joints: nonempty(joints),
-        n_act: act.len().max(1),
-        actuators: wrap_list(&nonempty(act), 4, 116),
-        planform: wrap_list(&nonempty(planform), 4, 116),
-        wings,
-        body_size: vec3(s.model.body.size),
-        arrays: out_arrays,
-    };
-    match doc.render() {
-        Ok(text) => text,
-        Err(e) => format!("#error \"wingc: template error: {e}\"\n"),
-    }
+    (out_arrays, max_len)
 }

@@ -102,12 +102,43 @@ fn rust_string(s: &str) -> String {
     format!("{s:?}")
 }
 
+/// Indent and width of wrapped number lists.
+const INDENT: usize = 4;
+/// See [`INDENT`].
+const WIDTH: usize = 116;
+
 pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
     let dialect = RustDialect { fields: fields.clone() };
-    let n_r = axis_names(s).len();
     let header = header_lines(&s.model.name, options, "@");
-    let consts = vec![
+    let t = tables(s);
+    let a = module_arrays(s, &dialect);
+    let module = RustModule {
+        header,
+        name: s.model.name.clone(),
+        consts: consts(s),
+        fields: params(s, &fields),
+        masses: t.masses,
+        joints: t.joints,
+        wings: t.wings,
+        actuators: t.actuators,
+        body_size: vec3(s.model.body.size),
+        arrays: a.arrays,
+        l1: a.l1,
+        r_grad: a.r_grad,
+        r_hess: a.r_hess,
+    };
+    match module.render() {
+        Ok(text) => text,
+        // rendering into a String cannot fail; keep the failure visible in the output anyway
+        Err(e) => format!("compile_error!(\"wingc: template error: {e}\");\n"),
+    }
+}
+
+/// The constants: name, sizes, which coordinates are free.
+fn consts(s: &SymbolicBilinear) -> Vec<(String, String, String, String)> {
+    let n_r = axis_names(s).len();
+    vec![
         ("NAME", "&str", rust_string(&s.model.name), "The model's name."),
         ("N_MASSES", "usize", s.n_masses().to_string(), "Number of point masses `n`."),
         ("N_THETA", "usize", s.n_theta().to_string(), "Number of shape/orientation coordinates theta."),
@@ -131,11 +162,14 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     ]
     .into_iter()
     .map(|(a, b, c, d)| (a.to_string(), b.to_string(), c, d.to_string()))
-    .collect();
-    let params = s
-        .tunables
+    .collect()
+}
+
+/// The `Params` fields, one per tunable (escaped names in `fields`).
+fn params(s: &SymbolicBilinear, fields: &[String]) -> Vec<Field> {
+    s.tunables
         .iter()
-        .zip(&fields)
+        .zip(fields)
         .map(|(t, f)| Field {
             name: f.clone(),
             quoted: rust_string(&t.name),
@@ -146,7 +180,18 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
                 format!("Tunable `{}` [{}].", t.name, t.unit)
             },
         })
-        .collect();
+        .collect()
+}
+
+/// The geometry tables, one line per entry.
+struct Tables {
+    masses: Vec<String>,
+    joints: Vec<String>,
+    wings: Vec<String>,
+    actuators: Vec<String>,
+}
+
+fn tables(s: &SymbolicBilinear) -> Tables {
     let masses = s
         .lattice
         .masses
@@ -208,18 +253,30 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         .collect();
     let act: Vec<String> =
         s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();
-    let actuators = wrap_list(&act, 4, 116);
+    let actuators = wrap_list(&act, INDENT, WIDTH);
+    Tables { masses, joints, wings, actuators }
+}
+
+/// Every array of the bilinear model, and the names of the per-axis families.
+struct ModuleArrays {
+    arrays: Vec<RArray>,
+    l1: Vec<String>,
+    r_grad: Vec<String>,
+    r_hess: Vec<String>,
+}
+
+fn module_arrays(s: &SymbolicBilinear, dialect: &RustDialect) -> ModuleArrays {
     let mut out_arrays = Vec::new();
     let (mut l1, mut r_grad, mut r_hess) = (Vec::new(), Vec::new(), Vec::new());
     for a in arrays(s) {
         let block = lower(&s.arena, &a.values, s.tunables.len());
-        let (body, table) = array_body(&dialect, &block, "let", "v");
+        let (body, table) = array_body(dialect, &block, "let", "v");
         let base: Vec<String> = block.base.iter().map(|x| dialect.num(*x)).collect();
         let (csc, col_ptr, row_idx) = match &a.kind {
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
                 Some((*nrows, *ncols)),
-                wrap_list(&col_ptr.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116),
-                wrap_list(&row_idx.iter().map(usize::to_string).collect::<Vec<_>>(), 4, 116),
+                wrap_list(&col_ptr.iter().map(usize::to_string).collect::<Vec<_>>(), INDENT, WIDTH),
+                wrap_list(&row_idx.iter().map(usize::to_string).collect::<Vec<_>>(), INDENT, WIDTH),
             ),
             ArrayKind::Dense => (None, vec![], vec![]),
         };
@@ -238,30 +295,11 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
             len: a.values.len(),
             col_ptr,
             row_idx,
-            base: wrap_list(&base, 4, 116),
+            base: wrap_list(&base, INDENT, WIDTH),
             uses_params: block.uses_params(),
             body,
             scatter: table,
         });
     }
-    let module = RustModule {
-        header,
-        name: s.model.name.clone(),
-        consts,
-        fields: params,
-        masses,
-        joints,
-        wings,
-        actuators,
-        body_size: vec3(s.model.body.size),
-        arrays: out_arrays,
-        l1,
-        r_grad,
-        r_hess,
-    };
-    match module.render() {
-        Ok(text) => text,
-        // rendering into a String cannot fail; keep the failure visible in the output anyway
-        Err(e) => format!("compile_error!(\"wingc: template error: {e}\");\n"),
-    }
+    ModuleArrays { arrays: out_arrays, l1, r_grad, r_hess }
 }
