@@ -5,6 +5,7 @@
 //! root points, and the joint stencils (rows of `T_tau`). Coefficients that may
 //! be tunable (masses, drag, stiffness) are attached later, per wing.
 
+use std::collections::HashMap;
 use wing_dsl::model::{Actuation, Model, Wing};
 use wing_dsl::Diagnostic;
 use wing_model::geometry::JointKind;
@@ -162,6 +163,14 @@ pub fn build(model: &Model) -> Result<Lattice, Vec<Diagnostic>> {
     }
 }
 
+/// Relative tolerance (in units of the spacing) of the point-in-planform and rounding tests.
+const REL_TOL: f64 = 1e-9;
+/// Most lattice points scanned per wing (guards against a spacing far too small).
+const MAX_LATTICE_POINTS: f64 = 5.0e7;
+
+/// One chordwise row of masses: its chordwise index `k` and the spanwise indices present (1, 2, ...).
+type Row = (i64, Vec<usize>);
+
 fn wing_lattice(
     w: usize,
     wing: &Wing,
@@ -169,30 +178,43 @@ fn wing_lattice(
     offset: usize,
 ) -> Result<(Vec<LatticeMass>, Vec<LatticeJoint>), Diagnostic> {
     let d = wing.spacing;
-    let s = wing.side.sign();
-    let tol = 1e-9 * d;
-    let poly = &wing.planform;
+    let tol = REL_TOL * d;
     let here = |msg: String, label: &str| Diagnostic::new(msg, wing.planform_span, label);
     if !(d.is_finite() && d > 0.0) {
         return Err(here(format!("wing `{}` has spacing {d}, which is not positive", wing.name), "in this wing"));
     }
-    let Some(y0) = root_chord_start(poly, tol) else {
+    let Some(y0) = root_chord_start(&wing.planform, tol) else {
         return Err(here(
             format!("the planform of wing `{}` does not touch the root line sp = 0", wing.name),
             "this planform",
         )
         .with_note("help: a wing is attached to the body along sp = 0; give the polygon a vertex or edge there"));
     };
+    let rows = scan_rows(wing, y0)?;
+    let (masses, index_of) = place_masses(w, wing, y0, half_width, offset, &rows);
+    let joints = wing_joints(w, wing, offset, &rows, &masses, &index_of);
+    Ok((masses, joints))
+}
+
+/// The rows of lattice points inside the planform, each connected to the root.
+fn scan_rows(wing: &Wing, y0: f64) -> Result<Vec<Row>, Diagnostic> {
+    let d = wing.spacing;
+    let tol = REL_TOL * d;
+    let poly = &wing.planform;
+    let here = |msg: String, label: &str| Diagnostic::new(msg, wing.planform_span, label);
     let sp_max = poly.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
     let y_min = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
     let y_max = poly.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
-    let i_max = (sp_max / d + 1e-9).floor() as i64;
-    let k_lo = ((y_min - y0) / d - 0.5 - 1e-9).floor() as i64;
-    let k_hi = ((y_max - y0) / d - 0.5 + 1e-9).ceil() as i64;
+    let i_max = (sp_max / d + REL_TOL).floor() as i64;
+    let k_lo = ((y_min - y0) / d - 0.5 - REL_TOL).floor() as i64;
+    let k_hi = ((y_max - y0) / d - 0.5 + REL_TOL).ceil() as i64;
     let cells = (i_max.max(0) as f64) * ((k_hi - k_lo + 1).max(0) as f64);
-    if cells > 5.0e7 {
+    if cells > MAX_LATTICE_POINTS {
         return Err(here(
-            format!("wing `{}` would have up to {cells:.0} lattice points; the limit is 5e7", wing.name),
+            format!(
+                "wing `{}` would have up to {cells:.0} lattice points; the limit is {MAX_LATTICE_POINTS:e}",
+                wing.name
+            ),
             "this planform",
         )
         .with_note("help: increase the spacing or shrink the planform"));
@@ -225,9 +247,24 @@ fn wing_lattice(
         return Err(here(format!("wing `{}` has no masses: no lattice point lies in its planform", wing.name), "this planform")
             .with_note(format!("help: the lattice points sit at sp = i*d (i >= 1) with d = {d}; make the planform larger or the spacing smaller")));
     }
+    Ok(rows)
+}
+
+/// The masses of the rows in theta order (row by row, root outwards) with their
+/// neighbours, and the map `(k, i) -> global mass index`.
+fn place_masses(
+    w: usize,
+    wing: &Wing,
+    y0: f64,
+    half_width: f64,
+    offset: usize,
+    rows: &[Row],
+) -> (Vec<LatticeMass>, HashMap<(i64, usize), usize>) {
+    let d = wing.spacing;
+    let s = wing.side.sign();
     let mut masses = Vec::new();
     // index lookup (row index, i) -> global mass index
-    let mut index_of = std::collections::HashMap::new();
+    let mut index_of = HashMap::new();
     for (r, (k, present)) in rows.iter().enumerate() {
         let y = y0 + (*k as f64 + 0.5) * d;
         for &i in present {
@@ -253,11 +290,25 @@ fn wing_lattice(
         m.chord_prev = index_of.get(&(k - 1, i)).copied();
         m.chord_next = index_of.get(&(k + 1, i)).copied();
     }
+    (masses, index_of)
+}
+
+/// The joints of a wing: per row the root joint and the spanwise joints from the root
+/// out, then the chordwise joints in mass order.
+fn wing_joints(
+    w: usize,
+    wing: &Wing,
+    offset: usize,
+    rows: &[Row],
+    masses: &[LatticeMass],
+    index_of: &HashMap<(i64, usize), usize>,
+) -> Vec<LatticeJoint> {
+    let d = wing.spacing;
     let inv_d = 1.0 / d;
     let span_actuated = wing.actuate == Actuation::Spanwise;
     let root_actuated = wing.actuate != Actuation::None;
     let mut joints = Vec::new();
-    for (k, present) in &rows {
+    for (k, present) in rows {
         let row_len = present.len();
         let at = |i: usize| index_of[&(*k, i)];
         joints.push(LatticeJoint {
@@ -287,5 +338,5 @@ fn wing_lattice(
             });
         }
     }
-    Ok((masses, joints))
+    joints
 }
