@@ -43,8 +43,8 @@ impl Stencils<'_> {
         let body = &self.frame.body;
         let nil = Jet::num(ar, 0.0);
         let mut damping: [[Jet; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| nil.clone()));
-        for k in 0..3 {
-            damping[k][k] = Jet::constant(body.drag[k]);
+        for (k, &drag) in body.drag.iter().enumerate() {
+            damping[k][k] = Jet::constant(drag);
         }
         let phys = StencilPhysics {
             columns: self.frame.base_cols.clone(),
