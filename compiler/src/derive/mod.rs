@@ -10,12 +10,11 @@
 //! the resulting template is compiled to a tape and instantiated per mass.
 //! Compile time is linear in the number of masses and every result keeps the
 //! `E^T C E` structure (O(n) stored entries).
-
 //!
-//! The sections, in order: [`frame`] (coefficients, centre of mass, shared
-//! velocity columns), [`stencils`] (the body, the masses by template, the
-//! joints), [`assemble`] (placing values and collecting the matrices);
-//! [`template`] derives one stencil shape.
+//! The sections, in order: `frame` (coefficients, centre of mass, shared
+//! velocity columns), `stencils` (the body, the masses by template, the
+//! joints), `assemble` (placing values and collecting the matrices);
+//! `template` derives one stencil shape.
 
 mod assemble;
 mod frame;
