@@ -4,9 +4,7 @@
 // index loops read like the formulas here
 #![allow(clippy::needless_range_loop)]
 
-mod common;
-
-use common::{model, Spec};
+use wing_testkit::checked::{model, ModelSpec};
 use wing_model::BilinearModel;
 use wing_runtime::nonlinear::NonlinearModel;
 
@@ -44,7 +42,7 @@ fn theta_block(full: &[f64], nq: usize, nt: usize) -> Vec<f64> {
 /// Step for central differences: theta entries vary on the scale of the spacing.
 const H: f64 = 1e-6;
 
-fn check_all(spec: &Spec) {
+fn check_all(spec: &ModelSpec) {
     check_model(&model(spec), spec.spacing);
 }
 
@@ -155,7 +153,7 @@ fn check_model(m: &wing_dsl::Model, spacing: f64) {
 
 #[test]
 fn triangular_two_wings_free_body_matches_oracle() {
-    check_all(&Spec::triangular(0.05));
+    check_all(&ModelSpec::triangular(0.05));
 }
 
 #[test]
@@ -169,7 +167,7 @@ fn paper_model_files_match_oracle() {
 
 #[test]
 fn single_wing_y_only_matches_oracle() {
-    let mut s = Spec::rectangle(5, 6);
+    let mut s = ModelSpec::rectangle(5, 6);
     s.two_wings = false;
     s.rotation_free = false;
     s.free_axes = [false, true, false];
@@ -178,12 +176,12 @@ fn single_wing_y_only_matches_oracle() {
 
 #[test]
 fn small_rectangle_pair_all_free_matches_oracle() {
-    check_all(&Spec::rectangle(3, 4));
+    check_all(&ModelSpec::rectangle(3, 4));
 }
 
 #[test]
 fn mixed_axes_rotation_fixed_matches_oracle() {
-    let mut s = Spec::rectangle(4, 3);
+    let mut s = ModelSpec::rectangle(4, 3);
     s.rotation_free = false;
     s.free_axes = [true, true, false];
     s.body_drag = [0.3, 0.2, 0.1];
@@ -192,7 +190,7 @@ fn mixed_axes_rotation_fixed_matches_oracle() {
 
 #[test]
 fn rotation_free_some_axes_fixed_matches_oracle() {
-    let mut s = Spec::rectangle(3, 3);
+    let mut s = ModelSpec::rectangle(3, 3);
     s.free_axes = [false, true, true];
     s.body_drag = [0.3, 0.2, 0.1];
     s.two_wings = false;
@@ -203,7 +201,7 @@ mod random_models {
     use super::*;
     use proptest::prelude::*;
 
-    fn spec_strategy() -> impl Strategy<Value = Spec> {
+    fn spec_strategy() -> impl Strategy<Value = ModelSpec> {
         (
             (2usize..5, 2usize..5, 0usize..3),
             (any::<bool>(), any::<bool>(), any::<[bool; 3]>()),
@@ -214,7 +212,7 @@ mod random_models {
             .prop_map(|((ns, nc, shape), (two, rot, axes), (c_n, c_t, mass_scale, k), drag)| {
                 let d = 0.01;
                 let (span, chord) = (ns as f64 * d, nc as f64 * d);
-                let mut s = Spec::rectangle(ns, nc);
+                let mut s = ModelSpec::rectangle(ns, nc);
                 s.planform = match shape {
                     0 => s.planform,
                     // a triangle with its apex at the tip

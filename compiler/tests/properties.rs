@@ -1,8 +1,6 @@
 //! Structural properties of the derived bilinear model (MODEL.md section 5).
 
-mod common;
-
-use common::{model, Spec};
+use wing_testkit::checked::{model, ModelSpec};
 use nalgebra::DMatrix;
 
 fn dense(bil: &wing_model::BilinearModel, m: &wing_model::sparse::ComMatrix) -> DMatrix<f64> {
@@ -18,7 +16,7 @@ fn min_eig_relative(m: &DMatrix<f64>) -> f64 {
 
 #[test]
 fn paper_triangular_matrices_have_the_right_definiteness() {
-    let bil = wing_compiler::build_bilinear(&model(&Spec::triangular(0.05))).unwrap();
+    let bil = wing_compiler::build_bilinear(&model(&ModelSpec::triangular(0.05))).unwrap();
     let j0 = dense(&bil, &bil.parts.j0);
     assert!(j0.clone().cholesky().is_some(), "J0 must be positive definite");
     assert!(min_eig_relative(&dense(&bil, &bil.parts.d)) > -1e-12, "D must be PSD");
@@ -29,7 +27,7 @@ fn paper_triangular_matrices_have_the_right_definiteness() {
 
 #[test]
 fn mirror_symmetric_models_have_no_side_force() {
-    let bil = wing_compiler::build_bilinear(&model(&Spec::triangular(0.05))).unwrap();
+    let bil = wing_compiler::build_bilinear(&model(&ModelSpec::triangular(0.05))).unwrap();
     let scale = bil.dense(&bil.parts.d).iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let l0 = bil.l0_ey.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let g = bil.g.iter().fold(0.0f64, |a, x| a.max(x.abs()));
@@ -39,7 +37,7 @@ fn mirror_symmetric_models_have_no_side_force() {
 
 #[test]
 fn single_wing_has_diagonal_inertia_and_normal_damping() {
-    let mut s = Spec::rectangle(4, 5);
+    let mut s = ModelSpec::rectangle(4, 5);
     s.two_wings = false;
     s.rotation_free = false;
     s.free_axes = [false, true, false];
@@ -54,11 +52,11 @@ fn single_wing_has_diagonal_inertia_and_normal_damping() {
 
 #[test]
 fn tunable_parameters_change_matrices_as_rederiving_does() {
-    let mut spec = Spec::triangular(0.05);
+    let mut spec = ModelSpec::triangular(0.05);
     spec.tunable_k = true;
     let symbolic = wing_compiler::compile(&model(&spec)).unwrap();
     let at = symbolic.evaluate(&[0.37]).unwrap();
-    let mut fixed = Spec::triangular(0.37);
+    let mut fixed = ModelSpec::triangular(0.37);
     fixed.tunable_k = false;
     let direct = wing_compiler::build_bilinear(&model(&fixed)).unwrap();
     assert_eq!(at.parts.k.core.row_idx, direct.parts.k.core.row_idx);
@@ -73,7 +71,7 @@ fn tunable_parameters_change_matrices_as_rederiving_does() {
 fn stored_entries_grow_linearly_under_refinement() {
     let mut ratios = Vec::new();
     for refine in [1.0, 2.0, 4.0] {
-        let mut s = Spec::triangular(0.05);
+        let mut s = ModelSpec::triangular(0.05);
         s.spacing = 0.01 / refine;
         let bil = wing_compiler::build_bilinear(&model(&s)).unwrap();
         ratios.push(bil.stored_entries() as f64 / bil.n_masses() as f64);
@@ -85,13 +83,13 @@ fn stored_entries_grow_linearly_under_refinement() {
 
 #[test]
 fn paper_lattice_counts() {
-    let tri = wing_compiler::compile(&model(&Spec::triangular(0.05))).unwrap();
+    let tri = wing_compiler::compile(&model(&ModelSpec::triangular(0.05))).unwrap();
     assert_eq!(tri.lattice.wing_ranges, vec![(0, 200), (200, 200)]);
     assert_eq!(tri.lattice.n_spanwise_joints(), 400);
     assert_eq!(tri.lattice.n_actuators(), 400);
-    let hi = wing_compiler::compile(&model(&Spec::rectangle(14, 14))).unwrap();
+    let hi = wing_compiler::compile(&model(&ModelSpec::rectangle(14, 14))).unwrap();
     assert_eq!(hi.lattice.wing_ranges[0].1, 196);
-    let lo = wing_compiler::compile(&model(&Spec::rectangle(8, 26))).unwrap();
+    let lo = wing_compiler::compile(&model(&ModelSpec::rectangle(8, 26))).unwrap();
     assert_eq!(lo.lattice.wing_ranges[0].1, 208);
     // chordwise joints: every mass with both chordwise neighbours
     assert_eq!(lo.lattice.n_chordwise_joints(), 2 * 8 * 24);

@@ -115,6 +115,34 @@ pub struct Geometry {
 /// Names of the orientation angles in theta order.
 pub const ANGLE_NAMES: [&str; 3] = ["yaw", "roll", "pitch"];
 
+/// One orientation angle of the body, in theta order (after the masses).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Angle {
+    /// Yaw `alpha`, about the body z axis.
+    Yaw,
+    /// Roll `beta`, about the body y (forward) axis.
+    Roll,
+    /// Pitch `gamma`, about the body x axis.
+    Pitch,
+}
+
+impl Angle {
+    /// The three angles in theta order.
+    pub const ALL: [Angle; 3] = [Angle::Yaw, Angle::Roll, Angle::Pitch];
+
+    /// The lower-case name (as in JSON and CSV files).
+    pub fn name(self) -> &'static str {
+        ANGLE_NAMES[self as usize]
+    }
+}
+
+impl std::fmt::Display for Angle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Geometry {
     /// Number of masses `n`.
     pub fn n_masses(&self) -> usize {

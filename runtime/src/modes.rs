@@ -213,7 +213,7 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gait::tests::{synthetic, Synth};
+    use wing_testkit::{synthetic, Synth};
 
     fn check_modes(model: &BilinearModel, r: &ModesResult) {
         let n = model.n_theta();
@@ -266,7 +266,7 @@ mod tests {
 
     #[test]
     fn modes_of_a_fixed_single_wing() {
-        let model = synthetic(Synth { wings: 1, rotation_free: false, seed: 6, ..Default::default() });
+        let model = synthetic(Synth { two_wings: false, rotation_free: false, seed: 6, ..Default::default() });
         let r = natural_modes(&model).expect("modes");
         check_modes(&model, &r);
         assert_eq!(r.rigid_expected, 0);

@@ -21,7 +21,7 @@ pub mod theorem1;
 pub use basic::{basic_gait, BasicGait};
 pub use cost::Cost;
 pub use optimal::{basic_result, optimal_gait, optimal_search, steady_speed, transfer_matrix, BranchChoice};
-pub use result::{GaitResult, ShapeReport};
+pub use result::{GaitKind, GaitResult, ShapeReport, Station};
 pub use search::{search_curve, Curve, CurvePoint, SearchOptions};
 pub use system::{GaitError, GaitSystem, Symmetry};
 pub use theorem1::{solve_at, Branch, Factored, Method, Theorem1Point};

@@ -4,7 +4,7 @@
 use super::basic::BasicGait;
 use super::cost::Cost;
 use super::linalg::cdot;
-use super::result::{phase_reference, BasicInfo, BranchValues, Checks, GaitResult, ShapeReport};
+use super::result::{phase_reference, BasicInfo, BranchValues, Checks, GaitKind, GaitResult, ShapeReport};
 use super::search::{search_curve, Curve, SearchOptions};
 use super::system::{GaitError, GaitSystem};
 use super::theorem1::{solve_factored, Branch, Factored, Method, Theorem1Point};
@@ -139,11 +139,11 @@ fn report(
     let w = point.omega;
     let base = GaitResult {
         model: sys.name.clone(),
-        kind: "optimal".into(),
+        kind: GaitKind::Optimal,
         omega: w,
         period: 2.0 * std::f64::consts::PI / w,
         v_y: sys.v_y,
-        cost_criterion: Some(cost.to_string()),
+        cost_criterion: Some(*cost),
         branch: point.branch,
         gamma: point.gamma,
         basic: None,
@@ -223,7 +223,7 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
     };
     GaitResult {
         model: sys.name.clone(),
-        kind: "basic".into(),
+        kind: GaitKind::Basic,
         omega,
         period: if omega > 0.0 { 2.0 * std::f64::consts::PI / omega } else { 0.0 },
         v_y: sys.v_y,

@@ -35,10 +35,11 @@
 //! [`GaitResult::input_phases`], [`GaitResult::theta_amplitudes`], [`GaitResult::theta_phases`],
 //! [`GaitResult::z`], [`ShapeReport::theta`] and the snapshot vectors.
 
+use super::cost::Cost;
 use super::search::Curve;
 use super::system::{GaitSystem, Symmetry};
 use super::theorem1::Branch;
-use crate::geometry::{JointKind, ANGLE_NAMES};
+use crate::geometry::{Angle, JointKind};
 use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -111,8 +112,8 @@ pub struct MassEntry {
 /// One orientation angle of `theta-hat`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AngleEntry {
-    /// `yaw`, `roll` or `pitch`.
-    pub name: String,
+    /// Which angle (`yaw`, `roll` or `pitch` in JSON).
+    pub name: Angle,
     /// The angle, radians.
     #[serde(flatten)]
     pub value: Harmonic,
@@ -136,14 +137,33 @@ pub struct InputEntry {
     pub value: Harmonic,
 }
 
+/// A spanwise station where the chordwise waves are counted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Station {
+    /// The root: span index 1.
+    Root,
+    /// Mid-span: span index `(N + 1) / 2`, N the largest on the wing.
+    Mid,
+}
+
+impl std::fmt::Display for Station {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Station::Root => "root",
+            Station::Mid => "mid",
+        })
+    }
+}
+
 /// Chordwise wave count at one spanwise station (MODEL.md 6): the phase unwrapped from tail
 /// (smallest y) to head, `phase_head - phase_tail` in cycles, positive for a wave running head to tail.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WaveCount {
     /// Wing index.
     pub wing: usize,
-    /// `root` (span index 1) or `mid` (span index `(N + 1) / 2`, N the largest on the wing).
-    pub station: String,
+    /// The station: root (span index 1) or mid-span.
+    pub station: Station,
     /// The span index of the station.
     pub span_index: usize,
     /// Masses on the station.
@@ -205,12 +225,12 @@ impl ShapeReport {
             })
             .collect();
         let angles: Vec<AngleEntry> = if g.rotation_free && th.len() >= n + 3 {
-            (0..3).map(|a| AngleEntry { name: ANGLE_NAMES[a].to_string(), value: Harmonic::of(th[n + a]) }).collect()
+            Angle::ALL.iter().enumerate().map(|(a, &name)| AngleEntry { name, value: Harmonic::of(th[n + a]) }).collect()
         } else {
             Vec::new()
         };
-        let amp = |name: &str| angles.iter().find(|a| a.name == name).map(|a| a.value.amplitude);
-        let (roll, pitch, yaw) = (amp("roll"), amp("pitch"), amp("yaw"));
+        let amp = |name: Angle| angles.iter().find(|a| a.name == name).map(|a| a.value.amplitude);
+        let (roll, pitch, yaw) = (amp(Angle::Roll), amp(Angle::Pitch), amp(Angle::Yaw));
         let fr = sys.symmetry.as_ref().and_then(|s: &Symmetry| s.fractions(th));
         let snapshots = match w {
             Some(w) if w > 0.0 => {
@@ -257,13 +277,13 @@ pub fn wave_counts(sys: &GaitSystem, th: &[c64]) -> Vec<WaveCount> {
             continue;
         }
         let mid = n_span.div_ceil(2);
-        for (station, si) in [("root", 1usize), ("mid", mid)] {
+        for (station, si) in [(Station::Root, 1usize), (Station::Mid, mid)] {
             let mut along: Vec<usize> = range.clone().filter(|&i| g.masses[i].span_index == si).collect();
             along.sort_by(|&a, &b| g.masses[a].position[1].total_cmp(&g.masses[b].position[1]));
             let phases: Vec<f64> = along.iter().map(|&i| phase_cycles(th[i])).collect();
             out.push(WaveCount {
                 wing: wi,
-                station: station.to_string(),
+                station,
                 span_index: si,
                 n_masses: along.len(),
                 waves: unwrapped_span(&phases),
@@ -334,21 +354,58 @@ pub struct BasicInfo {
     pub eigen_residual: f64,
 }
 
+/// Which gait a [`GaitResult`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GaitKind {
+    /// The basic gait (8): the best shape for the curvature it costs, inputs not solved for.
+    Basic,
+    /// The globally optimal gait of Theorem 1.
+    Optimal,
+}
+
+impl std::fmt::Display for GaitKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            GaitKind::Basic => "basic",
+            GaitKind::Optimal => "optimal",
+        })
+    }
+}
+
+/// `gait.json` writes the cost criterion as its text form (`effort`, `effort,power=0.5`).
+mod cost_text {
+    use super::Cost;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(cost: &Option<Cost>, s: S) -> Result<S::Ok, S::Error> {
+        match cost {
+            Some(c) => s.collect_str(c),
+            None => s.serialize_none(),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Cost>, D::Error> {
+        Option::<String>::deserialize(d)?.map(|t| t.parse().map_err(serde::de::Error::custom)).transpose()
+    }
+}
+
 /// `gait.json`: an optimal (Theorem 1) or basic gait with its checks and the cost curve.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct GaitResult {
     /// Model name.
     pub model: String,
-    /// `optimal` (Theorem 1) or `basic` (8).
-    pub kind: String,
+    /// Optimal (Theorem 1) or basic (8).
+    pub kind: GaitKind,
     /// Frequency `w`, rad/s.
     pub omega: f64,
     /// Period `2 pi / w`, s.
     pub period: f64,
     /// Target speed `v_y`, m/s.
     pub v_y: f64,
-    /// The cost criterion (optimal gaits).
-    pub cost_criterion: Option<String>,
+    /// The cost criterion (optimal gaits), written as its text form.
+    #[serde(with = "cost_text")]
+    pub cost_criterion: Option<Cost>,
     /// The inputs optimized over.
     pub branch: Branch,
     /// `gamma(w)`, the minimal cost to swim at `v_y` (optimal gaits).

@@ -1,285 +1,12 @@
-//! Tests of the gait solvers and the modes on small synthetic bilinear models built from
-//! dense matrices: random but valid (J0 SPD, K = T^T diag(k) T, D PSD, Q_y symmetric), with
-//! a real lattice geometry (MODEL.md section 1 and 3), optionally mirror-symmetric.
+//! Tests of the gait solvers on small synthetic bilinear models from the test kit
+//! ([`wing_testkit::synthetic`]): random but valid, on a real lattice geometry, optionally
+//! mirror-symmetric.
 
 use super::linalg::{cdot, pseudo_random_vector};
 use super::*;
-use crate::bilinear::{BilinearModel, BilinearParts};
-use crate::geometry::{BodyInfo, Geometry, JointInfo, JointKind, MassInfo, WingInfo};
-use crate::sparse::{ComMatrix, ComRows, Csc};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
-
-/// Deterministic uniform numbers in [-1, 1).
-pub(crate) struct Rng(u64);
-
-impl Rng {
-    pub(crate) fn new(seed: u64) -> Rng {
-        Rng(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) | 1)
-    }
-    pub(crate) fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        2.0 * ((self.0 >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-    }
-    fn normal_c(&mut self) -> c64 {
-        c64::new(self.next(), self.next())
-    }
-}
-
-/// A lattice geometry: `wings` rectangular wings of `rows x span` masses (two wings are
-/// mirror images, right then left), joints and actuators as MODEL.md section 3 says.
-pub(crate) fn lattice(wings: usize, rows: usize, span: usize, rotation_free: bool) -> Geometry {
-    let d = 0.1;
-    let wb = 0.2;
-    let mut winfo = Vec::new();
-    let mut masses = Vec::new();
-    let mut joints = Vec::new();
-    for w in 0..wings {
-        let side = if w == 0 { 1.0 } else { -1.0 };
-        let first = masses.len();
-        let idx = |k: usize, i: usize| first + k * span + (i - 1);
-        for k in 0..rows {
-            for i in 1..=span {
-                let y = -0.5 * rows as f64 * d + (k as f64 + 0.5) * d;
-                masses.push(MassInfo {
-                    wing: w,
-                    row: k,
-                    span_index: i,
-                    position: [side * (wb / 2.0 + i as f64 * d), y, 0.0],
-                    root_point: [side * wb / 2.0, y, 0.0],
-                    mass: 0.05,
-                    c_n: 0.3,
-                    c_t: 0.01,
-                    span_in: if i > 1 { Some(idx(k, i - 1)) } else { None },
-                    span_out: if i < span { Some(idx(k, i + 1)) } else { None },
-                    chord_prev: if k > 0 { Some(idx(k - 1, i)) } else { None },
-                    chord_next: if k + 1 < rows { Some(idx(k + 1, i)) } else { None },
-                });
-            }
-        }
-        for k in 0..rows {
-            joints.push(JointInfo {
-                kind: JointKind::Root,
-                wing: w,
-                mass: idx(k, 1),
-                stencil: vec![(idx(k, 1), 1.0 / d)],
-                stiffness: 0.4,
-                actuated: true,
-            });
-            for i in 1..span {
-                let mut st = Vec::new();
-                if i > 1 {
-                    st.push((idx(k, i - 1), 1.0 / d));
-                }
-                st.push((idx(k, i), -2.0 / d));
-                st.push((idx(k, i + 1), 1.0 / d));
-                joints.push(JointInfo {
-                    kind: JointKind::Span,
-                    wing: w,
-                    mass: idx(k, i),
-                    stencil: st,
-                    stiffness: 0.4,
-                    actuated: true,
-                });
-            }
-        }
-        // chordwise joints in mass order
-        for k in 0..rows {
-            for i in 1..=span {
-                if k > 0 && k + 1 < rows {
-                    joints.push(JointInfo {
-                        kind: JointKind::Chord,
-                        wing: w,
-                        mass: idx(k, i),
-                        stencil: vec![(idx(k - 1, i), 1.0 / d), (idx(k, i), -2.0 / d), (idx(k + 1, i), 1.0 / d)],
-                        stiffness: 0.25,
-                        actuated: false,
-                    });
-                }
-            }
-        }
-        winfo.push(WingInfo {
-            name: if w == 0 { "right".into() } else { "left".into() },
-            side,
-            spacing: d,
-            first_mass: first,
-            n_masses: rows * span,
-            planform: vec![[0.0, -0.5 * rows as f64 * d], [0.0, 0.5 * rows as f64 * d], [span as f64 * d, 0.0]],
-            mirror_of: if w == 1 { Some("right".into()) } else { None },
-        });
-    }
-    Geometry {
-        wings: winfo,
-        masses,
-        joints,
-        body: BodyInfo { size: [wb, 0.4, 0.1], mass: 1.0, inertia: [0.01, 0.01, 0.01], drag: [0.0, 0.1, 0.0] },
-        rotation_free,
-        free_axes: [false, true, false],
-    }
-}
-
-fn dense_to_vec(m: &Mat<f64>) -> Vec<f64> {
-    let n = m.nrows();
-    let mut v = vec![0.0; n * m.ncols()];
-    for i in 0..n {
-        for j in 0..m.ncols() {
-            v[i * m.ncols() + j] = m[(i, j)];
-        }
-    }
-    v
-}
-
-/// The mirror representation on theta: `z_i -> z_mirror(i)`, yaw, roll -> -yaw, -roll, pitch -> pitch.
-fn mirror_matrix(g: &Geometry) -> Option<Mat<f64>> {
-    let map = g.mirror_map()?;
-    let n = g.n_masses();
-    let nt = g.n_theta();
-    let mut r = Mat::zeros(nt, nt);
-    for (i, &j) in map.iter().enumerate() {
-        r[(i, j)] = 1.0;
-    }
-    if g.rotation_free {
-        r[(n, n)] = -1.0;
-        r[(n + 1, n + 1)] = -1.0;
-        r[(n + 2, n + 2)] = 1.0;
-    }
-    Some(r)
-}
-
-/// Options of a synthetic model.
-#[derive(Clone, Copy)]
-pub(crate) struct Synth {
-    pub wings: usize,
-    pub rows: usize,
-    pub span: usize,
-    pub rotation_free: bool,
-    pub seed: u64,
-    /// Rank of D (full when >= n_theta).
-    pub d_rank: usize,
-    /// Scale of Q_y relative to S.
-    pub q_scale: f64,
-    /// Make Q_y positive definite (drag grows with any shape): low frequencies become infeasible.
-    pub q_definite: bool,
-}
-
-impl Default for Synth {
-    fn default() -> Self {
-        Synth {
-            wings: 2,
-            rows: 3,
-            span: 3,
-            rotation_free: true,
-            seed: 1,
-            d_rank: 1000,
-            q_scale: 0.05,
-            q_definite: false,
-        }
-    }
-}
-
-/// A random valid bilinear model on the lattice of `opts`, mirror-symmetrized when it has two wings.
-pub(crate) fn synthetic(opts: Synth) -> BilinearModel {
-    let g = lattice(opts.wings, opts.rows, opts.span, opts.rotation_free);
-    let n = g.n_masses();
-    let nt = g.n_theta();
-    let mut rng = Rng::new(opts.seed);
-    let mut rand = |r: usize, c: usize, s: f64| Mat::from_fn(r, c, |_, _| s * rng.next());
-    let gj = rand(nt, nt, 0.02);
-    let mut j0 = &gj * gj.transpose();
-    for i in 0..nt {
-        j0[(i, i)] += if i < n { g.masses[i].mass } else { 0.01 };
-    }
-    let mut k = Mat::<f64>::zeros(nt, nt);
-    for j in &g.joints {
-        for &(a, ca) in &j.stencil {
-            for &(b, cb) in &j.stencil {
-                k[(a, b)] += j.stiffness * ca * cb;
-            }
-        }
-    }
-    let rank = opts.d_rank.min(nt);
-    let hd = rand(nt, rank, 0.5);
-    let mut d = &hd * hd.transpose();
-    if rank >= nt {
-        for i in 0..nt {
-            d[(i, i)] += 0.05;
-        }
-    }
-    let lam = rand(nt, nt, 1.0);
-    let qr = rand(nt, nt, opts.q_scale);
-    let mut q = if opts.q_definite {
-        let mut q = &qr * qr.transpose();
-        for i in 0..nt {
-            q[(i, i)] += opts.q_scale;
-        }
-        q
-    } else {
-        Mat::from_fn(nt, nt, |i, j| 0.5 * (qr[(i, j)] + qr[(j, i)]))
-    };
-    let (mut j0, mut d, mut lam) = (j0.clone(), d.clone(), lam.clone());
-    if let Some(r) = mirror_matrix(&g) {
-        let sym = |m: &Mat<f64>| {
-            let t = &r * m * &r;
-            Mat::from_fn(nt, nt, |i, j| 0.5 * (m[(i, j)] + t[(i, j)]))
-        };
-        j0 = sym(&j0);
-        d = sym(&d);
-        lam = sym(&lam);
-        q = sym(&q);
-        k = sym(&k);
-    }
-    let actuated = g.actuated_joints();
-    let mut bt = Vec::new();
-    for (c, &j) in actuated.iter().enumerate() {
-        for &(m, v) in &g.joints[j].stencil {
-            bt.push((m, c, v));
-        }
-    }
-    let b = Csc::from_triplets(nt, actuated.len(), &bt);
-    let mut mu = vec![0.0; nt];
-    let m_t = g.total_mass();
-    for (mi, m) in mu.iter_mut().zip(&g.masses) {
-        *mi = m.mass / m_t;
-    }
-    // centre-of-mass coupling in the cores (row/column zeta): c mu mu^T and mu a^T, a^T mu
-    // terms with mirror-invariant a, so that the structured path is exercised as in real models
-    let a_vec: Vec<f64> = (0..nt)
-        .map(|i| if i < n { 0.3 * (g.masses[i].row as f64 + 1.0) - 0.1 * g.masses[i].span_index as f64 } else { 0.0 })
-        .collect();
-    let with_com = |m: &Mat<f64>, c: f64, a: f64, b: f64| {
-        let base = ComMatrix::from_dense(nt, &dense_to_vec(m));
-        let mut t: Vec<(usize, usize, f64)> = base.core.iter().collect();
-        t.push((nt, nt, c));
-        for (i, &ai) in a_vec.iter().enumerate() {
-            if ai != 0.0 {
-                t.push((i, nt, a * ai));
-                t.push((nt, i, b * ai));
-            }
-        }
-        ComMatrix { core: Csc::from_triplets(nt + 1, nt + 1, &t) }
-    };
-    let cm = |m: &Mat<f64>| ComMatrix::from_dense(nt, &dense_to_vec(m));
-    let q2 = Mat::from_fn(nt, nt, |i, j| 2.0 * q[(i, j)]);
-    let parts = BilinearParts {
-        name: "synthetic".into(),
-        geometry: g,
-        mu,
-        m_t,
-        v_y: 0.3,
-        j0: with_com(&j0, 0.5, 0.0, 0.0),
-        k: cm(&k),
-        d: with_com(&d, 0.2, 0.0, 0.0),
-        b,
-        l0: ComRows { core: Csc::zeros(nt + 1, 1) },
-        l1: vec![with_com(&lam, 0.1, 0.7, -0.4)],
-        r0: vec![0.5],
-        r_grad: vec![vec![0.0; nt]],
-        r_hess: vec![with_com(&q2, 0.0, 0.05, 0.05)],
-    };
-    BilinearModel::new(parts).expect("y is free")
-}
+use wing_testkit::{synthetic, Rng, Synth};
 
 fn mv(a: &Mat<c64>, x: &[c64]) -> Vec<c64> {
     (0..a.nrows()).map(|i| (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum()).collect()
@@ -331,7 +58,7 @@ fn sparse_bordered_factorization_matches_dense() {
         assert!(sys.sparse.is_some(), "the sparse path is available");
         let dense = sys.clone().dense_only();
         let mut rng = Rng::new(3);
-        let z: Vec<c64> = (0..sys.n_inputs).map(|_| rng.normal_c()).collect();
+        let z: Vec<c64> = (0..sys.n_inputs).map(|_| rng.complex()).collect();
         for &w in &[0.5, 3.0, 11.0] {
             let mut fs = Factored::new(&sys, w).expect("sparse");
             let mut fd = Factored::new(&dense, w).expect("dense");
@@ -388,10 +115,10 @@ fn no_random_input_beats_gamma() {
         k += 1;
         // half fully random, half perturbations of the optimum of decreasing size
         let z: Vec<c64> = if k % 2 == 0 {
-            (0..l).map(|_| rng.normal_c()).collect()
+            (0..l).map(|_| rng.complex()).collect()
         } else {
             let eps = 10f64.powi(-(k % 7));
-            p.z.iter().map(|zi| zi + rng.normal_c() * eps).collect()
+            p.z.iter().map(|zi| zi + rng.complex() * eps).collect()
         };
         let q = quad(&y, &z);
         if q <= 0.0 {
@@ -471,7 +198,7 @@ fn mirror_branches_split_the_problem() {
         }
     }
     // a model without a mirror partner has no branches
-    let single = synthetic(Synth { wings: 1, seed: 2, ..Default::default() });
+    let single = synthetic(Synth { two_wings: false, seed: 2, ..Default::default() });
     let sys1 = GaitSystem::new(&single).expect("system");
     assert!(matches!(
         solve_at(&sys1, 1.0, &Cost::effort(), Branch::Symmetric, Method::Auto),
@@ -496,7 +223,7 @@ fn other_costs_are_optimal_too() {
         let mut rng = Rng::new(9);
         for k in 0..400 {
             let eps = if k % 2 == 0 { 1.0 } else { 1e-3 };
-            let z: Vec<c64> = pt.z.iter().map(|zi| zi * (1.0 - eps) + rng.normal_c() * eps).collect();
+            let z: Vec<c64> = pt.z.iter().map(|zi| zi * (1.0 - eps) + rng.complex() * eps).collect();
             let q = quad(&y, &z);
             if q > 0.0 {
                 assert!(quad(&x, &z) / q >= gamma * (1.0 - 1e-9), "{cost}");
@@ -517,7 +244,7 @@ fn singular_cost_matrix_is_handled() {
     // the Schur-complement path: X singular, Y negative definite on its null space
     let m = 6;
     let mut rng = Rng::new(4);
-    let g = Mat::from_fn(m, m, |_, _| rng.normal_c());
+    let g = Mat::from_fn(m, m, |_, _| rng.complex());
     let y0 = super::linalg::hermitian_part(&g);
     let mut y = y0.clone();
     let (r, _nul) = (4usize, 2usize);
@@ -543,7 +270,7 @@ fn singular_cost_matrix_is_handled() {
 
 #[test]
 fn basic_gait_maximizes_the_ratio() {
-    let model = synthetic(Synth { wings: 1, rows: 4, span: 4, rotation_free: false, seed: 13, ..Default::default() });
+    let model = synthetic(Synth { two_wings: false, rows: 4, span: 4, rotation_free: false, seed: 13, ..Default::default() });
     let sys = GaitSystem::new(&model).expect("system");
     let bg = basic_gait(&sys).expect("basic gait");
     let n = sys.n_masses;
@@ -558,7 +285,7 @@ fn basic_gait_maximizes_the_ratio() {
     let mut rng = Rng::new(17);
     for k in 0..2000 {
         let eps = 10f64.powi(-(k % 6));
-        let t: Vec<c64> = bg.shape.iter().map(|x| x + rng.normal_c() * eps).collect();
+        let t: Vec<c64> = bg.shape.iter().map(|x| x + rng.complex() * eps).collect();
         assert!(ratio(&t) <= bg.lambda_o * (1.0 + 1e-12), "perturbation raised the ratio");
     }
     // amplitude scaling reaches v_y exactly above min_omega, and is impossible below
@@ -637,7 +364,7 @@ fn infeasible_frequencies_are_reported_not_nan() {
 
 #[test]
 fn wave_counts_follow_the_phase_convention() {
-    let model = synthetic(Synth { wings: 1, rows: 6, span: 3, rotation_free: false, seed: 1, ..Default::default() });
+    let model = synthetic(Synth { two_wings: false, rows: 6, span: 3, rotation_free: false, seed: 1, ..Default::default() });
     let sys = GaitSystem::new(&model).expect("system");
     let g = &sys.geometry;
     // a wave running head to tail: the phase grows with y by 0.15 cycles per row

@@ -25,7 +25,6 @@
 //! `diag + H Pi + Pi^T H^T + Pi^T C_g Pi` with `Pi: q -> g`, which
 //! [`StructuredMatrix`] stores in O(n).
 
-pub mod testing;
 
 #[cfg(test)]
 mod tests;

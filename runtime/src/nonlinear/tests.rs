@@ -1,12 +1,12 @@
 //! Checks of the nonlinear model against its definitions (MODEL.md sections 1-4).
 
-use super::testing::{lattice_geometry, LatticeSpec};
+use wing_testkit::{lattice_geometry, LatticeSpec, Planform, Rng};
 use super::*;
 use crate::geometry::JointKind;
 
-/// Deterministic pseudo-random numbers in [-1, 1].
+/// Deterministic pseudo-random numbers in [-1, 1), one stream per `salt`.
 fn wiggle(n: usize, salt: f64) -> Vec<f64> {
-    (0..n).map(|i| ((i as f64 + 1.0) * 12.9898 + salt * 78.233).sin()).collect()
+    Rng::new(salt.to_bits()).symmetric_vec(n)
 }
 
 /// A configuration with wing deflections of a few mm and angles of a few tenths of a radian.
@@ -359,6 +359,7 @@ fn structured_form_equals_dense_matrices() {
 fn stiffness_input_and_potential_follow_the_stencils() {
     let mut spec = LatticeSpec::small(3, 4, true);
     spec.k = 0.7;
+    spec.k_chord = 0.7;
     let g = lattice_geometry(&spec);
     let m = NonlinearModel::new(&g);
     let nt = m.n_theta();
@@ -439,14 +440,13 @@ fn rotation_is_yaw_roll_pitch_in_that_order() {
 
 #[test]
 fn lattice_builder_reproduces_the_paper_mass_counts() {
-    use super::testing::Planform;
     let mut tri = LatticeSpec::small(20, 20, true);
     tri.planform = Planform::Triangle;
     let g = lattice_geometry(&tri);
-    assert_eq!(g.wings[0].n_masses, 200, "MODEL.md: the triangular wing has 200 masses");
+    assert_eq!(g.wings[0].n_masses, 200, "the paper's triangular wing has 200 masses");
     assert_eq!(g.n_masses(), 400);
     let rect = lattice_geometry(&LatticeSpec::small(8, 26, false));
-    assert_eq!(rect.n_masses(), 208, "MODEL.md: the low-aspect wing has 8 x 26 masses");
+    assert_eq!(rect.n_masses(), 208, "the paper's low-aspect wing has 8 x 26 masses");
     // every spanwise joint is actuated: one per mass (root joint of a row + interior ones)
     assert_eq!(g.actuated_joints().len(), g.n_masses());
     for (i, m) in g.masses.iter().enumerate() {

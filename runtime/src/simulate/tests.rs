@@ -2,9 +2,9 @@
 
 use super::*;
 use crate::bilinear::BilinearParts;
-use crate::nonlinear::testing::{lattice_geometry, LatticeSpec};
 use crate::nonlinear::NonlinearModel;
 use crate::sparse::{ComMatrix, ComRows, Csc};
+use wing_testkit::{lattice_geometry, LatticeSpec};
 
 /// TEST ONLY: a bilinear model (7) from central finite differences of the nonlinear
 /// oracle at theta = 0 (plain dense cores, no zeta structure). Stands in for the
@@ -108,6 +108,7 @@ fn wave_input(g: &Geometry, amp: f64) -> Vec<Complex64> {
 fn small_spec() -> LatticeSpec {
     let mut s = LatticeSpec::small(3, 4, true);
     s.k = 0.02;
+    s.k_chord = 0.02;
     s
 }
 
