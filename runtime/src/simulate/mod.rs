@@ -19,9 +19,11 @@
 //! forces from Lagrange's equations, exact normals and rotation).
 
 mod bilinear;
+mod error;
 mod full;
 mod linsolve;
 mod reduced;
+mod stepper;
 
 #[cfg(test)]
 mod tests;
@@ -30,6 +32,9 @@ use crate::bilinear::BilinearModel;
 use crate::geometry::Geometry;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
+use stepper::run;
+
+pub use error::SimError;
 
 /// Which equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -111,12 +116,12 @@ pub struct SimOptions {
     /// Initial forward velocity `v_y(0)` (the shape starts at rest, `theta = 0`).
     pub initial_forward_velocity: f64,
     /// Relative tolerance of the Newton iteration on the velocity increments (an iteration
-    /// that stalls within 300 times this at the rounding floor also counts as converged).
+    /// that stalls within a few hundred times this at the rounding floor also counts as converged).
     pub newton_tol: f64,
     /// Maximum Newton iterations per step.
     pub max_newton: usize,
     /// The Newton matrix is refreshed at least every this many steps (and whenever a step
-    /// needed more than 4 iterations or failed with a reused matrix).
+    /// needed more than a few iterations or failed with a reused matrix).
     pub jacobian_reuse: usize,
     /// The target velocity to report; `None` takes the bilinear model's `v_y` where there is one.
     pub target_velocity: Option<f64>,
@@ -204,53 +209,6 @@ pub struct SimResult {
     pub series: TimeSeries,
 }
 
-/// Why a simulation failed.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SimError {
-    /// Bad drive or options.
-    Invalid(String),
-    /// The forward axis y is fixed (the reduced model needs it).
-    ForwardAxisFixed,
-    /// A factorization failed.
-    Linear(String),
-    /// The solution left the range of finite numbers at time `t`.
-    Unstable {
-        /// Simulation time of the failing step.
-        t: f64,
-    },
-    /// The Newton iteration did not converge at time `t`.
-    NoConvergence {
-        /// Simulation time of the failing step.
-        t: f64,
-        /// Iterations made.
-        iterations: usize,
-    },
-}
-
-impl std::fmt::Display for SimError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SimError::Invalid(s) => write!(f, "invalid simulation input: {s}"),
-            SimError::ForwardAxisFixed => {
-                write!(f, "the forward axis y is fixed; the reduced model (10) needs it free")
-            }
-            SimError::Linear(s) => write!(f, "linear algebra failure: {s}"),
-            SimError::Unstable { t } => write!(
-                f,
-                "the solution grew without bound at t = {t:.6} s (the bilinear model's Q(theta) is a \
-                 Taylor polynomial and can lose positivity at large amplitudes; try a smaller amplitude)"
-            ),
-            SimError::NoConvergence { t, iterations } => write!(
-                f,
-                "the implicit step did not converge at t = {t:.6} s after {iterations} iterations \
-                 (try more steps per period or a smaller amplitude)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for SimError {}
-
 /// One model's equations in midpoint form, over `x = (theta', v)` (see the module docs).
 pub(crate) trait Dynamics {
     /// Number of theta coordinates.
@@ -272,10 +230,6 @@ pub(crate) trait Dynamics {
     fn dissipation(&self, theta: &[f64], x: &[f64]) -> f64;
 }
 
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
-}
-
 /// A few masses worth recording: per wing, the root and tip masses of the middle row.
 pub fn default_recorded_masses(geometry: &Geometry) -> Vec<usize> {
     let mut out = Vec::new();
@@ -295,6 +249,10 @@ pub fn default_recorded_masses(geometry: &Geometry) -> Vec<usize> {
     out
 }
 
+/// Fewest steps per period that still resolve the drive (the midpoint rule samples it at
+/// quarter periods at least).
+const MIN_STEPS_PER_PERIOD: usize = 4;
+
 fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) -> Result<(), SimError> {
     if !(drive.omega.is_finite() && drive.omega > 0.0) {
         return Err(SimError::Invalid(format!("omega must be positive, got {}", drive.omega)));
@@ -308,8 +266,11 @@ fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) 
     if !(drive.ramp_periods.is_finite() && drive.ramp_periods >= 0.0) {
         return Err(SimError::Invalid("ramp_periods must be >= 0".into()));
     }
-    if opts.periods == 0 || opts.steps_per_period < 4 || opts.record_every == 0 || opts.max_newton == 0 {
-        return Err(SimError::Invalid("need periods >= 1, steps_per_period >= 4, record_every >= 1".into()));
+    if opts.periods == 0 || opts.steps_per_period < MIN_STEPS_PER_PERIOD || opts.record_every == 0 || opts.max_newton == 0
+    {
+        return Err(SimError::Invalid(format!(
+            "need periods >= 1, steps_per_period >= {MIN_STEPS_PER_PERIOD}, record_every >= 1, max_newton >= 1"
+        )));
     }
     if opts.average_periods == 0 || opts.average_periods > opts.periods {
         return Err(SimError::Invalid(format!(
@@ -326,190 +287,6 @@ fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) 
         return Err(SimError::Invalid("newton_tol must be positive and the initial velocity finite".into()));
     }
     Ok(())
-}
-
-/// `theta_m = theta + h/2 theta' + h/4 delta_theta`, `x_m = x + delta/2` (implicit midpoint).
-fn midpoint(h: f64, nt: usize, delta: &[f64], theta: &[f64], x: &[f64], theta_m: &mut [f64], x_m: &mut [f64]) {
-    for i in 0..nt {
-        theta_m[i] = theta[i] + 0.5 * h * x[i] + 0.25 * h * delta[i];
-    }
-    for ((m, xi), d) in x_m.iter_mut().zip(x).zip(delta) {
-        *m = xi + 0.5 * d;
-    }
-}
-
-/// The unknowns of one step's Newton iteration.
-struct NewtonState<'a> {
-    delta: &'a mut Vec<f64>,
-    theta_m: &'a mut Vec<f64>,
-    x_m: &'a mut Vec<f64>,
-}
-
-/// Simplified Newton on the midpoint equations with the prepared matrix: `(converged, iterations)`.
-#[allow(clippy::too_many_arguments)]
-fn newton(
-    dyn_: &dyn Dynamics,
-    theta: &[f64],
-    x: &[f64],
-    st: &mut NewtonState,
-    bu: &[f64],
-    h: f64,
-    opts: &SimOptions,
-    t_m: f64,
-) -> Result<(bool, usize), SimError> {
-    let nt = theta.len();
-    let mut prev = f64::INFINITY;
-    for it in 1..=opts.max_newton {
-        let mut r = dyn_.residual(st.theta_m, st.x_m, st.delta, bu, h);
-        dyn_.solve(&mut r);
-        for (d, c) in st.delta.iter_mut().zip(&r) {
-            *d -= c;
-        }
-        midpoint(h, nt, st.delta, theta, x, st.theta_m, st.x_m);
-        let scale = x.iter().zip(st.delta.iter()).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
-        let corr = max_abs(&r);
-        if !(corr.is_finite() && r.iter().all(|v| v.is_finite())) {
-            return Err(SimError::Unstable { t: t_m });
-        }
-        // converged, or stalled at the rounding floor of the residual (large stiffness
-        // terms cancel) within a few hundred times the tolerance
-        let stalled = it > 2 && corr > 0.5 * prev && corr <= 300.0 * opts.newton_tol * scale;
-        if corr <= opts.newton_tol * scale || corr == 0.0 || stalled {
-            return Ok((true, it));
-        }
-        prev = corr;
-    }
-    Ok((false, opts.max_newton))
-}
-
-/// The common time loop: implicit midpoint with simplified Newton.
-fn run(
-    kind: ModelKind,
-    dyn_: &mut dyn Dynamics,
-    geometry: &Geometry,
-    drive: &Drive,
-    opts: &SimOptions,
-    target: Option<f64>,
-) -> Result<SimResult, SimError> {
-    let n_masses = geometry.n_masses();
-    let nt = dyn_.n_theta();
-    let axes = dyn_.v_axes().to_vec();
-    let nx = nt + axes.len();
-    let h = drive.period() / opts.steps_per_period as f64;
-    let total = opts.periods * opts.steps_per_period;
-    let avg_from = (opts.periods - opts.average_periods) * opts.steps_per_period;
-    let ids = opts.recorded_masses.clone().unwrap_or_else(|| default_recorded_masses(geometry));
-    let rotation = nt > n_masses;
-
-    let mut theta = vec![0.0; nt];
-    let mut x = vec![0.0; nx];
-    let mut pos = [0.0f64; 3];
-    if let Some(iy) = axes.iter().position(|&a| a == 1) {
-        x[nt + iy] = opts.initial_forward_velocity;
-    }
-    let mut series = TimeSeries { mass_ids: ids.clone(), ..Default::default() };
-    let record = |series: &mut TimeSeries, t: f64, theta: &[f64], x: &[f64], pos: &[f64; 3]| {
-        let mut vel = [0.0; 3];
-        for (c, &a) in axes.iter().enumerate() {
-            vel[a] = x[nt + c];
-        }
-        series.t.push(t);
-        series.forward_velocity.push(vel[1]);
-        series.velocity.push(vel);
-        series.position.push(*pos);
-        series.orientation.push(if rotation {
-            [theta[n_masses], theta[n_masses + 1], theta[n_masses + 2]]
-        } else {
-            [0.0; 3]
-        });
-        series.mass_z.push(ids.iter().map(|&i| theta[i]).collect());
-    };
-    record(&mut series, 0.0, &theta, &x, &pos);
-
-    let stored_initial = dyn_.stored_energy(&theta, &x);
-    let (mut work, mut diss) = (0.0, 0.0);
-    let mut sum_v = 0.0;
-    let mut delta = vec![0.0; nx];
-    let (mut iters_total, mut iters_max) = (0usize, 0usize);
-    let mut theta_m = vec![0.0; nt];
-    let mut x_m = vec![0.0; nx];
-    let (mut age, mut last_it) = (usize::MAX, 0usize);
-    for step in 0..total {
-        let t_m = (step as f64 + 0.5) * h;
-        let bu = dyn_.input_force(&drive.input(t_m));
-        // the previous increment is the predictor (smooth solutions); the Newton matrix is
-        // reused for a few steps (chord iteration) and refreshed when it slows down
-        let start = delta.clone();
-        midpoint(h, nt, &delta, &theta, &x, &mut theta_m, &mut x_m);
-        if age >= opts.jacobian_reuse.max(1) || last_it > 4 {
-            dyn_.prepare(&theta_m, &x_m, h)?;
-            age = 0;
-        }
-        let mut st = NewtonState { delta: &mut delta, theta_m: &mut theta_m, x_m: &mut x_m };
-        let (mut converged, mut it) = newton(dyn_, &theta, &x, &mut st, &bu, h, opts, t_m)?;
-        if !converged && age > 0 {
-            delta.copy_from_slice(&start);
-            midpoint(h, nt, &delta, &theta, &x, &mut theta_m, &mut x_m);
-            dyn_.prepare(&theta_m, &x_m, h)?;
-            age = 0;
-            let mut st = NewtonState { delta: &mut delta, theta_m: &mut theta_m, x_m: &mut x_m };
-            let (c2, it2) = newton(dyn_, &theta, &x, &mut st, &bu, h, opts, t_m)?;
-            converged = c2;
-            it += it2;
-        }
-        age += 1;
-        last_it = it;
-        iters_total += it;
-        iters_max = iters_max.max(it);
-        if !converged {
-            return Err(SimError::NoConvergence { t: t_m, iterations: it });
-        }
-        work += h * x_m[..nt].iter().zip(&bu).map(|(a, b)| a * b).sum::<f64>();
-        diss += h * dyn_.dissipation(&theta_m, &x_m);
-        for (c, &a) in axes.iter().enumerate() {
-            pos[a] += h * x_m[nt + c];
-        }
-        for i in 0..nt {
-            theta[i] += h * x_m[i];
-        }
-        for (xi, d) in x.iter_mut().zip(&delta) {
-            *xi += d;
-        }
-        if step >= avg_from {
-            if let Some(iy) = axes.iter().position(|&a| a == 1) {
-                sum_v += h * x_m[nt + iy];
-            }
-        }
-        if (step + 1) % opts.record_every == 0 || step + 1 == total {
-            record(&mut series, (step + 1) as f64 * h, &theta, &x, &pos);
-        }
-    }
-    let stored_final = dyn_.stored_energy(&theta, &x);
-    let residual = work - diss - (stored_final - stored_initial);
-    let denom = work.abs().max(diss.abs());
-    let energy = EnergyBalance {
-        actuator_work: work,
-        dissipated: diss,
-        stored_initial,
-        stored_final,
-        residual,
-        relative_residual: if denom > 0.0 { residual.abs() / denom } else { 0.0 },
-    };
-    let avg_time = (total - avg_from) as f64 * h;
-    Ok(SimResult {
-        model: kind,
-        omega: drive.omega,
-        amplitude_scale: drive.amplitude_scale,
-        periods: opts.periods,
-        step: h,
-        mean_velocity: sum_v / avg_time,
-        average_periods: opts.average_periods,
-        target_velocity: opts.target_velocity.or(target),
-        energy,
-        newton_iterations: iters_total,
-        max_newton_per_step: iters_max,
-        series,
-    })
 }
 
 /// Simulates the reduced model (10): `J0 theta'' + D theta' + (K + v_y Lambda) theta = B u`,

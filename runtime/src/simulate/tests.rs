@@ -234,3 +234,16 @@ fn bad_inputs_are_errors() {
     let bad = SimOptions { average_periods: 5, ..opts(2) };
     assert!(matches!(simulate(ModelKind::Reduced, &bm, &ok, &bad), Err(SimError::Invalid(_))));
 }
+
+#[test]
+fn a_diverging_nonlinear_run_blames_the_nonlinear_model() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    // torques a million times the linear regime's, with a coarse step: no midpoint step converges
+    let drive = Drive::new(20.0, wave_input(&g, 1e3), 1.0);
+    let coarse = SimOptions { steps_per_period: 8, ..opts(2) };
+    let err = simulate(ModelKind::Nonlinear, &bm, &drive, &coarse).expect_err("diverges");
+    assert_eq!(err.model(), Some(ModelKind::Nonlinear), "{err}");
+    let msg = err.to_string();
+    assert!(msg.contains("nonlinear") && !msg.contains("Q(theta)"), "{msg}");
+}

@@ -1,0 +1,252 @@
+//! The common time loop of the three models: implicit midpoint steps solved by a simplified
+//! Newton iteration with a reused matrix, the energy bookkeeping and the recorded series.
+
+use super::{default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, SimError, SimOptions, SimResult};
+use super::TimeSeries;
+use crate::geometry::Geometry;
+
+/// A reused Newton matrix is refreshed after a step that needed more iterations than this.
+const SLOW_STEP_ITERATIONS: usize = 4;
+/// A correction that shrinks by less than this factor per iteration has stalled.
+const STALL_RATIO: f64 = 0.5;
+/// A stalled iteration counts as converged within this many times the tolerance (the
+/// rounding floor of residuals where large stiffness terms cancel).
+const STALL_TOLERANCE_FACTOR: f64 = 300.0;
+/// Iterations before a stall may be declared.
+const STALL_MIN_ITERATIONS: usize = 2;
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
+}
+
+/// `theta_m = theta + h/2 theta' + h/4 delta_theta`, `x_m = x + delta/2` (implicit midpoint).
+fn midpoint(h: f64, nt: usize, delta: &[f64], theta: &[f64], x: &[f64], theta_m: &mut [f64], x_m: &mut [f64]) {
+    for i in 0..nt {
+        theta_m[i] = theta[i] + 0.5 * h * x[i] + 0.25 * h * delta[i];
+    }
+    for ((m, xi), d) in x_m.iter_mut().zip(x).zip(delta) {
+        *m = xi + 0.5 * d;
+    }
+}
+
+/// How one Newton iteration ended.
+enum Newton {
+    /// Converged after this many iterations.
+    Converged(usize),
+    /// Used every allowed iteration without converging.
+    Exhausted(usize),
+    /// The correction stopped being finite.
+    Diverged,
+}
+
+/// The state of the integration: the current step `(theta, x)`, the increment `delta` of
+/// `x` over the step and the midpoint it implies, and the Newton matrix's age.
+struct Stepper<'a> {
+    dyn_: &'a mut dyn Dynamics,
+    opts: &'a SimOptions,
+    h: f64,
+    nt: usize,
+    theta: Vec<f64>,
+    x: Vec<f64>,
+    delta: Vec<f64>,
+    theta_m: Vec<f64>,
+    x_m: Vec<f64>,
+    /// Steps since the Newton matrix was prepared.
+    age: usize,
+    last_iterations: usize,
+    iterations_total: usize,
+    iterations_max: usize,
+}
+
+impl Stepper<'_> {
+    /// Simplified Newton on the midpoint equations with the prepared matrix.
+    fn newton(&mut self, bu: &[f64]) -> Newton {
+        let (h, nt) = (self.h, self.nt);
+        let mut prev = f64::INFINITY;
+        for it in 1..=self.opts.max_newton {
+            let mut r = self.dyn_.residual(&self.theta_m, &self.x_m, &self.delta, bu, h);
+            self.dyn_.solve(&mut r);
+            for (d, c) in self.delta.iter_mut().zip(&r) {
+                *d -= c;
+            }
+            midpoint(h, nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
+            let scale = self.x.iter().zip(&self.delta).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
+            let corr = max_abs(&r);
+            if !(corr.is_finite() && r.iter().all(|v| v.is_finite())) {
+                return Newton::Diverged;
+            }
+            let tol = self.opts.newton_tol * scale;
+            let stalled =
+                it > STALL_MIN_ITERATIONS && corr > STALL_RATIO * prev && corr <= STALL_TOLERANCE_FACTOR * tol;
+            if corr <= tol || corr == 0.0 || stalled {
+                return Newton::Converged(it);
+            }
+            prev = corr;
+        }
+        Newton::Exhausted(self.opts.max_newton)
+    }
+
+    fn refresh(&mut self) -> Result<(), SimError> {
+        self.dyn_.prepare(&self.theta_m, &self.x_m, self.h)?;
+        self.age = 0;
+        Ok(())
+    }
+
+    /// Solves the step whose midpoint is at `t_m` for `delta` (from the previous increment
+    /// as predictor); a failure with a reused matrix is retried once with a fresh one.
+    fn solve_step(&mut self, kind: ModelKind, t_m: f64, bu: &[f64]) -> Result<(), SimError> {
+        let start = self.delta.clone();
+        midpoint(self.h, self.nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
+        if self.age >= self.opts.jacobian_reuse.max(1) || self.last_iterations > SLOW_STEP_ITERATIONS {
+            self.refresh()?;
+        }
+        let mut outcome = self.newton(bu);
+        let mut used = 0;
+        if let (Newton::Exhausted(it), true) = (&outcome, self.age > 0) {
+            used = *it;
+            self.delta.copy_from_slice(&start);
+            midpoint(self.h, self.nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
+            self.refresh()?;
+            outcome = self.newton(bu);
+        }
+        let it = match outcome {
+            Newton::Converged(it) => used + it,
+            Newton::Exhausted(it) => return Err(SimError::NoConvergence { model: kind, t: t_m, iterations: used + it }),
+            Newton::Diverged => return Err(SimError::Unstable { model: kind, t: t_m }),
+        };
+        self.age += 1;
+        self.last_iterations = it;
+        self.iterations_total += it;
+        self.iterations_max = self.iterations_max.max(it);
+        Ok(())
+    }
+
+    /// Moves to the end of the solved step.
+    fn advance(&mut self) {
+        for i in 0..self.nt {
+            self.theta[i] += self.h * self.x_m[i];
+        }
+        for (xi, d) in self.x.iter_mut().zip(&self.delta) {
+            *xi += d;
+        }
+    }
+}
+
+/// The recorded series: time, centre-of-mass velocity and position, orientation, and the
+/// displacement of a few masses.
+struct Recorder {
+    series: TimeSeries,
+    nt: usize,
+    n_masses: usize,
+    axes: Vec<usize>,
+}
+
+impl Recorder {
+    fn record(&mut self, t: f64, theta: &[f64], x: &[f64], pos: &[f64; 3]) {
+        let mut vel = [0.0; 3];
+        for (c, &a) in self.axes.iter().enumerate() {
+            vel[a] = x[self.nt + c];
+        }
+        let n = self.n_masses;
+        let s = &mut self.series;
+        s.t.push(t);
+        s.forward_velocity.push(vel[1]);
+        s.velocity.push(vel);
+        s.position.push(*pos);
+        s.orientation.push(if self.nt > n { [theta[n], theta[n + 1], theta[n + 2]] } else { [0.0; 3] });
+        s.mass_z.push(s.mass_ids.iter().map(|&i| theta[i]).collect());
+    }
+}
+
+/// The common time loop: implicit midpoint with simplified Newton.
+pub(super) fn run(
+    kind: ModelKind,
+    dyn_: &mut dyn Dynamics,
+    geometry: &Geometry,
+    drive: &Drive,
+    opts: &SimOptions,
+    target: Option<f64>,
+) -> Result<SimResult, SimError> {
+    let nt = dyn_.n_theta();
+    let axes = dyn_.v_axes().to_vec();
+    let nx = nt + axes.len();
+    let h = drive.period() / opts.steps_per_period as f64;
+    let total = opts.periods * opts.steps_per_period;
+    let avg_from = (opts.periods - opts.average_periods) * opts.steps_per_period;
+    let forward = axes.iter().position(|&a| a == 1).map(|iy| nt + iy);
+    let ids = opts.recorded_masses.clone().unwrap_or_else(|| default_recorded_masses(geometry));
+    let series = TimeSeries { mass_ids: ids, ..Default::default() };
+    let mut rec = Recorder { series, nt, n_masses: geometry.n_masses(), axes: axes.clone() };
+    let mut x = vec![0.0; nx];
+    if let Some(iy) = forward {
+        x[iy] = opts.initial_forward_velocity;
+    }
+    let theta = vec![0.0; nt];
+    let mut pos = [0.0f64; 3];
+    rec.record(0.0, &theta, &x, &pos);
+    let stored_initial = dyn_.stored_energy(&theta, &x);
+    let mut st = Stepper {
+        dyn_,
+        opts,
+        h,
+        nt,
+        theta,
+        x,
+        delta: vec![0.0; nx],
+        theta_m: vec![0.0; nt],
+        x_m: vec![0.0; nx],
+        age: usize::MAX,
+        last_iterations: 0,
+        iterations_total: 0,
+        iterations_max: 0,
+    };
+    let (mut work, mut diss, mut sum_v) = (0.0, 0.0, 0.0);
+    for step in 0..total {
+        let t_m = (step as f64 + 0.5) * h;
+        let bu = st.dyn_.input_force(&drive.input(t_m));
+        st.solve_step(kind, t_m, &bu)?;
+        work += h * st.x_m[..nt].iter().zip(&bu).map(|(a, b)| a * b).sum::<f64>();
+        diss += h * st.dyn_.dissipation(&st.theta_m, &st.x_m);
+        for (c, &a) in axes.iter().enumerate() {
+            pos[a] += h * st.x_m[nt + c];
+        }
+        if let (Some(iy), true) = (forward, step >= avg_from) {
+            sum_v += h * st.x_m[iy];
+        }
+        st.advance();
+        if (step + 1) % opts.record_every == 0 || step + 1 == total {
+            rec.record((step + 1) as f64 * h, &st.theta, &st.x, &pos);
+        }
+    }
+    let stored_final = st.dyn_.stored_energy(&st.theta, &st.x);
+    Ok(SimResult {
+        model: kind,
+        omega: drive.omega,
+        amplitude_scale: drive.amplitude_scale,
+        periods: opts.periods,
+        step: h,
+        mean_velocity: sum_v / ((total - avg_from) as f64 * h),
+        average_periods: opts.average_periods,
+        target_velocity: opts.target_velocity.or(target),
+        energy: EnergyBalance::new(work, diss, stored_initial, stored_final),
+        newton_iterations: st.iterations_total,
+        max_newton_per_step: st.iterations_max,
+        series: rec.series,
+    })
+}
+
+impl EnergyBalance {
+    /// The balance of a run from its actuator work, dissipation and stored energies.
+    pub fn new(actuator_work: f64, dissipated: f64, stored_initial: f64, stored_final: f64) -> Self {
+        let residual = actuator_work - dissipated - (stored_final - stored_initial);
+        let denom = actuator_work.abs().max(dissipated.abs());
+        EnergyBalance {
+            actuator_work,
+            dissipated,
+            stored_initial,
+            stored_final,
+            residual,
+            relative_residual: if denom > 0.0 { residual.abs() / denom } else { 0.0 },
+        }
+    }
+}
