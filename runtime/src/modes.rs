@@ -79,17 +79,22 @@ impl ModesResult {
     }
 }
 
+/// Relative tolerance of shape entries: ties for the largest entry, and "the masses do not move".
+const SHAPE_TOL: f64 = 1e-9;
+/// Eigenvalues `w^2` below this fraction of the largest are rigid-body (zero-frequency) modes.
+const RIGID_TOL: f64 = 1e-9;
+
 /// Scales `x` so that its largest-magnitude mass entry (or angle entry when the masses do
 /// not move) is +1.
 fn normalize_shape(x: &mut [f64], n_masses: usize) {
     let pick = |r: std::ops::Range<usize>, x: &[f64]| {
         r.clone()
             .map(|i| (i, x[i].abs()))
-            .fold((usize::MAX, 0.0f64), |a, b| if b.1 > a.1 * (1.0 + 1e-9) { b } else { a })
+            .fold((usize::MAX, 0.0f64), |a, b| if b.1 > a.1 * (1.0 + SHAPE_TOL) { b } else { a })
     };
     let norm: f64 = x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let (mut i, mut a) = pick(0..n_masses, x);
-    if a <= 1e-9 * norm {
+    if a <= SHAPE_TOL * norm {
         let (j, b) = pick(n_masses..x.len(), x);
         i = j;
         a = b;
@@ -109,7 +114,8 @@ fn symmetric_fraction(sym: &Symmetry, x: &[f64], n_masses: usize) -> Option<f64>
         s += 0.25 * (x[i] + x[j]).powi(2);
     }
     let norm: f64 = x.iter().map(|v| v * v).sum();
-    if total > 1e-18 * norm {
+    // the masses carry a share of the squared norm above the rounding floor
+    if total > SHAPE_TOL * SHAPE_TOL * norm {
         return Some(s / total);
     }
     if x.len() >= n_masses + 3 {
@@ -142,7 +148,7 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
         .map_err(|_| GaitError::NotPositiveDefinite("the inertia matrix J0".into()))?;
     let rigid_expected = if g.rotation_free { 3 } else { 0 };
     let lmax = full.values.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    let rigid_detected = full.values.iter().filter(|v| v.abs() <= 1e-9 * lmax).count();
+    let rigid_detected = full.values.iter().filter(|v| v.abs() <= RIGID_TOL * lmax).count();
     let symmetry = Symmetry::of(g).ok();
     // (w^2, rigid, class, shape) in ascending w^2
     let mut list: Vec<(f64, bool, Option<ModeClass>, Vec<f64>)> = Vec::with_capacity(n);

@@ -164,10 +164,21 @@ pub struct TopEigen {
     pub matvecs: usize,
 }
 
+/// The residual of [`lanczos_max`] is measured against at least this fraction of `||op||`.
+const EIGEN_FLOOR: f64 = 1e-3;
+/// Ritz values are checked every this many Lanczos steps.
+const RITZ_CHECK_EVERY: usize = 4;
+/// A new Lanczos vector this small relative to `||op||` means an invariant subspace was found.
+const INVARIANT_SUBSPACE: f64 = 1e-14;
+/// The returned eigenpair's residual may be this many times `tol` (relative) ...
+const ACCEPT_FACTOR: f64 = 10.0;
+/// ... or this many times at an invariant subspace.
+const FINAL_ACCEPT_FACTOR: f64 = 1e3;
+
 /// Largest (algebraic) eigenpair of the Hermitian operator `op` on `C^m` by Lanczos
 /// with full reorthogonalization and explicit restarts from the best Ritz vector.
 ///
-/// Converged when the residual is at most `tol * max(|lambda_max|, 1e-3 ||op||)`:
+/// Converged when the residual is at most `tol * max(|lambda_max|, EIGEN_FLOOR ||op||)`:
 /// relative to the wanted eigenvalue, so that `1/lambda_max` (the gait cost) is accurate
 /// even when the operator has much larger negative eigenvalues. Returns `None` when it
 /// does not converge; callers then fall back to a dense eigendecomposition.
@@ -214,14 +225,14 @@ pub fn lanczos_max(
             }
             let b = cnorm(&w);
             let k = j + 1;
-            let check = k == kmax || k % 4 == 0 || b == 0.0 || k == m;
+            let check = k == kmax || k % RITZ_CHECK_EVERY == 0 || b == 0.0 || k == m;
             if check {
                 let (theta, s) = tridiag_max(&alpha, &beta);
                 norm_est = norm_est.max(tridiag_norm_estimate(&alpha, &beta));
                 let res_est = b * s[k - 1].abs();
-                let scale = theta.abs().max(1e-3 * norm_est);
+                let scale = theta.abs().max(EIGEN_FLOOR * norm_est);
                 best = Some((theta, s));
-                if res_est <= tol * scale || b <= 1e-14 * norm_est.max(f64::MIN_POSITIVE) || k == m {
+                if res_est <= tol * scale || b <= INVARIANT_SUBSPACE * norm_est.max(f64::MIN_POSITIVE) || k == m {
                     done = true;
                 }
             }
@@ -246,8 +257,10 @@ pub fn lanczos_max(
         matvecs += 1;
         let value = cdot(&x, &w).re;
         let residual = w.iter().zip(&x).map(|(wi, xi)| (wi - xi * value).norm_sqr()).sum::<f64>().sqrt();
-        let scale = value.abs().max(1e-3 * norm_est);
-        if residual <= 10.0 * tol * scale || (done && residual <= 1e3 * tol * scale) {
+        let scale = value.abs().max(EIGEN_FLOOR * norm_est);
+        // the true residual may exceed the Ritz estimate a little; at an invariant subspace
+        // (done) nothing better will come, so a looser bound is accepted there
+        if residual <= ACCEPT_FACTOR * tol * scale || (done && residual <= FINAL_ACCEPT_FACTOR * tol * scale) {
             return Some(TopEigen { value, vector: x, residual, norm_estimate: norm_est, matvecs });
         }
         v0 = x;

@@ -44,14 +44,18 @@ use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// Masses within this fraction of the largest amplitude are candidates for the phase reference.
+pub const PHASE_REFERENCE_TOL: f64 = 1e-9;
+
 /// The unit factor `r` and the largest amplitude of `th[..n_masses]`: dividing by `r` gives the
-/// first mass within `1e-9` relative of the largest amplitude phase 0 (MODEL.md 6).
+/// first mass within [`PHASE_REFERENCE_TOL`] relative of the largest amplitude phase 0
+/// (docs/model.md#reporting-conventions).
 pub fn phase_reference(th: &[c64], n_masses: usize) -> (c64, f64) {
     let amax = th[..n_masses].iter().map(|x| x.norm()).fold(0.0, f64::max);
     if amax == 0.0 {
         return (c64::new(1.0, 0.0), 0.0);
     }
-    let i = th[..n_masses].iter().position(|x| x.norm() >= amax * (1.0 - 1e-9)).unwrap_or(0);
+    let i = th[..n_masses].iter().position(|x| x.norm() >= amax * (1.0 - PHASE_REFERENCE_TOL)).unwrap_or(0);
     (th[i] / th[i].norm(), amax)
 }
 

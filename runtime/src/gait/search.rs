@@ -85,13 +85,20 @@ pub struct SearchOptions {
     pub method: Method,
 }
 
+/// Default number of log-spaced grid points of a frequency search.
+pub const DEFAULT_GRID: usize = 96;
+/// Default relative tolerance of the refined minima (in frequency).
+pub const DEFAULT_REL_TOL: f64 = 1e-6;
+/// Two branches agree (a crossing is found) when their gammas differ by this fraction of the larger.
+const BRANCHES_AGREE: f64 = 1e-12;
+
 impl SearchOptions {
-    /// Defaults: 96 grid points, `1e-6` relative, actuation effort, both branches for a
+    /// Defaults: [`DEFAULT_GRID`] grid points, [`DEFAULT_REL_TOL`] relative, actuation effort, both branches for a
     /// mirror-symmetric model and the full problem otherwise.
     pub fn new(sys: &GaitSystem, lo: f64, hi: f64) -> SearchOptions {
         let branches =
             if sys.symmetry.is_some() { vec![Branch::Symmetric, Branch::Antisymmetric] } else { vec![Branch::Full] };
-        SearchOptions { lo, hi, grid: 96, rel_tol: 1e-6, cost: Cost::effort(), branches, method: Method::Auto }
+        SearchOptions { lo, hi, grid: DEFAULT_GRID, rel_tol: DEFAULT_REL_TOL, cost: Cost::effort(), branches, method: Method::Auto }
     }
 
     fn validate(&self) -> Result<(), GaitError> {
@@ -246,7 +253,7 @@ pub fn search_curve(
 
 /// The root of `gamma_sym - gamma_anti` between `ln w = a` and `b` (values `fa`, `fb` of
 /// opposite signs) by Brent's method (bisection, secant and inverse quadratic steps) to `tol`
-/// in `ln w`, or until the branches agree to `1e-12` relative. Returns the crossing frequency
+/// in `ln w`, or until the branches agree to [`BRANCHES_AGREE`] relative. Returns the crossing frequency
 /// and the number of branch evaluations used.
 fn crossing(
     sys: &GaitSystem,
@@ -323,7 +330,7 @@ fn crossing(
         match f(b)? {
             Some((v, scale)) => {
                 fb = v;
-                if v.abs() <= 1e-12 * scale {
+                if v.abs() <= BRANCHES_AGREE * scale {
                     break;
                 }
             }

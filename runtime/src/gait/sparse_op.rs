@@ -58,73 +58,101 @@ fn entry_value(coef: &[f64; 4], constant: f64, v: f64, w: f64) -> c64 {
     c64::new(v * coef[0] + coef[1] - w * w * coef[3] + constant, w * coef[2])
 }
 
+/// Seed of the random right-hand side of the solve check.
+const CHECK_SEED: u64 = 7;
+/// A solve check with a relative residual above this means `A(w)` is numerically singular.
+const SOLVE_CHECK_TOL: f64 = 1e-8;
+/// Tag of a constant border entry (the matrices `[lambda, k, d, j0]` are tags 0..4).
+const BORDER: usize = 4;
+/// An index coupled to more than this many others is eliminated densely ...
+const MIN_DENSE_COUPLING: usize = 32;
+/// ... or to more than this fraction (1 / n) of the bordered indices, when that is larger.
+const DENSE_COUPLING_FRACTION: usize = 8;
+
+/// One entry of the bordered matrix: `(row, col, [lambda, k, d, j0] coefficients, constant)`.
+type BorderedEntry = (usize, usize, [f64; 4], f64);
+
+/// The entries of the bordered matrix of `model` in `(col, row)` order, duplicates merged,
+/// with a structural diagonal.
+fn bordered_entries(model: &BilinearModel) -> Result<Vec<BorderedEntry>, GaitError> {
+    let p = &model.parts;
+    let n = model.n_theta();
+    let mats = [&model.lambda, &p.k, &p.d, &p.j0];
+    // (row, col, tag, value)
+    let mut t: Vec<(usize, usize, usize, f64)> = Vec::new();
+    for (w, m) in mats.iter().enumerate() {
+        if m.core.nrows != n + 1 || m.core.ncols != n + 1 {
+            return Err(GaitError::InvalidArgument("structured matrix of the wrong size".into()));
+        }
+        for (r, c, v) in m.core.iter() {
+            t.push((r, c, w, v));
+        }
+    }
+    for (i, &m) in p.mu.iter().enumerate() {
+        if m != 0.0 {
+            t.push((i, n + 1, BORDER, m));
+            t.push((n + 1, i, BORDER, m));
+        }
+    }
+    t.push((n, n + 1, BORDER, -1.0));
+    t.push((n + 1, n, BORDER, -1.0));
+    // structural diagonal, so that the sparse block has every pivot position
+    for i in 0..n + 2 {
+        t.push((i, i, BORDER, 0.0));
+    }
+    t.sort_by_key(|a| (a.1, a.0));
+    let mut merged: Vec<BorderedEntry> = Vec::new();
+    for &(r, c, w, v) in &t {
+        if merged.last().map(|e| (e.0, e.1)) != Some((r, c)) {
+            merged.push((r, c, [0.0; 4], 0.0));
+        }
+        let e = merged.last_mut().expect("just pushed");
+        if w < BORDER {
+            e.2[w] += v;
+        } else {
+            e.3 += v;
+        }
+    }
+    Ok(merged)
+}
+
+/// The split of the `nb` bordered indices into sparse and dense ones: dense are the angles,
+/// `zeta`, `eta` (every index from `n_masses` on) and anything coupled to many indices.
+struct DenseSplit {
+    s_index: Vec<usize>,
+    g_index: Vec<usize>,
+    g_list: Vec<usize>,
+    n_sparse: usize,
+}
+
+fn split_dense(merged: &[BorderedEntry], nb: usize, n_masses: usize) -> DenseSplit {
+    let mut row_count = vec![0usize; nb];
+    let mut col_count = vec![0usize; nb];
+    for e in merged {
+        row_count[e.0] += 1;
+        col_count[e.1] += 1;
+    }
+    let dense_limit = MIN_DENSE_COUPLING.max(nb / DENSE_COUPLING_FRACTION);
+    let mut split = DenseSplit { s_index: vec![usize::MAX; nb], g_index: vec![usize::MAX; nb], g_list: Vec::new(), n_sparse: 0 };
+    for i in 0..nb {
+        if i >= n_masses || row_count[i] > dense_limit || col_count[i] > dense_limit {
+            split.g_index[i] = split.g_list.len();
+            split.g_list.push(i);
+        } else {
+            split.s_index[i] = split.n_sparse;
+            split.n_sparse += 1;
+        }
+    }
+    split
+}
+
 impl SparseSystem {
     /// Builds the bordered pattern, splits off the dense indices and analyses the sparse block.
     pub fn new(model: &BilinearModel) -> Result<SparseSystem, GaitError> {
         let p = &model.parts;
         let n = model.n_theta();
-        let nm = model.n_masses();
-        let mu = p.mu.clone();
-        let mats = [&model.lambda, &p.k, &p.d, &p.j0];
-        // (row, col, which, value): which 0..4 = matrix, 4 = constant border entry
-        let mut t: Vec<(usize, usize, usize, f64)> = Vec::new();
-        for (w, m) in mats.iter().enumerate() {
-            if m.core.nrows != n + 1 || m.core.ncols != n + 1 {
-                return Err(GaitError::InvalidArgument("structured matrix of the wrong size".into()));
-            }
-            for (r, c, v) in m.core.iter() {
-                t.push((r, c, w, v));
-            }
-        }
-        for (i, &m) in mu.iter().enumerate() {
-            if m != 0.0 {
-                t.push((i, n + 1, 4, m));
-                t.push((n + 1, i, 4, m));
-            }
-        }
-        t.push((n, n + 1, 4, -1.0));
-        t.push((n + 1, n, 4, -1.0));
-        // structural diagonal, so that the sparse block has every pivot position
-        for i in 0..n + 2 {
-            t.push((i, i, 4, 0.0));
-        }
-        t.sort_by_key(|a| (a.1, a.0));
-        let mut merged: Vec<(usize, usize, [f64; 4], f64)> = Vec::new();
-        for &(r, c, w, v) in &t {
-            if merged.last().map(|e| (e.0, e.1)) != Some((r, c)) {
-                merged.push((r, c, [0.0; 4], 0.0));
-            }
-            let e = merged.last_mut().expect("just pushed");
-            if w < 4 {
-                e.2[w] += v;
-            } else {
-                e.3 += v;
-            }
-        }
-        let nb = n + 2;
-        let mut row_count = vec![0usize; nb];
-        let mut col_count = vec![0usize; nb];
-        for e in &merged {
-            row_count[e.0] += 1;
-            col_count[e.1] += 1;
-        }
-        // dense: the angles, zeta, eta, and anything coupled to many indices
-        let dense_limit = 32.max(nb / 8);
-        let is_dense: Vec<bool> =
-            (0..nb).map(|i| i >= nm || row_count[i] > dense_limit || col_count[i] > dense_limit).collect();
-        let mut s_index = vec![usize::MAX; nb];
-        let mut g_index = vec![usize::MAX; nb];
-        let mut g_list = Vec::new();
-        let mut ns = 0;
-        for i in 0..nb {
-            if is_dense[i] {
-                g_index[i] = g_list.len();
-                g_list.push(i);
-            } else {
-                s_index[i] = ns;
-                ns += 1;
-            }
-        }
+        let merged = bordered_entries(model)?;
+        let DenseSplit { s_index, g_index, g_list, n_sparse: ns } = split_dense(&merged, n + 2, model.n_masses());
         if ns == 0 {
             return Err(GaitError::InvalidArgument("no sparse part to factor".into()));
         }
@@ -150,7 +178,7 @@ impl SparseSystem {
             .map_err(|e| GaitError::InvalidArgument(format!("symbolic LU failed: {e:?}")))?;
         Ok(SparseSystem {
             n,
-            mu,
+            mu: p.mu.clone(),
             v_y: p.v_y,
             a_y: model.a_y,
             s_index,
@@ -205,14 +233,14 @@ impl SparseSystem {
         let schur_lu = schur.partial_piv_lu();
         let f = SparseFactored { sys: self, lu, m_sg, m_gs, wmat, wadj, schur_lu, omega: w };
         // a residual check on one solve detects a numerically singular A(w) (tiny pivots)
-        let x0 = super::linalg::pseudo_random_vector(self.n, 7);
+        let x0 = super::linalg::pseudo_random_vector(self.n, CHECK_SEED);
         let mut x = x0.clone();
         f.solve(&mut x);
         let mut ax = vec![c64::new(0.0, 0.0); self.n];
         f.apply_a(&x, &mut ax);
         let err = ax.iter().zip(&x0).map(|(a, b)| (a - b).norm_sqr()).sum::<f64>().sqrt();
         let scale = super::linalg::cnorm(&x0);
-        if err.is_nan() || err > 1e-8 * scale {
+        if err.is_nan() || err > SOLVE_CHECK_TOL * scale {
             return Err(GaitError::SingularDynamics(w));
         }
         Ok(f)

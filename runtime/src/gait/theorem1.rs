@@ -23,6 +23,21 @@ use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
 use serde::{Deserialize, Serialize};
 
+/// A pivot of `A(w)` this small relative to the largest means `A(w)` is numerically singular.
+const SINGULAR_PIVOT: f64 = 1e-13;
+/// Thrust `z^H Y z` below this fraction of the scale of `Y` counts as none (infeasible).
+const NO_THRUST: f64 = 1e-12;
+/// Eigenvalues of the cost matrix `X(w)` below this fraction of the largest are its null space.
+const COST_RANK_TOL: f64 = 1e-10;
+/// Seed of the Lanczos start vector (mixed with the dimension).
+const LANCZOS_SEED: u64 = 0x5eed;
+/// Relative residual of the Lanczos eigenpair.
+const LANCZOS_TOL: f64 = 1e-12;
+/// Lanczos basis size before a restart.
+const LANCZOS_BASIS: usize = 90;
+/// Lanczos restarts.
+const LANCZOS_RESTARTS: usize = 6;
+
 /// Which inputs the optimization ranges over.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -119,7 +134,7 @@ impl<'a> Factored<'a> {
             dmax = dmax.max(v);
         }
         // a pivot this small relative to the largest means A(w) is numerically singular
-        if dmin.is_nan() || dmin <= 1e-13 * dmax {
+        if dmin.is_nan() || dmin <= SINGULAR_PIVOT * dmax {
             return Err(super::GaitError::SingularDynamics(w));
         }
         Ok(Factored { omega: w, sparse: None, dense: Some(lu), p: None })
@@ -313,13 +328,13 @@ fn solve_lanczos(
         let r = restrict(u, &buf);
         y.copy_from_slice(&r);
     };
-    let start = pseudo_random_vector(m, 0x5eed ^ m as u64);
-    let Some(top) = lanczos_max(m, &mut op, &start, 1e-12, 90, 6) else {
+    let start = pseudo_random_vector(m, LANCZOS_SEED ^ m as u64);
+    let Some(top) = lanczos_max(m, &mut op, &start, LANCZOS_TOL, LANCZOS_BASIS, LANCZOS_RESTARTS) else {
         return Ok(None);
     };
     let c = 0.5 * cost.effort;
     let lambda = top.value / c;
-    if top.value.is_nan() || top.value <= 1e-12 * top.norm_estimate {
+    if top.value.is_nan() || top.value <= NO_THRUST * top.norm_estimate {
         return Ok(Some(infeasible(fac.omega, branch, lambda, true)));
     }
     // z^H Y z = 1 for z = x / sqrt(x^H Y x), x a unit vector
@@ -364,7 +379,7 @@ fn solve_dense(
     }
     let (lambda, zu) = top_generalized(&y, &x)?;
     let y_scale = super::linalg::max_abs_c(&y);
-    if lambda.is_nan() || lambda <= 0.0 || lambda * super::linalg::max_abs_c(&x) <= 1e-12 * y_scale {
+    if lambda.is_nan() || lambda <= 0.0 || lambda * super::linalg::max_abs_c(&x) <= NO_THRUST * y_scale {
         return Ok(infeasible(w, branch, lambda, false));
     }
     let yz = matvec(&y, &zu);
@@ -416,7 +431,7 @@ pub fn top_generalized(y: &Mat<c64>, x: &Mat<c64>) -> Result<(f64, Vec<c64>), su
     if smax == 0.0 {
         return Err(super::GaitError::DegenerateCost("the cost matrix X(w) vanishes".into()));
     }
-    let tol = 1e-10 * smax;
+    let tol = COST_RANK_TOL * smax;
     if ex.values.iter().any(|&s| s < -tol) {
         return Err(super::GaitError::DegenerateCost("the cost matrix X(w) is indefinite".into()));
     }
@@ -431,7 +446,7 @@ pub fn top_generalized(y: &Mat<c64>, x: &Mat<c64>) -> Result<(f64, Vec<c64>), su
     let ynn_eig = herm_eigen(&y_nn).map_err(|_| super::GaitError::EigenFailed)?;
     let y_scale = super::linalg::max_abs_c(y);
     let top_nn = ynn_eig.values.last().copied().unwrap_or(f64::NEG_INFINITY);
-    if top_nn > -1e-12 * y_scale {
+    if top_nn > -NO_THRUST * y_scale {
         return Err(super::GaitError::DegenerateCost(format!(
             "X(w) has a {}-dimensional null space on which Y(w) is not negative definite: \
              inputs there produce thrust at no cost (gamma = 0); add some actuation effort to the cost",

@@ -26,11 +26,18 @@
 //! [`StructuredMatrix`] stores in O(n).
 
 
+mod joints;
+mod rotation;
+mod structured;
+
 #[cfg(test)]
 mod tests;
 
 use crate::geometry::Geometry;
 use nalgebra::{DMatrix, Matrix3, Vector3};
+use rotation::{e_z, euler_rate_bias, euler_rate_matrix, rotation_matrix, skew};
+
+pub use structured::StructuredMatrix;
 
 type V3 = Vector3<f64>;
 type M3 = Matrix3<f64>;
@@ -105,60 +112,6 @@ pub(crate) struct Velocities {
     pub(crate) phi_dot: V3,
 }
 
-/// A symmetric `n_q x n_q` matrix `X = Diag + H Pi + Pi^T H^T + Pi^T C_g Pi` (module docs).
-///
-/// `Pi` maps `q` to the global coordinates `g = (zeta, phi, r_t)`: its `zeta` row is
-/// `mu^T` on the masses, the other rows pick `phi` and `r_t`. `H` is nonzero only on
-/// the mass rows. Storage O(n k), `k = 1 + 3 + n_r` at most 7.
-#[derive(Clone, Debug, PartialEq)]
-pub struct StructuredMatrix {
-    /// Diagonal over `q` (zero on the angle and translation rows).
-    pub diag: Vec<f64>,
-    /// `H`, one row of length `k` per mass, row-major `n x k`.
-    pub h: Vec<f64>,
-    /// `C_g`, `k x k` row-major.
-    pub cg: Vec<f64>,
-    /// Number of global coordinates `k`.
-    pub k: usize,
-}
-
-fn skew(v: &V3) -> M3 {
-    M3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
-/// `R = Rz(alpha) Ry(beta) Rx(gamma)`.
-fn rotation_matrix(phi: &V3) -> M3 {
-    let (sa, ca) = phi.x.sin_cos();
-    let (sb, cb) = phi.y.sin_cos();
-    let (sg, cg) = phi.z.sin_cos();
-    let rz = M3::new(ca, -sa, 0.0, sa, ca, 0.0, 0.0, 0.0, 1.0);
-    let ry = M3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
-    let rx = M3::new(1.0, 0.0, 0.0, 0.0, cg, -sg, 0.0, sg, cg);
-    rz * ry * rx
-}
-
-/// `E(phi)` with `w = E phi'` for `R = Rz Ry Rx`: `w = gamma' e_x + Rx^T beta' e_y + Rx^T Ry^T alpha' e_z`.
-fn euler_rate_matrix(phi: &V3) -> M3 {
-    let (sb, cb) = phi.y.sin_cos();
-    let (sg, cg) = phi.z.sin_cos();
-    M3::new(-sb, 0.0, 1.0, cb * sg, cg, 0.0, cb * cg, -sg, 0.0)
-}
-
-/// `(dE/dt) phi'` at the given angles and rates: the part of `w'` not proportional to `phi''`.
-fn euler_rate_bias(phi: &V3, rate: &V3) -> V3 {
-    let (sb, cb) = phi.y.sin_cos();
-    let (sg, cg) = phi.z.sin_cos();
-    let (ad, bd, gd) = (rate.x, rate.y, rate.z);
-    V3::new(
-        -ad * bd * cb,
-        -bd * gd * sg + ad * (-bd * sb * sg + gd * cb * cg),
-        -bd * gd * cg + ad * (-bd * sb * cg - gd * cb * sg),
-    )
-}
-
-fn e_z() -> V3 {
-    V3::new(0.0, 0.0, 1.0)
-}
 
 impl NonlinearModel {
     /// Builds the model from the numeric geometry tables.
@@ -564,75 +517,6 @@ impl NonlinearModel {
         p + ub.dot(&self.a_b.component_mul(&ub))
     }
 
-    /// Joint angles `a = T_tau z` (MODEL.md section 3), in joint order.
-    pub fn joint_angles(&self, theta: &[f64]) -> Vec<f64> {
-        self.joints.iter().map(|j| j.stencil.iter().map(|&(m, c)| c * theta[m]).sum()).collect()
-    }
-
-    /// Potential energy `V = 1/2 sum_j k_j a_j^2`.
-    pub fn potential_energy(&self, theta: &[f64]) -> f64 {
-        self.joints.iter().zip(self.joint_angles(theta)).map(|(j, a)| 0.5 * j.k * a * a).sum()
-    }
-
-    /// `K theta` in O(n) (zero on the angles).
-    pub fn stiffness_mul(&self, theta: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; self.n_theta()];
-        for (j, a) in self.joints.iter().zip(self.joint_angles(theta)) {
-            for &(m, c) in &j.stencil {
-                out[m] += j.k * a * c;
-            }
-        }
-        out
-    }
-
-    /// `B u` (length n_theta): the generalized actuator force, virtual work `sum_j u_j da_j`.
-    pub fn input_mul(&self, u: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; self.n_theta()];
-        for (&j, &uj) in self.actuated.iter().zip(u) {
-            for &(m, c) in &self.joints[j].stencil {
-                out[m] += c * uj;
-            }
-        }
-        out
-    }
-
-    /// `B^T theta'`: the actuated joint rates (their product with `u` is the actuator power).
-    pub fn input_t_mul(&self, theta_dot: &[f64]) -> Vec<f64> {
-        self.actuated.iter().map(|&j| self.joints[j].stencil.iter().map(|&(m, c)| c * theta_dot[m]).sum()).collect()
-    }
-
-    /// The joint stencils as `(mass, coefficient)` lists with their stiffness (rows of `T_tau`).
-    pub fn joint_stencils(&self) -> impl Iterator<Item = (&[(usize, f64)], f64)> + '_ {
-        self.joints.iter().map(|j| (j.stencil.as_slice(), j.k))
-    }
-
-    /// Dense stiffness `K = T_tau^T diag(k_j) T_tau` padded with zeros on the angles (n_theta x n_theta).
-    pub fn stiffness(&self) -> Vec<f64> {
-        let nt = self.n_theta();
-        let mut out = vec![0.0; nt * nt];
-        for j in &self.joints {
-            for &(a, ca) in &j.stencil {
-                for &(b, cb) in &j.stencil {
-                    out[a * nt + b] += j.k * ca * cb;
-                }
-            }
-        }
-        out
-    }
-
-    /// Dense input matrix `B = [T_a^T; 0]` (n_theta x l, row-major), actuated joints in joint order.
-    pub fn input_matrix(&self) -> Vec<f64> {
-        let nt = self.n_theta();
-        let l = self.actuated.len();
-        let mut out = vec![0.0; nt * l];
-        for (c, &j) in self.actuated.iter().enumerate() {
-            for &(m, v) in &self.joints[j].stencil {
-                out[m * l + c] += v;
-            }
-        }
-        out
-    }
-
     /// The structured form of `wm M(theta) + wr R(theta)` (see [`StructuredMatrix`]), in O(n k^2).
     pub fn structured(&self, theta: &[f64], wm: f64, wr: f64) -> StructuredMatrix {
         let pose = self.pose(theta);
@@ -670,61 +554,5 @@ impl NonlinearModel {
             }
         }
         StructuredMatrix { diag, h, cg: cg_rm, k }
-    }
-}
-
-impl StructuredMatrix {
-    /// `Pi x`: the global rates `(mu^T z, phi, r_t)` of a vector over `q`.
-    pub fn pi(&self, mu: &[f64], x: &[f64]) -> Vec<f64> {
-        let n = mu.len();
-        let mut g = Vec::with_capacity(self.k);
-        g.push(mu.iter().zip(x).map(|(m, v)| m * v).sum());
-        g.extend_from_slice(&x[n..n + self.k - 1]);
-        g
-    }
-
-    /// `X x` in O(n k).
-    pub fn mul_vec(&self, mu: &[f64], x: &[f64]) -> Vec<f64> {
-        let n = mu.len();
-        let k = self.k;
-        let g = self.pi(mu, x);
-        let mut out: Vec<f64> = self.diag.iter().zip(x).map(|(d, v)| d * v).collect();
-        // t = H^T x + C_g g (k-vector), then out += Pi^T t; and out_z += H g
-        let mut t = vec![0.0; k];
-        for i in 0..n {
-            let row = &self.h[i * k..(i + 1) * k];
-            let mut s = 0.0;
-            for c in 0..k {
-                t[c] += row[c] * x[i];
-                s += row[c] * g[c];
-            }
-            out[i] += s;
-        }
-        for (r, tr) in t.iter_mut().enumerate() {
-            *tr += self.cg[r * k..(r + 1) * k].iter().zip(&g).map(|(a, b)| a * b).sum::<f64>();
-        }
-        for i in 0..n {
-            out[i] += mu[i] * t[0];
-        }
-        for c in 1..k {
-            out[n + c - 1] += t[c];
-        }
-        out
-    }
-
-    /// Dense `n_q x n_q`, row-major (tests).
-    pub fn to_dense(&self, mu: &[f64]) -> Vec<f64> {
-        let nq = self.diag.len();
-        let mut out = vec![0.0; nq * nq];
-        let mut e = vec![0.0; nq];
-        for j in 0..nq {
-            e[j] = 1.0;
-            let col = self.mul_vec(mu, &e);
-            e[j] = 0.0;
-            for i in 0..nq {
-                out[i * nq + j] = col[i];
-            }
-        }
-        out
     }
 }
