@@ -1,5 +1,5 @@
 //! Text-to-bilinear-model time and peak memory for the triangular model refined
-//! from d = 0.01 m down to about 10^5 masses (issue "Lattice ... symbolic derivation").
+//! from d = 0.01 m down to about 10^5 masses: the compiler must stay linear in the masses.
 //!
 //! Run with `cargo bench --bench compile_scaling`. Each size runs in a fresh child
 //! process so that its peak resident memory (VmHWM) is its own.

@@ -1,6 +1,6 @@
 //! Cost per simulated period of the reduced (10), bilinear (7) and nonlinear (6)
 //! models on the compiled triangular model, at d = 0.01, 0.005, 0.0025 m (n x 4 per
-//! halving): the growth the "Time simulation" issue asks to be linear.
+//! halving): the growth should be linear in the masses.
 //!
 //! Run with `cargo bench --bench simulate_scaling`. The drive is a small travelling
 //! wave (linear regime), the same shape at every refinement. The marginal cost

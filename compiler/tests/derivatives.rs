@@ -1,12 +1,12 @@
 //! The symbolic bilinear model against finite differences of the independent
-//! numeric nonlinear model (`wing_runtime::nonlinear`), MODEL.md section 5.
+//! numeric nonlinear model (`wing_runtime::nonlinear`), docs/model.md#the-bilinear-model.
 
 // index loops read like the formulas here
 #![allow(clippy::needless_range_loop)]
 
-use wing_testkit::checked::{model, ModelSpec};
 use wing_model::BilinearModel;
 use wing_runtime::nonlinear::NonlinearModel;
+use wing_testkit::checked::{model, ModelSpec};
 
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))

@@ -1,7 +1,7 @@
-//! Structural properties of the derived bilinear model (MODEL.md section 5).
+//! Structural properties of the derived bilinear model (docs/model.md#the-bilinear-model).
 
-use wing_testkit::checked::{model, ModelSpec};
 use nalgebra::DMatrix;
+use wing_testkit::checked::{model, ModelSpec};
 
 fn dense(bil: &wing_model::BilinearModel, m: &wing_model::sparse::ComMatrix) -> DMatrix<f64> {
     let n = bil.n_theta();

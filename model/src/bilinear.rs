@@ -1,4 +1,4 @@
-//! The bilinear model (7) of MODEL.md section 5, the one type every solver reads.
+//! The bilinear model (7) (docs/model.md#the-bilinear-model), the one type every solver reads.
 //!
 //! Built either by generated code (`wing-models`, `generated/`) or in-process by
 //! `wing-compiler`; a test holds the two equal.
@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// Every matrix of the bilinear model (7), as the compiler derives them.
 ///
-/// Indices: theta = `(z_1..z_n, [yaw, roll, pitch])` (MODEL.md section 2); the
+/// Indices: theta = `(z_1..z_n, [yaw, roll, pitch])` (docs/model.md#generalized-coordinates); the
 /// free translation axes `r` in the order x, y, z (only the free ones). Matrices
 /// over theta are in the structured form `E^T C E` of [`crate::sparse`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,7 +44,7 @@ pub struct BilinearParts {
     pub r_hess: Vec<ComMatrix>,
 }
 
-/// The bilinear model with the paper's named quantities (MODEL.md section 5).
+/// The bilinear model with the paper's named quantities (docs/model.md#the-bilinear-model).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BilinearModel {
     /// Everything the compiler derives.

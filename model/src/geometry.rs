@@ -1,7 +1,7 @@
 //! Geometry tables of a compiled model: masses, joints, actuators, body.
 //!
 //! Numbers only (tunable parameters already evaluated). The compiler builds
-//! them from the lattice of MODEL.md section 1; the numeric nonlinear model
+//! them from the lattice of docs/model.md#frames-body-and-lattice; the numeric nonlinear model
 //! (`wing_runtime::nonlinear`) and every report read them.
 
 use serde::{Deserialize, Serialize};
@@ -25,7 +25,7 @@ pub struct WingInfo {
     pub mirror_of: Option<String>,
 }
 
-/// One point mass (MODEL.md section 1).
+/// One point mass (docs/model.md#frames-body-and-lattice).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MassInfo {
     /// Index of its wing in [`Geometry::wings`].
@@ -54,7 +54,7 @@ pub struct MassInfo {
     pub chord_next: Option<usize>,
 }
 
-/// Kind of a joint (MODEL.md section 3).
+/// Kind of a joint (docs/model.md#energies-joints-and-actuators).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum JointKind {
     /// The spanwise root joint of a row, `a = z(1,k) / d`.
@@ -65,7 +65,7 @@ pub enum JointKind {
     Chord,
 }
 
-/// One joint: a row of `T_tau` (MODEL.md section 3).
+/// One joint: a row of `T_tau` (docs/model.md#energies-joints-and-actuators).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JointInfo {
     /// Kind of joint.
@@ -82,7 +82,7 @@ pub struct JointInfo {
     pub actuated: bool,
 }
 
-/// The rigid body (MODEL.md section 1).
+/// The rigid body (docs/model.md#frames-body-and-lattice).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BodyInfo {
     /// Box extent `(w_b, l_b, h_b)`, metres.
@@ -102,7 +102,7 @@ pub struct Geometry {
     pub wings: Vec<WingInfo>,
     /// Masses in theta order.
     pub masses: Vec<MassInfo>,
-    /// Joints in the order of MODEL.md section 3 (rows of `T_tau`).
+    /// Joints in the order of docs/model.md#energies-joints-and-actuators (rows of `T_tau`).
     pub joints: Vec<JointInfo>,
     /// The body.
     pub body: BodyInfo,

@@ -9,6 +9,8 @@
 //! This crate depends on serde and nothing else, so that generated code and a
 //! user's `build.rs` stay cheap to compile (see `ARCHITECTURE.md`).
 
+#![warn(missing_docs)]
+
 pub mod bilinear;
 pub mod geometry;
 pub mod sparse;

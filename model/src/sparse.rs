@@ -132,7 +132,7 @@ impl Csc {
 }
 
 /// A square matrix over `theta` in the structured form `M = E^T C E`,
-/// `E = [I_n ; mu^T]` (MODEL.md sections 2 and 5; module docs).
+/// `E = [I_n ; mu^T]` (docs/model.md#generalized-coordinates, docs/model.md#the-bilinear-model; module docs).
 ///
 /// `core` is `(n+1) x (n+1)`; its last row and column belong to `zeta`.
 /// `mu` (length `n`) is shared by all matrices of one model and passed in.

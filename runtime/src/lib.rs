@@ -1,12 +1,15 @@
 //! The run-time side of flapping-wing rectifier models.
 //!
-//! - [`model::BilinearModel`]: the bilinear model (7) of MODEL.md, from generated
-//!   code or from the compiler in-process;
+//! - [`BilinearModel`]: the bilinear model (7) (docs/model.md#the-bilinear-model), from
+//!   generated code or from the compiler in-process (re-exported from `wing-model`);
 //! - [`nonlinear`]: an independent numeric implementation of the full nonlinear
 //!   model (6), the oracle of the tests and the nonlinear simulator;
 //! - [`modes`], [`gait`]: natural modes, the basic gait (8), Theorem 1;
-//! - [`simulate`]: time simulation of (10), (7) and (6);
-//! - [`output`], [`plot`]: JSON/CSV/NPY files and SVG/PNG figures.
+//! - [`simulate`]: time simulation of (10), (7) and (6).
+//!
+//! Output files and figures live in `wing-report`.
+
+#![warn(missing_docs)]
 
 pub mod gait;
 pub mod modes;

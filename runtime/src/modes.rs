@@ -1,4 +1,5 @@
-//! Undamped natural modes, `(K - w^2 J0) x = 0` (MODEL.md sections 5 and 7.3).
+//! Undamped natural modes, `(K - w^2 J0) x = 0` (docs/model.md#the-bilinear-model,
+//! docs/model.md#paper-targets-and-calibration).
 //!
 //! `J0` is symmetric positive definite, so the generalized problem is reduced by its
 //! Cholesky factor. Rigid modes (zero frequency) are counted by the number the model must
@@ -73,7 +74,7 @@ impl ModesResult {
         self.modes.iter().filter(|m| !m.rigid)
     }
 
-    /// The lowest non-rigid frequency (the calibration target of MODEL.md 7.3).
+    /// The lowest non-rigid frequency (the calibration target of docs/model.md#paper-targets-and-calibration).
     pub fn first_elastic_omega(&self) -> Option<f64> {
         self.elastic().next().map(|m| m.omega)
     }

@@ -334,7 +334,9 @@ fn local_angle_couplings(g: &Geometry, mirror: &[usize], rng: &mut Rng, cores: &
         for (k, s) in ang_sign.iter().enumerate() {
             let lever = [p[1], p[0], p[0]][k];
             let row = n + k;
-            for (t, v) in [(&mut cores.j0, m * lever * 0.3), (&mut cores.d, c * lever * 0.3), (&mut cores.q, 0.01 * c * lever)] {
+            for (t, v) in
+                [(&mut cores.j0, m * lever * 0.3), (&mut cores.d, c * lever * 0.3), (&mut cores.q, 0.01 * c * lever)]
+            {
                 t.push((a, row, v));
                 t.push((row, a, v));
                 t.push((mirror[a], row, s * v));

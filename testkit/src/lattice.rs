@@ -288,14 +288,7 @@ pub fn lattice_geometry(spec: &LatticeSpec) -> Geometry {
         masses.extend(wing_masses(spec, w, s, &lat, &mut rng));
         joints.extend(wing_joints(spec, w, &lat, &masses, first));
     }
-    Geometry {
-        wings,
-        masses,
-        joints,
-        body: body(spec),
-        rotation_free: spec.rotation_free,
-        free_axes: spec.free_axes,
-    }
+    Geometry { wings, masses, joints, body: body(spec), rotation_free: spec.rotation_free, free_axes: spec.free_axes }
 }
 
 #[cfg(test)]

@@ -1,4 +1,4 @@
-//! The basic gait (8), paper section 3.2, on the shape coordinates only (MODEL.md section 6):
+//! The basic gait (8), paper section 3.2, on the shape coordinates only (docs/model.md#the-basic-gait):
 //! the shape maximizing the thrust-to-curvature ratio, `(j S) th = lambda Y_c th`.
 
 use super::linalg::{cdot, cnorm, gen_herm_eigen};
@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 pub struct BasicGait {
     /// `lambda_o`, the largest eigenvalue; the ratio at frequency `w` is `w lambda_o`.
     pub lambda_o: f64,
-    /// The shape `th_o` over the masses, largest entry exactly 1 (global phase of MODEL.md 6).
+    /// The shape `th_o` over the masses, largest entry exactly 1 (global phase of docs/model.md#reporting-conventions).
     pub shape: Vec<c64>,
     /// `th_o^H Y_c th_o` (curvature form of the normalized shape).
     pub curvature_form: f64,

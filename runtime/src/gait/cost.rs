@@ -1,4 +1,4 @@
-//! Cost criteria of the optimal gait (issue 5): actuation effort, curvature amplitude,
+//! Cost criteria of the optimal gait: actuation effort, curvature amplitude,
 //! dissipated power and weighted sums, each a Hermitian form `mean(cost) = z^H X(w) z`.
 
 use super::system::GaitSystem;

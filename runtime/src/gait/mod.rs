@@ -1,4 +1,5 @@
-//! Gait solvers (MODEL.md section 6, issue 5): the basic gait (8), the globally optimal gait
+//! Gait solvers (docs/model.md#the-basic-gait, docs/model.md#the-optimal-gait-theorem-1): the
+//! basic gait (8), the globally optimal gait
 //! of Theorem 1 at a fixed frequency and over a frequency range, cost criteria, and the
 //! symmetric/antisymmetric branches of mirror-symmetric models.
 //!

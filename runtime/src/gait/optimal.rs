@@ -1,5 +1,6 @@
 //! The optimal gait as a [`GaitResult`]: Theorem 1 at a fixed frequency or at the global
-//! optimum of a search, with branches, checks and the reporting conventions of MODEL.md 6.
+//! optimum of a search, with branches, checks and the reporting conventions of
+//! docs/model.md#reporting-conventions.
 
 use super::basic::BasicGait;
 use super::cost::Cost;

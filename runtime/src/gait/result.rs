@@ -1,5 +1,5 @@
-//! The gait result written to `gait.json` (issue 5), following the reporting conventions of
-//! MODEL.md section 6.
+//! The gait result written to `gait.json`, following the reporting conventions of
+//! docs/model.md#reporting-conventions.
 //!
 //! Every complex amplitude `x` is reported as `amplitude = |x|` (metres for masses, radians
 //! for angles, N m for actuator torques) and `phase = arg(x) / (2 pi)` in `[0, 1)`, after one
@@ -160,7 +160,7 @@ impl std::fmt::Display for Station {
     }
 }
 
-/// Chordwise wave count at one spanwise station (MODEL.md 6): the phase unwrapped from tail
+/// Chordwise wave count at one spanwise station (docs/model.md#reporting-conventions): the phase unwrapped from tail
 /// (smallest y) to head, `phase_head - phase_tail` in cycles, positive for a wave running head to tail.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WaveCount {
@@ -187,7 +187,7 @@ pub struct Snapshot {
     pub theta: Vec<f64>,
 }
 
-/// The harmonic shape `theta-hat` reported per MODEL.md 6.
+/// The harmonic shape `theta-hat` reported per docs/model.md#reporting-conventions.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ShapeReport {
     /// Masses in theta order.
@@ -229,7 +229,11 @@ impl ShapeReport {
             })
             .collect();
         let angles: Vec<AngleEntry> = if g.rotation_free && th.len() >= n + 3 {
-            Angle::ALL.iter().enumerate().map(|(a, &name)| AngleEntry { name, value: Harmonic::of(th[n + a]) }).collect()
+            Angle::ALL
+                .iter()
+                .enumerate()
+                .map(|(a, &name)| AngleEntry { name, value: Harmonic::of(th[n + a]) })
+                .collect()
         } else {
             Vec::new()
         };

@@ -1,4 +1,4 @@
-//! The global search of `gamma(w)` over a frequency range (issue 5): a coarse logarithmic
+//! The global search of `gamma(w)` over a frequency range: a coarse logarithmic
 //! grid evaluated in parallel (rayon), every local minimum of the grid bracketed and refined
 //! by Brent's method in `ln w` to `1e-6` relative in `w`; the branch crossings of a
 //! mirror-symmetric model located by bisection to the same tolerance.
@@ -98,7 +98,15 @@ impl SearchOptions {
     pub fn new(sys: &GaitSystem, lo: f64, hi: f64) -> SearchOptions {
         let branches =
             if sys.symmetry.is_some() { vec![Branch::Symmetric, Branch::Antisymmetric] } else { vec![Branch::Full] };
-        SearchOptions { lo, hi, grid: DEFAULT_GRID, rel_tol: DEFAULT_REL_TOL, cost: Cost::effort(), branches, method: Method::Auto }
+        SearchOptions {
+            lo,
+            hi,
+            grid: DEFAULT_GRID,
+            rel_tol: DEFAULT_REL_TOL,
+            cost: Cost::effort(),
+            branches,
+            method: Method::Auto,
+        }
     }
 
     fn validate(&self) -> Result<(), GaitError> {

@@ -133,7 +133,8 @@ fn split_dense(merged: &[BorderedEntry], nb: usize, n_masses: usize) -> DenseSpl
         col_count[e.1] += 1;
     }
     let dense_limit = MIN_DENSE_COUPLING.max(nb / DENSE_COUPLING_FRACTION);
-    let mut split = DenseSplit { s_index: vec![usize::MAX; nb], g_index: vec![usize::MAX; nb], g_list: Vec::new(), n_sparse: 0 };
+    let mut split =
+        DenseSplit { s_index: vec![usize::MAX; nb], g_index: vec![usize::MAX; nb], g_list: Vec::new(), n_sparse: 0 };
     for i in 0..nb {
         if i >= n_masses || row_count[i] > dense_limit || col_count[i] > dense_limit {
             split.g_index[i] = split.g_list.len();

@@ -1,4 +1,5 @@
-//! The dense per-model data every gait computation reads (MODEL.md sections 5 and 6):
+//! The dense per-model data every gait computation reads (docs/model.md#the-bilinear-model,
+//! docs/model.md#the-optimal-gait-theorem-1):
 //! `J0, K, D, Lambda, S = (Lambda - Lambda^T)/2, Q_y, B`, the curvature matrix `Y_c`,
 //! and the mirror symmetry of the model when it has one.
 
@@ -57,7 +58,7 @@ impl std::fmt::Display for GaitError {
 impl std::error::Error for GaitError {}
 
 /// The mirror symmetry of a two-sided model, as orthonormal bases of the symmetric and
-/// antisymmetric subspaces of theta and of the input space u (MODEL.md section 6:
+/// antisymmetric subspaces of theta and of the input space u (docs/model.md#reporting-conventions:
 /// symmetric means `z_left = z_right, yaw = roll = 0`; antisymmetric `z_left = -z_right, pitch = 0`).
 #[derive(Clone, Debug)]
 pub struct Symmetry {
@@ -166,7 +167,7 @@ impl Symmetry {
         })
     }
 
-    /// Fractions `(symmetric, antisymmetric)` of `sum |z_i|^2` over the masses (MODEL.md 6).
+    /// Fractions `(symmetric, antisymmetric)` of `sum |z_i|^2` over the masses (docs/model.md#reporting-conventions).
     /// `None` when all mass displacements vanish.
     pub fn fractions(&self, th: &[c64]) -> Option<(f64, f64)> {
         let mut total = 0.0;
@@ -416,7 +417,7 @@ impl GaitSystem {
 }
 
 /// `Y_c = T_c^T T_c` over the masses, `T_c = T_tau / d` (each joint divided by its wing's spacing):
-/// the curvature at every joint, spanwise (root included) and chordwise (MODEL.md section 6).
+/// the curvature at every joint, spanwise (root included) and chordwise (docs/model.md#the-basic-gait).
 pub fn curvature_matrix(geometry: &Geometry) -> Mat<f64> {
     let n = geometry.n_masses();
     let mut y = Mat::zeros(n, n);

@@ -270,7 +270,8 @@ fn singular_cost_matrix_is_handled() {
 
 #[test]
 fn basic_gait_maximizes_the_ratio() {
-    let model = synthetic(Synth { two_wings: false, rows: 4, span: 4, rotation_free: false, seed: 13, ..Default::default() });
+    let model =
+        synthetic(Synth { two_wings: false, rows: 4, span: 4, rotation_free: false, seed: 13, ..Default::default() });
     let sys = GaitSystem::new(&model).expect("system");
     let bg = basic_gait(&sys).expect("basic gait");
     let n = sys.n_masses;
@@ -364,7 +365,8 @@ fn infeasible_frequencies_are_reported_not_nan() {
 
 #[test]
 fn wave_counts_follow_the_phase_convention() {
-    let model = synthetic(Synth { two_wings: false, rows: 6, span: 3, rotation_free: false, seed: 1, ..Default::default() });
+    let model =
+        synthetic(Synth { two_wings: false, rows: 6, span: 3, rotation_free: false, seed: 1, ..Default::default() });
     let sys = GaitSystem::new(&model).expect("system");
     let g = &sys.geometry;
     // a wave running head to tail: the phase grows with y by 0.15 cycles per row
@@ -435,4 +437,30 @@ fn singular_dynamics_and_bad_arguments_are_errors() {
     assert!(matches!(search_curve(&sys, &opts, None), Err(GaitError::InvalidArgument(_))));
     let bad = Cost { effort: 0.0, curvature: 0.0, power: 0.0 };
     assert!(solve_at(&sys, 1.0, &bad, Branch::Full, Method::Auto).is_err());
+}
+
+#[test]
+fn gait_json_keeps_its_strings_for_the_typed_fields() {
+    let model = synthetic(Synth { seed: 72, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let cost = Cost { effort: 1.0, curvature: 0.0, power: 0.5 };
+    let res = optimal_gait(&sys, 3.0, &cost, BranchChoice::Both, Method::Auto).expect("gait");
+    let json: serde_json::Value = serde_json::to_value(&res).expect("serializes");
+    assert_eq!(json["kind"], "optimal");
+    assert_eq!(json["cost_criterion"], "effort,power=0.5");
+    assert_eq!(json["theta"]["angles"][0]["name"], "yaw");
+    assert_eq!(json["theta"]["angles"][1]["name"], "roll");
+    assert_eq!(json["theta"]["wave_counts"][0]["station"], "root");
+    assert_eq!(json["theta"]["wave_counts"][1]["station"], "mid");
+    let back: GaitResult = serde_json::from_value(json.clone()).expect("deserializes");
+    assert_eq!(back.kind, GaitKind::Optimal);
+    assert_eq!(back.cost_criterion, Some(cost));
+    assert_eq!(serde_json::to_value(&back).expect("serializes"), json);
+    assert_eq!(res.kind.to_string(), "optimal");
+    let basic = basic_result(&sys, &basic_gait(&sys).expect("basic"), Some(3.0));
+    let bj = serde_json::to_value(&basic).expect("serializes");
+    assert_eq!(bj["kind"], "basic");
+    assert!(bj["cost_criterion"].is_null());
+    let bad = json.to_string().replace("\"effort,power=0.5\"", "\"speed\"");
+    assert!(serde_json::from_str::<GaitResult>(&bad).is_err());
 }

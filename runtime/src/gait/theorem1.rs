@@ -1,5 +1,5 @@
 //! Theorem 1 at one frequency: `P(w) = A(w)^{-1} B`, `Y(w) = P^H (S(w) - v_y Q_y) P / (2 a_y v_y)`,
-//! `X(w)` from the cost, `gamma(w) = 1 / lambda_max(Y, X)` (MODEL.md section 6).
+//! `X(w)` from the cost, `gamma(w) = 1 / lambda_max(Y, X)` (docs/model.md#the-optimal-gait-theorem-1).
 //!
 //! `A(w)` is factored once per frequency ([`Factored`]): by default with the sparse bordered
 //! LU of [`super::sparse_op`] (the structured form `E^T C E` is never multiplied out), or by a

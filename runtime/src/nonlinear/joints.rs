@@ -4,7 +4,7 @@
 use super::NonlinearModel;
 
 impl NonlinearModel {
-    /// Joint angles `a = T_tau z` (MODEL.md section 3), in joint order.
+    /// Joint angles `a = T_tau z` (docs/model.md#energies-joints-and-actuators), in joint order.
     pub fn joint_angles(&self, theta: &[f64]) -> Vec<f64> {
         self.joints.iter().map(|j| j.stencil.iter().map(|&(m, c)| c * theta[m]).sum()).collect()
     }

@@ -1,4 +1,5 @@
-//! The numeric nonlinear model of MODEL.md sections 1-4, straight from the definitions.
+//! The numeric nonlinear model (docs/model.md#the-nonlinear-equations), straight from the
+//! definitions of docs/model.md#frames-body-and-lattice to docs/model.md#fluid-and-body-drag.
 //!
 //! No Taylor expansion anywhere: positions, the generalized inertia `M(theta)`, the
 //! damping matrix `R(theta)`, the velocity-product (Coriolis/centrifugal) force of
@@ -25,7 +26,6 @@
 //! `diag + H Pi + Pi^T H^T + Pi^T C_g Pi` with `Pi: q -> g`, which
 //! [`StructuredMatrix`] stores in O(n).
 
-
 mod joints;
 mod rotation;
 mod structured;
@@ -42,7 +42,7 @@ pub use structured::StructuredMatrix;
 type V3 = Vector3<f64>;
 type M3 = Matrix3<f64>;
 
-/// Neighbour stencil of one mass for its normal (MODEL.md section 4).
+/// Neighbour stencil of one mass for its normal (docs/model.md#fluid-and-body-drag).
 #[derive(Clone, Debug)]
 struct Stencil {
     span_in: Option<usize>,
@@ -60,7 +60,7 @@ struct Joint {
     actuated: bool,
 }
 
-/// The full nonlinear model of MODEL.md sections 1-4 for one [`Geometry`].
+/// The full nonlinear model (docs/model.md#the-nonlinear-equations) for one [`Geometry`].
 #[derive(Clone, Debug)]
 pub struct NonlinearModel {
     n: usize,
@@ -111,7 +111,6 @@ pub(crate) struct Velocities {
     /// `phi'` (zero when rotation is fixed).
     pub(crate) phi_dot: V3,
 }
-
 
 impl NonlinearModel {
     /// Builds the model from the numeric geometry tables.
@@ -267,7 +266,7 @@ impl NonlinearModel {
         (masses, r_b)
     }
 
-    /// Inertial positions `r_i` of the masses at `theta` with `r_t = 0` (MODEL.md section 2).
+    /// Inertial positions `r_i` of the masses at `theta` with `r_t = 0` (docs/model.md#generalized-coordinates).
     pub fn positions(&self, theta: &[f64]) -> Vec<[f64; 3]> {
         let zero = vec![0.0; self.n_r()];
         self.positions_full(theta, &zero).0.iter().map(|v| [v.x, v.y, v.z]).collect()
@@ -280,7 +279,7 @@ impl NonlinearModel {
         [b.x, b.y, b.z]
     }
 
-    /// Unit normal of mass `i` in the body frame (MODEL.md section 4).
+    /// Unit normal of mass `i` in the body frame (docs/model.md#fluid-and-body-drag).
     pub fn normal(&self, theta: &[f64], i: usize) -> [f64; 3] {
         let n = self.normal_v(theta, i);
         [n.x, n.y, n.z]
@@ -405,7 +404,7 @@ impl NonlinearModel {
         self.generalized_force(&pose, theta, &f, &(v.body * self.m_b), &tau)
     }
 
-    /// `R(theta) q'` in O(n): minus the generalized fluid and body-drag force (MODEL.md section 4).
+    /// `R(theta) q'` in O(n): minus the generalized fluid and body-drag force (docs/model.md#fluid-and-body-drag).
     pub fn damping_mul(&self, theta: &[f64], qdot: &[f64]) -> Vec<f64> {
         let pose = self.pose(theta);
         let v = self.velocities_at(&pose, theta, qdot);
@@ -457,7 +456,7 @@ impl NonlinearModel {
         self.dense_of(|x| self.inertia_mul(theta, x))
     }
 
-    /// Dense damping matrix `R(theta)` (n_q x n_q, row-major), MODEL.md section 4.
+    /// Dense damping matrix `R(theta)` (n_q x n_q, row-major), docs/model.md#fluid-and-body-drag.
     pub fn damping(&self, theta: &[f64]) -> Vec<f64> {
         self.dense_of(|x| self.damping_mul(theta, x))
     }

@@ -1,8 +1,9 @@
-//! Checks of the nonlinear model against its definitions (MODEL.md sections 1-4).
+//! Checks of the nonlinear model against its definitions (docs/model.md, sections
+//! frames-body-and-lattice to fluid-and-body-drag).
 
-use wing_testkit::{lattice_geometry, LatticeSpec, Planform, Rng};
 use super::*;
 use crate::geometry::JointKind;
+use wing_testkit::{lattice_geometry, LatticeSpec, Planform, Rng};
 
 /// Deterministic pseudo-random numbers in [-1, 1), one stream per `salt`.
 fn wiggle(n: usize, salt: f64) -> Vec<f64> {

@@ -66,11 +66,9 @@ impl std::fmt::Display for SimError {
                 write!(f, "the forward axis y is fixed; the reduced model (10) needs it free")
             }
             SimError::Linear(s) => write!(f, "linear algebra failure: {s}"),
-            SimError::Unstable { model, t } => write!(
-                f,
-                "the {model} simulation grew without bound at t = {t:.6} s ({})",
-                divergence_cause(*model)
-            ),
+            SimError::Unstable { model, t } => {
+                write!(f, "the {model} simulation grew without bound at t = {t:.6} s ({})", divergence_cause(*model))
+            }
             SimError::NoConvergence { model, t, iterations } => write!(
                 f,
                 "the implicit step of the {model} simulation did not converge at t = {t:.6} s after \

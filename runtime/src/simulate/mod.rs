@@ -1,5 +1,6 @@
 //! Time simulation of the reduced model (10), the bilinear model (7) and the full
-//! nonlinear equations (6) of MODEL.md, driven by a harmonic input `u(t) = Re[z e^{j w t}]`.
+//! nonlinear equations (6) (docs/model.md#the-reduced-model,
+//! docs/model.md#the-nonlinear-equations), driven by a harmonic input `u(t) = Re[z e^{j w t}]`.
 //!
 //! All three use the implicit midpoint rule on the first-order form
 //! `(theta, theta', v)` (`v = r_t'`, the free translation velocities; the reduced model
@@ -266,7 +267,10 @@ fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) 
     if !(drive.ramp_periods.is_finite() && drive.ramp_periods >= 0.0) {
         return Err(SimError::Invalid("ramp_periods must be >= 0".into()));
     }
-    if opts.periods == 0 || opts.steps_per_period < MIN_STEPS_PER_PERIOD || opts.record_every == 0 || opts.max_newton == 0
+    if opts.periods == 0
+        || opts.steps_per_period < MIN_STEPS_PER_PERIOD
+        || opts.record_every == 0
+        || opts.max_newton == 0
     {
         return Err(SimError::Invalid(format!(
             "need periods >= 1, steps_per_period >= {MIN_STEPS_PER_PERIOD}, record_every >= 1, max_newton >= 1"

@@ -1,8 +1,8 @@
 //! The common time loop of the three models: implicit midpoint steps solved by a simplified
 //! Newton iteration with a reused matrix, the energy bookkeeping and the recorded series.
 
-use super::{default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, SimError, SimOptions, SimResult};
 use super::TimeSeries;
+use super::{default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, SimError, SimOptions, SimResult};
 use crate::geometry::Geometry;
 
 /// A reused Newton matrix is refreshed after a step that needed more iterations than this.
@@ -111,7 +111,9 @@ impl Stepper<'_> {
         }
         let it = match outcome {
             Newton::Converged(it) => used + it,
-            Newton::Exhausted(it) => return Err(SimError::NoConvergence { model: kind, t: t_m, iterations: used + it }),
+            Newton::Exhausted(it) => {
+                return Err(SimError::NoConvergence { model: kind, t: t_m, iterations: used + it })
+            }
             Newton::Diverged => return Err(SimError::Unstable { model: kind, t: t_m }),
         };
         self.age += 1;
