@@ -1,4 +1,5 @@
-//! Gait solvers (MODEL.md section 6, issue 5): the basic gait (8), the globally optimal gait
+//! Gait solvers (docs/model.md#the-basic-gait, docs/model.md#the-optimal-gait-theorem-1): the
+//! basic gait (8), the globally optimal gait
 //! of Theorem 1 at a fixed frequency and over a frequency range, cost criteria, and the
 //! symmetric/antisymmetric branches of mirror-symmetric models.
 //!
@@ -21,7 +22,7 @@ pub mod theorem1;
 pub use basic::{basic_gait, BasicGait};
 pub use cost::Cost;
 pub use optimal::{basic_result, optimal_gait, optimal_search, steady_speed, transfer_matrix, BranchChoice};
-pub use result::{GaitResult, ShapeReport};
+pub use result::{GaitKind, GaitResult, ShapeReport, Station};
 pub use search::{search_curve, Curve, CurvePoint, SearchOptions};
 pub use system::{GaitError, GaitSystem, Symmetry};
 pub use theorem1::{solve_at, Branch, Factored, Method, Theorem1Point};

@@ -2,9 +2,9 @@
 
 use super::*;
 use crate::bilinear::BilinearParts;
-use crate::nonlinear::testing::{lattice_geometry, LatticeSpec};
 use crate::nonlinear::NonlinearModel;
 use crate::sparse::{ComMatrix, ComRows, Csc};
+use wing_testkit::{lattice_geometry, LatticeSpec};
 
 /// TEST ONLY: a bilinear model (7) from central finite differences of the nonlinear
 /// oracle at theta = 0 (plain dense cores, no zeta structure). Stands in for the
@@ -108,6 +108,7 @@ fn wave_input(g: &Geometry, amp: f64) -> Vec<Complex64> {
 fn small_spec() -> LatticeSpec {
     let mut s = LatticeSpec::small(3, 4, true);
     s.k = 0.02;
+    s.k_chord = 0.02;
     s
 }
 
@@ -232,4 +233,17 @@ fn bad_inputs_are_errors() {
     let ok = Drive::new(20.0, wave_input(&g, 1e-3), 1.0);
     let bad = SimOptions { average_periods: 5, ..opts(2) };
     assert!(matches!(simulate(ModelKind::Reduced, &bm, &ok, &bad), Err(SimError::Invalid(_))));
+}
+
+#[test]
+fn a_diverging_nonlinear_run_blames_the_nonlinear_model() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    // torques a million times the linear regime's, with a coarse step: no midpoint step converges
+    let drive = Drive::new(20.0, wave_input(&g, 1e3), 1.0);
+    let coarse = SimOptions { steps_per_period: 8, ..opts(2) };
+    let err = simulate(ModelKind::Nonlinear, &bm, &drive, &coarse).expect_err("diverges");
+    assert_eq!(err.model(), Some(ModelKind::Nonlinear), "{err}");
+    let msg = err.to_string();
+    assert!(msg.contains("nonlinear") && !msg.contains("Q(theta)"), "{msg}");
 }
