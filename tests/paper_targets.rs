@@ -20,6 +20,7 @@ use wing_runtime::gait::{
     basic_gait, basic_result, optimal_gait, optimal_search, Branch, BranchChoice, Cost, GaitSystem, Method,
     SearchOptions,
 };
+use wing_runtime::gait::Station;
 use wing_runtime::modes::{natural_modes, ModeClass};
 use wing_runtime::BilinearModel;
 
@@ -83,8 +84,8 @@ fn basic_gait_wave_counts_of_the_single_wings() {
         let bg = basic_gait(&sys).expect("basic gait");
         assert!(bg.eigen_residual < 1e-9);
         let r = basic_result(&sys, &bg, None);
-        let root = r.theta.wave_counts.iter().find(|w| w.station == "root").expect("root station").waves;
-        let mid = r.theta.wave_counts.iter().find(|w| w.station == "mid").expect("mid station").waves;
+        let root = r.theta.wave_counts.iter().find(|w| w.station == Station::Root).expect("root station").waves;
+        let mid = r.theta.wave_counts.iter().find(|w| w.station == Station::Mid).expect("mid station").waves;
         // amplitude away from the body: mean amplitude of each spanwise station
         let g = &sys.geometry;
         let n_span = g.masses.iter().map(|m| m.span_index).max().expect("masses");
@@ -146,9 +147,9 @@ fn optimal_gaits_of_the_triangular_model() {
     assert!((roll - 0.47968).abs() < 3e-3, "body roll {roll} rad");
     // near the body the phase runs against the thrust direction (tail to head), at mid-span head to tail
     for w in &g8.theta.wave_counts {
-        match w.station.as_str() {
-            "root" => assert!((w.waves + 0.3570).abs() < 2e-3, "{w:?}"),
-            _ => assert!((w.waves - 0.0332).abs() < 2e-3, "{w:?}"),
+        match w.station {
+            Station::Root => assert!((w.waves + 0.3570).abs() < 2e-3, "{w:?}"),
+            Station::Mid => assert!((w.waves - 0.0332).abs() < 2e-3, "{w:?}"),
         }
     }
 }

@@ -12,6 +12,7 @@ use std::f64::consts::PI;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use wing_runtime::gait::{Curve, GaitResult, GaitSystem};
+use wing_runtime::geometry::Angle;
 
 /// Labels of the four snapshots a gait result carries (t = 0, T/4, T/2, 3T/4).
 pub const SNAPSHOT_LABELS: [&str; 4] = ["t = 0", "t = T/4", "t = T/2", "t = 3T/4"];
@@ -106,7 +107,7 @@ pub fn draw_body_angles(
     let mut names = Vec::new();
     let mut ys = Vec::new();
     for (label, r) in gaits {
-        for angle in ["roll", "pitch"] {
+        for angle in [Angle::Roll, Angle::Pitch] {
             if let Some(a) = r.theta.angles.iter().find(|a| a.name == angle) {
                 let (amp, ph) = (a.value.amplitude, a.value.phase);
                 ys.push(t.iter().map(|s| (amp * (2.0 * PI * (s + ph)).cos()).to_degrees()).collect::<Vec<f64>>());

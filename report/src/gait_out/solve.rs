@@ -9,9 +9,9 @@ use wing_runtime::gait::{
     optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
 };
 
-/// Log-spaced grid points of a frequency search unless the caller asks for another number:
-/// enough to resolve the branch crossings of the paper's models on [0.2, 50] rad/s.
-pub const DEFAULT_SEARCH_GRID: usize = 96;
+/// Log-spaced grid points of a frequency search unless the caller asks for another number
+/// (the solver's own default, see `wing_runtime::gait::search::DEFAULT_GRID`).
+pub const DEFAULT_SEARCH_GRID: usize = wing_runtime::gait::search::DEFAULT_GRID;
 
 /// The fewest grid points a search accepts (a local minimum needs two neighbours).
 pub const MIN_SEARCH_GRID: usize = 3;
@@ -100,12 +100,6 @@ mod tests {
         let params = wing_models::default_params(name).expect("compiled-in model");
         let model = wing_models::bilinear_at(name, &params).expect("parameters").expect("model");
         GaitSystem::new(&model).expect("gait system")
-    }
-
-    #[test]
-    fn the_default_grid_is_the_solvers_default() {
-        // the runtime's SearchOptions::new writes its own default; the two must not drift apart
-        assert_eq!(SearchOptions::new(&system(), 1.0, 2.0).grid, DEFAULT_SEARCH_GRID);
     }
 
     #[test]

@@ -34,7 +34,7 @@ fn heading(s: &mut String, r: &GaitResult, params: &[(String, f64)]) {
             s,
             "optimal gait (Theorem 1) of {}, cost {}, inputs {} ({})",
             r.model,
-            r.cost_criterion.as_deref().unwrap_or("-"),
+            r.cost_criterion.map_or_else(|| "-".to_string(), |c| c.to_string()),
             r.branch,
             params.join(", ")
         );

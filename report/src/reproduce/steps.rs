@@ -11,6 +11,7 @@ use crate::gait_out::{solve_optimal, write_outputs, SolveOptions, Target};
 use crate::modes::{calibrate, mode_class_name};
 use crate::output::OutputDir;
 use wing_runtime::gait::result::WaveCount;
+use wing_runtime::gait::Station;
 use wing_runtime::gait::{basic_gait, basic_result, search::gammas_at, Branch, GaitResult, GaitSystem, Method};
 use wing_runtime::BilinearModel;
 
@@ -68,7 +69,7 @@ pub fn calibration(study: &mut Study) -> Result<(Calibration, BilinearModel), Re
     Ok((cal, c.model))
 }
 
-fn wave(w: &[WaveCount], wing: usize, station: &str) -> f64 {
+fn wave(w: &[WaveCount], wing: usize, station: Station) -> f64 {
     w.iter().find(|c| c.wing == wing && c.station == station).map(|c| c.waves).unwrap_or(f64::NAN)
 }
 
@@ -139,8 +140,8 @@ pub fn basic_gaits(
             min_omega: b.min_omega,
             v_y: sys.v_y,
             max_amplitude: max_amplitude(&r),
-            waves_root: wave(&r.theta.wave_counts, 0, "root"),
-            waves_mid: wave(&r.theta.wave_counts, 0, "mid"),
+            waves_root: wave(&r.theta.wave_counts, 0, Station::Root),
+            waves_mid: wave(&r.theta.wave_counts, 0, Station::Mid),
             outward_growth,
             corr_span,
             corr_radial,
@@ -169,8 +170,8 @@ fn optimal_summary(w: f64, r: &GaitResult, dir: String) -> OptimalSummary {
         pitch: t.pitch.unwrap_or(f64::NAN),
         yaw: t.yaw.unwrap_or(f64::NAN),
         max_amplitude: max_amplitude(r),
-        waves_root: wave(&t.wave_counts, 0, "root"),
-        waves_mid: wave(&t.wave_counts, 0, "mid"),
+        waves_root: wave(&t.wave_counts, 0, Station::Root),
+        waves_mid: wave(&t.wave_counts, 0, Station::Mid),
         dir,
     }
 }

@@ -10,7 +10,7 @@ pub use output::{recorded_masses, write_run, RecordedMass, Summary};
 use crate::error::ReportError;
 use std::path::Path;
 use wing_runtime::gait::GaitResult;
-use wing_runtime::simulate::{simulate, Drive, ModelKind, SimError, SimOptions, SimResult};
+use wing_runtime::simulate::{simulate, Drive, ModelKind, SimOptions, SimResult};
 use wing_runtime::BilinearModel;
 
 /// The fewest time steps per period the implicit midpoint rule is run with.
@@ -92,35 +92,6 @@ pub fn read_gait(path: &Path, bil: &BilinearModel) -> Result<GaitResult, ReportE
     Ok(gait)
 }
 
-/// Why a solution of `kind` grows without bound, in terms of that model's equations.
-pub fn divergence_cause(kind: ModelKind) -> &'static str {
-    match kind {
-        ModelKind::Reduced => {
-            "the reduced model (10) has the speed-dependent stiffness K + v Lambda, which the simulated speed v can \
-             make indefinite"
-        }
-        ModelKind::Bilinear => {
-            "the bilinear model's Q(theta) is a Taylor polynomial and can lose positivity at large amplitudes"
-        }
-        ModelKind::Nonlinear => {
-            "the nonlinear equations (6) are not truncated, so at this amplitude the large wing displacements \
-             themselves (or a time step too coarse for them) drive the growth"
-        }
-    }
-}
-
-/// The error of a failed run of `kind`, with a cause that fits that model.
-fn sim_error(kind: ModelKind, e: SimError) -> ReportError {
-    match e {
-        SimError::Unstable { t } => ReportError::Failed(format!(
-            "{kind} simulation: the solution grew without bound at t = {t:.6} s ({}; try a smaller amplitude or \
-             more steps per period)",
-            divergence_cause(kind)
-        )),
-        other => ReportError::Failed(format!("{kind} simulation: {other}")),
-    }
-}
-
 /// Runs one simulation of `kind` driven by `gait`.
 pub fn run_one(
     kind: ModelKind,
@@ -139,23 +110,12 @@ pub fn run_one(
         target_velocity: Some(gait.v_y),
         ..SimOptions::default()
     };
-    simulate(kind, bil, &drive, &opts).map_err(|e| sim_error(kind, e))
+    simulate(kind, bil, &drive, &opts).map_err(|e| ReportError::Failed(e.to_string()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn divergence_messages_name_the_model_that_diverged() {
-        for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
-            let msg = sim_error(kind, SimError::Unstable { t: 1.5 }).to_string();
-            assert!(msg.starts_with(&format!("{kind} simulation")), "{msg}");
-            // Q(theta) is the bilinear model's Taylor term alone
-            assert_eq!(msg.contains("Q(theta)"), kind == ModelKind::Bilinear, "{msg}");
-        }
-        assert!(divergence_cause(ModelKind::Nonlinear).contains("(6)"));
-    }
 
     #[test]
     fn inconsistent_settings_are_invalid_requests() {
