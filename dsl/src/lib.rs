@@ -43,157 +43,164 @@ pub fn compile_source(file_name: &str, source: &str) -> Result<Model, Diagnostic
 
 /// The stages of [`compile_source`]; `None` or a non-empty `diags` is a failure.
 fn front_end(source: &str, diags: &mut Vec<Diagnostic>) -> Option<Model> {
-    use ast::DeclKind;
-    use model::Span;
     let parsed = parse::parse(source, diags);
-    let file = &parsed.file;
-    let broken_kw = |k: &str| parsed.broken_keywords.iter().any(|b| b == k);
-    let resolved = resolve::resolve(file, &parsed.broken_names, diags);
+    let resolved = resolve::resolve(&parsed.file, &parsed.broken_names, diags);
     let mut ev = eval::Evaluator::new(&resolved, &parsed.broken_names, diags);
+    let name = model_name(&mut ev, &parsed, source);
+    let blocks = blocks(&mut ev, &parsed);
+    let wings = expand_mirrors(&mut ev, &parsed, blocks.wings);
+    let params = ev.param_infos();
+    let tunables = ev.tunables();
+    drop(ev);
+    if !diags.is_empty() {
+        return None;
+    }
+    Some(Model { name: name?, params, tunables, body: blocks.body?, wings: wings?, gait: blocks.gait.unwrap_or_default() })
+}
 
-    // `model NAME` first, exactly once.
+/// The name after `model`, which must come first and exactly once.
+fn model_name(ev: &mut eval::Evaluator<'_, '_>, parsed: &parse::Parsed, source: &str) -> Option<String> {
+    use ast::DeclKind;
     let mut name = None;
-    for (i, decl) in file.decls.iter().enumerate() {
+    for (i, decl) in parsed.file.decls.iter().enumerate() {
         if let DeclKind::Model(id) = &decl.kind {
             if name.is_some() {
-                ev_err(&mut ev, Diagnostic::new("`model` is declared twice", id.span, "second `model`"));
+                ev.report(Diagnostic::new("`model` is declared twice", id.span, "second `model`"));
             } else if i != 0 || broken_kw_before(source, decl.span.start) {
-                ev_err(
-                    &mut ev,
-                    Diagnostic::new("`model NAME` must come first in the file", decl.span, "not the first declaration"),
-                );
+                ev.report(Diagnostic::new(
+                    "`model NAME` must come first in the file",
+                    decl.span,
+                    "not the first declaration",
+                ));
                 name = Some(id.name.clone());
             } else {
                 name = Some(id.name.clone());
             }
         }
     }
-    if name.is_none() && !broken_kw("model") {
-        ev_err(
-            &mut ev,
-            Diagnostic::new(
-                "missing `model NAME` at the start of the file",
-                Span { start: 0, end: 0 },
-                "expected here",
-            )
-            .with_note("help: start the file with a line like `model triangular`"),
+    if name.is_none() && !parsed.broken_keywords.iter().any(|b| b == "model") {
+        ev.report(
+            Diagnostic::new("missing `model NAME` at the start of the file", model::Span::default(), "expected here")
+                .with_note("help: start the file with a line like `model triangular`"),
         );
     }
+    name
+}
 
-    let mut body = None;
+/// A wing as declared: its name, its evaluated block (`None` when it failed or is a mirror), and the mirrored wing.
+type DeclaredWing<'f> = (&'f ast::Ident, Option<model::Wing>, Option<&'f ast::Ident>);
+
+/// The evaluated blocks of a file, before mirrors are expanded.
+struct Blocks<'f> {
+    body: Option<model::Body>,
+    gait: Option<model::GaitSpec>,
+    wings: Vec<DeclaredWing<'f>>,
+}
+
+/// Evaluates `body`, `gait` and `wing` blocks, reporting duplicates and a missing body.
+fn blocks<'f>(ev: &mut eval::Evaluator<'_, '_>, parsed: &'f parse::Parsed) -> Blocks<'f> {
+    use ast::DeclKind;
+    use model::Span;
+    let mut out = Blocks { body: None, gait: None, wings: Vec::new() };
     let mut body_seen: Option<Span> = None;
-    let mut gait = None;
     let mut gait_seen: Option<Span> = None;
-    // (name, span, Some(wing) | None when it failed, mirror target)
-    let mut wings: Vec<(&ast::Ident, Option<model::Wing>, Option<&ast::Ident>)> = Vec::new();
-    for decl in &file.decls {
+    for decl in &parsed.file.decls {
         match &decl.kind {
             DeclKind::Body(block) => {
                 if let Some(first) = body_seen {
-                    ev_err(&mut ev, dup("body", decl.span, first));
+                    ev.report(dup("body", decl.span, first));
                     continue;
                 }
                 body_seen = Some(decl.span);
-                body = ev.body(block).ok();
+                out.body = ev.body(block).ok();
             }
             DeclKind::Gait(block) => {
                 if let Some(first) = gait_seen {
-                    ev_err(&mut ev, dup("gait", decl.span, first));
+                    ev.report(dup("gait", decl.span, first));
                     continue;
                 }
                 gait_seen = Some(decl.span);
-                gait = ev.gait(block).ok();
+                out.gait = ev.gait(block).ok();
             }
             DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. }
-                if wings.iter().any(|w| w.0.name == name.name) =>
+                if out.wings.iter().any(|w| w.0.name == name.name) =>
             {
-                let first = wings.iter().find(|w| w.0.name == name.name).map_or(name.span, |w| w.0.span);
-                ev_err(
-                    &mut ev,
-                    Diagnostic {
-                        message: format!("wing `{}` is declared twice", name.name),
-                        labels: vec![(name.span, "declared again here".into()), (first, "first declared here".into())],
-                        notes: vec!["help: give each wing its own name".into()],
-                    },
-                );
+                let first = out.wings.iter().find(|w| w.0.name == name.name).map_or(name.span, |w| w.0.span);
+                ev.report(Diagnostic {
+                    message: format!("wing `{}` is declared twice", name.name),
+                    labels: vec![(name.span, "declared again here".into()), (first, "first declared here".into())],
+                    notes: vec!["help: give each wing its own name".into()],
+                });
             }
             DeclKind::Wing { name, block } => {
                 let w = ev.wing(name, block).ok();
-                wings.push((name, w, None));
+                out.wings.push((name, w, None));
             }
-            DeclKind::Mirror { name, of } => wings.push((name, None, Some(of))),
+            DeclKind::Mirror { name, of } => out.wings.push((name, None, Some(of))),
             _ => {}
         }
     }
+    let broken_kw = |k: &str| parsed.broken_keywords.iter().any(|b| b == k);
     if body_seen.is_none() && !broken_kw("body") {
-        ev_err(
-            &mut ev,
-            Diagnostic::new("missing `body { ... }` block", Span { start: 0, end: 0 }, "in this file")
+        ev.report(
+            Diagnostic::new("missing `body { ... }` block", Span::default(), "in this file")
                 .with_note("help: add `body { size = (w_b, l_b, h_b); density = rho; ... }`"),
         );
     }
-    // Expand mirrors: a copy of the other wing on the other side.
+    if out.wings.is_empty() && !broken_kw("wing") {
+        ev.report(Diagnostic::new("the model has no wing", Span::default(), "in this file"));
+    }
+    out
+}
+
+/// Expands each `mirror(OTHER)` into a copy of OTHER on the other side; `None` when some wing failed.
+fn expand_mirrors(
+    ev: &mut eval::Evaluator<'_, '_>,
+    parsed: &parse::Parsed,
+    wings: Vec<DeclaredWing<'_>>,
+) -> Option<Vec<model::Wing>> {
+    // (name, evaluated wing, is a mirror)
     let originals: Vec<(String, Option<model::Wing>, bool)> =
         wings.iter().map(|(n, w, m)| (n.name.clone(), w.clone(), m.is_some())).collect();
-    let mut out_wings = Vec::new();
+    let mut out = Vec::new();
     let mut failed = false;
     for (name, wing, mirror) in wings {
-        match (wing, mirror) {
-            (Some(w), None) => out_wings.push(w),
-            (None, None) => failed = true,
-            (_, Some(of)) => {
-                failed |= match originals.iter().find(|o| o.0 == of.name) {
-                    Some((_, _, true)) => {
-                        ev_err(
-                            &mut ev,
-                            Diagnostic::new(format!("`{}` is itself a mirror", of.name), of.span, "mirror of a mirror")
-                                .with_note("help: mirror the wing that has a `{ ... }` block"),
-                        );
-                        true
-                    }
-                    Some((_, Some(other), false)) => {
-                        let side = match other.side {
-                            model::Side::Right => model::Side::Left,
-                            model::Side::Left => model::Side::Right,
-                        };
-                        out_wings.push(model::Wing {
-                            name: name.name.clone(),
-                            side,
-                            mirror_of: Some(other.name.clone()),
-                            ..other.clone()
-                        });
-                        false
-                    }
-                    Some((_, None, false)) => true,
-                    None if parsed.broken_names.contains(&of.name) => true,
-                    None => {
-                        let mut d =
-                            Diagnostic::new(format!("mirror of unknown wing `{}`", of.name), of.span, "no such wing");
-                        let names: Vec<&str> = originals.iter().filter(|o| !o.2).map(|o| o.0.as_str()).collect();
-                        if let Some(h) = resolve::hint(&of.name, names.iter().copied()) {
-                            d = d.with_note(h);
-                        }
-                        ev_err(&mut ev, d);
-                        true
-                    }
+        let Some(of) = mirror else {
+            match wing {
+                Some(w) => out.push(w),
+                None => failed = true,
+            }
+            continue;
+        };
+        match originals.iter().find(|o| o.0 == of.name) {
+            Some((_, _, true)) => {
+                ev.report(
+                    Diagnostic::new(format!("`{}` is itself a mirror", of.name), of.span, "mirror of a mirror")
+                        .with_note("help: mirror the wing that has a `{ ... }` block"),
+                );
+                failed = true;
+            }
+            Some((_, Some(other), false)) => {
+                let side = match other.side {
+                    model::Side::Right => model::Side::Left,
+                    model::Side::Left => model::Side::Right,
                 };
+                out.push(model::Wing { name: name.name.clone(), side, mirror_of: Some(other.name.clone()), ..other.clone() });
+            }
+            Some((_, None, false)) => failed = true,
+            None if parsed.broken_names.contains(&of.name) => failed = true,
+            None => {
+                let mut d = Diagnostic::new(format!("mirror of unknown wing `{}`", of.name), of.span, "no such wing");
+                let names: Vec<&str> = originals.iter().filter(|o| !o.2).map(|o| o.0.as_str()).collect();
+                if let Some(h) = resolve::hint(&of.name, names.iter().copied()) {
+                    d = d.with_note(h);
+                }
+                ev.report(d);
+                failed = true;
             }
         }
     }
-    if originals.is_empty() && !broken_kw("wing") {
-        ev_err(&mut ev, Diagnostic::new("the model has no wing", Span { start: 0, end: 0 }, "in this file"));
-    }
-    let params = ev.param_infos();
-    let tunables = ev.tunables();
-    drop(ev);
-    if failed || !diags.is_empty() {
-        return None;
-    }
-    Some(Model { name: name?, params, tunables, body: body?, wings: out_wings, gait: gait.unwrap_or_default() })
-}
-
-fn ev_err(ev: &mut eval::Evaluator<'_, '_>, d: Diagnostic) {
-    ev.report(d);
+    (!failed).then_some(out)
 }
 
 fn dup(what: &str, again: model::Span, first: model::Span) -> Diagnostic {

@@ -8,7 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A checked `.wing` model (MODEL.md sections 1-4 give the meaning of each field).
+/// A checked `.wing` model (the meaning of each field: docs/model.md, from
+/// `#frames-body-and-lattice` to `#fluid-and-body-drag`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     /// The name after `model`; a valid identifier, used as a prefix in emitted code.
@@ -32,8 +33,13 @@ pub struct ParamInfo {
     pub name: String,
     /// Value in SI units (at the defaults of all tunables).
     pub value: f64,
-    /// The unit as written in the source, normalized (e.g. `kg/m^3`); empty when dimensionless.
+    /// The unit as written in the source, normalized (e.g. `kg/m^3`); without a
+    /// written unit, the SI unit of its dimension; empty when dimensionless.
     pub unit: String,
+    /// The value expressed in [`Self::unit`]: 12.5 for `param d = 12.5 [mm]` (whose `value` is 0.0125).
+    pub value_in_unit: f64,
+    /// The SI unit of [`Self::value`] in base units (`m`, `kg/s`, `1/s`); empty when dimensionless.
+    pub si_unit: String,
     /// True for `tunable`, false for `param`.
     pub tunable: bool,
 }
@@ -92,6 +98,14 @@ pub enum Func {
 }
 
 impl Func {
+    /// Every function, in the order the documentation lists them.
+    pub const ALL: [Func; 7] = [Func::Sqrt, Func::Sin, Func::Cos, Func::Tan, Func::Exp, Func::Ln, Func::Abs];
+
+    /// The function written `name` in `.wing` source, if any.
+    pub fn from_name(name: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+
     /// Applies the function to a number.
     pub fn apply(self, x: f64) -> f64 {
         match self {
@@ -105,7 +119,7 @@ impl Func {
         }
     }
 
-    /// The name as written in `.wing` source (and in C's math.h).
+    /// The name as written in `.wing` source.
     pub fn name(self) -> &'static str {
         match self {
             Func::Sqrt => "sqrt",
@@ -116,6 +130,20 @@ impl Func {
             Func::Ln => "ln",
             Func::Abs => "abs",
         }
+    }
+
+    /// The name of the C99 `<math.h>` function (`log` for `ln`, `fabs` for `abs`).
+    pub fn c_name(self) -> &'static str {
+        match self {
+            Func::Ln => "log",
+            Func::Abs => "fabs",
+            f => f.name(),
+        }
+    }
+
+    /// The name of the `f64` method in Rust (`x.ln()`, `x.abs()`): the source names are Rust's.
+    pub fn rust_method(self) -> &'static str {
+        self.name()
     }
 }
 
@@ -166,7 +194,7 @@ impl Quantity {
     }
 }
 
-/// The rigid body (MODEL.md section 1): a box centred on the body-frame origin.
+/// The rigid body (docs/model.md#frames-body-and-lattice): a box centred on the body-frame origin.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Body {
     /// Extent `(w_b, l_b, h_b)` along body x, y, z, metres.
@@ -193,7 +221,7 @@ pub enum Side {
 }
 
 impl Side {
-    /// The sign `s` of MODEL.md section 1.
+    /// The side sign `s` (docs/model.md#frames-body-and-lattice).
     pub fn sign(self) -> f64 {
         match self {
             Side::Right => 1.0,
@@ -213,7 +241,7 @@ pub enum Actuation {
     None,
 }
 
-/// A wing (MODEL.md section 1).
+/// A wing (docs/model.md#frames-body-and-lattice).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Wing {
     /// The wing's name.

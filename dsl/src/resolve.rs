@@ -35,15 +35,34 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 /// The candidate closest to `name`, if it is close enough to be a plausible typo.
+///
+/// First by edit distance (at most a third of the name's length); failing that,
+/// by underscore-separated parts: `rho_w` finds `rho` and `w_b` finds `w`
+/// (a qualifier added or dropped), preferring the longest such candidate.
 pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .into_iter()
-        .take(10_000)
-        .map(|c| (edit_distance(name, c), c))
-        .filter(|&(d, c)| d <= limit && c != name)
+    let candidates: Vec<&'a str> = candidates.into_iter().take(10_000).filter(|&c| c != name).collect();
+    let by_distance = candidates
+        .iter()
+        .map(|&c| (edit_distance(name, c), c))
+        .filter(|&(d, _)| d <= limit)
         .min_by_key(|&(d, _)| d)
-        .map(|(_, c)| c)
+        .map(|(_, c)| c);
+    by_distance.or_else(|| {
+        candidates.iter().copied().filter(|c| qualified_variant(name, c)).max_by_key(|c| c.len())
+    })
+}
+
+/// True when one name is the other with underscore-separated parts added at
+/// either end: `rho_w` and `rho`, `l_b` and `l`, `wing_span` and `span`.
+fn qualified_variant(a: &str, b: &str) -> bool {
+    let (long, short) = if a.len() >= b.len() { (a, b) } else { (b, a) };
+    if short.is_empty() || short.trim_matches('_').is_empty() || long == short {
+        return false;
+    }
+    let prefix = long.strip_prefix(short).is_some_and(|rest| rest.starts_with('_'));
+    let suffix = long.strip_suffix(short).is_some_and(|rest| rest.ends_with('_'));
+    prefix || suffix
 }
 
 /// A "did you mean" note, if some candidate is close.
@@ -225,6 +244,19 @@ mod tests {
         assert_eq!(edit_distance("rigth", "right"), 1);
         assert_eq!(did_you_mean("rhoo", ["rho", "d", "mu"]), Some("rho"));
         assert_eq!(did_you_mean("zzz", ["rho", "d"]), None);
+    }
+
+    #[test]
+    fn qualified_names_find_their_stem() {
+        assert_eq!(did_you_mean("rho_w", ["d", "rho", "mu", "v_o"]), Some("rho"));
+        assert_eq!(did_you_mean("rho", ["rho_w", "mu"]), Some("rho_w"));
+        assert_eq!(did_you_mean("wing_span", ["span", "d"]), Some("span"));
+        // The longest stem wins; an edit-distance match comes first.
+        assert_eq!(did_you_mean("l_b_x", ["l", "l_b"]), Some("l_b"));
+        assert_eq!(did_you_mean("rho_w", ["rho_b", "rho"]), Some("rho_b"));
+        // A shared prefix without an underscore boundary is not a match.
+        assert_eq!(did_you_mean("rhox", ["rh"]), None);
+        assert_eq!(did_you_mean("rho_w", ["_"]), None);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Physical dimensions over the SI base units kg, m, s, and the unit atoms of `.wing` files.
 //!
 //! A dimension is a vector of rational exponents of (kg, m, s): `sqrt` halves
-//! them, so `sqrt(rho * mu * d * v_o)` (MODEL.md section 4) has the dimension
+//! them, so `sqrt(rho * mu * d * v_o)` (docs/model.md#fluid-and-body-drag) has the dimension
 //! kg/(m s). Angles are dimensionless (`rad` = 1), so a stiffness in [N*m/rad]
 //! has the dimension of a torque.
 
@@ -156,6 +156,10 @@ impl std::fmt::Display for Dim {
     }
 }
 
+/// The atom for cycles per second. Its dimension is 1/s like `rad/s`, but one cycle is
+/// 2 pi radians, so an angular-frequency field converts or refuses it (see `eval`).
+pub const HERTZ: &str = "Hz";
+
 /// The unit atoms of the language: name, scale to SI, dimension.
 pub const ATOMS: &[(&str, f64, Dim)] = &[
     ("m", 1.0, Dim::new(0, 1, 0)),
@@ -168,13 +172,47 @@ pub const ATOMS: &[(&str, f64, Dim)] = &[
     ("J", 1.0, Dim::new(1, 2, -2)),
     ("W", 1.0, Dim::new(1, 2, -3)),
     ("Pa", 1.0, Dim::new(1, -1, -2)),
-    ("Hz", 1.0, Dim::new(0, 0, -1)),
+    (HERTZ, 1.0, Dim::new(0, 0, -1)),
     ("rad", 1.0, Dim::new(0, 0, 0)),
 ];
 
 /// Looks up a unit atom: `(scale to SI, dimension)`.
 pub fn atom(name: &str) -> Option<(f64, Dim)> {
     ATOMS.iter().find(|(n, _, _)| *n == name).map(|&(_, scale, dim)| (scale, dim))
+}
+
+/// Writes `name` as a product of known atoms when it is several atoms run
+/// together (`Nm` is `N*m`, `kgm` is `kg*m`), using as few atoms as possible.
+pub fn split_atoms(name: &str) -> Option<Vec<&'static str>> {
+    // best[i]: the shortest split of name[..i] into atoms.
+    let mut best: Vec<Option<Vec<&'static str>>> = vec![None; name.len() + 1];
+    best[0] = Some(Vec::new());
+    for i in 0..name.len() {
+        let Some(prefix) = best[i].clone() else { continue };
+        for &(atom, _, _) in ATOMS {
+            let j = i + atom.len();
+            if name.get(i..j) == Some(atom) && best[j].as_ref().map_or(true, |b| b.len() > prefix.len() + 1) {
+                let mut parts = prefix.clone();
+                parts.push(atom);
+                best[j] = Some(parts);
+            }
+        }
+    }
+    best.pop().flatten().filter(|parts| parts.len() > 1)
+}
+
+/// A "did you mean" note for an unknown unit atom: atoms run together
+/// (`Nm` -> `N*m`), else the closest atom by edit distance. A split into atoms
+/// of one dimension (`kgg` = `kg*g`) is more likely a typo, so it is not offered.
+pub fn unit_hint(name: &str) -> Option<String> {
+    if let Some(parts) = split_atoms(name) {
+        let dims: Vec<Dim> = parts.iter().filter_map(|p| atom(p)).map(|(_, d)| d).collect();
+        let distinct = dims.iter().enumerate().all(|(i, d)| !dims[..i].contains(d));
+        if distinct {
+            return Some(format!("help: did you mean `{}`? (write a product of units with `*`)", parts.join("*")));
+        }
+    }
+    crate::resolve::hint(name, ATOMS.iter().map(|a| a.0))
 }
 
 /// Why a unit could not be evaluated.
@@ -246,6 +284,19 @@ mod tests {
     #[test]
     fn unknown_atom_is_reported() {
         assert!(matches!(eval_unit(&unit(&[(false, Some("kgs"), 1)])), Err(UnitError::Unknown(n, _)) if n == "kgs"));
+    }
+
+    #[test]
+    fn atoms_run_together_are_split() {
+        assert_eq!(split_atoms("Nm"), Some(vec!["N", "m"]));
+        assert_eq!(split_atoms("kgm"), Some(vec!["kg", "m"]));
+        assert_eq!(split_atoms("Nms"), Some(vec!["N", "m", "s"]));
+        assert_eq!(split_atoms("Pas"), Some(vec!["Pa", "s"]));
+        assert_eq!(split_atoms("mm"), None, "an atom alone is not a split");
+        assert_eq!(split_atoms("kgs2"), None);
+        assert!(unit_hint("Nm").is_some_and(|h| h.contains("`N*m`")));
+        assert!(unit_hint("kgg").is_some_and(|h| h.contains("`kg`")), "a typo, not a product of masses");
+        assert!(unit_hint("Hzz").is_some_and(|h| h.contains("`Hz`")), "{:?}", unit_hint("Hzz"));
     }
 
     #[test]
