@@ -13,52 +13,10 @@ use rustc_hash::FxHashMap as HashMap;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ExprId(pub u32);
 
-/// A function of one argument.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Func {
-    /// sine
-    Sin,
-    /// cosine
-    Cos,
-    /// square root
-    Sqrt,
-    /// tangent
-    Tan,
-    /// exponential
-    Exp,
-    /// natural logarithm
-    Ln,
-    /// absolute value (not differentiable at 0)
-    Abs,
-}
-
-impl Func {
-    /// Numeric value.
-    pub fn apply(self, x: f64) -> f64 {
-        match self {
-            Func::Sin => x.sin(),
-            Func::Cos => x.cos(),
-            Func::Sqrt => x.sqrt(),
-            Func::Tan => x.tan(),
-            Func::Exp => x.exp(),
-            Func::Ln => x.ln(),
-            Func::Abs => x.abs(),
-        }
-    }
-
-    /// Name in Rust's f64 methods and C's math.h.
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Sqrt => "sqrt",
-            Func::Tan => "tan",
-            Func::Exp => "exp",
-            Func::Ln => "log",
-            Func::Abs => "fabs",
-        }
-    }
-}
+/// A function of one argument: the language's own [`wing_dsl::model::Func`], so
+/// that the front end, the arena and the emitters share one list and one `apply`.
+/// (`abs` is not differentiable at 0.)
+pub use wing_dsl::model::Func;
 
 /// One node of the arena.
 #[derive(Clone, Debug, PartialEq)]

@@ -26,7 +26,7 @@ impl Dialect for CDialect {
         format!("{}_powi({x}, {n})", self.prefix)
     }
     fn func(&self, f: Func, x: &str) -> String {
-        format!("{}({x})", f.name())
+        format!("{}({x})", f.c_name())
     }
     fn powf(&self, a: &str, b: &str) -> String {
         format!("pow({a}, {b})")

@@ -30,16 +30,7 @@ impl Dialect for RustDialect {
         format!("{x}.powi({n})")
     }
     fn func(&self, f: Func, x: &str) -> String {
-        let m = match f {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Sqrt => "sqrt",
-            Func::Tan => "tan",
-            Func::Exp => "exp",
-            Func::Ln => "ln",
-            Func::Abs => "abs",
-        };
-        format!("{x}.{m}()")
+        format!("{x}.{}()", f.rust_method())
     }
     fn powf(&self, a: &str, b: &str) -> String {
         format!("{a}.powf({b})")
