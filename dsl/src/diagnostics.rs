@@ -1,6 +1,7 @@
 //! Diagnostics with source spans, rendered with `codespan-reporting`.
 
 use crate::model::Span;
+use serde::Serialize;
 
 /// One error (or warning) with labelled places in the source and optional notes.
 #[derive(Clone, Debug, PartialEq)]
@@ -101,6 +102,92 @@ impl Diagnostics {
             }
         }
         String::from_utf8_lossy(&out).into_owned()
+    }
+}
+
+/// A place in the source: 1-based line and column (the column counts characters, as the rendering does).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Location {
+    /// Line, from 1.
+    pub line: usize,
+    /// Column, from 1, in characters.
+    pub column: usize,
+}
+
+impl Location {
+    /// The location of byte `offset` in `source` (clamped to the text, and to a character boundary).
+    pub fn of(source: &str, offset: usize) -> Location {
+        let mut offset = offset.min(source.len());
+        while !source.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let before = &source[..offset];
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        Location { line: before.matches('\n').count() + 1, column: before[line_start..].chars().count() + 1 }
+    }
+}
+
+/// One labelled place of a [`LocatedDiagnostic`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LocatedLabel {
+    /// Where the place starts.
+    pub start: Location,
+    /// Where it ends (exclusive).
+    pub end: Location,
+    /// The label text.
+    pub message: String,
+    /// True for the main place (the first label), false for related places such as a declaration.
+    pub primary: bool,
+}
+
+/// A diagnostic with line and column numbers, for machine-readable output (`wingc check --json`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LocatedDiagnostic {
+    /// The file name.
+    pub file: String,
+    /// Line of the primary label; `None` when the diagnostic has no place (an unreadable file).
+    pub line: Option<usize>,
+    /// Column of the primary label.
+    pub column: Option<usize>,
+    /// The headline.
+    pub message: String,
+    /// Every labelled place, the primary one first.
+    pub labels: Vec<LocatedLabel>,
+    /// The `help:` lines without their prefix, joined by newlines; `None` when there is none.
+    pub hint: Option<String>,
+    /// The other note lines.
+    pub notes: Vec<String>,
+}
+
+impl Diagnostics {
+    /// Every diagnostic with line and column numbers.
+    pub fn located(&self) -> Vec<LocatedDiagnostic> {
+        self.items
+            .iter()
+            .map(|d| {
+                let labels: Vec<LocatedLabel> = d
+                    .labels
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (span, message))| LocatedLabel {
+                        start: Location::of(&self.source, span.start),
+                        end: Location::of(&self.source, span.end.max(span.start)),
+                        message: message.clone(),
+                        primary: i == 0,
+                    })
+                    .collect();
+                let hints: Vec<&str> = d.notes.iter().filter_map(|n| n.strip_prefix("help: ")).collect();
+                LocatedDiagnostic {
+                    file: self.file_name.clone(),
+                    line: labels.first().map(|l| l.start.line),
+                    column: labels.first().map(|l| l.start.column),
+                    message: d.message.clone(),
+                    labels,
+                    hint: (!hints.is_empty()).then(|| hints.join("\n")),
+                    notes: d.notes.iter().filter(|n| !n.starts_with("help: ")).cloned().collect(),
+                }
+            })
+            .collect()
     }
 }
 

@@ -303,3 +303,22 @@ pub struct GaitSpec {
     /// A search range `(lo, hi)`, rad/s.
     pub search: Option<(f64, f64)>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Func;
+
+    #[test]
+    fn function_names_in_source_c_and_rust() {
+        for f in Func::ALL {
+            assert_eq!(Func::from_name(f.name()), Some(f));
+        }
+        assert_eq!(Func::from_name("log"), None, "the source spelling is `ln`");
+        let c: Vec<&str> = Func::ALL.iter().map(|f| f.c_name()).collect();
+        assert_eq!(c, ["sqrt", "sin", "cos", "tan", "exp", "log", "fabs"]);
+        let rust: Vec<&str> = Func::ALL.iter().map(|f| f.rust_method()).collect();
+        assert_eq!(rust, ["sqrt", "sin", "cos", "tan", "exp", "ln", "abs"]);
+        assert_eq!(Func::Ln.apply(1.0), 0.0);
+        assert_eq!(Func::Abs.apply(-2.0), 2.0);
+    }
+}
