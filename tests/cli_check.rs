@@ -86,3 +86,85 @@ fn usage_errors_exit_2() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no such file"));
 }
+
+/// Writes `src` to a fresh file in the temp directory and returns its path.
+fn temp_model(name: &str, src: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("wingc-cli-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, src).unwrap();
+    path
+}
+
+const SMALL_BODY: &str = "body { size = (0.06, 0.2, 0.06); density = 1000 }\n";
+const SMALL_WING: &str = "wing right { side = right; spacing = d; planform = rectangle(0.1, 0.2); mass = 0.001; \
+                          stiffness = 0.05; drag = (normal: c_n, tangential: 0.0004) }\n";
+
+#[test]
+fn parameters_are_shown_in_the_unit_they_were_written_in() {
+    let src = format!("model m\nparam d = 12.5 [mm]\nparam c_n = 0.015 [N*s/m]\n{SMALL_BODY}{SMALL_WING}");
+    let out = wingc().arg("check").arg(temp_model("units.wing", &src)).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("param   d   = 12.5 [mm] = 0.0125 [m]\n"), "{text}");
+    assert!(text.contains("param   c_n = 0.015 [N*s/m]\n"), "an SI unit is shown once:\n{text}");
+}
+
+#[test]
+fn check_json_summarizes_the_model() {
+    let out = wingc().args(["check", "--json", "triangular"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    assert_eq!(doc["status"], "ok");
+    assert_eq!(doc["model"], "triangular");
+    assert_eq!(doc["masses"], 400);
+    let wings = doc["wings"].as_array().unwrap();
+    assert_eq!(wings.len(), 2);
+    assert_eq!((wings[0]["name"].as_str(), wings[0]["masses"].as_u64()), (Some("right"), Some(200)));
+    assert_eq!(wings[1]["mirror_of"], "right");
+    // 200 point masses of rho d^2 t_w = 1e-3 kg each.
+    assert!((wings[0]["mass_kg"].as_f64().unwrap() - 0.2).abs() < 1e-12, "{}", wings[0]);
+    assert_eq!(doc["joints"]["actuated"], doc["actuators"]);
+    assert_eq!(doc["coordinates"]["total"], 406);
+    let params = doc["parameters"].as_array().unwrap();
+    let k = params.iter().find(|p| p["name"] == "k").expect("k");
+    assert_eq!((k["kind"].as_str(), k["unit"].as_str()), (Some("tunable"), Some("N*m/rad")));
+    assert!((k["value"].as_f64().unwrap() - 5.692090731e-3).abs() < 1e-15, "{k}");
+}
+
+#[test]
+fn check_json_reports_diagnostics_and_exits_1() {
+    // `c_n` is declared in m/s, so its use as a drag is a unit error that points back at the declaration.
+    let src = format!("model m\nparam d = 0.01 [m]\nparam c_n = 0.4 [m/s]\n{SMALL_BODY}{SMALL_WING}");
+    let path = temp_model("bad_unit.wing", &src);
+    let out = wingc().args(["check", "--json"]).arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    assert_eq!(doc["status"], "error");
+    let d = &doc["diagnostics"][0];
+    assert_eq!(d["message"], "unit mismatch: found [m/s], expected [N*s/m]");
+    assert_eq!(d["file"].as_str(), path.to_str());
+    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(5), Some(src.lines().nth(4).unwrap().find("c_n").unwrap() as u64 + 1)));
+    assert_eq!(d["hint"], "`drag` is in [N*s/m] = [kg/s]");
+    let labels = d["labels"].as_array().unwrap();
+    assert_eq!(labels.len(), 2);
+    assert_eq!((labels[1]["primary"].as_bool(), labels[1]["start"]["line"].as_u64()), (Some(false), Some(3)));
+    assert_eq!(labels[1]["message"], "`c_n` is declared here as [m/s]");
+    // An unknown model is a diagnostic without a place.
+    let out = wingc().args(["check", "--json", "no/such/file.wing"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    assert!(doc["diagnostics"][0]["message"].as_str().unwrap().contains("no such file"), "{doc}");
+    assert!(doc["diagnostics"][0]["line"].is_null());
+}
+
+#[test]
+fn unit_errors_show_the_declaration_in_the_terminal() {
+    let src = format!("model m\nparam d = 0.01 [m]\nparam c_n = 0.4 [m/s]\n{SMALL_BODY}{SMALL_WING}");
+    let out = wingc().args(["check", "--no-color"]).arg(temp_model("bad_unit_text.wing", &src)).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr.contains("3 │ param c_n = 0.4 [m/s]"), "{stderr}");
+    assert!(stderr.contains("----- `c_n` is declared here as [m/s]"), "{stderr}");
+}

@@ -1,18 +1,49 @@
-//! `wingc check MODEL`: validate and summarize.
+//! `wingc check MODEL`: validate and summarize, as text or (`--json`) as JSON.
 
-use super::load::load;
+use super::load::{load, Loaded};
 use super::CliError;
-use wing_runtime::geometry::JointKind;
+use serde_json::{json, Value};
+use wing_compiler::CompileError;
+use wing_dsl::Diagnostics;
+use wing_runtime::geometry::{Geometry, JointKind};
 
-/// Prints the summary of a valid model (or its diagnostics).
-pub fn run(spec: &str, color: bool) -> Result<(), CliError> {
+/// The translation axes, in body-frame order.
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// Prints the summary of a valid model (or its diagnostics); `json` prints JSON on stdout instead.
+pub fn run(spec: &str, json: bool, color: bool) -> Result<(), CliError> {
+    if json {
+        return run_json(spec);
+    }
     let loaded = load(spec, color)?;
     print!("{}", summary(&loaded));
     Ok(())
 }
 
+/// Joint counts of one wing (or of all wings).
+struct JointCounts {
+    spanwise: usize,
+    chordwise: usize,
+    actuated: usize,
+}
+
+fn joint_counts(loaded: &Loaded, wing: Option<usize>) -> JointCounts {
+    let joints = || loaded.symbolic.lattice.joints.iter().filter(move |j| wing.map_or(true, |w| j.wing == w));
+    JointCounts {
+        spanwise: joints().filter(|j| j.kind != JointKind::Chord).count(),
+        chordwise: joints().filter(|j| j.kind == JointKind::Chord).count(),
+        actuated: joints().filter(|j| j.actuated).count(),
+    }
+}
+
+/// The total mass of one wing's point masses, kg.
+fn wing_mass(geo: &Geometry, w: usize) -> f64 {
+    let wing = &geo.wings[w];
+    geo.masses[wing.first_mass..wing.first_mass + wing.n_masses].iter().map(|m| m.mass).sum()
+}
+
 /// The text summary of `wingc check`.
-pub fn summary(loaded: &super::load::Loaded) -> String {
+pub fn summary(loaded: &Loaded) -> String {
     use std::fmt::Write;
     let m = &loaded.model;
     let s = &loaded.symbolic;
@@ -21,19 +52,17 @@ pub fn summary(loaded: &super::load::Loaded) -> String {
     let _ = writeln!(out, "model {} ({}): ok", m.name, loaded.file_name);
     let _ = writeln!(out, "wings:");
     for (w, wing) in geo.wings.iter().enumerate() {
-        let span = s.lattice.joints.iter().filter(|j| j.wing == w && j.kind != JointKind::Chord).count();
-        let chord = s.lattice.joints.iter().filter(|j| j.wing == w && j.kind == JointKind::Chord).count();
-        let act = s.lattice.joints.iter().filter(|j| j.wing == w && j.actuated).count();
+        let j = joint_counts(loaded, Some(w));
         let side = if wing.side > 0.0 { "right" } else { "left" };
         let mirror = wing.mirror_of.as_ref().map(|o| format!(", mirror of {o}")).unwrap_or_default();
         let _ = writeln!(
             out,
             "  {:<10} {side:<5} {:>6} masses  {:>6} spanwise joints  {:>6} chordwise joints  {:>6} actuators{mirror}",
-            wing.name, wing.n_masses, span, chord, act
+            wing.name, wing.n_masses, j.spanwise, j.chordwise, j.actuated
         );
     }
     let n = geo.n_masses();
-    let axes: Vec<&str> = geo.free_axis_list().iter().map(|&a| ["x", "y", "z"][a]).collect();
+    let axes: Vec<&str> = geo.free_axis_list().iter().map(|&a| AXES[a]).collect();
     let _ = writeln!(out, "masses:      {n} in all");
     let _ = writeln!(
         out,
@@ -69,10 +98,112 @@ pub fn summary(loaded: &super::load::Loaded) -> String {
     let width = m.params.iter().map(|p| p.name.len()).max().unwrap_or(0);
     for p in &m.params {
         let kind = if p.tunable { "tunable" } else { "param" };
+        // The value in the unit it was written in; the SI value too when the two differ.
         let unit = if p.unit.is_empty() { String::new() } else { format!(" [{}]", p.unit) };
-        let _ = writeln!(out, "  {kind:<7} {:<width$} = {}{unit}", p.name, fmt(p.value));
+        let si = if p.value_in_unit != p.value { format!(" = {} [{}]", fmt(p.value), p.si_unit) } else { String::new() };
+        let _ = writeln!(out, "  {kind:<7} {:<width$} = {}{unit}{si}", p.name, fmt(p.value_in_unit));
     }
     out
+}
+
+/// `check --json`: the summary or the diagnostics as one JSON document on stdout.
+fn run_json(spec: &str) -> Result<(), CliError> {
+    let (doc, ok) = match load_structured(spec) {
+        Ok(loaded) => (summary_json(&loaded), true),
+        Err(diags) => (json!({ "status": "error", "file": diags.file_name, "diagnostics": diags.located() }), false),
+    };
+    println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?);
+    // Exit status 1 on errors; everything is already on stdout.
+    if ok {
+        Ok(())
+    } else {
+        Err(CliError::Model(String::new()))
+    }
+}
+
+/// Like [`load`], but keeps the diagnostics structured (an unreadable or unknown
+/// model is one diagnostic without a place).
+fn load_structured(spec: &str) -> Result<Loaded, Diagnostics> {
+    let path = std::path::Path::new(spec);
+    let (file_name, text) = if path.exists() {
+        let text = std::fs::read_to_string(path).map_err(|e| Diagnostics::io_error(spec, &e))?;
+        (spec.to_string(), text)
+    } else if let Some(src) = wing_models::source(spec) {
+        (format!("<builtin>/{spec}.wing"), src.to_string())
+    } else {
+        let err = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or built-in model");
+        return Err(Diagnostics::io_error(spec, &err));
+    };
+    let model = wing_dsl::compile_source(&file_name, &text)?;
+    match wing_compiler::compile(&model) {
+        Ok(symbolic) => Ok(Loaded { file_name, model, symbolic }),
+        Err(CompileError::Lattice(items)) => Err(Diagnostics::from_items(&file_name, &text, items)),
+        Err(e) => Err(Diagnostics::from_items(
+            &file_name,
+            &text,
+            vec![wing_dsl::Diagnostic { message: e.to_string(), labels: vec![], notes: vec![] }],
+        )),
+    }
+}
+
+/// The model summary as JSON: sizes, wings, joints, actuators, masses, parameters.
+fn summary_json(loaded: &Loaded) -> Value {
+    let s = &loaded.symbolic;
+    let geo = s.geometry(&s.default_params());
+    let wings: Vec<Value> = geo
+        .wings
+        .iter()
+        .enumerate()
+        .map(|(w, wing)| {
+            let j = joint_counts(loaded, Some(w));
+            json!({
+                "name": wing.name,
+                "side": if wing.side > 0.0 { "right" } else { "left" },
+                "mirror_of": wing.mirror_of,
+                "masses": wing.n_masses,
+                "mass_kg": wing_mass(&geo, w),
+                "spanwise_joints": j.spanwise,
+                "chordwise_joints": j.chordwise,
+                "actuators": j.actuated,
+            })
+        })
+        .collect();
+    let all = joint_counts(loaded, None);
+    let axes: Vec<&str> = geo.free_axis_list().iter().map(|&a| AXES[a]).collect();
+    let params: Vec<Value> = loaded
+        .model
+        .params
+        .iter()
+        .map(|p| {
+            json!({
+                "name": p.name,
+                "kind": if p.tunable { "tunable" } else { "param" },
+                "value": p.value_in_unit,
+                "unit": p.unit,
+                "si_value": p.value,
+                "si_unit": p.si_unit,
+            })
+        })
+        .collect();
+    json!({
+        "status": "ok",
+        "file": loaded.file_name,
+        "model": loaded.model.name,
+        "masses": geo.n_masses(),
+        "coordinates": {
+            "total": geo.n_theta() + axes.len(),
+            "shape": geo.n_masses(),
+            "orientation": if geo.rotation_free { 3 } else { 0 },
+            "translation": axes,
+        },
+        "rotation_free": geo.rotation_free,
+        "joints": { "spanwise": all.spanwise, "chordwise": all.chordwise, "actuated": all.actuated },
+        "actuators": all.actuated,
+        "total_mass_kg": geo.total_mass(),
+        "body_mass_kg": geo.body.mass,
+        "wings": wings,
+        "parameters": params,
+    })
 }
 
 fn fmt(x: f64) -> String {

@@ -38,6 +38,9 @@ pub enum Command {
     Check {
         /// The .wing file or compiled-in model name.
         model: String,
+        /// Print the summary, or the diagnostics, as JSON on stdout (docs/language.md).
+        #[arg(long)]
+        json: bool,
     },
     /// Write the bilinear model's matrices as .npy and model.json for Python/MATLAB.
     Export {
@@ -97,7 +100,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     let color = !cli.no_color && std::io::IsTerminal::is_terminal(&std::io::stderr());
     match cli.command {
-        Command::Check { model } => check::run(&model, color),
+        Command::Check { model, json } => check::run(&model, json, color),
         Command::Export { model, out } => export::run(&model, &out, color),
         Command::Modes { model, json, count } => modes::run(&model, json, count, color),
         Command::Compile { model, rust, c } => compile::run(&model, rust, c, color),
