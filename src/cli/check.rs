@@ -206,12 +206,37 @@ fn summary_json(loaded: &Loaded) -> Value {
     })
 }
 
+/// Significant digits shown for a number (the calibrated `k = 5.692090731e-3` shows as 0.005692091).
+const SIGNIFICANT_DIGITS: i32 = 7;
+
+/// A number with [`SIGNIFICANT_DIGITS`] significant digits, trailing zeros dropped;
+/// scientific notation outside [1e-3, 1e6).
 fn fmt(x: f64) -> String {
     if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
-        format!("{x:.6e}")
+        return format!("{x:.6e}");
+    }
+    let magnitude = if x == 0.0 { 0 } else { x.abs().log10().floor() as i32 };
+    let decimals = (SIGNIFICANT_DIGITS - 1 - magnitude).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
-        let s = format!("{x:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fmt;
+
+    #[test]
+    fn numbers_keep_seven_significant_digits() {
+        assert_eq!(fmt(5.692090731e-3), "0.005692091");
+        assert_eq!(fmt(0.0125 / 1e-3), "12.5", "rounding noise of a unit conversion is hidden");
+        assert_eq!(fmt(1000.0), "1000");
+        assert_eq!(fmt(0.0), "0");
+        assert_eq!(fmt(-0.4), "-0.4");
+        assert_eq!(fmt(6.095249e-18), "6.095249e-18");
+        assert_eq!(fmt(2.5e6), "2.500000e6");
     }
 }
