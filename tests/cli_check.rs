@@ -145,7 +145,10 @@ fn check_json_reports_diagnostics_and_exits_1() {
     let d = &doc["diagnostics"][0];
     assert_eq!(d["message"], "unit mismatch: found [m/s], expected [N*s/m]");
     assert_eq!(d["file"].as_str(), path.to_str());
-    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(5), Some(src.lines().nth(4).unwrap().find("c_n").unwrap() as u64 + 1)));
+    assert_eq!(
+        (d["line"].as_u64(), d["column"].as_u64()),
+        (Some(5), Some(src.lines().nth(4).unwrap().find("c_n").unwrap() as u64 + 1))
+    );
     assert_eq!(d["hint"], "`drag` is in [N*s/m] = [kg/s]");
     let labels = d["labels"].as_array().unwrap();
     assert_eq!(labels.len(), 2);

@@ -55,7 +55,14 @@ fn front_end(source: &str, diags: &mut Vec<Diagnostic>) -> Option<Model> {
     if !diags.is_empty() {
         return None;
     }
-    Some(Model { name: name?, params, tunables, body: blocks.body?, wings: wings?, gait: blocks.gait.unwrap_or_default() })
+    Some(Model {
+        name: name?,
+        params,
+        tunables,
+        body: blocks.body?,
+        wings: wings?,
+        gait: blocks.gait.unwrap_or_default(),
+    })
 }
 
 /// The name after `model`, which must come first and exactly once.
@@ -185,7 +192,12 @@ fn expand_mirrors(
                     model::Side::Right => model::Side::Left,
                     model::Side::Left => model::Side::Right,
                 };
-                out.push(model::Wing { name: name.name.clone(), side, mirror_of: Some(other.name.clone()), ..other.clone() });
+                out.push(model::Wing {
+                    name: name.name.clone(),
+                    side,
+                    mirror_of: Some(other.name.clone()),
+                    ..other.clone()
+                });
             }
             Some((_, None, false)) => failed = true,
             None if parsed.broken_names.contains(&of.name) => failed = true,

@@ -48,9 +48,7 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
         .filter(|&(d, _)| d <= limit)
         .min_by_key(|&(d, _)| d)
         .map(|(_, c)| c);
-    by_distance.or_else(|| {
-        candidates.iter().copied().filter(|c| qualified_variant(name, c)).max_by_key(|c| c.len())
-    })
+    by_distance.or_else(|| candidates.iter().copied().filter(|c| qualified_variant(name, c)).max_by_key(|c| c.len()))
 }
 
 /// True when one name is the other with underscore-separated parts added at

@@ -1,4 +1,5 @@
-//! The paper's model files evaluate to the numbers of MODEL.md sections 1 and 4.
+//! The paper's model files evaluate to the numbers of docs/model.md#frames-body-and-lattice and
+//! docs/model.md#fluid-and-body-drag.
 
 use wing_dsl::model::{Actuation, ParamExpr, Side};
 

@@ -100,7 +100,8 @@ pub fn summary(loaded: &Loaded) -> String {
         let kind = if p.tunable { "tunable" } else { "param" };
         // The value in the unit it was written in; the SI value too when the two differ.
         let unit = if p.unit.is_empty() { String::new() } else { format!(" [{}]", p.unit) };
-        let si = if p.value_in_unit != p.value { format!(" = {} [{}]", fmt(p.value), p.si_unit) } else { String::new() };
+        let si =
+            if p.value_in_unit != p.value { format!(" = {} [{}]", fmt(p.value), p.si_unit) } else { String::new() };
         let _ = writeln!(out, "  {kind:<7} {:<width$} = {}{unit}{si}", p.name, fmt(p.value_in_unit));
     }
     out

@@ -104,7 +104,14 @@ impl Evaluator<'_, '_> {
     }
 
     /// Three values of one unit, each positive (`strict`) or at least zero.
-    fn vector3(&mut self, v: &Value, what: &str, names: &str, unit: super::FieldUnit, strict: bool) -> R<[Quantity; 3]> {
+    fn vector3(
+        &mut self,
+        v: &Value,
+        what: &str,
+        names: &str,
+        unit: super::FieldUnit,
+        strict: bool,
+    ) -> R<[Quantity; 3]> {
         let els = self.tuple(v, what, 3, names)?;
         let qs = collect(
             els.iter()

@@ -43,9 +43,10 @@ impl Evaluator<'_, '_> {
     fn call(&mut self, name: &Ident, arg: &Expr, span: Span) -> R<Val> {
         let Some(func) = Func::from_name(&name.name) else {
             let mut d = Diagnostic::new(format!("unknown function `{}`", name.name), name.span, "not a function");
-            d = d.with_note(hint(&name.name, Func::ALL.iter().map(|f| f.name())).unwrap_or_else(|| {
-                "help: the functions are sqrt, sin, cos, tan, exp, ln and abs".to_string()
-            }));
+            d = d.with_note(
+                hint(&name.name, Func::ALL.iter().map(|f| f.name()))
+                    .unwrap_or_else(|| "help: the functions are sqrt, sin, cos, tan, exp, ln and abs".to_string()),
+            );
             let _ = self.expr(arg);
             return Err(self.err(d));
         };

@@ -96,7 +96,13 @@ impl Evaluator<'_, '_> {
     }
 
     /// A labelled pair `(a: X, b: Y)` (or one value for both when `single_ok`).
-    pub(super) fn labelled<'v>(&mut self, v: &'v Value, what: &str, labels: [&str; 2], single_ok: bool) -> R<[&'v Value; 2]> {
+    pub(super) fn labelled<'v>(
+        &mut self,
+        v: &'v Value,
+        what: &str,
+        labels: [&str; 2],
+        single_ok: bool,
+    ) -> R<[&'v Value; 2]> {
         if let ValueKind::Tuple(els) = &v.kind {
             let mut out: [Option<&Value>; 2] = [None, None];
             let mut bad = false;
@@ -148,7 +154,12 @@ pub(super) struct Fields<'a> {
 }
 
 impl<'a> Fields<'a> {
-    pub(super) fn new(block: &'a Block, kind: &'static str, allowed: &[&'static str], diags: &mut Vec<Diagnostic>) -> Self {
+    pub(super) fn new(
+        block: &'a Block,
+        kind: &'static str,
+        allowed: &[&'static str],
+        diags: &mut Vec<Diagnostic>,
+    ) -> Self {
         let mut map: HashMap<&'static str, &'a Field> = HashMap::new();
         for f in &block.fields {
             let Some(&key) = allowed.iter().find(|a| **a == f.name.name) else {

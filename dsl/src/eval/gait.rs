@@ -21,9 +21,8 @@ impl Evaluator<'_, '_> {
                 .and_then(|x| self.positive(x.value, v, "velocity", true).map(|_| x.quantity()))
         });
         let cost = f.get("cost").map(|v| self.cost(v));
-        let omega = f
-            .get("omega")
-            .map(|v| self.angular_frequency(v, "omega").and_then(|w| self.positive(w, v, "omega", true)));
+        let omega =
+            f.get("omega").map(|v| self.angular_frequency(v, "omega").and_then(|w| self.positive(w, v, "omega", true)));
         let search = f.get("search").map(|v| self.search(v));
         Ok(GaitSpec {
             velocity: velocity.transpose()?,

@@ -18,9 +18,9 @@ mod expr;
 mod fields;
 mod gait;
 mod planform;
-mod wing;
 #[cfg(test)]
 mod tests;
+mod wing;
 
 use crate::diagnostics::Diagnostic;
 use crate::model::{self, ParamExpr, Quantity, Span};

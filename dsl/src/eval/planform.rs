@@ -2,7 +2,7 @@
 //! polygon in (span, chord) coordinates, and the polygon geometry that checks it
 //! (docs/model.md#frames-body-and-lattice).
 
-use super::{Evaluator, Reported, R, MAX_MASSES_PER_WING, MAX_POLYGON_VERTICES, U_M};
+use super::{Evaluator, Reported, MAX_MASSES_PER_WING, MAX_POLYGON_VERTICES, R, U_M};
 use crate::ast::{Element, Value, ValueKind};
 use crate::diagnostics::Diagnostic;
 use crate::model::Span;
@@ -43,9 +43,8 @@ impl Evaluator<'_, '_> {
                 "expected rectangle(span, chord)",
             )));
         }
-        let span = self
-            .constant(&args[0].value, "planform", U_M)
-            .and_then(|x| self.positive(x, &args[0].value, "span", true));
+        let span =
+            self.constant(&args[0].value, "planform", U_M).and_then(|x| self.positive(x, &args[0].value, "span", true));
         let chord = self
             .constant(&args[1].value, "planform", U_M)
             .and_then(|x| self.positive(x, &args[1].value, "chord", true));
@@ -77,8 +76,12 @@ impl Evaluator<'_, '_> {
             };
             if sp < 0.0 {
                 self.diags.push(
-                    Diagnostic::new(format!("planform vertex has negative span {sp}"), a.value.span, "span must be >= 0")
-                        .with_note("help: span is measured outward from the root line, so sp >= 0"),
+                    Diagnostic::new(
+                        format!("planform vertex has negative span {sp}"),
+                        a.value.span,
+                        "span must be >= 0",
+                    )
+                    .with_note("help: span is measured outward from the root line, so sp >= 0"),
                 );
                 failed = true;
             }

@@ -50,7 +50,9 @@ fn dimensioned_expressions_must_match_the_unit() {
 
 #[test]
 fn dimensions_flow_through_functions_and_powers() {
-    let m = ok("param d = 0.01 [m]\nparam a = sqrt(d^2 * 4) [m]\nparam r = d^(1/2) * d^0.5 [m]\nparam s = sin(0.5) + abs(-1)");
+    let m = ok(
+        "param d = 0.01 [m]\nparam a = sqrt(d^2 * 4) [m]\nparam r = d^(1/2) * d^0.5 [m]\nparam s = sin(0.5) + abs(-1)",
+    );
     assert!((param(&m, "a").0 - 0.02).abs() < 1e-15);
     assert!((param(&m, "r").0 - 0.01).abs() < 1e-15);
     assert!((param(&m, "s").0 - (0.5f64.sin() + 1.0)).abs() < 1e-15);
@@ -65,8 +67,8 @@ fn dimensions_flow_through_functions_and_powers() {
 #[test]
 fn tunables_stay_symbolic() {
     let body = "body { size = (0.06, 0.2, 0.06); density = rho; drag = (0, 3 * v, 0) }\n";
-    let m = compile("tunable rho = 1000 [kg/m^3]\ntunable v = 0.4 [N*s/m]", body, WING)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let m =
+        compile("tunable rho = 1000 [kg/m^3]\ntunable v = 0.4 [N*s/m]", body, WING).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(m.tunables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>(), ["rho", "v"]);
     let vol = 0.06 * 0.2 * 0.06;
     assert!((m.body.mass.value - 1000.0 * vol).abs() < 1e-12);

@@ -65,7 +65,8 @@ impl Evaluator<'_, '_> {
 
     /// Two coefficients of one unit, each at least zero (both are evaluated, so both may report).
     fn pair(&mut self, a: &Value, b: &Value, what: &str, unit: FieldUnit) -> R<(Quantity, Quantity)> {
-        let mut one = |v: &Value| self.scalar(v, what, unit).and_then(|k| self.positive(k.value, v, what, false).map(|_| k));
+        let mut one =
+            |v: &Value| self.scalar(v, what, unit).and_then(|k| self.positive(k.value, v, what, false).map(|_| k));
         let (ka, kb) = (one(a), one(b));
         Ok((ka?.quantity(), kb?.quantity()))
     }
