@@ -28,7 +28,7 @@ struct JointCounts {
 }
 
 fn joint_counts(loaded: &Loaded, wing: Option<usize>) -> JointCounts {
-    let joints = || loaded.symbolic.lattice.joints.iter().filter(move |j| wing.map_or(true, |w| j.wing == w));
+    let joints = || loaded.symbolic.lattice.joints.iter().filter(move |j| wing.unwrap_or(j.wing) == j.wing);
     JointCounts {
         spanwise: joints().filter(|j| j.kind != JointKind::Chord).count(),
         chordwise: joints().filter(|j| j.kind == JointKind::Chord).count(),
