@@ -191,8 +191,10 @@ pub fn split_atoms(name: &str) -> Option<Vec<&'static str>> {
         let Some(prefix) = best[i].clone() else { continue };
         for &(atom, _, _) in ATOMS {
             let j = i + atom.len();
-            let shorter = best[j].as_ref().map(Vec::len).unwrap_or(usize::MAX) > prefix.len() + 1;
-            if name.get(i..j) == Some(atom) && shorter {
+            if name.get(i..j) != Some(atom) {
+                continue;
+            }
+            if best[j].as_ref().map(Vec::len).unwrap_or(usize::MAX) > prefix.len() + 1 {
                 let mut parts = prefix.clone();
                 parts.push(atom);
                 best[j] = Some(parts);
