@@ -1,9 +1,8 @@
 //! `wingc check MODEL`: validate and summarize, as text or (`--json`) as JSON.
 
-use super::load::{load, Loaded};
+use super::load::{compile_text, load, read_source, Loaded, SourceError};
 use super::CliError;
 use serde_json::{json, Value};
-use wing_compiler::CompileError;
 use wing_dsl::Diagnostics;
 use wing_runtime::geometry::{Geometry, JointKind};
 
@@ -125,26 +124,14 @@ fn run_json(spec: &str) -> Result<(), CliError> {
 /// Like [`load`], but keeps the diagnostics structured (an unreadable or unknown
 /// model is one diagnostic without a place).
 fn load_structured(spec: &str) -> Result<Loaded, Diagnostics> {
-    let path = std::path::Path::new(spec);
-    let (file_name, text) = if path.exists() {
-        let text = std::fs::read_to_string(path).map_err(|e| Diagnostics::io_error(spec, &e))?;
-        (spec.to_string(), text)
-    } else if let Some(src) = wing_models::source(spec) {
-        (format!("<builtin>/{spec}.wing"), src.to_string())
-    } else {
-        let err = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or built-in model");
-        return Err(Diagnostics::io_error(spec, &err));
-    };
-    let model = wing_dsl::compile_source(&file_name, &text)?;
-    match wing_compiler::compile(&model) {
-        Ok(symbolic) => Ok(Loaded { file_name, model, symbolic }),
-        Err(CompileError::Lattice(items)) => Err(Diagnostics::from_items(&file_name, &text, items)),
-        Err(e) => Err(Diagnostics::from_items(
-            &file_name,
-            &text,
-            vec![wing_dsl::Diagnostic { message: e.to_string(), labels: vec![], notes: vec![] }],
-        )),
-    }
+    let (file_name, text) = read_source(spec).map_err(|e| match e {
+        SourceError::Unreadable(e) => Diagnostics::io_error(spec, &e),
+        SourceError::Unknown => Diagnostics::io_error(
+            spec,
+            &std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or built-in model"),
+        ),
+    })?;
+    compile_text(file_name, &text)
 }
 
 /// The model summary as JSON: sizes, wings, joints, actuators, masses, parameters.

@@ -28,11 +28,10 @@ use crate::symbolic::{Arena, ExprId};
 use assemble::{Accumulator, Dims};
 use frame::Frame;
 use stencils::Stencils;
-use wing_dsl::model::{Func as DslFunc, Model, ParamExpr};
+use wing_dsl::model::{Model, ParamExpr};
 
 /// Converts a front-end expression into the arena (tunable `i` is symbol `i`).
 pub fn param_expr(ar: &mut Arena, e: &ParamExpr) -> ExprId {
-    use crate::symbolic::Func;
     match e {
         ParamExpr::Num(x) => ar.num(*x),
         ParamExpr::Tunable(i) => ExprId(*i as u32),
@@ -62,16 +61,7 @@ pub fn param_expr(ar: &mut Arena, e: &ParamExpr) -> ExprId {
         }
         ParamExpr::Func(f, a) => {
             let a = param_expr(ar, a);
-            let f = match f {
-                DslFunc::Sqrt => Func::Sqrt,
-                DslFunc::Sin => Func::Sin,
-                DslFunc::Cos => Func::Cos,
-                DslFunc::Tan => Func::Tan,
-                DslFunc::Exp => Func::Exp,
-                DslFunc::Ln => Func::Ln,
-                DslFunc::Abs => Func::Abs,
-            };
-            ar.func(f, a)
+            ar.func(*f, a)
         }
     }
 }
