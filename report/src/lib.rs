@@ -5,6 +5,7 @@
 //! - [`gait_out`]: a gait's solve, result directory, figures and text summary;
 //! - [`simulation`]: one time simulation driven by a gait and its result directory;
 //! - [`modes`]: natural modes in words and the stiffness calibration;
+//! - [`reduce`]: a reduced-order model's accuracy and result directory;
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
@@ -13,6 +14,7 @@ pub mod gait_out;
 pub mod modes;
 pub mod output;
 pub mod plot;
+pub mod reduce;
 pub mod reproduce;
 pub mod simulation;
 

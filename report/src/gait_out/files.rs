@@ -75,6 +75,19 @@ pub fn curve_table(curve: &Curve) -> Table {
         .column("gamma_anti", p.iter().map(|p| nan(p.gamma_anti)).collect::<Vec<_>>())
 }
 
+/// Top-level objects gait.json carries beside the result's own fields (`reduction` for a
+/// gait solved on a reduced model).
+pub type Annotations = serde_json::Map<String, serde_json::Value>;
+
+/// `r` as a JSON object with `extra`'s entries added at the top level.
+pub fn annotated_json(r: &GaitResult, extra: &Annotations) -> Result<serde_json::Value, ReportError> {
+    let mut v = serde_json::to_value(r).map_err(|e| ReportError::Failed(format!("gait.json: {e}")))?;
+    if let Some(obj) = v.as_object_mut() {
+        obj.extend(extra.iter().map(|(k, x)| (k.clone(), x.clone())));
+    }
+    Ok(v)
+}
+
 /// Writes the data files of `r` into `out` (see the module docs).
 pub fn write_data(
     out: &mut OutputDir,
@@ -82,7 +95,22 @@ pub fn write_data(
     sys: &GaitSystem,
     params: &[(String, f64)],
 ) -> Result<(), ReportError> {
-    out.write_json("gait.json", r)?;
+    write_data_annotated(out, r, sys, params, &Annotations::new())
+}
+
+/// [`write_data`] with `extra` added to gait.json (see [`annotated_json`]).
+pub fn write_data_annotated(
+    out: &mut OutputDir,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+    extra: &Annotations,
+) -> Result<(), ReportError> {
+    if extra.is_empty() {
+        out.write_json("gait.json", r)?;
+    } else {
+        out.write_json("gait.json", &annotated_json(r, extra)?)?;
+    }
     write_table(out, "theta", &theta_table(r))?;
     out.write_npy("theta_amplitude.npy", &[r.theta_amplitudes().len()], &r.theta_amplitudes())?;
     out.write_npy("theta_phase.npy", &[r.theta_phases().len()], &r.theta_phases())?;

@@ -9,7 +9,7 @@ pub mod files;
 pub mod solve;
 pub mod summary;
 
-pub use files::write_outputs;
+pub use files::{annotated_json, write_outputs, Annotations};
 pub use solve::{solve_optimal, SolveOptions, Target, DEFAULT_SEARCH_GRID};
 pub use summary::summary_table;
 
@@ -31,8 +31,19 @@ pub fn write_gait_dir(
     sys: &GaitSystem,
     params: &[(String, f64)],
 ) -> Result<Vec<PathBuf>, ReportError> {
+    write_gait_dir_annotated(dir, r, sys, params, &Annotations::new())
+}
+
+/// [`write_gait_dir`] with `extra` added at the top level of gait.json.
+pub fn write_gait_dir_annotated(
+    dir: &Path,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+    extra: &Annotations,
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = OutputDir::create(dir)?;
-    files::write_data(&mut out, r, sys, params)?;
+    files::write_data_annotated(&mut out, r, sys, params, extra)?;
     figures::write_figures(&mut out, r, sys)?;
     Ok(out.files().to_vec())
 }

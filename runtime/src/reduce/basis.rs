@@ -60,12 +60,88 @@ impl BasisKind {
         }
     }
 
+    /// The family of the kind (its name without the parameters).
+    pub fn family(&self) -> BasisFamily {
+        match self {
+            BasisKind::Modal => BasisFamily::Modal,
+            BasisKind::Static { .. } => BasisFamily::Static,
+            BasisKind::Krylov { .. } => BasisFamily::Krylov,
+            BasisKind::Gait { .. } => BasisFamily::Gait,
+        }
+    }
+
     /// The expansion frequencies of the enrichment (empty for the modal and static bases).
     pub fn omegas(&self) -> Vec<f64> {
         match self {
             BasisKind::Modal | BasisKind::Static { .. } => Vec::new(),
             BasisKind::Krylov { omegas, .. } | BasisKind::Gait { omegas, .. } => omegas.clone(),
         }
+    }
+}
+
+/// Gait-shape vectors of a [`BasisFamily::Gait`] basis of 24 or more vectors (fewer below:
+/// in proportion, so that the modes keep the larger share of a small basis).
+pub const GAIT_EXTRA: usize = 14;
+
+/// Basis size from which [`GAIT_EXTRA`] gait vectors are used.
+const GAIT_EXTRA_FROM: usize = 24;
+
+/// The four kinds of basis without their parameters (the command line's `--basis`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BasisFamily {
+    /// Plain modal truncation.
+    Modal,
+    /// Modes and static-correction shapes.
+    Static,
+    /// Modes and block rational Krylov vectors.
+    Krylov,
+    /// Modes and goal-oriented (gait shape and adjoint) vectors.
+    Gait,
+}
+
+impl BasisFamily {
+    /// Every family, in the order of the docs.
+    pub const ALL: [BasisFamily; 4] = [BasisFamily::Modal, BasisFamily::Static, BasisFamily::Krylov, BasisFamily::Gait];
+
+    /// The default number of enrichment vectors in a basis of `r`: none (modal), `r/4`
+    /// (static), `r/2` (Krylov), [`GAIT_EXTRA`] scaled down below `R = 24` (gait); the
+    /// choices of the accuracy table in docs/reduction.md.
+    pub fn default_extra(self, r: usize) -> usize {
+        match self {
+            BasisFamily::Modal => 0,
+            BasisFamily::Static => r / 4,
+            BasisFamily::Krylov => r / 2,
+            BasisFamily::Gait => (GAIT_EXTRA * r / GAIT_EXTRA_FROM).min(GAIT_EXTRA),
+        }
+    }
+
+    /// The basis kind with `extra` enrichment vectors (default: [`Self::default_extra`]) at
+    /// the frequencies `omegas` (used by the Krylov and gait kinds only).
+    pub fn kind(self, r: usize, extra: Option<usize>, omegas: &[f64]) -> BasisKind {
+        let extra = extra.unwrap_or_else(|| self.default_extra(r));
+        match self {
+            BasisFamily::Modal => BasisKind::Modal,
+            BasisFamily::Static => BasisKind::Static { extra },
+            BasisFamily::Krylov => BasisKind::Krylov { extra, omegas: omegas.to_vec() },
+            BasisFamily::Gait => BasisKind::Gait { extra, omegas: omegas.to_vec() },
+        }
+    }
+
+    /// Whether the kind takes expansion frequencies.
+    pub fn uses_frequencies(self) -> bool {
+        matches!(self, BasisFamily::Krylov | BasisFamily::Gait)
+    }
+}
+
+impl std::fmt::Display for BasisFamily {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            BasisFamily::Modal => "modal",
+            BasisFamily::Static => "static",
+            BasisFamily::Krylov => "krylov",
+            BasisFamily::Gait => "gait",
+        })
     }
 }
 

@@ -12,9 +12,11 @@
 
 pub mod accuracy;
 pub mod basis;
+pub mod lift;
 
 pub use accuracy::{accuracy_at, AccuracyPoint};
-pub use basis::{build_basis, Basis, BasisKind};
+pub use basis::{build_basis, Basis, BasisFamily, BasisKind};
+pub use lift::{lift_gait, LiftedGait, Reduction};
 
 use crate::bilinear::{BilinearModel, BilinearParts};
 use crate::gait::system::{curvature_matrix, ThrustForm};
@@ -89,6 +91,52 @@ pub struct ReducedMatrices {
     pub l0_ey: Vec<f64>,
 }
 
+/// A named dense array (row-major, C order) for writers such as NPY.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedArray {
+    /// The array's name (a file stem: `k`, `basis`, ...).
+    pub name: &'static str,
+    /// Its shape: `[rows, columns]` or `[length]`.
+    pub shape: Vec<usize>,
+    /// The values in row-major order.
+    pub data: Vec<f64>,
+}
+
+impl NamedArray {
+    fn matrix(name: &'static str, m: &Mat<f64>) -> Self {
+        NamedArray { name, shape: vec![m.nrows(), m.ncols()], data: to_vec(m) }
+    }
+
+    fn vector(name: &'static str, v: &[f64]) -> Self {
+        NamedArray { name, shape: vec![v.len()], data: v.to_vec() }
+    }
+}
+
+impl ReducedMatrices {
+    /// Every projected matrix and vector, named as its field (`j0`, `k`, `d`, `lambda`, `q_y`,
+    /// `b`, `y_c`, `g`, `l0_ey`).
+    pub fn arrays(&self) -> Vec<NamedArray> {
+        vec![
+            NamedArray::matrix("j0", &self.j0),
+            NamedArray::matrix("k", &self.k),
+            NamedArray::matrix("d", &self.d),
+            NamedArray::matrix("lambda", &self.lambda),
+            NamedArray::matrix("q_y", &self.q_y),
+            NamedArray::matrix("b", &self.b),
+            NamedArray::matrix("y_c", &self.y_c),
+            NamedArray::vector("g", &self.g),
+            NamedArray::vector("l0_ey", &self.l0_ey),
+        ]
+    }
+}
+
+impl Basis {
+    /// The basis `V` as an `n_theta x R` array named `basis`.
+    pub fn array(&self) -> NamedArray {
+        NamedArray::matrix("basis", &self.vectors)
+    }
+}
+
 /// A bilinear model projected on a basis, ready for the gait solvers.
 #[derive(Clone, Debug)]
 pub struct ReducedModel {
@@ -101,13 +149,16 @@ pub struct ReducedModel {
     pub system: GaitSystem,
     /// Number of coordinates of the full model.
     pub n_theta_full: usize,
+    /// How the basis was built (`None`: a basis given to [`ReducedModel::from_basis`]).
+    pub kind: Option<BasisKind>,
 }
 
 impl ReducedModel {
     /// Projects `model` (with its gait system `sys`) on a basis of `kind` with `r` vectors.
     pub fn new(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &BasisKind) -> Result<Self, ReduceError> {
         let basis = build_basis(model, sys, r, kind)?;
-        Self::from_basis(model, sys, basis)
+        let reduced = Self::from_basis(model, sys, basis)?;
+        Ok(ReducedModel { kind: Some(kind.clone()), ..reduced })
     }
 
     /// Projects `model` on a given basis (checked: right size, J0-orthonormal, classes
@@ -154,7 +205,7 @@ impl ReducedModel {
             l0_ey: matvec(&model.l0_ey),
         };
         let system = reduced_system(model, sys, &basis, &matrices);
-        Ok(ReducedModel { basis, matrices, system, n_theta_full: n })
+        Ok(ReducedModel { basis, matrices, system, n_theta_full: n, kind: None })
     }
 
     /// Number of reduced coordinates `R`.
