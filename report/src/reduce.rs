@@ -78,7 +78,7 @@ pub fn summary_table(rep: &ReduceReport) -> String {
     let _ = writeln!(s, "  v_y = {} m/s, actuation effort, the better mirror branch", format_f64(rep.v_y));
     let _ = writeln!(
         s,
-        "  {:>10}  {:>14}  {:>14}  {:>12}  {:>12}",
+        "  {:>10}  {:>14}  {:>14}  {:>15}  {:>12}",
         "w [rad/s]", "gamma", "gamma_R", "gamma_R/gamma-1", "v_full/v_y-1"
     );
     for p in &rep.accuracy {

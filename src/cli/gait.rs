@@ -4,13 +4,15 @@
 
 use super::load::Loaded;
 use super::model_args::{prepare, ModelArgs, Prepared};
+use super::reduce::{check_modes, solve_reduced, BasisArgs};
 use super::CliError;
 use clap::{Args, Subcommand, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use wing_report::gait_out::{self, solve_optimal, SolveOptions, Target, DEFAULT_SEARCH_GRID};
+use wing_report::gait_out::{self, solve_optimal, Annotations, SolveOptions, Target, DEFAULT_SEARCH_GRID};
 use wing_report::output::format_f64;
 use wing_runtime::gait::{basic_gait, basic_result, BranchChoice, Cost, GaitResult, GaitSystem};
+use wing_runtime::reduce::Reduction;
 
 /// The two gait computations.
 #[derive(Debug, Subcommand)]
@@ -99,6 +101,13 @@ pub struct OptimalArgs {
     /// Number of log-spaced grid points of a search.
     #[arg(long, default_value_t = DEFAULT_SEARCH_GRID)]
     pub grid: usize,
+    /// Solve on a reduced-order model of R basis vectors and lift the gait back to the full
+    /// coordinates (docs/reduction.md).
+    #[arg(long, value_name = "R")]
+    pub modes: Option<usize>,
+    /// The reduced model's basis.
+    #[command(flatten)]
+    pub basis: BasisArgs,
     /// Output options.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -219,9 +228,42 @@ fn run_optimal(args: &OptimalArgs, color: bool) -> Result<(), CliError> {
         show_bar: !args.output.quiet && !args.output.json && std::io::stdout().is_terminal(),
     };
     let target = target_of(omega, args.search, &prep.loaded)?;
+    let modes = args.modes.map(|r| check_modes(r, &prep.bilinear)).transpose()?;
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
-    let result = solve_optimal(&sys, target, &opts)?;
-    finish(&result, &sys, &args.output, &prep)
+    let Some(r) = modes else {
+        let result = solve_optimal(&sys, target, &opts)?;
+        return finish(&result, &sys, &args.output, &prep);
+    };
+    let lifted = solve_reduced(&prep.bilinear, &sys, r, &args.basis, target, &opts)?;
+    finish_reduced(&lifted.result, &lifted.reduction, &sys, &args.output, &prep)
+}
+
+/// [`finish`] for a gait solved on a reduced model: gait.json and the JSON output carry a
+/// `reduction` object, the table a line naming the basis.
+fn finish_reduced(
+    result: &GaitResult,
+    reduction: &Reduction,
+    sys: &GaitSystem,
+    output: &OutputArgs,
+    prep: &Prepared,
+) -> Result<(), CliError> {
+    let value = serde_json::to_value(reduction).map_err(|e| CliError::Failed(e.to_string()))?;
+    let extra = Annotations::from_iter([("reduction".to_string(), value)]);
+    let written = match &output.out {
+        Some(dir) => gait_out::write_gait_dir_annotated(dir, result, sys, &prep.params, &extra)?,
+        None => Vec::new(),
+    };
+    if output.json {
+        let json = gait_out::annotated_json(result, &extra)?;
+        println!("{}", wing_report::output::json_string(&json)?.trim_end());
+        return Ok(());
+    }
+    print!("{}", gait_out::summary_table(result, sys, &prep.params));
+    print!("{}", wing_report::reduce::reduction_rows(reduction));
+    if let (Some(dir), false) = (&output.out, output.quiet) {
+        println!("wrote {} files to {}", written.len(), dir.display());
+    }
+    Ok(())
 }
 
 /// Writes the result directory (data and figures) and prints the table or JSON.

@@ -9,6 +9,7 @@ mod gait;
 mod load;
 mod model_args;
 mod modes;
+mod reduce;
 mod reproduce;
 mod simulate;
 
@@ -85,6 +86,9 @@ pub enum Command {
     /// Gaits: the basic gait (8) and the optimal gait of Theorem 1 (docs/solver.md).
     #[command(subcommand)]
     Gait(gait::GaitCommand),
+    /// A reduced-order model on R basis vectors and its accuracy against the full model
+    /// (docs/reduction.md).
+    Reduce(reduce::ReduceArgs),
     /// Simulate a gait with the reduced (10), bilinear (7) or nonlinear (6) equations.
     Simulate(simulate::SimulateArgs),
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
@@ -105,6 +109,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Compile { model, rust, c } => compile::run(&model, rust, c, color),
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
         Command::Gait(cmd) => gait::run(cmd, color),
+        Command::Reduce(args) => reduce::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
     }

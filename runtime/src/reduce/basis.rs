@@ -183,34 +183,43 @@ pub fn build_basis(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &Bas
     }
     let j0 = symmetric(&sys.j0);
     let modes = natural_modes(model)?;
-    let symmetry = sys.symmetry.as_ref();
-    let mut gs = J0Basis::new(&j0, symmetry);
-    for m in modes.modes.iter() {
-        if gs.len() == r - extra {
-            break;
+    let candidates = match kind {
+        _ if extra == 0 => Vec::new(),
+        BasisKind::Modal => Vec::new(),
+        BasisKind::Static { .. } => {
+            let sigma = modes.first_elastic_omega().unwrap_or(1.0).powi(2);
+            static_candidates(sys, sigma)?
         }
-        gs.push(&m.shape, m.class);
-    }
-    let n_modes = gs.len();
-    if extra > 0 {
-        let candidates = match kind {
-            BasisKind::Modal => Vec::new(),
-            BasisKind::Static { .. } => {
-                let sigma = modes.first_elastic_omega().unwrap_or(1.0).powi(2);
-                static_candidates(sys, sigma)?
+        BasisKind::Krylov { omegas, .. } => krylov_candidates(sys, omegas)?,
+        BasisKind::Gait { omegas, .. } => gait_candidates(sys, omegas)?,
+    };
+    let symmetry = sys.symmetry.as_ref();
+    // when the candidates span fewer than `extra` new directions, more modes fill the basis
+    let mut want_modes = r - extra;
+    loop {
+        let mut gs = J0Basis::new(&j0, symmetry);
+        for m in modes.modes.iter() {
+            if gs.len() == want_modes {
+                break;
             }
-            BasisKind::Krylov { omegas, .. } => krylov_candidates(sys, omegas)?,
-            BasisKind::Gait { omegas, .. } => gait_candidates(sys, omegas)?,
-        };
-        gs.add_compressed(&candidates, r - n_modes)?;
+            gs.push(&m.shape, m.class);
+        }
+        let n_modes = gs.len();
+        if !candidates.is_empty() {
+            gs.add_compressed(&candidates, r - n_modes)?;
+        }
+        if gs.len() == r {
+            return Ok(Basis { vectors: gs.matrix(n), classes: gs.classes, n_modes });
+        }
+        if n_modes < want_modes || want_modes >= r {
+            // the modes ran out too
+            return Err(ReduceError::Invalid(format!(
+                "only {} independent basis vectors could be built, {r} asked for",
+                gs.len()
+            )));
+        }
+        want_modes = (want_modes + r - gs.len()).min(r);
     }
-    if gs.len() < r {
-        return Err(ReduceError::Invalid(format!(
-            "only {} independent basis vectors could be built, {r} asked for",
-            gs.len()
-        )));
-    }
-    Ok(Basis { vectors: gs.matrix(n), classes: gs.classes, n_modes })
 }
 
 fn dot(x: &[f64], y: &[f64]) -> f64 {
