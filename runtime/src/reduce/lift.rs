@@ -90,3 +90,91 @@ pub fn lift_gait(full: &GaitSystem, red: &ReducedModel, reduced: &GaitResult) ->
     reduction.speed_error = Some(v / full.v_y - 1.0);
     Ok(LiftedGait { result, reduction })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::{optimal_gait, BranchChoice, Cost, Method};
+    use crate::reduce::BasisKind;
+
+    fn model(name: &str) -> crate::BilinearModel {
+        wing_models::bilinear(name).expect("a paper model")
+    }
+
+    #[test]
+    fn the_full_basis_lifts_to_the_full_gait() {
+        let m = model("high_aspect_single");
+        let sys = GaitSystem::new(&m).expect("system");
+        let red = ReducedModel::new(&m, &sys, m.n_theta(), &BasisKind::Modal).expect("full basis");
+        let w = 20.0;
+        let full = optimal_gait(&sys, w, &Cost::effort(), BranchChoice::Both, Method::Auto).expect("full");
+        let reduced = optimal_gait(&red.system, w, &Cost::effort(), BranchChoice::Both, Method::Auto).expect("reduced");
+        let lifted = lift_gait(&sys, &red, &reduced).expect("lift");
+        let (g, gr) = (full.gamma.expect("feasible"), lifted.result.gamma.expect("feasible"));
+        assert!((gr / g - 1.0).abs() < 1e-8, "gamma {gr} vs {g}");
+        let scale = full.theta.masses.iter().map(|e| e.value.amplitude).fold(0.0, f64::max);
+        assert_eq!(lifted.result.theta.masses.len(), full.theta.masses.len());
+        for (a, b) in lifted.result.theta.masses.iter().zip(&full.theta.masses) {
+            let d = (a.value.complex() - b.value.complex()).norm();
+            assert!(d < 1e-7 * scale, "mass {}: {d:e} of {scale:e}", a.index);
+        }
+        assert_eq!(lifted.result.model, full.model);
+        let e = lifted.reduction.speed_error.expect("speed");
+        assert!(e.abs() < 1e-8, "the full model under the full basis' input swims at v_y: {e}");
+        let r = &lifted.reduction;
+        assert_eq!((r.modes, r.basis, r.n_modes, r.extra), (m.n_theta(), Some(BasisFamily::Modal), m.n_theta(), 0));
+        assert!(r.frequencies.is_empty());
+    }
+
+    #[test]
+    fn too_few_enrichment_directions_are_filled_with_modes() {
+        let m = model("triangular");
+        let sys = GaitSystem::new(&m).expect("system");
+        // one frequency gives 4 vectors per mirror branch: 8 < 14 directions
+        let kind = BasisFamily::Gait.kind(32, None, &[4.0]);
+        assert_eq!(kind, BasisKind::Gait { extra: 14, omegas: vec![4.0] });
+        let red = ReducedModel::new(&m, &sys, 32, &kind).expect("filled basis");
+        let r = red.reduction();
+        assert_eq!(r.modes, 32);
+        assert_eq!(r.n_modes + r.extra, 32);
+        assert!(r.extra <= 8 && r.n_modes >= 24, "{} modes + {} vectors", r.n_modes, r.extra);
+        assert_eq!(r.frequencies, vec![4.0]);
+        assert_eq!(r.basis, Some(BasisFamily::Gait));
+    }
+
+    #[test]
+    fn the_arrays_have_the_projected_shapes() {
+        let m = model("high_aspect_single");
+        let sys = GaitSystem::new(&m).expect("system");
+        let red = ReducedModel::new(&m, &sys, 12, &BasisFamily::Static.kind(12, None, &[])).expect("basis");
+        assert_eq!(red.reduction().extra, 3, "R/4 static vectors by default");
+        let b = red.basis.array();
+        assert_eq!((b.name, b.shape.clone()), ("basis", vec![m.n_theta(), 12]));
+        assert_eq!(b.data[1], red.basis.vectors[(0, 1)], "row-major");
+        let arrays = red.matrices.arrays();
+        let names: Vec<&str> = arrays.iter().map(|a| a.name).collect();
+        assert_eq!(names, ["j0", "k", "d", "lambda", "q_y", "b", "y_c", "g", "l0_ey"]);
+        for a in &arrays {
+            let want = match a.name {
+                "b" => vec![12, sys.n_inputs],
+                "g" | "l0_ey" => vec![12],
+                _ => vec![12, 12],
+            };
+            assert_eq!(a.shape, want, "{}", a.name);
+            assert_eq!(a.data.len(), want.iter().product::<usize>(), "{}", a.name);
+        }
+    }
+
+    #[test]
+    fn default_extras_follow_the_accuracy_table() {
+        assert_eq!(BasisFamily::Modal.default_extra(24), 0);
+        assert_eq!(BasisFamily::Static.default_extra(24), 6);
+        assert_eq!(BasisFamily::Krylov.default_extra(24), 12);
+        assert_eq!(BasisFamily::Gait.default_extra(8), 4);
+        assert_eq!(BasisFamily::Gait.default_extra(24), 14);
+        assert_eq!(BasisFamily::Gait.default_extra(64), 14);
+        assert_eq!(BasisFamily::Modal.kind(8, Some(3), &[4.0]), BasisKind::Modal);
+        assert!(BasisFamily::ALL.iter().all(|f| f.kind(16, None, &[4.0]).family() == *f));
+        assert_eq!(BasisFamily::Krylov.to_string(), "krylov");
+    }
+}
