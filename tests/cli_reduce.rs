@@ -49,7 +49,8 @@ fn npy_shape(p: &Path) -> String {
 
 /// `gamma_R / gamma - 1` at `w` of a `wingc reduce --json` run.
 fn rel_error_at(r: usize, basis: &str, w: &str) -> f64 {
-    let v = json(&wingc(&["reduce", "triangular", "--modes", &r.to_string(), "--basis", basis, "--omega", w, "--json"]));
+    let v =
+        json(&wingc(&["reduce", "triangular", "--modes", &r.to_string(), "--basis", basis, "--omega", w, "--json"]));
     num(&v["accuracy"][0]["rel_error"])
 }
 
@@ -139,8 +140,18 @@ fn gait_optimal_on_a_reduced_model_matches_the_full_gait() {
     let full = json(&wingc(&["gait", "optimal", "triangular", "--omega", "4", "--json"]));
     let g = num(&full["gamma"]);
     for basis in ["gait", "modal"] {
-        let red =
-            json(&wingc(&["gait", "optimal", "triangular", "--omega", "4", "--modes", "32", "--basis", basis, "--json"]));
+        let red = json(&wingc(&[
+            "gait",
+            "optimal",
+            "triangular",
+            "--omega",
+            "4",
+            "--modes",
+            "32",
+            "--basis",
+            basis,
+            "--json",
+        ]));
         let gr = num(&red["gamma"]);
         assert!((gr / g - 1.0).abs() < 0.01, "{basis}: gamma_R {gr} vs gamma {g}");
         let r = &red["reduction"];

@@ -100,7 +100,13 @@ pub fn summary_table(rep: &ReduceReport) -> String {
 pub fn reduction_rows(r: &Reduction) -> String {
     let mut s = format!("  {:<22} {}\n", "reduced model", basis_line(r));
     if let (Some(v), Some(e)) = (r.speed_full, r.speed_error) {
-        let _ = writeln!(s, "  {:<22} {} m/s ({}) of the full model under the input", "full-model speed", format_f64(v), percent(Some(e)));
+        let _ = writeln!(
+            s,
+            "  {:<22} {} m/s ({}) of the full model under the input",
+            "full-model speed",
+            format_f64(v),
+            percent(Some(e))
+        );
     }
     s
 }

@@ -169,11 +169,8 @@ pub fn solve_reduced(
     let mut red = build_reduced(model, sys, r, basis, &omegas, opts.show_bar)?;
     let mut reduced = solve_optimal(&red.system, target, opts)?;
     if let (Target::Search(_), true) = (target, basis.family().uses_frequencies()) {
-        let mut minima: Vec<(f64, f64)> = reduced
-            .curve
-            .iter()
-            .flat_map(|c| c.local_minima.iter().map(|m| (m.gamma, m.omega)))
-            .collect();
+        let mut minima: Vec<(f64, f64)> =
+            reduced.curve.iter().flat_map(|c| c.local_minima.iter().map(|m| (m.gamma, m.omega))).collect();
         minima.sort_by(|a, b| a.0.total_cmp(&b.0));
         let refined: Vec<f64> = minima.iter().take(REFINE_MINIMA).map(|m| m.1).collect();
         if !refined.is_empty() {
@@ -204,11 +201,7 @@ fn check_frequencies(omegas: &[f64]) -> Result<(), CliError> {
 
 /// The default frequencies: the model's own fixed gait frequency, else 4, 8 and the full
 /// model's global optimum over its search range (or 0.2..50 rad/s).
-fn default_frequencies(
-    sys: &GaitSystem,
-    gait: &wing_dsl::model::GaitSpec,
-    show: bool,
-) -> Result<Vec<f64>, CliError> {
+fn default_frequencies(sys: &GaitSystem, gait: &wing_dsl::model::GaitSpec, show: bool) -> Result<Vec<f64>, CliError> {
     if let Some(w) = gait.omega {
         return Ok(vec![w]);
     }
