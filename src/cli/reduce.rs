@@ -125,7 +125,7 @@ pub fn check_modes(r: usize, model: &BilinearModel) -> Result<usize, CliError> {
     let n = model.n_theta();
     if r == 0 || r > n {
         return Err(CliError::Failed(format!(
-            "--modes must be between 1 and the number of coordinates of {} ({n}), got {r}",
+            "--modes must be between 1 and the number of shape and orientation coordinates of {} ({n}), got {r}",
             model.parts.name
         )));
     }
