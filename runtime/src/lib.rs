@@ -5,7 +5,8 @@
 //! - [`nonlinear`]: an independent numeric implementation of the full nonlinear
 //!   model (6), the oracle of the tests and the nonlinear simulator;
 //! - [`modes`], [`gait`]: natural modes, the basic gait (8), Theorem 1;
-//! - [`simulate`]: time simulation of (10), (7) and (6).
+//! - [`simulate`]: time simulation of (10), (7) and (6);
+//! - [`periodic`]: their periodic steady states by shooting on the period map.
 //!
 //! Output files and figures live in `wing-report`.
 
@@ -14,6 +15,7 @@
 pub mod gait;
 pub mod modes;
 pub mod nonlinear;
+pub mod periodic;
 pub mod reduce;
 pub mod simulate;
 

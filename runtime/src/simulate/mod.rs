@@ -23,6 +23,7 @@ mod bilinear;
 mod error;
 mod full;
 mod linsolve;
+mod period;
 mod reduced;
 mod stepper;
 
@@ -36,6 +37,8 @@ use serde::{Deserialize, Serialize};
 use stepper::run;
 
 pub use error::SimError;
+pub use period::PeriodMap;
+pub use stepper::PeriodEnd;
 
 /// Which equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -252,3 +252,66 @@ impl EnergyBalance {
         }
     }
 }
+
+/// What one period of midpoint steps from a given state produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeriodEnd {
+    /// The state `(theta, theta', v)` at the end of the period.
+    pub state: Vec<f64>,
+    /// Change of the centre-of-mass position `r_t` over the period (x, y, z; 0 on fixed axes).
+    pub displacement: [f64; 3],
+    /// Actuator work `int u^T (T_a theta') dt` over the period, J.
+    pub actuator_work: f64,
+    /// Dissipated energy over the period, J.
+    pub dissipated: f64,
+    /// Newton iterations of the implicit steps.
+    pub iterations: usize,
+}
+
+/// `steps` midpoint steps of length `h` from `state = (theta, theta', v)` at `t0` with the
+/// input `u(t)`: the same steps as [`run`], started from a given state instead of rest.
+pub(super) fn one_period(
+    kind: ModelKind,
+    dyn_: &mut dyn Dynamics,
+    input: &dyn Fn(f64) -> Vec<f64>,
+    (t0, h, steps): (f64, f64, usize),
+    opts: &SimOptions,
+    state: &[f64],
+) -> Result<PeriodEnd, SimError> {
+    let nt = dyn_.n_theta();
+    let axes = dyn_.v_axes().to_vec();
+    let nx = nt + axes.len();
+    if state.len() != nt + nx {
+        return Err(SimError::Invalid(format!("a state of length {} for {} unknowns", state.len(), nt + nx)));
+    }
+    let mut st = Stepper {
+        dyn_,
+        opts,
+        h,
+        nt,
+        theta: state[..nt].to_vec(),
+        x: state[nt..].to_vec(),
+        delta: vec![0.0; nx],
+        theta_m: vec![0.0; nt],
+        x_m: vec![0.0; nx],
+        age: usize::MAX,
+        last_iterations: 0,
+        iterations_total: 0,
+        iterations_max: 0,
+    };
+    let (mut work, mut diss, mut pos) = (0.0, 0.0, [0.0f64; 3]);
+    for step in 0..steps {
+        let t_m = t0 + (step as f64 + 0.5) * h;
+        let bu = st.dyn_.input_force(&input(t_m));
+        st.solve_step(kind, t_m, &bu)?;
+        work += h * st.x_m[..nt].iter().zip(&bu).map(|(a, b)| a * b).sum::<f64>();
+        diss += h * st.dyn_.dissipation(&st.theta_m, &st.x_m);
+        for (c, &a) in axes.iter().enumerate() {
+            pos[a] += h * st.x_m[nt + c];
+        }
+        st.advance();
+    }
+    let mut end = st.theta;
+    end.extend_from_slice(&st.x);
+    Ok(PeriodEnd { state: end, displacement: pos, actuator_work: work, dissipated: diss, iterations: st.iterations_total })
+}

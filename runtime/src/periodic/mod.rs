@@ -1,0 +1,447 @@
+//! Periodic steady states of the reduced model (10), the bilinear model (7) and the
+//! nonlinear equations (6) (docs/model.md#the-nonlinear-equations,
+//! docs/model.md#the-reduced-model) under a T-periodic input
+//! `u(t) = S sum_h Re[z_h e^{j h w t}]`.
+//!
+//! The state is `x = (theta, theta', v)` (the positions `r_t` drift and nothing depends on
+//! them). A periodic steady state is a fixed point `x* = Phi_T(x*)` of the simulator's own
+//! period map ([`crate::simulate::PeriodMap`]: the same implicit midpoint steps), found by
+//! shooting: Newton on `Phi_T(x) - x = 0`, each Newton step solved by GMRES with the
+//! Jacobian action `dPhi_T d` from directional differences (Newton-Krylov). The damped
+//! lattice contracts strongly over one period, so `I - dPhi_T` is the identity up to a few
+//! slow directions (forward speed, neutral yaw and roll) and GMRES needs few vectors. The
+//! start is the linear prediction `theta = S Re[th e^{jwt}]` at `t = 0`, its derivative, and
+//! the speed `S^2 v_y`.
+//!
+//! The result carries the residual `|Phi_T(x) - x| / |x|`, the largest Floquet multiplier
+//! modulus (Ritz values of `dPhi_T` from a few Arnoldi steps; a free body's yaw and roll
+//! are neutral, multiplier 1), the mean velocity `(r_t(T) - r_t(0)) / T`, the effort
+//! `mean(u^T u)` and the mean dissipated power.
+
+mod krylov;
+
+use crate::bilinear::BilinearModel;
+use crate::simulate::{Drive, ModelKind, PeriodEnd, PeriodMap, SimError};
+use krylov::{gmres, norm, ritz_moduli};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+/// One harmonic of the input: `Re[z e^{j order w t}]` per actuator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Harmonic {
+    /// The harmonic order `h >= 1`.
+    pub order: usize,
+    /// Complex amplitude per actuator (N m), in the usual input order.
+    pub z: Vec<Complex64>,
+}
+
+/// A T-periodic input `u(t) = S sum_h Re[z_h e^{j h w t}]`, switched on for all time (no ramp).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Forcing {
+    /// The fundamental angular frequency `w`, rad/s.
+    pub omega: f64,
+    /// The scale `S` applied to every harmonic.
+    pub amplitude_scale: f64,
+    /// The harmonics.
+    pub harmonics: Vec<Harmonic>,
+}
+
+impl Forcing {
+    /// The single-harmonic input of a simulation drive (its ramp is dropped: a periodic
+    /// state needs the input on for all time).
+    pub fn from_drive(drive: &Drive) -> Self {
+        Forcing {
+            omega: drive.omega,
+            amplitude_scale: drive.amplitude_scale,
+            harmonics: vec![Harmonic { order: 1, z: drive.z.clone() }],
+        }
+    }
+
+    /// The period `2 pi / w`.
+    pub fn period(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.omega
+    }
+
+    /// `u(t)`, one torque per actuator.
+    pub fn input(&self, t: f64) -> Vec<f64> {
+        let n = self.harmonics.first().map_or(0, |h| h.z.len());
+        let mut u = vec![0.0; n];
+        for h in &self.harmonics {
+            let e = Complex64::from_polar(self.amplitude_scale, h.order as f64 * self.omega * t);
+            for (uj, zj) in u.iter_mut().zip(&h.z) {
+                *uj += (zj * e).re;
+            }
+        }
+        u
+    }
+
+    /// The effort `mean(u^T u) = S^2 / 2 sum_h |z_h|^2` (distinct orders are orthogonal).
+    pub fn effort(&self) -> f64 {
+        let s2 = self.amplitude_scale * self.amplitude_scale;
+        0.5 * s2 * self.harmonics.iter().flat_map(|h| &h.z).map(|z| z.norm_sqr()).sum::<f64>()
+    }
+
+    fn validate(&self, n_inputs: usize) -> Result<(), PeriodicError> {
+        if !(self.omega.is_finite() && self.omega > 0.0) {
+            return Err(PeriodicError::Invalid(format!("omega must be positive, got {}", self.omega)));
+        }
+        if !self.amplitude_scale.is_finite() {
+            return Err(PeriodicError::Invalid("the amplitude scale must be finite".into()));
+        }
+        let mut orders: Vec<usize> = self.harmonics.iter().map(|h| h.order).collect();
+        orders.sort_unstable();
+        orders.dedup();
+        if orders.len() != self.harmonics.len() || orders.first() == Some(&0) {
+            return Err(PeriodicError::Invalid("harmonic orders must be distinct and >= 1".into()));
+        }
+        for h in &self.harmonics {
+            if h.z.len() != n_inputs {
+                return Err(PeriodicError::Invalid(format!(
+                    "harmonic {} has {} amplitudes for {n_inputs} actuators",
+                    h.order,
+                    h.z.len()
+                )));
+            }
+            if h.z.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(PeriodicError::Invalid(format!("harmonic {} has a non-finite amplitude", h.order)));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where the shooting starts.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    /// The linear prediction from the shape amplitudes `th` of the first harmonic (theta
+    /// order, before the scale `S`): `theta = S Re[th]`, `theta' = -S w Im[th]` at `t = 0`,
+    /// and the forward speed `S^2 v_y`.
+    Shape(Vec<Complex64>),
+    /// A given state `(theta, theta', v)` in the period map's layout.
+    State(Vec<f64>),
+    /// Rest at the speed `S^2 v_y`.
+    Rest,
+}
+
+/// Settings of the shooting method.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PeriodicOptions {
+    /// Time steps per period (the simulator's default is 200).
+    pub steps_per_period: usize,
+    /// Target of the relative residual `|Phi_T(x) - x| / |x|`.
+    pub tolerance: f64,
+    /// Maximum Newton iterations.
+    pub max_newton: usize,
+    /// Maximum GMRES vectors (period integrations) per Newton step.
+    pub krylov_dim: usize,
+    /// Relative tolerance of the implicit steps (tighter than a plain simulation's, so
+    /// that directional differences of the period map are accurate).
+    pub step_tolerance: f64,
+    /// Relative size of the directional-difference perturbation.
+    pub difference_step: f64,
+    /// Arnoldi steps for the Floquet multipliers.
+    pub floquet_dim: usize,
+}
+
+impl Default for PeriodicOptions {
+    fn default() -> Self {
+        PeriodicOptions {
+            steps_per_period: 200,
+            tolerance: 1e-11,
+            max_newton: 10,
+            krylov_dim: 40,
+            step_tolerance: 1e-14,
+            difference_step: 1e-7,
+            floquet_dim: 10,
+        }
+    }
+}
+
+/// A periodic steady state and its figures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PeriodicState {
+    /// The equations.
+    pub model: ModelKind,
+    /// Fundamental frequency `w`, rad/s.
+    pub omega: f64,
+    /// Period, s.
+    pub period: f64,
+    /// Time steps per period.
+    pub steps_per_period: usize,
+    /// Number of theta coordinates (the state is `theta`, `theta'`, then the velocities).
+    pub n_theta: usize,
+    /// Inertial axis (0 = x, 1 = y, 2 = z) of each velocity in the state.
+    pub velocity_axes: Vec<usize>,
+    /// The periodic state `x*` at `t = 0`.
+    pub state: Vec<f64>,
+    /// `|Phi_T(x*) - x*| / |x*|` (absolute when `x* = 0`).
+    pub residual: f64,
+    /// The largest Floquet multiplier modulus (1 for the neutral yaw and roll of a free body).
+    pub floquet_max: f64,
+    /// The leading Floquet multiplier moduli found, largest first.
+    pub floquet_leading: Vec<f64>,
+    /// Mean velocity of the centre of mass `(r_t(T) - r_t(0)) / T` (x, y, z), m/s.
+    pub mean_velocity: [f64; 3],
+    /// The effort `mean(u^T u)`, N^2 m^2.
+    pub effort: f64,
+    /// Mean dissipated power over the period, W.
+    pub dissipated_power: f64,
+    /// Mean actuator power over the period, W (equals the dissipated power up to the
+    /// change of stored energy, which vanishes on a periodic state).
+    pub actuator_power: f64,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Periods integrated in all (residuals, Krylov vectors, Floquet analysis).
+    pub period_evaluations: usize,
+}
+
+impl PeriodicState {
+    /// The mean forward (world y) velocity, m/s.
+    pub fn forward_velocity(&self) -> f64 {
+        self.mean_velocity[1]
+    }
+}
+
+/// Why no periodic state was found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PeriodicError {
+    /// Bad input or options.
+    Invalid(String),
+    /// Integrating one period failed.
+    Simulation(SimError),
+    /// Newton stopped above the tolerance.
+    NoConvergence {
+        /// The equations.
+        model: ModelKind,
+        /// Newton iterations made.
+        iterations: usize,
+        /// The relative residual reached.
+        residual: f64,
+        /// The target.
+        tolerance: f64,
+    },
+}
+
+impl std::fmt::Display for PeriodicError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PeriodicError::Invalid(s) => write!(f, "invalid periodic-state input: {s}"),
+            PeriodicError::Simulation(e) => write!(f, "integrating one period failed: {e}"),
+            PeriodicError::NoConvergence { model, iterations, residual, tolerance } => write!(
+                f,
+                "no periodic {model} state: the shooting Newton iteration reached the relative residual \
+                 |Phi_T(x) - x| / |x| = {residual:.3e} after {iterations} iterations (target {tolerance:.1e}); \
+                 try a smaller amplitude, more steps per period or more iterations"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PeriodicError {}
+
+impl From<SimError> for PeriodicError {
+    fn from(e: SimError) -> Self {
+        PeriodicError::Simulation(e)
+    }
+}
+
+/// `|end - x| / |x|` (absolute when `x = 0`).
+fn relative_residual(end: &[f64], x: &[f64]) -> f64 {
+    let f: Vec<f64> = end.iter().zip(x).map(|(a, b)| a - b).collect();
+    let (fr, xn) = (norm(&f), norm(x));
+    if xn > 0.0 {
+        fr / xn
+    } else {
+        fr
+    }
+}
+
+/// The start state in the layout of `map`.
+fn start_state(map: &PeriodMap, model: &BilinearModel, forcing: &Forcing, start: &Start) -> Result<Vec<f64>, PeriodicError> {
+    let (nt, len) = (map.n_theta(), map.state_len());
+    let s = forcing.amplitude_scale;
+    let mut x = vec![0.0; len];
+    match start {
+        Start::State(v) if v.len() == len => return Ok(v.clone()),
+        Start::State(v) => {
+            return Err(PeriodicError::Invalid(format!("a start state of length {} for {len} unknowns", v.len())))
+        }
+        Start::Shape(th) if th.len() != nt => {
+            return Err(PeriodicError::Invalid(format!("{} shape amplitudes for {nt} coordinates", th.len())))
+        }
+        Start::Shape(th) => {
+            for (i, t) in th.iter().enumerate() {
+                x[i] = s * t.re;
+                x[nt + i] = -s * forcing.omega * t.im;
+            }
+        }
+        Start::Rest => {}
+    }
+    if let Some(iy) = map.velocity_axes().iter().position(|&a| a == 1) {
+        x[2 * nt + iy] = s * s * model.parts.v_y;
+    }
+    Ok(x)
+}
+
+/// The periodic steady state of `kind` for `model` under `forcing`, by Newton-Krylov
+/// shooting from `start`; an error says what residual was reached when Newton stops short.
+pub fn periodic_state(
+    kind: ModelKind,
+    model: &BilinearModel,
+    forcing: &Forcing,
+    start: &Start,
+    opts: &PeriodicOptions,
+) -> Result<PeriodicState, PeriodicError> {
+    forcing.validate(model.n_inputs())?;
+    if !(opts.tolerance > 0.0 && opts.difference_step > 0.0) || opts.krylov_dim == 0 {
+        return Err(PeriodicError::Invalid("tolerance, difference step and Krylov dimension must be positive".into()));
+    }
+    let mut map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
+    let input = |t: f64| forcing.input(t);
+    let mut x = start_state(&map, model, forcing, start)?;
+    let mut evals = 1;
+    let mut end = map.apply(&x, &input)?;
+    let mut res = relative_residual(&end.state, &x);
+    let mut iterations = 0;
+    while res > opts.tolerance {
+        if iterations == opts.max_newton {
+            return Err(PeriodicError::NoConvergence { model: kind, iterations, residual: res, tolerance: opts.tolerance });
+        }
+        iterations += 1;
+        let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
+        let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, evals: 0 };
+        // forcing term: aim the linear solve at the tolerance, within the difference noise
+        let eta = (0.1 * opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
+        let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
+        evals += step.applications;
+        let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &step.x, res)?;
+        evals += used;
+        if !(nres < res) {
+            return Err(PeriodicError::NoConvergence { model: kind, iterations, residual: res, tolerance: opts.tolerance });
+        }
+        (x, end, res) = (nx, nend, nres);
+    }
+    let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, evals: 0 };
+    let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &floquet_start(x.len()), opts.floquet_dim.max(1))?;
+    evals += jac.evals;
+    Ok(finish(kind, forcing, &map, x, &end, res, leading, (iterations, evals)))
+}
+
+/// GMRES is never asked for more than this relative accuracy (the directional differences
+/// carry about the step tolerance over the difference step).
+const GMRES_FLOOR: f64 = 1e-7;
+/// ... nor for less than this.
+const GMRES_CEILING: f64 = 1e-2;
+/// Step fractions tried along a Newton direction.
+const LINE_SEARCH: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
+
+/// Tries the damped Newton steps `x + lambda dx` until the residual falls; returns the new
+/// state, its period end, its residual and the periods integrated.
+fn line_search(
+    map: &mut PeriodMap,
+    input: &dyn Fn(f64) -> Vec<f64>,
+    x: &[f64],
+    dx: &[f64],
+    res: f64,
+) -> Result<(Vec<f64>, PeriodEnd, f64, usize), PeriodicError> {
+    let mut best: Option<(Vec<f64>, PeriodEnd, f64)> = None;
+    let mut used = 0;
+    for lambda in LINE_SEARCH {
+        let xt: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + lambda * b).collect();
+        used += 1;
+        let Ok(e) = map.apply(&xt, input) else { continue };
+        let r = relative_residual(&e.state, &xt);
+        if best.as_ref().is_none_or(|b| r < b.2) {
+            best = Some((xt, e, r));
+        }
+        if r < res {
+            break;
+        }
+    }
+    match best {
+        Some((xt, e, r)) => Ok((xt, e, r, used)),
+        None => Err(PeriodicError::Invalid("every damped Newton step failed to integrate".into())),
+    }
+}
+
+/// The Jacobian action of the period map at `x` by one-sided directional differences.
+struct Jacobian<'a> {
+    map: &'a mut PeriodMap,
+    input: &'a dyn Fn(f64) -> Vec<f64>,
+    x: &'a [f64],
+    fx: &'a [f64],
+    step: f64,
+    evals: usize,
+}
+
+impl Jacobian<'_> {
+    /// `dPhi_T d`.
+    fn apply(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
+        let dn = norm(d);
+        if dn == 0.0 {
+            return Ok(vec![0.0; d.len()]);
+        }
+        let eps = self.step * norm(self.x).max(MIN_STATE_NORM) / dn;
+        let xp: Vec<f64> = self.x.iter().zip(d).map(|(a, b)| a + eps * b).collect();
+        self.evals += 1;
+        let e = self.map.apply(&xp, self.input)?;
+        Ok(e.state.iter().zip(self.fx).map(|(a, b)| (a - b) / eps).collect())
+    }
+
+    /// `(I - dPhi_T) d`.
+    fn one_minus(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
+        let a = self.apply(d)?;
+        Ok(d.iter().zip(&a).map(|(di, ai)| di - ai).collect())
+    }
+}
+
+/// The perturbation scale when the state itself is (nearly) zero.
+const MIN_STATE_NORM: f64 = 1e-6;
+
+/// A fixed, generic start vector for the Floquet Arnoldi steps (every direction present).
+fn floquet_start(n: usize) -> Vec<f64> {
+    // a simple linear congruential sequence: deterministic, no structure shared with the model
+    let mut s: u64 = 0x2545_F491_4F6C_DD1D;
+    (0..n)
+        .map(|_| {
+            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        })
+        .collect()
+}
+
+/// Assembles the result from the converged state and its period end.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    kind: ModelKind,
+    forcing: &Forcing,
+    map: &PeriodMap,
+    x: Vec<f64>,
+    end: &PeriodEnd,
+    residual: f64,
+    leading: Vec<f64>,
+    (iterations, period_evaluations): (usize, usize),
+) -> PeriodicState {
+    let t = map.period();
+    PeriodicState {
+        model: kind,
+        omega: forcing.omega,
+        period: t,
+        steps_per_period: map.steps(),
+        n_theta: map.n_theta(),
+        velocity_axes: map.velocity_axes().to_vec(),
+        state: x,
+        residual,
+        floquet_max: leading.first().copied().unwrap_or(0.0),
+        floquet_leading: leading.into_iter().take(FLOQUET_REPORTED).collect(),
+        mean_velocity: end.displacement.map(|d| d / t),
+        effort: forcing.effort(),
+        dissipated_power: end.dissipated / t,
+        actuator_power: end.actuator_work / t,
+        iterations,
+        period_evaluations,
+    }
+}
+
+/// How many leading Floquet multipliers the result keeps.
+const FLOQUET_REPORTED: usize = 4;
