@@ -1,14 +1,17 @@
 //! `wingc simulate MODEL --gait gait.json --model reduced|bilinear|nonlinear --out DIR`:
 //! drives the reduced model (10), the bilinear model (7) or the nonlinear equations (6)
 //! with a gait's input `u(t) = S Re[z e^{jwt}]` and writes the time series, `summary.json`
-//! and the velocity figure (docs/simulate.md).
+//! and the velocity figure (docs/simulate.md). With `--periodic` it finds the periodic
+//! steady state instead and writes `periodic.json` (docs/simulate.md#periodic-steady-states).
 
 use super::model_args::{prepare, ModelArgs};
 use super::CliError;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wing_report::output::format_f64;
-use wing_report::simulation::{read_gait, run_one, write_run, Settings, Summary};
+use wing_report::simulation::{
+    periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run, PeriodicSummary, Settings, Summary,
+};
 use wing_runtime::simulate::ModelKind;
 
 /// The equations to integrate.
@@ -61,12 +64,40 @@ pub struct SimulateArgs {
     /// measures the periodic state rather than the slow speed-up from rest).
     #[arg(long)]
     pub initial_velocity: Option<f64>,
-    /// Output directory.
-    #[arg(long, short)]
-    pub out: PathBuf,
-    /// Print summary.json on stdout instead of a table.
+    /// Output directory (optional with --periodic).
+    #[arg(long, short, required_unless_present = "periodic")]
+    pub out: Option<PathBuf>,
+    /// Print summary.json (periodic.json with --periodic) on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Find the periodic steady state by shooting on the period map instead of simulating
+    /// from rest (--periods, --average-periods and --initial-velocity do not apply).
+    #[arg(long)]
+    pub periodic: bool,
+}
+
+/// The periodic summary printed by default.
+fn print_periodic(s: &PeriodicSummary, out: Option<&std::path::Path>) {
+    println!(
+        "periodic {} state of {} driven by {} (w = {} rad/s, S = {}, {} steps per period)",
+        s.equations,
+        s.model,
+        s.gait,
+        format_f64(s.omega),
+        format_f64(s.amplitude_scale),
+        s.steps_per_period
+    );
+    println!("  residual |Phi_T(x) - x| / |x|  {:.3e}", s.residual);
+    println!("  largest Floquet multiplier    {:.6}", s.floquet_max);
+    let v = s.mean_velocity_vector;
+    println!("  mean forward velocity         {:.6e} m/s (x {:.3e}, z {:.3e}; speed {:.6e})", s.mean_velocity, v[0], v[2], s.speed);
+    println!("  predicted S^2 v_y             {:.6e} m/s (v_y = {} m/s)", s.predicted_velocity, format_f64(s.target_velocity));
+    println!("  effort mean(u^T u)            {:.6e} N^2 m^2", s.effort);
+    println!("  dissipated power              {:.6e} W (actuator {:.6e} W)", s.dissipated_power, s.actuator_power);
+    println!("  Newton iterations             {} ({} periods integrated, {:.2} s)", s.iterations, s.period_evaluations, s.wall_s);
+    if let Some(dir) = out {
+        println!("wrote {}", dir.join("periodic.json").display());
+    }
 }
 
 /// The summary printed by default.
@@ -113,14 +144,30 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     settings.validate()?;
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;
-    let r = run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?;
     let gait_name = args.gait.display().to_string();
+    if args.periodic {
+        let (p, wall) = run_periodic(args.equations.into(), &prep.bilinear, &gait, &settings)?;
+        let summary = periodic_summary(&p, &gait, &gait_name, &settings, wall);
+        if let Some(dir) = &args.out {
+            write_periodic(dir, &summary)?;
+        }
+        if args.json {
+            println!("{}", wing_report::output::json_string(&summary)?.trim_end());
+        } else {
+            print_periodic(&summary, args.out.as_deref());
+        }
+        return Ok(());
+    }
+    let Some(out) = &args.out else {
+        return Err(CliError::Usage("--out DIR is required (except with --periodic)".into()));
+    };
+    let r = run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?;
     let geometry = &prep.bilinear.parts.geometry;
-    let (summary, files) = write_run(&args.out, &r, &gait, &gait_name, &settings, geometry)?;
+    let (summary, files) = write_run(out, &r, &gait, &gait_name, &settings, geometry)?;
     if args.json {
         println!("{}", wing_report::output::json_string(&summary)?.trim_end());
     } else {
-        print_summary(&summary, files.len(), &args.out);
+        print_summary(&summary, files.len(), out);
     }
     Ok(())
 }

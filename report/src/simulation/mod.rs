@@ -1,11 +1,14 @@
 //! One time simulation driven by a gait: reading and checking the gait, running the
 //! reduced (10), bilinear (7) or nonlinear (6) equations, and writing the result directory
-//! (time series, velocity figure, summary.json; docs/simulate.md). Shared by
+//! (time series, velocity figure, summary.json; docs/simulate.md), and the periodic steady
+//! state with its periodic.json. Shared by
 //! `wingc simulate` and the study of `wingc reproduce`.
 
 mod output;
+mod periodic;
 
 pub use output::{recorded_masses, write_run, RecordedMass, Summary};
+pub use periodic::{periodic_summary, run_periodic, write_periodic, PeriodicSummary, StateParts};
 
 use crate::error::ReportError;
 use std::path::Path;

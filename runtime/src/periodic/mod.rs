@@ -147,12 +147,12 @@ impl Default for PeriodicOptions {
     fn default() -> Self {
         PeriodicOptions {
             steps_per_period: 200,
-            tolerance: 1e-11,
+            tolerance: 1e-10,
             max_newton: 10,
             krylov_dim: 40,
             step_tolerance: 1e-14,
             difference_step: 1e-7,
-            floquet_dim: 10,
+            floquet_dim: 8,
         }
     }
 }
@@ -180,8 +180,13 @@ pub struct PeriodicState {
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
-    /// Mean velocity of the centre of mass `(r_t(T) - r_t(0)) / T` (x, y, z), m/s.
+    /// Mean velocity of the centre of mass `(r_t(T) - r_t(0)) / T` (x, y, z), m/s. A free
+    /// body's heading is neutral: a gait that also drives side motion has a family of
+    /// periodic states rotated about the vertical, and this vector belongs to the one the
+    /// start led to; its length [`PeriodicState::speed`] is the same on all of them.
     pub mean_velocity: [f64; 3],
+    /// `|mean_velocity|`, m/s.
+    pub speed: f64,
     /// The effort `mean(u^T u)`, N^2 m^2.
     pub effort: f64,
     /// Mean dissipated power over the period, W.
@@ -311,7 +316,7 @@ pub fn periodic_state(
         let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
         let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, evals: 0 };
         // forcing term: aim the linear solve at the tolerance, within the difference noise
-        let eta = (0.1 * opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
+        let eta = (opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
         let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
         evals += step.applications;
         let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &step.x, res)?;
@@ -329,7 +334,7 @@ pub fn periodic_state(
 
 /// GMRES is never asked for more than this relative accuracy (the directional differences
 /// carry about the step tolerance over the difference step).
-const GMRES_FLOOR: f64 = 1e-7;
+const GMRES_FLOOR: f64 = 1e-5;
 /// ... nor for less than this.
 const GMRES_CEILING: f64 = 1e-2;
 /// Step fractions tried along a Newton direction.
@@ -435,6 +440,7 @@ fn finish(
         floquet_max: leading.first().copied().unwrap_or(0.0),
         floquet_leading: leading.into_iter().take(FLOQUET_REPORTED).collect(),
         mean_velocity: end.displacement.map(|d| d / t),
+        speed: end.displacement.iter().map(|d| (d / t).powi(2)).sum::<f64>().sqrt(),
         effort: forcing.effort(),
         dissipated_power: end.dissipated / t,
         actuator_power: end.actuator_work / t,

@@ -1,0 +1,132 @@
+//! Periodic steady states of the paper's triangular model (docs/simulate.md): the shooting
+//! residual, agreement with a long plain simulation, the small-amplitude limit and the
+//! states of the reduced and bilinear models.
+
+use wing_runtime::gait::{optimal_gait, BranchChoice, Cost, GaitResult, GaitSystem, Method};
+use wing_runtime::periodic::{periodic_state, Forcing, PeriodicError, PeriodicOptions, PeriodicState, Start};
+use wing_runtime::simulate::{simulate, Drive, ModelKind, SimOptions};
+use wing_runtime::BilinearModel;
+
+/// The residual target of the checks.
+const RESIDUAL: f64 = 1e-9;
+
+fn triangular() -> BilinearModel {
+    wing_models::bilinear("triangular").expect("the paper's triangular model")
+}
+
+fn gait(model: &BilinearModel, w: f64) -> GaitResult {
+    let sys = GaitSystem::new(model).unwrap();
+    optimal_gait(&sys, w, &Cost::effort(), BranchChoice::Full, Method::Auto).unwrap()
+}
+
+fn solve(kind: ModelKind, model: &BilinearModel, g: &GaitResult, scale: f64) -> PeriodicState {
+    let forcing = Forcing::from_drive(&Drive::new(g.omega, g.z(), scale));
+    let t0 = std::time::Instant::now();
+    let p = periodic_state(kind, model, &forcing, &Start::Shape(g.theta.theta()), &PeriodicOptions::default())
+        .unwrap_or_else(|e| panic!("{kind}: {e}"));
+    eprintln!(
+        "{kind} w = {} S = {scale}: v = {:?}, residual {:.2e}, floquet {:?}, {} Newton, {} periods, {:.2} s",
+        g.omega,
+        p.mean_velocity,
+        p.residual,
+        p.floquet_leading,
+        p.iterations,
+        p.period_evaluations,
+        t0.elapsed().as_secs_f64()
+    );
+    p
+}
+
+/// The largest Floquet multiplier below the neutral (yaw, roll) ones.
+fn slowest_decay(p: &PeriodicState) -> f64 {
+    p.floquet_leading.iter().copied().find(|&m| m < NEUTRAL).unwrap_or(0.0)
+}
+
+/// Multipliers at least this large belong to the neutral yaw and roll of the free body.
+const NEUTRAL: f64 = 0.999;
+
+#[test]
+fn nonlinear_periodic_state_matches_a_long_simulation() {
+    let model = triangular();
+    let g = gait(&model, 8.0);
+    let s = 0.25;
+    let p = solve(ModelKind::Nonlinear, &model, &g, s);
+    assert!(p.residual < RESIDUAL, "residual {}", p.residual);
+    assert!(p.floquet_max < 1.0 + 1e-4, "unstable: floquet {:?}", p.floquet_leading);
+    // on a periodic state the actuator work equals the dissipation
+    let balance = (p.actuator_power - p.dissipated_power).abs() / p.dissipated_power;
+    assert!(balance < 1e-3, "power balance {balance}");
+    // enough periods for the slowest decaying direction to fall below 1e-6 of its start
+    let rho = slowest_decay(&p);
+    assert!(rho < 0.95, "slowest multiplier {rho}");
+    let periods = ((1e-6f64).ln() / rho.ln()).ceil() as usize + 2;
+    let opts = SimOptions {
+        periods,
+        average_periods: 1,
+        initial_forward_velocity: s * s * model.parts.v_y,
+        record_every: 200,
+        ..SimOptions::default()
+    };
+    let long = simulate(ModelKind::Nonlinear, &model, &Drive::new(g.omega, g.z(), s), &opts).unwrap();
+    // the mean velocity over the last period (positions recorded once per period); compared
+    // by its length, which does not depend on the neutral heading the transient settles at
+    let pos = &long.series.position;
+    let (a, b) = (pos[pos.len() - 2], pos[pos.len() - 1]);
+    let t = 2.0 * std::f64::consts::PI / g.omega;
+    let v: Vec<f64> = (0..3).map(|k| (b[k] - a[k]) / t).collect();
+    let speed = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let rel = (speed - p.speed).abs() / p.speed;
+    eprintln!("{periods} periods: simulated {v:?} (speed {speed}) vs periodic {:?} (rel {rel:.2e})", p.mean_velocity);
+    assert!(rel < 1e-4, "simulated speed {speed} vs periodic {} over {periods} periods", p.speed);
+}
+
+#[test]
+fn small_amplitude_nonlinear_speed_is_the_bilinear_prediction() {
+    let model = triangular();
+    let g = gait(&model, 8.0);
+    let s = 0.05;
+    let p = solve(ModelKind::Nonlinear, &model, &g, s);
+    assert!(p.residual < RESIDUAL, "residual {}", p.residual);
+    // the bilinear model's periodic speed at the same scale (not S^2 v_y: Theorem 1 holds the
+    // speed at v_y in K + v_y Lambda, the slow state at S = 0.05 swims with K + S^2 v_y Lambda)
+    let b = solve(ModelKind::Bilinear, &model, &g, s);
+    assert!(b.residual < RESIDUAL, "bilinear residual {}", b.residual);
+    let rel = (p.speed / b.speed - 1.0).abs();
+    eprintln!("S = {s}: nonlinear {} bilinear {} S^2 v_y {} (rel {rel:.2e})", p.speed, b.speed, s * s * g.v_y);
+    assert!(rel < 0.01, "nonlinear {} vs bilinear {} (rel {rel})", p.speed, b.speed);
+}
+
+#[test]
+fn reduced_and_bilinear_periodic_states_exist() {
+    let model = triangular();
+    let g = gait(&model, 8.0);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear] {
+        let p = solve(kind, &model, &g, 0.25);
+        assert!(p.residual < RESIDUAL, "{kind} residual {}", p.residual);
+        assert!(p.forward_velocity() > 0.0, "{kind} swims backwards: {:?}", p.mean_velocity);
+        // quadratic stored energy: the midpoint rule balances work and dissipation exactly
+        let balance = (p.actuator_power - p.dissipated_power).abs() / p.dissipated_power;
+        assert!(balance < 1e-6, "{kind} power balance {balance}");
+        let effort = 0.5 * 0.25f64.powi(2) * g.z().iter().map(|z| z.norm_sqr()).sum::<f64>();
+        assert!((p.effort - effort).abs() <= 1e-12 * effort, "{kind} effort {} vs {effort}", p.effort);
+    }
+}
+
+#[test]
+fn too_few_iterations_say_what_was_reached() {
+    let model = triangular();
+    let g = gait(&model, 4.0);
+    let forcing = Forcing::from_drive(&Drive::new(g.omega, g.z(), 1.0));
+    let opts = PeriodicOptions { max_newton: 0, ..PeriodicOptions::default() };
+    let err = periodic_state(ModelKind::Reduced, &model, &forcing, &Start::Rest, &opts).unwrap_err();
+    let PeriodicError::NoConvergence { iterations, residual, .. } = &err else { panic!("{err}") };
+    assert_eq!(*iterations, 0);
+    assert!(*residual > RESIDUAL);
+    let msg = err.to_string();
+    assert!(msg.contains("after 0 iterations") && msg.contains("residual"), "{msg}");
+    let bad = Forcing { omega: -1.0, ..forcing };
+    assert!(matches!(
+        periodic_state(ModelKind::Reduced, &model, &bad, &Start::Rest, &PeriodicOptions::default()),
+        Err(PeriodicError::Invalid(_))
+    ));
+}

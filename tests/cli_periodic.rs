@@ -1,0 +1,85 @@
+//! `wingc simulate ... --periodic` end to end (docs/simulate.md#periodic-steady-states):
+//! periodic.json on stdout equals the file, its figures are consistent, and bad requests
+//! fail with a message.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn wingc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().unwrap_or(-1)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or_else(|| panic!("periodic.json lacks the number {key}: {v}"))
+}
+
+fn gait(dir: &Path) -> String {
+    let o = wingc(&["gait", "optimal", "triangular", "--omega", "8", "--out", dir.to_str().expect("utf-8")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    dir.join("gait.json").to_str().expect("utf-8").to_string()
+}
+
+#[test]
+fn periodic_nonlinear_state_is_printed_and_written() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let g = gait(&tmp.path().join("g"));
+    let out = tmp.path().join("p");
+    let o = wingc(&[
+        "simulate",
+        "triangular",
+        "--gait",
+        &g,
+        "--model",
+        "nonlinear",
+        "--periodic",
+        "--amplitude-scale",
+        "0.25",
+        "--json",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let printed: Value = serde_json::from_slice(&o.stdout).expect("periodic.json on stdout");
+    let text = std::fs::read_to_string(out.join("periodic.json")).expect("periodic.json written");
+    let written: Value = serde_json::from_str(&text).expect("periodic.json parses");
+    assert_eq!(printed, written);
+    assert_eq!(written["equations"], "nonlinear");
+    for key in ["floquet_max", "target_velocity", "effort", "dissipated_power", "wall_s"] {
+        assert!(num(&written, key).is_finite(), "{key}");
+    }
+    assert!(num(&written, "residual") < 1e-9);
+    assert!(written["iterations"].as_u64().is_some());
+    let (v, target) = (num(&written, "mean_velocity"), num(&written, "target_velocity"));
+    assert!(v > 0.0 && v < target, "mean velocity {v}, target {target}");
+    // the periodic state balances the actuator power and the dissipation
+    let (p_a, p_d) = (num(&written, "actuator_power"), num(&written, "dissipated_power"));
+    assert!((p_a - p_d).abs() < 1e-3 * p_d, "actuator {p_a} W, dissipated {p_d} W");
+    let n_theta = written["state"]["theta"].as_array().map_or(0, Vec::len);
+    assert_eq!(written["state"]["theta_dot"].as_array().map_or(0, Vec::len), n_theta);
+    assert!(n_theta > 0);
+}
+
+#[test]
+fn periodic_table_and_bad_requests() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let g = gait(&tmp.path().join("g"));
+    let base = ["simulate", "triangular", "--gait", g.as_str(), "--model", "reduced"];
+    let o = wingc(&[&base[..], &["--periodic", "--amplitude-scale", "0.25"]].concat());
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("residual") && table.contains("Floquet"), "{table}");
+    // a plain run still needs --out; a bad step count is a usage error before any work
+    assert_eq!(code(&wingc(&base)), 2);
+    let o = wingc(&[&base[..], &["--periodic", "--steps-per-period", "2"]].concat());
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(!stderr(&o).trim().is_empty());
+}
