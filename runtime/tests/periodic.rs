@@ -76,6 +76,7 @@ fn nonlinear_periodic_state_matches_a_long_simulation() {
     let v: Vec<f64> = (0..3).map(|k| (b[k] - a[k]) / t).collect();
     let speed = v.iter().map(|x| x * x).sum::<f64>().sqrt();
     let rel = (speed - p.speed).abs() / p.speed;
+    assert!(p.mean_velocity[0].abs() < 1e-6 * p.speed, "side velocity {:?}", p.mean_velocity);
     eprintln!("{periods} periods: simulated {v:?} (speed {speed}) vs periodic {:?} (rel {rel:.2e})", p.mean_velocity);
     assert!(rel < 1e-4, "simulated speed {speed} vs periodic {} over {periods} periods", p.speed);
 }
@@ -91,9 +92,12 @@ fn small_amplitude_nonlinear_speed_is_the_bilinear_prediction() {
     // speed at v_y in K + v_y Lambda, the slow state at S = 0.05 swims with K + S^2 v_y Lambda)
     let b = solve(ModelKind::Bilinear, &model, &g, s);
     assert!(b.residual < RESIDUAL, "bilinear residual {}", b.residual);
-    let rel = (p.speed / b.speed - 1.0).abs();
-    eprintln!("S = {s}: nonlinear {} bilinear {} S^2 v_y {} (rel {rel:.2e})", p.speed, b.speed, s * s * g.v_y);
-    assert!(rel < 0.01, "nonlinear {} vs bilinear {} (rel {rel})", p.speed, b.speed);
+    let (vn, vb) = (p.forward_velocity(), b.forward_velocity());
+    let rel = (vn / vb - 1.0).abs();
+    eprintln!("S = {s}: nonlinear {vn} bilinear {vb} S^2 v_y {} (rel {rel:.2e})", s * s * g.v_y);
+    assert!(rel < 0.01, "nonlinear {vn} vs bilinear {vb} (rel {rel})");
+    // the symmetric gait drives no side motion once the heading is held
+    assert!(p.mean_velocity[0].abs() < 1e-6 * vn, "side velocity {:?}", p.mean_velocity);
 }
 
 #[test]

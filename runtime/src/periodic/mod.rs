@@ -13,9 +13,15 @@
 //! start is the linear prediction `theta = S Re[th e^{jwt}]` at `t = 0`, its derivative, and
 //! the speed `S^2 v_y`.
 //!
-//! The result carries the residual `|Phi_T(x) - x| / |x|`, the largest Floquet multiplier
-//! modulus (Ritz values of `dPhi_T` from a few Arnoldi steps; a free body's yaw and roll
-//! are neutral, multiplier 1), the mean velocity `(r_t(T) - r_t(0)) / T`, the effort
+//! A free body's yaw and roll are neutral in the nonlinear equations (rotating a periodic
+//! state about the vertical or the forward axis gives another one: Floquet multiplier 1),
+//! so `I - dPhi_T` is singular there and an unconstrained Newton step would drift along
+//! that family. The shooting holds the yaw and roll angles at `t = 0` at their start values
+//! (a phase condition) and works on the other directions.
+//!
+//! The result carries the residual `|Phi_T(x) - x| / |x|` (over every direction), the
+//! largest Floquet multiplier modulus over the non-neutral directions (Ritz values of
+//! `dPhi_T` from a few Arnoldi steps), the mean velocity `(r_t(T) - r_t(0)) / T`, the effort
 //! `mean(u^T u)` and the mean dissipated power.
 
 mod krylov;
@@ -176,7 +182,8 @@ pub struct PeriodicState {
     pub state: Vec<f64>,
     /// `|Phi_T(x*) - x*| / |x*|` (absolute when `x* = 0`).
     pub residual: f64,
-    /// The largest Floquet multiplier modulus (1 for the neutral yaw and roll of a free body).
+    /// The largest Floquet multiplier modulus over the non-neutral directions (the neutral
+    /// yaw and roll of a free body in the nonlinear equations have multiplier 1).
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
@@ -303,6 +310,7 @@ pub fn periodic_state(
     }
     let mut map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
     let input = |t: f64| forcing.input(t);
+    let pinned = neutral_coordinates(kind, model);
     let mut x = start_state(&map, model, forcing, start)?;
     let mut evals = 1;
     let mut end = map.apply(&x, &input)?;
@@ -314,20 +322,22 @@ pub fn periodic_state(
         }
         iterations += 1;
         let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
-        let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, evals: 0 };
+        let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, pinned: &pinned, evals: 0 };
         // forcing term: aim the linear solve at the tolerance, within the difference noise
         let eta = (opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
         let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
         evals += step.applications;
-        let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &step.x, res)?;
+        let dx = pin(&step.x, &pinned);
+        let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &dx, res)?;
         evals += used;
         if !(nres < res) {
             return Err(PeriodicError::NoConvergence { model: kind, iterations, residual: res, tolerance: opts.tolerance });
         }
         (x, end, res) = (nx, nend, nres);
     }
-    let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, evals: 0 };
-    let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &floquet_start(x.len()), opts.floquet_dim.max(1))?;
+    let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, pinned: &pinned, evals: 0 };
+    let probe = pin(&floquet_start(x.len()), &pinned);
+    let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &probe, opts.floquet_dim.max(1))?;
     evals += jac.evals;
     Ok(finish(kind, forcing, &map, x, &end, res, leading, (iterations, evals)))
 }
@@ -369,31 +379,57 @@ fn line_search(
     }
 }
 
-/// The Jacobian action of the period map at `x` by one-sided directional differences.
+/// The coordinates held fixed by the phase condition: the yaw and roll angles of a free
+/// body in the nonlinear equations (their exact symmetries; see the module docs).
+fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
+    let g = &model.parts.geometry;
+    if kind == ModelKind::Nonlinear && g.rotation_free {
+        // theta = (masses, yaw, roll, pitch)
+        vec![g.n_masses(), g.n_masses() + 1]
+    } else {
+        Vec::new()
+    }
+}
+
+/// `d` with the pinned coordinates set to zero.
+fn pin(d: &[f64], pinned: &[usize]) -> Vec<f64> {
+    let mut out = d.to_vec();
+    for &i in pinned {
+        if let Some(v) = out.get_mut(i) {
+            *v = 0.0;
+        }
+    }
+    out
+}
+
+/// The Jacobian action of the period map at `x` by one-sided directional differences,
+/// restricted to the directions that leave the pinned coordinates alone.
 struct Jacobian<'a> {
     map: &'a mut PeriodMap,
     input: &'a dyn Fn(f64) -> Vec<f64>,
     x: &'a [f64],
     fx: &'a [f64],
     step: f64,
+    pinned: &'a [usize],
     evals: usize,
 }
 
 impl Jacobian<'_> {
-    /// `dPhi_T d`.
+    /// `dPhi_T P d` (`P` zeroes the pinned coordinates).
     fn apply(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
-        let dn = norm(d);
+        let d = pin(d, self.pinned);
+        let dn = norm(&d);
         if dn == 0.0 {
             return Ok(vec![0.0; d.len()]);
         }
         let eps = self.step * norm(self.x).max(MIN_STATE_NORM) / dn;
-        let xp: Vec<f64> = self.x.iter().zip(d).map(|(a, b)| a + eps * b).collect();
+        let xp: Vec<f64> = self.x.iter().zip(&d).map(|(a, b)| a + eps * b).collect();
         self.evals += 1;
         let e = self.map.apply(&xp, self.input)?;
         Ok(e.state.iter().zip(self.fx).map(|(a, b)| (a - b) / eps).collect())
     }
 
-    /// `(I - dPhi_T) d`.
+    /// `(I - dPhi_T P) d`.
     fn one_minus(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
         let a = self.apply(d)?;
         Ok(d.iter().zip(&a).map(|(di, ai)| di - ai).collect())
