@@ -16,11 +16,11 @@
 //! The numbers asserted are the ones this model gives (docs/reproduce.md lists them with the paper's words); they are
 //! measured, not tuned.
 
+use wing_runtime::gait::Station;
 use wing_runtime::gait::{
     basic_gait, basic_result, optimal_gait, optimal_search, Branch, BranchChoice, Cost, GaitSystem, Method,
     SearchOptions,
 };
-use wing_runtime::gait::Station;
 use wing_runtime::modes::{natural_modes, ModeClass};
 use wing_runtime::BilinearModel;
 

@@ -7,6 +7,10 @@ use wing_runtime::periodic::{periodic_state, Forcing, PeriodicError, PeriodicOpt
 use wing_runtime::simulate::{simulate, Drive, ModelKind, SimOptions};
 use wing_runtime::BilinearModel;
 
+/// How close the nonlinear and bilinear periodic speeds are at S = 0.05 (measured 6.5e-4 on
+/// the triangular model at w = 8; the difference grows as S^2: 1.5e-2 at S = 0.25).
+const SMALL_AMPLITUDE_AGREEMENT: f64 = 0.01;
+
 /// The residual target of the checks.
 const RESIDUAL: f64 = 1e-9;
 
@@ -95,7 +99,7 @@ fn small_amplitude_nonlinear_speed_is_the_bilinear_prediction() {
     let (vn, vb) = (p.forward_velocity(), b.forward_velocity());
     let rel = (vn / vb - 1.0).abs();
     eprintln!("S = {s}: nonlinear {vn} bilinear {vb} S^2 v_y {} (rel {rel:.2e})", s * s * g.v_y);
-    assert!(rel < 0.01, "nonlinear {vn} vs bilinear {vb} (rel {rel})");
+    assert!(rel < SMALL_AMPLITUDE_AGREEMENT, "nonlinear {vn} vs bilinear {vb} (rel {rel})");
     // the symmetric gait drives no side motion once the heading is held
     assert!(p.mean_velocity[0].abs() < 1e-6 * vn, "side velocity {:?}", p.mean_velocity);
 }

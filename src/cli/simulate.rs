@@ -90,11 +90,21 @@ fn print_periodic(s: &PeriodicSummary, out: Option<&std::path::Path>) {
     println!("  residual |Phi_T(x) - x| / |x|  {:.3e}", s.residual);
     println!("  largest Floquet multiplier    {:.6}", s.floquet_max);
     let v = s.mean_velocity_vector;
-    println!("  mean forward velocity         {:.6e} m/s (x {:.3e}, z {:.3e}; speed {:.6e})", s.mean_velocity, v[0], v[2], s.speed);
-    println!("  predicted S^2 v_y             {:.6e} m/s (v_y = {} m/s)", s.predicted_velocity, format_f64(s.target_velocity));
+    println!(
+        "  mean forward velocity         {:.6e} m/s (x {:.3e}, z {:.3e}; speed {:.6e})",
+        s.mean_velocity, v[0], v[2], s.speed
+    );
+    println!(
+        "  predicted S^2 v_y             {:.6e} m/s (v_y = {} m/s)",
+        s.predicted_velocity,
+        format_f64(s.target_velocity)
+    );
     println!("  effort mean(u^T u)            {:.6e} N^2 m^2", s.effort);
     println!("  dissipated power              {:.6e} W (actuator {:.6e} W)", s.dissipated_power, s.actuator_power);
-    println!("  Newton iterations             {} ({} periods integrated, {:.2} s)", s.iterations, s.period_evaluations, s.wall_s);
+    println!(
+        "  Newton iterations             {} ({} periods integrated, {:.2} s)",
+        s.iterations, s.period_evaluations, s.wall_s
+    );
     if let Some(dir) = out {
         println!("wrote {}", dir.join("periodic.json").display());
     }

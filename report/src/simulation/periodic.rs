@@ -98,7 +98,13 @@ pub fn run_periodic(
 }
 
 /// The summary of a periodic state driven by `gait` (read from `gait_name`).
-pub fn periodic_summary(p: &PeriodicState, gait: &GaitResult, gait_name: &str, s: &Settings, wall_s: f64) -> PeriodicSummary {
+pub fn periodic_summary(
+    p: &PeriodicState,
+    gait: &GaitResult,
+    gait_name: &str,
+    s: &Settings,
+    wall_s: f64,
+) -> PeriodicSummary {
     let nt = p.n_theta;
     PeriodicSummary {
         model: gait.model.clone(),

@@ -14,10 +14,11 @@
 //! the speed `S^2 v_y`.
 //!
 //! A free body's yaw and roll are neutral in the nonlinear equations (rotating a periodic
-//! state about the vertical or the forward axis gives another one: Floquet multiplier 1),
-//! so `I - dPhi_T` is singular there and an unconstrained Newton step would drift along
-//! that family. The shooting holds the yaw and roll angles at `t = 0` at their start values
-//! (a phase condition) and works on the other directions.
+//! state about the vertical or the forward axis gives another one: Floquet multiplier 1;
+//! in (7) and (10) they are nearly neutral, multiplier about 1.01), so `I - dPhi_T` is
+//! (nearly) singular there and an unconstrained Newton step drifts along that family. The
+//! shooting holds the yaw and roll angles at `t = 0` at their start values (a phase
+//! condition) and works on the other directions.
 //!
 //! The result carries the residual `|Phi_T(x) - x| / |x|` (over every direction), the
 //! largest Floquet multiplier modulus over the non-neutral directions (Ritz values of
@@ -158,7 +159,7 @@ impl Default for PeriodicOptions {
             krylov_dim: 40,
             step_tolerance: 1e-14,
             difference_step: 1e-7,
-            floquet_dim: 8,
+            floquet_dim: 10,
         }
     }
 }
@@ -182,8 +183,8 @@ pub struct PeriodicState {
     pub state: Vec<f64>,
     /// `|Phi_T(x*) - x*| / |x*|` (absolute when `x* = 0`).
     pub residual: f64,
-    /// The largest Floquet multiplier modulus over the non-neutral directions (the neutral
-    /// yaw and roll of a free body in the nonlinear equations have multiplier 1).
+    /// The largest Floquet multiplier modulus over the non-neutral directions (the held yaw
+    /// and roll of a free body have multiplier about 1).
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
@@ -269,7 +270,12 @@ fn relative_residual(end: &[f64], x: &[f64]) -> f64 {
 }
 
 /// The start state in the layout of `map`.
-fn start_state(map: &PeriodMap, model: &BilinearModel, forcing: &Forcing, start: &Start) -> Result<Vec<f64>, PeriodicError> {
+fn start_state(
+    map: &PeriodMap,
+    model: &BilinearModel,
+    forcing: &Forcing,
+    start: &Start,
+) -> Result<Vec<f64>, PeriodicError> {
     let (nt, len) = (map.n_theta(), map.state_len());
     let s = forcing.amplitude_scale;
     let mut x = vec![0.0; len];
@@ -310,19 +316,33 @@ pub fn periodic_state(
     }
     let mut map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
     let input = |t: f64| forcing.input(t);
-    let pinned = neutral_coordinates(kind, model);
+    let pinned = neutral_coordinates(model);
     let mut x = start_state(&map, model, forcing, start)?;
+    let x_start = x.clone();
     let mut evals = 1;
     let mut end = map.apply(&x, &input)?;
     let mut res = relative_residual(&end.state, &x);
     let mut iterations = 0;
     while res > opts.tolerance {
         if iterations == opts.max_newton {
-            return Err(PeriodicError::NoConvergence { model: kind, iterations, residual: res, tolerance: opts.tolerance });
+            return Err(PeriodicError::NoConvergence {
+                model: kind,
+                iterations,
+                residual: res,
+                tolerance: opts.tolerance,
+            });
         }
         iterations += 1;
         let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
-        let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, pinned: &pinned, evals: 0 };
+        let mut jac = Jacobian {
+            map: &mut map,
+            input: &input,
+            x: &x,
+            fx: &end.state,
+            step: opts.difference_step,
+            pinned: &pinned,
+            evals: 0,
+        };
         // forcing term: aim the linear solve at the tolerance, within the difference noise
         let eta = (opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
         let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
@@ -331,12 +351,25 @@ pub fn periodic_state(
         let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &dx, res)?;
         evals += used;
         if !(nres < res) {
-            return Err(PeriodicError::NoConvergence { model: kind, iterations, residual: res, tolerance: opts.tolerance });
+            return Err(PeriodicError::NoConvergence {
+                model: kind,
+                iterations,
+                residual: res,
+                tolerance: opts.tolerance,
+            });
         }
         (x, end, res) = (nx, nend, nres);
     }
-    let mut jac = Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, pinned: &pinned, evals: 0 };
-    let probe = pin(&floquet_start(x.len()), &pinned);
+    let probe = pin(&floquet_probe(&x_start, &x, model.n_masses(), map.n_theta()), &pinned);
+    let mut jac = Jacobian {
+        map: &mut map,
+        input: &input,
+        x: &x,
+        fx: &end.state,
+        step: opts.difference_step,
+        pinned: &pinned,
+        evals: 0,
+    };
     let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &probe, opts.floquet_dim.max(1))?;
     evals += jac.evals;
     Ok(finish(kind, forcing, &map, x, &end, res, leading, (iterations, evals)))
@@ -380,10 +413,11 @@ fn line_search(
 }
 
 /// The coordinates held fixed by the phase condition: the yaw and roll angles of a free
-/// body in the nonlinear equations (their exact symmetries; see the module docs).
-fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
+/// body (exact symmetries of the nonlinear equations; nearly neutral in (7) and (10), whose
+/// multiplier there is about 1.01, so that they too would drift along a near-family).
+fn neutral_coordinates(model: &BilinearModel) -> Vec<usize> {
     let g = &model.parts.geometry;
-    if kind == ModelKind::Nonlinear && g.rotation_free {
+    if g.rotation_free {
         // theta = (masses, yaw, roll, pitch)
         vec![g.n_masses(), g.n_masses() + 1]
     } else {
@@ -439,16 +473,46 @@ impl Jacobian<'_> {
 /// The perturbation scale when the state itself is (nearly) zero.
 const MIN_STATE_NORM: f64 = 1e-6;
 
-/// A fixed, generic start vector for the Floquet Arnoldi steps (every direction present).
-fn floquet_start(n: usize) -> Vec<f64> {
+/// The start of the Floquet Arnoldi steps: the start's error `x_start - x*` (the transient a
+/// plain simulation from there would see) plus a tenth of a generic vector (every direction).
+fn floquet_probe(x_start: &[f64], x: &[f64], n_masses: usize, n_theta: usize) -> Vec<f64> {
+    let err: Vec<f64> = x_start.iter().zip(x).map(|(a, b)| a - b).collect();
+    let generic = floquet_start(n_masses, n_theta, x.len());
+    let (en, gn) = (norm(&err), norm(&generic));
+    let we = if en > 0.0 { 1.0 / en } else { 0.0 };
+    let wg = if gn > 0.0 { GENERIC_SHARE / gn } else { 0.0 };
+    err.iter().zip(&generic).map(|(e, g)| we * e + wg * g).collect()
+}
+
+/// Weight of the generic part of the Floquet start vector.
+const GENERIC_SHARE: f64 = 0.1;
+
+/// A fixed, generic vector: every direction present,
+/// the few global coordinates (body angles and their rates, translation velocities: the
+/// slow directions) weighted as much as all the lattice coordinates together, so that a
+/// few steps find their multipliers.
+fn floquet_start(n_masses: usize, n_theta: usize, len: usize) -> Vec<f64> {
     // a simple linear congruential sequence: deterministic, no structure shared with the model
     let mut s: u64 = 0x2545_F491_4F6C_DD1D;
-    (0..n)
+    let mut v: Vec<f64> = (0..len)
         .map(|_| {
             s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
             ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         })
-        .collect()
+        .collect();
+    let global = |i: usize| (i % n_theta.max(1) >= n_masses && i < 2 * n_theta) || i >= 2 * n_theta;
+    let norm_of = |v: &[f64], g: bool| {
+        v.iter().enumerate().filter(|(i, _)| global(*i) == g).map(|(_, x)| x * x).sum::<f64>().sqrt()
+    };
+    let (lattice, globals) = (norm_of(&v, false), norm_of(&v, true));
+    if globals > 0.0 && lattice > 0.0 {
+        for (i, x) in v.iter_mut().enumerate() {
+            if global(i) {
+                *x *= lattice / globals;
+            }
+        }
+    }
+    v
 }
 
 /// Assembles the result from the converged state and its period end.

@@ -313,5 +313,11 @@ pub(super) fn one_period(
     }
     let mut end = st.theta;
     end.extend_from_slice(&st.x);
-    Ok(PeriodEnd { state: end, displacement: pos, actuator_work: work, dissipated: diss, iterations: st.iterations_total })
+    Ok(PeriodEnd {
+        state: end,
+        displacement: pos,
+        actuator_work: work,
+        dissipated: diss,
+        iterations: st.iterations_total,
+    })
 }
