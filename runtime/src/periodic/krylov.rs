@@ -3,6 +3,9 @@
 
 use nalgebra::DMatrix;
 
+/// A linear operator given by its action, which may fail with `E`.
+pub(crate) type Operator<'a, E> = dyn FnMut(&[f64]) -> Result<Vec<f64>, E> + 'a;
+
 /// `sqrt(sum v_i^2)`.
 pub(crate) fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -30,7 +33,7 @@ impl Arnoldi {
     }
 
     /// Extends the basis by `op` of the last vector; returns the new subdiagonal entry.
-    fn extend<E>(&mut self, op: &mut dyn FnMut(&[f64]) -> Result<Vec<f64>, E>) -> Result<f64, E> {
+    fn extend<E>(&mut self, op: &mut Operator<'_, E>) -> Result<f64, E> {
         let last = self.v.len() - 1;
         let mut w = op(&self.v[last])?;
         let mut col = Vec::with_capacity(last + 2);
@@ -62,12 +65,7 @@ pub(crate) struct GmresResult {
 
 /// Solves `A x = b` by GMRES from `x = 0` with at most `max_dim` operator applications,
 /// stopping at the relative residual `tol`.
-pub(crate) fn gmres<E>(
-    op: &mut dyn FnMut(&[f64]) -> Result<Vec<f64>, E>,
-    b: &[f64],
-    max_dim: usize,
-    tol: f64,
-) -> Result<GmresResult, E> {
+pub(crate) fn gmres<E>(op: &mut Operator<'_, E>, b: &[f64], max_dim: usize, tol: f64) -> Result<GmresResult, E> {
     let bnorm = norm(b);
     let Some(mut arn) = Arnoldi::new(b) else {
         return Ok(GmresResult { x: vec![0.0; b.len()], applications: 0 });
@@ -113,11 +111,7 @@ pub(crate) fn gmres<E>(
 
 /// The moduli of the Ritz values of `op` from `dim` Arnoldi steps started at `start`,
 /// largest first (approximations of the dominant eigenvalues).
-pub(crate) fn ritz_moduli<E>(
-    op: &mut dyn FnMut(&[f64]) -> Result<Vec<f64>, E>,
-    start: &[f64],
-    dim: usize,
-) -> Result<Vec<f64>, E> {
+pub(crate) fn ritz_moduli<E>(op: &mut Operator<'_, E>, start: &[f64], dim: usize) -> Result<Vec<f64>, E> {
     let Some(mut arn) = Arnoldi::new(start) else { return Ok(Vec::new()) };
     for _ in 0..dim.max(1) {
         let beta = arn.extend(op)?;

@@ -350,7 +350,7 @@ pub fn periodic_state(
         let dx = pin(&step.x, &pinned);
         let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &dx, res)?;
         evals += used;
-        if !(nres < res) {
+        if nres.is_nan() || nres >= res {
             return Err(PeriodicError::NoConvergence {
                 model: kind,
                 iterations,
@@ -500,7 +500,7 @@ fn floquet_start(n_masses: usize, n_theta: usize, len: usize) -> Vec<f64> {
             ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         })
         .collect();
-    let global = |i: usize| (i % n_theta.max(1) >= n_masses && i < 2 * n_theta) || i >= 2 * n_theta;
+    let global = |i: usize| i >= 2 * n_theta || i % n_theta.max(1) >= n_masses;
     let norm_of = |v: &[f64], g: bool| {
         v.iter().enumerate().filter(|(i, _)| global(*i) == g).map(|(_, x)| x * x).sum::<f64>().sqrt()
     };

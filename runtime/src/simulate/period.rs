@@ -29,7 +29,7 @@ impl PeriodMap {
         steps: usize,
         newton_tol: f64,
     ) -> Result<Self, SimError> {
-        if !(period.is_finite() && period > 0.0) || steps < MIN_STEPS || !(newton_tol > 0.0) {
+        if !(period.is_finite() && period > 0.0) || steps < MIN_STEPS || !(newton_tol.is_finite() && newton_tol > 0.0) {
             return Err(SimError::Invalid(format!(
                 "the period map needs a positive period, >= {MIN_STEPS} steps and a positive tolerance \
                  (got {period}, {steps}, {newton_tol})"
