@@ -46,7 +46,7 @@ fn slowest_decay(p: &PeriodicState) -> f64 {
     p.floquet_leading.iter().copied().find(|&m| m < NEUTRAL).unwrap_or(0.0)
 }
 
-/// Multipliers at least this large belong to the neutral yaw and roll of the free body.
+/// Multipliers at least this large belong to the held (neutral) body angles.
 const NEUTRAL: f64 = 0.999;
 
 #[test]

@@ -42,7 +42,7 @@ pub struct PeriodicSummary {
     pub steps_per_period: usize,
     /// `|Phi_T(x) - x| / |x|` at the periodic state.
     pub residual: f64,
-    /// The largest Floquet multiplier modulus (below 1: stable; 1: the neutral yaw and roll).
+    /// The largest Floquet multiplier modulus (below 1: stable; the held neutral body angles left out).
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,

@@ -9,16 +9,16 @@
 //! shooting: Newton on `Phi_T(x) - x = 0`, each Newton step solved by GMRES with the
 //! Jacobian action `dPhi_T d` from directional differences (Newton-Krylov). The damped
 //! lattice contracts strongly over one period, so `I - dPhi_T` is the identity up to a few
-//! slow directions (forward speed, neutral yaw and roll) and GMRES needs few vectors. The
+//! slow directions (forward speed, the neutral body angles) and GMRES needs few vectors. The
 //! start is the linear prediction `theta = S Re[th e^{jwt}]` at `t = 0`, its derivative, and
 //! the speed `S^2 v_y`.
 //!
-//! A free body's yaw and roll are neutral in the nonlinear equations (rotating a periodic
-//! state about the vertical or the forward axis gives another one: Floquet multiplier 1;
-//! in (7) and (10) they are nearly neutral, multiplier about 1.01), so `I - dPhi_T` is
+//! A free body's orientation is neutral in the nonlinear equations (a periodic state
+//! rotated by a constant yaw, roll or pitch is another one: Floquet multiplier 1; in (7)
+//! and (10) yaw and roll are nearly neutral, multiplier about 1.01), so `I - dPhi_T` is
 //! (nearly) singular there and an unconstrained Newton step drifts along that family. The
-//! shooting holds the yaw and roll angles at `t = 0` at their start values (a phase
-//! condition) and works on the other directions.
+//! shooting holds those angles at `t = 0` at their start values (a phase condition) and
+//! works on the other directions.
 //!
 //! The result carries the residual `|Phi_T(x) - x| / |x|` (over every direction), the
 //! largest Floquet multiplier modulus over the non-neutral directions (Ritz values of
@@ -183,8 +183,8 @@ pub struct PeriodicState {
     pub state: Vec<f64>,
     /// `|Phi_T(x*) - x*| / |x*|` (absolute when `x* = 0`).
     pub residual: f64,
-    /// The largest Floquet multiplier modulus over the non-neutral directions (the held yaw
-    /// and roll of a free body have multiplier about 1).
+    /// The largest Floquet multiplier modulus over the non-neutral directions (the held body
+    /// angles of a free body have multiplier about 1).
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
@@ -316,7 +316,7 @@ pub fn periodic_state(
     }
     let mut map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
     let input = |t: f64| forcing.input(t);
-    let pinned = neutral_coordinates(model);
+    let pinned = neutral_coordinates(kind, model);
     let mut x = start_state(&map, model, forcing, start)?;
     let x_start = x.clone();
     let mut evals = 1;
@@ -412,16 +412,18 @@ fn line_search(
     }
 }
 
-/// The coordinates held fixed by the phase condition: the yaw and roll angles of a free
-/// body (exact symmetries of the nonlinear equations; nearly neutral in (7) and (10), whose
-/// multiplier there is about 1.01, so that they too would drift along a near-family).
-fn neutral_coordinates(model: &BilinearModel) -> Vec<usize> {
+/// The coordinates held fixed by the phase condition: the body angles of a free body. A
+/// constant rotation is an exact symmetry of the nonlinear equations (no gravity, drag in
+/// the body frame), so yaw, roll and pitch are held there; in (7) and (10) yaw and roll are
+/// nearly neutral (multiplier about 1.01) and held, pitch is not.
+fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
     let g = &model.parts.geometry;
-    if g.rotation_free {
+    let n = g.n_masses();
+    match (g.rotation_free, kind) {
         // theta = (masses, yaw, roll, pitch)
-        vec![g.n_masses(), g.n_masses() + 1]
-    } else {
-        Vec::new()
+        (false, _) => Vec::new(),
+        (true, ModelKind::Nonlinear) => vec![n, n + 1, n + 2],
+        (true, _) => vec![n, n + 1],
     }
 }
 
