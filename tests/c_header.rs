@@ -1,14 +1,31 @@
-//! Every header in `generated/` compiles with `gcc -std=c99 -Wall -Wextra -pedantic -Werror -O2`,
-//! and `tests/c/check.c` built against it prints the same numbers as the compiler's
-//! in-process evaluation, at the default and at changed tunable parameters (1e-12 relative).
+//! Every header in `generated/` (double) and the same models emitted in float compile with
+//! `gcc -std=c99 -Wall -Wextra -pedantic -Werror -Wdouble-promotion -Wconversion -O2`, also
+//! for a Cortex-M4F with `arm-none-eabi-gcc` when it is installed, and `tests/c/check.c`
+//! built against them prints the same numbers as the compiler's in-process evaluation, at
+//! the default and at changed tunable parameters (1e-12 relative in double, 1e-5 in float),
+//! and the same model hash.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
-use wing_compiler::emit::{arrays, ArrayKind};
+use wing_compiler::emit::{arrays, ArrayKind, Options, Real};
 
-const FLAGS: [&str; 6] = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2"];
+const FLAGS: [&str; 8] =
+    ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-Wdouble-promotion", "-Wconversion", "-O2"];
+
+/// The target flags of a Cortex-M4F (single-precision FPU, hard-float ABI).
+const ARM_FLAGS: [&str; 4] = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"];
+
+/// Relative tolerance of C against Rust: double equals to rounding; float holds ~7 digits,
+/// and a value computed in float from float parameters differs from the double evaluation
+/// at the same (rounded) parameters by a few float roundings.
+fn tolerance(real: Real) -> f64 {
+    match real {
+        Real::Double => 1e-12,
+        Real::Float => 1e-5,
+    }
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -24,11 +41,65 @@ fn headers() -> Vec<PathBuf> {
     h
 }
 
+/// Every model of `generated/` emitted with float numbers into `dir`, same file names.
+fn float_headers(dir: &Path) -> Vec<PathBuf> {
+    headers()
+        .iter()
+        .map(|h| {
+            let name = h.file_stem().and_then(|s| s.to_str()).expect("header name");
+            let file = format!("{name}.wing");
+            let source = wing_models::source(name).unwrap_or_else(|| panic!("no model source for {name}"));
+            let model = wing_dsl::compile_source(&file, source).expect("model compiles");
+            let symbolic = wing_compiler::compile(&model).expect("model compiles");
+            let options = Options::for_source(Path::new(&file)).with_real(Real::Float);
+            let out = dir.join(format!("{name}.h"));
+            std::fs::write(&out, wing_compiler::emit::c::emit_with(&symbolic, &options)).expect("write header");
+            out
+        })
+        .collect()
+}
+
 /// Whether gcc runs; with `WINGC_REQUIRE_GCC` set (as `.ci/run` does) a missing gcc fails the test.
 fn gcc_available() -> bool {
     let found = Command::new("gcc").arg("--version").output().is_ok_and(|o| o.status.success());
     assert!(found || std::env::var_os("WINGC_REQUIRE_GCC").is_none(), "gcc not found but WINGC_REQUIRE_GCC is set");
     found
+}
+
+/// Whether arm-none-eabi-gcc runs; with `WINGC_REQUIRE_ARM_GCC=1` (as `.ci/run` does) a
+/// missing one fails the test.
+fn arm_gcc_available() -> bool {
+    let found = Command::new("arm-none-eabi-gcc").arg("--version").output().is_ok_and(|o| o.status.success());
+    let required = std::env::var("WINGC_REQUIRE_ARM_GCC").is_ok_and(|v| v == "1");
+    assert!(found || !required, "arm-none-eabi-gcc not found but WINGC_REQUIRE_ARM_GCC=1");
+    found
+}
+
+/// The model hash macro of a header, `<PREFIX>_MODEL_HASH` (prefix: the upper-case model name).
+fn hash_macro(name: &str) -> String {
+    format!("{}_MODEL_HASH", name.to_uppercase())
+}
+
+/// Starts `compiler FLAGS extra check.c` against one header (`-c` when `exe` is None).
+fn spawn_check(compiler: &str, extra: &[&str], header: &Path, out: &Path, link: bool) -> std::process::Child {
+    let name = header.file_stem().and_then(|s| s.to_str()).expect("header name");
+    let mut cmd = Command::new(compiler);
+    cmd.args(FLAGS)
+        .args(extra)
+        .arg("-I")
+        .arg(header.parent().expect("header dir"))
+        .arg(format!("-DWING_MODEL={name}"))
+        .arg(format!("-DWING_HEADER=\"{name}.h\""))
+        .arg(format!("-DWING_HASH={}", hash_macro(name)))
+        .arg(root().join("tests/c/check.c"))
+        .arg("-o")
+        .arg(out);
+    if link {
+        cmd.arg("-lm");
+    } else {
+        cmd.arg("-c");
+    }
+    cmd.stderr(std::process::Stdio::piped()).spawn().unwrap_or_else(|e| panic!("{compiler} runs: {e}"))
 }
 
 /// Builds `check.c` against every header at once (the compiles run in parallel); returns the executables.
@@ -38,19 +109,7 @@ fn build_checks(headers: &[PathBuf], dir: &Path) -> Vec<PathBuf> {
     for header in headers {
         let name = header.file_stem().and_then(|s| s.to_str()).expect("header name");
         let exe = dir.join(format!("check_{name}"));
-        let child = Command::new("gcc")
-            .args(FLAGS)
-            .arg("-I")
-            .arg(root().join("generated"))
-            .arg(format!("-DWING_MODEL={name}"))
-            .arg(format!("-DWING_HEADER=\"{name}.h\""))
-            .arg(root().join("tests/c/check.c"))
-            .arg("-o")
-            .arg(&exe)
-            .arg("-lm")
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .expect("gcc runs");
+        let child = spawn_check("gcc", &[], header, &exe, true);
         jobs.push((header, exe, child));
     }
     let mut exes = Vec::new();
@@ -63,6 +122,29 @@ fn build_checks(headers: &[PathBuf], dir: &Path) -> Vec<PathBuf> {
     exes
 }
 
+/// Compiles a translation unit that includes `header` twice (include guard) and uses nothing.
+fn compile_alone(compiler: &str, extra: &[&str], header: &Path, dir: &Path) {
+    let tu = dir.join("tu.c");
+    let inc = header.display().to_string();
+    std::fs::write(&tu, format!("#include \"{inc}\"\n#include \"{inc}\"\nint main(void) {{ return 0; }}\n"))
+        .expect("write tu");
+    let out = Command::new(compiler)
+        .args(FLAGS)
+        .args(extra)
+        .arg("-c")
+        .arg(&tu)
+        .arg("-o")
+        .arg(dir.join("tu.o"))
+        .output()
+        .unwrap_or_else(|e| panic!("{compiler} runs: {e}"));
+    assert!(
+        out.status.success(),
+        "{} does not compile with {compiler}:\n{}",
+        header.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn every_header_compiles_cleanly_on_its_own() {
     if !gcc_available() {
@@ -72,22 +154,37 @@ fn every_header_compiles_cleanly_on_its_own() {
     let dir = tempfile::tempdir().expect("temp dir");
     let hs = headers();
     assert!(!hs.is_empty(), "no header in generated/");
-    for h in hs {
-        // the header included twice (include guard) into a translation unit that uses nothing
-        let tu = dir.path().join("tu.c");
-        let inc = h.display().to_string();
-        std::fs::write(&tu, format!("#include \"{inc}\"\n#include \"{inc}\"\nint main(void) {{ return 0; }}\n"))
-            .expect("write tu");
-        let out = Command::new("gcc")
-            .args(FLAGS)
-            .arg("-c")
-            .arg(&tu)
-            .arg("-o")
-            .arg(dir.path().join("tu.o"))
-            .output()
-            .expect("gcc runs");
-        assert!(out.status.success(), "{} does not compile:\n{}", h.display(), String::from_utf8_lossy(&out.stderr));
+    let float_dir = dir.path().join("float");
+    std::fs::create_dir(&float_dir).expect("float dir");
+    for h in hs.iter().chain(&float_headers(&float_dir)) {
+        compile_alone("gcc", &[], h, dir.path());
     }
+}
+
+#[test]
+fn every_header_compiles_for_a_cortex_m4f_in_both_precisions() {
+    if !arm_gcc_available() {
+        eprintln!("SKIPPED: arm-none-eabi-gcc not found (CI installs it); the ARM compile was not checked");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let float_dir = dir.path().join("float");
+    std::fs::create_dir(&float_dir).expect("float dir");
+    let start = Instant::now();
+    let all: Vec<PathBuf> = headers().into_iter().chain(float_headers(&float_dir)).collect();
+    for (k, h) in all.iter().enumerate() {
+        compile_alone("arm-none-eabi-gcc", &ARM_FLAGS, h, dir.path());
+        // check.c instantiates every value function of the header
+        let obj = dir.path().join(format!("check_{k}.o"));
+        let out = spawn_check("arm-none-eabi-gcc", &ARM_FLAGS, h, &obj, false).wait_with_output().expect("finishes");
+        assert!(
+            out.status.success(),
+            "check.c against {} for the Cortex-M4F:\n{}",
+            h.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    eprintln!("arm-none-eabi-gcc: {} headers in {:.1} s", all.len(), start.elapsed().as_secs_f64());
 }
 
 /// What check.c printed for one parameter set.
@@ -100,8 +197,17 @@ struct Set {
 /// CSC pattern per array name: `(col_ptr, row_idx)`.
 type Patterns = HashMap<String, (Vec<usize>, Vec<usize>)>;
 
-/// The parameter sets, the patterns, and the array names in the order printed.
-fn parse(stdout: &str) -> (Vec<Set>, Patterns, Vec<String>) {
+/// What check.c printed: the parameter sets, the patterns, the array names in the order
+/// printed, and the model hash macro.
+struct Printed {
+    sets: Vec<Set>,
+    patterns: Patterns,
+    order: Vec<String>,
+    hash: Option<u64>,
+}
+
+fn parse(stdout: &str) -> Printed {
+    let mut hash = None;
     let mut sets: Vec<Set> = vec![Set::default(), Set::default()];
     let mut patterns: Patterns = HashMap::new();
     let mut order = Vec::new();
@@ -110,6 +216,7 @@ fn parse(stdout: &str) -> (Vec<Set>, Patterns, Vec<String>) {
         let num = |s: &str| s.parse::<f64>().unwrap_or_else(|_| panic!("bad number in `{line}`"));
         let int = |s: &str| s.parse::<usize>().unwrap_or_else(|_| panic!("bad index in `{line}`"));
         match f.as_slice() {
+            ["hash", v] => hash = Some(v.parse::<u64>().unwrap_or_else(|_| panic!("bad hash in `{line}`"))),
             ["param", set, k, v] => {
                 let s = &mut sets[int(set)];
                 assert_eq!(s.params.len(), int(k));
@@ -131,18 +238,14 @@ fn parse(stdout: &str) -> (Vec<Set>, Patterns, Vec<String>) {
             _ => panic!("unexpected line from check.c: `{line}`"),
         }
     }
-    (sets, patterns, order)
+    Printed { sets, patterns, order, hash }
 }
 
-#[test]
-fn c_numbers_equal_the_in_process_model() {
-    if !gcc_available() {
-        eprintln!("SKIPPED: gcc not found (CI installs it); the C numbers were not checked");
-        return;
-    }
+/// Builds check.c against `hs` and compares every value with the in-process evaluation.
+fn compare_with_rust(hs: &[PathBuf], real: Real) {
     let dir = tempfile::tempdir().expect("temp dir");
-    let hs = headers();
-    let exes = build_checks(&hs, dir.path());
+    let exes = build_checks(hs, dir.path());
+    let rtol = tolerance(real);
     for (header, exe) in hs.iter().zip(exes) {
         let name = header.file_stem().and_then(|s| s.to_str()).expect("name").to_string();
         let source = wing_models::source(&name).unwrap_or_else(|| panic!("no model source for generated/{name}.h"));
@@ -150,13 +253,20 @@ fn c_numbers_equal_the_in_process_model() {
         let symbolic = wing_compiler::compile(&model).expect("model compiles");
         let run = Command::new(&exe).output().expect("check runs");
         assert!(run.status.success(), "check_{name} failed");
-        let (sets, patterns, order) = parse(&String::from_utf8_lossy(&run.stdout));
+        let Printed { sets, patterns, order, hash } = parse(&String::from_utf8_lossy(&run.stdout));
+        assert_eq!(hash, Some(symbolic.model_hash()), "{name} ({real}): the header's model hash");
         let expected = arrays(&symbolic);
         assert_eq!(order, expected.iter().map(|a| a.name.clone()).collect::<Vec<_>>(), "{name}: array list");
-        assert_eq!(sets[0].params, symbolic.default_params(), "{name}: C defaults");
+        let defaults: Vec<f64> = match real {
+            Real::Double => symbolic.default_params(),
+            // float literals: the defaults rounded to float
+            Real::Float => symbolic.default_params().iter().map(|&x| f64::from(x as f32)).collect(),
+        };
+        assert_eq!(sets[0].params, defaults, "{name}: C defaults");
         assert_ne!(sets[0].params, sets[1].params, "{name}: the changed set must change something");
         let mut compared = 0usize;
         let mut moved = 0usize;
+        let mut worst = 0.0f64;
         for (s, set) in sets.iter().enumerate() {
             for a in &expected {
                 let got = &set.values[&a.name];
@@ -167,8 +277,12 @@ fn c_numbers_equal_the_in_process_model() {
                 }
                 for (i, (&e, &c)) in a.values.iter().zip(got).enumerate() {
                     let r = symbolic.arena.eval(e, &set.params);
-                    let tol = 1e-12 * r.abs().max(c.abs());
-                    assert!((r - c).abs() <= tol, "{name} set {s}: {}[{i}] = {c} in C, {r} in Rust", a.name);
+                    let scale = r.abs().max(c.abs());
+                    let tol = rtol * scale;
+                    assert!((r - c).abs() <= tol, "{name} set {s} ({real}): {}[{i}] = {c} in C, {r} in Rust", a.name);
+                    if scale > 0.0 {
+                        worst = worst.max((r - c).abs() / scale);
+                    }
                     compared += 1;
                     if s == 1 && r != symbolic.arena.eval(e, &sets[0].params) {
                         moved += 1;
@@ -178,8 +292,27 @@ fn c_numbers_equal_the_in_process_model() {
         }
         assert!(compared > 1000, "{name}: only {compared} numbers compared");
         assert!(moved > 0, "{name}: no value depends on the tunables");
-        eprintln!("{name}: {compared} C values equal to Rust's ({moved} moved with the tunables)");
+        eprintln!("{name} ({real}): {compared} C values equal to Rust's ({moved} moved with the tunables), worst {worst:.1e}");
     }
+}
+
+#[test]
+fn c_numbers_equal_the_in_process_model() {
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found (CI installs it); the C numbers were not checked");
+        return;
+    }
+    compare_with_rust(&headers(), Real::Double);
+}
+
+#[test]
+fn float_c_numbers_equal_the_in_process_model_to_float_precision() {
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found (CI installs it); the float C numbers were not checked");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    compare_with_rust(&float_headers(dir.path()), Real::Float);
 }
 
 #[test]

@@ -295,6 +295,12 @@ impl SymbolicBilinear {
             r_grad,
             r_hess: r_hess.into_iter().map(|core| ComMatrix { core }).collect(),
         };
-        BilinearModel::new(parts)
+        BilinearModel::new(parts).map(|m| m.with_model_hash(self.model_hash()))
+    }
+
+    /// The model hash (FNV-1a 64 over the canonical model and its parameter defaults, see
+    /// [`crate::emit::hash`]); the generated code carries the same value as `MODEL_HASH`.
+    pub fn model_hash(&self) -> u64 {
+        crate::emit::hash::model_hash(self)
     }
 }

@@ -59,6 +59,11 @@ pub struct BilinearModel {
     pub g: Vec<f64>,
     /// `L(0) e_y = R_theta,y(0)` (vanishes for mirror-symmetric models).
     pub l0_ey: Vec<f64>,
+    /// The compiler's model hash (FNV-1a 64 over the canonical symbolic model and its
+    /// parameter defaults, docs/generated-code.md#the-model-hash); 0 when unknown (a model
+    /// not made by the compiler, or read from a file written before the hash existed).
+    #[serde(default)]
+    pub model_hash: u64,
 }
 
 /// Why a [`BilinearParts`] cannot serve as a locomotion model.
@@ -95,7 +100,14 @@ impl BilinearModel {
         let g = parts.r_grad[yy].clone();
         let l0_dense = parts.l0.to_dense(&parts.mu);
         let l0_ey = (0..parts.mu.len()).map(|a| l0_dense[a * n_r + iy]).collect();
-        Ok(BilinearModel { parts, lambda, q_y, a_y, g, l0_ey })
+        Ok(BilinearModel { parts, lambda, q_y, a_y, g, l0_ey, model_hash: 0 })
+    }
+
+    /// The model with its compiler hash set (the generated code and the in-process path
+    /// both call this with the same hash).
+    pub fn with_model_hash(mut self, hash: u64) -> Self {
+        self.model_hash = hash;
+        self
     }
 
     /// Number of theta coordinates.

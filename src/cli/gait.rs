@@ -226,6 +226,8 @@ fn run_optimal(args: &OptimalArgs, color: bool) -> Result<(), CliError> {
 
 /// Writes the result directory (data and figures) and prints the table or JSON.
 fn finish(result: &GaitResult, sys: &GaitSystem, output: &OutputArgs, prep: &Prepared) -> Result<(), CliError> {
+    // gait.json records the model hash and the tunable values the gait was solved with
+    let result = &result.clone().with_provenance(prep.bilinear.model_hash, &prep.params);
     let written = match &output.out {
         Some(dir) => gait_out::write_gait_dir(dir, result, sys, &prep.params)?,
         None => Vec::new(),

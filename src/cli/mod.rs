@@ -69,6 +69,9 @@ pub enum Command {
         /// Write the C header here.
         #[arg(long, value_name = "OUT.h")]
         c: Option<PathBuf>,
+        /// The C header's floating-point type: float or double.
+        #[arg(long, default_value = "double", value_name = "float|double")]
+        real: wing_compiler::emit::Real,
     },
     /// Calibrate a tunable stiffness so the lowest elastic mode sits at a frequency
     /// (docs/model.md#paper-targets-and-calibration).
@@ -102,7 +105,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Check { model } => check::run(&model, color),
         Command::Export { model, out } => export::run(&model, &out, color),
         Command::Modes { model, json, count } => modes::run(&model, json, count, color),
-        Command::Compile { model, rust, c } => compile::run(&model, rust, c, color),
+        Command::Compile { model, rust, c, real } => compile::run(&model, rust, c, real, color),
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
         Command::Gait(cmd) => gait::run(cmd, color),
         Command::Simulate(args) => simulate::run(&args, color),

@@ -8,7 +8,7 @@ use super::CliError;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wing_report::output::format_f64;
-use wing_report::simulation::{read_gait, run_one, write_run, Settings, Summary};
+use wing_report::simulation::{check_gait_provenance, read_gait, run_one, write_run, Settings, Summary};
 use wing_runtime::simulate::ModelKind;
 
 /// The equations to integrate.
@@ -67,6 +67,9 @@ pub struct SimulateArgs {
     /// Print summary.json on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Simulate a gait even when it records another model hash or other tunable values.
+    #[arg(long)]
+    pub allow_foreign_gait: bool,
 }
 
 /// The summary printed by default.
@@ -113,6 +116,9 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     settings.validate()?;
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;
+    if !args.allow_foreign_gait {
+        check_gait_provenance(&gait, &prep.bilinear, &prep.params)?;
+    }
     let r = run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?;
     let gait_name = args.gait.display().to_string();
     let geometry = &prep.bilinear.parts.geometry;

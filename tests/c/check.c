@@ -2,10 +2,11 @@
  * Evaluates every array of one generated model header at the default parameters
  * and at changed tunable parameters, and prints them for tests/c_header.rs.
  *
- * Build: gcc -std=c99 -Wall -Wextra -pedantic -Werror -O2 -I generated \
- *            -DWING_MODEL=triangular '-DWING_HEADER="triangular.h"' tests/c/check.c -lm
+ * Build: gcc -std=c99 -Wall -Wextra -pedantic -Werror -Wdouble-promotion -Wconversion -O2 -I generated \
+ *            -DWING_MODEL=triangular '-DWING_HEADER="triangular.h"' -DWING_HASH=TRIANGULAR_MODEL_HASH tests/c/check.c -lm
  *
  * Output lines (numbers with %.17g, which read back exactly):
+ *   hash VALUE                   the header's model hash macro (-DWING_HASH=<PREFIX>_MODEL_HASH)
  *   param SET K VALUE            tunable K of parameter set SET (0 = defaults, 1 = changed)
  *   array SET NAME LEN NROWS NCOLS
  *   colptr NAME J VALUE          CSC pattern (set 0 only)
@@ -22,6 +23,7 @@
 #define M(x) CAT(WING_MODEL, x)
 
 typedef M(_params) params_t;
+typedef M(_real) real_t; /* float or double, as the header was emitted */
 
 static int count_tunables(void)
 {
@@ -35,10 +37,10 @@ static int count_tunables(void)
     return n;
 }
 
-static int dump(int set, const params_t *p, double *buffer)
+static int dump(int set, const params_t *p, real_t *buffer)
 {
     const int n_arrays = (int)(sizeof(M(_arrays)) / sizeof(M(_arrays)[0]));
-    double values[64];
+    real_t values[64];
     int a;
     int k;
     int n_tunables = count_tunables();
@@ -47,7 +49,7 @@ static int dump(int set, const params_t *p, double *buffer)
     }
     M(_params_to_array)(p, values);
     for (k = 0; k < n_tunables; ++k) {
-        printf("param %d %d %.17g\n", set, k, values[k]);
+        printf("param %d %d %.17g\n", set, k, (double)values[k]);
     }
     for (a = 0; a < n_arrays; ++a) {
         const M(_array) *arr = &M(_arrays)[a];
@@ -63,7 +65,7 @@ static int dump(int set, const params_t *p, double *buffer)
         }
         arr->values(p, buffer);
         for (i = 0; i < arr->len; ++i) {
-            printf("value %d %s %d %.17g\n", set, arr->name, i, buffer[i]);
+            printf("value %d %s %d %.17g\n", set, arr->name, i, (double)buffer[i]);
         }
     }
     return 0;
@@ -73,18 +75,19 @@ int main(void)
 {
     const int n_arrays = (int)(sizeof(M(_arrays)) / sizeof(M(_arrays)[0]));
     params_t p = M(_params_default)();
-    double values[64];
-    double *buffer;
+    real_t values[64];
+    real_t *buffer;
     int longest = 1;
     int a;
     int k;
     int status;
+    printf("hash %llu\n", (unsigned long long)WING_HASH);
     for (a = 0; a < n_arrays; ++a) {
         if (M(_arrays)[a].len > longest) {
             longest = M(_arrays)[a].len;
         }
     }
-    buffer = (double *)malloc(sizeof(double) * (size_t)longest);
+    buffer = (real_t *)malloc(sizeof(real_t) * (size_t)longest);
     if (buffer == NULL) {
         return 2;
     }
@@ -92,7 +95,7 @@ int main(void)
     /* changed tunables: every one moved off its default */
     M(_params_to_array)(&p, values);
     for (k = 0; k < count_tunables(); ++k) {
-        values[k] = values[k] * 1.5 + 0.01;
+        values[k] = values[k] * (real_t)1.5 + (real_t)0.01;
     }
     M(_params_from_array)(&p, values);
     status |= dump(1, &p, buffer);

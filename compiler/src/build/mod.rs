@@ -22,7 +22,7 @@ mod registry;
 
 pub use registry::REGISTRY_FILE;
 
-use crate::emit::{self, Options};
+use crate::emit::{self, Options, Real};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use wing_dsl::Diagnostics;
@@ -97,6 +97,11 @@ pub struct Emitted {
 /// Compiles one `.wing` file to Rust (and C when `with_c`); the header names only the file name,
 /// so the output does not depend on where the file lives.
 pub fn emit_file(path: &Path, with_c: bool) -> Result<Emitted, BuildError> {
+    emit_file_with(path, with_c, Real::Double)
+}
+
+/// [`emit_file`] with the C header in precision `real`.
+pub fn emit_file_with(path: &Path, with_c: bool, real: Real) -> Result<Emitted, BuildError> {
     let text = std::fs::read_to_string(path).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })?;
     let display = path.display().to_string();
     let model = wing_dsl::compile_source(&display, &text).map_err(|d| BuildError::Model(vec![d]))?;
@@ -109,7 +114,7 @@ pub fn emit_file(path: &Path, with_c: bool) -> Result<Emitted, BuildError> {
         };
         BuildError::Model(vec![Diagnostics::from_items(&display, &text, items)])
     })?;
-    let options = Options::for_source(path);
+    let options = Options::for_source(path).with_real(real);
     Ok(Emitted {
         name: model.name.clone(),
         source: path.to_path_buf(),
@@ -180,6 +185,7 @@ pub struct Config {
     dirs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     c_header: bool,
+    c_real: Real,
     registry: bool,
     quiet: bool,
 }
@@ -238,6 +244,12 @@ impl Config {
         self
     }
 
+    /// The floating-point type of the C headers (default [`Real::Double`]).
+    pub fn c_real(mut self, real: Real) -> Self {
+        self.c_real = real;
+        self
+    }
+
     /// Do not print `cargo:` lines (when not run from a build script).
     pub fn quiet(mut self, yes: bool) -> Self {
         self.quiet = yes;
@@ -264,7 +276,7 @@ impl Config {
         let mut emitted: Vec<Emitted> = Vec::new();
         let mut failures = Vec::new();
         for f in &self.files {
-            match emit_file(f, self.c_header) {
+            match emit_file_with(f, self.c_header, self.c_real) {
                 Ok(e) => {
                     if let Some(first) = emitted.iter().find(|o| o.name == e.name) {
                         return Err(BuildError::DuplicateModel {

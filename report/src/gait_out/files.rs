@@ -98,7 +98,7 @@ pub fn write_data(
         write_table(out, "inputs", &inputs_table(&r.inputs))?;
         out.write_npy("z_amplitude.npy", &[r.inputs.len()], &r.input_amplitudes())?;
         out.write_npy("z_phase.npy", &[r.inputs.len()], &r.input_phases())?;
-        out.write_text("gait_table.h", &gait_table_header(r, sys, params))?;
+        out.write_text("gait_table.h", &gait_table_header(r, sys, params)?)?;
     }
     if let Some(curve) = &r.curve {
         write_table(out, "curve", &curve_table(curve))?;

@@ -153,6 +153,8 @@ fn report(
         checks: None,
         branches,
         curve,
+        model_hash: None,
+        tunables: None,
     };
     if point.gamma.is_none() {
         return base;
@@ -237,6 +239,8 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         checks: None,
         branches: None,
         curve: None,
+        model_hash: None,
+        tunables: None,
     }
 }
 

@@ -28,7 +28,9 @@
 //!   "branches": { gamma_sym, gamma_anti, gamma_full, optimal, symmetry_defect } | null,
 //!   "curve": { lo, hi, points: [ { omega, gamma, gamma_sym, gamma_anti } ],
 //!              local_minima: [ { branch, omega, gamma, at_boundary } ], crossings: [..],
-//!              optimum_omega, optimum_gamma, optimum_branch, evaluations } | null }
+//!              optimum_omega, optimum_gamma, optimum_branch, evaluations } | null,
+//!   "model_hash": "0x<16 hex digits>" | null,                 // the model solved for
+//!   "tunables": { name: value } | null }                       // the parameters solved with
 //! ```
 //!
 //! The flat arrays for CSV/NPY writers are available through [`GaitResult::input_amplitudes`],
@@ -42,6 +44,7 @@ use super::theorem1::Branch;
 use crate::geometry::{Angle, JointKind};
 use faer::c64;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Masses within this fraction of the largest amplitude are candidates for the phase reference.
@@ -430,9 +433,34 @@ pub struct GaitResult {
     pub branches: Option<BranchValues>,
     /// The cost curve `gamma(w)` when the gait came from a search.
     pub curve: Option<Curve>,
+    /// The model hash of the model the gait was solved for, `0x` and 16 hex digits
+    /// (docs/gait-json.md); `null` when unknown (files written before it existed).
+    #[serde(default)]
+    pub model_hash: Option<String>,
+    /// The tunable parameter values the gait was solved with, name -> value (`null` when
+    /// unknown).
+    #[serde(default)]
+    pub tunables: Option<BTreeMap<String, f64>>,
+}
+
+/// Relative tolerance when comparing recorded tunable values (they are written to JSON with
+/// round-trip digits, so equal values compare equal; this only absorbs a hand-edited file's
+/// last digit).
+pub const TUNABLE_RTOL: f64 = 1e-12;
+
+/// `0x` and 16 lower-case hex digits: the form of [`GaitResult::model_hash`].
+pub fn model_hash_text(hash: u64) -> String {
+    format!("0x{hash:016x}")
 }
 
 impl GaitResult {
+    /// The result with what it was computed from: the model's hash and the tunable values.
+    pub fn with_provenance(mut self, model_hash: u64, tunables: &[(String, f64)]) -> Self {
+        self.model_hash = Some(model_hash_text(model_hash));
+        self.tunables = Some(tunables.iter().cloned().collect());
+        self
+    }
+
     /// Input entries of `z` (phase-normalized).
     pub fn input_entries(sys: &GaitSystem, z: &[c64]) -> Vec<InputEntry> {
         let g = &sys.geometry;
@@ -451,6 +479,40 @@ impl GaitResult {
                 }
             })
             .collect()
+    }
+
+    /// Why this gait does not belong to the model with hash `model_hash` at the tunable
+    /// values `tunables`, naming both sides; `None` when it does. A gait that recorded no
+    /// hash or no tunables (written before they existed) is not checked on that point.
+    pub fn provenance_mismatch(&self, model_hash: u64, tunables: &[(String, f64)]) -> Option<String> {
+        let mut problems = Vec::new();
+        let ours = model_hash_text(model_hash);
+        if let Some(h) = self.model_hash.as_deref().filter(|h| **h != ours) {
+            problems.push(format!("it was solved for model hash {h}, the model's hash is {ours}"));
+        }
+        if let Some(recorded) = &self.tunables {
+            let now: BTreeMap<String, f64> = tunables.iter().cloned().collect();
+            let same = recorded.len() == now.len()
+                && recorded.iter().zip(&now).all(|((a, x), (b, y))| {
+                    a == b && (x == y || (x - y).abs() <= TUNABLE_RTOL * x.abs().max(y.abs()))
+                });
+            if !same {
+                let show = |m: &BTreeMap<String, f64>| {
+                    let items: Vec<String> = m.iter().map(|(n, v)| format!("{n}={v}")).collect();
+                    if items.is_empty() {
+                        "(none)".to_string()
+                    } else {
+                        items.join(" ")
+                    }
+                };
+                problems.push(format!(
+                    "it was solved with tunables {}, the model's are {}",
+                    show(recorded),
+                    show(&now)
+                ));
+            }
+        }
+        (!problems.is_empty()).then(|| format!("the gait of model `{}` is foreign: {}", self.model, problems.join("; ")))
     }
 
     /// The complex inputs `z` back.

@@ -298,5 +298,6 @@ fn thrust_carrier(model: &BilinearModel, geometry: &Geometry, m: &ReducedMatrice
         a_y: model.a_y,
         g: m.g.clone(),
         l0_ey: m.l0_ey.clone(),
+        model_hash: model.model_hash,
     }
 }

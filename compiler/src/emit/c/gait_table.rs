@@ -1,7 +1,8 @@
 //! A gait as a C99 table (`gait_table.h`) for controllers: the frequency, the target
 //! speed and, per actuator, `u_j(t) = gait_amplitude[j] cos(GAIT_OMEGA t + 2 pi gait_phase[j])`.
 
-use crate::emit::float_literal;
+use super::keywords;
+use crate::emit::{float_literal, hash, Real};
 use askama::Template;
 
 /// Numbers per line in the amplitude and phase arrays.
@@ -29,6 +30,12 @@ pub struct GaitTable<'a> {
     pub phases: Vec<f64>,
     /// The version of wingc writing the table.
     pub wingc_version: &'a str,
+    /// The model hash of the model the gait was solved for (its header's `<PREFIX>_MODEL_HASH`):
+    /// the table refuses to compile against another model's header. `None` when unknown
+    /// (then only the input count is checked).
+    pub model_hash: Option<u64>,
+    /// The floating-point type of the table's numbers.
+    pub real: Real,
 }
 
 struct CArray {
@@ -51,6 +58,10 @@ struct GaitHeader {
     arrays: Vec<CArray>,
     needs_math: bool,
     problems: Vec<String>,
+    up: String,
+    header: String,
+    hash: Option<String>,
+    real: &'static str,
 }
 
 /// Text that can sit inside a C comment or string literal: no comment end, quote or backslash.
@@ -58,13 +69,13 @@ fn c_safe(text: &str) -> String {
     text.replace("*/", "* /").replace(['"', '\\'], "_")
 }
 
-/// An array element: 17 significant digits in exponent form (reads back exactly),
-/// `NAN` / `INFINITY` (from math.h) when not finite.
-fn element(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.17e}")
-    } else {
-        float_literal(x)
+/// An array element: in double 17 significant digits in exponent form (reads back
+/// exactly), in float 9 with an `f` suffix; `NAN` / `INFINITY` (from math.h) when not finite.
+fn element(x: f64, real: Real) -> String {
+    match real {
+        _ if !x.is_finite() => float_literal(x),
+        Real::Double => format!("{x:.17e}"),
+        Real::Float => format!("{:.8e}f", x as f32),
     }
 }
 
@@ -83,8 +94,9 @@ pub fn gait_table(t: &GaitTable) -> String {
     let values = [t.omega, t.v_y].into_iter().chain(t.gamma).chain(t.amplitudes.iter().copied());
     let needs_math = values.chain(t.phases.iter().copied()).any(|x| !x.is_finite());
     let lines = |v: &[f64]| -> Vec<String> {
-        v.chunks(PER_LINE).map(|c| c.iter().map(|&x| element(x)).collect::<Vec<_>>().join(", ")).collect()
+        v.chunks(PER_LINE).map(|c| c.iter().map(|&x| element(x, t.real)).collect::<Vec<_>>().join(", ")).collect()
     };
+    let prefix = keywords::escape(t.model);
     let arrays = if n == 0 {
         Vec::new()
     } else {
@@ -97,14 +109,18 @@ pub fn gait_table(t: &GaitTable) -> String {
         model: c_safe(t.model),
         version: c_safe(t.wingc_version),
         description: c_safe(&t.description),
-        omega: float_literal(t.omega),
-        v_y: float_literal(t.v_y),
+        omega: t.real.literal(t.omega),
+        v_y: t.real.literal(t.v_y),
         n,
         n_model_inputs: t.n_model_inputs,
-        gamma: t.gamma.map(float_literal),
+        gamma: t.gamma.map(|g| t.real.literal(g)),
         arrays,
         needs_math,
         problems,
+        up: prefix.to_uppercase(),
+        header: format!("{prefix}.h"),
+        hash: t.model_hash.map(hash::hex),
+        real: t.real.c_type(),
     };
     match header.render() {
         // the template engine drops the final newline
@@ -129,6 +145,8 @@ mod tests {
             amplitudes: vec![1.0, 0.5, 0.25, 0.125, 2e-7],
             phases: vec![0.0, 0.25, 0.5, 0.75, 0.1],
             wingc_version: "0.1.0",
+            model_hash: Some(0x0123_4567_89ab_cdef),
+            real: Real::Double,
         }
     }
 
@@ -138,9 +156,22 @@ mod tests {
 /* Gait table of model `triangular` written by wingc 0.1.0. Do not edit. */
 /* optimal gait, cost effort, inputs both, v_y = 0.4 m/s, parameters k=0.05. */
 /* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the
-   order of the model's actuated joints. */
+   order of the model's actuated joints. Include the model header triangular.h first: the
+   table checks at compile time that it was made for that model. */
 #ifndef GAIT_TABLE_H
 #define GAIT_TABLE_H
+
+#ifndef TRIANGULAR_MODEL_HASH
+#error \"gait table of model triangular: include the model header triangular.h before this table\"
+#endif
+/* A compile error here (negative array size) means the gait was made for another model, or
+   for other parameter defaults, than the included triangular.h: solve the gait again. */
+#define GAIT_MODEL_HASH 0x0123456789abcdefULL /* TRIANGULAR_MODEL_HASH of the model solved for */
+typedef char gait_table_is_for_this_model[(TRIANGULAR_MODEL_HASH == GAIT_MODEL_HASH) ? 1 : -1];
+typedef char gait_table_has_the_model_inputs[(TRIANGULAR_N_INPUTS == 6) ? 1 : -1];
+
+/* The floating-point type of the table's numbers. */
+typedef double gait_real;
 
 #define GAIT_MODEL \"triangular\"
 #define GAIT_OMEGA 12.5 /* rad/s */
@@ -149,13 +180,13 @@ mod tests {
 #define GAIT_GAMMA 0.001 /* mean cost of the gait */
 
 /* N m */
-static const double gait_amplitude[GAIT_N] = {
+static const gait_real gait_amplitude[GAIT_N] = {
     1.00000000000000000e0, 5.00000000000000000e-1, 2.50000000000000000e-1, 1.25000000000000000e-1,
     1.99999999999999991e-7,
 };
 
 /* units of 2 pi, in [0, 1) */
-static const double gait_phase[GAIT_N] = {
+static const gait_real gait_phase[GAIT_N] = {
     0.00000000000000000e0, 2.50000000000000000e-1, 5.00000000000000000e-1, 7.50000000000000000e-1,
     1.00000000000000006e-1,
 };
@@ -183,5 +214,17 @@ static const double gait_phase[GAIT_N] = {
         t.phases.clear();
         let text = gait_table(&t);
         assert!(text.contains("#error \"gait table: the gait has no inputs\"") && !text.contains("gait_phase[GAIT_N]"));
+    }
+
+    #[test]
+    fn float_tables_have_float_literals_and_no_hash_means_no_hash_check() {
+        let mut t = table();
+        t.real = Real::Float;
+        t.model_hash = None;
+        let text = gait_table(&t);
+        assert!(text.contains("typedef float gait_real;") && text.contains("#define GAIT_OMEGA 12.5f"), "{text}");
+        assert!(text.contains("    1.00000000e0f, 5.00000000e-1f,"), "{text}");
+        assert!(!text.contains("GAIT_MODEL_HASH") && text.contains("TRIANGULAR_N_INPUTS == 6"), "{text}");
+        assert!(text.contains("#ifndef TRIANGULAR_MODEL_HASH"), "the model header is still required");
     }
 }

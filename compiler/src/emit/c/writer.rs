@@ -2,8 +2,8 @@
 
 use super::keywords;
 use crate::emit::{
-    array_body, arrays, axis_names, float_literal, header_lines, lower, wrap_list, ArrayKind, Dialect, NamedArray,
-    Options, ScatterText,
+    array_body, arrays, axis_names, hash, header_lines, lower, wrap_list, ArrayKind, Dialect, NamedArray, Options,
+    Real, ScatterText, FORMAT_VERSION,
 };
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
@@ -13,6 +13,7 @@ use wing_model::geometry::JointKind;
 struct CDialect {
     fields: Vec<String>,
     prefix: String,
+    real: Real,
 }
 
 impl Dialect for CDialect {
@@ -20,16 +21,16 @@ impl Dialect for CDialect {
         format!("p->{}", self.fields[k])
     }
     fn num(&self, x: f64) -> String {
-        float_literal(x)
+        self.real.literal(x)
     }
     fn powi(&self, x: &str, n: i32) -> String {
         format!("{}_powi({x}, {n})", self.prefix)
     }
     fn func(&self, f: Func, x: &str) -> String {
-        format!("{}({x})", f.name())
+        format!("{}({x})", self.real.math(f.name()))
     }
     fn powf(&self, a: &str, b: &str) -> String {
-        format!("pow({a}, {b})")
+        format!("{}({a}, {b})", self.real.math("pow"))
     }
     fn invalid(&self, k: u32) -> String {
         format!("wingc_internal_error_symbol_{k}_is_not_a_tunable")
@@ -66,6 +67,8 @@ struct CHeader {
     p: String,
     up: String,
     guard: String,
+    real: &'static str,
+    one: String,
     defines: Vec<(String, String, String)>,
     fields: Vec<CField>,
     masses: Vec<String>,
@@ -84,8 +87,8 @@ fn idx(x: Option<usize>) -> String {
     x.map_or_else(|| "-1".to_string(), |i| i.to_string())
 }
 
-fn vec3(v: [f64; 3]) -> String {
-    format!("{{{}, {}, {}}}", float_literal(v[0]), float_literal(v[1]), float_literal(v[2]))
+fn vec3(r: Real, v: [f64; 3]) -> String {
+    format!("{{{}, {}, {}}}", r.literal(v[0]), r.literal(v[1]), r.literal(v[2]))
 }
 
 /// A C string literal (names are identifiers, but escape anyway).
@@ -118,11 +121,28 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let p = keywords::escape(&s.model.name);
     let up = p.to_uppercase();
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
-    let dialect = CDialect { fields: fields.clone(), prefix: p.clone() };
+    let real = options.real;
+    let dialect = CDialect { fields: fields.clone(), prefix: p.clone(), real };
     let header = header_lines(&s.model.name, options, "");
     let all = arrays(s);
     let mut defines = defines(s, all.len());
-    let t = tables(s, &up);
+    defines.splice(
+        0..0,
+        [
+            ("FORMAT_VERSION".into(), FORMAT_VERSION.to_string(), "version of the layout of this header".into()),
+            (
+                "MODEL_HASH".into(),
+                format!("{}ULL", hash::hex(s.model_hash())),
+                "FNV-1a 64 hash of the canonical model and its parameter defaults (the same in Rust)".into(),
+            ),
+            (
+                "REAL_IS_FLOAT".into(),
+                u8::from(real == Real::Float).to_string(),
+                format!("1 when {p}_real is float, 0 when double"),
+            ),
+        ],
+    );
+    let t = tables(s, &up, real);
     let (out_arrays, max_len) = header_arrays(s, all, &dialect, &up);
     defines.push((
         "MAX_ARRAY_LEN".into(),
@@ -136,8 +156,10 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         p,
         up: up.clone(),
         guard,
+        real: real.c_type(),
+        one: real.literal(1.0),
         defines: defines.into_iter().map(|(a, b, c)| (format!("{up}_{a}"), b, c)).collect(),
-        fields: c_fields(s, &fields),
+        fields: c_fields(s, &fields, real),
         masses: nonempty(t.masses),
         stencil_mass: wrap_list(&nonempty(t.stencil_mass), INDENT, WIDTH),
         stencil_coeff: wrap_list(&nonempty(t.stencil_coeff), INDENT, WIDTH),
@@ -146,7 +168,7 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         actuators: wrap_list(&nonempty(t.act), INDENT, WIDTH),
         planform: wrap_list(&nonempty(t.planform), INDENT, WIDTH),
         wings: t.wings,
-        body_size: vec3(s.model.body.size),
+        body_size: vec3(real, s.model.body.size),
         arrays: out_arrays,
     };
     match doc.render() {
@@ -192,14 +214,14 @@ fn defines(s: &SymbolicBilinear, n_arrays: usize) -> Vec<(String, String, String
 }
 
 /// The fields of the parameter struct (escaped names in `fields`).
-fn c_fields(s: &SymbolicBilinear, fields: &[String]) -> Vec<CField> {
+fn c_fields(s: &SymbolicBilinear, fields: &[String], real: Real) -> Vec<CField> {
     s.tunables
         .iter()
         .zip(fields)
         .map(|(t, f)| CField {
             name: f.clone(),
             quoted: c_string(&t.name),
-            default: float_literal(t.default),
+            default: real.literal(t.default),
             doc: if t.unit.is_empty() { t.name.clone() } else { format!("{} [{}]", t.name, t.unit) },
         })
         .collect()
@@ -216,7 +238,7 @@ struct Tables {
     wings: Vec<String>,
 }
 
-fn tables(s: &SymbolicBilinear, up: &str) -> Tables {
+fn tables(s: &SymbolicBilinear, up: &str, real: Real) -> Tables {
     let masses = s
         .lattice
         .masses
@@ -228,8 +250,8 @@ fn tables(s: &SymbolicBilinear, up: &str) -> Tables {
                 m.wing,
                 m.row,
                 m.span_index,
-                vec3(m.position),
-                vec3(m.root_point),
+                vec3(real, m.position),
+                vec3(real, m.root_point),
                 idx(m.span_in),
                 idx(m.span_out),
                 idx(m.chord_prev),
@@ -256,7 +278,7 @@ fn tables(s: &SymbolicBilinear, up: &str) -> Tables {
         ));
         for (m, c) in &j.stencil {
             stencil_mass.push(m.to_string());
-            stencil_coeff.push(float_literal(*c));
+            stencil_coeff.push(real.literal(*c));
         }
     }
     let act: Vec<String> =
@@ -267,15 +289,15 @@ fn tables(s: &SymbolicBilinear, up: &str) -> Tables {
         wings.push(format!(
             "{{{}, {}, {}, {}, {}, {}, {}, {}}},",
             c_string(&wing.name),
-            float_literal(wing.side.sign()),
-            float_literal(wing.spacing),
+            real.literal(wing.side.sign()),
+            real.literal(wing.spacing),
             s.lattice.wing_ranges[w].0,
             s.lattice.wing_ranges[w].1,
             planform.len(),
             wing.planform.len(),
             wing.mirror_of.as_ref().map_or_else(|| "NULL".to_string(), |m| c_string(m))
         ));
-        planform.extend(wing.planform.iter().map(|v| format!("{{{}, {}}}", float_literal(v[0]), float_literal(v[1]))));
+        planform.extend(wing.planform.iter().map(|v| format!("{{{}, {}}}", real.literal(v[0]), real.literal(v[1]))));
     }
     Tables { masses, stencil_mass, stencil_coeff, joints, act, planform, wings }
 }
@@ -286,8 +308,9 @@ fn header_arrays(s: &SymbolicBilinear, all: Vec<NamedArray>, dialect: &CDialect,
     let mut max_len = 1;
     for a in all {
         let block = lower(&s.arena, &a.values, s.tunables.len());
-        let (body, table) = array_body(dialect, &block, "const double", "out");
-        let base: Vec<String> = block.base.iter().map(|x| float_literal(*x)).collect();
+        let temp_decl = format!("const {}_real", dialect.prefix);
+        let (body, table) = array_body(dialect, &block, &temp_decl, "out");
+        let base: Vec<String> = block.base.iter().map(|x| dialect.real.literal(*x)).collect();
         let (csc, col_ptr, row_idx) = match &a.kind {
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
                 Some((*nrows, *ncols)),

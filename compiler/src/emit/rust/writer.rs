@@ -140,6 +140,18 @@ fn consts(s: &SymbolicBilinear) -> Vec<(String, String, String, String)> {
     let n_r = axis_names(s).len();
     vec![
         ("NAME", "&str", rust_string(&s.model.name), "The model's name."),
+        (
+            "FORMAT_VERSION",
+            "u32",
+            crate::emit::FORMAT_VERSION.to_string(),
+            "Version of the layout of the generated code (changes when items change meaning).",
+        ),
+        (
+            "MODEL_HASH",
+            "u64",
+            crate::emit::hash::hex(s.model_hash()),
+            "FNV-1a 64 hash of the canonical model and its parameter defaults (the same in C).",
+        ),
         ("N_MASSES", "usize", s.n_masses().to_string(), "Number of point masses `n`."),
         ("N_THETA", "usize", s.n_theta().to_string(), "Number of shape/orientation coordinates theta."),
         ("N_INPUTS", "usize", s.b.ncols.to_string(), "Number of actuators `l` (inputs u)."),
