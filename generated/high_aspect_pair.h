@@ -9,6 +9,13 @@
  * computing the values from the parameters). Matrices over theta are the cores C of
  * the structured form E^T C E, E = [I ; mu^T]: the (n_theta+1)^2 core plus the vector
  * mu; they are never multiplied out here. Link with -lm.
+ *
+ * Embedded use: every number is of type high_aspect_pair_real (double here); nothing allocates,
+ * nothing here writes to static storage (every function is reentrant), and every buffer
+ * is the caller's, with its length as a macro (HIGH_ASPECT_PAIR_<ARRAY>_NNZ / _LEN,
+ * HIGH_ASPECT_PAIR_MAX_ARRAY_LEN, HIGH_ASPECT_PAIR_N_TUNABLES). HIGH_ASPECT_PAIR_MODEL_HASH identifies the model
+ * (its structure and parameter defaults): tables made for this model check it at compile
+ * time.
  */
 #ifndef WINGC_HIGH_ASPECT_PAIR_H
 #define WINGC_HIGH_ASPECT_PAIR_H
@@ -16,6 +23,15 @@
 #include <math.h>
 #include <stddef.h>
 
+/* The floating-point type of every number of this header. */
+typedef double high_aspect_pair_real;
+
+/* version of the layout of this header */
+#define HIGH_ASPECT_PAIR_FORMAT_VERSION 2
+/* FNV-1a 64 hash of the canonical model and its parameter defaults (the same in Rust) */
+#define HIGH_ASPECT_PAIR_MODEL_HASH 0x0b008b98b15b9093ULL
+/* 1 when high_aspect_pair_real is float, 0 when double */
+#define HIGH_ASPECT_PAIR_REAL_IS_FLOAT 0
 /* number of point masses n */
 #define HIGH_ASPECT_PAIR_N_MASSES 392
 /* number of shape/orientation coordinates theta */
@@ -54,8 +70,8 @@
 
 /* The tunable parameters (SI units); high_aspect_pair_params_default() gives the model's defaults. */
 typedef struct {
-    double v_y; /* v_y [m/s] */
-    double k; /* k [N*m/rad] */
+    high_aspect_pair_real v_y; /* v_y [m/s] */
+    high_aspect_pair_real k; /* k [N*m/rad] */
 } high_aspect_pair_params;
 
 /* The parameters at the model's defaults. */
@@ -74,24 +90,24 @@ static const char *const high_aspect_pair_param_names[2] = {
 };
 
 /* Copies the parameters into values[0 .. HIGH_ASPECT_PAIR_N_TUNABLES). */
-static inline void high_aspect_pair_params_to_array(const high_aspect_pair_params *p, double *values)
+static inline void high_aspect_pair_params_to_array(const high_aspect_pair_params *p, high_aspect_pair_real *values)
 {
     values[0] = p->v_y;
     values[1] = p->k;
 }
 
 /* Sets the parameters from values[0 .. HIGH_ASPECT_PAIR_N_TUNABLES). */
-static inline void high_aspect_pair_params_from_array(high_aspect_pair_params *p, const double *values)
+static inline void high_aspect_pair_params_from_array(high_aspect_pair_params *p, const high_aspect_pair_real *values)
 {
     p->v_y = values[0];
     p->k = values[1];
 }
 
 /* x^n by binary powering (the same operation order as the compiler's evaluator). */
-static inline double high_aspect_pair_powi(double x, int n)
+static inline high_aspect_pair_real high_aspect_pair_powi(high_aspect_pair_real x, int n)
 {
     unsigned int m = (unsigned int)(n < 0 ? -n : n);
-    double r = 1.0;
+    high_aspect_pair_real r = 1.0;
     while (m != 0u) {
         if ((m & 1u) != 0u) {
             r *= x;
@@ -109,8 +125,8 @@ typedef struct {
     int wing;             /* index into high_aspect_pair_wings */
     int row;              /* chordwise row within the wing */
     int span_index;       /* spanwise index i >= 1 */
-    double position[3];   /* nominal body-frame position, m */
-    double root_point[3]; /* root point of its row, m */
+    high_aspect_pair_real position[3];   /* nominal body-frame position, m */
+    high_aspect_pair_real root_point[3]; /* root point of its row, m */
     int span_in;          /* inner spanwise neighbour (-1: the root point) */
     int span_out;         /* outer spanwise neighbour (-1: the tip) */
     int chord_prev;       /* chordwise neighbour of smaller y */
@@ -130,8 +146,8 @@ typedef struct {
 /* One wing. */
 typedef struct {
     const char *name;      /* name in the .wing file */
-    double side;           /* s = +1 (right) or -1 (left) */
-    double spacing;        /* lattice spacing d, m */
+    high_aspect_pair_real side;           /* s = +1 (right) or -1 (left) */
+    high_aspect_pair_real spacing;        /* lattice spacing d, m */
     int first_mass;        /* index of its first mass in theta */
     int n_masses;          /* number of its masses (contiguous in theta) */
     int planform_start;    /* first vertex in high_aspect_pair_planform */
@@ -628,7 +644,7 @@ static const int high_aspect_pair_joint_stencil_mass[HIGH_ASPECT_PAIR_N_STENCIL]
     377, 350, 364, 378, 351, 365, 379, 352, 366, 380, 353, 367, 381, 354, 368, 382, 355, 369, 383, 356, 370, 384,
     357, 371, 385, 358, 372, 386, 359, 373, 387, 360, 374, 388, 361, 375, 389, 362, 376, 390, 363, 377, 391,
 };
-static const double high_aspect_pair_joint_stencil_coeff[HIGH_ASPECT_PAIR_N_STENCIL] = {
+static const high_aspect_pair_real high_aspect_pair_joint_stencil_coeff[HIGH_ASPECT_PAIR_N_STENCIL] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -1526,7 +1542,7 @@ static const int high_aspect_pair_actuators[392] = {
 };
 
 /* Planform polygons in (span, chord) coordinates, m, all wings. */
-static const double high_aspect_pair_planform[HIGH_ASPECT_PAIR_N_PLANFORM][2] = {
+static const high_aspect_pair_real high_aspect_pair_planform[HIGH_ASPECT_PAIR_N_PLANFORM][2] = {
     {0.0, -0.07}, {0.14, -0.07}, {0.14, 0.07}, {0.0, 0.07}, {0.0, -0.07}, {0.14, -0.07}, {0.14, 0.07}, {0.0, 0.07},
 };
 
@@ -1537,18 +1553,18 @@ static const high_aspect_pair_wing high_aspect_pair_wings[HIGH_ASPECT_PAIR_N_WIN
 };
 
 /* The body's box extent (w_b, l_b, h_b), m. */
-static const double high_aspect_pair_body_size[3] = {0.06, 0.14, 0.06};
+static const high_aspect_pair_real high_aspect_pair_body_size[3] = {0.06, 0.14, 0.06};
 
 /* ---- wing_coefficients: Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing). */
 #define HIGH_ASPECT_PAIR_WING_COEFFICIENTS_LEN 10
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_wing_coefficients_base[10] = {
+static const high_aspect_pair_real high_aspect_pair_wing_coefficients_base[10] = {
     0.001, 0.015000000000000001, 0.00042690748412273124, 0.0, 0.0, 0.001, 0.015000000000000001,
     0.00042690748412273124, 0.0, 0.0,
 };
 
 /* Writes the 10 values of wing_coefficients at *p into out. */
-static inline void high_aspect_pair_wing_coefficients_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_wing_coefficients_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 10; ++i) {
@@ -1563,25 +1579,25 @@ static inline void high_aspect_pair_wing_coefficients_values(const high_aspect_p
 /* ---- body_coefficients: Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz). */
 #define HIGH_ASPECT_PAIR_BODY_COEFFICIENTS_LEN 7
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_body_coefficients_base[7] = {
+static const high_aspect_pair_real high_aspect_pair_body_coefficients_base[7] = {
     0.5040000000000001, 0.0009744000000000004, 0.00030240000000000003, 0.0009744000000000004, 0.0, 0.0, 0.0,
 };
 
 /* Writes the 7 values of body_coefficients at *p into out. */
-static inline void high_aspect_pair_body_coefficients_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_body_coefficients_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 7; ++i) {
         out[i] = high_aspect_pair_body_coefficients_base[i];
     }
-    const double t0 = 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = 0.18 * p->v_y;
     out[5] = t0;
 }
 
 /* ---- mu: mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta. */
 #define HIGH_ASPECT_PAIR_MU_LEN 395
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_mu_base[395] = {
+static const high_aspect_pair_real high_aspect_pair_mu_base[395] = {
     0.0011160714285714285, 0.0011160714285714285, 0.0011160714285714285, 0.0011160714285714285,
     0.0011160714285714285, 0.0011160714285714285, 0.0011160714285714285, 0.0011160714285714285,
     0.0011160714285714285, 0.0011160714285714285, 0.0011160714285714285, 0.0011160714285714285,
@@ -1683,7 +1699,7 @@ static const double high_aspect_pair_mu_base[395] = {
 };
 
 /* Writes the 395 values of mu at *p into out. */
-static inline void high_aspect_pair_mu_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_mu_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -1695,12 +1711,12 @@ static inline void high_aspect_pair_mu_values(const high_aspect_pair_params *p, 
 /* ---- total_mass: Total mass m_t = m_b + sum m_i. */
 #define HIGH_ASPECT_PAIR_TOTAL_MASS_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_total_mass_base[1] = {
+static const high_aspect_pair_real high_aspect_pair_total_mass_base[1] = {
     0.8960000000000001,
 };
 
 /* Writes the 1 values of total_mass at *p into out. */
-static inline void high_aspect_pair_total_mass_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_total_mass_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -1712,12 +1728,12 @@ static inline void high_aspect_pair_total_mass_values(const high_aspect_pair_par
 /* ---- target_speed: The target forward speed v_y the model is built for (m/s). */
 #define HIGH_ASPECT_PAIR_TARGET_SPEED_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_target_speed_base[1] = {
+static const high_aspect_pair_real high_aspect_pair_target_speed_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of target_speed at *p into out. */
-static inline void high_aspect_pair_target_speed_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_target_speed_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
@@ -1879,7 +1895,7 @@ static const int high_aspect_pair_j0_row_idx[2754] = {
     393, 394, 395,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_j0_base[2754] = {
+static const high_aspect_pair_real high_aspect_pair_j0_base[2754] = {
     0.001, -4e-5, -6.500000000000001e-5, -0.001, 0.001, -5e-5, -6.500000000000001e-5, -0.001, 0.001, -6e-5,
     -6.500000000000001e-5, -0.001, 0.001, -7.000000000000001e-5, -6.500000000000001e-5, -0.001, 0.001, -8e-5,
     -6.500000000000001e-5, -0.001, 0.001, -8.999999999999999e-5, -6.500000000000001e-5, -0.001, 0.001, -0.0001,
@@ -2237,7 +2253,7 @@ static const double high_aspect_pair_j0_base[2754] = {
 };
 
 /* Writes the 2754 values of j0 at *p into out. */
-static inline void high_aspect_pair_j0_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_j0_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -2415,7 +2431,7 @@ static const int high_aspect_pair_k_row_idx[3192] = {
     375, 387, 388, 389, 390, 391, 362, 376, 388, 389, 390, 391, 363, 377, 389, 390, 391,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_k_base[3192] = {
+static const high_aspect_pair_real high_aspect_pair_k_base[3192] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -2824,23 +2840,23 @@ static const int high_aspect_pair_k_scatter_slot[3192] = {
 };
 
 /* Writes the 3192 values of k at *p into out. */
-static inline void high_aspect_pair_k_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_k_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3192; ++i) {
         out[i] = high_aspect_pair_k_base[i];
     }
-    const double t0 = 70000.0 * p->k;
-    const double t1 = -40000.0 * p->k;
-    const double t2 = 10000.0 * p->k;
-    const double t3 = -20000.0 * p->k;
-    const double t4 = 60000.0 * p->k;
-    const double t5 = 20000.0 * p->k;
-    const double t6 = 110000.0 * p->k;
-    const double t7 = 100000.0 * p->k;
-    const double t8 = 120000.0 * p->k;
+    const high_aspect_pair_real t0 = 70000.0 * p->k;
+    const high_aspect_pair_real t1 = -40000.0 * p->k;
+    const high_aspect_pair_real t2 = 10000.0 * p->k;
+    const high_aspect_pair_real t3 = -20000.0 * p->k;
+    const high_aspect_pair_real t4 = 60000.0 * p->k;
+    const high_aspect_pair_real t5 = 20000.0 * p->k;
+    const high_aspect_pair_real t6 = 110000.0 * p->k;
+    const high_aspect_pair_real t7 = 100000.0 * p->k;
+    const high_aspect_pair_real t8 = 120000.0 * p->k;
     {
-        const double s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
+        const high_aspect_pair_real s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
         for (i = 0; i < 3192; ++i) {
             out[high_aspect_pair_k_scatter_entry[i]] = s[high_aspect_pair_k_scatter_slot[i]];
         }
@@ -3000,7 +3016,7 @@ static const int high_aspect_pair_d_row_idx[2754] = {
     393, 394, 395,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_d_base[2754] = {
+static const high_aspect_pair_real high_aspect_pair_d_base[2754] = {
     0.015000000000000001, -0.0006000000000000001, -0.0009750000000000001, -0.015000000000000001,
     0.015000000000000001, -0.0007500000000000001, -0.0009750000000000001, -0.015000000000000001,
     0.015000000000000001, -0.0009000000000000001, -0.0009750000000000001, -0.015000000000000001,
@@ -3641,7 +3657,7 @@ static const double high_aspect_pair_d_base[2754] = {
 };
 
 /* Writes the 2754 values of d at *p into out. */
-static inline void high_aspect_pair_d_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_d_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -3726,7 +3742,7 @@ static const int high_aspect_pair_b_row_idx[1092] = {
     385, 386, 387, 386, 387, 388, 387, 388, 389, 388, 389, 390, 389, 390, 391,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_b_base[1092] = {
+static const high_aspect_pair_real high_aspect_pair_b_base[1092] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -3803,7 +3819,7 @@ static const double high_aspect_pair_b_base[1092] = {
 };
 
 /* Writes the 1092 values of b at *p into out. */
-static inline void high_aspect_pair_b_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_b_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -3841,7 +3857,7 @@ static const int high_aspect_pair_l0_row_idx[397] = {
     373, 374, 375, 376, 377, 378, 379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 393, 394, 395,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_l0_base[397] = {
+static const high_aspect_pair_real high_aspect_pair_l0_base[397] = {
     4.743384504624082e-20, -9.215718466126788e-19, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
@@ -3925,7 +3941,7 @@ static const double high_aspect_pair_l0_base[397] = {
 };
 
 /* Writes the 397 values of l0 at *p into out. */
-static inline void high_aspect_pair_l0_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_l0_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -4068,7 +4084,7 @@ static const int high_aspect_pair_l1_x_row_idx[2330] = {
     378, 379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 393, 394, 395, 393, 393,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_l1_x_base[2330] = {
+static const high_aspect_pair_real high_aspect_pair_l1_x_base[2330] = {
     0.7286546257938635, -0.03600582380557044, -0.04736255067660113, -0.7286546257938635, -0.7286546257938635,
     0.7286546257938635, -0.014146185031754535, 0.0, 0.0, -0.7286546257938635, 0.7286546257938635,
     -0.014146185031754542, 0.0, 0.0, -0.7286546257938635, 0.7286546257938635, -0.014146185031754542, 0.0, 0.0,
@@ -4460,7 +4476,7 @@ static const double high_aspect_pair_l1_x_base[2330] = {
 };
 
 /* Writes the 2330 values of l1_x at *p into out. */
-static inline void high_aspect_pair_l1_x_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_l1_x_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -4604,7 +4620,7 @@ static const int high_aspect_pair_l1_y_row_idx[2357] = {
     374, 375, 376, 377, 378, 379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 393, 394, 395, 394,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_l1_y_base[2357] = {
+static const high_aspect_pair_real high_aspect_pair_l1_y_base[2357] = {
     1.457309251587727, 0.7286546257938635, -0.08743855509526363, -0.1352280132559875, -2.1859638773815906,
     1.457309251587727, 0.7286546257938635, -0.10929819386907952, -0.1352280132559875, -2.1859638773815906,
     1.457309251587727, 0.7286546257938635, -0.13115783264289543, -0.1352280132559875, -2.1859638773815906,
@@ -5029,13 +5045,13 @@ static const double high_aspect_pair_l1_y_base[2357] = {
 };
 
 /* Writes the 2357 values of l1_y at *p into out. */
-static inline void high_aspect_pair_l1_y_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_l1_y_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 2357; ++i) {
         out[i] = high_aspect_pair_l1_y_base[i];
     }
-    const double t0 = 0.16734773377610956 + 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = 0.16734773377610956 + 0.18 * p->v_y;
     out[2356] = t0;
 }
 
@@ -5085,7 +5101,7 @@ static const int high_aspect_pair_l1_z_row_idx[394] = {
     392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392, 392,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_l1_z_base[394] = {
+static const high_aspect_pair_real high_aspect_pair_l1_z_base[394] = {
     0.13480110577186474, 0.10929819386907952, 0.13115783264289543, 0.15301747141671135, 0.17487711019052726,
     0.19673674896434315, 0.21859638773815904, 0.24045602651197495, 0.26231566528579087, 0.2841753040596068,
     0.3060349428334227, 0.3278945816072386, 0.39711677105765564, 0.22952620712506702, 0.010929819386907957,
@@ -5140,7 +5156,7 @@ static const double high_aspect_pair_l1_z_base[394] = {
 };
 
 /* Writes the 394 values of l1_z at *p into out. */
-static inline void high_aspect_pair_l1_z_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_l1_z_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5152,25 +5168,25 @@ static inline void high_aspect_pair_l1_z_values(const high_aspect_pair_params *p
 /* ---- r0: R_rr(0), n_r x n_r row-major. */
 #define HIGH_ASPECT_PAIR_R0_LEN 9
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r0_base[9] = {
+static const high_aspect_pair_real high_aspect_pair_r0_base[9] = {
     0.16734773377610956, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.879999999999971,
 };
 
 /* Writes the 9 values of r0 at *p into out. */
-static inline void high_aspect_pair_r0_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r0_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 9; ++i) {
         out[i] = high_aspect_pair_r0_base[i];
     }
-    const double t0 = 0.16734773377610956 + 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = 0.16734773377610956 + 0.18 * p->v_y;
     out[4] = t0;
 }
 
 /* ---- r_grad_xx: Gradient of R_xx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_XX_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_xx_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_xx_base[396] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5192,7 +5208,7 @@ static const double high_aspect_pair_r_grad_xx_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_xx at *p into out. */
-static inline void high_aspect_pair_r_grad_xx_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_xx_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5204,7 +5220,7 @@ static inline void high_aspect_pair_r_grad_xx_values(const high_aspect_pair_para
 /* ---- r_grad_xy: Gradient of R_xy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_XY_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_xy_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_xy_base[396] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5226,20 +5242,20 @@ static const double high_aspect_pair_r_grad_xy_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_xy at *p into out. */
-static inline void high_aspect_pair_r_grad_xy_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_xy_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 396; ++i) {
         out[i] = high_aspect_pair_r_grad_xy_base[i];
     }
-    const double t0 = -0.18 * p->v_y;
+    const high_aspect_pair_real t0 = -0.18 * p->v_y;
     out[392] = t0;
 }
 
 /* ---- r_grad_xz: Gradient of R_xz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_XZ_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_xz_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_xz_base[396] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5274,7 +5290,7 @@ static const double high_aspect_pair_r_grad_xz_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_xz at *p into out. */
-static inline void high_aspect_pair_r_grad_xz_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_xz_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5286,7 +5302,7 @@ static inline void high_aspect_pair_r_grad_xz_values(const high_aspect_pair_para
 /* ---- r_grad_yx: Gradient of R_yx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_YX_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_yx_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_yx_base[396] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5308,20 +5324,20 @@ static const double high_aspect_pair_r_grad_yx_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_yx at *p into out. */
-static inline void high_aspect_pair_r_grad_yx_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_yx_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 396; ++i) {
         out[i] = high_aspect_pair_r_grad_yx_base[i];
     }
-    const double t0 = -0.18 * p->v_y;
+    const high_aspect_pair_real t0 = -0.18 * p->v_y;
     out[392] = t0;
 }
 
 /* ---- r_grad_yy: Gradient of R_yy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_YY_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_yy_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_yy_base[396] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5343,7 +5359,7 @@ static const double high_aspect_pair_r_grad_yy_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_yy at *p into out. */
-static inline void high_aspect_pair_r_grad_yy_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_yy_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5355,7 +5371,7 @@ static inline void high_aspect_pair_r_grad_yy_values(const high_aspect_pair_para
 /* ---- r_grad_yz: Gradient of R_yz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_YZ_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_yz_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_yz_base[396] = {
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906,
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906,
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, -0.7286546257938635,
@@ -5395,20 +5411,20 @@ static const double high_aspect_pair_r_grad_yz_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_yz at *p into out. */
-static inline void high_aspect_pair_r_grad_yz_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_yz_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 396; ++i) {
         out[i] = high_aspect_pair_r_grad_yz_base[i];
     }
-    const double t0 = -5.712652266223859 + 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = -5.712652266223859 + 0.18 * p->v_y;
     out[394] = t0;
 }
 
 /* ---- r_grad_zx: Gradient of R_zx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_ZX_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_zx_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_zx_base[396] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5443,7 +5459,7 @@ static const double high_aspect_pair_r_grad_zx_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_zx at *p into out. */
-static inline void high_aspect_pair_r_grad_zx_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_zx_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5455,7 +5471,7 @@ static inline void high_aspect_pair_r_grad_zx_values(const high_aspect_pair_para
 /* ---- r_grad_zy: Gradient of R_zy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_ZY_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_zy_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_zy_base[396] = {
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906,
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906,
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, -0.7286546257938635,
@@ -5495,20 +5511,20 @@ static const double high_aspect_pair_r_grad_zy_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_zy at *p into out. */
-static inline void high_aspect_pair_r_grad_zy_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_zy_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 396; ++i) {
         out[i] = high_aspect_pair_r_grad_zy_base[i];
     }
-    const double t0 = -5.712652266223859 + 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = -5.712652266223859 + 0.18 * p->v_y;
     out[394] = t0;
 }
 
 /* ---- r_grad_zz: Gradient of R_zz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_PAIR_R_GRAD_ZZ_LEN 396
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_grad_zz_base[396] = {
+static const high_aspect_pair_real high_aspect_pair_r_grad_zz_base[396] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5530,7 +5546,7 @@ static const double high_aspect_pair_r_grad_zz_base[396] = {
 };
 
 /* Writes the 396 values of r_grad_zz at *p into out. */
-static inline void high_aspect_pair_r_grad_zz_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_grad_zz_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5653,7 +5669,7 @@ static const int high_aspect_pair_r_hess_xx_row_idx[1906] = {
     379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 393,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_xx_base[1906] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_xx_base[1906] = {
     72.86546257938636, -72.86546257938636, 1.457309251587727, 145.73092515877272, -72.86546257938636, 0.0,
     -72.86546257938636, 145.73092515877272, -72.86546257938636, 0.0, -72.86546257938636, 145.73092515877272,
     -72.86546257938636, 0.0, -72.86546257938636, 145.73092515877272, -72.86546257938636, 0.0, -72.86546257938636,
@@ -5929,13 +5945,13 @@ static const double high_aspect_pair_r_hess_xx_base[1906] = {
 };
 
 /* Writes the 1906 values of r_hess_xx at *p into out. */
-static inline void high_aspect_pair_r_hess_xx_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_xx_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 1906; ++i) {
         out[i] = high_aspect_pair_r_hess_xx_base[i];
     }
-    const double t0 = 0.36 * p->v_y;
+    const high_aspect_pair_real t0 = 0.36 * p->v_y;
     out[1512] = t0;
 }
 
@@ -6106,7 +6122,7 @@ static const int high_aspect_pair_r_hess_xy_row_idx[3082] = {
     391, 393,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_xy_base[3082] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_xy_base[3082] = {
     0.0, -109.29819386907954, 2.1859638773815906, -0.7286546257938635, 0.0, 0.0, 109.29819386907954,
     -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954,
     2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0,
@@ -6503,13 +6519,13 @@ static const double high_aspect_pair_r_hess_xy_base[3082] = {
 };
 
 /* Writes the 3082 values of r_hess_xy at *p into out. */
-static inline void high_aspect_pair_r_hess_xy_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_xy_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3082; ++i) {
         out[i] = high_aspect_pair_r_hess_xy_base[i];
     }
-    const double t0 = -5.712652266223859 + 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = -5.712652266223859 + 0.18 * p->v_y;
     out[2688] = t0;
     out[3081] = t0;
 }
@@ -6577,7 +6593,7 @@ static const int high_aspect_pair_r_hess_xz_row_idx[786] = {
     379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 394, 392,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_xz_base[786] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_xz_base[786] = {
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906,
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906,
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, 0.7286546257938635,
@@ -6652,13 +6668,13 @@ static const double high_aspect_pair_r_hess_xz_base[786] = {
 };
 
 /* Writes the 786 values of r_hess_xz at *p into out. */
-static inline void high_aspect_pair_r_hess_xz_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_xz_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 786; ++i) {
         out[i] = high_aspect_pair_r_hess_xz_base[i];
     }
-    const double t0 = 5.712652266223859 + (-0.18 * p->v_y);
+    const high_aspect_pair_real t0 = 5.712652266223859 + (-0.18 * p->v_y);
     out[784] = t0;
     out[785] = t0;
 }
@@ -6830,7 +6846,7 @@ static const int high_aspect_pair_r_hess_yx_row_idx[3082] = {
     391, 393,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_yx_base[3082] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_yx_base[3082] = {
     0.0, -109.29819386907954, 2.1859638773815906, -0.7286546257938635, 0.0, 0.0, 109.29819386907954,
     -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954,
     2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0,
@@ -7227,13 +7243,13 @@ static const double high_aspect_pair_r_hess_yx_base[3082] = {
 };
 
 /* Writes the 3082 values of r_hess_yx at *p into out. */
-static inline void high_aspect_pair_r_hess_yx_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_yx_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3082; ++i) {
         out[i] = high_aspect_pair_r_hess_yx_base[i];
     }
-    const double t0 = -5.712652266223859 + 0.18 * p->v_y;
+    const high_aspect_pair_real t0 = -5.712652266223859 + 0.18 * p->v_y;
     out[2688] = t0;
     out[3081] = t0;
 }
@@ -7355,7 +7371,7 @@ static const int high_aspect_pair_r_hess_yy_row_idx[1962] = {
     391, 394,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_yy_base[1962] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_yy_base[1962] = {
     364.3273128969318, -291.46185031754544, -72.86546257938636, -4.371927754763181, 364.3273128969318,
     -291.46185031754544, -72.86546257938636, -4.371927754763181, 364.3273128969318, -291.46185031754544,
     -72.86546257938636, -4.371927754763181, 364.3273128969318, -291.46185031754544, -72.86546257938636,
@@ -7652,14 +7668,14 @@ static const double high_aspect_pair_r_hess_yy_base[1962] = {
 };
 
 /* Writes the 1962 values of r_hess_yy at *p into out. */
-static inline void high_aspect_pair_r_hess_yy_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_yy_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 1962; ++i) {
         out[i] = high_aspect_pair_r_hess_yy_base[i];
     }
-    const double t0 = -0.36 * p->v_y;
-    const double t1 = 11.425304532447718 + (-0.36 * p->v_y);
+    const high_aspect_pair_real t0 = -0.36 * p->v_y;
+    const high_aspect_pair_real t1 = 11.425304532447718 + (-0.36 * p->v_y);
     out[1568] = t0;
     out[1961] = t1;
 }
@@ -7727,7 +7743,7 @@ static const int high_aspect_pair_r_hess_yz_row_idx[786] = {
     379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 393, 392,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_yz_base[786] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_yz_base[786] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -7792,7 +7808,7 @@ static const double high_aspect_pair_r_hess_yz_base[786] = {
 };
 
 /* Writes the 786 values of r_hess_yz at *p into out. */
-static inline void high_aspect_pair_r_hess_yz_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_yz_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -7864,7 +7880,7 @@ static const int high_aspect_pair_r_hess_zx_row_idx[786] = {
     379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 394, 392,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_zx_base[786] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_zx_base[786] = {
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906,
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906,
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, 0.7286546257938635,
@@ -7939,13 +7955,13 @@ static const double high_aspect_pair_r_hess_zx_base[786] = {
 };
 
 /* Writes the 786 values of r_hess_zx at *p into out. */
-static inline void high_aspect_pair_r_hess_zx_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_zx_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 786; ++i) {
         out[i] = high_aspect_pair_r_hess_zx_base[i];
     }
-    const double t0 = 5.712652266223859 + (-0.18 * p->v_y);
+    const high_aspect_pair_real t0 = 5.712652266223859 + (-0.18 * p->v_y);
     out[784] = t0;
     out[785] = t0;
 }
@@ -8013,7 +8029,7 @@ static const int high_aspect_pair_r_hess_zy_row_idx[786] = {
     379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 393, 392,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_zy_base[786] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_zy_base[786] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -8078,7 +8094,7 @@ static const double high_aspect_pair_r_hess_zy_base[786] = {
 };
 
 /* Writes the 786 values of r_hess_zy at *p into out. */
-static inline void high_aspect_pair_r_hess_zy_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_zy_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -8270,7 +8286,7 @@ static const int high_aspect_pair_r_hess_zz_row_idx[3474] = {
     378, 379, 380, 381, 382, 383, 384, 385, 386, 387, 388, 389, 390, 391, 394,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_pair_r_hess_zz_base[3474] = {
+static const high_aspect_pair_real high_aspect_pair_r_hess_zz_base[3474] = {
     -437.19277547631816, 72.86546257938636, 291.46185031754544, 72.86546257938636, -1.457309251587727,
     4.371927754763181, -510.0582380557045, 72.86546257938636, 291.46185031754544, 72.86546257938636, 0.0,
     4.371927754763181, 72.86546257938636, -510.0582380557045, 72.86546257938636, 291.46185031754544,
@@ -8760,13 +8776,13 @@ static const double high_aspect_pair_r_hess_zz_base[3474] = {
 };
 
 /* Writes the 3474 values of r_hess_zz at *p into out. */
-static inline void high_aspect_pair_r_hess_zz_values(const high_aspect_pair_params *p, double *out)
+static inline void high_aspect_pair_r_hess_zz_values(const high_aspect_pair_params *p, high_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3474; ++i) {
         out[i] = high_aspect_pair_r_hess_zz_base[i];
     }
-    const double t0 = -11.425304532447718 + 0.36 * p->v_y;
+    const high_aspect_pair_real t0 = -11.425304532447718 + 0.36 * p->v_y;
     out[3473] = t0;
 }
 
@@ -8779,7 +8795,7 @@ typedef struct {
     int len;
     const int *col_ptr;
     const int *row_idx;
-    void (*values)(const high_aspect_pair_params *p, double *out);
+    void (*values)(const high_aspect_pair_params *p, high_aspect_pair_real *out);
 } high_aspect_pair_array;
 
 static const high_aspect_pair_array high_aspect_pair_arrays[HIGH_ASPECT_PAIR_N_ARRAYS] = {

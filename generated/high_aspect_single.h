@@ -9,6 +9,13 @@
  * computing the values from the parameters). Matrices over theta are the cores C of
  * the structured form E^T C E, E = [I ; mu^T]: the (n_theta+1)^2 core plus the vector
  * mu; they are never multiplied out here. Link with -lm.
+ *
+ * Embedded use: every number is of type high_aspect_single_real (double here); nothing allocates,
+ * nothing here writes to static storage (every function is reentrant), and every buffer
+ * is the caller's, with its length as a macro (HIGH_ASPECT_SINGLE_<ARRAY>_NNZ / _LEN,
+ * HIGH_ASPECT_SINGLE_MAX_ARRAY_LEN, HIGH_ASPECT_SINGLE_N_TUNABLES). HIGH_ASPECT_SINGLE_MODEL_HASH identifies the model
+ * (its structure and parameter defaults): tables made for this model check it at compile
+ * time.
  */
 #ifndef WINGC_HIGH_ASPECT_SINGLE_H
 #define WINGC_HIGH_ASPECT_SINGLE_H
@@ -16,6 +23,15 @@
 #include <math.h>
 #include <stddef.h>
 
+/* The floating-point type of every number of this header. */
+typedef double high_aspect_single_real;
+
+/* version of the layout of this header */
+#define HIGH_ASPECT_SINGLE_FORMAT_VERSION 2
+/* FNV-1a 64 hash of the canonical model and its parameter defaults (the same in Rust) */
+#define HIGH_ASPECT_SINGLE_MODEL_HASH 0xddb25b03bed506c4ULL
+/* 1 when high_aspect_single_real is float, 0 when double */
+#define HIGH_ASPECT_SINGLE_REAL_IS_FLOAT 0
 /* number of point masses n */
 #define HIGH_ASPECT_SINGLE_N_MASSES 196
 /* number of shape/orientation coordinates theta */
@@ -54,8 +70,8 @@
 
 /* The tunable parameters (SI units); high_aspect_single_params_default() gives the model's defaults. */
 typedef struct {
-    double v_y; /* v_y [m/s] */
-    double k; /* k [N*m/rad] */
+    high_aspect_single_real v_y; /* v_y [m/s] */
+    high_aspect_single_real k; /* k [N*m/rad] */
 } high_aspect_single_params;
 
 /* The parameters at the model's defaults. */
@@ -74,24 +90,24 @@ static const char *const high_aspect_single_param_names[2] = {
 };
 
 /* Copies the parameters into values[0 .. HIGH_ASPECT_SINGLE_N_TUNABLES). */
-static inline void high_aspect_single_params_to_array(const high_aspect_single_params *p, double *values)
+static inline void high_aspect_single_params_to_array(const high_aspect_single_params *p, high_aspect_single_real *values)
 {
     values[0] = p->v_y;
     values[1] = p->k;
 }
 
 /* Sets the parameters from values[0 .. HIGH_ASPECT_SINGLE_N_TUNABLES). */
-static inline void high_aspect_single_params_from_array(high_aspect_single_params *p, const double *values)
+static inline void high_aspect_single_params_from_array(high_aspect_single_params *p, const high_aspect_single_real *values)
 {
     p->v_y = values[0];
     p->k = values[1];
 }
 
 /* x^n by binary powering (the same operation order as the compiler's evaluator). */
-static inline double high_aspect_single_powi(double x, int n)
+static inline high_aspect_single_real high_aspect_single_powi(high_aspect_single_real x, int n)
 {
     unsigned int m = (unsigned int)(n < 0 ? -n : n);
-    double r = 1.0;
+    high_aspect_single_real r = 1.0;
     while (m != 0u) {
         if ((m & 1u) != 0u) {
             r *= x;
@@ -109,8 +125,8 @@ typedef struct {
     int wing;             /* index into high_aspect_single_wings */
     int row;              /* chordwise row within the wing */
     int span_index;       /* spanwise index i >= 1 */
-    double position[3];   /* nominal body-frame position, m */
-    double root_point[3]; /* root point of its row, m */
+    high_aspect_single_real position[3];   /* nominal body-frame position, m */
+    high_aspect_single_real root_point[3]; /* root point of its row, m */
     int span_in;          /* inner spanwise neighbour (-1: the root point) */
     int span_out;         /* outer spanwise neighbour (-1: the tip) */
     int chord_prev;       /* chordwise neighbour of smaller y */
@@ -130,8 +146,8 @@ typedef struct {
 /* One wing. */
 typedef struct {
     const char *name;      /* name in the .wing file */
-    double side;           /* s = +1 (right) or -1 (left) */
-    double spacing;        /* lattice spacing d, m */
+    high_aspect_single_real side;           /* s = +1 (right) or -1 (left) */
+    high_aspect_single_real spacing;        /* lattice spacing d, m */
     int first_mass;        /* index of its first mass in theta */
     int n_masses;          /* number of its masses (contiguous in theta) */
     int planform_start;    /* first vertex in high_aspect_single_planform */
@@ -385,7 +401,7 @@ static const int high_aspect_single_joint_stencil_mass[HIGH_ASPECT_SINGLE_N_STEN
     159, 173, 187, 160, 174, 188, 161, 175, 189, 162, 176, 190, 163, 177, 191, 164, 178, 192, 165, 179, 193, 166,
     180, 194, 167, 181, 195,
 };
-static const double high_aspect_single_joint_stencil_coeff[HIGH_ASPECT_SINGLE_N_STENCIL] = {
+static const high_aspect_single_real high_aspect_single_joint_stencil_coeff[HIGH_ASPECT_SINGLE_N_STENCIL] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -840,7 +856,7 @@ static const int high_aspect_single_actuators[196] = {
 };
 
 /* Planform polygons in (span, chord) coordinates, m, all wings. */
-static const double high_aspect_single_planform[HIGH_ASPECT_SINGLE_N_PLANFORM][2] = {
+static const high_aspect_single_real high_aspect_single_planform[HIGH_ASPECT_SINGLE_N_PLANFORM][2] = {
     {0.0, -0.07}, {0.14, -0.07}, {0.14, 0.07}, {0.0, 0.07},
 };
 
@@ -850,17 +866,17 @@ static const high_aspect_single_wing high_aspect_single_wings[HIGH_ASPECT_SINGLE
 };
 
 /* The body's box extent (w_b, l_b, h_b), m. */
-static const double high_aspect_single_body_size[3] = {0.06, 0.14, 0.06};
+static const high_aspect_single_real high_aspect_single_body_size[3] = {0.06, 0.14, 0.06};
 
 /* ---- wing_coefficients: Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing). */
 #define HIGH_ASPECT_SINGLE_WING_COEFFICIENTS_LEN 5
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_wing_coefficients_base[5] = {
+static const high_aspect_single_real high_aspect_single_wing_coefficients_base[5] = {
     0.001, 0.015000000000000001, 0.00042690748412273124, 0.0, 0.0,
 };
 
 /* Writes the 5 values of wing_coefficients at *p into out. */
-static inline void high_aspect_single_wing_coefficients_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_wing_coefficients_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 5; ++i) {
@@ -873,25 +889,25 @@ static inline void high_aspect_single_wing_coefficients_values(const high_aspect
 /* ---- body_coefficients: Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz). */
 #define HIGH_ASPECT_SINGLE_BODY_COEFFICIENTS_LEN 7
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_body_coefficients_base[7] = {
+static const high_aspect_single_real high_aspect_single_body_coefficients_base[7] = {
     0.5040000000000001, 0.0009744000000000004, 0.00030240000000000003, 0.0009744000000000004, 0.0, 0.0, 0.0,
 };
 
 /* Writes the 7 values of body_coefficients at *p into out. */
-static inline void high_aspect_single_body_coefficients_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_body_coefficients_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 7; ++i) {
         out[i] = high_aspect_single_body_coefficients_base[i];
     }
-    const double t0 = 0.18 * p->v_y;
+    const high_aspect_single_real t0 = 0.18 * p->v_y;
     out[5] = t0;
 }
 
 /* ---- mu: mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta. */
 #define HIGH_ASPECT_SINGLE_MU_LEN 196
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_mu_base[196] = {
+static const high_aspect_single_real high_aspect_single_mu_base[196] = {
     0.0014285714285714281, 0.0014285714285714281, 0.0014285714285714281, 0.0014285714285714281,
     0.0014285714285714281, 0.0014285714285714281, 0.0014285714285714281, 0.0014285714285714281,
     0.0014285714285714281, 0.0014285714285714281, 0.0014285714285714281, 0.0014285714285714281,
@@ -944,7 +960,7 @@ static const double high_aspect_single_mu_base[196] = {
 };
 
 /* Writes the 196 values of mu at *p into out. */
-static inline void high_aspect_single_mu_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_mu_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -956,12 +972,12 @@ static inline void high_aspect_single_mu_values(const high_aspect_single_params 
 /* ---- total_mass: Total mass m_t = m_b + sum m_i. */
 #define HIGH_ASPECT_SINGLE_TOTAL_MASS_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_total_mass_base[1] = {
+static const high_aspect_single_real high_aspect_single_total_mass_base[1] = {
     0.7000000000000002,
 };
 
 /* Writes the 1 values of total_mass at *p into out. */
-static inline void high_aspect_single_total_mass_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_total_mass_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -973,12 +989,12 @@ static inline void high_aspect_single_total_mass_values(const high_aspect_single
 /* ---- target_speed: The target forward speed v_y the model is built for (m/s). */
 #define HIGH_ASPECT_SINGLE_TARGET_SPEED_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_target_speed_base[1] = {
+static const high_aspect_single_real high_aspect_single_target_speed_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of target_speed at *p into out. */
-static inline void high_aspect_single_target_speed_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_target_speed_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
@@ -1014,7 +1030,7 @@ static const int high_aspect_single_j0_row_idx[196] = {
     177, 178, 179, 180, 181, 182, 183, 184, 185, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_j0_base[196] = {
+static const high_aspect_single_real high_aspect_single_j0_base[196] = {
     0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
     0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
     0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
@@ -1031,7 +1047,7 @@ static const double high_aspect_single_j0_base[196] = {
 };
 
 /* Writes the 196 values of j0 at *p into out. */
-static inline void high_aspect_single_j0_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_j0_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1126,7 +1142,7 @@ static const int high_aspect_single_k_row_idx[1596] = {
     167, 181, 193, 194, 195,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_k_base[1596] = {
+static const high_aspect_single_real high_aspect_single_k_base[1596] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -1330,23 +1346,23 @@ static const int high_aspect_single_k_scatter_slot[1596] = {
 };
 
 /* Writes the 1596 values of k at *p into out. */
-static inline void high_aspect_single_k_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_k_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 1596; ++i) {
         out[i] = high_aspect_single_k_base[i];
     }
-    const double t0 = 70000.0 * p->k;
-    const double t1 = -40000.0 * p->k;
-    const double t2 = 10000.0 * p->k;
-    const double t3 = -20000.0 * p->k;
-    const double t4 = 60000.0 * p->k;
-    const double t5 = 20000.0 * p->k;
-    const double t6 = 110000.0 * p->k;
-    const double t7 = 100000.0 * p->k;
-    const double t8 = 120000.0 * p->k;
+    const high_aspect_single_real t0 = 70000.0 * p->k;
+    const high_aspect_single_real t1 = -40000.0 * p->k;
+    const high_aspect_single_real t2 = 10000.0 * p->k;
+    const high_aspect_single_real t3 = -20000.0 * p->k;
+    const high_aspect_single_real t4 = 60000.0 * p->k;
+    const high_aspect_single_real t5 = 20000.0 * p->k;
+    const high_aspect_single_real t6 = 110000.0 * p->k;
+    const high_aspect_single_real t7 = 100000.0 * p->k;
+    const high_aspect_single_real t8 = 120000.0 * p->k;
     {
-        const double s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
+        const high_aspect_single_real s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
         for (i = 0; i < 1596; ++i) {
             out[high_aspect_single_k_scatter_entry[i]] = s[high_aspect_single_k_scatter_slot[i]];
         }
@@ -1380,7 +1396,7 @@ static const int high_aspect_single_d_row_idx[196] = {
     177, 178, 179, 180, 181, 182, 183, 184, 185, 186, 187, 188, 189, 190, 191, 192, 193, 194, 195,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_d_base[196] = {
+static const high_aspect_single_real high_aspect_single_d_base[196] = {
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
@@ -1424,7 +1440,7 @@ static const double high_aspect_single_d_base[196] = {
 };
 
 /* Writes the 196 values of d at *p into out. */
-static inline void high_aspect_single_d_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_d_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1475,7 +1491,7 @@ static const int high_aspect_single_b_row_idx[546] = {
     189, 188, 189, 190, 189, 190, 191, 190, 191, 192, 191, 192, 193, 192, 193, 194, 193, 194, 195,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_b_base[546] = {
+static const high_aspect_single_real high_aspect_single_b_base[546] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -1516,7 +1532,7 @@ static const double high_aspect_single_b_base[546] = {
 };
 
 /* Writes the 546 values of b at *p into out. */
-static inline void high_aspect_single_b_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_b_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1538,12 +1554,12 @@ static const int high_aspect_single_l0_row_idx[1] = {
     0,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_l0_base[1] = {
+static const high_aspect_single_real high_aspect_single_l0_base[1] = {
     0,
 };
 
 /* Writes the 0 values of l0 at *p into out. */
-static inline void high_aspect_single_l0_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_l0_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1588,7 +1604,7 @@ static const int high_aspect_single_l1_y_row_idx[392] = {
     174, 188, 175, 189, 176, 190, 177, 191, 178, 192, 179, 193, 180, 194, 181, 195,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_l1_y_base[392] = {
+static const high_aspect_single_real high_aspect_single_l1_y_base[392] = {
     1.457309251587727, 0.7286546257938635, 1.457309251587727, 0.7286546257938635, 1.457309251587727,
     0.7286546257938635, 1.457309251587727, 0.7286546257938635, 1.457309251587727, 0.7286546257938635,
     1.457309251587727, 0.7286546257938635, 1.457309251587727, 0.7286546257938635, 1.457309251587727,
@@ -1671,7 +1687,7 @@ static const double high_aspect_single_l1_y_base[392] = {
 };
 
 /* Writes the 392 values of l1_y at *p into out. */
-static inline void high_aspect_single_l1_y_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_l1_y_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1683,25 +1699,25 @@ static inline void high_aspect_single_l1_y_values(const high_aspect_single_param
 /* ---- r0: R_rr(0), n_r x n_r row-major. */
 #define HIGH_ASPECT_SINGLE_R0_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_r0_base[1] = {
+static const high_aspect_single_real high_aspect_single_r0_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of r0 at *p into out. */
-static inline void high_aspect_single_r0_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_r0_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
         out[i] = high_aspect_single_r0_base[i];
     }
-    const double t0 = 0.08367386688805545 + 0.18 * p->v_y;
+    const high_aspect_single_real t0 = 0.08367386688805545 + 0.18 * p->v_y;
     out[0] = t0;
 }
 
 /* ---- r_grad_yy: Gradient of R_yy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define HIGH_ASPECT_SINGLE_R_GRAD_YY_LEN 197
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_r_grad_yy_base[197] = {
+static const high_aspect_single_real high_aspect_single_r_grad_yy_base[197] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -1714,7 +1730,7 @@ static const double high_aspect_single_r_grad_yy_base[197] = {
 };
 
 /* Writes the 197 values of r_grad_yy at *p into out. */
-static inline void high_aspect_single_r_grad_yy_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_r_grad_yy_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1767,7 +1783,7 @@ static const int high_aspect_single_r_hess_yy_row_idx[588] = {
     177, 191, 164, 178, 192, 165, 179, 193, 166, 180, 194, 167, 181, 195,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double high_aspect_single_r_hess_yy_base[588] = {
+static const high_aspect_single_real high_aspect_single_r_hess_yy_base[588] = {
     364.3273128969318, -291.46185031754544, -72.86546257938636, 364.3273128969318, -291.46185031754544,
     -72.86546257938636, 364.3273128969318, -291.46185031754544, -72.86546257938636, 364.3273128969318,
     -291.46185031754544, -72.86546257938636, 364.3273128969318, -291.46185031754544, -72.86546257938636,
@@ -1889,7 +1905,7 @@ static const double high_aspect_single_r_hess_yy_base[588] = {
 };
 
 /* Writes the 588 values of r_hess_yy at *p into out. */
-static inline void high_aspect_single_r_hess_yy_values(const high_aspect_single_params *p, double *out)
+static inline void high_aspect_single_r_hess_yy_values(const high_aspect_single_params *p, high_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1907,7 +1923,7 @@ typedef struct {
     int len;
     const int *col_ptr;
     const int *row_idx;
-    void (*values)(const high_aspect_single_params *p, double *out);
+    void (*values)(const high_aspect_single_params *p, high_aspect_single_real *out);
 } high_aspect_single_array;
 
 static const high_aspect_single_array high_aspect_single_arrays[HIGH_ASPECT_SINGLE_N_ARRAYS] = {

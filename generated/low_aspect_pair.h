@@ -9,6 +9,13 @@
  * computing the values from the parameters). Matrices over theta are the cores C of
  * the structured form E^T C E, E = [I ; mu^T]: the (n_theta+1)^2 core plus the vector
  * mu; they are never multiplied out here. Link with -lm.
+ *
+ * Embedded use: every number is of type low_aspect_pair_real (double here); nothing allocates,
+ * nothing here writes to static storage (every function is reentrant), and every buffer
+ * is the caller's, with its length as a macro (LOW_ASPECT_PAIR_<ARRAY>_NNZ / _LEN,
+ * LOW_ASPECT_PAIR_MAX_ARRAY_LEN, LOW_ASPECT_PAIR_N_TUNABLES). LOW_ASPECT_PAIR_MODEL_HASH identifies the model
+ * (its structure and parameter defaults): tables made for this model check it at compile
+ * time.
  */
 #ifndef WINGC_LOW_ASPECT_PAIR_H
 #define WINGC_LOW_ASPECT_PAIR_H
@@ -16,6 +23,15 @@
 #include <math.h>
 #include <stddef.h>
 
+/* The floating-point type of every number of this header. */
+typedef double low_aspect_pair_real;
+
+/* version of the layout of this header */
+#define LOW_ASPECT_PAIR_FORMAT_VERSION 2
+/* FNV-1a 64 hash of the canonical model and its parameter defaults (the same in Rust) */
+#define LOW_ASPECT_PAIR_MODEL_HASH 0xaf1bfa73e83431eaULL
+/* 1 when low_aspect_pair_real is float, 0 when double */
+#define LOW_ASPECT_PAIR_REAL_IS_FLOAT 0
 /* number of point masses n */
 #define LOW_ASPECT_PAIR_N_MASSES 416
 /* number of shape/orientation coordinates theta */
@@ -54,8 +70,8 @@
 
 /* The tunable parameters (SI units); low_aspect_pair_params_default() gives the model's defaults. */
 typedef struct {
-    double v_y; /* v_y [m/s] */
-    double k; /* k [N*m/rad] */
+    low_aspect_pair_real v_y; /* v_y [m/s] */
+    low_aspect_pair_real k; /* k [N*m/rad] */
 } low_aspect_pair_params;
 
 /* The parameters at the model's defaults. */
@@ -74,24 +90,24 @@ static const char *const low_aspect_pair_param_names[2] = {
 };
 
 /* Copies the parameters into values[0 .. LOW_ASPECT_PAIR_N_TUNABLES). */
-static inline void low_aspect_pair_params_to_array(const low_aspect_pair_params *p, double *values)
+static inline void low_aspect_pair_params_to_array(const low_aspect_pair_params *p, low_aspect_pair_real *values)
 {
     values[0] = p->v_y;
     values[1] = p->k;
 }
 
 /* Sets the parameters from values[0 .. LOW_ASPECT_PAIR_N_TUNABLES). */
-static inline void low_aspect_pair_params_from_array(low_aspect_pair_params *p, const double *values)
+static inline void low_aspect_pair_params_from_array(low_aspect_pair_params *p, const low_aspect_pair_real *values)
 {
     p->v_y = values[0];
     p->k = values[1];
 }
 
 /* x^n by binary powering (the same operation order as the compiler's evaluator). */
-static inline double low_aspect_pair_powi(double x, int n)
+static inline low_aspect_pair_real low_aspect_pair_powi(low_aspect_pair_real x, int n)
 {
     unsigned int m = (unsigned int)(n < 0 ? -n : n);
-    double r = 1.0;
+    low_aspect_pair_real r = 1.0;
     while (m != 0u) {
         if ((m & 1u) != 0u) {
             r *= x;
@@ -109,8 +125,8 @@ typedef struct {
     int wing;             /* index into low_aspect_pair_wings */
     int row;              /* chordwise row within the wing */
     int span_index;       /* spanwise index i >= 1 */
-    double position[3];   /* nominal body-frame position, m */
-    double root_point[3]; /* root point of its row, m */
+    low_aspect_pair_real position[3];   /* nominal body-frame position, m */
+    low_aspect_pair_real root_point[3]; /* root point of its row, m */
     int span_in;          /* inner spanwise neighbour (-1: the root point) */
     int span_out;         /* outer spanwise neighbour (-1: the tip) */
     int chord_prev;       /* chordwise neighbour of smaller y */
@@ -130,8 +146,8 @@ typedef struct {
 /* One wing. */
 typedef struct {
     const char *name;      /* name in the .wing file */
-    double side;           /* s = +1 (right) or -1 (left) */
-    double spacing;        /* lattice spacing d, m */
+    low_aspect_pair_real side;           /* s = +1 (right) or -1 (left) */
+    low_aspect_pair_real spacing;        /* lattice spacing d, m */
     int first_mass;        /* index of its first mass in theta */
     int n_masses;          /* number of its masses (contiguous in theta) */
     int planform_start;    /* first vertex in low_aspect_pair_planform */
@@ -659,7 +675,7 @@ static const int low_aspect_pair_joint_stencil_mass[LOW_ASPECT_PAIR_N_STENCIL] =
     389, 397, 405, 390, 398, 406, 391, 399, 407, 392, 400, 408, 393, 401, 409, 394, 402, 410, 395, 403, 411, 396,
     404, 412, 397, 405, 413, 398, 406, 414, 399, 407, 415,
 };
-static const double low_aspect_pair_joint_stencil_coeff[LOW_ASPECT_PAIR_N_STENCIL] = {
+static const low_aspect_pair_real low_aspect_pair_joint_stencil_coeff[LOW_ASPECT_PAIR_N_STENCIL] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -1640,7 +1656,7 @@ static const int low_aspect_pair_actuators[416] = {
 };
 
 /* Planform polygons in (span, chord) coordinates, m, all wings. */
-static const double low_aspect_pair_planform[LOW_ASPECT_PAIR_N_PLANFORM][2] = {
+static const low_aspect_pair_real low_aspect_pair_planform[LOW_ASPECT_PAIR_N_PLANFORM][2] = {
     {0.0, -0.13}, {0.08, -0.13}, {0.08, 0.13}, {0.0, 0.13}, {0.0, -0.13}, {0.08, -0.13}, {0.08, 0.13}, {0.0, 0.13},
 };
 
@@ -1651,18 +1667,18 @@ static const low_aspect_pair_wing low_aspect_pair_wings[LOW_ASPECT_PAIR_N_WINGS]
 };
 
 /* The body's box extent (w_b, l_b, h_b), m. */
-static const double low_aspect_pair_body_size[3] = {0.06, 0.26, 0.06};
+static const low_aspect_pair_real low_aspect_pair_body_size[3] = {0.06, 0.26, 0.06};
 
 /* ---- wing_coefficients: Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing). */
 #define LOW_ASPECT_PAIR_WING_COEFFICIENTS_LEN 10
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_wing_coefficients_base[10] = {
+static const low_aspect_pair_real low_aspect_pair_wing_coefficients_base[10] = {
     0.001, 0.015000000000000001, 0.00042690748412273124, 0.0, 0.0, 0.001, 0.015000000000000001,
     0.00042690748412273124, 0.0, 0.0,
 };
 
 /* Writes the 10 values of wing_coefficients at *p into out. */
-static inline void low_aspect_pair_wing_coefficients_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_wing_coefficients_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 10; ++i) {
@@ -1677,25 +1693,25 @@ static inline void low_aspect_pair_wing_coefficients_values(const low_aspect_pai
 /* ---- body_coefficients: Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz). */
 #define LOW_ASPECT_PAIR_BODY_COEFFICIENTS_LEN 7
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_body_coefficients_base[7] = {
+static const low_aspect_pair_real low_aspect_pair_body_coefficients_base[7] = {
     0.9359999999999998, 0.0055536000000000005, 0.0005615999999999999, 0.0055536000000000005, 0.0, 0.0, 0.0,
 };
 
 /* Writes the 7 values of body_coefficients at *p into out. */
-static inline void low_aspect_pair_body_coefficients_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_body_coefficients_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 7; ++i) {
         out[i] = low_aspect_pair_body_coefficients_base[i];
     }
-    const double t0 = 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = 0.18 * p->v_y;
     out[5] = t0;
 }
 
 /* ---- mu: mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta. */
 #define LOW_ASPECT_PAIR_MU_LEN 419
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_mu_base[419] = {
+static const low_aspect_pair_real low_aspect_pair_mu_base[419] = {
     0.0007396449704142013, 0.0007396449704142013, 0.0007396449704142013, 0.0007396449704142013,
     0.0007396449704142013, 0.0007396449704142013, 0.0007396449704142013, 0.0007396449704142013,
     0.0007396449704142013, 0.0007396449704142013, 0.0007396449704142013, 0.0007396449704142013,
@@ -1803,7 +1819,7 @@ static const double low_aspect_pair_mu_base[419] = {
 };
 
 /* Writes the 419 values of mu at *p into out. */
-static inline void low_aspect_pair_mu_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_mu_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -1815,12 +1831,12 @@ static inline void low_aspect_pair_mu_values(const low_aspect_pair_params *p, do
 /* ---- total_mass: Total mass m_t = m_b + sum m_i. */
 #define LOW_ASPECT_PAIR_TOTAL_MASS_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_total_mass_base[1] = {
+static const low_aspect_pair_real low_aspect_pair_total_mass_base[1] = {
     1.3519999999999999,
 };
 
 /* Writes the 1 values of total_mass at *p into out. */
-static inline void low_aspect_pair_total_mass_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_total_mass_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -1832,12 +1848,12 @@ static inline void low_aspect_pair_total_mass_values(const low_aspect_pair_param
 /* ---- target_speed: The target forward speed v_y the model is built for (m/s). */
 #define LOW_ASPECT_PAIR_TARGET_SPEED_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_target_speed_base[1] = {
+static const low_aspect_pair_real low_aspect_pair_target_speed_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of target_speed at *p into out. */
-static inline void low_aspect_pair_target_speed_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_target_speed_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
@@ -2007,7 +2023,7 @@ static const int low_aspect_pair_j0_row_idx[2922] = {
     402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417, 418, 419,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_j0_base[2922] = {
+static const low_aspect_pair_real low_aspect_pair_j0_base[2922] = {
     0.001, -4e-5, -0.000125, -0.001, 0.001, -5e-5, -0.000125, -0.001, 0.001, -6e-5, -0.000125, -0.001, 0.001,
     -7.000000000000001e-5, -0.000125, -0.001, 0.001, -8e-5, -0.000125, -0.001, 0.001, -8.999999999999999e-5,
     -0.000125, -0.001, 0.001, -0.0001, -0.000125, -0.001, 0.001, -0.00011, -0.000125, -0.001, 0.001, -4e-5,
@@ -2354,7 +2370,7 @@ static const double low_aspect_pair_j0_base[2922] = {
 };
 
 /* Writes the 2922 values of j0 at *p into out. */
-static inline void low_aspect_pair_j0_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_j0_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -2540,7 +2556,7 @@ static const int low_aspect_pair_k_row_idx[3336] = {
     406, 412, 413, 414, 415, 399, 407, 413, 414, 415,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_k_base[3336] = {
+static const low_aspect_pair_real low_aspect_pair_k_base[3336] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -2967,23 +2983,23 @@ static const int low_aspect_pair_k_scatter_slot[3336] = {
 };
 
 /* Writes the 3336 values of k at *p into out. */
-static inline void low_aspect_pair_k_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_k_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3336; ++i) {
         out[i] = low_aspect_pair_k_base[i];
     }
-    const double t0 = 70000.0 * p->k;
-    const double t1 = -40000.0 * p->k;
-    const double t2 = 10000.0 * p->k;
-    const double t3 = -20000.0 * p->k;
-    const double t4 = 60000.0 * p->k;
-    const double t5 = 20000.0 * p->k;
-    const double t6 = 110000.0 * p->k;
-    const double t7 = 100000.0 * p->k;
-    const double t8 = 120000.0 * p->k;
+    const low_aspect_pair_real t0 = 70000.0 * p->k;
+    const low_aspect_pair_real t1 = -40000.0 * p->k;
+    const low_aspect_pair_real t2 = 10000.0 * p->k;
+    const low_aspect_pair_real t3 = -20000.0 * p->k;
+    const low_aspect_pair_real t4 = 60000.0 * p->k;
+    const low_aspect_pair_real t5 = 20000.0 * p->k;
+    const low_aspect_pair_real t6 = 110000.0 * p->k;
+    const low_aspect_pair_real t7 = 100000.0 * p->k;
+    const low_aspect_pair_real t8 = 120000.0 * p->k;
     {
-        const double s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
+        const low_aspect_pair_real s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
         for (i = 0; i < 3336; ++i) {
             out[low_aspect_pair_k_scatter_entry[i]] = s[low_aspect_pair_k_scatter_slot[i]];
         }
@@ -3151,7 +3167,7 @@ static const int low_aspect_pair_d_row_idx[2922] = {
     402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417, 418, 419,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_d_base[2922] = {
+static const low_aspect_pair_real low_aspect_pair_d_base[2922] = {
     0.015000000000000001, -0.0006000000000000001, -0.0018750000000000001, -0.015000000000000001,
     0.015000000000000001, -0.0007500000000000001, -0.0018750000000000001, -0.015000000000000001,
     0.015000000000000001, -0.0009000000000000001, -0.0018750000000000001, -0.015000000000000001,
@@ -3815,7 +3831,7 @@ static const double low_aspect_pair_d_base[2922] = {
 };
 
 /* Writes the 2922 values of d at *p into out. */
-static inline void low_aspect_pair_d_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_d_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -3901,7 +3917,7 @@ static const int low_aspect_pair_b_row_idx[1092] = {
     409, 408, 409, 410, 409, 410, 411, 410, 411, 412, 411, 412, 413, 412, 413, 414, 413, 414, 415,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_b_base[1092] = {
+static const low_aspect_pair_real low_aspect_pair_b_base[1092] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -3978,7 +3994,7 @@ static const double low_aspect_pair_b_base[1092] = {
 };
 
 /* Writes the 1092 values of b at *p into out. */
-static inline void low_aspect_pair_b_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_b_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -4018,7 +4034,7 @@ static const int low_aspect_pair_l0_row_idx[421] = {
     418, 419,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_l0_base[421] = {
+static const low_aspect_pair_real low_aspect_pair_l0_base[421] = {
     1.2197274440461925e-19, 1.5585406229479126e-19, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
@@ -4107,7 +4123,7 @@ static const double low_aspect_pair_l0_base[421] = {
 };
 
 /* Writes the 421 values of l0 at *p into out. */
-static inline void low_aspect_pair_l0_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_l0_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -4258,7 +4274,7 @@ static const int low_aspect_pair_l1_x_row_idx[2450] = {
     413, 414, 415, 417, 418, 419, 417, 417,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_l1_x_base[2450] = {
+static const low_aspect_pair_real low_aspect_pair_l1_x_base[2450] = {
     0.7286546257938635, -0.03600582380557044, -0.09108182822423294, -0.7286546257938635, -0.7286546257938635,
     0.7286546257938635, -0.014146185031754535, 0.0, 0.0, -0.7286546257938635, 0.7286546257938635,
     -0.014146185031754542, 0.0, 0.0, -0.7286546257938635, 0.7286546257938635, -0.014146185031754542, 0.0, 0.0,
@@ -4685,7 +4701,7 @@ static const double low_aspect_pair_l1_x_base[2450] = {
 };
 
 /* Writes the 2450 values of l1_x at *p into out. */
-static inline void low_aspect_pair_l1_x_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_l1_x_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -4838,7 +4854,7 @@ static const int low_aspect_pair_l1_y_row_idx[2501] = {
     407, 408, 409, 410, 411, 412, 413, 414, 415, 417, 418, 419, 418,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_l1_y_base[2501] = {
+static const low_aspect_pair_real low_aspect_pair_l1_y_base[2501] = {
     1.457309251587727, 0.7286546257938635, -0.08743855509526363, -0.2663858458988829, -2.1859638773815906,
     1.457309251587727, 0.7286546257938635, -0.10929819386907952, -0.2663858458988829, -2.1859638773815906,
     1.457309251587727, 0.7286546257938635, -0.13115783264289543, -0.2663858458988829, -2.1859638773815906,
@@ -5275,13 +5291,13 @@ static const double low_aspect_pair_l1_y_base[2501] = {
 };
 
 /* Writes the 2501 values of l1_y at *p into out. */
-static inline void low_aspect_pair_l1_y_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_l1_y_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 2501; ++i) {
         out[i] = low_aspect_pair_l1_y_base[i];
     }
-    const double t0 = 0.1775935133950548 + 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = 0.1775935133950548 + 0.18 * p->v_y;
     out[2500] = t0;
 }
 
@@ -5334,7 +5350,7 @@ static const int low_aspect_pair_l1_z_row_idx[418] = {
     416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416, 416,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_l1_z_base[418] = {
+static const low_aspect_pair_real low_aspect_pair_l1_z_base[418] = {
     0.17852038331949655, 0.10929819386907952, 0.13115783264289543, 0.15301747141671135, 0.17487711019052726,
     0.19673674896434315, 0.309678215962392, -0.03278945816072387, 0.054649096934539766, -0.036432731289693175,
     -0.04371927754763181, -0.05100582380557046, -0.05829237006350907, -0.06557891632144772, 0.010929819386907971,
@@ -5398,7 +5414,7 @@ static const double low_aspect_pair_l1_z_base[418] = {
 };
 
 /* Writes the 418 values of l1_z at *p into out. */
-static inline void low_aspect_pair_l1_z_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_l1_z_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5410,25 +5426,25 @@ static inline void low_aspect_pair_l1_z_values(const low_aspect_pair_params *p, 
 /* ---- r0: R_rr(0), n_r x n_r row-major. */
 #define LOW_ASPECT_PAIR_R0_LEN 9
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r0_base[9] = {
+static const low_aspect_pair_real low_aspect_pair_r0_base[9] = {
     0.1775935133950548, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 6.239999999999963,
 };
 
 /* Writes the 9 values of r0 at *p into out. */
-static inline void low_aspect_pair_r0_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r0_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 9; ++i) {
         out[i] = low_aspect_pair_r0_base[i];
     }
-    const double t0 = 0.1775935133950548 + 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = 0.1775935133950548 + 0.18 * p->v_y;
     out[4] = t0;
 }
 
 /* ---- r_grad_xx: Gradient of R_xx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_XX_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_xx_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_xx_base[420] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5452,7 +5468,7 @@ static const double low_aspect_pair_r_grad_xx_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_xx at *p into out. */
-static inline void low_aspect_pair_r_grad_xx_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_xx_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5464,7 +5480,7 @@ static inline void low_aspect_pair_r_grad_xx_values(const low_aspect_pair_params
 /* ---- r_grad_xy: Gradient of R_xy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_XY_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_xy_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_xy_base[420] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5488,20 +5504,20 @@ static const double low_aspect_pair_r_grad_xy_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_xy at *p into out. */
-static inline void low_aspect_pair_r_grad_xy_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_xy_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 420; ++i) {
         out[i] = low_aspect_pair_r_grad_xy_base[i];
     }
-    const double t0 = -0.18 * p->v_y;
+    const low_aspect_pair_real t0 = -0.18 * p->v_y;
     out[416] = t0;
 }
 
 /* ---- r_grad_xz: Gradient of R_xz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_XZ_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_xz_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_xz_base[420] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
@@ -5547,7 +5563,7 @@ static const double low_aspect_pair_r_grad_xz_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_xz at *p into out. */
-static inline void low_aspect_pair_r_grad_xz_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_xz_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5559,7 +5575,7 @@ static inline void low_aspect_pair_r_grad_xz_values(const low_aspect_pair_params
 /* ---- r_grad_yx: Gradient of R_yx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_YX_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_yx_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_yx_base[420] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5583,20 +5599,20 @@ static const double low_aspect_pair_r_grad_yx_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_yx at *p into out. */
-static inline void low_aspect_pair_r_grad_yx_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_yx_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 420; ++i) {
         out[i] = low_aspect_pair_r_grad_yx_base[i];
     }
-    const double t0 = -0.18 * p->v_y;
+    const low_aspect_pair_real t0 = -0.18 * p->v_y;
     out[416] = t0;
 }
 
 /* ---- r_grad_yy: Gradient of R_yy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_YY_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_yy_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_yy_base[420] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5620,7 +5636,7 @@ static const double low_aspect_pair_r_grad_yy_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_yy at *p into out. */
-static inline void low_aspect_pair_r_grad_yy_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_yy_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5632,7 +5648,7 @@ static inline void low_aspect_pair_r_grad_yy_values(const low_aspect_pair_params
 /* ---- r_grad_yz: Gradient of R_yz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_YZ_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_yz_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_yz_base[420] = {
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906,
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, -0.7286546257938635, -0.7286546257938635,
     -0.7286546257938635, -0.7286546257938635, -0.7286546257938635, -0.7286546257938635, -0.7286546257938635,
@@ -5665,20 +5681,20 @@ static const double low_aspect_pair_r_grad_yz_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_yz at *p into out. */
-static inline void low_aspect_pair_r_grad_yz_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_yz_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 420; ++i) {
         out[i] = low_aspect_pair_r_grad_yz_base[i];
     }
-    const double t0 = -6.06240648660491 + 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = -6.06240648660491 + 0.18 * p->v_y;
     out[418] = t0;
 }
 
 /* ---- r_grad_zx: Gradient of R_zx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_ZX_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_zx_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_zx_base[420] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
@@ -5724,7 +5740,7 @@ static const double low_aspect_pair_r_grad_zx_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_zx at *p into out. */
-static inline void low_aspect_pair_r_grad_zx_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_zx_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5736,7 +5752,7 @@ static inline void low_aspect_pair_r_grad_zx_values(const low_aspect_pair_params
 /* ---- r_grad_zy: Gradient of R_zy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_ZY_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_zy_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_zy_base[420] = {
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906, 2.1859638773815906,
     2.1859638773815906, 2.1859638773815906, 2.1859638773815906, -0.7286546257938635, -0.7286546257938635,
     -0.7286546257938635, -0.7286546257938635, -0.7286546257938635, -0.7286546257938635, -0.7286546257938635,
@@ -5769,20 +5785,20 @@ static const double low_aspect_pair_r_grad_zy_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_zy at *p into out. */
-static inline void low_aspect_pair_r_grad_zy_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_zy_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 420; ++i) {
         out[i] = low_aspect_pair_r_grad_zy_base[i];
     }
-    const double t0 = -6.06240648660491 + 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = -6.06240648660491 + 0.18 * p->v_y;
     out[418] = t0;
 }
 
 /* ---- r_grad_zz: Gradient of R_zz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_PAIR_R_GRAD_ZZ_LEN 420
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_grad_zz_base[420] = {
+static const low_aspect_pair_real low_aspect_pair_r_grad_zz_base[420] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5806,7 +5822,7 @@ static const double low_aspect_pair_r_grad_zz_base[420] = {
 };
 
 /* Writes the 420 values of r_grad_zz at *p into out. */
-static inline void low_aspect_pair_r_grad_zz_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_grad_zz_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -5933,7 +5949,7 @@ static const int low_aspect_pair_r_hess_xx_row_idx[1978] = {
     395, 396, 397, 398, 399, 400, 401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_xx_base[1978] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_xx_base[1978] = {
     72.86546257938636, -72.86546257938636, 1.457309251587727, 145.73092515877272, -72.86546257938636, 0.0,
     -72.86546257938636, 145.73092515877272, -72.86546257938636, 0.0, -72.86546257938636, 145.73092515877272,
     -72.86546257938636, 0.0, -72.86546257938636, 145.73092515877272, -72.86546257938636, 0.0, -72.86546257938636,
@@ -6239,13 +6255,13 @@ static const double low_aspect_pair_r_hess_xx_base[1978] = {
 };
 
 /* Writes the 1978 values of r_hess_xx at *p into out. */
-static inline void low_aspect_pair_r_hess_xx_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_xx_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 1978; ++i) {
         out[i] = low_aspect_pair_r_hess_xx_base[i];
     }
-    const double t0 = 0.36 * p->v_y;
+    const low_aspect_pair_real t0 = 0.36 * p->v_y;
     out[1560] = t0;
 }
 
@@ -6423,7 +6439,7 @@ static const int low_aspect_pair_r_hess_xy_row_idx[3226] = {
     401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_xy_base[3226] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_xy_base[3226] = {
     0.0, -109.29819386907954, 2.1859638773815906, -0.7286546257938635, 0.0, 0.0, 109.29819386907954,
     -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954,
     2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0,
@@ -6840,13 +6856,13 @@ static const double low_aspect_pair_r_hess_xy_base[3226] = {
 };
 
 /* Writes the 3226 values of r_hess_xy at *p into out. */
-static inline void low_aspect_pair_r_hess_xy_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_xy_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3226; ++i) {
         out[i] = low_aspect_pair_r_hess_xy_base[i];
     }
-    const double t0 = -6.06240648660491 + 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = -6.06240648660491 + 0.18 * p->v_y;
     out[2808] = t0;
     out[3225] = t0;
 }
@@ -6918,7 +6934,7 @@ static const int low_aspect_pair_r_hess_xz_row_idx[834] = {
     399, 400, 401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 418, 416,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_xz_base[834] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_xz_base[834] = {
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906,
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, 0.7286546257938635, 0.7286546257938635,
     0.7286546257938635, 0.7286546257938635, 0.7286546257938635, 0.7286546257938635, 0.7286546257938635,
@@ -6980,13 +6996,13 @@ static const double low_aspect_pair_r_hess_xz_base[834] = {
 };
 
 /* Writes the 834 values of r_hess_xz at *p into out. */
-static inline void low_aspect_pair_r_hess_xz_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_xz_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 834; ++i) {
         out[i] = low_aspect_pair_r_hess_xz_base[i];
     }
-    const double t0 = 6.06240648660491 + (-0.18 * p->v_y);
+    const low_aspect_pair_real t0 = 6.06240648660491 + (-0.18 * p->v_y);
     out[832] = t0;
     out[833] = t0;
 }
@@ -7165,7 +7181,7 @@ static const int low_aspect_pair_r_hess_yx_row_idx[3226] = {
     401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_yx_base[3226] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_yx_base[3226] = {
     0.0, -109.29819386907954, 2.1859638773815906, -0.7286546257938635, 0.0, 0.0, 109.29819386907954,
     -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954,
     2.1859638773815906, 0.0, 0.0, 0.0, 109.29819386907954, -109.29819386907954, 2.1859638773815906, 0.0, 0.0, 0.0,
@@ -7582,13 +7598,13 @@ static const double low_aspect_pair_r_hess_yx_base[3226] = {
 };
 
 /* Writes the 3226 values of r_hess_yx at *p into out. */
-static inline void low_aspect_pair_r_hess_yx_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_yx_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3226; ++i) {
         out[i] = low_aspect_pair_r_hess_yx_base[i];
     }
-    const double t0 = -6.06240648660491 + 0.18 * p->v_y;
+    const low_aspect_pair_real t0 = -6.06240648660491 + 0.18 * p->v_y;
     out[2808] = t0;
     out[3225] = t0;
 }
@@ -7716,7 +7732,7 @@ static const int low_aspect_pair_r_hess_yy_row_idx[2082] = {
     406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 418,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_yy_base[2082] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_yy_base[2082] = {
     364.3273128969318, -291.46185031754544, -72.86546257938636, -4.371927754763181, 364.3273128969318,
     -291.46185031754544, -72.86546257938636, -4.371927754763181, 364.3273128969318, -291.46185031754544,
     -72.86546257938636, -4.371927754763181, 364.3273128969318, -291.46185031754544, -72.86546257938636,
@@ -8012,14 +8028,14 @@ static const double low_aspect_pair_r_hess_yy_base[2082] = {
 };
 
 /* Writes the 2082 values of r_hess_yy at *p into out. */
-static inline void low_aspect_pair_r_hess_yy_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_yy_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 2082; ++i) {
         out[i] = low_aspect_pair_r_hess_yy_base[i];
     }
-    const double t0 = -0.36 * p->v_y;
-    const double t1 = 12.12481297320982 + (-0.36 * p->v_y);
+    const low_aspect_pair_real t0 = -0.36 * p->v_y;
+    const low_aspect_pair_real t1 = 12.12481297320982 + (-0.36 * p->v_y);
     out[1664] = t0;
     out[2081] = t1;
 }
@@ -8091,7 +8107,7 @@ static const int low_aspect_pair_r_hess_yz_row_idx[834] = {
     399, 400, 401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417, 416,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_yz_base[834] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_yz_base[834] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
@@ -8179,7 +8195,7 @@ static const double low_aspect_pair_r_hess_yz_base[834] = {
 };
 
 /* Writes the 834 values of r_hess_yz at *p into out. */
-static inline void low_aspect_pair_r_hess_yz_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_yz_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -8255,7 +8271,7 @@ static const int low_aspect_pair_r_hess_zx_row_idx[834] = {
     399, 400, 401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 418, 416,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_zx_base[834] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_zx_base[834] = {
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, -2.1859638773815906,
     -2.1859638773815906, -2.1859638773815906, -2.1859638773815906, 0.7286546257938635, 0.7286546257938635,
     0.7286546257938635, 0.7286546257938635, 0.7286546257938635, 0.7286546257938635, 0.7286546257938635,
@@ -8317,13 +8333,13 @@ static const double low_aspect_pair_r_hess_zx_base[834] = {
 };
 
 /* Writes the 834 values of r_hess_zx at *p into out. */
-static inline void low_aspect_pair_r_hess_zx_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_zx_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 834; ++i) {
         out[i] = low_aspect_pair_r_hess_zx_base[i];
     }
-    const double t0 = 6.06240648660491 + (-0.18 * p->v_y);
+    const low_aspect_pair_real t0 = 6.06240648660491 + (-0.18 * p->v_y);
     out[832] = t0;
     out[833] = t0;
 }
@@ -8395,7 +8411,7 @@ static const int low_aspect_pair_r_hess_zy_row_idx[834] = {
     399, 400, 401, 402, 403, 404, 405, 406, 407, 408, 409, 410, 411, 412, 413, 414, 415, 417, 416,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_zy_base[834] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_zy_base[834] = {
     0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
@@ -8483,7 +8499,7 @@ static const double low_aspect_pair_r_hess_zy_base[834] = {
 };
 
 /* Writes the 834 values of r_hess_zy at *p into out. */
-static inline void low_aspect_pair_r_hess_zy_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_zy_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     (void)p;
@@ -8684,7 +8700,7 @@ static const int low_aspect_pair_r_hess_zz_row_idx[3642] = {
     408, 409, 410, 411, 412, 413, 414, 415, 418,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_pair_r_hess_zz_base[3642] = {
+static const low_aspect_pair_real low_aspect_pair_r_hess_zz_base[3642] = {
     -437.19277547631816, 72.86546257938636, 291.46185031754544, 72.86546257938636, -1.457309251587727,
     4.371927754763181, -510.0582380557045, 72.86546257938636, 291.46185031754544, 72.86546257938636, 0.0,
     4.371927754763181, 72.86546257938636, -510.0582380557045, 72.86546257938636, 291.46185031754544,
@@ -9198,13 +9214,13 @@ static const double low_aspect_pair_r_hess_zz_base[3642] = {
 };
 
 /* Writes the 3642 values of r_hess_zz at *p into out. */
-static inline void low_aspect_pair_r_hess_zz_values(const low_aspect_pair_params *p, double *out)
+static inline void low_aspect_pair_r_hess_zz_values(const low_aspect_pair_params *p, low_aspect_pair_real *out)
 {
     int i;
     for (i = 0; i < 3642; ++i) {
         out[i] = low_aspect_pair_r_hess_zz_base[i];
     }
-    const double t0 = -12.12481297320982 + 0.36 * p->v_y;
+    const low_aspect_pair_real t0 = -12.12481297320982 + 0.36 * p->v_y;
     out[3641] = t0;
 }
 
@@ -9217,7 +9233,7 @@ typedef struct {
     int len;
     const int *col_ptr;
     const int *row_idx;
-    void (*values)(const low_aspect_pair_params *p, double *out);
+    void (*values)(const low_aspect_pair_params *p, low_aspect_pair_real *out);
 } low_aspect_pair_array;
 
 static const low_aspect_pair_array low_aspect_pair_arrays[LOW_ASPECT_PAIR_N_ARRAYS] = {

@@ -9,6 +9,13 @@
  * computing the values from the parameters). Matrices over theta are the cores C of
  * the structured form E^T C E, E = [I ; mu^T]: the (n_theta+1)^2 core plus the vector
  * mu; they are never multiplied out here. Link with -lm.
+ *
+ * Embedded use: every number is of type low_aspect_single_real (double here); nothing allocates,
+ * nothing here writes to static storage (every function is reentrant), and every buffer
+ * is the caller's, with its length as a macro (LOW_ASPECT_SINGLE_<ARRAY>_NNZ / _LEN,
+ * LOW_ASPECT_SINGLE_MAX_ARRAY_LEN, LOW_ASPECT_SINGLE_N_TUNABLES). LOW_ASPECT_SINGLE_MODEL_HASH identifies the model
+ * (its structure and parameter defaults): tables made for this model check it at compile
+ * time.
  */
 #ifndef WINGC_LOW_ASPECT_SINGLE_H
 #define WINGC_LOW_ASPECT_SINGLE_H
@@ -16,6 +23,15 @@
 #include <math.h>
 #include <stddef.h>
 
+/* The floating-point type of every number of this header. */
+typedef double low_aspect_single_real;
+
+/* version of the layout of this header */
+#define LOW_ASPECT_SINGLE_FORMAT_VERSION 2
+/* FNV-1a 64 hash of the canonical model and its parameter defaults (the same in Rust) */
+#define LOW_ASPECT_SINGLE_MODEL_HASH 0x19c86aa5ecdd4ac5ULL
+/* 1 when low_aspect_single_real is float, 0 when double */
+#define LOW_ASPECT_SINGLE_REAL_IS_FLOAT 0
 /* number of point masses n */
 #define LOW_ASPECT_SINGLE_N_MASSES 208
 /* number of shape/orientation coordinates theta */
@@ -54,8 +70,8 @@
 
 /* The tunable parameters (SI units); low_aspect_single_params_default() gives the model's defaults. */
 typedef struct {
-    double v_y; /* v_y [m/s] */
-    double k; /* k [N*m/rad] */
+    low_aspect_single_real v_y; /* v_y [m/s] */
+    low_aspect_single_real k; /* k [N*m/rad] */
 } low_aspect_single_params;
 
 /* The parameters at the model's defaults. */
@@ -74,24 +90,24 @@ static const char *const low_aspect_single_param_names[2] = {
 };
 
 /* Copies the parameters into values[0 .. LOW_ASPECT_SINGLE_N_TUNABLES). */
-static inline void low_aspect_single_params_to_array(const low_aspect_single_params *p, double *values)
+static inline void low_aspect_single_params_to_array(const low_aspect_single_params *p, low_aspect_single_real *values)
 {
     values[0] = p->v_y;
     values[1] = p->k;
 }
 
 /* Sets the parameters from values[0 .. LOW_ASPECT_SINGLE_N_TUNABLES). */
-static inline void low_aspect_single_params_from_array(low_aspect_single_params *p, const double *values)
+static inline void low_aspect_single_params_from_array(low_aspect_single_params *p, const low_aspect_single_real *values)
 {
     p->v_y = values[0];
     p->k = values[1];
 }
 
 /* x^n by binary powering (the same operation order as the compiler's evaluator). */
-static inline double low_aspect_single_powi(double x, int n)
+static inline low_aspect_single_real low_aspect_single_powi(low_aspect_single_real x, int n)
 {
     unsigned int m = (unsigned int)(n < 0 ? -n : n);
-    double r = 1.0;
+    low_aspect_single_real r = 1.0;
     while (m != 0u) {
         if ((m & 1u) != 0u) {
             r *= x;
@@ -109,8 +125,8 @@ typedef struct {
     int wing;             /* index into low_aspect_single_wings */
     int row;              /* chordwise row within the wing */
     int span_index;       /* spanwise index i >= 1 */
-    double position[3];   /* nominal body-frame position, m */
-    double root_point[3]; /* root point of its row, m */
+    low_aspect_single_real position[3];   /* nominal body-frame position, m */
+    low_aspect_single_real root_point[3]; /* root point of its row, m */
     int span_in;          /* inner spanwise neighbour (-1: the root point) */
     int span_out;         /* outer spanwise neighbour (-1: the tip) */
     int chord_prev;       /* chordwise neighbour of smaller y */
@@ -130,8 +146,8 @@ typedef struct {
 /* One wing. */
 typedef struct {
     const char *name;      /* name in the .wing file */
-    double side;           /* s = +1 (right) or -1 (left) */
-    double spacing;        /* lattice spacing d, m */
+    low_aspect_single_real side;           /* s = +1 (right) or -1 (left) */
+    low_aspect_single_real spacing;        /* lattice spacing d, m */
     int first_mass;        /* index of its first mass in theta */
     int n_masses;          /* number of its masses (contiguous in theta) */
     int planform_start;    /* first vertex in low_aspect_single_planform */
@@ -400,7 +416,7 @@ static const int low_aspect_single_joint_stencil_mass[LOW_ASPECT_SINGLE_N_STENCI
     181, 189, 197, 182, 190, 198, 183, 191, 199, 184, 192, 200, 185, 193, 201, 186, 194, 202, 187, 195, 203, 188,
     196, 204, 189, 197, 205, 190, 198, 206, 191, 199, 207,
 };
-static const double low_aspect_single_joint_stencil_coeff[LOW_ASPECT_SINGLE_N_STENCIL] = {
+static const low_aspect_single_real low_aspect_single_joint_stencil_coeff[LOW_ASPECT_SINGLE_N_STENCIL] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -897,7 +913,7 @@ static const int low_aspect_single_actuators[208] = {
 };
 
 /* Planform polygons in (span, chord) coordinates, m, all wings. */
-static const double low_aspect_single_planform[LOW_ASPECT_SINGLE_N_PLANFORM][2] = {
+static const low_aspect_single_real low_aspect_single_planform[LOW_ASPECT_SINGLE_N_PLANFORM][2] = {
     {0.0, -0.13}, {0.08, -0.13}, {0.08, 0.13}, {0.0, 0.13},
 };
 
@@ -907,17 +923,17 @@ static const low_aspect_single_wing low_aspect_single_wings[LOW_ASPECT_SINGLE_N_
 };
 
 /* The body's box extent (w_b, l_b, h_b), m. */
-static const double low_aspect_single_body_size[3] = {0.06, 0.26, 0.06};
+static const low_aspect_single_real low_aspect_single_body_size[3] = {0.06, 0.26, 0.06};
 
 /* ---- wing_coefficients: Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing). */
 #define LOW_ASPECT_SINGLE_WING_COEFFICIENTS_LEN 5
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_wing_coefficients_base[5] = {
+static const low_aspect_single_real low_aspect_single_wing_coefficients_base[5] = {
     0.001, 0.015000000000000001, 0.00042690748412273124, 0.0, 0.0,
 };
 
 /* Writes the 5 values of wing_coefficients at *p into out. */
-static inline void low_aspect_single_wing_coefficients_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_wing_coefficients_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 5; ++i) {
@@ -930,25 +946,25 @@ static inline void low_aspect_single_wing_coefficients_values(const low_aspect_s
 /* ---- body_coefficients: Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz). */
 #define LOW_ASPECT_SINGLE_BODY_COEFFICIENTS_LEN 7
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_body_coefficients_base[7] = {
+static const low_aspect_single_real low_aspect_single_body_coefficients_base[7] = {
     0.9359999999999998, 0.0055536000000000005, 0.0005615999999999999, 0.0055536000000000005, 0.0, 0.0, 0.0,
 };
 
 /* Writes the 7 values of body_coefficients at *p into out. */
-static inline void low_aspect_single_body_coefficients_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_body_coefficients_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 7; ++i) {
         out[i] = low_aspect_single_body_coefficients_base[i];
     }
-    const double t0 = 0.18 * p->v_y;
+    const low_aspect_single_real t0 = 0.18 * p->v_y;
     out[5] = t0;
 }
 
 /* ---- mu: mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta. */
 #define LOW_ASPECT_SINGLE_MU_LEN 208
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_mu_base[208] = {
+static const low_aspect_single_real low_aspect_single_mu_base[208] = {
     0.0008741258741258742, 0.0008741258741258742, 0.0008741258741258742, 0.0008741258741258742,
     0.0008741258741258742, 0.0008741258741258742, 0.0008741258741258742, 0.0008741258741258742,
     0.0008741258741258742, 0.0008741258741258742, 0.0008741258741258742, 0.0008741258741258742,
@@ -1004,7 +1020,7 @@ static const double low_aspect_single_mu_base[208] = {
 };
 
 /* Writes the 208 values of mu at *p into out. */
-static inline void low_aspect_single_mu_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_mu_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1016,12 +1032,12 @@ static inline void low_aspect_single_mu_values(const low_aspect_single_params *p
 /* ---- total_mass: Total mass m_t = m_b + sum m_i. */
 #define LOW_ASPECT_SINGLE_TOTAL_MASS_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_total_mass_base[1] = {
+static const low_aspect_single_real low_aspect_single_total_mass_base[1] = {
     1.144,
 };
 
 /* Writes the 1 values of total_mass at *p into out. */
-static inline void low_aspect_single_total_mass_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_total_mass_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1033,12 +1049,12 @@ static inline void low_aspect_single_total_mass_values(const low_aspect_single_p
 /* ---- target_speed: The target forward speed v_y the model is built for (m/s). */
 #define LOW_ASPECT_SINGLE_TARGET_SPEED_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_target_speed_base[1] = {
+static const low_aspect_single_real low_aspect_single_target_speed_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of target_speed at *p into out. */
-static inline void low_aspect_single_target_speed_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_target_speed_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
@@ -1076,7 +1092,7 @@ static const int low_aspect_single_j0_row_idx[208] = {
     199, 200, 201, 202, 203, 204, 205, 206, 207,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_j0_base[208] = {
+static const low_aspect_single_real low_aspect_single_j0_base[208] = {
     0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
     0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
     0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001, 0.001,
@@ -1093,7 +1109,7 @@ static const double low_aspect_single_j0_base[208] = {
 };
 
 /* Writes the 208 values of j0 at *p into out. */
-static inline void low_aspect_single_j0_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_j0_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1192,7 +1208,7 @@ static const int low_aspect_single_k_row_idx[1668] = {
     205, 206, 207, 190, 198, 204, 205, 206, 207, 191, 199, 205, 206, 207,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_k_base[1668] = {
+static const low_aspect_single_real low_aspect_single_k_base[1668] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -1405,23 +1421,23 @@ static const int low_aspect_single_k_scatter_slot[1668] = {
 };
 
 /* Writes the 1668 values of k at *p into out. */
-static inline void low_aspect_single_k_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_k_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 1668; ++i) {
         out[i] = low_aspect_single_k_base[i];
     }
-    const double t0 = 70000.0 * p->k;
-    const double t1 = -40000.0 * p->k;
-    const double t2 = 10000.0 * p->k;
-    const double t3 = -20000.0 * p->k;
-    const double t4 = 60000.0 * p->k;
-    const double t5 = 20000.0 * p->k;
-    const double t6 = 110000.0 * p->k;
-    const double t7 = 100000.0 * p->k;
-    const double t8 = 120000.0 * p->k;
+    const low_aspect_single_real t0 = 70000.0 * p->k;
+    const low_aspect_single_real t1 = -40000.0 * p->k;
+    const low_aspect_single_real t2 = 10000.0 * p->k;
+    const low_aspect_single_real t3 = -20000.0 * p->k;
+    const low_aspect_single_real t4 = 60000.0 * p->k;
+    const low_aspect_single_real t5 = 20000.0 * p->k;
+    const low_aspect_single_real t6 = 110000.0 * p->k;
+    const low_aspect_single_real t7 = 100000.0 * p->k;
+    const low_aspect_single_real t8 = 120000.0 * p->k;
     {
-        const double s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
+        const low_aspect_single_real s[] = {t0, t1, t2, t3, t4, t5, t6, t7, t8};
         for (i = 0; i < 1668; ++i) {
             out[low_aspect_single_k_scatter_entry[i]] = s[low_aspect_single_k_scatter_slot[i]];
         }
@@ -1457,7 +1473,7 @@ static const int low_aspect_single_d_row_idx[208] = {
     199, 200, 201, 202, 203, 204, 205, 206, 207,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_d_base[208] = {
+static const low_aspect_single_real low_aspect_single_d_base[208] = {
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
@@ -1503,7 +1519,7 @@ static const double low_aspect_single_d_base[208] = {
 };
 
 /* Writes the 208 values of d at *p into out. */
-static inline void low_aspect_single_d_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_d_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1556,7 +1572,7 @@ static const int low_aspect_single_b_row_idx[546] = {
     207,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_b_base[546] = {
+static const low_aspect_single_real low_aspect_single_b_base[546] = {
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
     100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0,
@@ -1597,7 +1613,7 @@ static const double low_aspect_single_b_base[546] = {
 };
 
 /* Writes the 546 values of b at *p into out. */
-static inline void low_aspect_single_b_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_b_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1619,12 +1635,12 @@ static const int low_aspect_single_l0_row_idx[1] = {
     0,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_l0_base[1] = {
+static const low_aspect_single_real low_aspect_single_l0_base[1] = {
     0,
 };
 
 /* Writes the 0 values of l0 at *p into out. */
-static inline void low_aspect_single_l0_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_l0_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1671,7 +1687,7 @@ static const int low_aspect_single_l1_y_row_idx[416] = {
     191, 207, 192, 200, 193, 201, 194, 202, 195, 203, 196, 204, 197, 205, 198, 206, 199, 207,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_l1_y_base[416] = {
+static const low_aspect_single_real low_aspect_single_l1_y_base[416] = {
     1.457309251587727, 0.7286546257938635, 1.457309251587727, 0.7286546257938635, 1.457309251587727,
     0.7286546257938635, 1.457309251587727, 0.7286546257938635, 1.457309251587727, 0.7286546257938635,
     1.457309251587727, 0.7286546257938635, 1.457309251587727, 0.7286546257938635, 1.457309251587727,
@@ -1759,7 +1775,7 @@ static const double low_aspect_single_l1_y_base[416] = {
 };
 
 /* Writes the 416 values of l1_y at *p into out. */
-static inline void low_aspect_single_l1_y_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_l1_y_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1771,25 +1787,25 @@ static inline void low_aspect_single_l1_y_values(const low_aspect_single_params 
 /* ---- r0: R_rr(0), n_r x n_r row-major. */
 #define LOW_ASPECT_SINGLE_R0_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_r0_base[1] = {
+static const low_aspect_single_real low_aspect_single_r0_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of r0 at *p into out. */
-static inline void low_aspect_single_r0_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_r0_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
         out[i] = low_aspect_single_r0_base[i];
     }
-    const double t0 = 0.08879675669752823 + 0.18 * p->v_y;
+    const low_aspect_single_real t0 = 0.08879675669752823 + 0.18 * p->v_y;
     out[0] = t0;
 }
 
 /* ---- r_grad_yy: Gradient of R_yy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define LOW_ASPECT_SINGLE_R_GRAD_YY_LEN 209
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_r_grad_yy_base[209] = {
+static const low_aspect_single_real low_aspect_single_r_grad_yy_base[209] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -1803,7 +1819,7 @@ static const double low_aspect_single_r_grad_yy_base[209] = {
 };
 
 /* Writes the 209 values of r_grad_yy at *p into out. */
-static inline void low_aspect_single_r_grad_yy_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_r_grad_yy_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -1859,7 +1875,7 @@ static const int low_aspect_single_r_hess_yy_row_idx[624] = {
     190, 198, 206, 191, 199, 207,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double low_aspect_single_r_hess_yy_base[624] = {
+static const low_aspect_single_real low_aspect_single_r_hess_yy_base[624] = {
     364.3273128969318, -291.46185031754544, -72.86546257938636, 364.3273128969318, -291.46185031754544,
     -72.86546257938636, 364.3273128969318, -291.46185031754544, -72.86546257938636, 364.3273128969318,
     -291.46185031754544, -72.86546257938636, 364.3273128969318, -291.46185031754544, -72.86546257938636,
@@ -1988,7 +2004,7 @@ static const double low_aspect_single_r_hess_yy_base[624] = {
 };
 
 /* Writes the 624 values of r_hess_yy at *p into out. */
-static inline void low_aspect_single_r_hess_yy_values(const low_aspect_single_params *p, double *out)
+static inline void low_aspect_single_r_hess_yy_values(const low_aspect_single_params *p, low_aspect_single_real *out)
 {
     int i;
     (void)p;
@@ -2006,7 +2022,7 @@ typedef struct {
     int len;
     const int *col_ptr;
     const int *row_idx;
-    void (*values)(const low_aspect_single_params *p, double *out);
+    void (*values)(const low_aspect_single_params *p, low_aspect_single_real *out);
 } low_aspect_single_array;
 
 static const low_aspect_single_array low_aspect_single_arrays[LOW_ASPECT_SINGLE_N_ARRAYS] = {

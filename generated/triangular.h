@@ -9,6 +9,13 @@
  * computing the values from the parameters). Matrices over theta are the cores C of
  * the structured form E^T C E, E = [I ; mu^T]: the (n_theta+1)^2 core plus the vector
  * mu; they are never multiplied out here. Link with -lm.
+ *
+ * Embedded use: every number is of type triangular_real (double here); nothing allocates,
+ * nothing here writes to static storage (every function is reentrant), and every buffer
+ * is the caller's, with its length as a macro (TRIANGULAR_<ARRAY>_NNZ / _LEN,
+ * TRIANGULAR_MAX_ARRAY_LEN, TRIANGULAR_N_TUNABLES). TRIANGULAR_MODEL_HASH identifies the model
+ * (its structure and parameter defaults): tables made for this model check it at compile
+ * time.
  */
 #ifndef WINGC_TRIANGULAR_H
 #define WINGC_TRIANGULAR_H
@@ -16,6 +23,15 @@
 #include <math.h>
 #include <stddef.h>
 
+/* The floating-point type of every number of this header. */
+typedef double triangular_real;
+
+/* version of the layout of this header */
+#define TRIANGULAR_FORMAT_VERSION 2
+/* FNV-1a 64 hash of the canonical model and its parameter defaults (the same in Rust) */
+#define TRIANGULAR_MODEL_HASH 0x928a5493ffc76433ULL
+/* 1 when triangular_real is float, 0 when double */
+#define TRIANGULAR_REAL_IS_FLOAT 0
 /* number of point masses n */
 #define TRIANGULAR_N_MASSES 400
 /* number of shape/orientation coordinates theta */
@@ -54,8 +70,8 @@
 
 /* The tunable parameters (SI units); triangular_params_default() gives the model's defaults. */
 typedef struct {
-    double v_y; /* v_y [m/s] */
-    double k; /* k [N*m/rad] */
+    triangular_real v_y; /* v_y [m/s] */
+    triangular_real k; /* k [N*m/rad] */
 } triangular_params;
 
 /* The parameters at the model's defaults. */
@@ -74,24 +90,24 @@ static const char *const triangular_param_names[2] = {
 };
 
 /* Copies the parameters into values[0 .. TRIANGULAR_N_TUNABLES). */
-static inline void triangular_params_to_array(const triangular_params *p, double *values)
+static inline void triangular_params_to_array(const triangular_params *p, triangular_real *values)
 {
     values[0] = p->v_y;
     values[1] = p->k;
 }
 
 /* Sets the parameters from values[0 .. TRIANGULAR_N_TUNABLES). */
-static inline void triangular_params_from_array(triangular_params *p, const double *values)
+static inline void triangular_params_from_array(triangular_params *p, const triangular_real *values)
 {
     p->v_y = values[0];
     p->k = values[1];
 }
 
 /* x^n by binary powering (the same operation order as the compiler's evaluator). */
-static inline double triangular_powi(double x, int n)
+static inline triangular_real triangular_powi(triangular_real x, int n)
 {
     unsigned int m = (unsigned int)(n < 0 ? -n : n);
-    double r = 1.0;
+    triangular_real r = 1.0;
     while (m != 0u) {
         if ((m & 1u) != 0u) {
             r *= x;
@@ -109,8 +125,8 @@ typedef struct {
     int wing;             /* index into triangular_wings */
     int row;              /* chordwise row within the wing */
     int span_index;       /* spanwise index i >= 1 */
-    double position[3];   /* nominal body-frame position, m */
-    double root_point[3]; /* root point of its row, m */
+    triangular_real position[3];   /* nominal body-frame position, m */
+    triangular_real root_point[3]; /* root point of its row, m */
     int span_in;          /* inner spanwise neighbour (-1: the root point) */
     int span_out;         /* outer spanwise neighbour (-1: the tip) */
     int chord_prev;       /* chordwise neighbour of smaller y */
@@ -130,8 +146,8 @@ typedef struct {
 /* One wing. */
 typedef struct {
     const char *name;      /* name in the .wing file */
-    double side;           /* s = +1 (right) or -1 (left) */
-    double spacing;        /* lattice spacing d, m */
+    triangular_real side;           /* s = +1 (right) or -1 (left) */
+    triangular_real spacing;        /* lattice spacing d, m */
     int first_mass;        /* index of its first mass in theta */
     int n_masses;          /* number of its masses (contiguous in theta) */
     int planform_start;    /* first vertex in triangular_planform */
@@ -635,7 +651,7 @@ static const int triangular_joint_stencil_mass[TRIANGULAR_N_STENCIL] = {
     391, 376, 385, 392, 377, 386, 393, 378, 387, 394, 379, 388, 395, 384, 391, 396, 385, 392, 397, 386, 393, 398,
     391, 396, 399,
 };
-static const double triangular_joint_stencil_coeff[TRIANGULAR_N_STENCIL] = {
+static const triangular_real triangular_joint_stencil_coeff[TRIANGULAR_N_STENCIL] = {
     100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0,
     100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0,
     100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0,
@@ -1528,7 +1544,7 @@ static const int triangular_actuators[400] = {
 };
 
 /* Planform polygons in (span, chord) coordinates, m, all wings. */
-static const double triangular_planform[TRIANGULAR_N_PLANFORM][2] = {
+static const triangular_real triangular_planform[TRIANGULAR_N_PLANFORM][2] = {
     {0.0, -0.1}, {0.0, 0.1}, {0.2, 0.0}, {0.0, -0.1}, {0.0, 0.1}, {0.2, 0.0},
 };
 
@@ -1539,18 +1555,18 @@ static const triangular_wing triangular_wings[TRIANGULAR_N_WINGS] = {
 };
 
 /* The body's box extent (w_b, l_b, h_b), m. */
-static const double triangular_body_size[3] = {0.06, 0.2, 0.06};
+static const triangular_real triangular_body_size[3] = {0.06, 0.2, 0.06};
 
 /* ---- wing_coefficients: Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing). */
 #define TRIANGULAR_WING_COEFFICIENTS_LEN 10
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_wing_coefficients_base[10] = {
+static const triangular_real triangular_wing_coefficients_base[10] = {
     0.001, 0.015000000000000001, 0.00042690748412273124, 0.0, 0.0, 0.001, 0.015000000000000001,
     0.00042690748412273124, 0.0, 0.0,
 };
 
 /* Writes the 10 values of wing_coefficients at *p into out. */
-static inline void triangular_wing_coefficients_values(const triangular_params *p, double *out)
+static inline void triangular_wing_coefficients_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 10; ++i) {
@@ -1565,25 +1581,25 @@ static inline void triangular_wing_coefficients_values(const triangular_params *
 /* ---- body_coefficients: Body: mass m_b, inertia J_b (x, y, z), drag (a_bx, a_by, a_bz). */
 #define TRIANGULAR_BODY_COEFFICIENTS_LEN 7
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_body_coefficients_base[7] = {
+static const triangular_real triangular_body_coefficients_base[7] = {
     0.72, 0.0026160000000000003, 0.00043199999999999993, 0.0026160000000000003, 0.0, 0.0, 0.0,
 };
 
 /* Writes the 7 values of body_coefficients at *p into out. */
-static inline void triangular_body_coefficients_values(const triangular_params *p, double *out)
+static inline void triangular_body_coefficients_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 7; ++i) {
         out[i] = triangular_body_coefficients_base[i];
     }
-    const double t0 = 0.18 * p->v_y;
+    const triangular_real t0 = 0.18 * p->v_y;
     out[5] = t0;
 }
 
 /* ---- mu: mu_a = m_a / m_t on masses, 0 on angles (length n_theta): the row zeta = mu^T theta. */
 #define TRIANGULAR_MU_LEN 403
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_mu_base[403] = {
+static const triangular_real triangular_mu_base[403] = {
     0.0008928571428571429, 0.0008928571428571429, 0.0008928571428571429, 0.0008928571428571429,
     0.0008928571428571429, 0.0008928571428571429, 0.0008928571428571429, 0.0008928571428571429,
     0.0008928571428571429, 0.0008928571428571429, 0.0008928571428571429, 0.0008928571428571429,
@@ -1687,7 +1703,7 @@ static const double triangular_mu_base[403] = {
 };
 
 /* Writes the 403 values of mu at *p into out. */
-static inline void triangular_mu_values(const triangular_params *p, double *out)
+static inline void triangular_mu_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -1699,12 +1715,12 @@ static inline void triangular_mu_values(const triangular_params *p, double *out)
 /* ---- total_mass: Total mass m_t = m_b + sum m_i. */
 #define TRIANGULAR_TOTAL_MASS_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_total_mass_base[1] = {
+static const triangular_real triangular_total_mass_base[1] = {
     1.1199999999999999,
 };
 
 /* Writes the 1 values of total_mass at *p into out. */
-static inline void triangular_total_mass_values(const triangular_params *p, double *out)
+static inline void triangular_total_mass_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -1716,12 +1732,12 @@ static inline void triangular_total_mass_values(const triangular_params *p, doub
 /* ---- target_speed: The target forward speed v_y the model is built for (m/s). */
 #define TRIANGULAR_TARGET_SPEED_LEN 1
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_target_speed_base[1] = {
+static const triangular_real triangular_target_speed_base[1] = {
     0.0,
 };
 
 /* Writes the 1 values of target_speed at *p into out. */
-static inline void triangular_target_speed_values(const triangular_params *p, double *out)
+static inline void triangular_target_speed_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 1; ++i) {
@@ -1885,7 +1901,7 @@ static const int triangular_j0_row_idx[2810] = {
     388, 389, 390, 391, 392, 393, 394, 395, 396, 397, 398, 399, 401, 402, 403,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_j0_base[2810] = {
+static const triangular_real triangular_j0_base[2810] = {
     0.001, -4e-5, -9.5e-5, -0.001, 0.001, -4e-5, -8.5e-5, -0.001, 0.001, -5e-5, -8.5e-5, -0.001, 0.001, -6e-5,
     -8.5e-5, -0.001, 0.001, -4e-5, -7.500000000000001e-5, -0.001, 0.001, -5e-5, -7.500000000000001e-5, -0.001,
     0.001, -6e-5, -7.500000000000001e-5, -0.001, 0.001, -7.000000000000001e-5, -7.500000000000001e-5, -0.001,
@@ -2225,7 +2241,7 @@ static const double triangular_j0_base[2810] = {
 };
 
 /* Writes the 2810 values of j0 at *p into out. */
-static inline void triangular_j0_values(const triangular_params *p, double *out)
+static inline void triangular_j0_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -2402,7 +2418,7 @@ static const int triangular_k_row_idx[3132] = {
     386, 393, 396, 397, 398, 391, 396, 399,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_k_base[3132] = {
+static const triangular_real triangular_k_base[3132] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -2802,22 +2818,22 @@ static const int triangular_k_scatter_slot[3132] = {
 };
 
 /* Writes the 3132 values of k at *p into out. */
-static inline void triangular_k_values(const triangular_params *p, double *out)
+static inline void triangular_k_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 3132; ++i) {
         out[i] = triangular_k_base[i];
     }
-    const double t0 = 20000.0 * p->k;
-    const double t1 = -20000.0 * p->k;
-    const double t2 = 10000.0 * p->k;
-    const double t3 = 110000.0 * p->k;
-    const double t4 = -40000.0 * p->k;
-    const double t5 = 60000.0 * p->k;
-    const double t6 = 120000.0 * p->k;
-    const double t7 = 50000.0 * p->k;
+    const triangular_real t0 = 20000.0 * p->k;
+    const triangular_real t1 = -20000.0 * p->k;
+    const triangular_real t2 = 10000.0 * p->k;
+    const triangular_real t3 = 110000.0 * p->k;
+    const triangular_real t4 = -40000.0 * p->k;
+    const triangular_real t5 = 60000.0 * p->k;
+    const triangular_real t6 = 120000.0 * p->k;
+    const triangular_real t7 = 50000.0 * p->k;
     {
-        const double s[] = {t0, t1, t2, t3, t4, t5, t6, t7};
+        const triangular_real s[] = {t0, t1, t2, t3, t4, t5, t6, t7};
         for (i = 0; i < 3132; ++i) {
             out[triangular_k_scatter_entry[i]] = s[triangular_k_scatter_slot[i]];
         }
@@ -2979,7 +2995,7 @@ static const int triangular_d_row_idx[2810] = {
     388, 389, 390, 391, 392, 393, 394, 395, 396, 397, 398, 399, 401, 402, 403,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_d_base[2810] = {
+static const triangular_real triangular_d_base[2810] = {
     0.015000000000000001, -0.0006000000000000001, -0.001425, -0.015000000000000001, 0.015000000000000001,
     -0.0006000000000000001, -0.001275, -0.015000000000000001, 0.015000000000000001, -0.0007500000000000001,
     -0.001275, -0.015000000000000001, 0.015000000000000001, -0.0009000000000000001, -0.001275,
@@ -3640,7 +3656,7 @@ static const double triangular_d_base[2810] = {
 };
 
 /* Writes the 2810 values of d at *p into out. */
-static inline void triangular_d_values(const triangular_params *p, double *out)
+static inline void triangular_d_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -3726,7 +3742,7 @@ static const int triangular_b_row_idx[1084] = {
     393, 394, 395, 396, 396, 397, 396, 397, 398, 399,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_b_base[1084] = {
+static const triangular_real triangular_b_base[1084] = {
     100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0,
     100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0,
     100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0, 100.0, 100.0, -200.0,
@@ -3803,7 +3819,7 @@ static const double triangular_b_base[1084] = {
 };
 
 /* Writes the 1084 values of b at *p into out. */
-static inline void triangular_b_values(const triangular_params *p, double *out)
+static inline void triangular_b_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -3842,7 +3858,7 @@ static const int triangular_l0_row_idx[405] = {
     395, 396, 397, 398, 399, 401, 402, 403,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_l0_base[405] = {
+static const triangular_real triangular_l0_base[405] = {
     6.776263578034403e-21, 6.095249088441945e-18, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
     0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001, 0.015000000000000001,
@@ -3928,7 +3944,7 @@ static const double triangular_l0_base[405] = {
 };
 
 /* Writes the 405 values of l0 at *p into out. */
-static inline void triangular_l0_values(const triangular_params *p, double *out)
+static inline void triangular_l0_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -4074,7 +4090,7 @@ static const int triangular_l1_x_row_idx[2366] = {
     393, 394, 395, 396, 397, 398, 399, 401, 402, 403, 401, 401,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_l1_x_base[2366] = {
+static const triangular_real triangular_l1_x_base[2366] = {
     -1.457309251587727, 0.058719277547631815, 0.13844437890083408, 1.457309251587727, 0.7286546257938635,
     -0.03600582380557044, -0.06193564319247841, -0.7286546257938635, -0.7286546257938635, 1.457309251587727,
     -0.057865462579386344, -0.06193564319247841, -0.7286546257938635, -0.7286546257938635, -1.457309251587727,
@@ -4479,7 +4495,7 @@ static const double triangular_l1_x_base[2366] = {
 };
 
 /* Writes the 2366 values of l1_x at *p into out. */
-static inline void triangular_l1_x_values(const triangular_params *p, double *out)
+static inline void triangular_l1_x_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -4627,7 +4643,7 @@ static const int triangular_l1_y_row_idx[2405] = {
     402, 403, 402,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_l1_y_base[2405] = {
+static const triangular_real triangular_l1_y_base[2405] = {
     1.457309251587727, 0.7286546257938635, -0.08743855509526363, -0.2008069295774352, -2.1859638773815906,
     -1.457309251587727, 0.7286546257938635, 0.02914618503175454, 0.08336837448217159, 0.7286546257938635,
     1.457309251587727, 0.7286546257938635, -0.10929819386907952, -0.17894729080361932, -2.1859638773815906,
@@ -5068,13 +5084,13 @@ static const double triangular_l1_y_base[2405] = {
 };
 
 /* Writes the 2405 values of l1_y at *p into out. */
-static inline void triangular_l1_y_values(const triangular_params *p, double *out)
+static inline void triangular_l1_y_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 2405; ++i) {
         out[i] = triangular_l1_y_base[i];
     }
-    const double t0 = 0.1707629936490913 + 0.18 * p->v_y;
+    const triangular_real t0 = 0.1707629936490913 + 0.18 * p->v_y;
     out[2404] = t0;
 }
 
@@ -5126,7 +5142,7 @@ static const int triangular_l1_z_row_idx[402] = {
     400, 400, 400, 400, 400, 400,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_l1_z_base[402] = {
+static const triangular_real triangular_l1_z_base[402] = {
     -0.051005823805570456, 0.032789458160723865, 0.17123383706155795, -0.054649096934539794, 0.05464909693453977,
     -0.036432731289693175, -0.04371927754763181, 0.20766656835125114, 0.01092981938690793, 0.04736255067660113,
     0.0, 0.0, -0.05100582380557045, -0.05829237006350908, 0.24409929964094426, 0.07650873570835565,
@@ -5182,7 +5198,7 @@ static const double triangular_l1_z_base[402] = {
 };
 
 /* Writes the 402 values of l1_z at *p into out. */
-static inline void triangular_l1_z_values(const triangular_params *p, double *out)
+static inline void triangular_l1_z_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -5194,25 +5210,25 @@ static inline void triangular_l1_z_values(const triangular_params *p, double *ou
 /* ---- r0: R_rr(0), n_r x n_r row-major. */
 #define TRIANGULAR_R0_LEN 9
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r0_base[9] = {
+static const triangular_real triangular_r0_base[9] = {
     0.1707629936490913, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.999999999999968,
 };
 
 /* Writes the 9 values of r0 at *p into out. */
-static inline void triangular_r0_values(const triangular_params *p, double *out)
+static inline void triangular_r0_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 9; ++i) {
         out[i] = triangular_r0_base[i];
     }
-    const double t0 = 0.1707629936490913 + 0.18 * p->v_y;
+    const triangular_real t0 = 0.1707629936490913 + 0.18 * p->v_y;
     out[4] = t0;
 }
 
 /* ---- r_grad_xx: Gradient of R_xx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_XX_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_xx_base[404] = {
+static const triangular_real triangular_r_grad_xx_base[404] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5235,7 +5251,7 @@ static const double triangular_r_grad_xx_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_xx at *p into out. */
-static inline void triangular_r_grad_xx_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_xx_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -5247,7 +5263,7 @@ static inline void triangular_r_grad_xx_values(const triangular_params *p, doubl
 /* ---- r_grad_xy: Gradient of R_xy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_XY_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_xy_base[404] = {
+static const triangular_real triangular_r_grad_xy_base[404] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5270,20 +5286,20 @@ static const double triangular_r_grad_xy_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_xy at *p into out. */
-static inline void triangular_r_grad_xy_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_xy_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 404; ++i) {
         out[i] = triangular_r_grad_xy_base[i];
     }
-    const double t0 = -0.18 * p->v_y;
+    const triangular_real t0 = -0.18 * p->v_y;
     out[400] = t0;
 }
 
 /* ---- r_grad_xz: Gradient of R_xz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_XZ_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_xz_base[404] = {
+static const triangular_real triangular_r_grad_xz_base[404] = {
     -1.457309251587727, 0.7286546257938635, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906,
@@ -5323,7 +5339,7 @@ static const double triangular_r_grad_xz_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_xz at *p into out. */
-static inline void triangular_r_grad_xz_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_xz_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -5335,7 +5351,7 @@ static inline void triangular_r_grad_xz_values(const triangular_params *p, doubl
 /* ---- r_grad_yx: Gradient of R_yx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_YX_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_yx_base[404] = {
+static const triangular_real triangular_r_grad_yx_base[404] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5358,20 +5374,20 @@ static const double triangular_r_grad_yx_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_yx at *p into out. */
-static inline void triangular_r_grad_yx_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_yx_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 404; ++i) {
         out[i] = triangular_r_grad_yx_base[i];
     }
-    const double t0 = -0.18 * p->v_y;
+    const triangular_real t0 = -0.18 * p->v_y;
     out[400] = t0;
 }
 
 /* ---- r_grad_yy: Gradient of R_yy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_YY_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_yy_base[404] = {
+static const triangular_real triangular_r_grad_yy_base[404] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5394,7 +5410,7 @@ static const double triangular_r_grad_yy_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_yy at *p into out. */
-static inline void triangular_r_grad_yy_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_yy_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -5406,7 +5422,7 @@ static inline void triangular_r_grad_yy_values(const triangular_params *p, doubl
 /* ---- r_grad_yz: Gradient of R_yz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_YZ_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_yz_base[404] = {
+static const triangular_real triangular_r_grad_yz_base[404] = {
     2.1859638773815906, -0.7286546257938635, 2.1859638773815906, 2.1859638773815906, 0.0, -0.7286546257938635,
     -0.7286546257938635, 2.1859638773815906, 2.1859638773815906, 0.0, 0.0, 0.0, -0.7286546257938635,
     -0.7286546257938635, 2.1859638773815906, 2.1859638773815906, 0.0, 0.0, 0.0, 0.0, 0.0, -0.7286546257938635,
@@ -5451,20 +5467,20 @@ static const double triangular_r_grad_yz_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_yz at *p into out. */
-static inline void triangular_r_grad_yz_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_yz_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 404; ++i) {
         out[i] = triangular_r_grad_yz_base[i];
     }
-    const double t0 = -5.829237006350876 + 0.18 * p->v_y;
+    const triangular_real t0 = -5.829237006350876 + 0.18 * p->v_y;
     out[402] = t0;
 }
 
 /* ---- r_grad_zx: Gradient of R_zx over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_ZX_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_zx_base[404] = {
+static const triangular_real triangular_r_grad_zx_base[404] = {
     -1.457309251587727, 0.7286546257938635, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906,
@@ -5504,7 +5520,7 @@ static const double triangular_r_grad_zx_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_zx at *p into out. */
-static inline void triangular_r_grad_zx_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_zx_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -5516,7 +5532,7 @@ static inline void triangular_r_grad_zx_values(const triangular_params *p, doubl
 /* ---- r_grad_zy: Gradient of R_zy over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_ZY_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_zy_base[404] = {
+static const triangular_real triangular_r_grad_zy_base[404] = {
     2.1859638773815906, -0.7286546257938635, 2.1859638773815906, 2.1859638773815906, 0.0, -0.7286546257938635,
     -0.7286546257938635, 2.1859638773815906, 2.1859638773815906, 0.0, 0.0, 0.0, -0.7286546257938635,
     -0.7286546257938635, 2.1859638773815906, 2.1859638773815906, 0.0, 0.0, 0.0, 0.0, 0.0, -0.7286546257938635,
@@ -5561,20 +5577,20 @@ static const double triangular_r_grad_zy_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_zy at *p into out. */
-static inline void triangular_r_grad_zy_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_zy_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 404; ++i) {
         out[i] = triangular_r_grad_zy_base[i];
     }
-    const double t0 = -5.829237006350876 + 0.18 * p->v_y;
+    const triangular_real t0 = -5.829237006350876 + 0.18 * p->v_y;
     out[402] = t0;
 }
 
 /* ---- r_grad_zz: Gradient of R_zz over the extended coordinates (theta, zeta), length n_theta+1. */
 #define TRIANGULAR_R_GRAD_ZZ_LEN 404
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_grad_zz_base[404] = {
+static const triangular_real triangular_r_grad_zz_base[404] = {
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -5597,7 +5613,7 @@ static const double triangular_r_grad_zz_base[404] = {
 };
 
 /* Writes the 404 values of r_grad_zz at *p into out. */
-static inline void triangular_r_grad_zz_values(const triangular_params *p, double *out)
+static inline void triangular_r_grad_zz_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -5721,7 +5737,7 @@ static const int triangular_r_hess_xx_row_idx[1922] = {
     391, 392, 393, 394, 395, 396, 397, 398, 399, 401,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_xx_base[1922] = {
+static const triangular_real triangular_r_hess_xx_base[1922] = {
     291.46185031754544, -2.914618503175454, 72.86546257938636, -72.86546257938636, 1.457309251587727,
     364.3273128969318, -291.46185031754544, 1.457309251587727, -72.86546257938636, -291.46185031754544,
     364.3273128969318, -4.371927754763181, 72.86546257938636, -72.86546257938636, 1.457309251587727,
@@ -6006,13 +6022,13 @@ static const double triangular_r_hess_xx_base[1922] = {
 };
 
 /* Writes the 1922 values of r_hess_xx at *p into out. */
-static inline void triangular_r_hess_xx_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_xx_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 1922; ++i) {
         out[i] = triangular_r_hess_xx_base[i];
     }
-    const double t0 = 0.36 * p->v_y;
+    const triangular_real t0 = 0.36 * p->v_y;
     out[1520] = t0;
 }
 
@@ -6189,7 +6205,7 @@ static const int triangular_r_hess_xy_row_idx[3230] = {
     391, 392, 393, 394, 395, 396, 397, 398, 399, 401,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_xy_base[3230] = {
+static const triangular_real triangular_r_hess_xy_base[3230] = {
     -291.46185031754544, 145.73092515877272, -36.43273128969318, 2.1859638773815906, 1.457309251587727,
     145.73092515877272, 72.86546257938636, -109.29819386907954, -0.7286546257938635, -0.7286546257938635,
     -36.43273128969318, 72.86546257938636, 72.86546257938636, 72.86546257938636, -182.1636564484659,
@@ -6647,13 +6663,13 @@ static const double triangular_r_hess_xy_base[3230] = {
 };
 
 /* Writes the 3230 values of r_hess_xy at *p into out. */
-static inline void triangular_r_hess_xy_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_xy_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 3230; ++i) {
         out[i] = triangular_r_hess_xy_base[i];
     }
-    const double t0 = -5.829237006350876 + 0.18 * p->v_y;
+    const triangular_real t0 = -5.829237006350876 + 0.18 * p->v_y;
     out[2828] = t0;
     out[3229] = t0;
 }
@@ -6723,7 +6739,7 @@ static const int triangular_r_hess_xz_row_idx[802] = {
     393, 394, 395, 396, 397, 398, 399, 402, 400,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_xz_base[802] = {
+static const triangular_real triangular_r_hess_xz_base[802] = {
     -2.1859638773815906, 0.7286546257938635, -2.1859638773815906, -2.1859638773815906, 0.0, 0.7286546257938635,
     0.7286546257938635, -2.1859638773815906, -2.1859638773815906, 0.0, 0.0, 0.0, 0.7286546257938635,
     0.7286546257938635, -2.1859638773815906, -2.1859638773815906, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
@@ -6807,13 +6823,13 @@ static const double triangular_r_hess_xz_base[802] = {
 };
 
 /* Writes the 802 values of r_hess_xz at *p into out. */
-static inline void triangular_r_hess_xz_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_xz_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 802; ++i) {
         out[i] = triangular_r_hess_xz_base[i];
     }
-    const double t0 = 5.829237006350876 + (-0.18 * p->v_y);
+    const triangular_real t0 = 5.829237006350876 + (-0.18 * p->v_y);
     out[800] = t0;
     out[801] = t0;
 }
@@ -6991,7 +7007,7 @@ static const int triangular_r_hess_yx_row_idx[3230] = {
     391, 392, 393, 394, 395, 396, 397, 398, 399, 401,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_yx_base[3230] = {
+static const triangular_real triangular_r_hess_yx_base[3230] = {
     -291.46185031754544, 145.73092515877272, -36.43273128969318, 2.1859638773815906, 1.457309251587727,
     145.73092515877272, 72.86546257938636, -109.29819386907954, -0.7286546257938635, -0.7286546257938635,
     -36.43273128969318, 72.86546257938636, 72.86546257938636, 72.86546257938636, -182.1636564484659,
@@ -7449,13 +7465,13 @@ static const double triangular_r_hess_yx_base[3230] = {
 };
 
 /* Writes the 3230 values of r_hess_yx at *p into out. */
-static inline void triangular_r_hess_yx_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_yx_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 3230; ++i) {
         out[i] = triangular_r_hess_yx_base[i];
     }
-    const double t0 = -5.829237006350876 + 0.18 * p->v_y;
+    const triangular_real t0 = -5.829237006350876 + 0.18 * p->v_y;
     out[2828] = t0;
     out[3229] = t0;
 }
@@ -7578,7 +7594,7 @@ static const int triangular_r_hess_yy_row_idx[1994] = {
     385, 386, 387, 388, 389, 390, 391, 392, 393, 394, 395, 396, 397, 398, 399, 402,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_yy_base[1994] = {
+static const triangular_real triangular_r_hess_yy_base[1994] = {
     364.3273128969318, -291.46185031754544, -72.86546257938636, -4.371927754763181, -291.46185031754544,
     364.3273128969318, -72.86546257938636, 1.457309251587727, 364.3273128969318, -291.46185031754544,
     -72.86546257938636, -4.371927754763181, 364.3273128969318, -291.46185031754544, -72.86546257938636,
@@ -7889,14 +7905,14 @@ static const double triangular_r_hess_yy_base[1994] = {
 };
 
 /* Writes the 1994 values of r_hess_yy at *p into out. */
-static inline void triangular_r_hess_yy_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_yy_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 1994; ++i) {
         out[i] = triangular_r_hess_yy_base[i];
     }
-    const double t0 = -0.36 * p->v_y;
-    const double t1 = 11.658474012701753 + (-0.36 * p->v_y);
+    const triangular_real t0 = -0.36 * p->v_y;
+    const triangular_real t1 = 11.658474012701753 + (-0.36 * p->v_y);
     out[1592] = t0;
     out[1993] = t1;
 }
@@ -7966,7 +7982,7 @@ static const int triangular_r_hess_yz_row_idx[802] = {
     393, 394, 395, 396, 397, 398, 399, 401, 400,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_yz_base[802] = {
+static const triangular_real triangular_r_hess_yz_base[802] = {
     -1.457309251587727, 0.7286546257938635, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906,
@@ -8041,7 +8057,7 @@ static const double triangular_r_hess_yz_base[802] = {
 };
 
 /* Writes the 802 values of r_hess_yz at *p into out. */
-static inline void triangular_r_hess_yz_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_yz_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -8115,7 +8131,7 @@ static const int triangular_r_hess_zx_row_idx[802] = {
     393, 394, 395, 396, 397, 398, 399, 402, 400,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_zx_base[802] = {
+static const triangular_real triangular_r_hess_zx_base[802] = {
     -2.1859638773815906, 0.7286546257938635, -2.1859638773815906, -2.1859638773815906, 0.0, 0.7286546257938635,
     0.7286546257938635, -2.1859638773815906, -2.1859638773815906, 0.0, 0.0, 0.0, 0.7286546257938635,
     0.7286546257938635, -2.1859638773815906, -2.1859638773815906, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
@@ -8199,13 +8215,13 @@ static const double triangular_r_hess_zx_base[802] = {
 };
 
 /* Writes the 802 values of r_hess_zx at *p into out. */
-static inline void triangular_r_hess_zx_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_zx_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 802; ++i) {
         out[i] = triangular_r_hess_zx_base[i];
     }
-    const double t0 = 5.829237006350876 + (-0.18 * p->v_y);
+    const triangular_real t0 = 5.829237006350876 + (-0.18 * p->v_y);
     out[800] = t0;
     out[801] = t0;
 }
@@ -8275,7 +8291,7 @@ static const int triangular_r_hess_zy_row_idx[802] = {
     393, 394, 395, 396, 397, 398, 399, 401, 400,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_zy_base[802] = {
+static const triangular_real triangular_r_hess_zy_base[802] = {
     -1.457309251587727, 0.7286546257938635, 0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0,
     0.7286546257938635, -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635,
     -2.1859638773815906, 0.7286546257938635, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7286546257938635, -2.1859638773815906,
@@ -8350,7 +8366,7 @@ static const double triangular_r_hess_zy_base[802] = {
 };
 
 /* Writes the 802 values of r_hess_zy at *p into out. */
-static inline void triangular_r_hess_zy_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_zy_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     (void)p;
@@ -8544,7 +8560,7 @@ static const int triangular_r_hess_zz_row_idx[3514] = {
     389, 390, 391, 392, 393, 394, 395, 396, 397, 398, 399, 402,
 };
 /* The constant entries (entries depending on tunables are 0 here). */
-static const double triangular_r_hess_zz_base[3514] = {
+static const triangular_real triangular_r_hess_zz_base[3514] = {
     -655.7891632144772, 291.46185031754544, 72.86546257938636, 2.914618503175454, 4.371927754763181,
     291.46185031754544, -437.19277547631816, 72.86546257938636, 72.86546257938636, -1.457309251587727,
     -1.457309251587727, -728.6546257938635, 291.46185031754544, 291.46185031754544, 72.86546257938636,
@@ -9055,13 +9071,13 @@ static const double triangular_r_hess_zz_base[3514] = {
 };
 
 /* Writes the 3514 values of r_hess_zz at *p into out. */
-static inline void triangular_r_hess_zz_values(const triangular_params *p, double *out)
+static inline void triangular_r_hess_zz_values(const triangular_params *p, triangular_real *out)
 {
     int i;
     for (i = 0; i < 3514; ++i) {
         out[i] = triangular_r_hess_zz_base[i];
     }
-    const double t0 = -11.658474012701753 + 0.36 * p->v_y;
+    const triangular_real t0 = -11.658474012701753 + 0.36 * p->v_y;
     out[3513] = t0;
 }
 
@@ -9074,7 +9090,7 @@ typedef struct {
     int len;
     const int *col_ptr;
     const int *row_idx;
-    void (*values)(const triangular_params *p, double *out);
+    void (*values)(const triangular_params *p, triangular_real *out);
 } triangular_array;
 
 static const triangular_array triangular_arrays[TRIANGULAR_N_ARRAYS] = {

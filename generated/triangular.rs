@@ -14,6 +14,10 @@ use ::wing_model::sparse::{expand_vector, ComMatrix, ComRows, Csc};
 
 /// The model's name.
 pub const NAME: &str = "triangular";
+/// Version of the layout of the generated code (changes when items change meaning).
+pub const FORMAT_VERSION: u32 = 2;
+/// FNV-1a 64 hash of the canonical model and its parameter defaults (the same in C).
+pub const MODEL_HASH: u64 = 0x928a5493ffc76433;
 /// Number of point masses `n`.
 pub const N_MASSES: usize = 400;
 /// Number of shape/orientation coordinates theta.
@@ -9076,5 +9080,5 @@ pub fn bilinear_parts(p: &Params) -> BilinearParts {
 
 /// The bilinear model at `p`: exactly what the compiler's `SymbolicBilinear::evaluate` returns.
 pub fn bilinear_model(p: &Params) -> Result<BilinearModel, ModelError> {
-    BilinearModel::new(bilinear_parts(p))
+    BilinearModel::new(bilinear_parts(p)).map(|m| m.with_model_hash(MODEL_HASH))
 }

@@ -46,9 +46,10 @@ impl Real {
     pub fn literal(self, x: f64) -> String {
         match self {
             Real::Double => float_literal(x),
-            // `as f32` rounds to nearest; `{:?}` of an f32 is its shortest round-trip form
-            Real::Float if x.is_finite() => format!("{:?}f", x as f32),
-            Real::Float => float_literal(x),
+            // `as f32` rounds to nearest (beyond the float range: to an infinity); `{:?}` of
+            // an f32 is its shortest round-trip form
+            Real::Float if (x as f32).is_finite() => format!("{:?}f", x as f32),
+            Real::Float => float_literal(f64::from(x as f32)),
         }
     }
 
@@ -543,6 +544,20 @@ mod tests {
             prop_assert!(s.contains('.') || s.contains('e'), "{s} must be a float literal in C and Rust");
             prop_assert_eq!(s.parse::<f64>().map(f64::to_bits), Ok(x.to_bits()));
         }
+    }
+
+    #[test]
+    fn float_literals_have_the_suffix_and_the_float_rounding() {
+        assert_eq!(Real::Float.literal(0.1), "0.1f");
+        assert_eq!(Real::Float.literal(1.0), "1.0f");
+        assert_eq!(Real::Float.literal(1e-5), "1e-5f");
+        assert_eq!(Real::Float.literal(0.07500000000000001), "0.075f");
+        assert_eq!(Real::Float.literal(1e300), "INFINITY");
+        assert_eq!(Real::Double.literal(0.07500000000000001), "0.07500000000000001");
+        assert_eq!(Real::Float.math("sin"), "sinf");
+        assert_eq!(Real::Double.math("pow"), "pow");
+        assert_eq!("float".parse::<Real>(), Ok(Real::Float));
+        assert!("half".parse::<Real>().is_err());
     }
 
     #[test]

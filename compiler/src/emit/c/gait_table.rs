@@ -75,7 +75,8 @@ fn element(x: f64, real: Real) -> String {
     match real {
         _ if !x.is_finite() => float_literal(x),
         Real::Double => format!("{x:.17e}"),
-        Real::Float => format!("{:.8e}f", x as f32),
+        Real::Float if (x as f32).is_finite() => format!("{:.8e}f", x as f32),
+        Real::Float => float_literal(f64::from(x as f32)),
     }
 }
 
@@ -92,7 +93,11 @@ pub fn gait_table(t: &GaitTable) -> String {
         problems.push("gait table: the gait has no inputs".to_string());
     }
     let values = [t.omega, t.v_y].into_iter().chain(t.gamma).chain(t.amplitudes.iter().copied());
-    let needs_math = values.chain(t.phases.iter().copied()).any(|x| !x.is_finite());
+    let finite = |x: f64| match t.real {
+        Real::Double => x.is_finite(),
+        Real::Float => (x as f32).is_finite(),
+    };
+    let needs_math = values.chain(t.phases.iter().copied()).any(|x| !finite(x));
     let lines = |v: &[f64]| -> Vec<String> {
         v.chunks(PER_LINE).map(|c| c.iter().map(|&x| element(x, t.real)).collect::<Vec<_>>().join(", ")).collect()
     };
