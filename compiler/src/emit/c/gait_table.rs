@@ -209,7 +209,8 @@ static const gait_real gait_phase[GAIT_N] = {
         let text = gait_table(&t);
         assert!(!text.contains("GAIT_GAMMA"));
         assert!(text.contains("/* a * / b _c_. */"), "{text}");
-        assert!(!text.contains("#error") && !text.contains("math.h"));
+        // no problem line (the `#error` of a missing model header is always there)
+        assert!(!text.contains("#error \"gait table:") && !text.contains("math.h"));
         t.phases.pop();
         t.omega = f64::NAN;
         let text = gait_table(&t);
