@@ -292,7 +292,9 @@ fn compare_with_rust(hs: &[PathBuf], real: Real) {
         }
         assert!(compared > 1000, "{name}: only {compared} numbers compared");
         assert!(moved > 0, "{name}: no value depends on the tunables");
-        eprintln!("{name} ({real}): {compared} C values equal to Rust's ({moved} moved with the tunables), worst {worst:.1e}");
+        eprintln!(
+            "{name} ({real}): {compared} C values equal to Rust's ({moved} moved with the tunables), worst {worst:.1e}"
+        );
     }
 }
 

@@ -96,7 +96,11 @@ pub fn read_gait(path: &Path, bil: &BilinearModel) -> Result<GaitResult, ReportE
 /// model's) or at other tunable values than `params`, naming both; gaits that recorded
 /// neither (files written before the fields existed) pass. `wingc simulate
 /// --allow-foreign-gait` skips this check.
-pub fn check_gait_provenance(gait: &GaitResult, bil: &BilinearModel, params: &[(String, f64)]) -> Result<(), ReportError> {
+pub fn check_gait_provenance(
+    gait: &GaitResult,
+    bil: &BilinearModel,
+    params: &[(String, f64)],
+) -> Result<(), ReportError> {
     match gait.provenance_mismatch(bil.model_hash, params) {
         Some(problem) => {
             Err(ReportError::Failed(format!("{problem} (pass --allow-foreign-gait to simulate it anyway)")))

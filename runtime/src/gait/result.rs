@@ -493,9 +493,10 @@ impl GaitResult {
         if let Some(recorded) = &self.tunables {
             let now: BTreeMap<String, f64> = tunables.iter().cloned().collect();
             let same = recorded.len() == now.len()
-                && recorded.iter().zip(&now).all(|((a, x), (b, y))| {
-                    a == b && (x == y || (x - y).abs() <= TUNABLE_RTOL * x.abs().max(y.abs()))
-                });
+                && recorded
+                    .iter()
+                    .zip(&now)
+                    .all(|((a, x), (b, y))| a == b && (x == y || (x - y).abs() <= TUNABLE_RTOL * x.abs().max(y.abs())));
             if !same {
                 let show = |m: &BTreeMap<String, f64>| {
                     let items: Vec<String> = m.iter().map(|(n, v)| format!("{n}={v}")).collect();
@@ -512,7 +513,8 @@ impl GaitResult {
                 ));
             }
         }
-        (!problems.is_empty()).then(|| format!("the gait of model `{}` is foreign: {}", self.model, problems.join("; ")))
+        (!problems.is_empty())
+            .then(|| format!("the gait of model `{}` is foreign: {}", self.model, problems.join("; ")))
     }
 
     /// The complex inputs `z` back.
