@@ -114,3 +114,52 @@ fn compile_writes_the_header_in_the_precision_asked() {
     let o = wingc(&["compile", "triangular", "--c", float_h.to_str().expect("utf-8"), "--real", "half"]);
     assert_eq!(o.status.code(), Some(2), "an unknown precision is a usage error: {}", stderr(&o));
 }
+
+#[test]
+fn a_float_gait_table_compiles_with_the_float_model_header() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let gdir = tmp.path().join("g");
+    let o = wingc(&["gait", "optimal", "triangular", "--omega", "4", "--real", "float", "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "--real without --out is accepted: {}", stderr(&o));
+    let o = wingc(&[
+        "gait",
+        "optimal",
+        "triangular",
+        "--omega",
+        "4",
+        "--real",
+        "float",
+        "--out",
+        gdir.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = std::fs::read_to_string(gdir.join("gait_table.h")).expect("gait_table.h");
+    assert!(table.contains("typedef float gait_real;") && table.contains("#define GAIT_OMEGA 4.0f"), "{table}");
+    let header = tmp.path().join("triangular.h");
+    let o = wingc(&["compile", "triangular", "--c", header.to_str().expect("utf-8"), "--real", "float"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    if !Command::new("gcc").arg("--version").output().is_ok_and(|o| o.status.success()) {
+        assert!(std::env::var_os("WINGC_REQUIRE_GCC").is_none(), "gcc not found but WINGC_REQUIRE_GCC is set");
+        eprintln!("SKIPPED: gcc not found; the float table was not compiled");
+        return;
+    }
+    let main = tmp.path().join("main.c");
+    std::fs::write(
+        &main,
+        "#include \"triangular.h\"\n#include \"gait_table.h\"\n\
+         int main(void) { return gait_amplitude[0] >= 0.0f ? 0 : 1; }\n",
+    )
+    .expect("write main.c");
+    let o = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-Wdouble-promotion", "-Wconversion", "-c"])
+        .arg("-I")
+        .arg(tmp.path())
+        .arg("-I")
+        .arg(&gdir)
+        .arg(&main)
+        .arg("-o")
+        .arg(tmp.path().join("main.o"))
+        .output()
+        .expect("gcc runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -34,6 +34,9 @@ pub struct OutputArgs {
     /// No progress bar and no "wrote N files" line.
     #[arg(long, short)]
     pub quiet: bool,
+    /// The floating-point type of gait_table.h: float or double.
+    #[arg(long, default_value = "double", value_name = "float|double")]
+    pub real: wing_compiler::emit::Real,
 }
 
 /// Arguments of `wingc gait basic`.
@@ -229,7 +232,7 @@ fn finish(result: &GaitResult, sys: &GaitSystem, output: &OutputArgs, prep: &Pre
     // gait.json records the model hash and the tunable values the gait was solved with
     let result = &result.clone().with_provenance(prep.bilinear.model_hash, &prep.params);
     let written = match &output.out {
-        Some(dir) => gait_out::write_gait_dir(dir, result, sys, &prep.params)?,
+        Some(dir) => gait_out::write_gait_dir(dir, result, sys, &prep.params, output.real)?,
         None => Vec::new(),
     };
     if output.json {

@@ -2,10 +2,11 @@
 //! angles.csv, inputs.csv/.npy and gait_table.h (optimal gaits), curve.csv/.npy (searches),
 //! snapshots.npy.
 
-use super::c_table::gait_table_header;
+use super::c_table::gait_table_header_in;
 use crate::error::ReportError;
 use crate::output::{format_f64, OutputDir, Table};
 use std::path::PathBuf;
+use wing_compiler::emit::Real;
 use wing_runtime::gait::result::{InputEntry, MassEntry};
 use wing_runtime::gait::{Curve, GaitResult, GaitSystem};
 
@@ -75,12 +76,23 @@ pub fn curve_table(curve: &Curve) -> Table {
         .column("gamma_anti", p.iter().map(|p| nan(p.gamma_anti)).collect::<Vec<_>>())
 }
 
-/// Writes the data files of `r` into `out` (see the module docs).
+/// Writes the data files of `r` into `out` (see the module docs), gait_table.h in double.
 pub fn write_data(
     out: &mut OutputDir,
     r: &GaitResult,
     sys: &GaitSystem,
     params: &[(String, f64)],
+) -> Result<(), ReportError> {
+    write_data_in(out, r, sys, params, Real::Double)
+}
+
+/// [`write_data`] with gait_table.h in precision `real`.
+pub fn write_data_in(
+    out: &mut OutputDir,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+    real: Real,
 ) -> Result<(), ReportError> {
     out.write_json("gait.json", r)?;
     write_table(out, "theta", &theta_table(r))?;
@@ -98,7 +110,7 @@ pub fn write_data(
         write_table(out, "inputs", &inputs_table(&r.inputs))?;
         out.write_npy("z_amplitude.npy", &[r.inputs.len()], &r.input_amplitudes())?;
         out.write_npy("z_phase.npy", &[r.inputs.len()], &r.input_phases())?;
-        out.write_text("gait_table.h", &gait_table_header(r, sys, params)?)?;
+        out.write_text("gait_table.h", &gait_table_header_in(r, sys, params, real)?)?;
     }
     if let Some(curve) = &r.curve {
         write_table(out, "curve", &curve_table(curve))?;

@@ -16,6 +16,7 @@ pub use summary::summary_table;
 use crate::error::ReportError;
 use crate::output::OutputDir;
 use std::path::{Path, PathBuf};
+use wing_compiler::emit::Real;
 use wing_runtime::gait::{GaitResult, GaitSystem};
 
 /// `basic` or `optimal`: the one place that turns the gait's kind into text.
@@ -23,16 +24,18 @@ pub fn kind_label(r: &GaitResult) -> String {
     r.kind.to_string()
 }
 
-/// Writes DIR/gait.json, its arrays and the figures that fit the gait (contours,
-/// snapshots, body angles, and the gamma curve of a search). Returns the files written.
+/// Writes DIR/gait.json, its arrays (gait_table.h in precision `real`) and the figures that
+/// fit the gait (contours, snapshots, body angles, and the gamma curve of a search). Returns
+/// the files written.
 pub fn write_gait_dir(
     dir: &Path,
     r: &GaitResult,
     sys: &GaitSystem,
     params: &[(String, f64)],
+    real: Real,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = OutputDir::create(dir)?;
-    files::write_data(&mut out, r, sys, params)?;
+    files::write_data_in(&mut out, r, sys, params, real)?;
     figures::write_figures(&mut out, r, sys)?;
     Ok(out.files().to_vec())
 }
