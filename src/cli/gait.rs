@@ -36,6 +36,9 @@ pub struct OutputArgs {
     /// No progress bar and no "wrote N files" line.
     #[arg(long, short)]
     pub quiet: bool,
+    /// The floating-point type of gait_table.h: float or double.
+    #[arg(long, default_value = "double", value_name = "float|double")]
+    pub real: wing_compiler::emit::Real,
 }
 
 /// Arguments of `wingc gait basic`.
@@ -247,10 +250,12 @@ fn finish_reduced(
     output: &OutputArgs,
     prep: &Prepared,
 ) -> Result<(), CliError> {
+    // the lifted gait drives the full model: it records the full model's hash and tunables
+    let result = &result.clone().with_provenance(prep.bilinear.model_hash, &prep.params);
     let value = serde_json::to_value(reduction).map_err(|e| CliError::Failed(e.to_string()))?;
     let extra = Annotations::from_iter([("reduction".to_string(), value)]);
     let written = match &output.out {
-        Some(dir) => gait_out::write_gait_dir_annotated(dir, result, sys, &prep.params, &extra)?,
+        Some(dir) => gait_out::write_gait_dir_annotated(dir, result, sys, &prep.params, output.real, &extra)?,
         None => Vec::new(),
     };
     if output.json {
@@ -268,8 +273,10 @@ fn finish_reduced(
 
 /// Writes the result directory (data and figures) and prints the table or JSON.
 fn finish(result: &GaitResult, sys: &GaitSystem, output: &OutputArgs, prep: &Prepared) -> Result<(), CliError> {
+    // gait.json records the model hash and the tunable values the gait was solved with
+    let result = &result.clone().with_provenance(prep.bilinear.model_hash, &prep.params);
     let written = match &output.out {
-        Some(dir) => gait_out::write_gait_dir(dir, result, sys, &prep.params)?,
+        Some(dir) => gait_out::write_gait_dir(dir, result, sys, &prep.params, output.real)?,
         None => Vec::new(),
     };
     if output.json {

@@ -10,7 +10,8 @@ use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wing_report::output::format_f64;
 use wing_report::simulation::{
-    periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run, PeriodicSummary, Settings, Summary,
+    check_gait_provenance, periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run,
+    PeriodicSummary, Settings, Summary,
 };
 use wing_runtime::simulate::ModelKind;
 
@@ -74,6 +75,9 @@ pub struct SimulateArgs {
     /// from rest (--periods, --average-periods and --initial-velocity do not apply).
     #[arg(long)]
     pub periodic: bool,
+    /// Simulate a gait even when it records another model hash or other tunable values.
+    #[arg(long)]
+    pub allow_foreign_gait: bool,
 }
 
 /// The periodic summary printed by default.
@@ -154,6 +158,9 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     settings.validate()?;
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;
+    if !args.allow_foreign_gait {
+        check_gait_provenance(&gait, &prep.bilinear, &prep.params)?;
+    }
     let gait_name = args.gait.display().to_string();
     if args.periodic {
         let (p, wall) = run_periodic(args.equations.into(), &prep.bilinear, &gait, &settings)?;
