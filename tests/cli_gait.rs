@@ -2,34 +2,11 @@
 //! directory, the JSON fields of gait.json (docs/gait-json.md), and the gait table that
 //! examples/c-controller compiles.
 
-use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn wingc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().unwrap_or(-1)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> Value {
-    assert_eq!(code(o), 0, "{}", stderr(o));
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("stdout is not JSON ({e})"))
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn read_json(p: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(p).expect("file")).expect("JSON")
-}
+mod common;
+use common::{code, json, num, read_json, stderr, wingc};
 
 /// Rows of a CSV file without its header, and the header.
 fn csv(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {

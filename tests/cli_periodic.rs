@@ -4,19 +4,9 @@
 
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn wingc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().unwrap_or(-1)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{code, stderr, wingc};
 
 fn num(v: &Value, key: &str) -> f64 {
     v[key].as_f64().unwrap_or_else(|| panic!("periodic.json lacks the number {key}: {v}"))

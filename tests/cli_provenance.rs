@@ -8,13 +8,8 @@ use serde_json::Value;
 use std::path::Path;
 use std::process::{Command, Output};
 
-fn wingc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{stderr, wingc};
 
 /// `wingc simulate triangular --gait GAIT` with a short run, plus `extra` flags.
 fn simulate(gait: &Path, out: &Path, extra: &[&str]) -> Output {

@@ -2,39 +2,15 @@
 //! and its values, the files of the result directory, the reduced gait against the full one,
 //! and bad sizes refused with exit status 1 before anything is written (docs/reduction.md).
 
-use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
+
+mod common;
+use common::{code, json, num, read_json, stderr, wingc};
 
 /// Coordinates of the triangular model (400 masses and three rotations).
 const TRIANGULAR_N_THETA: usize = 403;
 /// Actuated joints of the triangular model.
 const TRIANGULAR_INPUTS: usize = 400;
-
-fn wingc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingc")).args(args).output().expect("wingc runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().unwrap_or(-1)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> Value {
-    assert_eq!(code(o), 0, "{}", stderr(o));
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("stdout is not JSON ({e})"))
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn read_json(p: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(p).expect("file")).expect("JSON")
-}
 
 /// The NPY header's shape without parentheses, e.g. `403,24`.
 fn npy_shape(p: &Path) -> String {
