@@ -58,7 +58,27 @@ struct Stepper<'a> {
     iterations_max: usize,
 }
 
-impl Stepper<'_> {
+impl<'a> Stepper<'a> {
+    /// A stepper at the state `(theta, x)` whose Newton matrix is yet to be prepared.
+    fn new(dyn_: &'a mut dyn Dynamics, opts: &'a SimOptions, h: f64, theta: Vec<f64>, x: Vec<f64>) -> Self {
+        let (nt, nx) = (theta.len(), x.len());
+        Stepper {
+            dyn_,
+            opts,
+            h,
+            nt,
+            theta,
+            x,
+            delta: vec![0.0; nx],
+            theta_m: vec![0.0; nt],
+            x_m: vec![0.0; nx],
+            age: usize::MAX,
+            last_iterations: 0,
+            iterations_total: 0,
+            iterations_max: 0,
+        }
+    }
+
     /// Simplified Newton on the midpoint equations with the prepared matrix.
     fn newton(&mut self, bu: &[f64]) -> Newton {
         let (h, nt) = (self.h, self.nt);
@@ -187,21 +207,7 @@ pub(super) fn run(
     let mut pos = [0.0f64; 3];
     rec.record(0.0, &theta, &x, &pos);
     let stored_initial = dyn_.stored_energy(&theta, &x);
-    let mut st = Stepper {
-        dyn_,
-        opts,
-        h,
-        nt,
-        theta,
-        x,
-        delta: vec![0.0; nx],
-        theta_m: vec![0.0; nt],
-        x_m: vec![0.0; nx],
-        age: usize::MAX,
-        last_iterations: 0,
-        iterations_total: 0,
-        iterations_max: 0,
-    };
+    let mut st = Stepper::new(dyn_, opts, h, theta, x);
     let (mut work, mut diss, mut sum_v) = (0.0, 0.0, 0.0);
     for step in 0..total {
         let t_m = (step as f64 + 0.5) * h;
@@ -284,21 +290,7 @@ pub(super) fn one_period(
     if state.len() != nt + nx {
         return Err(SimError::Invalid(format!("a state of length {} for {} unknowns", state.len(), nt + nx)));
     }
-    let mut st = Stepper {
-        dyn_,
-        opts,
-        h,
-        nt,
-        theta: state[..nt].to_vec(),
-        x: state[nt..].to_vec(),
-        delta: vec![0.0; nx],
-        theta_m: vec![0.0; nt],
-        x_m: vec![0.0; nx],
-        age: usize::MAX,
-        last_iterations: 0,
-        iterations_total: 0,
-        iterations_max: 0,
-    };
+    let mut st = Stepper::new(dyn_, opts, h, state[..nt].to_vec(), state[nt..].to_vec());
     let (mut work, mut diss, mut pos) = (0.0, 0.0, [0.0f64; 3]);
     for step in 0..steps {
         let t_m = t0 + (step as f64 + 0.5) * h;
