@@ -4,7 +4,8 @@
 //!   actuators, body), numbers only;
 //! - [`sparse`]: compressed sparse columns and the centre-of-mass structured
 //!   form `E^T C E` that every matrix over the coordinates keeps;
-//! - [`bilinear`]: the bilinear model, the one type every solver reads.
+//! - [`bilinear`]: the bilinear model, the one type every solver reads;
+//! - [`plant`]: the reduced plant file, a reduced model (10) that code is emitted from.
 //!
 //! This crate depends on serde and nothing else, so that generated code and a
 //! user's `build.rs` stay cheap to compile (see `ARCHITECTURE.md`).
@@ -13,7 +14,9 @@
 
 pub mod bilinear;
 pub mod geometry;
+pub mod plant;
 pub mod sparse;
 
 pub use bilinear::{BilinearModel, BilinearParts, ModelError};
 pub use geometry::Geometry;
+pub use plant::ReducedPlant;

@@ -13,10 +13,16 @@
 pub mod accuracy;
 pub mod basis;
 pub mod lift;
+pub mod plant;
+pub mod plant_run;
+pub mod state_space;
 
 pub use accuracy::{accuracy_at, AccuracyPoint};
 pub use basis::{build_basis, Basis, BasisFamily, BasisKind};
 pub use lift::{lift_gait, LiftedGait, Reduction};
+pub use plant::{Plant, PlantError, PlantState};
+pub use plant_run::{simulate_plant, PlantLift};
+pub use state_space::{state_space, OutputKind, StateSpace};
 
 use crate::bilinear::{BilinearModel, BilinearParts};
 use crate::gait::system::{curvature_matrix, ThrustForm};

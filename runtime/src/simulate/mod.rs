@@ -257,7 +257,7 @@ pub fn default_recorded_masses(geometry: &Geometry) -> Vec<usize> {
 /// quarter periods at least).
 const MIN_STEPS_PER_PERIOD: usize = 4;
 
-fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) -> Result<(), SimError> {
+pub(crate) fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) -> Result<(), SimError> {
     if !(drive.omega.is_finite() && drive.omega > 0.0) {
         return Err(SimError::Invalid(format!("omega must be positive, got {}", drive.omega)));
     }
