@@ -13,6 +13,7 @@ pub mod error;
 pub mod gait_out;
 pub mod modes;
 pub mod output;
+pub mod plant;
 pub mod plot;
 pub mod reduce;
 pub mod reproduce;

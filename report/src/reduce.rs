@@ -1,9 +1,11 @@
 //! The outputs of `wingc reduce` (docs/reduction.md): the accuracy of a reduced-order model
 //! against the full one as a table, JSON and CSV, and its result directory with the basis
-//! and the projected matrices as NPY and `reduced.json` describing the reduction.
+//! and the projected matrices as NPY and `reduced.json` describing the reduction, and the
+//! plant files of [`crate::plant`].
 
 use crate::error::ReportError;
 use crate::output::{format_f64, OutputDir, Table};
+use crate::plant::PlantFiles;
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -113,8 +115,14 @@ pub fn reduction_rows(r: &Reduction) -> String {
 
 /// Writes DIR/accuracy.json, accuracy.csv, reduced.json, basis.npy (`n_theta x R`) and the
 /// projected matrices (`j0.npy`, `k.npy`, ..., see [`wing_runtime::reduce::ReducedMatrices::arrays`]).
+/// With `plant`, also the plant files (`plant.json`, the C headers, the state-space model).
 /// Returns the files written.
-pub fn write_reduce_dir(dir: &Path, rep: &ReduceReport, red: &ReducedModel) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_reduce_dir(
+    dir: &Path,
+    rep: &ReduceReport,
+    red: &ReducedModel,
+    plant: &PlantFiles,
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut arrays = vec![red.basis.array()];
     arrays.extend(red.matrices.arrays());
     let mut out = OutputDir::create(dir)?;
@@ -125,5 +133,6 @@ pub fn write_reduce_dir(dir: &Path, rep: &ReduceReport, red: &ReducedModel) -> R
         out.write_npy(name, &a.shape, &a.data)?;
     }
     out.write_json("reduced.json", &ReducedJson { model: &rep.model, reduction: &rep.reduction, arrays: names })?;
+    plant.write(&mut out)?;
     Ok(out.files().to_vec())
 }

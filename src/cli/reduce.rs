@@ -12,7 +12,8 @@ use std::time::Duration;
 use wing_report::gait_out::{solve_optimal, SolveOptions, Target};
 use wing_report::reduce::{summary_table, write_reduce_dir, ReduceReport};
 use wing_runtime::gait::{search_curve, GaitSystem, SearchOptions};
-use wing_runtime::reduce::{accuracy_at, lift_gait, BasisFamily, LiftedGait, ReducedModel};
+use wing_report::plant::plant_files;
+use wing_runtime::reduce::{accuracy_at, lift_gait, state_space, BasisFamily, LiftedGait, ReducedModel};
 use wing_runtime::BilinearModel;
 
 /// The two slow gait frequencies of the default accuracy check, rad/s.
@@ -92,6 +93,13 @@ pub struct ReduceArgs {
     /// Print the accuracy as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Also write the linearized plant as a discrete-time (A, B, C, D) for this sample time,
+    /// s (zero-order hold; needs --out).
+    #[arg(long, value_name = "DT", requires = "out")]
+    pub state_space: Option<f64>,
+    /// The floating-point type of the C headers written with --out: float or double.
+    #[arg(long, default_value = "double", value_name = "float|double")]
+    pub real: wing_compiler::emit::Real,
     /// No progress output and no "wrote N files" line.
     #[arg(long, short)]
     pub quiet: bool,
@@ -201,7 +209,7 @@ fn check_frequencies(omegas: &[f64]) -> Result<(), CliError> {
 
 /// The default frequencies: the model's own fixed gait frequency, else 4, 8 and the full
 /// model's global optimum over its search range (or 0.2..50 rad/s).
-fn default_frequencies(sys: &GaitSystem, gait: &wing_dsl::model::GaitSpec, show: bool) -> Result<Vec<f64>, CliError> {
+pub fn default_frequencies(sys: &GaitSystem, gait: &wing_dsl::model::GaitSpec, show: bool) -> Result<Vec<f64>, CliError> {
     if let Some(w) = gait.omega {
         return Ok(vec![w]);
     }
@@ -219,6 +227,9 @@ fn default_frequencies(sys: &GaitSystem, gait: &wing_dsl::model::GaitSpec, show:
 /// Runs `wingc reduce`.
 pub fn run(args: &ReduceArgs, color: bool) -> Result<(), CliError> {
     check_frequencies(&args.omega)?;
+    if let Some(dt) = args.state_space.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
+        return Err(CliError::Failed(format!("--state-space needs a positive sample time in seconds, got {dt}")));
+    }
     let prep = prepare(&args.model, color)?;
     let r = check_modes(args.modes, &prep.bilinear)?;
     let show = !args.quiet && !args.json && std::io::stderr().is_terminal();
@@ -235,7 +246,15 @@ pub fn run(args: &ReduceArgs, color: bool) -> Result<(), CliError> {
     };
     let report = ReduceReport { model: sys.name.clone(), v_y: sys.v_y, reduction: red.reduction(), accuracy };
     let written = match &args.out {
-        Some(dir) => write_reduce_dir(dir, &report, &red)?,
+        Some(dir) => {
+            let plant = red.plant(&prep.bilinear, &prep.params);
+            let ss = match args.state_space {
+                Some(dt) => Some(state_space(&red, &prep.bilinear, prep.bilinear.parts.v_y, dt).map_err(CliError::Failed)?),
+                None => None,
+            };
+            let files = plant_files(&plant, &prep.bilinear, args.real, ss.as_ref())?;
+            write_reduce_dir(dir, &report, &red, &files)?
+        }
         None => Vec::new(),
     };
     if args.json {

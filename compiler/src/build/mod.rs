@@ -18,7 +18,10 @@
 //! registry module ([`REGISTRY_FILE`]) lists every model. Errors are rendered like
 //! rustc's (file:line:column, the source line, a caret).
 
+mod plant;
 mod registry;
+
+pub use plant::read_plant;
 
 pub use registry::REGISTRY_FILE;
 
@@ -48,6 +51,14 @@ pub enum BuildError {
         /// The files declaring it.
         files: [PathBuf; 2],
     },
+    /// A reduced plant file that cannot be used (unreadable, inconsistent, or made for
+    /// another model).
+    Plant {
+        /// The plant file.
+        path: PathBuf,
+        /// Why.
+        why: String,
+    },
 }
 
 impl fmt::Display for BuildError {
@@ -67,6 +78,7 @@ impl fmt::Display for BuildError {
             BuildError::DuplicateModel { name, files } => {
                 write!(f, "error: model `{name}` is declared in both {} and {}", files[0].display(), files[1].display())
             }
+            BuildError::Plant { path, why } => write!(f, "error: reduced plant {}: {why}", path.display()),
         }
     }
 }
@@ -92,6 +104,10 @@ pub struct Emitted {
     pub rust: String,
     /// The C header.
     pub c: Option<String>,
+    /// The model hash (`<MODEL>_MODEL_HASH`).
+    pub model_hash: u64,
+    /// The tunable parameters' names.
+    pub tunables: Vec<String>,
 }
 
 /// Compiles one `.wing` file to Rust (and C when `with_c`); the header names only the file name,
@@ -120,6 +136,8 @@ pub fn emit_file_with(path: &Path, with_c: bool, real: Real) -> Result<Emitted, 
         source: path.to_path_buf(),
         rust: emit::rust::emit_with(&symbolic, &options),
         c: with_c.then(|| emit::c::emit_with(&symbolic, &options)),
+        model_hash: symbolic.model_hash(),
+        tunables: symbolic.tunables.iter().map(|t| t.name.clone()).collect(),
     })
 }
 
@@ -188,6 +206,7 @@ pub struct Config {
     c_real: Real,
     registry: bool,
     quiet: bool,
+    plants: Vec<PathBuf>,
 }
 
 impl Config {
@@ -219,9 +238,9 @@ impl Config {
 
     /// The `cargo:rerun-if-changed=` lines [`Config::compile`] prints: every watched
     /// directory (cargo then reruns the script when a file is added or removed there),
-    /// then every `.wing` file.
+    /// then every `.wing` file, then every reduced plant file.
     pub fn cargo_lines(&self) -> Vec<String> {
-        self.dirs.iter().chain(&self.files).map(|p| format!("cargo:rerun-if-changed={}", p.display())).collect()
+        self.dirs.iter().chain(&self.files).chain(&self.plants).map(|p| format!("cargo:rerun-if-changed={}", p.display())).collect()
     }
 
     /// Also write the registry module [`REGISTRY_FILE`]: a `pub mod` per model and the
@@ -247,6 +266,15 @@ impl Config {
     /// The floating-point type of the C headers (default [`Real::Double`]).
     pub fn c_real(mut self, real: Real) -> Self {
         self.c_real = real;
+        self
+    }
+
+    /// Also write the C header of a reduced plant (`<model>_plant.h`, precision of
+    /// [`Config::c_real`]) from a plant file written by `wingc reduce MODEL --modes R --out DIR`
+    /// (`DIR/plant.json`). The plant's model must be one of the files compiled, with the same
+    /// model hash; otherwise the build fails with [`BuildError::Plant`] and writes nothing.
+    pub fn reduced_plant(mut self, path: impl AsRef<Path>) -> Self {
+        self.plants.push(path.as_ref().to_path_buf());
         self
     }
 
@@ -293,6 +321,11 @@ impl Config {
         if !failures.is_empty() {
             return Err(BuildError::Model(failures));
         }
+        let plants = self
+            .plants
+            .iter()
+            .map(|p| plant::plant_output(p, &emitted, self.c_real))
+            .collect::<Result<Vec<_>, _>>()?;
         std::fs::create_dir_all(&out_dir).map_err(|error| BuildError::Io { path: out_dir.clone(), error })?;
         let mut written = Vec::new();
         if self.registry {
@@ -309,6 +342,11 @@ impl Config {
                 write_if_changed(&path, &text)?;
                 written.push(path);
             }
+        }
+        for (name, text) in plants {
+            let path = out_dir.join(name);
+            write_if_changed(&path, &text)?;
+            written.push(path);
         }
         Ok(written)
     }

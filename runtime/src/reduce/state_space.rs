@@ -54,6 +54,11 @@ pub struct StateSpace {
     pub b_continuous: DMatrix<f64>,
 }
 
+/// The entries of `m` in row-major (C) order, for NPY files and C arrays.
+pub fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
+}
+
 fn dmat(m: &faer::Mat<f64>) -> DMatrix<f64> {
     DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
 }

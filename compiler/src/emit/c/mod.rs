@@ -2,9 +2,13 @@
 
 mod gait_table;
 pub mod keywords;
+mod plant;
+mod state_space;
 mod writer;
 
 pub use gait_table::{gait_table, GaitTable};
+pub use plant::{plant_file_name, plant_header, PLANT_MAX_ITERATIONS, PLANT_TOL_DOUBLE, PLANT_TOL_FLOAT};
+pub use state_space::{state_space_file_name, state_space_header, OutputGroup, StateSpaceTable};
 
 use super::Options;
 use crate::ir::SymbolicBilinear;

@@ -1,0 +1,171 @@
+//! The reduced plant's files (docs/controllers.md): `plant.json` (the self-contained plant
+//! file), its C header `<model>_plant.h`, and with a sample time the discrete-time
+//! state-space model (`ss_A.npy`, `ss_B.npy`, `ss_C.npy`, `ss_D.npy`, `state_space.json`,
+//! `<model>_ss.h`). Everything is rendered before anything is written.
+
+use crate::error::ReportError;
+use crate::output::{json_string, OutputDir};
+use crate::simulation::recorded_masses;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use wing_compiler::emit::c::{plant_file_name, plant_header, state_space_file_name, state_space_header, OutputGroup};
+use wing_compiler::emit::c::StateSpaceTable;
+use wing_compiler::emit::Real;
+use wing_model::ReducedPlant;
+use wing_runtime::reduce::state_space::row_major;
+use wing_runtime::reduce::{OutputKind, StateSpace};
+use wing_runtime::BilinearModel;
+
+/// One output row of the state-space model, as `state_space.json` lists it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OutputRow {
+    /// The name (`forward_velocity`, `joint_angle_<j>`, `z_<wing>_root` / `_tip`).
+    pub name: String,
+    /// `forward_velocity` (v - v0), `joint_angle` (actuated joint j), or `deflection` (mass i).
+    pub kind: &'static str,
+    /// The input index `j` of a joint angle, the theta index `i` of a deflection.
+    pub index: Option<usize>,
+    /// Unit.
+    pub unit: &'static str,
+}
+
+/// `state_space.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct StateSpaceJson {
+    /// Model name.
+    pub model: String,
+    /// Model hash of the model reduced.
+    pub model_hash: String,
+    /// Tunable values.
+    pub tunables: BTreeMap<String, f64>,
+    /// `zoh`: zero-order hold, `A = e^{Ac dt}`, `B = int_0^dt e^{Ac s} ds Bc`.
+    pub discretization: &'static str,
+    /// Sample time, s.
+    pub dt: f64,
+    /// Speed linearized at, m/s.
+    pub v0: f64,
+    /// Reduced coordinates `R`; the state is `(th, th', v - v0)`, `2R + 1` entries.
+    pub r: usize,
+    /// State length.
+    pub nx: usize,
+    /// Inputs (the actuator torques, N m).
+    pub nu: usize,
+    /// Outputs.
+    pub ny: usize,
+    /// The rows of `C`.
+    pub outputs: Vec<OutputRow>,
+}
+
+/// The rendered plant files.
+#[derive(Clone, Debug)]
+pub struct PlantFiles {
+    files: Vec<(String, Vec<u8>)>,
+    arrays: Vec<(String, Vec<usize>, Vec<f64>)>,
+}
+
+fn rows(ss: &StateSpace, bil: &BilinearModel) -> Vec<OutputRow> {
+    let masses: Vec<usize> =
+        ss.outputs.iter().filter_map(|o| if let OutputKind::Deflection(i) = o { Some(*i) } else { None }).collect();
+    let names = recorded_masses(&bil.parts.geometry, &masses);
+    let mut next = names.into_iter();
+    ss.outputs
+        .iter()
+        .map(|o| match *o {
+            OutputKind::ForwardVelocity => {
+                OutputRow { name: "forward_velocity".into(), kind: "forward_velocity", index: None, unit: "m/s" }
+            }
+            OutputKind::JointAngle(j) => {
+                OutputRow { name: format!("joint_angle_{j}"), kind: "joint_angle", index: Some(j), unit: "rad" }
+            }
+            OutputKind::Deflection(i) => OutputRow {
+                name: next.next().map_or_else(|| format!("z_{i}"), |m| m.column),
+                kind: "deflection",
+                index: Some(i),
+                unit: "m",
+            },
+        })
+        .collect()
+}
+
+fn groups(rows: &[OutputRow]) -> Vec<OutputGroup> {
+    let mut out: Vec<OutputGroup> = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        match out.last_mut() {
+            Some(g) if g.name == r.kind.to_uppercase() => g.count += 1,
+            _ => {
+                let doc = match r.kind {
+                    "forward_velocity" => "forward velocity minus v0, m/s",
+                    "joint_angle" => "angles of the actuated joints in input order, rad",
+                    _ => "body-frame z of each wing's root and tip mass of the middle row, m",
+                };
+                out.push(OutputGroup { name: r.kind.to_uppercase(), first: i, count: 1, doc: doc.into() });
+            }
+        }
+    }
+    out
+}
+
+/// Renders the plant files (and the state-space files when `ss` is given) in precision `real`.
+pub fn plant_files(
+    plant: &ReducedPlant,
+    bil: &BilinearModel,
+    real: Real,
+    ss: Option<&StateSpace>,
+) -> Result<PlantFiles, ReportError> {
+    let version = env!("CARGO_PKG_VERSION");
+    let mut files = vec![
+        ("plant.json".to_string(), json_string(plant)?.into_bytes()),
+        (plant_file_name(&plant.model), plant_header(plant, real, version).into_bytes()),
+    ];
+    let mut arrays = Vec::new();
+    if let Some(ss) = ss {
+        let rows = rows(ss, bil);
+        let json = StateSpaceJson {
+            model: plant.model.clone(),
+            model_hash: plant.model_hash.clone(),
+            tunables: plant.tunables.clone(),
+            discretization: "zoh",
+            dt: ss.dt,
+            v0: ss.v0,
+            r: ss.r,
+            nx: ss.a.nrows(),
+            nu: ss.b.ncols(),
+            ny: ss.c.nrows(),
+            outputs: rows.clone(),
+        };
+        let table = StateSpaceTable {
+            model: &plant.model,
+            description: format!("R = {} {} basis, dt = {} s, v0 = {} m/s", plant.r, plant.basis, ss.dt, ss.v0),
+            model_hash: plant.hash().unwrap_or_default(),
+            r: ss.r,
+            nu: ss.b.ncols(),
+            dt: ss.dt,
+            v0: ss.v0,
+            a: row_major(&ss.a),
+            b: row_major(&ss.b),
+            c: row_major(&ss.c),
+            groups: groups(&rows),
+            wingc_version: version,
+            real,
+        };
+        files.push(("state_space.json".into(), json_string(&json)?.into_bytes()));
+        files.push((state_space_file_name(&plant.model), state_space_header(&table).into_bytes()));
+        for (name, m) in [("A", &ss.a), ("B", &ss.b), ("C", &ss.c), ("D", &ss.d)] {
+            arrays.push((format!("ss_{name}.npy"), vec![m.nrows(), m.ncols()], row_major(m)));
+        }
+    }
+    Ok(PlantFiles { files, arrays })
+}
+
+impl PlantFiles {
+    /// Writes every file into `out`.
+    pub fn write(&self, out: &mut OutputDir) -> Result<(), ReportError> {
+        for (name, bytes) in &self.files {
+            out.write_bytes(name, bytes)?;
+        }
+        for (name, shape, data) in &self.arrays {
+            out.write_npy(name, shape, data)?;
+        }
+        Ok(())
+    }
+}
