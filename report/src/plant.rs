@@ -5,7 +5,7 @@
 
 use crate::error::ReportError;
 use crate::output::{json_string, OutputDir};
-use crate::simulation::recorded_masses;
+use crate::simulation::{recorded_masses, Settings};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use wing_compiler::emit::c::{plant_file_name, plant_header, state_space_file_name, state_space_header, OutputGroup};
@@ -13,7 +13,9 @@ use wing_compiler::emit::c::StateSpaceTable;
 use wing_compiler::emit::Real;
 use wing_model::ReducedPlant;
 use wing_runtime::reduce::state_space::row_major;
-use wing_runtime::reduce::{OutputKind, StateSpace};
+use wing_runtime::gait::GaitResult;
+use wing_runtime::reduce::{simulate_plant, OutputKind, Plant, ReducedModel, StateSpace};
+use wing_runtime::simulate::{Drive, SimOptions, SimResult};
 use wing_runtime::BilinearModel;
 
 /// One output row of the state-space model, as `state_space.json` lists it.
@@ -168,4 +170,31 @@ impl PlantFiles {
         }
         Ok(())
     }
+}
+
+/// Simulates the reduced equations (10) on the reduced coordinates of `red` with the plant
+/// stepper, driven by `gait` with the settings of `wingc simulate` (the same drive and
+/// initial speed as [`crate::simulation::run_one`]).
+pub fn run_plant(
+    red: &ReducedModel,
+    bil: &BilinearModel,
+    params: &[(String, f64)],
+    gait: &GaitResult,
+    s: &Settings,
+) -> Result<SimResult, ReportError> {
+    s.validate()?;
+    let failed = |e: String| ReportError::Failed(e);
+    let plant = Plant::new(red.plant(bil, params)).map_err(failed)?;
+    let lift = red.plant_lift(bil, None).map_err(|e| failed(e.to_string()))?;
+    let drive = Drive::new(gait.omega, gait.z(), s.amplitude_scale);
+    let opts = SimOptions {
+        periods: s.periods,
+        steps_per_period: s.steps_per_period,
+        average_periods: s.average_periods,
+        record_every: s.record_every.max(1),
+        initial_forward_velocity: s.initial_velocity.unwrap_or(s.predicted_velocity(gait)),
+        target_velocity: Some(gait.v_y),
+        ..SimOptions::default()
+    };
+    simulate_plant(&plant, &lift, &drive, &opts).map_err(|e| failed(e.to_string()))
 }

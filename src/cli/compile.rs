@@ -1,28 +1,97 @@
 //! `wingc compile MODEL --rust OUT.rs --c OUT.h [--real float|double]`: emit code
-//! (docs/generated-code.md).
+//! (docs/generated-code.md); with `--modes R [--basis ...]` or `--plant plant.json` the C
+//! header is the reduced plant's instead (docs/generated-code.md#the-reduced-plant-header).
 
 use super::load::load;
+use super::model_args::{prepare, ModelArgs};
+use super::reduce::{build_reduced, check_modes, default_frequencies, BasisArgs};
 use super::CliError;
+use clap::Args;
 use std::path::{Path, PathBuf};
 use wing_compiler::emit::{Options, Real};
+use wing_runtime::gait::GaitSystem;
 
-/// Emits the Rust module and/or the C header of a model (the header in precision `real`).
-///
-/// The output is the same as the build's (`wing_compiler::build::Config`) for the same
-/// file: both name the source by its file name through [`Options::for_source`] (a
-/// built-in model is `<name>.wing`).
-pub fn run(spec: &str, rust: Option<PathBuf>, c: Option<PathBuf>, real: Real, color: bool) -> Result<(), CliError> {
+/// Arguments of `wingc compile`.
+#[derive(Debug, Args)]
+pub struct CompileArgs {
+    /// The model (`--set` applies only with `--modes`).
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Write the Rust module here.
+    #[arg(long, value_name = "OUT.rs")]
+    pub rust: Option<PathBuf>,
+    /// Write the C header here.
+    #[arg(long, value_name = "OUT.h")]
+    pub c: Option<PathBuf>,
+    /// The C header's floating-point type: float or double.
+    #[arg(long, default_value = "double", value_name = "float|double")]
+    pub real: Real,
+    /// Emit the reduced plant on R basis vectors as the C header (needs --c; not with --rust).
+    #[arg(long, value_name = "R", conflicts_with = "plant")]
+    pub modes: Option<usize>,
+    /// The basis of --modes.
+    #[command(flatten)]
+    pub basis: BasisArgs,
+    /// Emit the C header of this plant file (written by `wingc reduce --out DIR`), checked
+    /// against the model (needs --c; not with --rust).
+    #[arg(long, value_name = "plant.json")]
+    pub plant: Option<PathBuf>,
+}
+
+/// Runs `wingc compile`.
+pub fn run(args: &CompileArgs, color: bool) -> Result<(), CliError> {
+    let (rust, c) = (&args.rust, &args.c);
     if rust.is_none() && c.is_none() {
         return Err(CliError::Usage("give --rust OUT.rs, --c OUT.h, or both".into()));
     }
-    let loaded = load(spec, color)?;
-    let options = Options::for_source(Path::new(&loaded.file_name)).with_real(real);
+    let reduced = args.modes.is_some() || args.plant.is_some();
+    if reduced && (rust.is_some() || c.is_none()) {
+        return Err(CliError::Usage("--modes and --plant emit the reduced plant's C header: give --c OUT.h only".into()));
+    }
+    if !reduced && !args.model.set.is_empty() {
+        return Err(CliError::Usage(
+            "--set needs --modes: the emitted code takes the tunables as parameters at run time".into(),
+        ));
+    }
+    if reduced {
+        let text = plant_text(args, color)?;
+        return write(&[(c.clone(), Some(text))]);
+    }
+    let loaded = load(&args.model.model, color)?;
+    let options = Options::for_source(Path::new(&loaded.file_name)).with_real(args.real);
     // emit both before writing either, so a failure writes nothing
     let rust_text = rust.as_ref().map(|_| wing_compiler::emit::rust::emit_with(&loaded.symbolic, &options));
     let c_text = c.as_ref().map(|_| wing_compiler::emit::c::emit_with(&loaded.symbolic, &options));
-    for (path, text) in [(rust, rust_text), (c, c_text)] {
+    write(&[(rust.clone(), rust_text), (c.clone(), c_text)])
+}
+
+/// The reduced plant's header: from `--plant` (checked against the model) or built with `--modes`.
+fn plant_text(args: &CompileArgs, color: bool) -> Result<String, CliError> {
+    let failed = |e: wing_compiler::build::BuildError| CliError::Failed(e.to_string());
+    let version = env!("CARGO_PKG_VERSION");
+    if let Some(path) = &args.plant {
+        let loaded = load(&args.model.model, color)?;
+        let plant = wing_compiler::build::read_plant(path).map_err(failed)?;
+        let sym = &loaded.symbolic;
+        let names: Vec<String> = sym.tunables.iter().map(|t| t.name.clone()).collect();
+        wing_compiler::build::check_plant_for(path, &plant, &sym.model.name, sym.model_hash(), &names)
+            .map_err(failed)?;
+        return Ok(wing_compiler::emit::c::plant_header(&plant, args.real, version));
+    }
+    let prep = prepare(&args.model, color)?;
+    let r = check_modes(args.modes.unwrap_or_default(), &prep.bilinear)?;
+    let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
+    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let omegas = default_frequencies(&sys, &prep.loaded.model.gait, show)?;
+    let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &omegas, show)?;
+    let plant = red.plant(&prep.bilinear, &prep.params);
+    Ok(wing_compiler::emit::c::plant_header(&plant, args.real, version))
+}
+
+fn write(outputs: &[(Option<PathBuf>, Option<String>)]) -> Result<(), CliError> {
+    for (path, text) in outputs {
         if let (Some(path), Some(text)) = (path, text) {
-            wing_report::output::write_atomic(&path, text.as_bytes())?;
+            wing_report::output::write_atomic(path, text.as_bytes())?;
             println!("wrote {} ({} bytes)", path.display(), text.len());
         }
     }

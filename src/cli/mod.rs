@@ -64,19 +64,7 @@ pub enum Command {
         count: usize,
     },
     /// Emit the model as a Rust module and/or a header-only C99 file.
-    Compile {
-        /// The .wing file or compiled-in model name.
-        model: String,
-        /// Write the Rust module here.
-        #[arg(long, value_name = "OUT.rs")]
-        rust: Option<PathBuf>,
-        /// Write the C header here.
-        #[arg(long, value_name = "OUT.h")]
-        c: Option<PathBuf>,
-        /// The C header's floating-point type: float or double.
-        #[arg(long, default_value = "double", value_name = "float|double")]
-        real: wing_compiler::emit::Real,
-    },
+    Compile(compile::CompileArgs),
     /// Calibrate a tunable stiffness so the lowest elastic mode sits at a frequency
     /// (docs/model.md#paper-targets-and-calibration).
     Calibrate {
@@ -112,7 +100,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Check { model, json } => check::run(&model, json, color),
         Command::Export { model, out } => export::run(&model, &out, color),
         Command::Modes { model, json, count } => modes::run(&model, json, count, color),
-        Command::Compile { model, rust, c, real } => compile::run(&model, rust, c, real, color),
+        Command::Compile(args) => compile::run(&args, color),
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
         Command::Gait(cmd) => gait::run(cmd, color),
         Command::Reduce(args) => reduce::run(&args, color),

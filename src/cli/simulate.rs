@@ -13,7 +13,10 @@ use wing_report::simulation::{
     check_gait_provenance, periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run,
     PeriodicSummary, Settings, Summary,
 };
-use wing_runtime::simulate::ModelKind;
+use super::reduce::{build_reduced, check_modes, BasisArgs};
+use wing_report::plant::run_plant;
+use wing_runtime::gait::GaitSystem;
+use wing_runtime::simulate::{ModelKind, SimResult};
 
 /// The equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -78,6 +81,32 @@ pub struct SimulateArgs {
     /// Simulate a gait even when it records another model hash or other tunable values.
     #[arg(long)]
     pub allow_foreign_gait: bool,
+    /// Integrate the reduced model (10) on R basis vectors with the plant stepper (the
+    /// reduced equations only: the bilinear and nonlinear equations need the lattice).
+    #[arg(long, value_name = "R")]
+    pub modes: Option<usize>,
+    /// The basis of --modes (enriched at the gait's frequency).
+    #[command(flatten)]
+    pub basis: BasisArgs,
+}
+
+/// Why `--modes` goes with `--model reduced` only.
+const MODES_NEED_REDUCED: &str = "--modes R needs --model reduced: the bilinear (7) and nonlinear (6) \
+    equations need the lattice (the drag of every free axis, L(theta) and Q(theta), or the mass positions), \
+    which a projection on R basis vectors does not keep; the reduced model (10) needs only the forward-axis terms";
+
+/// The reduced-coordinate run of `--modes R`.
+fn run_modes(
+    r: usize,
+    args: &SimulateArgs,
+    prep: &super::model_args::Prepared,
+    gait: &wing_runtime::gait::GaitResult,
+    settings: &Settings,
+) -> Result<SimResult, CliError> {
+    let r = check_modes(r, &prep.bilinear)?;
+    let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
+    let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &[gait.omega], false)?;
+    Ok(run_plant(&red, &prep.bilinear, &prep.params, gait, settings)?)
 }
 
 /// The periodic summary printed by default.
@@ -156,6 +185,12 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     };
     // bad settings are usage errors before anything is loaded
     settings.validate()?;
+    if args.modes.is_some() && args.equations != Equations::Reduced {
+        return Err(CliError::Failed(MODES_NEED_REDUCED.into()));
+    }
+    if args.modes.is_some() && args.periodic {
+        return Err(CliError::Failed("--periodic does not take --modes: it shoots on the full coordinates".into()));
+    }
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;
     if !args.allow_foreign_gait {
@@ -178,7 +213,10 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     let Some(out) = &args.out else {
         return Err(CliError::Usage("--out DIR is required (except with --periodic)".into()));
     };
-    let r = run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?;
+    let r = match args.modes {
+        Some(r) => run_modes(r, args, &prep, &gait, &settings)?,
+        None => run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?,
+    };
     let geometry = &prep.bilinear.parts.geometry;
     let (summary, files) = write_run(out, &r, &gait, &gait_name, &settings, geometry)?;
     if args.json {

@@ -21,7 +21,7 @@
 mod plant;
 mod registry;
 
-pub use plant::read_plant;
+pub use plant::{check_plant_for, read_plant};
 
 pub use registry::REGISTRY_FILE;
 
