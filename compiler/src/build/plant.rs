@@ -67,3 +67,67 @@ pub(super) fn plant_output(path: &Path, emitted: &[Emitted], real: Real) -> Resu
     let text = c::plant_header(&plant, real, env!("CARGO_PKG_VERSION"));
     Ok((PathBuf::from(c::plant_file_name(&plant.model)), text))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{emit_file, Config};
+    use super::*;
+
+    fn plant_for(hash: u64, model: &str) -> ReducedPlant {
+        ReducedPlant {
+            format: wing_model::plant::PLANT_FORMAT,
+            model: model.into(),
+            model_hash: hash::hex(hash),
+            tunables: Default::default(),
+            basis: "modal".into(),
+            classes: vec![None],
+            frequencies: vec![],
+            n_theta_full: 403,
+            r: 1,
+            n_inputs: 1,
+            m_t: 1.0,
+            a_y: 0.1,
+            v_y: 0.4,
+            j0: vec![1.0],
+            d: vec![0.1],
+            k: vec![4.0],
+            lambda: vec![0.01],
+            q_y: vec![0.0],
+            b: vec![1.0],
+        }
+    }
+
+    #[test]
+    fn a_plant_of_the_compiled_model_is_emitted_and_a_foreign_one_refused_before_writing() {
+        let tmp = std::env::temp_dir().join(format!("wingc-plant-build-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&tmp);
+        std::fs::create_dir_all(&tmp).expect("tmp");
+        let wing = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/triangular.wing");
+        let emitted = emit_file(&wing, false).expect("compiles");
+        let mut plant = plant_for(emitted.model_hash, "triangular");
+        plant.tunables = emitted.tunables.iter().map(|t| (t.clone(), 1.0)).collect();
+        let file = tmp.join("plant.json");
+        std::fs::write(&file, serde_json::to_string(&plant).expect("json")).expect("write");
+        let out = tmp.join("ok");
+        let written = Config::new().out_dir(&out).quiet(true).file(&wing).reduced_plant(&file).compile_and_list();
+        let written = written.expect("a plant of this model");
+        assert!(written.contains(&out.join("triangular_plant.h")), "{written:?}");
+        let text = std::fs::read_to_string(out.join("triangular_plant.h")).expect("header");
+        assert!(text.contains(&format!("#define TRIANGULAR_MODEL_HASH {}ULL", hash::hex(emitted.model_hash))));
+        for (bad, why) in [
+            (plant_for(emitted.model_hash ^ 1, "triangular"), "model hash"),
+            (plant_for(emitted.model_hash, "other"), "does not compile"),
+        ] {
+            std::fs::write(&file, serde_json::to_string(&bad).expect("json")).expect("write");
+            let out = tmp.join("bad");
+            let err = Config::new().out_dir(&out).quiet(true).file(&wing).reduced_plant(&file).compile();
+            let err = err.expect_err("refused");
+            assert!(matches!(err, BuildError::Plant { .. }) && err.to_string().contains(why), "{err}");
+            assert!(!out.exists(), "nothing written");
+        }
+        std::fs::write(&file, "{\"format\": 1}").expect("write");
+        let err = Config::new().out_dir(tmp.join("bad")).quiet(true).file(&wing).reduced_plant(&file).compile();
+        assert!(err.expect_err("refused").to_string().contains("not a plant file"));
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+}
