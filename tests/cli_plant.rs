@@ -58,8 +58,8 @@ fn bad_sizes_sample_times_and_equations_fail_before_writing() {
     let tmp = tempfile::tempdir().expect("tmp");
     let out = tmp.path().join("out");
     let header = tmp.path().join("x.h");
-    for dt in ["0", "-0.5"] {
-        let o = wingc(&["reduce", "triangular", "--modes", "8", "--out", s(&out), "--state-space", dt, "-q"]);
+    for dt in ["--state-space=0", "--state-space=-0.5"] {
+        let o = wingc(&["reduce", "triangular", "--modes", "8", "--out", s(&out), dt, "-q"]);
         assert_eq!(code(&o), 1, "dt = {dt}");
         assert!(stderr(&o).contains("positive sample time"), "{}", stderr(&o));
     }
