@@ -16,11 +16,34 @@ fn s(p: &std::path::Path) -> &str {
 fn reduce_writes_the_plant_and_the_state_space_and_compile_reads_the_plant_back() {
     let tmp = tempfile::tempdir().expect("tmp");
     let dir = tmp.path().join("r8");
-    let o = wingc(&["reduce", "triangular", "--modes", "8", "--basis", "modal", "--omega", "4", "--out", s(&dir),
-        "--state-space", "0.02", "--real", "float", "-q"]);
+    let o = wingc(&[
+        "reduce",
+        "triangular",
+        "--modes",
+        "8",
+        "--basis",
+        "modal",
+        "--omega",
+        "4",
+        "--out",
+        s(&dir),
+        "--state-space",
+        "0.02",
+        "--real",
+        "float",
+        "-q",
+    ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    for f in ["plant.json", "triangular_plant.h", "state_space.json", "triangular_ss.h", "ss_A.npy", "ss_B.npy",
-        "ss_C.npy", "ss_D.npy"] {
+    for f in [
+        "plant.json",
+        "triangular_plant.h",
+        "state_space.json",
+        "triangular_ss.h",
+        "ss_A.npy",
+        "ss_B.npy",
+        "ss_C.npy",
+        "ss_D.npy",
+    ] {
         assert!(dir.join(f).is_file(), "{f} written");
     }
     let ss = read_json(&dir.join("state_space.json"));
@@ -32,7 +55,8 @@ fn reduce_writes_the_plant_and_the_state_space_and_compile_reads_the_plant_back(
     let plant = read_json(&dir.join("plant.json"));
     assert_eq!(plant["r"], 8);
     let header = tmp.path().join("p.h");
-    let o = wingc(&["compile", "triangular", "--plant", s(&dir.join("plant.json")), "--c", s(&header), "--real", "float"]);
+    let o =
+        wingc(&["compile", "triangular", "--plant", s(&dir.join("plant.json")), "--c", s(&header), "--real", "float"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let a = std::fs::read_to_string(&header).expect("header");
     let b = std::fs::read_to_string(dir.join("triangular_plant.h")).expect("header");
@@ -75,10 +99,22 @@ fn bad_sizes_sample_times_and_equations_fail_before_writing() {
     let o = wingc(&["gait", "optimal", "triangular", "--omega", "4", "--out", s(&gdir), "-q"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let gait = gdir.join("gait.json");
-    let o = wingc(&["simulate", "triangular", "--gait", s(&gait), "--model", "bilinear", "--modes", "24", "--out", s(&out)]);
+    let o = wingc(&[
+        "simulate",
+        "triangular",
+        "--gait",
+        s(&gait),
+        "--model",
+        "bilinear",
+        "--modes",
+        "24",
+        "--out",
+        s(&out),
+    ]);
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("needs --model reduced"), "{}", stderr(&o));
-    let o = wingc(&["simulate", "triangular", "--gait", s(&gait), "--model", "reduced", "--modes", "0", "--out", s(&out)]);
+    let o =
+        wingc(&["simulate", "triangular", "--gait", s(&gait), "--model", "reduced", "--modes", "0", "--out", s(&out)]);
     assert_eq!(code(&o), 1);
     assert!(!out.exists() && !header.exists(), "nothing written");
     // and a good run: the plant on R = 24 swims at the full-coordinate reduced speed
@@ -86,8 +122,19 @@ fn bad_sizes_sample_times_and_equations_fail_before_writing() {
         .iter()
         .map(|r| {
             let dir = tmp.path().join(format!("sim{}", r.unwrap_or("full")));
-            let mut args = vec!["simulate", "triangular", "--gait", s(&gait), "--model", "reduced", "--periods", "6",
-                "--out", s(&dir), "--json"];
+            let mut args = vec![
+                "simulate",
+                "triangular",
+                "--gait",
+                s(&gait),
+                "--model",
+                "reduced",
+                "--periods",
+                "6",
+                "--out",
+                s(&dir),
+                "--json",
+            ];
             if let Some(r) = r {
                 args.extend(["--modes", r]);
             }

@@ -149,10 +149,19 @@ fn arm_size(s: &Setup, dir: &Path, real: Real) -> (u64, u64, u64) {
     write_headers(s, dir, real);
     let obj = dir.join("plant_arm.o");
     let c = root().join("tests/c/plant_arm.c");
-    run(Command::new("arm-none-eabi-gcc").args(FLAGS).args(ARM_FLAGS).arg("-I").arg(dir).arg("-c").arg(&c).arg("-o").arg(&obj));
+    run(Command::new("arm-none-eabi-gcc")
+        .args(FLAGS)
+        .args(ARM_FLAGS)
+        .arg("-I")
+        .arg(dir)
+        .arg("-c")
+        .arg(&c)
+        .arg("-o")
+        .arg(&obj));
     let out = run(Command::new("arm-none-eabi-size").arg(&obj));
     let text = String::from_utf8_lossy(&out.stdout);
-    let nums: Vec<u64> = text.lines().nth(1).unwrap_or("").split_whitespace().take(3).filter_map(|x| x.parse().ok()).collect();
+    let nums: Vec<u64> =
+        text.lines().nth(1).unwrap_or("").split_whitespace().take(3).filter_map(|x| x.parse().ok()).collect();
     assert_eq!(nums.len(), 3, "size output: {text}");
     (nums[0], nums[1], nums[2])
 }
@@ -215,15 +224,30 @@ fn the_headers_compile_everywhere_and_a_foreign_gait_table_does_not() {
         let tu = |name: &str, includes: &[&str]| {
             let path = dir.join(name);
             let inc: String = includes.iter().map(|h| format!("#include \"{h}\"\n")).collect();
-            std::fs::write(&path, format!("{inc}int main(void) {{ return (int)triangular_ss_a[0] + (int)triangular_plant_b[0]; }}\n"))
-                .expect("write");
+            std::fs::write(
+                &path,
+                format!("{inc}int main(void) {{ return (int)triangular_ss_a[0] + (int)triangular_plant_b[0]; }}\n"),
+            )
+            .expect("write");
             path
         };
         // the plant and state-space headers together with the full model header (double)
-        let both = tu("both.c", &["triangular.h", "triangular_plant.h", "triangular_ss.h", "triangular_plant.h", "gait_ok.h"]);
+        let both =
+            tu("both.c", &["triangular.h", "triangular_plant.h", "triangular_ss.h", "triangular_plant.h", "gait_ok.h"]);
         let compile = |compiler: &str, extra: &[&str], file: &Path| {
-            Command::new(compiler).args(FLAGS).args(extra).arg("-I").arg(&dir).arg("-I").arg(&full).arg("-c").arg(file)
-                .arg("-o").arg(dir.join("tu.o")).output().expect("compiler runs")
+            Command::new(compiler)
+                .args(FLAGS)
+                .args(extra)
+                .arg("-I")
+                .arg(&dir)
+                .arg("-I")
+                .arg(&full)
+                .arg("-c")
+                .arg(file)
+                .arg("-o")
+                .arg(dir.join("tu.o"))
+                .output()
+                .expect("compiler runs")
         };
         let mut compilers: Vec<(&str, Vec<&str>)> = vec![("gcc", vec![])];
         if available("arm-none-eabi-gcc") {

@@ -28,9 +28,16 @@ fn run_both(m: &BilinearModel, red: &ReducedModel, drive: &Drive, opts: &SimOpti
     let a = simulate_plant(&plant, &lift, drive, opts).expect("plant run");
     let b = simulate_reduced(m, drive, opts).expect("full-coordinate run");
     let vmax = b.series.forward_velocity.iter().fold(0.0f64, |x, y| x.max(y.abs()));
-    let dv = a.series.forward_velocity.iter().zip(&b.series.forward_velocity).fold(0.0f64, |x, (p, q)| x.max((p - q).abs()));
+    let dv =
+        a.series.forward_velocity.iter().zip(&b.series.forward_velocity).fold(0.0f64, |x, (p, q)| x.max((p - q).abs()));
     let zmax = b.series.mass_z.iter().flatten().fold(0.0f64, |x, y| x.max(y.abs()));
-    let dz = a.series.mass_z.iter().flatten().zip(b.series.mass_z.iter().flatten()).fold(0.0f64, |x, (p, q)| x.max((p - q).abs()));
+    let dz = a
+        .series
+        .mass_z
+        .iter()
+        .flatten()
+        .zip(b.series.mass_z.iter().flatten())
+        .fold(0.0f64, |x, (p, q)| x.max((p - q).abs()));
     assert!(a.energy.relative_residual < 1e-9, "plant energy balance {:e}", a.energy.relative_residual);
     (a.mean_velocity, b.mean_velocity, dv / vmax, dz / zmax)
 }

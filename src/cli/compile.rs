@@ -46,7 +46,9 @@ pub fn run(args: &CompileArgs, color: bool) -> Result<(), CliError> {
     }
     let reduced = args.modes.is_some() || args.plant.is_some();
     if reduced && (rust.is_some() || c.is_none()) {
-        return Err(CliError::Usage("--modes and --plant emit the reduced plant's C header: give --c OUT.h only".into()));
+        return Err(CliError::Usage(
+            "--modes and --plant emit the reduced plant's C header: give --c OUT.h only".into(),
+        ));
     }
     if !reduced && !args.model.set.is_empty() {
         return Err(CliError::Usage(

@@ -10,9 +10,9 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Duration;
 use wing_report::gait_out::{solve_optimal, SolveOptions, Target};
+use wing_report::plant::plant_files;
 use wing_report::reduce::{summary_table, write_reduce_dir, ReduceReport};
 use wing_runtime::gait::{search_curve, GaitSystem, SearchOptions};
-use wing_report::plant::plant_files;
 use wing_runtime::reduce::{accuracy_at, lift_gait, state_space, BasisFamily, LiftedGait, ReducedModel};
 use wing_runtime::BilinearModel;
 
@@ -209,7 +209,11 @@ fn check_frequencies(omegas: &[f64]) -> Result<(), CliError> {
 
 /// The default frequencies: the model's own fixed gait frequency, else 4, 8 and the full
 /// model's global optimum over its search range (or 0.2..50 rad/s).
-pub fn default_frequencies(sys: &GaitSystem, gait: &wing_dsl::model::GaitSpec, show: bool) -> Result<Vec<f64>, CliError> {
+pub fn default_frequencies(
+    sys: &GaitSystem,
+    gait: &wing_dsl::model::GaitSpec,
+    show: bool,
+) -> Result<Vec<f64>, CliError> {
     if let Some(w) = gait.omega {
         return Ok(vec![w]);
     }
@@ -249,7 +253,9 @@ pub fn run(args: &ReduceArgs, color: bool) -> Result<(), CliError> {
         Some(dir) => {
             let plant = red.plant(&prep.bilinear, &prep.params);
             let ss = match args.state_space {
-                Some(dt) => Some(state_space(&red, &prep.bilinear, prep.bilinear.parts.v_y, dt).map_err(CliError::Failed)?),
+                Some(dt) => {
+                    Some(state_space(&red, &prep.bilinear, prep.bilinear.parts.v_y, dt).map_err(CliError::Failed)?)
+                }
                 None => None,
             };
             let files = plant_files(&plant, &prep.bilinear, args.real, ss.as_ref())?;

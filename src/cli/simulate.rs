@@ -5,16 +5,16 @@
 //! steady state instead and writes `periodic.json` (docs/simulate.md#periodic-steady-states).
 
 use super::model_args::{prepare, ModelArgs};
+use super::reduce::{build_reduced, check_modes, BasisArgs};
 use super::CliError;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wing_report::output::format_f64;
+use wing_report::plant::run_plant;
 use wing_report::simulation::{
     check_gait_provenance, periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run,
     PeriodicSummary, Settings, Summary,
 };
-use super::reduce::{build_reduced, check_modes, BasisArgs};
-use wing_report::plant::run_plant;
 use wing_runtime::gait::GaitSystem;
 use wing_runtime::simulate::{ModelKind, SimResult};
 

@@ -240,7 +240,12 @@ impl Config {
     /// directory (cargo then reruns the script when a file is added or removed there),
     /// then every `.wing` file, then every reduced plant file.
     pub fn cargo_lines(&self) -> Vec<String> {
-        self.dirs.iter().chain(&self.files).chain(&self.plants).map(|p| format!("cargo:rerun-if-changed={}", p.display())).collect()
+        self.dirs
+            .iter()
+            .chain(&self.files)
+            .chain(&self.plants)
+            .map(|p| format!("cargo:rerun-if-changed={}", p.display()))
+            .collect()
     }
 
     /// Also write the registry module [`REGISTRY_FILE`]: a `pub mod` per model and the
@@ -321,11 +326,8 @@ impl Config {
         if !failures.is_empty() {
             return Err(BuildError::Model(failures));
         }
-        let plants = self
-            .plants
-            .iter()
-            .map(|p| plant::plant_output(p, &emitted, self.c_real))
-            .collect::<Result<Vec<_>, _>>()?;
+        let plants =
+            self.plants.iter().map(|p| plant::plant_output(p, &emitted, self.c_real)).collect::<Result<Vec<_>, _>>()?;
         std::fs::create_dir_all(&out_dir).map_err(|error| BuildError::Io { path: out_dir.clone(), error })?;
         let mut written = Vec::new();
         if self.registry {

@@ -134,6 +134,8 @@ impl Plant {
 
     /// One implicit-midpoint step of length `h` with the input `u` (at the midpoint);
     /// the state is updated only on success.
+    // index loops: the same loops, in the same order, as the C header's
+    #[allow(clippy::needless_range_loop)]
     pub fn step(&self, h: f64, u: &[f64], s: &mut PlantState) -> Result<StepMidpoint, PlantError> {
         let (r, l) = (self.p.r, self.p.n_inputs);
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -221,6 +223,7 @@ fn quad(m: &[f64], x: &[f64], y: &[f64]) -> f64 {
 
 /// Solves `m x = rhs` in place (`rhs` becomes `x`) by Gaussian elimination with partial
 /// pivoting and row swaps, exactly as the C header does.
+#[allow(clippy::needless_range_loop)]
 fn solve(r: usize, m: &mut [f64], rhs: &mut [f64]) -> Result<(), PlantError> {
     for c in 0..r {
         let mut piv = c;

@@ -87,9 +87,11 @@ fn record(series: &mut TimeSeries, lift: &PlantLift, t: f64, s: &PlantState, y: 
     series.forward_velocity.push(s.v);
     series.velocity.push([0.0, s.v, 0.0]);
     series.position.push([0.0, y, 0.0]);
-    series.orientation.push(lift.orientation.as_ref().map_or([0.0; 3], |o| {
-        [dot(&o[0], &s.theta), dot(&o[1], &s.theta), dot(&o[2], &s.theta)]
-    }));
+    series.orientation.push(
+        lift.orientation
+            .as_ref()
+            .map_or([0.0; 3], |o| [dot(&o[0], &s.theta), dot(&o[1], &s.theta), dot(&o[2], &s.theta)]),
+    );
     series.mass_z.push(lift.mass_rows.iter().map(|r| dot(r, &s.theta)).collect());
 }
 
@@ -98,7 +100,12 @@ fn record(series: &mut TimeSeries, lift: &PlantLift, t: f64, s: &PlantState, y: 
 /// step's midpoint. The result is that of [`crate::simulate::simulate_reduced`] on the full
 /// coordinates (series lifted through `lift`); Newton settings of `opts` do not apply (the
 /// plant iterates on the speed to its own tolerance).
-pub fn simulate_plant(plant: &Plant, lift: &PlantLift, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+pub fn simulate_plant(
+    plant: &Plant,
+    lift: &PlantLift,
+    drive: &Drive,
+    opts: &SimOptions,
+) -> Result<SimResult, SimError> {
     validate(drive, opts, plant.n_inputs(), usize::MAX)?;
     let h = drive.period() / opts.steps_per_period as f64;
     let total = opts.periods * opts.steps_per_period;
@@ -112,9 +119,11 @@ pub fn simulate_plant(plant: &Plant, lift: &PlantLift, drive: &Drive, opts: &Sim
     for step in 0..total {
         let t_m = (step as f64 + 0.5) * h;
         let m = plant.step(h, &drive.input(t_m), &mut s).map_err(|e| match e {
-            PlantError::NotConverged => {
-                SimError::NoConvergence { model: ModelKind::Reduced, t: t_m, iterations: super::plant::PLANT_MAX_ITERATIONS }
-            }
+            PlantError::NotConverged => SimError::NoConvergence {
+                model: ModelKind::Reduced,
+                t: t_m,
+                iterations: super::plant::PLANT_MAX_ITERATIONS,
+            },
             PlantError::Singular => SimError::Linear(e.to_string()),
             PlantError::BadInput | PlantError::NotFinite => SimError::Unstable { model: ModelKind::Reduced, t: t_m },
         })?;

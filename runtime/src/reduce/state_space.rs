@@ -129,7 +129,9 @@ pub fn state_space(red: &ReducedModel, model: &BilinearModel, v0: f64, dt: f64) 
     let psi = e.view((0, n), (n, n)).into_owned();
     let b = &psi * &bc;
     if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
-        return Err(format!("the matrix exponential over dt = {dt} s is not finite (dt too long for the stiff modes?)"));
+        return Err(format!(
+            "the matrix exponential over dt = {dt} s is not finite (dt too long for the stiff modes?)"
+        ));
     }
     let (c, kinds) = outputs(red, model);
     let d = DMatrix::zeros(c.nrows(), bc.ncols());

@@ -93,12 +93,14 @@ pub fn state_space_header(t: &StateSpaceTable) -> String {
     let up = prefix.to_uppercase();
     let nx = 2 * t.r + 1;
     let ny = t.groups.iter().map(|g| g.count).sum::<usize>();
-    let covered = t.groups.iter().scan(0, |next, g| {
-        let ok = g.first == *next && g.count > 0;
-        *next += g.count;
-        Some(ok)
-    });
-    if t.a.len() != nx * nx || t.b.len() != nx * t.nu || t.c.len() != ny * nx || !covered.fold(true, |a, b| a && b) {
+    // the groups must cover the rows of C in order, each non-empty
+    let mut next = 0;
+    let mut covered = true;
+    for g in &t.groups {
+        covered &= g.first == next && g.count > 0;
+        next += g.count;
+    }
+    if t.a.len() != nx * nx || t.b.len() != nx * t.nu || t.c.len() != ny * nx || !covered {
         return format!("#error \"wingc: state-space model of {}: inconsistent sizes\"\n", c_safe(t.model));
     }
     let arr = |name, doc: String, v: &[f64]| CArray { name, doc, len: v.len(), lines: lines(v, t.real) };
