@@ -16,6 +16,7 @@ pub mod output;
 pub mod plot;
 pub mod reduce;
 pub mod reproduce;
+pub mod schedule;
 pub mod simulation;
 
 pub use error::ReportError;

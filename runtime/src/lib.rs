@@ -17,6 +17,7 @@ pub mod modes;
 pub mod nonlinear;
 pub mod periodic;
 pub mod reduce;
+pub mod schedule;
 pub mod simulate;
 
 pub use wing_model::{bilinear, geometry, sparse};

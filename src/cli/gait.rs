@@ -21,6 +21,9 @@ pub enum GaitCommand {
     Basic(BasicArgs),
     /// The optimal gait of Theorem 1 at one frequency, or the global optimum over a range.
     Optimal(OptimalArgs),
+    /// Optimal gaits on a grid of target speeds, with a C header that interpolates them for
+    /// a controller (docs/controllers.md#speed-schedules).
+    Schedule(super::schedule::ScheduleArgs),
 }
 
 /// Where and how a gait is reported, the same for both gait commands.
@@ -166,6 +169,7 @@ pub fn run(cmd: GaitCommand, color: bool) -> Result<(), CliError> {
     match cmd {
         GaitCommand::Basic(a) => run_basic(&a, color),
         GaitCommand::Optimal(a) => run_optimal(&a, color),
+        GaitCommand::Schedule(a) => super::schedule::run(&a, color),
     }
 }
 
@@ -203,7 +207,7 @@ pub fn cost_of(flag: Option<Cost>, loaded: &Loaded) -> Result<Cost, CliError> {
 }
 
 /// Flags first, then the model's gait block (a fixed frequency before a range).
-fn target_of(omega: Option<f64>, search: Option<(f64, f64)>, loaded: &Loaded) -> Result<Target, CliError> {
+pub(super) fn target_of(omega: Option<f64>, search: Option<(f64, f64)>, loaded: &Loaded) -> Result<Target, CliError> {
     let gait = &loaded.model.gait;
     Ok(match (omega, search, gait.omega, gait.search) {
         (Some(w), _, _, _) => Target::At(w),

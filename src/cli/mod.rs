@@ -11,6 +11,7 @@ mod model_args;
 mod modes;
 mod reduce;
 mod reproduce;
+mod schedule;
 mod simulate;
 
 pub use error::CliError;

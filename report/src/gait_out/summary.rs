@@ -129,6 +129,26 @@ fn search_rows(s: &mut String, r: &GaitResult) {
     }
 }
 
+/// The small-amplitude check and its warnings (docs/gait-json.md#validity).
+fn validity_rows(s: &mut String, r: &GaitResult) {
+    let Some(v) = &r.validity else { return };
+    if let Some(ratio) = v.deflection_ratio {
+        row(
+            s,
+            "deflection / span",
+            format!("{ratio:.3}  ({:.6e} m on a span of {} m; limit {})", v.max_deflection, format_f64(v.span), v.limits[0]),
+        );
+    }
+    let joint = v.max_joint.map(|j| format!(" at joint {j}")).unwrap_or_default();
+    row(s, "largest joint angle", format!("{:.6} rad{joint}  (limit {} rad)", v.max_joint_angle, v.limits[1]));
+    if let Some(end) = v.optimum_at_range_end {
+        row(s, "optimum at range end", if end { "yes".into() } else { "no".to_string() });
+    }
+    for w in &v.warnings {
+        let _ = writeln!(s, "  warning: {w}");
+    }
+}
+
 /// The summary of `r` (solved on `sys` with the tunables `params`) as printed by `wingc gait`.
 pub fn summary_table(r: &GaitResult, sys: &GaitSystem, params: &[(String, f64)]) -> String {
     let mut s = String::new();
@@ -137,5 +157,6 @@ pub fn summary_table(r: &GaitResult, sys: &GaitSystem, params: &[(String, f64)])
     shape_rows(&mut s, r, sys);
     check_rows(&mut s, r);
     search_rows(&mut s, r);
+    validity_rows(&mut s, r);
     s
 }

@@ -18,6 +18,7 @@ pub mod search;
 pub mod sparse_op;
 pub mod system;
 pub mod theorem1;
+pub mod validity;
 
 pub use basic::{basic_gait, BasicGait};
 pub use cost::Cost;
@@ -26,6 +27,7 @@ pub use result::{GaitKind, GaitResult, ShapeReport, Station};
 pub use search::{search_curve, Curve, CurvePoint, SearchOptions};
 pub use system::{GaitError, GaitSystem, Symmetry};
 pub use theorem1::{solve_at, Branch, Factored, Method, Theorem1Point};
+pub use validity::{joint_phasors, validity, Validity};
 
 #[cfg(test)]
 pub(crate) mod tests;

@@ -125,6 +125,7 @@ pub fn optimal_search(
     };
     let mut result = optimal_gait(sys, w, &opts.cost, choice, opts.method)?;
     result.curve = Some(curve);
+    result.refresh_validity(&sys.geometry);
     Ok(result)
 }
 
@@ -155,6 +156,7 @@ fn report(
         curve,
         model_hash: None,
         tunables: None,
+        validity: None,
     };
     if point.gamma.is_none() {
         return base;
@@ -164,12 +166,14 @@ fn report(
     let th: Vec<c64> = point.theta.iter().map(|x| x * rc).collect();
     let z: Vec<c64> = point.z.iter().map(|x| x * rc).collect();
     let checks = checks(sys, fac, cost, &z, &th, point.eigen_residual);
-    GaitResult {
+    let mut result = GaitResult {
         inputs: GaitResult::input_entries(sys, &z),
         theta: ShapeReport::new(sys, &th, Some(w)),
         checks: Some(checks),
         ..base
-    }
+    };
+    result.refresh_validity(&sys.geometry);
+    result
 }
 
 /// `z^H Y z`, `mean(u^T u)`, `z^H X z` and the steady speed of `th`, computed afresh.
@@ -224,7 +228,7 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         speed: scale.map(|_| steady_speed(sys, omega, &th)),
         eigen_residual: basic.eigen_residual,
     };
-    GaitResult {
+    let mut result = GaitResult {
         model: sys.name.clone(),
         kind: GaitKind::Basic,
         omega,
@@ -241,7 +245,10 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         curve: None,
         model_hash: None,
         tunables: None,
-    }
+        validity: None,
+    };
+    result.refresh_validity(&sys.geometry);
+    result
 }
 
 /// `P(w)` for callers that need it (simulation, exports).

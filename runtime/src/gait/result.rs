@@ -30,7 +30,9 @@
 //!              local_minima: [ { branch, omega, gamma, at_boundary } ], crossings: [..],
 //!              optimum_omega, optimum_gamma, optimum_branch, evaluations } | null,
 //!   "model_hash": "0x<16 hex digits>" | null,                 // the model solved for
-//!   "tunables": { name: value } | null }                       // the parameters solved with
+//!   "tunables": { name: value } | null,                        // the parameters solved with
+//!   "validity": { max_deflection, span, deflection_ratio, max_joint_angle, max_joint,
+//!                 optimum_at_range_end, limits, warnings: [..] } | null }
 //! ```
 //!
 //! The flat arrays for CSV/NPY writers are available through [`GaitResult::input_amplitudes`],
@@ -41,7 +43,8 @@ use super::cost::Cost;
 use super::search::Curve;
 use super::system::{GaitSystem, Symmetry};
 use super::theorem1::Branch;
-use crate::geometry::{Angle, JointKind};
+use super::validity::{validity, Validity};
+use crate::geometry::{Angle, Geometry, JointKind};
 use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -441,6 +444,11 @@ pub struct GaitResult {
     /// unknown).
     #[serde(default)]
     pub tunables: Option<BTreeMap<String, f64>>,
+    /// The small-amplitude check of the shape and, for a search, whether the optimum sits at
+    /// a range end, with warnings (docs/gait-json.md#validity); `null` when not computed (a
+    /// basic gait's unit shape, an infeasible gait, files written before it existed).
+    #[serde(default)]
+    pub validity: Option<Validity>,
 }
 
 /// Relative tolerance when comparing recorded tunable values (they are written to JSON with
@@ -459,6 +467,19 @@ impl GaitResult {
         self.model_hash = Some(model_hash_text(model_hash));
         self.tunables = Some(tunables.iter().cloned().collect());
         self
+    }
+
+    /// Recomputes [`GaitResult::validity`] from the reported shape over the lattice of `g`
+    /// and the curve; `None` when there is no gait to judge (infeasible, or an unscaled
+    /// basic shape).
+    pub fn refresh_validity(&mut self, g: &Geometry) {
+        let unscaled = self.basic.as_ref().is_some_and(|b| b.scale.is_none());
+        let infeasible = self.basic.is_none() && self.gamma.is_none();
+        self.validity = if unscaled || infeasible || self.theta.masses.is_empty() {
+            None
+        } else {
+            Some(validity(g, &self.theta.theta(), self.curve.as_ref()))
+        };
     }
 
     /// Input entries of `z` (phase-normalized).

@@ -36,7 +36,6 @@ use faer::{c64, Mat};
 pub struct SparseSystem {
     n: usize,
     mu: Vec<f64>,
-    v_y: f64,
     a_y: f64,
     /// Position of each bordered index in the sparse block (`usize::MAX` for dense ones).
     s_index: Vec<usize>,
@@ -180,7 +179,6 @@ impl SparseSystem {
         Ok(SparseSystem {
             n,
             mu: p.mu.clone(),
-            v_y: p.v_y,
             a_y: model.a_y,
             s_index,
             g_index,
@@ -204,9 +202,10 @@ impl SparseSystem {
         self.g_list.len()
     }
 
-    /// Factors the bordered `A(w)`; `SingularDynamics` when it is (numerically) singular.
-    pub fn factor(&self, w: f64) -> Result<SparseFactored<'_>, GaitError> {
-        let v = self.v_y;
+    /// Factors the bordered `A(w) = v Lambda + K + j w D - w^2 J0` at the target speed `v`;
+    /// `SingularDynamics` when it is (numerically) singular. The speed is an argument, not
+    /// part of the symbolic data, so one analysis serves every target speed.
+    pub fn factor(&self, w: f64, v: f64) -> Result<SparseFactored<'_>, GaitError> {
         let values: Vec<c64> = self.ss_vals.iter().map(|(coef, k)| entry_value(coef, *k, v, w)).collect();
         let mat = SparseColMatRef::new(self.symbolic_mat.as_ref(), &values);
         let lu =
@@ -232,7 +231,7 @@ impl SparseSystem {
         lu.solve_adjoint_in_place(wadj.as_mut());
         let schur = &m_gg - &m_gs * &wmat;
         let schur_lu = schur.partial_piv_lu();
-        let f = SparseFactored { sys: self, lu, m_sg, m_gs, wmat, wadj, schur_lu, omega: w };
+        let f = SparseFactored { sys: self, lu, m_sg, m_gs, wmat, wadj, schur_lu, omega: w, v_y: v };
         // a residual check on one solve detects a numerically singular A(w) (tiny pivots)
         let x0 = super::linalg::pseudo_random_vector(self.n, CHECK_SEED);
         let mut x = x0.clone();
@@ -260,6 +259,8 @@ pub struct SparseFactored<'a> {
     schur_lu: faer::linalg::solvers::PartialPivLu<c64>,
     /// Frequency.
     pub omega: f64,
+    /// Target speed the factors were built for.
+    pub v_y: f64,
 }
 
 impl SparseFactored<'_> {
@@ -337,13 +338,13 @@ impl SparseFactored<'_> {
                 let r = s_inv[row_idx[k]];
                 let (coef, _) = &s.ss_vals[k];
                 if r <= n && c <= n {
-                    out[r] += entry_value(coef, 0.0, s.v_y, w) * ext[c];
+                    out[r] += entry_value(coef, 0.0, self.v_y, w) * ext[c];
                 }
             }
         }
         for &(r, c, coef, _) in &s.other {
             if r <= n && c <= n {
-                out[r] += entry_value(&coef, 0.0, s.v_y, w) * ext[c];
+                out[r] += entry_value(&coef, 0.0, self.v_y, w) * ext[c];
             }
         }
         for i in 0..n {
@@ -364,7 +365,7 @@ impl SparseFactored<'_> {
 
     /// `H(w) th = j w (Lambda - Lambda^T)/2 th - v_y Q_y th`.
     pub fn apply_h(&self, th: &[c64], out: &mut [c64]) {
-        self.sys.thrust.apply(self.omega, th, out);
+        self.sys.thrust.apply_at(self.omega, self.v_y, th, out);
     }
 
     /// `Y(w) z = B^T A^{-H} H A^{-1} B z / (2 a_y v_y)`.
@@ -374,7 +375,7 @@ impl SparseFactored<'_> {
         let mut h = vec![c64::new(0.0, 0.0); s.n];
         self.apply_h(&th, &mut h);
         self.solve_adjoint(&mut h);
-        let scale = 1.0 / (2.0 * s.a_y * s.v_y);
+        let scale = 1.0 / (2.0 * s.a_y * self.v_y);
         out.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
         for (r, c, v) in s.b.iter() {
             out[c] += h[r] * (v * scale);

@@ -222,15 +222,25 @@ impl ThrustForm {
         ThrustForm { mu: model.parts.mu.clone(), v_y: model.parts.v_y, entries }
     }
 
+    /// The target speed `v_y` the form is built for.
+    pub fn speed(&self) -> f64 {
+        self.v_y
+    }
+
     /// `out = H(w) x`.
     pub fn apply(&self, w: f64, x: &[c64], out: &mut [c64]) {
+        self.apply_at(w, self.v_y, x, out)
+    }
+
+    /// `out = H(w) x` with `v` in place of `v_y`: `H = j w S - v Q_y`.
+    pub fn apply_at(&self, w: f64, v: f64, x: &[c64], out: &mut [c64]) {
         let n = self.mu.len();
         let zeta: c64 = x.iter().zip(&self.mu).map(|(a, b)| a * b).sum();
         out.iter_mut().for_each(|v| *v = c64::new(0.0, 0.0));
         let mut tail = c64::new(0.0, 0.0);
         for &(r, c, sv, qv) in &self.entries {
             let xc = if c < n { x[c] } else { zeta };
-            let t = xc * c64::new(-self.v_y * qv, w * sv);
+            let t = xc * c64::new(-v * qv, w * sv);
             if r < n {
                 out[r] += t;
             } else {
@@ -364,6 +374,26 @@ impl GaitSystem {
             sparse: SparseSystem::new(model).ok().map(std::sync::Arc::new),
             thrust: ThrustForm::new(model),
         })
+    }
+
+    /// The same system designed for the target speed `v` in place of the model's `v_y`
+    /// (docs/model.md#the-optimal-gait-theorem-1: `v` enters `K + v Lambda`, `Y` and the
+    /// normalization). The matrices are moved, not copied: only the speed changes.
+    pub fn with_speed(mut self, v: f64) -> Result<GaitSystem, GaitError> {
+        self.set_speed(v)?;
+        Ok(self)
+    }
+
+    /// [`GaitSystem::with_speed`] in place; errors (and leaves the system unchanged) unless
+    /// `v` is positive and finite.
+    pub fn set_speed(&mut self, v: f64) -> Result<(), GaitError> {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(GaitError::BadSpeedModel { a_y: self.a_y, v_y: v });
+        }
+        self.v_y = v;
+        self.thrust.v_y = v;
+        // the sparse factors read the speed from the system at factor time (see `Factored::new`)
+        Ok(())
     }
 
     /// The same system with the sparse path switched off (every `A(w)` factored densely):

@@ -111,7 +111,7 @@ impl<'a> Factored<'a> {
             return Err(super::GaitError::InvalidArgument(format!("frequency must be finite and >= 0, got {w}")));
         }
         if let Some(sp) = sys.sparse.as_ref() {
-            let f = sp.factor(w)?;
+            let f = sp.factor(w, sys.v_y)?;
             return Ok(Factored { omega: w, sparse: Some(f), dense: None, p: None });
         }
         Self::new_dense(sys, w)

@@ -84,6 +84,8 @@ pub fn lift_gait(full: &GaitSystem, red: &ReducedModel, reduced: &GaitResult) ->
     let z: Vec<c64> = z.iter().map(|x| x * rc).collect();
     result.inputs = GaitResult::input_entries(full, &z);
     result.theta = ShapeReport::new(full, &th, Some(w));
+    // judged on the lifted lattice shape (the reduced coordinates have no masses)
+    result.refresh_validity(&full.geometry);
     let th_full = Factored::new(full, w)?.response(full, &z);
     let v = steady_speed(full, w, &th_full);
     reduction.speed_full = Some(v);

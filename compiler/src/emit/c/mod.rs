@@ -2,9 +2,11 @@
 
 mod gait_table;
 pub mod keywords;
+mod schedule;
 mod writer;
 
 pub use gait_table::{gait_table, GaitTable};
+pub use schedule::{schedule_file_name, schedule_header, ScheduleTable};
 
 use super::Options;
 use crate::ir::SymbolicBilinear;
