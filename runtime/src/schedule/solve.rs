@@ -27,6 +27,10 @@ pub struct ScheduleOptions {
     pub choice: BranchChoice,
 }
 
+/// Largest relative difference of a solved gait's averaged speed (10) from its design speed
+/// (Theorem 1 meets it to rounding; more means the solve itself failed).
+pub const SPEED_CHECK_TOL: f64 = 1e-6;
+
 /// The fewest grid speeds (an interpolation needs two).
 pub const MIN_GRID: usize = 2;
 /// The fewest grid points of a frequency search (a local minimum needs two neighbours).
@@ -90,6 +94,18 @@ impl Plant {
             return Err(ScheduleError::Infeasible {
                 speed: v,
                 why: format!("no gait of {} reaches it {where_} (lambda_max(Y, X) <= 0)", self.full.name),
+            });
+        }
+        // the solver's own check (on the model it solved): a gait that does not swim at v comes
+        // from a numerically singular A(w) (e.g. w near 0, where K + v Lambda is singular)
+        if let Some(c) = result.checks.as_ref().filter(|c| !((c.speed / v - 1.0).abs() <= SPEED_CHECK_TOL)) {
+            return Err(ScheduleError::Infeasible {
+                speed: v,
+                why: format!(
+                    "the gait solved at w = {} rad/s swims at {:.6e} m/s in the averaged equation (10), not at {v} m/s: \
+                     A(w) is numerically singular there (choose another frequency)",
+                    result.omega, c.speed
+                ),
             });
         }
         Ok(result)
