@@ -59,7 +59,7 @@ fn bad_requests_fail_and_write_nothing() {
         (vec!["--speeds", "0.2..0.2", "--omega", "4"], "0 < LO < HI"),
         (vec!["--speeds", "fast", "--omega", "4"], "LO..HI"),
         (vec!["--speeds", "0.1..0.4", "--n", "1", "--omega", "4"], "at least 2 grid speeds"),
-        (vec!["--speeds", "0.1..0.4", "--omega", "-1"], "positive frequency"),
+        (vec!["--speeds", "0.1..0.4", "--omega=-1"], "positive frequency"),
         (vec!["--speeds", "0.1..0.4", "--search", "5..1"], "--search"),
         (vec!["--speeds", "0.1..0.4", "--omega", "4", "--modes", "0"], "--modes"),
         // K + v Lambda is singular at w = 0: no gait swims at w = 1e-9 rad/s
