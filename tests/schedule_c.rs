@@ -22,7 +22,7 @@ const DT: f64 = 0.01;
 /// Relative agreement of C and Rust in double.
 const DOUBLE_TOL: f64 = 1e-12;
 /// Relative agreement in float: the tables and the phase are held in float (about 6e-8
-/// relative each); over the sequence the phase accumulates rounding of order steps x 6e-8.
+/// relative each) and over the 320 steps the phase accumulates float rounding (measured 7e-6).
 const FLOAT_TOL: f64 = 2e-5;
 
 /// Whether a compiler runs; with its `WINGC_REQUIRE_*` variable set a missing one fails the test.
