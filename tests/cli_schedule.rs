@@ -12,7 +12,18 @@ fn a_schedule_writes_json_and_header_with_provenance() {
     let out = dir.path().join("s");
     let o = out.to_str().expect("utf-8");
     let printed = json(&wingc(&[
-        "gait", "schedule", "triangular", "--speeds", "0.1..0.4", "--n", "4", "--omega", "4", "--out", o, "--json",
+        "gait",
+        "schedule",
+        "triangular",
+        "--speeds",
+        "0.1..0.4",
+        "--n",
+        "4",
+        "--omega",
+        "4",
+        "--out",
+        o,
+        "--json",
     ]));
     let file = read_json(&out.join("schedule.json"));
     assert_eq!(printed, file, "--json prints schedule.json");
@@ -41,9 +52,24 @@ fn a_schedule_writes_json_and_header_with_provenance() {
     }
     let header = std::fs::read_to_string(out.join("triangular_schedule.h")).expect("header");
     assert!(header.contains("#define TRIANGULAR_SCHEDULE_N 4 "));
-    assert!(header.contains(&format!("#define TRIANGULAR_SCHEDULE_MODEL_HASH {}ULL", file["model_hash"].as_str().expect("hash"))));
+    assert!(header.contains(&format!(
+        "#define TRIANGULAR_SCHEDULE_MODEL_HASH {}ULL",
+        file["model_hash"].as_str().expect("hash")
+    )));
     // the table names the interpolation and the clamping
-    let table = wingc(&["gait", "schedule", "triangular", "--speeds", "0.1..0.4", "--n", "2", "--omega", "4", "--real", "float"]);
+    let table = wingc(&[
+        "gait",
+        "schedule",
+        "triangular",
+        "--speeds",
+        "0.1..0.4",
+        "--n",
+        "2",
+        "--omega",
+        "4",
+        "--real",
+        "float",
+    ]);
     assert_eq!(code(&table), 0, "{}", stderr(&table));
     let text = String::from_utf8_lossy(&table.stdout);
     assert!(text.contains("midpoint errors") && text.contains("clamped"), "{text}");

@@ -8,7 +8,12 @@ use common::{code, json, num, wingc};
 use serde_json::Value;
 
 fn warnings(g: &Value) -> Vec<String> {
-    g["validity"]["warnings"].as_array().expect("warnings").iter().map(|w| w.as_str().expect("text").to_string()).collect()
+    g["validity"]["warnings"]
+        .as_array()
+        .expect("warnings")
+        .iter()
+        .map(|w| w.as_str().expect("text").to_string())
+        .collect()
 }
 
 #[test]

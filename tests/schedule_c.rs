@@ -45,7 +45,8 @@ fn symbolic(edit: (&str, &str)) -> wing_compiler::ir::SymbolicBilinear {
 fn schedule() -> (Schedule, u64) {
     let model = wing_models::bilinear("triangular").expect("model");
     let sys = GaitSystem::new(&model).expect("system");
-    let opts = ScheduleOptions { lo: 0.1, hi: 0.4, n: 4, frequency: FrequencyMode::Fixed(4.0), choice: BranchChoice::Both };
+    let opts =
+        ScheduleOptions { lo: 0.1, hi: 0.4, n: 4, frequency: FrequencyMode::Fixed(4.0), choice: BranchChoice::Both };
     let mut s = solve_schedule(sys, None, &opts).expect("schedule");
     for (k, p) in s.points.iter_mut().enumerate() {
         p.omega = 4.0 + 1.5 * k as f64;
@@ -55,12 +56,14 @@ fn schedule() -> (Schedule, u64) {
 
 /// Commanded speeds: in range, a step up, below the grid, above it.
 fn commands() -> Vec<f64> {
-    (0..320).map(|k| match k {
-        0..=99 => 0.15,
-        100..=199 => 0.35,
-        200..=259 => 0.05,
-        _ => 0.5,
-    }).collect()
+    (0..320)
+        .map(|k| match k {
+            0..=99 => 0.15,
+            100..=199 => 0.35,
+            200..=259 => 0.05,
+            _ => 0.5,
+        })
+        .collect()
 }
 
 fn program(real: Real, cmds: &[f64]) -> String {
@@ -169,11 +172,15 @@ fn c_evaluation_equals_rust_in_double_and_float() {
         assert!(run.status.success());
         let text = String::from_utf8_lossy(&run.stdout).into_owned();
         let worst = compare(real, &s, &text, &cmds);
-        eprintln!("{real}: C - Rust relative: phase {:.2e}, inputs {:.2e}, joints {:.2e}", worst[0], worst[1], worst[2]);
+        eprintln!(
+            "{real}: C - Rust relative: phase {:.2e}, inputs {:.2e}, joints {:.2e}",
+            worst[0], worst[1], worst[2]
+        );
         assert!(worst.iter().all(|&w| w <= tol), "{real}: {worst:?} above {tol}");
         // phase continuity: every step advances the phase by w(v_cmd) dt, the step included
         let t = ScheduleTables::new(&s);
-        let phases: Vec<f64> = text.lines().map(|l| l.split(' ').nth(1).expect("phase").parse().expect("number")).collect();
+        let phases: Vec<f64> =
+            text.lines().map(|l| l.split(' ').nth(1).expect("phase").parse().expect("number")).collect();
         for (k, pair) in phases.windows(2).enumerate() {
             let (w, _, _, _) = t.phasors_at(cmds[k + 1]);
             let step = (pair[1] - pair[0]).rem_euclid(TAU);

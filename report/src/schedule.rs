@@ -60,7 +60,9 @@ fn describe(f: &ScheduleFile) -> String {
     let speeds = s.speeds();
     let freq = match s.frequency {
         FrequencyMode::Fixed(w) => format!("at w = {} rad/s", format_f64(w)),
-        FrequencyMode::Search { lo, hi, .. } => format!("frequency searched over [{}, {}] rad/s", format_f64(lo), format_f64(hi)),
+        FrequencyMode::Search { lo, hi, .. } => {
+            format!("frequency searched over [{}, {}] rad/s", format_f64(lo), format_f64(hi))
+        }
     };
     let red = s.reduction.as_ref().map(|r| format!(", on a reduced model of R = {}", r.modes)).unwrap_or_default();
     let params: Vec<String> = f.tunables.iter().map(|(n, v)| format!("{n}={}", format_f64(*v))).collect();
@@ -113,7 +115,11 @@ pub fn summary_table(f: &ScheduleFile) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{}", describe(f));
     let _ = writeln!(out, "  interpolation: {} (z / sqrt(v) linear in v)", s.interpolation);
-    let _ = writeln!(out, "  {:>8} {:>10} {:>13} {:>11} {:>9} {:>9} {:>6}", "v m/s", "w rad/s", "gamma", "speed (10)", "|z|/span", "joint rad", "inputs");
+    let _ = writeln!(
+        out,
+        "  {:>8} {:>10} {:>13} {:>11} {:>9} {:>9} {:>6}",
+        "v m/s", "w rad/s", "gamma", "speed (10)", "|z|/span", "joint rad", "inputs"
+    );
     for p in &s.points {
         let v = p.validity.as_ref();
         let ratio = v.and_then(|v| v.deflection_ratio).map_or_else(|| "-".into(), |r| format!("{r:.3}"));
@@ -131,7 +137,11 @@ pub fn summary_table(f: &ScheduleFile) -> String {
         );
     }
     let _ = writeln!(out, "  midpoint errors (interpolated gait against the gait solved there):");
-    let _ = writeln!(out, "  {:>8} {:>10} {:>10} {:>11} {:>11}", "v m/s", "w interp", "w solved", "effort err", "speed err");
+    let _ = writeln!(
+        out,
+        "  {:>8} {:>10} {:>10} {:>11} {:>11}",
+        "v m/s", "w interp", "w solved", "effort err", "speed err"
+    );
     for m in &s.midpoints {
         let _ = writeln!(
             out,

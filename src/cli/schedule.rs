@@ -85,7 +85,8 @@ fn parse_speeds(text: &str) -> Result<(f64, f64), CliError> {
 /// Runs `wingc gait schedule`.
 pub fn run(args: &ScheduleArgs, color: bool) -> Result<(), CliError> {
     let (lo, hi) = parse_speeds(&args.speeds)?;
-    let search = args.search.as_deref().map(parse_range).transpose().map_err(|e| CliError::Failed(format!("--search: {e}")))?;
+    let search =
+        args.search.as_deref().map(parse_range).transpose().map_err(|e| CliError::Failed(format!("--search: {e}")))?;
     if let Some(w) = args.omega.filter(|w| !(w.is_finite() && *w > 0.0)) {
         return Err(CliError::Failed(format!("--omega must be a positive frequency in rad/s, got {w}")));
     }

@@ -136,7 +136,12 @@ fn validity_rows(s: &mut String, r: &GaitResult) {
         row(
             s,
             "deflection / span",
-            format!("{ratio:.3}  ({:.6e} m on a span of {} m; limit {})", v.max_deflection, format_f64(v.span), v.limits[0]),
+            format!(
+                "{ratio:.3}  ({:.6e} m on a span of {} m; limit {})",
+                v.max_deflection,
+                format_f64(v.span),
+                v.limits[0]
+            ),
         );
     }
     let joint = v.max_joint.map(|j| format!(" at joint {j}")).unwrap_or_default();

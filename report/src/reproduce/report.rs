@@ -261,8 +261,17 @@ fn basic_blocks(r: &Results, b: &mut Vec<Block>) {
             })
             .collect(),
     ));
+    warning_para(b, r.basic.iter().map(|x| (x.model.clone(), &x.warnings)));
     for f in r.figures.iter().filter(|f| f.png.contains("basic_")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
+    }
+}
+
+/// A paragraph with the small-amplitude warnings of the gaits of a table (docs/gait-json.md#validity).
+fn warning_para<'a>(b: &mut Vec<Block>, gaits: impl Iterator<Item = (String, &'a Vec<String>)>) {
+    let lines: Vec<String> = gaits.flat_map(|(name, ws)| ws.iter().map(move |w| format!("{name}: {w}"))).collect();
+    if !lines.is_empty() {
+        b.push(Block::Para(format!("Validity warnings: {}.", lines.join("; "))));
     }
 }
 
@@ -313,6 +322,7 @@ fn optimal_blocks(r: &Results, b: &mut Vec<Block>) {
             })
             .collect(),
     ));
+    warning_para(b, r.optimal.iter().map(|o| (format!("w = {} rad/s", num(o.omega)), &o.warnings)));
     for f in r.figures.iter().filter(|f| f.png.contains("optimal_")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
     }

@@ -59,6 +59,8 @@ pub struct BasicSummary {
     pub corr_span: f64,
     /// Correlation of the amplitude with the distance from the root chord's midpoint.
     pub corr_radial: f64,
+    /// The small-amplitude warnings of the gait (docs/gait-json.md#validity).
+    pub warnings: Vec<String>,
     /// The result directory (relative to the output root).
     pub dir: String,
 }
@@ -92,6 +94,8 @@ pub struct OptimalSummary {
     pub waves_root: f64,
     /// Chordwise waves at mid-span of the right wing.
     pub waves_mid: f64,
+    /// The small-amplitude warnings of the gait (docs/gait-json.md#validity).
+    pub warnings: Vec<String>,
     /// The result directory.
     pub dir: String,
 }

@@ -108,6 +108,11 @@ fn growth(sys: &GaitSystem, r: &GaitResult) -> (f64, f64, f64) {
     (frac, correlation(&amp, &sp), correlation(&amp, &radial))
 }
 
+/// The validity warnings of a gait (none when it was not judged).
+fn warnings(r: &GaitResult) -> Vec<String> {
+    r.validity.as_ref().map(|v| v.warnings.clone()).unwrap_or_default()
+}
+
 fn max_amplitude(r: &GaitResult) -> f64 {
     r.theta.masses.iter().map(|m| m.value.amplitude).fold(0.0, f64::max)
 }
@@ -145,6 +150,7 @@ pub fn basic_gaits(
             outward_growth,
             corr_span,
             corr_radial,
+            warnings: warnings(&r),
             dir: sub.clone(),
         };
         basics.push((summary, r));
@@ -172,6 +178,7 @@ fn optimal_summary(w: f64, r: &GaitResult, dir: String) -> OptimalSummary {
         max_amplitude: max_amplitude(r),
         waves_root: wave(&t.wave_counts, 0, Station::Root),
         waves_mid: wave(&t.wave_counts, 0, Station::Mid),
+        warnings: warnings(r),
         dir,
     }
 }

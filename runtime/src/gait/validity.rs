@@ -60,7 +60,8 @@ pub fn largest_span(g: &Geometry) -> f64 {
     g.wings
         .iter()
         .map(|w| {
-            let (lo, hi) = w.planform.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p[0]), b.max(p[0])));
+            let (lo, hi) =
+                w.planform.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p[0]), b.max(p[0])));
             if hi > lo {
                 hi - lo
             } else {

@@ -25,7 +25,7 @@ pub use tables::{ScheduleStatus, ScheduleTables};
 
 use crate::gait::result::Harmonic;
 use crate::gait::{Branch, GaitError, Validity};
-use crate::reduce::{Reduction, ReduceError};
+use crate::reduce::{ReduceError, Reduction};
 use serde::{Deserialize, Serialize};
 
 /// How the frequency of each grid gait is chosen.

@@ -63,7 +63,9 @@ impl ScheduleOptions {
     /// The evenly spaced grid speeds.
     pub fn speeds(&self) -> Vec<f64> {
         let steps = (self.n - 1) as f64;
-        (0..self.n).map(|k| if k + 1 == self.n { self.hi } else { self.lo + (self.hi - self.lo) * k as f64 / steps }).collect()
+        (0..self.n)
+            .map(|k| if k + 1 == self.n { self.hi } else { self.lo + (self.hi - self.lo) * k as f64 / steps })
+            .collect()
     }
 }
 

@@ -97,7 +97,8 @@ impl ScheduleTables {
         let root = v.sqrt();
         let lerp = |a: &[Vec<f64>], j: usize| a[k][j] + t * (a[k + 1][j] - a[k][j]);
         let z = (0..self.n_inputs()).map(|j| c64::new(lerp(&self.u_re, j), lerp(&self.u_im, j)) * root).collect();
-        let a = (0..self.n_joints()).map(|j| c64::new(lerp(&self.joint_re, j), lerp(&self.joint_im, j)) * root).collect();
+        let a =
+            (0..self.n_joints()).map(|j| c64::new(lerp(&self.joint_re, j), lerp(&self.joint_im, j)) * root).collect();
         let w = self.omegas[k] + t * (self.omegas[k + 1] - self.omegas[k]);
         (w, z, a, status)
     }

@@ -209,7 +209,11 @@ mod tests {
         }
         assert!(!text.contains("#error \"speed schedule:"), "{text}");
         let float = schedule_header(&table(Real::Float));
-        assert!(float.contains("typedef float triangular_schedule_real;") && float.contains("fmodf(") && float.contains("sinf(p)"));
+        assert!(
+            float.contains("typedef float triangular_schedule_real;")
+                && float.contains("fmodf(")
+                && float.contains("sinf(p)")
+        );
         assert!(float.contains("two_pi = 6.2831855f;"), "{float}");
         assert_eq!(schedule_file_name("triangular"), "triangular_schedule.h");
     }
