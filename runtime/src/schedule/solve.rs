@@ -100,7 +100,11 @@ impl Plant {
         }
         // the solver's own check (on the model it solved): a gait that does not swim at v comes
         // from a numerically singular A(w) (e.g. w near 0, where K + v Lambda is singular)
-        if let Some(c) = result.checks.as_ref().filter(|c| !((c.speed / v - 1.0).abs() <= SPEED_CHECK_TOL)) {
+        let off = |speed: f64| {
+            let e = (speed / v - 1.0).abs();
+            e.is_nan() || e > SPEED_CHECK_TOL
+        };
+        if let Some(c) = result.checks.as_ref().filter(|c| off(c.speed)) {
             return Err(ScheduleError::Infeasible {
                 speed: v,
                 why: format!(

@@ -76,8 +76,8 @@ impl ScheduleTables {
     fn locate(&self, v_cmd: f64) -> (usize, f64, f64, ScheduleStatus) {
         let s = &self.speeds;
         let n = s.len();
-        // `!(v >= lo)` also catches NaN, as the C code does
-        let (v, status) = if !(v_cmd >= s[0]) {
+        // NaN counts as below, as in the C code (`!(v >= lo)`)
+        let (v, status) = if v_cmd.is_nan() || v_cmd < s[0] {
             (s[0], ScheduleStatus::Below)
         } else if v_cmd > s[n - 1] {
             (s[n - 1], ScheduleStatus::Above)

@@ -95,7 +95,7 @@ fn problems(t: &ScheduleTable) -> Vec<String> {
     if n < 2 {
         out.push(format!("speed schedule: {n} grid speeds (at least 2 are needed)"));
     }
-    if t.speeds.windows(2).any(|w| !(w[1] > w[0])) {
+    if t.speeds.windows(2).any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)) {
         out.push("speed schedule: the grid speeds do not increase".to_string());
     }
     let nu = t.u_re.first().map_or(0, Vec::len);
