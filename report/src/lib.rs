@@ -17,6 +17,7 @@ pub mod plant;
 pub mod plot;
 pub mod reduce;
 pub mod reproduce;
+pub mod schedule;
 pub mod simulation;
 
 pub use error::ReportError;
