@@ -234,6 +234,10 @@ fn compare_gaits(a: &Value, b: &Value, cmd: &str) {
     }
     assert_eq!(a["kind"], b["kind"], "{cmd}");
     assert_eq!(a["branch"], b["branch"], "{cmd}");
+    // the study's gaits record what they were solved for, as the rerun's do
+    assert!(a["model_hash"].is_string(), "{cmd}: the study's gait.json has no model_hash");
+    assert_eq!(a["model_hash"], b["model_hash"], "{cmd}");
+    assert_eq!(a["tunables"], b["tunables"], "{cmd}");
     if !a["gamma"].is_null() {
         assert!(close(num(&a["gamma"]), num(&b["gamma"]), tol), "{cmd}: gamma {} vs {}", a["gamma"], b["gamma"]);
     }

@@ -87,6 +87,18 @@ fn model_at(name: &str, k: Option<f64>) -> Result<BilinearModel, ReportError> {
     }
 }
 
+/// Every tunable of the compiled-in model `name` with `k` set as in [`model_at`]: what a
+/// gait solved on that model records as its `tunables` (with the model hash).
+fn tunables_at(name: &str, k: Option<f64>) -> Vec<(String, f64)> {
+    let names = wing_models::tunable_names(name).unwrap_or(&[]);
+    let params = wing_models::default_params(name).unwrap_or_default();
+    names
+        .iter()
+        .zip(params)
+        .map(|(n, v)| (n.to_string(), if *n == STIFFNESS { k.unwrap_or(v) } else { v }))
+        .collect()
+}
+
 /// The model file's value of the stiffness of `name`.
 fn default_k(name: &str) -> Result<f64, ReportError> {
     let names = wing_models::tunable_names(name).unwrap_or(&[]);
@@ -117,7 +129,7 @@ pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
     p.done("optimal gaits");
 
     p.begin("gamma(w) over [0.2, 50] rad/s with both branches and the global optimum");
-    let search = steps::search(&mut dir, &mut study, &sys, &cal, &optimal, show_bar)?;
+    let search = steps::search(&mut dir, &mut study, &sys, tri.model_hash, &cal, &optimal, show_bar)?;
     p.done("search");
 
     p.begin("time simulation of the optimal gaits (reduced, bilinear, nonlinear) and the amplitude study");

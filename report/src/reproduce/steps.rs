@@ -3,7 +3,7 @@
 
 use super::figures;
 use super::{
-    default_k, model_at, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary, SearchSummary, BASIC_OMEGA,
+    default_k, model_at, tunables_at, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary, SearchSummary, BASIC_OMEGA,
     HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS, TARGET_FIRST_MODE, TRIANGULAR,
 };
 use crate::error::{failed, ReportError};
@@ -119,17 +119,19 @@ pub fn basic_gaits(
     cal: &Calibration,
 ) -> Result<Vec<(BasicSummary, GaitResult)>, ReportError> {
     let mut systems = Vec::new();
+    let mut hashes = Vec::new();
     for name in [HIGH, LOW] {
         let m = model_at(name, Some(cal.value))?;
         let sys = GaitSystem::new(&m).map_err(failed(name))?;
         let b = basic_gait(&sys).map_err(failed(name))?;
         systems.push((sys, b));
+        hashes.push(m.model_hash);
     }
     let max_min = systems.iter().map(|(_, b)| b.min_omega).fold(0.0, f64::max);
     let w_basic = if BASIC_OMEGA > max_min { BASIC_OMEGA } else { 2.0 * max_min };
     let mut basics = Vec::new();
-    for ((sys, b), name) in systems.iter().zip([HIGH, LOW]) {
-        let r = basic_result(sys, b, Some(w_basic));
+    for (((sys, b), name), hash) in systems.iter().zip([HIGH, LOW]).zip(hashes) {
+        let r = basic_result(sys, b, Some(w_basic)).with_provenance(hash, &tunables_at(name, Some(cal.value)));
         let sub = format!("basic_{name}");
         dir.record_all(write_outputs(&dir.path(&sub), &r, sys, &Study::params(cal))?);
         let (outward_growth, corr_span, corr_radial) = growth(sys, &r);
@@ -185,9 +187,10 @@ pub fn optimal_gaits(
     cal: &Calibration,
 ) -> Result<(GaitSystem, Vec<(OptimalSummary, GaitResult)>), ReportError> {
     let sys = GaitSystem::new(tri).map_err(failed(TRIANGULAR))?;
+    let provenance = tunables_at(TRIANGULAR, Some(cal.value));
     let mut optimal = Vec::new();
     for w in OPTIMAL_OMEGAS {
-        let r = solve_optimal(&sys, Target::At(w), &SolveOptions::effort())?;
+        let r = solve_optimal(&sys, Target::At(w), &SolveOptions::effort())?.with_provenance(tri.model_hash, &provenance);
         let sub = format!("optimal_w{w}");
         dir.record_all(write_outputs(&dir.path(&sub), &r, &sys, &Study::params(cal))?);
         optimal.push((optimal_summary(w, &r, sub.clone()), r));
@@ -204,12 +207,14 @@ pub fn search(
     dir: &mut OutputDir,
     study: &mut Study,
     sys: &GaitSystem,
+    model_hash: u64,
     cal: &Calibration,
     optimal: &[(OptimalSummary, GaitResult)],
     show_bar: bool,
 ) -> Result<SearchSummary, ReportError> {
     let opts = SolveOptions { show_bar, ..SolveOptions::effort() };
-    let found = solve_optimal(sys, Target::Search(SEARCH), &opts)?;
+    let found = solve_optimal(sys, Target::Search(SEARCH), &opts)?
+        .with_provenance(model_hash, &tunables_at(TRIANGULAR, Some(cal.value)));
     let curve = found.curve.clone().ok_or_else(|| ReportError::Failed("the search returned no curve".into()))?;
     let sub = "search".to_string();
     dir.record_all(write_outputs(&dir.path(&sub), &found, sys, &Study::params(cal))?);
