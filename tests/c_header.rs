@@ -330,7 +330,7 @@ fn controller_example_builds_and_prints_torques() {
         .args(FLAGS)
         .arg("-I")
         .arg(root().join("generated"))
-        .arg(example.join("main.c"))
+        .arg(example.join("replay.c"))
         .arg("-o")
         .arg(&exe)
         .arg("-lm")

@@ -108,10 +108,11 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
     let first_amp = num(&g["inputs"][0]["amplitude"]);
     assert!(h.contains(&format!("{first_amp:.17e}")), "gait_table.h lacks the first amplitude");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let main_c = root.join("examples/c-controller/main.c");
-    if main_c.is_file() {
+    let main_c = root.join("examples/c-controller/replay.c");
+    assert!(main_c.is_file(), "the replay example {} is missing", main_c.display());
+    {
         // the C controller compiles against it and prints one period of torques
-        std::fs::copy(&main_c, tmp.path().join("main.c")).expect("copy main.c");
+        std::fs::copy(&main_c, tmp.path().join("main.c")).expect("copy replay.c");
         std::fs::copy(dir.join("gait_table.h"), tmp.path().join("gait_table.h")).expect("copy table");
         let exe = tmp.path().join("controller");
         let cc = Command::new("gcc")

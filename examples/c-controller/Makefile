@@ -14,7 +14,7 @@ WINGC ?= cargo run --release -q --manifest-path ../../Cargo.toml --
 MODEL := triangular
 # reduced coordinates of the plant, and the schedule's speed grid and frequency
 MODES ?= 24
-SPEEDS ?= 0.1..0.4
+SPEEDS ?= 0.1..0.5
 GRID ?= 8
 OMEGA ?= 4
 
@@ -26,7 +26,8 @@ ARM_CPU := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 ARM_CFLAGS := $(WARNINGS) -O2 $(ARM_CPU) -ffunction-sections -fdata-sections
 ARM_LDFLAGS := $(ARM_CPU) -nostartfiles --specs=nosys.specs -T board/mps2_an386.ld -Wl,--gc-sections
 QEMU ?= qemu-system-arm
-QEMU_FLAGS := -M mps2-an386 -nographic -monitor none -serial none -semihosting-config enable=on,target=native
+# semihosting's console goes to a file (QEMU writes it to stderr otherwise, mixed with its own)
+QEMU_FLAGS := -M mps2-an386 -display none -monitor none -serial null
 
 LOOP_SOURCES := closed_loop.c csv.c
 BUILD := build
@@ -67,7 +68,9 @@ loop: $(BUILD)/double/closed_loop $(BUILD)/float/closed_loop
 arm: $(BUILD)/arm/closed_loop.elf
 
 qemu: $(BUILD)/arm/closed_loop.elf
-	$(QEMU) $(QEMU_FLAGS) -kernel $< > $(BUILD)/qemu.csv
+	rm -f $(BUILD)/qemu.csv
+	timeout 300 $(QEMU) $(QEMU_FLAGS) -chardev file,id=console,path=$(BUILD)/qemu.csv \
+	  -semihosting-config enable=on,target=native,chardev=console -kernel $<
 	head -n 3 $(BUILD)/qemu.csv
 	tail -n 1 $(BUILD)/qemu.csv
 

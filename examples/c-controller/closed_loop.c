@@ -2,14 +2,19 @@
  * A speed controller end to end, in C only: the speed-scheduled gait of the
  * `triangular` model drives its reduced-order plant.
  *
- * Every control tick (CONTROL_RATE_HZ) the schedule turns the commanded speed and the
- * phase it keeps into the actuator torques u, and the plant (the reduced equations of
- * motion, with the forward speed as a state) advances one implicit-midpoint step under
- * them. The command is 0.2 m/s, steps to 0.4 m/s at t = 30 s, and the run ends at
- * t = 60 s; at PRINT_RATE_HZ the example prints one CSV line `t,v_cmd,v` (s, m/s, m/s).
+ * Every control tick (CONTROL_RATE_HZ) the schedule turns a speed and the phase it keeps
+ * into the actuator torques u, and the plant (the reduced equations of motion, with the
+ * forward speed as a state) advances one implicit-midpoint step under them. The loop is
+ * closed on the speed: once per stroke (each time the gait's phase wraps) the mean speed
+ * of that stroke is compared with the command, and a PI correction moves the speed the
+ * schedule is asked for (feedforward from the command, feedback from the measured mean;
+ * the mean over a whole stroke does not see the speed's ripple at twice the stroke
+ * frequency). The command is 0.2 m/s, steps to 0.4 m/s at t = 30 s, and the run ends at
+ * t = 60 s; at PRINT_RATE_HZ the example prints one CSV line `t,v_cmd,v` (s, m/s, m/s;
+ * v is the plant's instantaneous speed).
  *
  * The plant stands in for the robot: on a real board the same loop would send u (or the
- * joint references the schedule also gives) to the actuators and read the speed back.
+ * joint references the schedule also gives) to the actuators and measure the speed.
  *
  * The two headers come from wingc (the Makefile makes them; docs/controllers.md):
  *   triangular_plant.h     wingc compile triangular --modes R --real REAL --c ...
@@ -31,18 +36,61 @@ typedef char schedule_and_plant_share_real[(sizeof(triangular_schedule_real) == 
 typedef triangular_plant_real real;
 
 #define CONTROL_RATE_HZ 50
+#ifndef PRINT_RATE_HZ
 #define PRINT_RATE_HZ 10
+#endif
 #define STEP_TIME_S 30
 #define END_TIME_S 60
 #define V_CMD_BEFORE 0.2
 #define V_CMD_AFTER 0.4
 /* digits after the point of the printed speeds */
 #define SPEED_DECIMALS 6
+/* PI gains of the per-stroke speed loop: the proportional part is dimensionless (m/s of
+   schedule speed per m/s of error), the integral part per second of accumulated error */
+#ifndef SPEED_KP
+#define SPEED_KP 1.0
+#endif
+#ifndef SPEED_BAND
+#define SPEED_BAND 0.05
+#endif
+#ifndef SPEED_KI
+#define SPEED_KI 0.2
+#endif
 
 static triangular_plant_state plant;
 static triangular_plant_workspace workspace;
 static real u[TRIANGULAR_SCHEDULE_NU];
 static real joint_ref[TRIANGULAR_SCHEDULE_NJ];
+
+/* The per-stroke speed loop: the integral of the error and this stroke's running sums. */
+typedef struct {
+    real integral;   /* m/s: the integral part of the correction */
+    real distance;   /* m: the distance covered in the current stroke */
+    real duration;   /* s: the time of the current stroke */
+    real correction; /* m/s: added to the command when asking the schedule */
+} speed_loop;
+
+static speed_loop loop;
+
+/* Ends a stroke: its mean speed updates the PI correction. The integral stops when the
+   schedule speed is clamped at a grid end, so it does not wind up. */
+static void end_stroke(speed_loop *l, real v_cmd)
+{
+    const real mean = l->distance / l->duration;
+    const real error = v_cmd - mean;
+    const real ask = v_cmd + (real)SPEED_KP * error + l->integral;
+    const int saturated = (ask >= (real)TRIANGULAR_SCHEDULE_V_MAX && error > (real)0) ||
+                          (ask <= (real)TRIANGULAR_SCHEDULE_V_MIN && error < (real)0);
+    /* integrate only near the command: during a transient the error is the plant's
+       own lag, which the integral would otherwise store and release as overshoot */
+    const int near = error < (real)SPEED_BAND * v_cmd && -error < (real)SPEED_BAND * v_cmd;
+    if (!saturated && near) {
+        l->integral += (real)SPEED_KI * error * l->duration;
+    }
+    l->correction = (real)SPEED_KP * error + l->integral;
+    l->distance = (real)0;
+    l->duration = (real)0;
+}
 
 /* Writes `t,v_cmd,v` for tick `k` (t from the tick count, so it is exact). */
 static void print_row(long k, real v_cmd, real v)
@@ -86,9 +134,17 @@ int main(void)
         if (k == ticks) {
             break;
         }
-        /* the plant's input is taken at the middle of the step: the phase advances half
-           a step on the first tick and a whole step after that */
-        (void)triangular_schedule_eval(v_cmd, k == 0 ? h / (real)2 : h, &phase, u, joint_ref);
+        {
+            /* the plant's input is taken at the middle of the step: the phase advances
+               half a step on the first tick and a whole step after that */
+            const real before = phase;
+            (void)triangular_schedule_eval(v_cmd + loop.correction, k == 0 ? h / (real)2 : h, &phase, u, joint_ref);
+            if (phase < before) {
+                end_stroke(&loop, v_cmd);
+            }
+        }
+        loop.distance += h * plant.v;
+        loop.duration += h;
         status = triangular_plant_step(h, u, &plant, &workspace);
         if (status != TRIANGULAR_PLANT_OK) {
             board_write("error: the plant step failed\n");

@@ -49,21 +49,29 @@ static void board_exit(int status)
     }
 }
 
-/* The Cortex-M vector table: initial stack pointer, then the handlers. */
-__attribute__((section(".isr_vector"), used)) void (*const vector_table[16])(void) = {
-    (void (*)(void))(&_estack), /* initial stack pointer */
-    Reset_Handler,
-    Default_Handler, /* NMI */
-    Default_Handler, /* HardFault */
-    Default_Handler, /* MemManage */
-    Default_Handler, /* BusFault */
-    Default_Handler, /* UsageFault */
-    0, 0, 0, 0,
-    Default_Handler, /* SVCall */
-    Default_Handler, /* DebugMonitor */
-    0,
-    Default_Handler, /* PendSV */
-    Default_Handler, /* SysTick */
+/* The Cortex-M vector table: the initial stack pointer, then the handlers (a struct, so
+   that ISO C needs no cast between data and function pointers). */
+typedef struct {
+    uint32_t *initial_stack;
+    void (*handlers[15])(void);
+} vector_table_t;
+
+__attribute__((section(".isr_vector"), used)) const vector_table_t vector_table = {
+    &_estack,
+    {
+        Reset_Handler,
+        Default_Handler, /* NMI */
+        Default_Handler, /* HardFault */
+        Default_Handler, /* MemManage */
+        Default_Handler, /* BusFault */
+        Default_Handler, /* UsageFault */
+        0, 0, 0, 0,
+        Default_Handler, /* SVCall */
+        Default_Handler, /* DebugMonitor */
+        0,
+        Default_Handler, /* PendSV */
+        Default_Handler, /* SysTick */
+    },
 };
 
 /* Any fault ends the run with status 3, so a test sees it instead of a hang. */
