@@ -4,6 +4,7 @@
 //! reference is a name, a unit is a list of factors, and a field value keeps its
 //! shape (tuple, labelled tuple, range, `rectangle(..)`/`polygon(..)`).
 
+pub use crate::model::CmpOp;
 use crate::model::Span;
 
 /// A name with the place it is written.
@@ -177,8 +178,10 @@ pub enum ExprKind {
     Neg(Box<Expr>),
     /// A binary operation.
     Bin(BinOp, Box<Expr>, Box<Expr>),
-    /// A function call `name(arg)`.
-    Call(Ident, Box<Expr>),
+    /// A function call `name(arg, ...)` (at least one argument).
+    Call(Ident, Vec<Expr>),
+    /// A comparison `a < b` (only meaningful as a condition: `select(..)`, actuator selections).
+    Cmp(CmpOp, Box<Expr>, Box<Expr>),
     /// A part that failed to parse (already reported); evaluation skips it silently.
     Invalid,
 }

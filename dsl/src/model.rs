@@ -76,7 +76,64 @@ pub enum ParamExpr {
     Neg(Box<ParamExpr>),
     /// A function of one argument.
     Func(Func, Box<ParamExpr>),
+    /// A coordinate of the point of the wing the field is evaluated at (metres).
+    Coord(Coord),
+    /// The smaller of two values (never over tunables: folded per point).
+    Min(Box<ParamExpr>, Box<ParamExpr>),
+    /// The larger of two values (never over tunables: folded per point).
+    Max(Box<ParamExpr>, Box<ParamExpr>),
+    /// `select(lhs OP rhs, then, other)`; the condition never depends on a tunable.
+    Select(Box<Select>),
 }
+
+/// The piecewise form `select(lhs OP rhs, then, other)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Select {
+    /// The comparison.
+    pub op: CmpOp,
+    /// Its left side.
+    pub lhs: ParamExpr,
+    /// Its right side.
+    pub rhs: ParamExpr,
+    /// The value where the comparison holds.
+    pub then: ParamExpr,
+    /// The value where it does not.
+    pub other: ParamExpr,
+}
+
+/// The built-in coordinates of a point of a wing, in the wing's own (span, chord) frame, metres
+/// (docs/language.md#fields-over-the-planform).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Coord {
+    /// `sp`: distance from the root line along the span (`i d` at mass `(i, k)`, 0 at a root joint).
+    Span,
+    /// `y`: the chordwise coordinate, as the planform is written.
+    Chord,
+    /// `r`: distance from the midpoint of the root chord, `sqrt(sp^2 + (y - y_mid)^2)`.
+    Radius,
+}
+
+impl Coord {
+    /// Every coordinate, in the order of a [`Point`].
+    pub const ALL: [Coord; 3] = [Coord::Span, Coord::Chord, Coord::Radius];
+
+    /// The name as written in `.wing` source.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coord::Span => "sp",
+            Coord::Chord => "y",
+            Coord::Radius => "r",
+        }
+    }
+
+    /// The coordinate written `name`, if any.
+    pub fn from_name(name: &str) -> Option<Coord> {
+        Coord::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// A point of a wing as the fields see it: `[sp, y, r]`, metres.
+pub type Point = [f64; 3];
 
 /// Functions of one argument available in `.wing` expressions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -160,6 +217,78 @@ impl ParamExpr {
             ParamExpr::Pow(a, b) => a.eval(tunables).powf(b.eval(tunables)),
             ParamExpr::Neg(a) => -a.eval(tunables),
             ParamExpr::Func(f, a) => f.apply(a.eval(tunables)),
+            // Not a point of a wing: fields over the planform go through `at` first.
+            ParamExpr::Coord(_) => f64::NAN,
+            ParamExpr::Min(a, b) => a.eval(tunables).min(b.eval(tunables)),
+            ParamExpr::Max(a, b) => a.eval(tunables).max(b.eval(tunables)),
+            ParamExpr::Select(s) => {
+                if s.op.holds(s.lhs.eval(tunables), s.rhs.eval(tunables)) {
+                    s.then.eval(tunables)
+                } else {
+                    s.other.eval(tunables)
+                }
+            }
+        }
+    }
+
+    /// True when the expression mentions a coordinate of the wing (a field over the planform).
+    pub fn depends_on_position(&self) -> bool {
+        match self {
+            ParamExpr::Num(_) | ParamExpr::Tunable(_) => false,
+            ParamExpr::Coord(_) => true,
+            ParamExpr::Add(a, b)
+            | ParamExpr::Sub(a, b)
+            | ParamExpr::Mul(a, b)
+            | ParamExpr::Div(a, b)
+            | ParamExpr::Pow(a, b)
+            | ParamExpr::Min(a, b)
+            | ParamExpr::Max(a, b) => a.depends_on_position() || b.depends_on_position(),
+            ParamExpr::Neg(a) | ParamExpr::Func(_, a) => a.depends_on_position(),
+            ParamExpr::Select(s) => [&s.lhs, &s.rhs, &s.then, &s.other].iter().any(|e| e.depends_on_position()),
+        }
+    }
+
+    /// The expression at a point of the wing: coordinates become numbers and every part
+    /// without a tunable is folded, so what is left is an expression over tunables only.
+    /// An expression without coordinates comes back unchanged.
+    pub fn at(&self, p: &Point) -> ParamExpr {
+        if !self.depends_on_position() {
+            return self.clone();
+        }
+        let bin = |a: &ParamExpr, b: &ParamExpr, f: fn(f64, f64) -> f64, node: fn(Box<ParamExpr>, Box<ParamExpr>) -> ParamExpr| {
+            match (a.at(p), b.at(p)) {
+                (ParamExpr::Num(x), ParamExpr::Num(y)) => ParamExpr::Num(f(x, y)),
+                (x, y) => node(Box::new(x), Box::new(y)),
+            }
+        };
+        match self {
+            ParamExpr::Num(_) | ParamExpr::Tunable(_) => self.clone(),
+            ParamExpr::Coord(c) => ParamExpr::Num(p[*c as usize]),
+            ParamExpr::Add(a, b) => bin(a, b, |x, y| x + y, ParamExpr::Add),
+            ParamExpr::Sub(a, b) => bin(a, b, |x, y| x - y, ParamExpr::Sub),
+            ParamExpr::Mul(a, b) => bin(a, b, |x, y| x * y, ParamExpr::Mul),
+            ParamExpr::Div(a, b) => bin(a, b, |x, y| x / y, ParamExpr::Div),
+            ParamExpr::Pow(a, b) => bin(a, b, f64::powf, ParamExpr::Pow),
+            ParamExpr::Min(a, b) => bin(a, b, f64::min, ParamExpr::Min),
+            ParamExpr::Max(a, b) => bin(a, b, f64::max, ParamExpr::Max),
+            ParamExpr::Neg(a) => match a.at(p) {
+                ParamExpr::Num(x) => ParamExpr::Num(-x),
+                x => ParamExpr::Neg(Box::new(x)),
+            },
+            ParamExpr::Func(f, a) => match a.at(p) {
+                ParamExpr::Num(x) => ParamExpr::Num(f.apply(x)),
+                x => ParamExpr::Func(*f, Box::new(x)),
+            },
+            ParamExpr::Select(s) => {
+                // The front end keeps tunables out of conditions, so both sides are numbers here.
+                let num = |e: ParamExpr| if let ParamExpr::Num(x) = e { x } else { f64::NAN };
+                let holds = s.op.holds(num(s.lhs.at(p)), num(s.rhs.at(p)));
+                if holds {
+                    s.then.at(p)
+                } else {
+                    s.other.at(p)
+                }
+            }
         }
     }
 
@@ -174,6 +303,49 @@ impl ParamExpr {
             | ParamExpr::Div(a, b)
             | ParamExpr::Pow(a, b) => a.is_constant() && b.is_constant(),
             ParamExpr::Neg(a) | ParamExpr::Func(_, a) => a.is_constant(),
+            ParamExpr::Coord(_) => true,
+            ParamExpr::Min(a, b) | ParamExpr::Max(a, b) => a.is_constant() && b.is_constant(),
+            ParamExpr::Select(s) => [&s.lhs, &s.rhs, &s.then, &s.other].iter().all(|e| e.is_constant()),
+        }
+    }
+}
+
+/// Comparison operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum CmpOp {
+    /// `<`
+    Lt,
+    /// `<=`
+    Le,
+    /// `>`
+    Gt,
+    /// `>=`
+    Ge,
+}
+
+impl CmpOp {
+    /// The operator as written.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            CmpOp::Lt => "<",
+            CmpOp::Le => "<=",
+            CmpOp::Gt => ">",
+            CmpOp::Ge => ">=",
+        }
+    }
+
+    /// The operator as written, if `text` is one.
+    pub fn from_symbol(text: &str) -> Option<CmpOp> {
+        [CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge].into_iter().find(|op| op.symbol() == text)
+    }
+
+    /// Whether `a op b` holds.
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            CmpOp::Lt => a < b,
+            CmpOp::Le => a <= b,
+            CmpOp::Gt => a > b,
+            CmpOp::Ge => a >= b,
         }
     }
 }
@@ -231,7 +403,7 @@ impl Side {
 }
 
 /// Which joints of a wing carry actuators.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Actuation {
     /// Every spanwise joint, root joints included (the default; `l = n`).
     Spanwise,
@@ -239,9 +411,88 @@ pub enum Actuation {
     Root,
     /// No actuators on this wing.
     None,
+    /// The union of the joints each selector picks (docs/language.md#actuator-sets).
+    Select(Vec<Selector>),
 }
 
-/// A wing (docs/model.md#frames-body-and-lattice).
+/// A family of joints (docs/model.md#energies-joints-and-actuators).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum JointClass {
+    /// The root joints, one per spanwise row.
+    Root,
+    /// Every spanwise joint, root joints included.
+    Spanwise,
+    /// The chordwise joints.
+    Chordwise,
+}
+
+impl JointClass {
+    /// Every class, in the order the documentation lists them.
+    pub const ALL: [JointClass; 3] = [JointClass::Root, JointClass::Spanwise, JointClass::Chordwise];
+
+    /// The name as written in `.wing` source.
+    pub fn name(self) -> &'static str {
+        match self {
+            JointClass::Root => "root",
+            JointClass::Spanwise => "spanwise",
+            JointClass::Chordwise => "chordwise",
+        }
+    }
+
+    /// The class written `name`, if any.
+    pub fn from_name(name: &str) -> Option<JointClass> {
+        JointClass::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// One part of an actuator selection: a class of joints, all of them, those where a
+/// condition on the position holds, or the one at a given station.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Selector {
+    /// Which joints it chooses from.
+    pub class: JointClass,
+    /// Which of them.
+    pub filter: SelectorFilter,
+    /// Where it is written (errors about it, such as selecting nothing, point here).
+    pub span: Span,
+}
+
+/// Which joints of a class a [`Selector`] picks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum SelectorFilter {
+    /// Every joint of the class (`spanwise`).
+    All,
+    /// Those where `lhs OP rhs` holds at the joint's point (`spanwise(sp <= 0.05 [m])`).
+    Where {
+        /// The comparison.
+        op: CmpOp,
+        /// Its left side, over the coordinates (no tunables).
+        lhs: ParamExpr,
+        /// Its right side.
+        rhs: ParamExpr,
+    },
+    /// The joint of the class at the station `(sp, y)`, metres (`at(spanwise, 0.05 [m], 0 [m])`).
+    At([f64; 2]),
+}
+
+/// Where each property of a wing is written, for the compiler's per-point errors.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct WingSpans {
+    /// The point mass (`mass`, `density`/`thickness` or `areal_mass`).
+    pub mass: Span,
+    /// The stiffness (`stiffness` or `bending`).
+    pub stiffness: Span,
+    /// The drag (`drag` or `areal_drag`).
+    pub drag: Span,
+    /// The actuator selection (`actuate`), or the block when not written.
+    pub actuate: Span,
+    /// The torque limit, when written.
+    pub torque_limit: Span,
+}
+
+/// A wing (docs/model.md#frames-body-and-lattice). Its properties (masses, stiffness, drag,
+/// torque limit) may be fields over the planform: expressions mentioning [`Coord`]s, which
+/// the compiler evaluates per mass and per joint (docs/model.md#fields-over-the-planform).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Wing {
     /// The wing's name.
@@ -255,8 +506,10 @@ pub struct Wing {
     pub planform: Vec<[f64; 2]>,
     /// Mass of each point mass `m_i`, kg.
     pub point_mass: Quantity,
-    /// Stiffness of the spanwise joints (root joints included), N m/rad.
+    /// Stiffness of the interior spanwise joints, N m/rad.
     pub stiffness_span: Quantity,
+    /// Stiffness of the root joints, N m/rad (the spanwise stiffness unless given).
+    pub stiffness_root: Quantity,
     /// Stiffness of the chordwise joints, N m/rad.
     pub stiffness_chord: Quantity,
     /// Normal drag coefficient `c_n`, N s/m.
@@ -265,6 +518,10 @@ pub struct Wing {
     pub drag_tangential: Quantity,
     /// Which joints are actuated.
     pub actuate: Actuation,
+    /// The largest torque each actuator of this wing may give, N m (`None`: no limit).
+    pub torque_limit: Option<Quantity>,
+    /// Where the properties are written.
+    pub spans: WingSpans,
     /// `Some(other)` when declared as `mirror(other)`.
     pub mirror_of: Option<String>,
     /// Where the wing's planform is written (for the compiler's lattice errors).

@@ -100,11 +100,18 @@ pub fn for_each_ref<'e>(e: &'e Expr, f: &mut impl FnMut(&'e str, Span)) {
     loop {
         match &cur.kind {
             ExprKind::Ref(n) => return f(n, cur.span),
-            ExprKind::Bin(_, a, b) => {
+            ExprKind::Bin(_, a, b) | ExprKind::Cmp(_, a, b) => {
                 for_each_ref(b, f);
                 cur = a;
             }
-            ExprKind::Neg(a) | ExprKind::Call(_, a) => cur = a,
+            ExprKind::Call(_, args) => {
+                let Some((first, rest)) = args.split_first() else { return };
+                for a in rest {
+                    for_each_ref(a, f);
+                }
+                cur = first;
+            }
+            ExprKind::Neg(a) => cur = a,
             _ => return,
         }
     }
@@ -138,7 +145,9 @@ pub fn resolve<'a>(file: &'a File, broken: &[String], diags: &mut Vec<Diagnostic
             Some(&j) => deps.push(j),
             None => {
                 ok = false;
-                if !broken.iter().any(|b| b == n) {
+                if let Some(c) = crate::model::Coord::from_name(n) {
+                    diags.push(crate::eval::position_misuse(c, sp, "a parameter"));
+                } else if !broken.iter().any(|b| b == n) {
                     let mut d = Diagnostic::new(format!("unknown parameter `{n}`"), sp, "not declared");
                     if let Some(h) = hint(n, names.iter().copied()) {
                         d = d.with_note(h);

@@ -1,6 +1,7 @@
 //! Expressions and the unit rule: values with dimensions, folded `param`s and
 //! symbolic `tunable`s.
 
+use super::builtins::Builtin;
 use super::{Evaluator, MakeNode, Reported, Val, R};
 use crate::ast::{BinOp, Expr, ExprKind, ExprUnit, Ident, UnitExpr};
 use crate::diagnostics::Diagnostic;
@@ -35,20 +36,36 @@ impl Evaluator<'_, '_> {
                 let (l, r) = (l?, r?);
                 self.binary(*op, &l, &r, a, b, e.span)
             }
-            ExprKind::Call(name, arg) => self.call(name, arg, e.span),
+            ExprKind::Call(name, args) => self.call(name, args, e.span),
+            ExprKind::Cmp(_, a, b) => {
+                let _ = (self.expr(a), self.expr(b));
+                Err(self.stray_comparison(e.span))
+            }
         }
     }
 
-    /// A function call `NAME(ARG)`.
-    fn call(&mut self, name: &Ident, arg: &Expr, span: Span) -> R<Val> {
+    /// A function call `NAME(ARG, ...)`.
+    fn call(&mut self, name: &Ident, args: &[Expr], span: Span) -> R<Val> {
+        if let Some(b) = Builtin::from_name(&name.name) {
+            return self.builtin(b, name, args, span);
+        }
         let Some(func) = Func::from_name(&name.name) else {
             let mut d = Diagnostic::new(format!("unknown function `{}`", name.name), name.span, "not a function");
-            d = d.with_note(
-                hint(&name.name, Func::ALL.iter().map(|f| f.name()))
-                    .unwrap_or_else(|| "help: the functions are sqrt, sin, cos, tan, exp, ln and abs".to_string()),
-            );
-            let _ = self.expr(arg);
+            let names = Func::ALL.iter().map(|f| f.name()).chain(Builtin::NAMES);
+            d = d.with_note(hint(&name.name, names).unwrap_or_else(|| {
+                "help: the functions are sqrt, sin, cos, tan, exp, ln, abs, min, max and select".to_string()
+            }));
+            for a in args {
+                let _ = self.expr(a);
+            }
             return Err(self.err(d));
+        };
+        let [arg] = args else {
+            return Err(self.err(Diagnostic::new(
+                format!("`{}` takes one argument, found {}", func.name(), args.len()),
+                span,
+                "wrong number of arguments",
+            )));
         };
         let v = self.expr(arg)?;
         let dim = match func {
@@ -68,7 +85,7 @@ impl Evaluator<'_, '_> {
             }
         };
         let value = func.apply(v.value);
-        if !value.is_finite() || (func == Func::Sqrt && v.value < 0.0) {
+        if !v.pos && (!value.is_finite() || (func == Func::Sqrt && v.value < 0.0)) {
             return Err(self.err(Diagnostic::new(
                 format!("`{}` of {} is not a finite real number", func.name(), v.value),
                 span,
@@ -77,11 +94,14 @@ impl Evaluator<'_, '_> {
         }
         Ok(match v.expr {
             None => Val { value, dim, ..v },
-            Some(x) => Val { value, dim, expr: Some(ParamExpr::Func(func, Box::new(x))), size: v.size + 1, hz: v.hz },
+            Some(x) => Val { value, dim, expr: Some(ParamExpr::Func(func, Box::new(x))), size: v.size + 1, ..v },
         })
     }
 
     fn reference(&mut self, name: &str, span: Span) -> R<Val> {
+        if let Some(v) = self.coordinate(name, span) {
+            return v;
+        }
         match self.res.index.get(name) {
             Some(&i) => self.vals[i].clone().ok_or(Reported),
             None if self.broken.iter().any(|b| b == name) => Err(Reported),
@@ -150,7 +170,7 @@ impl Evaluator<'_, '_> {
                 self.finite(v, span, "the product")
             }
             BinOp::Div => {
-                if r.value == 0.0 {
+                if !r.pos && r.value == 0.0 {
                     let label = if r.expr.is_some() { "is zero at the tunables' defaults" } else { "is zero" };
                     return Err(self.err(Diagnostic::new("division by zero", rs, label)));
                 }
@@ -165,6 +185,14 @@ impl Evaluator<'_, '_> {
                         rs,
                         "has a dimension",
                     )));
+                }
+                if r.pos && !l.dim.is_none() {
+                    return Err(self.err(Diagnostic::new(
+                        "the exponent of `^` depends on the position on the wing",
+                        rs,
+                        "not a constant",
+                    )
+                    .with_note("help: a dimensioned base needs a constant exponent, so that the result has one dimension")));
                 }
                 if let Some(t) = self.first_tunable(r) {
                     return Err(self.err(
@@ -221,13 +249,14 @@ impl Evaluator<'_, '_> {
             let value = v.value * scale;
             let scaled = match v.expr {
                 None => Val { hz, ..Val::num(value, dim) },
-                Some(x) if scale == 1.0 => Val { value, dim, expr: Some(x), size: v.size, hz },
+                Some(x) if scale == 1.0 => Val { value, dim, expr: Some(x), size: v.size, hz, pos: v.pos },
                 Some(x) => Val {
                     value,
                     dim,
                     expr: Some(ParamExpr::Mul(Box::new(x), Box::new(ParamExpr::Num(scale)))),
                     size: v.size + 2,
                     hz,
+                    pos: v.pos,
                 },
             };
             return self.finite(scaled, eu.span, "this value");

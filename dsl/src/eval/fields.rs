@@ -1,7 +1,7 @@
 //! Typed field values: scalars with the field's unit, compile-time constants,
 //! words, tuples and labelled pairs, and the field table of one block.
 
-use super::{Evaluator, FieldUnit, Val, R};
+use super::{Evaluator, FieldUnit, Reported, Val, R};
 use crate::ast::{Block, Expr, ExprKind, ExprUnit, Field, Value, ValueKind};
 use crate::diagnostics::Diagnostic;
 use crate::model::Span;
@@ -103,8 +103,22 @@ impl Evaluator<'_, '_> {
         labels: [&str; 2],
         single_ok: bool,
     ) -> R<[&'v Value; 2]> {
+        let [a, b] = self.labelled_opt(v, what, labels, 2, single_ok)?;
+        Ok([a.ok_or(Reported)?, b.ok_or(Reported)?])
+    }
+
+    /// A labelled tuple `(a: X, b: Y, ...)` whose first `required` labels must be given and
+    /// the rest may be; one unlabelled value stands for the required ones when `single_ok`.
+    pub(super) fn labelled_opt<'v, const N: usize>(
+        &mut self,
+        v: &'v Value,
+        what: &str,
+        labels: [&str; N],
+        required: usize,
+        single_ok: bool,
+    ) -> R<[Option<&'v Value>; N]> {
         if let ValueKind::Tuple(els) = &v.kind {
-            let mut out: [Option<&Value>; 2] = [None, None];
+            let mut out: [Option<&Value>; N] = [None; N];
             let mut bad = false;
             for e in els {
                 let Some(l) = &e.label else {
@@ -132,16 +146,22 @@ impl Evaluator<'_, '_> {
                     }
                 }
             }
-            if let (Some(a), Some(b), false) = (out[0], out[1], bad) {
-                return Ok([a, b]);
+            if !bad && out[..required].iter().all(Option::is_some) {
+                return Ok(out);
             }
         } else if single_ok {
-            return Ok([v, v]);
+            let mut out: [Option<&Value>; N] = [None; N];
+            for o in out.iter_mut().take(required) {
+                *o = Some(v);
+            }
+            return Ok(out);
         }
+        let mut form: Vec<String> = labels[..required].iter().map(|l| format!("{l}: ...")).collect();
+        form.extend(labels[required..].iter().map(|l| format!("[{l}: ...]")));
         Err(self.err(Diagnostic::new(
-            format!("`{what}` needs `({}: ..., {}: ...)`", labels[0], labels[1]),
+            format!("`{what}` needs `({})`", form.join(", ")),
             v.span,
-            "expected a labelled pair",
+            "expected a labelled tuple",
         )))
     }
 }

@@ -13,7 +13,10 @@
 //! a field without a unit a dimensionless value is read in the field's SI unit,
 //! and anything else must have the field's dimension.
 
+mod actuate;
 mod body;
+mod builtins;
+pub use builtins::position_misuse;
 mod expr;
 mod fields;
 mod gait;
@@ -49,11 +52,14 @@ pub struct Val {
     /// True when a quantity written in `Hz` (cycles per second) went into the value:
     /// an angular-frequency field refuses it unless the field itself says `[Hz]`.
     pub hz: bool,
+    /// True when the value depends on the position on the wing (a field over the planform):
+    /// then `value` means nothing, `expr` is set, and the compiler checks every point.
+    pub pos: bool,
 }
 
 impl Val {
     fn num(value: f64, dim: Dim) -> Val {
-        Val { value, dim, expr: None, size: 1, hz: false }
+        Val { value, dim, expr: None, size: 1, hz: false, pos: false }
     }
 
     fn pexpr(&self) -> ParamExpr {
@@ -108,6 +114,8 @@ pub struct Evaluator<'a, 'd> {
     tunable_of: Vec<Option<usize>>,
     tunables: Vec<model::Tunable>,
     broken: &'a [String],
+    /// The wing property being evaluated, where the coordinates `sp`, `y`, `r` may be used.
+    field: Option<&'static str>,
     diags: &'d mut Vec<Diagnostic>,
 }
 
@@ -130,6 +138,7 @@ impl<'a, 'd> Evaluator<'a, 'd> {
             tunable_of,
             tunables: Vec::with_capacity(count),
             broken,
+            field: None,
             diags,
         };
         for &i in &res.order {
@@ -215,14 +224,17 @@ impl<'a, 'd> Evaluator<'a, 'd> {
     pub(crate) fn first_tunable(&self, v: &Val) -> Option<String> {
         fn find(e: &ParamExpr) -> Option<usize> {
             match e {
-                ParamExpr::Num(_) => None,
+                ParamExpr::Num(_) | ParamExpr::Coord(_) => None,
                 ParamExpr::Tunable(i) => Some(*i),
                 ParamExpr::Add(a, b)
                 | ParamExpr::Sub(a, b)
                 | ParamExpr::Mul(a, b)
                 | ParamExpr::Div(a, b)
-                | ParamExpr::Pow(a, b) => find(a).or_else(|| find(b)),
+                | ParamExpr::Pow(a, b)
+                | ParamExpr::Min(a, b)
+                | ParamExpr::Max(a, b) => find(a).or_else(|| find(b)),
                 ParamExpr::Neg(a) | ParamExpr::Func(_, a) => find(a),
+                ParamExpr::Select(s) => find(&s.lhs).or_else(|| find(&s.rhs)).or_else(|| find(&s.then)).or_else(|| find(&s.other)),
             }
         }
         let t = find(v.expr.as_ref()?)?;
@@ -234,6 +246,8 @@ impl<'a, 'd> Evaluator<'a, 'd> {
     /// Combines two values into an expression over tunables, bounded in size.
     pub(super) fn combine(&mut self, a: &Val, b: &Val, value: f64, dim: Dim, span: Span, f: MakeNode) -> R<Val> {
         let hz = a.hz || b.hz;
+        let pos = a.pos || b.pos;
+        let value = if pos { f64::NAN } else { value };
         if a.expr.is_none() && b.expr.is_none() {
             return Ok(Val { hz, ..Val::num(value, dim) });
         }
@@ -245,11 +259,12 @@ impl<'a, 'd> Evaluator<'a, 'd> {
                 "this expression",
             )));
         }
-        Ok(Val { value, dim, expr: Some(f(Box::new(a.pexpr()), Box::new(b.pexpr()))), size, hz })
+        Ok(Val { value, dim, expr: Some(f(Box::new(a.pexpr()), Box::new(b.pexpr()))), size, hz, pos })
     }
 
     pub(super) fn finite(&mut self, v: Val, span: Span, what: &str) -> R<Val> {
-        if v.value.is_finite() {
+        // A field over the planform is checked at every point by the compiler.
+        if v.pos || v.value.is_finite() {
             Ok(v)
         } else {
             Err(self.err(Diagnostic::new(

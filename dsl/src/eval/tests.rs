@@ -98,7 +98,7 @@ fn wing_variants() {
     let m = compile("", BODY, &wing).unwrap_or_else(|e| panic!("{e}"));
     let w = &m.wings[0];
     assert!((w.point_mass.value - 1000.0 * 0.01 * 0.01 * 0.01).abs() < 1e-15);
-    assert_eq!((w.stiffness_span.value, w.stiffness_chord.value, w.actuate), (0.05, 0.05, Actuation::Root));
+    assert_eq!((w.stiffness_span.value, w.stiffness_chord.value, w.actuate.clone()), (0.05, 0.05, Actuation::Root));
     let e = err("", BODY, &WING.replace("mass = 0.001", "density = 1000"));
     assert!(e.contains("`density` and `thickness` go together"), "{e}");
 }

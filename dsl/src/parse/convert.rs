@@ -195,7 +195,20 @@ impl Converter<'_> {
     fn expr(&mut self, p: Pair<'_, Rule>) -> Expr {
         let sp = span(&p, self.offset);
         match p.as_rule() {
-            Rule::expr | Rule::product => {
+            Rule::expr => {
+                let mut it = p.into_inner();
+                let Some(first) = it.next() else { return Expr { kind: ExprKind::Invalid, span: sp } };
+                let lhs = self.expr(first);
+                match (it.next(), it.next()) {
+                    (Some(op), Some(rhs)) => {
+                        let op = CmpOp::from_symbol(op.as_str()).unwrap_or(CmpOp::Lt);
+                        let rhs = self.expr(rhs);
+                        Expr { kind: ExprKind::Cmp(op, Box::new(lhs), Box::new(rhs)), span: sp }
+                    }
+                    _ => lhs,
+                }
+            }
+            Rule::sum | Rule::product => {
                 let mut it = p.into_inner();
                 let Some(first) = it.next() else { return Expr { kind: ExprKind::Invalid, span: sp } };
                 let mut acc = self.expr(first);
@@ -250,13 +263,13 @@ impl Converter<'_> {
             },
             Rule::call => {
                 let mut it = p.into_inner();
-                match (it.next(), it.next()) {
-                    (Some(name), Some(arg)) => {
-                        let name = self.ident(name);
-                        Expr { kind: ExprKind::Call(name, Box::new(self.expr(arg))), span: sp }
-                    }
-                    _ => Expr { kind: ExprKind::Invalid, span: sp },
+                let Some(name) = it.next() else { return Expr { kind: ExprKind::Invalid, span: sp } };
+                let name = self.ident(name);
+                let args: Vec<Expr> = it.map(|a| self.expr(a)).collect();
+                if args.is_empty() {
+                    return Expr { kind: ExprKind::Invalid, span: sp };
                 }
+                Expr { kind: ExprKind::Call(name, args), span: sp }
             }
             Rule::quantity => {
                 let mut it = p.into_inner();
@@ -288,11 +301,18 @@ fn count_nodes(e: &Expr, n: &mut usize) {
             return;
         }
         match &cur.kind {
-            ExprKind::Bin(_, a, b) => {
+            ExprKind::Bin(_, a, b) | ExprKind::Cmp(_, a, b) => {
                 count_nodes(b, n);
                 cur = a;
             }
-            ExprKind::Neg(a) | ExprKind::Call(_, a) => cur = a,
+            ExprKind::Call(_, args) => {
+                let Some((first, rest)) = args.split_first() else { return };
+                for a in rest {
+                    count_nodes(a, n);
+                }
+                cur = first;
+            }
+            ExprKind::Neg(a) => cur = a,
             _ => return,
         }
     }
