@@ -77,6 +77,17 @@ pub struct WingCoefficients {
     pub k_chord: ExprId,
 }
 
+/// Coefficients per mass and per joint, for models whose properties vary over a wing (or
+/// whose root stiffness differs from the spanwise one); uniform models have none and keep
+/// the per-wing table (docs/model.md#fields-over-the-planform).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointCoefficients {
+    /// Per mass in theta order: `[m_i, c_n, c_t]`.
+    pub masses: Vec<[ExprId; 3]>,
+    /// Per joint in joint order: the stiffness `k_j`.
+    pub joints: Vec<ExprId>,
+}
+
 /// The body's coefficients as expressions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyCoefficients {
@@ -102,8 +113,10 @@ pub struct SymbolicBilinear {
     pub tunables: Vec<Tunable>,
     /// The lattice (geometry tables).
     pub lattice: Lattice,
-    /// Per-wing coefficients.
+    /// Per-wing coefficients (what every mass and joint of a uniform wing has).
     pub wings: Vec<WingCoefficients>,
+    /// Per mass and per joint, when some property varies (then they replace `wings`).
+    pub points: Option<PointCoefficients>,
     /// Body coefficients.
     pub body: BodyCoefficients,
     /// `mu` over theta (length n_theta).
@@ -164,6 +177,25 @@ fn all_values(s: &SymbolicBilinear) -> Vec<ExprId> {
     v
 }
 
+/// The values behind the geometry tables: per mass `[m, c_n, c_t]` and per joint `k_j`, at `params`.
+fn point_values(s: &SymbolicBilinear, params: &[f64]) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let ev = |e: ExprId| s.arena.eval(e, params);
+    if let Some(p) = &s.points {
+        let masses = p.masses.iter().map(|m| m.map(ev)).collect();
+        return (masses, p.joints.iter().map(|&k| ev(k)).collect());
+    }
+    let wing_vals: Vec<[f64; 5]> =
+        s.wings.iter().map(|c| [ev(c.mass), ev(c.c_n), ev(c.c_t), ev(c.k_span), ev(c.k_chord)]).collect();
+    let masses = s.lattice.masses.iter().map(|m| [0, 1, 2].map(|k| wing_vals[m.wing][k])).collect();
+    let joints = s
+        .lattice
+        .joints
+        .iter()
+        .map(|j| if j.kind == wing_model::geometry::JointKind::Chord { wing_vals[j.wing][4] } else { wing_vals[j.wing][3] })
+        .collect();
+    (masses, joints)
+}
+
 impl SymbolicBilinear {
     /// Number of masses.
     pub fn n_masses(&self) -> usize {
@@ -198,21 +230,21 @@ impl SymbolicBilinear {
                 mirror_of: wing.mirror_of.clone(),
             })
             .collect();
-        let wing_vals: Vec<[f64; 5]> =
-            self.wings.iter().map(|c| [ev(c.mass), ev(c.c_n), ev(c.c_t), ev(c.k_span), ev(c.k_chord)]).collect();
+        let (mass_vals, joint_k) = point_values(self, params);
         let masses = self
             .lattice
             .masses
             .iter()
-            .map(|m| MassInfo {
+            .zip(&mass_vals)
+            .map(|(m, v)| MassInfo {
                 wing: m.wing,
                 row: m.row,
                 span_index: m.span_index,
                 position: m.position,
                 root_point: m.root_point,
-                mass: wing_vals[m.wing][0],
-                c_n: wing_vals[m.wing][1],
-                c_t: wing_vals[m.wing][2],
+                mass: v[0],
+                c_n: v[1],
+                c_t: v[2],
                 span_in: m.span_in,
                 span_out: m.span_out,
                 chord_prev: m.chord_prev,
@@ -223,16 +255,13 @@ impl SymbolicBilinear {
             .lattice
             .joints
             .iter()
-            .map(|j| JointInfo {
+            .zip(joint_k)
+            .map(|(j, stiffness)| JointInfo {
                 kind: j.kind,
                 wing: j.wing,
                 mass: j.mass,
                 stencil: j.stencil.clone(),
-                stiffness: if j.kind == wing_model::geometry::JointKind::Chord {
-                    wing_vals[j.wing][4]
-                } else {
-                    wing_vals[j.wing][3]
-                },
+                stiffness,
                 actuated: j.actuated,
             })
             .collect();

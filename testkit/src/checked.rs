@@ -96,9 +96,12 @@ pub fn model(spec: &ModelSpec) -> Model {
         point_mass: q(spec.mass),
         stiffness_span: k_span.clone(),
         stiffness_chord: if spec.tunable_k { k_span.clone() } else { q(spec.k_chord) },
+        stiffness_root: k_span.clone(),
         drag_normal: q(spec.c_n),
         drag_tangential: q(spec.c_t),
         actuate: Actuation::Spanwise,
+        torque_limit: None,
+        spans: Default::default(),
         mirror_of: None,
         planform_span: Span::default(),
     };

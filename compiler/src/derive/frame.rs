@@ -4,7 +4,7 @@
 use super::assemble::Dims;
 use super::kinematics::{self, slot, var, JVec};
 use super::param_expr;
-use crate::ir::{BodyCoefficients, WingCoefficients};
+use crate::ir::{BodyCoefficients, PointCoefficients, WingCoefficients};
 use crate::lattice::Lattice;
 use crate::symbolic::jet::Jet;
 use crate::symbolic::{Arena, ExprId};
@@ -14,6 +14,12 @@ use wing_dsl::model::Model;
 pub(super) struct Frame {
     /// Per-wing coefficients.
     pub(super) wings: Vec<WingCoefficients>,
+    /// Per mass and per joint (always filled; kept in the IR only when some wing is not uniform).
+    pub(super) points: PointCoefficients,
+    /// Per wing: every mass has the wing's `[m, c_n, c_t]` (then one template serves the wing as before).
+    pub(super) uniform: Vec<bool>,
+    /// Whether every mass and joint has its wing's coefficients (the per-wing table says everything).
+    pub(super) all_uniform: bool,
     /// Body coefficients.
     pub(super) body: BodyCoefficients,
     /// Total mass `m_t`.
@@ -30,9 +36,22 @@ impl Frame {
     /// Builds the shared part for a model on its lattice.
     pub(super) fn new(ar: &mut Arena, model: &Model, lattice: &Lattice, dims: &Dims) -> Self {
         let (wings, body) = coefficients(ar, model);
-        let com = centre_of_mass(ar, lattice, &wings, &body, dims);
+        let points = point_coefficients(ar, lattice);
+        let uniform: Vec<bool> = (0..wings.len())
+            .map(|w| {
+                let c = &wings[w];
+                let own = [c.mass, c.c_n, c.c_t];
+                lattice.masses.iter().zip(&points.masses).filter(|(m, _)| m.wing == w).all(|(_, p)| *p == own)
+            })
+            .collect();
+        let joints_uniform = lattice.joints.iter().zip(&points.joints).all(|(j, &k)| {
+            let c = &wings[j.wing];
+            k == if j.kind == wing_model::geometry::JointKind::Chord { c.k_chord } else { c.k_span }
+        });
+        let all_uniform = joints_uniform && uniform.iter().all(|&u| u);
+        let com = centre_of_mass(ar, lattice, &wings, &body, dims, (&points, &uniform));
         let (base_cols, omega_cols) = shared_columns(ar, dims, com.c0);
-        Frame { wings, body, m_t: com.m_t, mu: com.mu, base_cols, omega_cols }
+        Frame { wings, points, uniform, all_uniform, body, m_t: com.m_t, mu: com.mu, base_cols, omega_cols }
     }
 }
 
@@ -57,6 +76,18 @@ fn coefficients(ar: &mut Arena, model: &Model) -> (Vec<WingCoefficients>, BodyCo
     (wings, body)
 }
 
+/// The coefficients of every mass and joint, from the lattice's per-point expressions
+/// (the same ids as the wing's for a property without coordinates: the arena hash-conses).
+fn point_coefficients(ar: &mut Arena, lattice: &Lattice) -> PointCoefficients {
+    let masses = lattice
+        .masses
+        .iter()
+        .map(|m| [param_expr(ar, &m.props.mass), param_expr(ar, &m.props.c_n), param_expr(ar, &m.props.c_t)])
+        .collect();
+    let joints = lattice.joints.iter().map(|j| param_expr(ar, &j.stiffness)).collect();
+    PointCoefficients { masses, joints }
+}
+
 /// Total mass, the nominal centre of mass `(c0x, c0y)` and `mu`.
 struct CentreOfMass {
     m_t: ExprId,
@@ -70,12 +101,25 @@ fn centre_of_mass(
     wings: &[WingCoefficients],
     body: &BodyCoefficients,
     dims: &Dims,
+    (points, uniform): (&PointCoefficients, &[bool]),
 ) -> CentreOfMass {
     let mut m_t = body.mass;
     let mut sum_px = ar.num(0.0);
     let mut sum_py = ar.num(0.0);
-    for (w, (_, count)) in lattice.wing_ranges.iter().enumerate() {
-        let wm = ar.scale(*count as f64, wings[w].mass);
+    for (w, &(first, count)) in lattice.wing_ranges.iter().enumerate() {
+        if !uniform[w] {
+            // a field over the planform: every mass its own
+            let range = first..first + count;
+            let ms: Vec<ExprId> = points.masses[range.clone()].iter().map(|p| p[0]).collect();
+            let xs: Vec<ExprId> = range.clone().map(|i| ar.scale(lattice.masses[i].position[0], ms[i - first])).collect();
+            let ys: Vec<ExprId> = range.map(|i| ar.scale(lattice.masses[i].position[1], ms[i - first])).collect();
+            let (wm, tx, ty) = (ar.add_many(&ms), ar.add_many(&xs), ar.add_many(&ys));
+            m_t = ar.add(m_t, wm);
+            sum_px = ar.add(sum_px, tx);
+            sum_py = ar.add(sum_py, ty);
+            continue;
+        }
+        let wm = ar.scale(count as f64, wings[w].mass);
         m_t = ar.add(m_t, wm);
         let (sx, sy) = lattice
             .masses
@@ -90,7 +134,10 @@ fn centre_of_mass(
     let c0x = ar.div(sum_px, m_t);
     let c0y = ar.div(sum_py, m_t);
     let mu_wing: Vec<ExprId> = wings.iter().map(|w| ar.div(w.mass, m_t)).collect();
-    let mut mu: Vec<ExprId> = lattice.masses.iter().map(|m| mu_wing[m.wing]).collect();
+    let mut mu: Vec<ExprId> = Vec::with_capacity(dims.n_theta);
+    for (m, p) in lattice.masses.iter().zip(&points.masses) {
+        mu.push(if uniform[m.wing] { mu_wing[m.wing] } else { ar.div(p[0], m_t) });
+    }
     let zero = ar.num(0.0);
     mu.resize(dims.n_theta, zero);
     CentreOfMass { m_t, c0: [c0x, c0y], mu }

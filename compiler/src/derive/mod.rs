@@ -63,6 +63,11 @@ pub fn param_expr(ar: &mut Arena, e: &ParamExpr) -> ExprId {
             let a = param_expr(ar, a);
             ar.func(*f, a)
         }
+        // Folded per point by the lattice (`ParamExpr::at`); the front end keeps tunables out
+        // of these, so what reaches here is a number (NaN for a bare coordinate).
+        ParamExpr::Coord(_) | ParamExpr::Min(..) | ParamExpr::Max(..) | ParamExpr::Select(_) => {
+            ar.num(if e.is_constant() { e.eval(&[]) } else { f64::NAN })
+        }
     }
 }
 
@@ -81,16 +86,17 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     let stencils = Stencils { model, lattice: &lattice, frame: &frame, dims: &dims, px, py };
     stencils.body(&mut ar, &mut acc);
     stencils.masses(&mut ar, &mut acc);
-    let n_act = stencils::joints(&mut ar, &mut acc, &lattice, &frame.wings);
+    let n_act = stencils::joints(&mut ar, &mut acc, &lattice, &frame.points.joints);
     let m = assemble::collect(&mut ar, acc, &dims, n_act);
     let v_y = velocity_expr(model, &mut ar);
-    let Frame { wings, body, m_t, mu, .. } = frame;
+    let Frame { wings, points, all_uniform, body, m_t, mu, .. } = frame;
     SymbolicBilinear {
         model: model.clone(),
         arena: ar,
         tunables: model.tunables.clone(),
         lattice,
         wings,
+        points: if all_uniform { None } else { Some(points) },
         body,
         mu,
         m_t,

@@ -12,7 +12,6 @@ use crate::symbolic::jet::Jet;
 use crate::symbolic::{Arena, ExprId};
 use rustc_hash::FxHashMap as HashMap;
 use wing_dsl::model::Model;
-use wing_model::geometry::JointKind;
 
 /// What the stencil sections read.
 pub(super) struct Stencils<'a> {
@@ -59,40 +58,78 @@ impl Stencils<'_> {
     }
 
     /// The masses: one template per (wing, span kind, chord kind), evaluated per mass
-    /// (numerically when it does not depend on a tunable).
+    /// (numerically when it does not depend on a tunable). A uniform wing's template has its
+    /// coefficients built in; a wing whose properties vary takes them as three more inputs.
     pub(super) fn masses(&self, ar: &mut Arena, acc: &mut Accumulator) {
         let n_tun = self.dims.n_tun;
-        let base_inputs = self.symbolic_inputs();
+        let mut sym_inputs = self.symbolic_inputs();
+        let coeff_symbols = self.coefficient_symbols(ar);
+        if let Some(c) = &coeff_symbols {
+            sym_inputs.extend([c.mass, c.c_n, c.c_t]);
+        }
         let mut templates: HashMap<(usize, SpanKind, ChordKind), Template> = HashMap::default();
         let mut scratch = Vec::new();
         let mut outv = Vec::new();
         let mut inputs: Vec<f64> = self.model.tunables.iter().map(|t| t.default).collect();
-        inputs.extend([0.0, 0.0]);
+        inputs.resize(sym_inputs.len(), 0.0);
         for (i, m) in self.lattice.masses.iter().enumerate() {
             let (span, chord) = (SpanKind::of(m), ChordKind::of(m));
             let key = (m.wing, span, chord);
+            let own = (!self.frame.uniform[m.wing]).then(|| self.frame.points.masses[i]);
             if let std::collections::hash_map::Entry::Vacant(entry) = templates.entry(key) {
-                entry.insert(self.mass_template(ar, m.wing, span, chord));
+                let coeffs = match &coeff_symbols {
+                    Some(c) if own.is_some() => c,
+                    _ => &self.frame.wings[m.wing],
+                };
+                entry.insert(self.mass_template(ar, m.wing, span, chord, coeffs));
             }
             let tpl = &templates[&key];
             let placement = Placement::mass(self.dims, i, m);
-            if tpl.symbolic {
-                let mut sym_inputs = base_inputs.clone();
-                sym_inputs[n_tun] = ar.num(m.position[0]);
-                sym_inputs[n_tun + 1] = ar.num(m.position[1]);
-                place_symbolic(ar, acc, tpl, &sym_inputs, &placement, self.dims);
-            } else {
+            let own_nums = own.map(|c| c.map(|e| ar.as_num(e)));
+            let numeric = !tpl.symbolic && own_nums.is_none_or(|c| c.iter().all(Option::is_some));
+            if numeric {
                 inputs[n_tun] = m.position[0];
                 inputs[n_tun + 1] = m.position[1];
+                if let Some(c) = own_nums {
+                    for (k, x) in c.into_iter().enumerate() {
+                        inputs[n_tun + 2 + k] = x.unwrap_or(f64::NAN);
+                    }
+                }
                 tpl.tape.eval_f64(&inputs, &mut scratch, &mut outv);
                 for (t, &v) in tpl.targets.iter().zip(outv.iter()) {
                     place(acc, *t, &placement, self.dims, Val::Num(v));
                 }
+            } else {
+                let mut here = sym_inputs.clone();
+                here[n_tun] = ar.num(m.position[0]);
+                here[n_tun + 1] = ar.num(m.position[1]);
+                if let Some(c) = own {
+                    here[n_tun + 2..n_tun + 5].copy_from_slice(&c);
+                }
+                place_symbolic(ar, acc, tpl, &here, &placement, self.dims);
             }
         }
     }
 
-    fn mass_template(&self, ar: &mut Arena, wing: usize, span: SpanKind, chord: ChordKind) -> Template {
+    /// Symbols standing for a mass's own `m, c_n, c_t` in the templates of wings whose
+    /// properties vary (created only then, so uniform models derive exactly as before).
+    fn coefficient_symbols(&self, ar: &mut Arena) -> Option<WingCoefficients> {
+        if self.frame.uniform.iter().all(|&u| u) {
+            return None;
+        }
+        let (mass, c_n, c_t) = (ar.symbol("m_i"), ar.symbol("c_n"), ar.symbol("c_t"));
+        let nan = ar.num(f64::NAN);
+        Some(WingCoefficients { mass, c_n, c_t, k_span: nan, k_chord: nan })
+    }
+
+    fn mass_template(
+        &self,
+        ar: &mut Arena,
+        wing: usize,
+        span: SpanKind,
+        chord: ChordKind,
+        coeffs: &WingCoefficients,
+    ) -> Template {
         let w = &self.model.wings[wing];
         mass_template(
             ar,
@@ -100,7 +137,7 @@ impl Stencils<'_> {
             &MassContext {
                 px: self.px,
                 py: self.py,
-                coeffs: &self.frame.wings[wing],
+                coeffs,
                 base_cols: &self.frame.base_cols,
                 omega_cols: &self.frame.omega_cols,
                 n_tunables: self.dims.n_tun,
@@ -124,12 +161,11 @@ fn place_symbolic(
     }
 }
 
-/// Stiffness `K` (`k a^T a` per joint) and the actuator map `B` (one column per
+/// Stiffness `K` (`k_j a^T a` per joint) and the actuator map `B` (one column per
 /// actuated joint, in joint order); returns the number of actuators.
-pub(super) fn joints(ar: &mut Arena, acc: &mut Accumulator, lattice: &Lattice, wings: &[WingCoefficients]) -> usize {
+pub(super) fn joints(ar: &mut Arena, acc: &mut Accumulator, lattice: &Lattice, stiffness: &[ExprId]) -> usize {
     let mut n_act = 0;
-    for j in &lattice.joints {
-        let k = if j.kind == JointKind::Chord { wings[j.wing].k_chord } else { wings[j.wing].k_span };
+    for (j, &k) in lattice.joints.iter().zip(stiffness) {
         for &(a, ca) in &j.stencil {
             for &(b, cb) in &j.stencil {
                 let e = ar.scale(ca * cb, k);

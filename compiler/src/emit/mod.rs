@@ -126,12 +126,24 @@ fn dense(name: &str, doc: &str, values: Vec<ExprId>) -> NamedArray {
 pub fn arrays(s: &SymbolicBilinear) -> Vec<NamedArray> {
     let axes = axis_names(s);
     let mut out = Vec::new();
-    let wing_coeffs = s.wings.iter().flat_map(|w| [w.mass, w.c_n, w.c_t, w.k_span, w.k_chord]).collect();
-    out.push(dense(
-        "wing_coefficients",
-        "Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing).",
-        wing_coeffs,
-    ));
+    match &s.points {
+        None => {
+            let wing_coeffs = s.wings.iter().flat_map(|w| [w.mass, w.c_n, w.c_t, w.k_span, w.k_chord]).collect();
+            out.push(dense(
+                "wing_coefficients",
+                "Per wing: point mass m_i, drag c_n, drag c_t, spanwise and chordwise stiffness (5 values per wing).",
+                wing_coeffs,
+            ));
+        }
+        Some(p) => {
+            out.push(dense(
+                "mass_coefficients",
+                "Per mass in theta order: point mass m_i, drag c_n, drag c_t (3 values per mass).",
+                p.masses.iter().flatten().copied().collect(),
+            ));
+            out.push(dense("joint_stiffness", "Per joint in joint order: the stiffness k_j.", p.joints.clone()));
+        }
+    }
     let mut body = vec![s.body.mass];
     body.extend(s.body.inertia);
     body.extend(s.body.drag);

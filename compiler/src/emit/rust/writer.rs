@@ -79,6 +79,8 @@ struct RustModule {
     l1: Vec<String>,
     r_grad: Vec<String>,
     r_hess: Vec<String>,
+    /// True when the coefficients are per mass and per joint (a wing's properties vary).
+    per_point: bool,
 }
 
 fn opt(x: Option<usize>) -> String {
@@ -118,6 +120,7 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         l1: a.l1,
         r_grad: a.r_grad,
         r_hess: a.r_hess,
+        per_point: s.points.is_some(),
     };
     match module.render() {
         Ok(text) => text,

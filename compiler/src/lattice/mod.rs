@@ -1,12 +1,16 @@
 //! The lattice of point masses and joints (docs/model.md#frames-body-and-lattice and
 //! docs/model.md#energies-joints-and-actuators).
 //!
-//! Pure geometry: which lattice points are masses, their order, neighbours,
-//! root points, and the joint stencils (rows of `T_tau`). Coefficients that may
-//! be tunable (masses, drag, stiffness) are attached later, per wing.
+//! Which lattice points are masses, their order, neighbours, root points, and the
+//! joint stencils (rows of `T_tau`); then `fields` evaluates the wing's properties at
+//! every mass and joint (expressions over the tunables, position folded to numbers,
+//! docs/model.md#fields-over-the-planform) and `actuators` marks the selected joints.
+
+mod actuators;
+mod fields;
 
 use std::collections::HashMap;
-use wing_dsl::model::{Actuation, Model, Wing};
+use wing_dsl::model::{Model, ParamExpr, Wing};
 use wing_dsl::Diagnostic;
 use wing_model::geometry::JointKind;
 
@@ -33,6 +37,25 @@ pub struct LatticeMass {
     pub chord_prev: Option<usize>,
     /// Neighbour `(i, k+1)`.
     pub chord_next: Option<usize>,
+    /// Its coefficients at its point, over the tunables.
+    pub props: MassProps,
+}
+
+/// The coefficients of one mass, as expressions over the tunables (numbers when none is involved).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MassProps {
+    /// Point mass `m_i`, kg.
+    pub mass: ParamExpr,
+    /// Normal drag `c_n`, N s/m.
+    pub c_n: ParamExpr,
+    /// Tangential drag `c_t`, N s/m.
+    pub c_t: ParamExpr,
+}
+
+impl MassProps {
+    fn unset() -> Self {
+        MassProps { mass: ParamExpr::Num(f64::NAN), c_n: ParamExpr::Num(f64::NAN), c_t: ParamExpr::Num(f64::NAN) }
+    }
 }
 
 /// One joint: a row of `T_tau`.
@@ -48,6 +71,13 @@ pub struct LatticeJoint {
     pub stencil: Vec<(usize, f64)>,
     /// Whether an actuator acts here.
     pub actuated: bool,
+    /// Where the wing's fields see the joint, `[sp, y]` in the wing frame, metres: the mass's
+    /// point, or the root point `(0, y)` of its row for a root joint.
+    pub point: [f64; 2],
+    /// Its stiffness `k_j`, N m/rad, over the tunables.
+    pub stiffness: ParamExpr,
+    /// The largest torque of its actuator, N m, over the tunables (`None`: no limit or not actuated).
+    pub torque_limit: Option<ParamExpr>,
 }
 
 /// The whole lattice of a model.
@@ -112,11 +142,11 @@ pub fn point_in_polygon(p: [f64; 2], poly: &[[f64; 2]], tol: f64) -> bool {
     inside
 }
 
-/// The smallest y of the planform's root chord (its intersection with sp = 0).
-fn root_chord_start(poly: &[[f64; 2]], tol: f64) -> Option<f64> {
+/// The extent `(y_min, y_max)` of the planform's root chord (its intersection with sp = 0).
+pub(crate) fn root_chord(poly: &[[f64; 2]], tol: f64) -> Option<(f64, f64)> {
     let n = poly.len();
-    let mut best: Option<f64> = None;
-    let mut consider = |y: f64| best = Some(best.map_or(y, |b: f64| b.min(y)));
+    let mut best: Option<(f64, f64)> = None;
+    let mut consider = |y: f64| best = Some(best.map_or((y, y), |(lo, hi): (f64, f64)| (lo.min(y), hi.max(y))));
     for i in 0..n {
         let a = poly[i];
         let b = poly[(i + 1) % n];
@@ -156,8 +186,14 @@ pub fn build(model: &Model) -> Result<Lattice, Vec<Diagnostic>> {
         }
     }
     // joints of all wings: per wing, spanwise first then chordwise (wing_lattice orders them)
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let mut lattice = Lattice { masses, joints, wing_ranges };
+    let mut errors = actuators::select(model, &mut lattice);
+    errors.extend(fields::attach(model, &mut lattice));
     if errors.is_empty() {
-        Ok(Lattice { masses, joints, wing_ranges })
+        Ok(lattice)
     } else {
         Err(errors)
     }
@@ -183,7 +219,7 @@ fn wing_lattice(
     if !(d.is_finite() && d > 0.0) {
         return Err(here(format!("wing `{}` has spacing {d}, which is not positive", wing.name), "in this wing"));
     }
-    let Some(y0) = root_chord_start(&wing.planform, tol) else {
+    let Some((y0, _)) = root_chord(&wing.planform, tol) else {
         return Err(here(
             format!("the planform of wing `{}` does not touch the root line sp = 0", wing.name),
             "this planform",
@@ -280,6 +316,7 @@ fn place_masses(
                 span_out: None,
                 chord_prev: None,
                 chord_next: None,
+                props: MassProps::unset(),
             });
         }
     }
@@ -294,7 +331,7 @@ fn place_masses(
 }
 
 /// The joints of a wing: per row the root joint and the spanwise joints from the root
-/// out, then the chordwise joints in mass order.
+/// out, then the chordwise joints in mass order (none actuated yet; see `actuators`).
 fn wing_joints(
     w: usize,
     wing: &Wing,
@@ -305,37 +342,38 @@ fn wing_joints(
 ) -> Vec<LatticeJoint> {
     let d = wing.spacing;
     let inv_d = 1.0 / d;
-    let span_actuated = wing.actuate == Actuation::Spanwise;
-    let root_actuated = wing.actuate != Actuation::None;
+    let point = |m: usize| {
+        let lm = &masses[m - offset];
+        [lm.span_index as f64 * d, lm.position[1]]
+    };
+    let joint = |kind: JointKind, mass: usize, stencil: Vec<(usize, f64)>, point: [f64; 2]| LatticeJoint {
+        kind,
+        wing: w,
+        mass,
+        stencil,
+        actuated: false,
+        point,
+        stiffness: ParamExpr::Num(f64::NAN),
+        torque_limit: None,
+    };
     let mut joints = Vec::new();
     for (k, present) in rows {
         let row_len = present.len();
         let at = |i: usize| index_of[&(*k, i)];
-        joints.push(LatticeJoint {
-            kind: JointKind::Root,
-            wing: w,
-            mass: at(1),
-            stencil: vec![(at(1), inv_d)],
-            actuated: root_actuated,
-        });
+        let root_point = [0.0, point(at(1))[1]];
+        joints.push(joint(JointKind::Root, at(1), vec![(at(1), inv_d)], root_point));
         for i in 1..row_len {
             let mut stencil = vec![(at(i), -2.0 * inv_d), (at(i + 1), inv_d)];
             if i > 1 {
                 stencil.insert(0, (at(i - 1), inv_d));
             }
-            joints.push(LatticeJoint { kind: JointKind::Span, wing: w, mass: at(i), stencil, actuated: span_actuated });
+            joints.push(joint(JointKind::Span, at(i), stencil, point(at(i))));
         }
     }
     for (local, m) in masses.iter().enumerate() {
         if let (Some(p), Some(n)) = (m.chord_prev, m.chord_next) {
             let c = offset + local;
-            joints.push(LatticeJoint {
-                kind: JointKind::Chord,
-                wing: w,
-                mass: c,
-                stencil: vec![(p, inv_d), (c, -2.0 * inv_d), (n, inv_d)],
-                actuated: false,
-            });
+            joints.push(joint(JointKind::Chord, c, vec![(p, inv_d), (c, -2.0 * inv_d), (n, inv_d)], point(c)));
         }
     }
     joints
