@@ -39,6 +39,8 @@ pub(super) fn select(model: &Model, lattice: &mut Lattice) -> Vec<Diagnostic> {
                                 joints[i].actuated = true;
                             }
                         }
+                        // a mirror repeats its original's selection on the same lattice: one report
+                        Err(_) if wing.mirror_of.is_some() => {}
                         Err(d) => errors.push(d),
                     }
                 }
@@ -90,7 +92,12 @@ fn picks(wing: &Wing, s: &Selector, joints: &[&mut LatticeJoint]) -> Result<Vec<
                 return Err(empty(
                     wing,
                     s,
-                    format!("the {name} joints of wing `{}` lie at sp from {lo} m to {hi} m", wing.name),
+                    format!(
+                        "the {name} joints of wing `{}` lie at sp from {} m to {} m",
+                        wing.name,
+                        metres(lo),
+                        metres(hi)
+                    ),
                 ));
             }
             Ok(chosen)
@@ -105,13 +112,20 @@ fn picks(wing: &Wing, s: &Selector, joints: &[&mut LatticeJoint]) -> Result<Vec<
                     s,
                     format!(
                         "the nearest {name} joint is at sp = {} m, y = {} m; stations lie on the lattice (spacing {} m)",
-                        joints[i].point[0], joints[i].point[1], wing.spacing
+                        metres(joints[i].point[0]),
+                        metres(joints[i].point[1]),
+                        wing.spacing
                     ),
                 )),
                 None => Err(empty(wing, s, format!("wing `{}` has no {name} joints", wing.name))),
             }
         }
     }
+}
+
+/// A coordinate for a message: metres, rounded to a nanometre.
+pub(super) fn metres(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
 }
 
 fn empty(wing: &Wing, s: &Selector, help: String) -> Diagnostic {

@@ -8,6 +8,7 @@
 //! defaults: finite, and positive (masses) or at least zero (the rest); an error names the
 //! first offending point of each property.
 
+use super::actuators::metres;
 use super::{root_chord, Lattice, MassProps, REL_TOL};
 use wing_dsl::model::{Model, ParamExpr, Point, Quantity, Span, Wing};
 use wing_dsl::Diagnostic;
@@ -91,7 +92,8 @@ pub(super) fn attach(model: &Model, lattice: &mut Lattice) -> Vec<Diagnostic> {
         for m in lattice.masses.iter_mut().filter(|m| m.wing == w) {
             let (sp, y) = (m.span_index as f64 * wing.spacing, m.position[1]);
             let p = field_point(sp, y, y_mid);
-            let station = || format!("mass (i = {}, row {}), sp = {sp} m, y = {y} m", m.span_index, m.row);
+            let station =
+                || format!("mass (i = {}, row {}), sp = {} m, y = {} m", m.span_index, m.row, metres(sp), metres(y));
             m.props = MassProps {
                 mass: mass.at(&p, &defaults, station, &mut bad[0]),
                 c_n: c_n.at(&p, &defaults, station, &mut bad[1]),
@@ -112,7 +114,7 @@ pub(super) fn attach(model: &Model, lattice: &mut Lattice) -> Vec<Diagnostic> {
         for (j, joint) in lattice.joints.iter_mut().enumerate().filter(|(_, j)| j.wing == w) {
             let [sp, y] = joint.point;
             let p = field_point(sp, y, y_mid);
-            let station = || format!("joint {j} ({:?}), sp = {sp} m, y = {y} m", joint.kind);
+            let station = || format!("joint {j} ({:?}), sp = {} m, y = {} m", joint.kind, metres(sp), metres(y));
             let kind = kinds.iter().position(|(k, _)| *k == joint.kind).unwrap_or(1);
             joint.stiffness = kinds[kind].1.at(&p, &defaults, station, &mut bad_k[kind]);
             joint.torque_limit = match (&limit, joint.actuated) {
