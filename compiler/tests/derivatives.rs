@@ -240,4 +240,50 @@ mod random_models {
             check_all(&spec);
         }
     }
+
+    use wing_dsl::model::{CmpOp, Coord, ParamExpr, Quantity, Select};
+
+    /// `q * (1 + a * c / L)` with `L = 0.1 m`: a linear law in one coordinate.
+    fn linear(q: &Quantity, a: f64, c: Coord) -> Quantity {
+        let law = ParamExpr::Add(
+            Box::new(ParamExpr::Num(1.0)),
+            Box::new(ParamExpr::Mul(Box::new(ParamExpr::Num(a / 0.1)), Box::new(ParamExpr::Coord(c)))),
+        );
+        Quantity { value: f64::NAN, expr: ParamExpr::Mul(Box::new(q.expr.clone()), Box::new(law)) }
+    }
+
+    /// Random laws over the planform for every property of every wing (the mirror gets the same laws).
+    fn with_fields(spec: &ModelSpec, f: [f64; 6]) -> wing_dsl::Model {
+        let mut m = model(spec);
+        for w in &mut m.wings {
+            w.point_mass = linear(&w.point_mass, f[0], Coord::Span);
+            w.drag_normal = linear(&w.drag_normal, f[1], Coord::Radius);
+            let step = Select {
+                op: CmpOp::Lt,
+                lhs: ParamExpr::Coord(Coord::Span),
+                rhs: ParamExpr::Num(0.02),
+                then: w.drag_tangential.expr.clone(),
+                other: ParamExpr::Mul(Box::new(ParamExpr::Num(1.0 + f[2])), Box::new(w.drag_tangential.expr.clone())),
+            };
+            w.drag_tangential = Quantity { value: f64::NAN, expr: ParamExpr::Select(Box::new(step)) };
+            w.stiffness_root = linear(&w.stiffness_span, f[5], Coord::Chord);
+            w.stiffness_span = linear(&w.stiffness_span, f[3], Coord::Span);
+            w.stiffness_chord = linear(&w.stiffness_chord, f[4], Coord::Chord);
+        }
+        m
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
+        #[test]
+        fn random_fields_over_the_planform_match_oracle(
+            spec in spec_strategy(),
+            f in proptest::array::uniform6(-0.8f64..0.8),
+        ) {
+            let m = with_fields(&spec, f);
+            let b = wing_compiler::compile(&m).expect("compiles");
+            prop_assume!(b.points.is_some() || spec.c_t == 0.0);
+            check_model(&m, spec.spacing);
+        }
+    }
 }
