@@ -62,7 +62,7 @@ impl Property<'_> {
     fn report(&self, wing: &Wing, bad: Bad, out: &mut Vec<Diagnostic>) {
         let Some((station, x)) = bad else { return };
         let need = if self.sign == Sign::Positive { "positive" } else { "zero or positive" };
-        let found = if x.is_finite() { format!("{x:e}") } else { format!("{x} (not finite)") };
+        let found = if x.is_finite() { format!("{x}") } else { format!("{x} (not finite)") };
         out.push(
             Diagnostic::new(
                 format!("{} of wing `{}` is {found} at {station}", self.what, wing.name, ),
