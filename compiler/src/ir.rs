@@ -187,12 +187,18 @@ fn point_values(s: &SymbolicBilinear, params: &[f64]) -> (Vec<[f64; 3]>, Vec<f64
     let wing_vals: Vec<[f64; 5]> =
         s.wings.iter().map(|c| [ev(c.mass), ev(c.c_n), ev(c.c_t), ev(c.k_span), ev(c.k_chord)]).collect();
     let masses = s.lattice.masses.iter().map(|m| [0, 1, 2].map(|k| wing_vals[m.wing][k])).collect();
-    let joints = s
-        .lattice
-        .joints
-        .iter()
-        .map(|j| if j.kind == wing_model::geometry::JointKind::Chord { wing_vals[j.wing][4] } else { wing_vals[j.wing][3] })
-        .collect();
+    let joints =
+        s.lattice
+            .joints
+            .iter()
+            .map(|j| {
+                if j.kind == wing_model::geometry::JointKind::Chord {
+                    wing_vals[j.wing][4]
+                } else {
+                    wing_vals[j.wing][3]
+                }
+            })
+            .collect();
     (masses, joints)
 }
 
@@ -325,6 +331,17 @@ impl SymbolicBilinear {
             r_hess: r_hess.into_iter().map(|core| ComMatrix { core }).collect(),
         };
         BilinearModel::new(parts).map(|m| m.with_model_hash(self.model_hash()))
+    }
+
+    /// The torque limit of each actuator (entries of `u`, in joint order) at `params`, N m;
+    /// `None` where its wing gives no `torque_limit`.
+    pub fn torque_limits(&self, params: &[f64]) -> Vec<Option<f64>> {
+        self.lattice
+            .joints
+            .iter()
+            .filter(|j| j.actuated)
+            .map(|j| j.torque_limit.as_ref().map(|e| e.eval(params)))
+            .collect()
     }
 
     /// The model hash (FNV-1a 64 over the canonical model and its parameter defaults, see

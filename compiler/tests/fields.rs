@@ -69,7 +69,10 @@ fn continuum_properties_equal_the_per_point_coefficients_they_discretize_to() {
         .replace("mass = rho * d^2 * t_w", "areal_mass = rho * t_w")
         .replace("stiffness = (span: k, chord: k)", "bending = (span: k, chord: k, root: k / d)")
         .replace("drag = (normal: 3 * rho * v_o * d^2 / 2,", "areal_drag = (normal: 3 * rho * v_o / 2,")
-        .replace("tangential: 2.7 * d * sqrt(rho * mu * d * v_o) / 2)", "tangential: 2.7 * sqrt(rho * mu * v_o / d) / 2)");
+        .replace(
+            "tangential: 2.7 * d * sqrt(rho * mu * d * v_o) / 2)",
+            "tangential: 2.7 * sqrt(rho * mu * v_o / d) / 2)",
+        );
     assert_same(&numbers(&build(&base)), &numbers(&build(&continuum)), 1e-13);
 }
 
@@ -141,6 +144,22 @@ fn a_tunable_law_stays_symbolic() {
     }
     assert_eq!(p.joints.len(), s.lattice.joints.len());
     assert_eq!(p.masses.len(), s.lattice.masses.len());
+}
+
+#[test]
+fn torque_limits_are_per_actuator_fields() {
+    let src = TAPERED.replace("  actuate =", "  torque_limit = 1e-3 [N*m] * (1 + sp / (0.01 [m]))\n  actuate =");
+    let m = wing_dsl::compile_source("t.wing", &src).expect("parses");
+    let s = wing_compiler::compile(&m).expect("compiles");
+    let limits = s.torque_limits(&s.default_params());
+    let act: Vec<_> = s.lattice.joints.iter().filter(|j| j.actuated).collect();
+    assert_eq!(limits.len(), act.len());
+    for (l, j) in limits.iter().zip(act) {
+        let expect = 1e-3 * (1.0 + j.point[0] / 0.01);
+        assert!((l.expect("every actuator has a limit") - expect).abs() < 1e-15);
+    }
+    let none = wing_compiler::compile(&wing_dsl::compile_source("t.wing", TAPERED).expect("parses")).expect("compiles");
+    assert!(none.torque_limits(&none.default_params()).iter().all(Option::is_none));
 }
 
 #[test]

@@ -255,7 +255,10 @@ impl ParamExpr {
         if !self.depends_on_position() {
             return self.clone();
         }
-        let bin = |a: &ParamExpr, b: &ParamExpr, f: fn(f64, f64) -> f64, node: fn(Box<ParamExpr>, Box<ParamExpr>) -> ParamExpr| {
+        let bin = |a: &ParamExpr,
+                   b: &ParamExpr,
+                   f: fn(f64, f64) -> f64,
+                   node: fn(Box<ParamExpr>, Box<ParamExpr>) -> ParamExpr| {
             match (a.at(p), b.at(p)) {
                 (ParamExpr::Num(x), ParamExpr::Num(y)) => ParamExpr::Num(f(x, y)),
                 (x, y) => node(Box::new(x), Box::new(y)),

@@ -53,7 +53,10 @@ fn paper_coefficients() {
         assert_eq!(m.body.rotation_free, !single);
         assert_eq!(m.body.free_axes, if single { [false, true, false] } else { [true; 3] });
         let w = &m.wings[0];
-        assert_eq!((w.name.as_str(), w.side, w.spacing, w.actuate.clone()), ("right", Side::Right, d, Actuation::Spanwise));
+        assert_eq!(
+            (w.name.as_str(), w.side, w.spacing, w.actuate.clone()),
+            ("right", Side::Right, d, Actuation::Spanwise)
+        );
         assert!(close(w.point_mass.value, rho * d * d * t_w));
         assert!(close(w.drag_normal.value, 3.0 * rho * v_o * d * d / 2.0));
         assert!(close(w.drag_normal.value, 0.015));

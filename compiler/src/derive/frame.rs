@@ -111,7 +111,8 @@ fn centre_of_mass(
             // a field over the planform: every mass its own
             let range = first..first + count;
             let ms: Vec<ExprId> = points.masses[range.clone()].iter().map(|p| p[0]).collect();
-            let xs: Vec<ExprId> = range.clone().map(|i| ar.scale(lattice.masses[i].position[0], ms[i - first])).collect();
+            let xs: Vec<ExprId> =
+                range.clone().map(|i| ar.scale(lattice.masses[i].position[0], ms[i - first])).collect();
             let ys: Vec<ExprId> = range.map(|i| ar.scale(lattice.masses[i].position[1], ms[i - first])).collect();
             let (wm, tx, ty) = (ar.add_many(&ms), ar.add_many(&xs), ar.add_many(&ys));
             m_t = ar.add(m_t, wm);

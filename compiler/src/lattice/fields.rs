@@ -65,7 +65,7 @@ impl Property<'_> {
         let found = if x.is_finite() { format!("{x}") } else { format!("{x} (not finite)") };
         out.push(
             Diagnostic::new(
-                format!("{} of wing `{}` is {found} at {station}", self.what, wing.name, ),
+                format!("{} of wing `{}` is {found} at {station}", self.what, wing.name,),
                 self.span,
                 format!("must be finite and {need} at every point"),
             )

@@ -114,7 +114,8 @@ impl Evaluator<'_, '_> {
             _ => return Err(self.bad_selector(class.span, None)),
         };
         let mut coord = |e: &Expr| -> R<f64> {
-            let wrapped = Value { kind: ValueKind::Expr(ExprUnit { expr: e.clone(), unit: None, span: e.span }), span: e.span };
+            let wrapped =
+                Value { kind: ValueKind::Expr(ExprUnit { expr: e.clone(), unit: None, span: e.span }), span: e.span };
             self.constant(&wrapped, "at", U_M)
         };
         let (sp, y) = (coord(sp), coord(y));
@@ -122,11 +123,12 @@ impl Evaluator<'_, '_> {
     }
 
     fn bad_selector(&mut self, span: Span, word: Option<&str>) -> Reported {
-        let mut d = Diagnostic::new("not an actuator selection", span, "expected a joint class, a condition or a station")
-            .with_note(
-                "help: write `spanwise`, `root`, `chordwise` or `none`, a class with a condition such as \
+        let mut d =
+            Diagnostic::new("not an actuator selection", span, "expected a joint class, a condition or a station")
+                .with_note(
+                    "help: write `spanwise`, `root`, `chordwise` or `none`, a class with a condition such as \
                  `spanwise(sp <= 0.05 [m])`, a station `at(root, 0 [m], 0.02 [m])`, or a tuple of these",
-            );
+                );
         if let Some(h) = word.and_then(|w| hint(w, WORDS.iter().copied().chain(["at"]))) {
             d = d.with_note(h);
         }

@@ -187,12 +187,16 @@ impl Evaluator<'_, '_> {
                     )));
                 }
                 if r.pos && !l.dim.is_none() {
-                    return Err(self.err(Diagnostic::new(
-                        "the exponent of `^` depends on the position on the wing",
-                        rs,
-                        "not a constant",
-                    )
-                    .with_note("help: a dimensioned base needs a constant exponent, so that the result has one dimension")));
+                    return Err(self.err(
+                        Diagnostic::new(
+                            "the exponent of `^` depends on the position on the wing",
+                            rs,
+                            "not a constant",
+                        )
+                        .with_note(
+                            "help: a dimensioned base needs a constant exponent, so that the result has one dimension",
+                        ),
+                    ));
                 }
                 if let Some(t) = self.first_tunable(r) {
                     return Err(self.err(

@@ -234,7 +234,9 @@ impl<'a, 'd> Evaluator<'a, 'd> {
                 | ParamExpr::Min(a, b)
                 | ParamExpr::Max(a, b) => find(a).or_else(|| find(b)),
                 ParamExpr::Neg(a) | ParamExpr::Func(_, a) => find(a),
-                ParamExpr::Select(s) => find(&s.lhs).or_else(|| find(&s.rhs)).or_else(|| find(&s.then)).or_else(|| find(&s.other)),
+                ParamExpr::Select(s) => {
+                    find(&s.lhs).or_else(|| find(&s.rhs)).or_else(|| find(&s.then)).or_else(|| find(&s.other))
+                }
             }
         }
         let t = find(v.expr.as_ref()?)?;

@@ -110,7 +110,8 @@ impl Evaluator<'_, '_> {
 
     /// `x * factor` for a constant `factor` (the spacing's power in a continuum property).
     fn scaled(&mut self, q: Quantity, factor: f64, dim: Dim, span: Span) -> R<Quantity> {
-        let x = Val { value: q.value, expr: Some(q.expr.clone()), pos: q.expr.depends_on_position(), ..Val::num(0.0, dim) };
+        let x =
+            Val { value: q.value, expr: Some(q.expr.clone()), pos: q.expr.depends_on_position(), ..Val::num(0.0, dim) };
         let x = if q.expr.is_constant() && !x.pos { Val { expr: None, ..x } } else { x };
         let f = Val::num(factor, Dim::NONE);
         self.combine(&x, &f, q.value * factor, dim, span, ParamExpr::Mul).map(|v| v.quantity())
@@ -167,8 +168,7 @@ impl Evaluator<'_, '_> {
             let (cn, ct) = (self.property(a, field, U_DRAG, false), self.property(b, field, U_DRAG, false));
             return Ok((cn?, ct?));
         }
-        let (cn, ct) =
-            (self.property(a, field, U_AREAL_DRAG, false), self.property(b, field, U_AREAL_DRAG, false));
+        let (cn, ct) = (self.property(a, field, U_AREAL_DRAG, false), self.property(b, field, U_AREAL_DRAG, false));
         let (cn, ct, d) = (cn?, ct?, *spacing.as_ref().map_err(|_| Reported)?);
         Ok((self.scaled(cn, d * d, U_DRAG.dim, a.span)?, self.scaled(ct, d * d, U_DRAG.dim, b.span)?))
     }
@@ -176,8 +176,7 @@ impl Evaluator<'_, '_> {
     /// The point mass `m_i`: `mass`, `density * spacing^2 * thickness`, or `areal_mass * spacing^2`
     /// (docs/model.md#frames-body-and-lattice).
     fn point_mass(&mut self, f: &Fields<'_>, block: &Block, spacing: &R<f64>) -> R<Quantity> {
-        let given: Vec<&str> =
-            ["mass", "density", "areal_mass"].into_iter().filter(|n| f.get(n).is_some()).collect();
+        let given: Vec<&str> = ["mass", "density", "areal_mass"].into_iter().filter(|n| f.get(n).is_some()).collect();
         if given.len() > 1 {
             let v = f.get(given[1]).map_or(block.span, |v| v.span);
             return Err(self.err(Diagnostic::new(
@@ -216,7 +215,8 @@ impl Evaluator<'_, '_> {
                 )))
             }
             (None, None, None, None) => {
-                Err(self.missing(block, "missing field `mass` (or `density` with `thickness`, or `areal_mass`) in `wing`"))
+                Err(self
+                    .missing(block, "missing field `mass` (or `density` with `thickness`, or `areal_mass`) in `wing`"))
             }
         }
     }
