@@ -69,10 +69,10 @@ impl Property<'_> {
                 self.span,
                 format!("must be finite and {need} at every point"),
             )
-            .with_note(format!(
+            .with_note(
                 "help: this field is evaluated at every mass and joint of the wing (at the tunables' defaults); \
-                 check it at sp, y of the point named, for example with min/max or select"
-            )),
+                 check it at sp, y of the point named, for example with min/max or select",
+            ),
         );
     }
 }
