@@ -15,6 +15,7 @@
 pub mod ast;
 pub mod diagnostics;
 pub mod eval;
+pub mod format;
 pub mod model;
 pub mod parse;
 pub mod resolve;

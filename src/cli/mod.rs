@@ -5,6 +5,7 @@ mod check;
 mod compile;
 mod error;
 mod export;
+mod fmt;
 mod gait;
 mod load;
 mod model_args;
@@ -97,6 +98,15 @@ pub enum Command {
     Reduce(reduce::ReduceArgs),
     /// Simulate a gait with the reduced (10), bilinear (7) or nonlinear (6) equations.
     Simulate(simulate::SimulateArgs),
+    /// Format .wing files in the canonical layout, in place (docs/editor.md).
+    Fmt {
+        /// The .wing files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Only report files whose layout differs (exit status 1); change nothing.
+        #[arg(long)]
+        check: bool,
+    },
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
     Reproduce {
         /// Output directory.
@@ -118,5 +128,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Reduce(args) => reduce::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
+        Command::Fmt { files, check } => fmt::run(&files, check, color),
     }
 }

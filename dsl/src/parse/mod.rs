@@ -94,7 +94,7 @@ fn keyword_at(src: &str, pos: usize) -> Option<&'static str> {
 }
 
 /// The start of the first line at or after the line of `from` (and after `after`) that begins with a keyword.
-fn next_decl_line(src: &str, after: usize, from: usize) -> usize {
+pub(crate) fn next_decl_line(src: &str, after: usize, from: usize) -> usize {
     let bytes = src.as_bytes();
     let mut line = src[..from.min(src.len())].rfind('\n').map_or(0, |i| i + 1);
     loop {
