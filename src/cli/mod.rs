@@ -8,6 +8,7 @@ mod export;
 mod fmt;
 mod gait;
 mod load;
+mod lsp;
 mod model_args;
 mod modes;
 mod reduce;
@@ -107,6 +108,8 @@ pub enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// The language server of .wing files, over stdio, for editors (docs/editor.md).
+    Lsp,
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
     Reproduce {
         /// Output directory.
@@ -129,5 +132,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
+        Command::Lsp => lsp::run(),
     }
 }

@@ -1,0 +1,141 @@
+//! Hover: a parameter's value and unit, a wing's masses, joints and actuators,
+//! what a field or a keyword means.
+
+use crate::analysis::{Analysis, BlockKind};
+use crate::docs;
+use wing_dsl::ast::DeclKind;
+use wing_dsl::model::Span;
+
+/// Markdown for what is under byte `offset`, and the span it describes.
+pub fn hover(a: &Analysis, offset: usize) -> Option<(String, Span)> {
+    let inside = |s: &Span| s.start <= offset && offset <= s.end;
+    if let Some((name, span)) = a.name_at(offset) {
+        if let Some(text) = param(a, &name) {
+            return Some((text, span));
+        }
+    }
+    for (kind, name, block) in a.blocks() {
+        if let Some(name) = name.filter(|n| inside(&n.span)) {
+            return Some((wing(a, &name.name), name.span));
+        }
+        if let Some(f) = block.fields.iter().find(|f| inside(&f.name.span)) {
+            return field(kind, &f.name.name).map(|t| (t, f.name.span));
+        }
+    }
+    for d in &a.file.decls {
+        if let DeclKind::Mirror { name, of } = &d.kind {
+            if let Some(id) = [name, of].into_iter().find(|i| inside(&i.span)) {
+                return Some((wing(a, &id.name), id.span));
+            }
+        }
+    }
+    keyword(a, offset)
+}
+
+/// A parameter: its kind, value in its unit and in SI, its declaration.
+fn param(a: &Analysis, name: &str) -> Option<String> {
+    let decl = a.param(name)?;
+    let kind = if decl.tunable { "tunable" } else { "param" };
+    let source = a.text.get(decl.span.start..decl.span.end).unwrap_or("").trim();
+    let mut out = format!("**{kind} `{name}`**");
+    match a.model.as_ref().and_then(|m| m.params.iter().find(|p| p.name == name)) {
+        Some(p) => {
+            let unit = if p.unit.is_empty() { String::new() } else { format!(" {}", p.unit) };
+            out.push_str(&format!(" = {}{unit}", number(p.value_in_unit)));
+            if p.value_in_unit != p.value {
+                out.push_str(&format!(" (SI: {} {})", number(p.value), p.si_unit));
+            }
+            if decl.tunable {
+                out.push_str("\n\nThe default; the generated code takes it as a run-time parameter.");
+            }
+        }
+        None => out.push_str("\n\n(no value: the model has errors)"),
+    }
+    out.push_str(&format!("\n\n```wing\n{source}\n```"));
+    Some(out)
+}
+
+/// A wing: side, masses, joints, actuators and mass, from the lattice when the model is valid.
+fn wing(a: &Analysis, name: &str) -> String {
+    let mut out = format!("**wing `{name}`**");
+    let (Some(model), Some(lattice)) = (&a.model, &a.lattice) else {
+        out.push_str("\n\n(no lattice: the model has errors)");
+        return out;
+    };
+    let Some(w) = model.wings.iter().position(|w| w.name == name) else { return out };
+    let wing = &model.wings[w];
+    let (_, n_masses) = lattice.wing_ranges.get(w).copied().unwrap_or((0, 0));
+    let joints = lattice.joints.iter().filter(|j| j.wing == w);
+    let chord = joints.clone().filter(|j| j.kind == wing_model::geometry::JointKind::Chord).count();
+    let all = joints.clone().count();
+    let actuated = joints.filter(|j| j.actuated).count();
+    let mirror = wing.mirror_of.as_ref().map(|o| format!(", mirror of `{o}`")).unwrap_or_default();
+    out.push_str(&format!(
+        " ({:?}{mirror})\n\n- {n_masses} point masses of {} kg: {} kg in all\n- {} spanwise joints, {chord} chordwise joints\n- {actuated} actuators\n- spacing {} m",
+        wing.side,
+        number(wing.point_mass.value),
+        number(wing.point_mass.value * n_masses as f64),
+        all - chord,
+        number(wing.spacing),
+    ));
+    out
+}
+
+/// A field: its row of the reference table, and the words it accepts.
+fn field(block: BlockKind, name: &str) -> Option<String> {
+    let doc = docs::field(block, name)?;
+    let mut out = format!(
+        "**`{name}`** in `{}`: {}\n\n- dimension: {}\n- default: {}",
+        block.keyword(),
+        doc.value,
+        doc.dimension,
+        if doc.default.is_empty() { "none" } else { &doc.default }
+    );
+    if let Some((_, words)) = docs::WORDS.iter().find(|(f, _)| *f == name) {
+        out.push_str(&format!("\n- words: {}", words.join(", ")));
+    }
+    Some(out)
+}
+
+/// A declaration keyword at `offset`.
+fn keyword(a: &Analysis, offset: usize) -> Option<(String, Span)> {
+    let bytes = a.text.as_bytes();
+    let word = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+    let mut start = offset.min(bytes.len());
+    while start > 0 && word(bytes[start - 1]) {
+        start -= 1;
+    }
+    let mut end = offset.min(bytes.len());
+    while end < bytes.len() && word(bytes[end]) {
+        end += 1;
+    }
+    let w = a.text.get(start..end)?;
+    let span = Span { start, end };
+    if w == "model" {
+        return Some(("**`model NAME`**: the model's name, first in the file; the prefix of generated code".into(), span));
+    }
+    let forms: Vec<String> = docs::keywords()
+        .iter()
+        .filter(|k| k.keyword == w)
+        .map(|k| format!("- `{}`: {}", k.form, k.meaning))
+        .collect();
+    (!forms.is_empty()).then(|| (forms.join("\n"), span))
+}
+
+/// Significant digits of a number shown in a hover, as `wingc check` shows them.
+const SIGNIFICANT_DIGITS: i32 = 7;
+
+/// A number with [`SIGNIFICANT_DIGITS`] significant digits, trailing zeros dropped.
+pub fn number(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
+        return format!("{x:.6e}");
+    }
+    let magnitude = if x == 0.0 { 0 } else { x.abs().log10().floor() as i32 };
+    let decimals = (SIGNIFICANT_DIGITS - 1 - magnitude).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}

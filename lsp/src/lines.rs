@@ -1,0 +1,68 @@
+//! Byte offsets <-> LSP positions (0-based line, UTF-16 code units, the protocol's default).
+
+use lsp_types::{Position, Range};
+use wing_dsl::model::Span;
+
+/// Where each line of a text starts.
+#[derive(Clone, Debug)]
+pub struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    /// The index of `text`.
+    pub fn new(text: &str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        LineIndex { starts }
+    }
+
+    /// The position of byte `offset` (clamped to the text and to a character boundary).
+    pub fn position(&self, text: &str, offset: usize) -> Position {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|&s| s <= offset) - 1;
+        let col: usize = text[self.starts[line]..offset].chars().map(char::len_utf16).sum();
+        Position { line: line as u32, character: col as u32 }
+    }
+
+    /// The byte offset of a position (clamped to its line, and to the text).
+    pub fn offset(&self, text: &str, pos: Position) -> usize {
+        let Some(&start) = self.starts.get(pos.line as usize) else { return text.len() };
+        let end = self.starts.get(pos.line as usize + 1).map_or(text.len(), |&e| e.saturating_sub(1));
+        let mut units = 0usize;
+        for (i, c) in text[start..end].char_indices() {
+            if units >= pos.character as usize {
+                return start + i;
+            }
+            units += c.len_utf16();
+        }
+        end
+    }
+
+    /// The range of a span.
+    pub fn range(&self, text: &str, span: Span) -> Range {
+        Range { start: self.position(text, span.start), end: self.position(text, span.end.max(span.start)) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_and_positions_round_trip_with_utf16() {
+        let text = "ab\n# é😀x\nlast";
+        let idx = LineIndex::new(text);
+        for off in [0, 1, 2, 3, 5, text.find('x').unwrap_or(0), text.len()] {
+            let p = idx.position(text, off);
+            assert_eq!(idx.offset(text, p), off, "{off} -> {p:?}");
+        }
+        let x = idx.position(text, text.find('x').unwrap_or(0));
+        assert_eq!(x, Position { line: 1, character: 5 }, "é is one unit, 😀 two");
+        assert_eq!(idx.offset(text, Position { line: 9, character: 0 }), text.len());
+        assert_eq!(idx.offset(text, Position { line: 0, character: 99 }), 2);
+    }
+}
