@@ -54,10 +54,7 @@ pub fn context(text: &str, offset: usize) -> Context {
 
 /// The text with comments blanked out (they may hold any character).
 fn code_before(text: &str) -> String {
-    text.lines()
-        .map(|l| l.find('#').map_or(l, |h| &l[..h]))
-        .collect::<Vec<_>>()
-        .join("\n")
+    text.lines().map(|l| l.find('#').map_or(l, |h| &l[..h])).collect::<Vec<_>>().join("\n")
         + if text.ends_with('\n') { "\n" } else { "" }
 }
 

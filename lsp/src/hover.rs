@@ -112,13 +112,13 @@ fn keyword(a: &Analysis, offset: usize) -> Option<(String, Span)> {
     let w = a.text.get(start..end)?;
     let span = Span { start, end };
     if w == "model" {
-        return Some(("**`model NAME`**: the model's name, first in the file; the prefix of generated code".into(), span));
+        return Some((
+            "**`model NAME`**: the model's name, first in the file; the prefix of generated code".into(),
+            span,
+        ));
     }
-    let forms: Vec<String> = docs::keywords()
-        .iter()
-        .filter(|k| k.keyword == w)
-        .map(|k| format!("- `{}`: {}", k.form, k.meaning))
-        .collect();
+    let forms: Vec<String> =
+        docs::keywords().iter().filter(|k| k.keyword == w).map(|k| format!("- `{}`: {}", k.form, k.meaning)).collect();
     (!forms.is_empty()).then(|| (forms.join("\n"), span))
 }
 

@@ -98,11 +98,8 @@ pub fn symbols(a: &Analysis) -> Vec<DocumentSymbol> {
     };
     let kw = |span: Span, len: usize| Span { start: span.start, end: span.start + len };
     let fields = |b: &wing_dsl::ast::Block| {
-        let f: Vec<DocumentSymbol> = b
-            .fields
-            .iter()
-            .map(|f| sym(&f.name.name, None, SymbolKind::FIELD, f.span, f.name.span, None))
-            .collect();
+        let f: Vec<DocumentSymbol> =
+            b.fields.iter().map(|f| sym(&f.name.name, None, SymbolKind::FIELD, f.span, f.name.span, None)).collect();
         Some(f)
     };
     let named = |id: &Ident, detail: &str, kind, span: Span, children| {

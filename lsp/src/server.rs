@@ -60,6 +60,8 @@ struct Document {
     text: String,
     /// `None` after an edit, until it is analysed again.
     analysis: Option<Arc<Analysis>>,
+    /// The diagnostics of this version are not published yet.
+    unpublished: bool,
 }
 
 /// The open documents.
@@ -117,7 +119,7 @@ impl Server {
                     let d = p.text_document;
                     self.docs.insert(
                         d.uri.as_str().to_string(),
-                        Document { uri: d.uri, version: d.version, text: d.text, analysis: None },
+                        Document { uri: d.uri, version: d.version, text: d.text, analysis: None, unpublished: true },
                     );
                 }
             }
@@ -129,6 +131,7 @@ impl Server {
                         }
                         doc.version = p.text_document.version;
                         doc.analysis = None;
+                        doc.unpublished = true;
                     }
                 }
             }
@@ -141,17 +144,18 @@ impl Server {
         }
     }
 
-    /// Analyses the documents edited since the last time, and their diagnostics notifications.
+    /// The diagnostics notifications of the documents edited since the last time (analysing them if needed).
     fn publish_stale(&mut self) -> Vec<Notification> {
         let mut out = Vec::new();
-        for doc in self.docs.values_mut().filter(|d| d.analysis.is_none()) {
-            let a = analyse(&doc.uri, &doc.text);
+        for doc in self.docs.values_mut().filter(|d| d.unpublished) {
+            let a = doc.analysis.clone().unwrap_or_else(|| analyse(&doc.uri, &doc.text));
             let params = PublishDiagnosticsParams {
                 uri: doc.uri.clone(),
                 diagnostics: diag::diagnostics(&a, &doc.uri),
                 version: Some(doc.version),
             };
             doc.analysis = Some(a);
+            doc.unpublished = false;
             out.push(Notification::new(notif::PublishDiagnostics::METHOD.to_string(), params));
         }
         out
@@ -172,7 +176,9 @@ impl Server {
         match catch_unwind(AssertUnwindSafe(|| self.dispatch(r))) {
             Ok(Ok(v)) => Response::new_ok(id, v),
             Ok(Err((code, msg))) => Response::new_err(id, code as i32, msg),
-            Err(_) => Response::new_err(id, ErrorCode::InternalError as i32, "internal error (a bug in wingc lsp)".into()),
+            Err(_) => {
+                Response::new_err(id, ErrorCode::InternalError as i32, "internal error (a bug in wingc lsp)".into())
+            }
         }
     }
 
@@ -247,9 +253,10 @@ fn hover_at(a: &Analysis, offset: usize, _: &HoverParams) -> Result<Value, (Erro
 
 fn definition_at(a: &Analysis, offset: usize, p: &GotoDefinitionParams) -> Result<Value, (ErrorCode, String)> {
     let uri = &p.text_document_position_params.text_document.uri;
-    json(navigate::definition(a, offset).map(|s| {
-        GotoDefinitionResponse::Scalar(Location { uri: uri.clone(), range: a.index.range(&a.text, s) })
-    }))
+    json(
+        navigate::definition(a, offset)
+            .map(|s| GotoDefinitionResponse::Scalar(Location { uri: uri.clone(), range: a.index.range(&a.text, s) })),
+    )
 }
 
 fn references_at(a: &Analysis, offset: usize, p: &ReferenceParams) -> Result<Value, (ErrorCode, String)> {
