@@ -14,6 +14,7 @@ mod modes;
 mod reduce;
 mod reproduce;
 mod simulate;
+mod watch;
 
 pub use error::CliError;
 
@@ -110,6 +111,15 @@ pub enum Command {
     },
     /// The language server of .wing files, over stdio, for editors (docs/editor.md).
     Lsp,
+    /// Re-check a model on every save (debounced), or rerun a wingc subcommand; keeps
+    /// watching after errors (docs/editor.md).
+    Watch {
+        /// The .wing file.
+        model: PathBuf,
+        /// A wingc subcommand to rerun instead of `check`, e.g. `-- gait optimal MODEL`.
+        #[arg(last = true)]
+        command: Vec<String>,
+    },
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
     Reproduce {
         /// Output directory.
@@ -133,5 +143,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Reproduce { out } => reproduce::run(&out),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),
+        Command::Watch { model, command } => watch::run(&model, &command, color),
     }
 }

@@ -1,0 +1,78 @@
+//! `wingc watch`: a temp copy of a model is edited (bad, then good) while watched;
+//! the output shows the error, then the model checking again, and it keeps running.
+
+mod common;
+
+use std::io::{BufRead, BufReader, Read};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// Longest wait for the watcher to react; a watcher slower than this is stuck.
+const REACTION_BOUND: Duration = Duration::from_secs(30);
+
+/// Kills the watcher when the test ends, however it ends.
+struct Watcher(Child);
+
+impl Drop for Watcher {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Forwards each line of a stream to a channel.
+fn forward(stream: impl Read + Send + 'static, tx: mpsc::Sender<String>) {
+    std::thread::spawn(move || {
+        for line in BufReader::new(stream).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+}
+
+/// Reads lines until one contains `needle`; all lines read, for messages.
+fn wait_for(rx: &mpsc::Receiver<String>, needle: &str, seen: &mut Vec<String>) {
+    let deadline = Instant::now() + REACTION_BOUND;
+    while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+        match rx.recv_timeout(left) {
+            Ok(line) => {
+                let found = line.contains(needle);
+                seen.push(line);
+                if found {
+                    return;
+                }
+            }
+            Err(_) => break,
+        }
+    }
+    panic!("no line with `{needle}` within {REACTION_BOUND:?}; output:\n{}", seen.join("\n"));
+}
+
+#[test]
+fn a_bad_edit_shows_the_error_and_a_good_one_checks_again() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let file = tmp.path().join("watched.wing");
+    let good = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/triangular.wing")).expect("model");
+    std::fs::write(&file, &good).expect("write");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wingc"))
+        .args(["--no-color", "watch", file.to_str().expect("path")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("wingc watch starts");
+    let (tx, rx) = mpsc::channel();
+    forward(child.stdout.take().expect("stdout"), tx.clone());
+    forward(child.stderr.take().expect("stderr"), tx);
+    let _watcher = Watcher(child);
+    let mut seen = Vec::new();
+    wait_for(&rx, "model triangular", &mut seen);
+    wait_for(&rx, "== watching", &mut seen);
+    std::fs::write(&file, good.replace("[kg/m^3]", "[kg/m^2]")).expect("bad edit");
+    wait_for(&rx, "unit mismatch", &mut seen);
+    wait_for(&rx, "== watching", &mut seen);
+    std::fs::write(&file, &good).expect("good edit");
+    wait_for(&rx, "model triangular", &mut seen);
+    assert!(seen.iter().any(|l| l.contains("watched.wing:")), "the error names the file and place");
+}
