@@ -27,10 +27,18 @@ pub fn run(model: &Path, command: &[String], color: bool) -> Result<(), CliError
         .watch(&dir, RecursiveMode::NonRecursive)
         .map_err(|e| CliError::Failed(format!("cannot watch `{}`: {e}", dir.display())))?;
     let name = model.display().to_string();
+    // Reading the file is an event too (ours and the command's); only new contents count.
+    let mut last = std::fs::read(&file).ok();
     react(&name, command, color, "start");
     for result in rx {
         match result {
-            Ok(events) if events.iter().any(|e| e.path == file) => react(&name, command, color, "change"),
+            Ok(events) if events.iter().any(|e| e.path == file) => {
+                let now = std::fs::read(&file).ok();
+                if now != last {
+                    last = now;
+                    react(&name, command, color, "change");
+                }
+            }
             Ok(_) => {}
             Err(e) => eprintln!("watch: {e}"),
         }
