@@ -269,6 +269,8 @@ fn completion_at(a: &Analysis, offset: usize, _: &CompletionParams) -> Result<Va
     json(CompletionResponse::Array(complete::complete(a, offset)))
 }
 
+// lsp-types keys `WorkspaceEdit::changes` by `Uri`, whose lazily cached parts do not change its hash.
+#[allow(clippy::mutable_key_type)]
 fn rename_at(a: &Analysis, offset: usize, p: &RenameParams) -> Result<Value, (ErrorCode, String)> {
     let edits = navigate::rename(a, offset, &p.new_name).map_err(|e| (ErrorCode::RequestFailed, e.to_string()))?;
     let uri = p.text_document_position.text_document.uri.clone();

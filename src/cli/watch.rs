@@ -14,9 +14,8 @@ const DEBOUNCE: Duration = Duration::from_millis(200);
 
 /// Watches `model` and reacts to each save; returns only when watching itself fails.
 pub fn run(model: &Path, command: &[String], color: bool) -> Result<(), CliError> {
-    let file = model
-        .canonicalize()
-        .map_err(|e| CliError::Failed(format!("cannot watch `{}`: {e}", model.display())))?;
+    let file =
+        model.canonicalize().map_err(|e| CliError::Failed(format!("cannot watch `{}`: {e}", model.display())))?;
     // Editors often save by writing a new file and renaming it over the old one, which
     // ends a watch on the file itself; the folder's watch sees every save.
     let dir = file.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));

@@ -301,7 +301,7 @@ fn elements(inside: &[Child]) -> Vec<Element<'_>> {
 fn space_between(prev: &Prev, next: &Token, in_unit: bool) -> bool {
     let p = prev.text.as_str();
     let n = next.text.as_str();
-    if prev.in_unit && in_unit && !(p == "]") {
+    if prev.in_unit && in_unit && p != "]" {
         return false;
     }
     if matches!(p, "(" | "[") || matches!(n, ")" | "]" | "," | ":") {
