@@ -5,14 +5,17 @@ mod check;
 mod compile;
 mod error;
 mod export;
+mod fmt;
 mod gait;
 mod load;
+mod lsp;
 mod model_args;
 mod modes;
 mod reduce;
 mod reproduce;
 mod schedule;
 mod simulate;
+mod watch;
 
 pub use error::CliError;
 
@@ -86,6 +89,26 @@ pub enum Command {
     Reduce(reduce::ReduceArgs),
     /// Simulate a gait with the reduced (10), bilinear (7) or nonlinear (6) equations.
     Simulate(simulate::SimulateArgs),
+    /// Format .wing files in the canonical layout, in place (docs/editor.md).
+    Fmt {
+        /// The .wing files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Only report files whose layout differs (exit status 1); change nothing.
+        #[arg(long)]
+        check: bool,
+    },
+    /// The language server of .wing files, over stdio, for editors (docs/editor.md).
+    Lsp,
+    /// Re-check a model on every save (debounced), or rerun a wingc subcommand; keeps
+    /// watching after errors (docs/editor.md).
+    Watch {
+        /// The .wing file.
+        model: PathBuf,
+        /// A wingc subcommand to rerun instead of `check`, e.g. `-- gait optimal MODEL`.
+        #[arg(last = true)]
+        command: Vec<String>,
+    },
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
     Reproduce {
         /// Output directory.
@@ -107,5 +130,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Reduce(args) => reduce::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
+        Command::Fmt { files, check } => fmt::run(&files, check, color),
+        Command::Lsp => lsp::run(),
+        Command::Watch { model, command } => watch::run(&model, &command, color),
     }
 }
