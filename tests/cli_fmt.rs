@@ -5,8 +5,16 @@ mod common;
 use common::{code, stderr, wingc};
 use std::path::Path;
 
-const MODELS: [&str; 5] =
-    ["high_aspect_single", "low_aspect_single", "high_aspect_pair", "low_aspect_pair", "triangular"];
+/// The paper's models and the designs (paths under `models/`, without `.wing`).
+const MODELS: [&str; 7] = [
+    "high_aspect_single",
+    "low_aspect_single",
+    "high_aspect_pair",
+    "low_aspect_pair",
+    "triangular",
+    "designs/manta",
+    "designs/graded_fin",
+];
 
 fn model_source(name: &str) -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("models").join(format!("{name}.wing")))
@@ -49,8 +57,10 @@ fn formatting_a_scrambled_model_gives_the_checked_in_file_and_the_same_code() {
     for name in MODELS {
         let tmp = tempfile::tempdir().expect("tempdir");
         let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
-        std::fs::create_dir_all(&a).expect("dir");
-        std::fs::create_dir_all(&b).expect("dir");
+        // a design's file sits in a subfolder, as in models/
+        for dir in [&a, &b] {
+            std::fs::create_dir_all(dir.join(name).parent().expect("parent")).expect("dir");
+        }
         let scrambled = scramble(&model_source(name));
         assert_ne!(scrambled, model_source(name));
         std::fs::write(a.join(format!("{name}.wing")), &scrambled).expect("write");

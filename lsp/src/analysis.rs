@@ -148,8 +148,9 @@ fn names(file: &File) -> (Vec<ParamDecl>, Vec<Use>) {
     while let Some(e) = exprs.pop() {
         match &e.kind {
             ExprKind::Ref(name) => uses.push(Use { name: name.clone(), span: e.span }),
-            ExprKind::Neg(a) | ExprKind::Call(_, a) => exprs.push(a),
-            ExprKind::Bin(_, a, b) => exprs.extend([&**a, &**b]),
+            ExprKind::Neg(a) => exprs.push(a),
+            ExprKind::Call(_, args) => exprs.extend(args.iter()),
+            ExprKind::Bin(_, a, b) | ExprKind::Cmp(_, a, b) => exprs.extend([&**a, &**b]),
             ExprKind::Num(_) | ExprKind::Quantity(..) | ExprKind::Invalid => {}
         }
     }
