@@ -16,7 +16,7 @@ fn triangular() -> BilinearModel {
 fn drive_at(model: &BilinearModel, w: f64, scale: f64) -> Drive {
     let sys = GaitSystem::new(model).unwrap();
     let gait = optimal_gait(&sys, w, &Cost::effort(), BranchChoice::Full, Method::Auto).unwrap();
-    Drive { omega: w, z: gait.z(), amplitude_scale: scale, ramp_periods: 1.0 }
+    Drive { omega: w, z: gait.z(), amplitude_scale: scale, ramp_periods: 1.0, higher_harmonics: Vec::new() }
 }
 
 #[test]
@@ -68,6 +68,7 @@ fn zero_input_stays_at_rest_on_the_paper_model() {
         z: vec![num_complex::Complex64::new(0.0, 0.0); n],
         amplitude_scale: 1.0,
         ramp_periods: 1.0,
+        higher_harmonics: Vec::new(),
     };
     let opts = SimOptions { periods: 2, ..SimOptions::default() };
     for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {

@@ -6,7 +6,8 @@
 //!   model (6), the oracle of the tests and the nonlinear simulator;
 //! - [`modes`], [`gait`]: natural modes, the basic gait (8), Theorem 1;
 //! - [`simulate`]: time simulation of (10), (7) and (6);
-//! - [`periodic`]: their periodic steady states by shooting on the period map.
+//! - [`periodic`]: their periodic steady states by shooting on the period map;
+//! - [`refine`]: gaits of least effort whose nonlinear periodic state swims at `v_y`.
 //!
 //! Output files and figures live in `wing-report`.
 
@@ -17,6 +18,7 @@ pub mod modes;
 pub mod nonlinear;
 pub mod periodic;
 pub mod reduce;
+pub mod refine;
 pub mod simulate;
 
 pub use wing_model::{bilinear, geometry, sparse};

@@ -155,6 +155,7 @@ fn report(
         curve,
         model_hash: None,
         tunables: None,
+        harmonics: None,
     };
     if point.gamma.is_none() {
         return base;
@@ -241,6 +242,7 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         curve: None,
         model_hash: None,
         tunables: None,
+        harmonics: None,
     }
 }
 

@@ -373,6 +373,9 @@ pub enum GaitKind {
     Basic,
     /// The globally optimal gait of Theorem 1.
     Optimal,
+    /// A gait refined on the nonlinear equations (6) (docs/refinement.md): its `inputs` are
+    /// the first harmonic, `harmonics` holds every harmonic.
+    Refined,
 }
 
 impl std::fmt::Display for GaitKind {
@@ -380,6 +383,7 @@ impl std::fmt::Display for GaitKind {
         f.write_str(match self {
             GaitKind::Basic => "basic",
             GaitKind::Optimal => "optimal",
+            GaitKind::Refined => "refined",
         })
     }
 }
@@ -441,6 +445,29 @@ pub struct GaitResult {
     /// unknown).
     #[serde(default)]
     pub tunables: Option<BTreeMap<String, f64>>,
+    /// Every input harmonic of a multi-harmonic gait (refined gaits), so that
+    /// `u_j(t) = sum_h Re[z_hj e^{j h w t}]`; absent for single-harmonic gaits, whose input
+    /// is `inputs` alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonics: Option<Vec<InputHarmonic>>,
+}
+
+/// One harmonic of a gait's input in gait.json: `Re[z_j e^{j order w t}]` per actuator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InputHarmonic {
+    /// The harmonic order `h >= 1`.
+    pub order: usize,
+    /// `z_hj` per actuator, in the usual input order.
+    pub inputs: Vec<ReIm>,
+}
+
+/// A complex number as `{re, im}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReIm {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
 }
 
 /// Relative tolerance when comparing recorded tunable values (they are written to JSON with
@@ -515,6 +542,17 @@ impl GaitResult {
         }
         (!problems.is_empty())
             .then(|| format!("the gait of model `{}` is foreign: {}", self.model, problems.join("; ")))
+    }
+
+    /// Every harmonic `(order, z_h)` of the input: `harmonics` when present, else the
+    /// first harmonic `inputs`.
+    pub fn input_harmonics(&self) -> Vec<(usize, Vec<c64>)> {
+        match &self.harmonics {
+            Some(hs) if !hs.is_empty() => {
+                hs.iter().map(|h| (h.order, h.inputs.iter().map(|v| c64::new(v.re, v.im)).collect())).collect()
+            }
+            _ => vec![(1, self.z())],
+        }
     }
 
     /// The complex inputs `z` back.

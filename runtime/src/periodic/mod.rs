@@ -54,14 +54,12 @@ pub struct Forcing {
 }
 
 impl Forcing {
-    /// The single-harmonic input of a simulation drive (its ramp is dropped: a periodic
+    /// The input of a simulation drive, every harmonic (its ramp is dropped: a periodic
     /// state needs the input on for all time).
     pub fn from_drive(drive: &Drive) -> Self {
-        Forcing {
-            omega: drive.omega,
-            amplitude_scale: drive.amplitude_scale,
-            harmonics: vec![Harmonic { order: 1, z: drive.z.clone() }],
-        }
+        let mut harmonics = vec![Harmonic { order: 1, z: drive.z.clone() }];
+        harmonics.extend(drive.higher_harmonics.iter().map(|(h, z)| Harmonic { order: *h, z: z.clone() }));
+        Forcing { omega: drive.omega, amplitude_scale: drive.amplitude_scale, harmonics }
     }
 
     /// The period `2 pi / w`.
@@ -416,7 +414,7 @@ fn line_search(
 /// constant rotation is an exact symmetry of the nonlinear equations (no gravity, drag in
 /// the body frame), so yaw, roll and pitch are held there; in (7) and (10) yaw and roll are
 /// nearly neutral (multiplier about 1.01) and held, pitch is not.
-fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
+pub(crate) fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
     let g = &model.parts.geometry;
     let n = g.n_masses();
     match (g.rotation_free, kind) {
@@ -428,7 +426,7 @@ fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
 }
 
 /// `d` with the pinned coordinates set to zero.
-fn pin(d: &[f64], pinned: &[usize]) -> Vec<f64> {
+pub(crate) fn pin(d: &[f64], pinned: &[usize]) -> Vec<f64> {
     let mut out = d.to_vec();
     for &i in pinned {
         if let Some(v) = out.get_mut(i) {

@@ -73,12 +73,24 @@ pub struct Drive {
     pub amplitude_scale: f64,
     /// Length of the smooth ramp, in periods (1 by default; 0 switches the input on at once).
     pub ramp_periods: f64,
+    /// Higher harmonics `(h, z_h)` added to the input, `Re[z_h e^{j h w t}]` per actuator
+    /// (empty for a single-harmonic gait); scaled and ramped like `z`.
+    pub higher_harmonics: Vec<(usize, Vec<Complex64>)>,
 }
 
 impl Drive {
     /// A drive with the default ramp of one period.
     pub fn new(omega: f64, z: Vec<Complex64>, amplitude_scale: f64) -> Self {
-        Drive { omega, z, amplitude_scale, ramp_periods: 1.0 }
+        Drive { omega, z, amplitude_scale, ramp_periods: 1.0, higher_harmonics: Vec::new() }
+    }
+
+    /// The drive of every harmonic `(h, z_h)` of a gait (the first harmonic is `z`; an
+    /// absent order 1 is zero).
+    pub fn with_harmonics(omega: f64, harmonics: &[(usize, Vec<Complex64>)], amplitude_scale: f64) -> Self {
+        let n = harmonics.first().map_or(0, |h| h.1.len());
+        let z = harmonics.iter().find(|h| h.0 == 1).map_or_else(|| vec![Complex64::new(0.0, 0.0); n], |h| h.1.clone());
+        let higher = harmonics.iter().filter(|h| h.0 != 1).cloned().collect();
+        Drive { omega, z, amplitude_scale, ramp_periods: 1.0, higher_harmonics: higher }
     }
 
     /// The period `2 pi / w`.
@@ -100,7 +112,14 @@ impl Drive {
     pub fn input(&self, t: f64) -> Vec<f64> {
         let f = self.amplitude_scale * self.ramp(t);
         let e = Complex64::from_polar(1.0, self.omega * t);
-        self.z.iter().map(|zj| f * (zj * e).re).collect()
+        let mut u: Vec<f64> = self.z.iter().map(|zj| f * (zj * e).re).collect();
+        for (h, zh) in &self.higher_harmonics {
+            let eh = Complex64::from_polar(1.0, *h as f64 * self.omega * t);
+            for (uj, zj) in u.iter_mut().zip(zh) {
+                *uj += f * (zj * eh).re;
+            }
+        }
+        u
     }
 }
 
@@ -261,8 +280,12 @@ fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) 
     if !(drive.omega.is_finite() && drive.omega > 0.0) {
         return Err(SimError::Invalid(format!("omega must be positive, got {}", drive.omega)));
     }
-    if drive.z.len() != n_inputs {
-        return Err(SimError::Invalid(format!("{} input amplitudes for {} actuators", drive.z.len(), n_inputs)));
+    if drive.z.len() != n_inputs || drive.higher_harmonics.iter().any(|h| h.1.len() != n_inputs || h.0 == 0) {
+        return Err(SimError::Invalid(format!(
+            "{} input amplitudes (or a harmonic of another length or order 0) for {} actuators",
+            drive.z.len(),
+            n_inputs
+        )));
     }
     if drive.z.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) || !drive.amplitude_scale.is_finite() {
         return Err(SimError::Invalid("input amplitudes must be finite".into()));

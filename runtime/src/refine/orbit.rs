@@ -1,0 +1,243 @@
+//! Periodic states of the parameter points and the exact-to-rounding gradient of their
+//! speed (docs/refinement.md#gradients).
+//!
+//! The speed of the periodic state `x*(p)` is `v(p) = |D(x*, p)| / T`, `D` the displacement
+//! over one period. With `Phi(x*, p) = x*`, the implicit function theorem gives
+//! `(I - Phi_x) x*_p = Phi_p` and `D_p total = D_x x*_p + D_p`; both Jacobians are applied
+//! as central directional differences of the discrete period map (second order: an error of
+//! about the square of the relative step, far below the tolerance of the periodic states),
+//! all right-hand sides share one recycled Krylov basis (GCR: a vector found for one
+//! parameter serves every other), and the neutral body angles are held as in the shooting.
+
+use super::space::ParamSpace;
+use super::RefineError;
+use crate::bilinear::BilinearModel;
+use crate::periodic::{neutral_coordinates, pin, periodic_state, PeriodicOptions, PeriodicState, Start};
+use crate::simulate::{ModelKind, PeriodMap};
+
+/// Relative step of the central directional differences.
+const CENTRAL_STEP: f64 = 1e-5;
+/// The perturbation scale when the state is (nearly) zero.
+const MIN_SCALE: f64 = 1e-6;
+/// Relative residual of the sensitivity solves.
+const SENSITIVITY_TOL: f64 = 1e-9;
+/// Most recycled Krylov vectors of one gradient.
+const MAX_RECYCLED: usize = 80;
+
+/// The periodic states met so far and the cost counters.
+pub struct Evaluator<'a> {
+    kind: ModelKind,
+    model: &'a BilinearModel,
+    space: &'a ParamSpace,
+    opts: PeriodicOptions,
+    map: PeriodMap,
+    pinned: Vec<usize>,
+    /// The last converged point and its state (the warm start of the next).
+    last: Option<(Vec<f64>, PeriodicState)>,
+    /// Periodic solves made.
+    pub solves: usize,
+    /// Periods integrated in all.
+    pub periods: usize,
+}
+
+/// A periodic state at a parameter point.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// The parameters.
+    pub p: Vec<f64>,
+    /// The periodic state.
+    pub state: PeriodicState,
+}
+
+impl Point {
+    /// The speed `|mean velocity|`, m/s.
+    pub fn speed(&self) -> f64 {
+        self.state.speed
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl<'a> Evaluator<'a> {
+    /// An evaluator of `kind` states for `model` on `space`, the shooting settings `opts`.
+    pub fn new(
+        kind: ModelKind,
+        model: &'a BilinearModel,
+        space: &'a ParamSpace,
+        opts: PeriodicOptions,
+    ) -> Result<Self, RefineError> {
+        let period = 2.0 * std::f64::consts::PI / space.omega;
+        let map = PeriodMap::new(kind, model, period, opts.steps_per_period, opts.step_tolerance)
+            .map_err(|e| RefineError::Periodic(e.into()))?;
+        let pinned = neutral_coordinates(kind, model);
+        Ok(Evaluator { kind, model, space, opts, map, pinned, last: None, solves: 0, periods: 0 })
+    }
+
+    /// Sets the shooting tolerance of the next periodic states.
+    pub fn set_tolerance(&mut self, tolerance: f64) {
+        self.opts.tolerance = tolerance;
+    }
+
+    /// Seeds the warm start with a known state (for example the bilinear prediction's orbit).
+    pub fn seed(&mut self, point: Point) {
+        self.last = Some((point.p, point.state));
+    }
+
+    /// The start of the shooting at `p`: the last state scaled by `|p| / |p_last|` (theta
+    /// and its rate linearly, the speed quadratically), or the linear prediction.
+    fn warm_start(&self, p: &[f64], shape: Option<&[num_complex::Complex64]>) -> Start {
+        match (&self.last, shape) {
+            (Some((pl, st)), _) => {
+                let s = norm(p) / norm(pl).max(f64::MIN_POSITIVE);
+                let nt = st.n_theta;
+                let x = st.state.iter().enumerate().map(|(i, v)| if i < 2 * nt { s * v } else { s * s * v }).collect();
+                Start::State(x)
+            }
+            (None, Some(th)) => Start::Shape(th.to_vec()),
+            (None, None) => Start::Rest,
+        }
+    }
+
+    /// The periodic state at `p` (warm-started; `shape` is the linear prediction of the
+    /// first harmonic's response for a cold start). `floquet` asks for the full Floquet
+    /// analysis (otherwise one Arnoldi step).
+    pub fn point(
+        &mut self,
+        p: &[f64],
+        shape: Option<&[num_complex::Complex64]>,
+        floquet: bool,
+    ) -> Result<Point, RefineError> {
+        let forcing = self.space.forcing(p);
+        let start = self.warm_start(p, shape);
+        let mut opts = self.opts.clone();
+        if !floquet {
+            opts.floquet_dim = 1;
+        }
+        self.solves += 1;
+        let st = periodic_state(self.kind, self.model, &forcing, &start, &opts).map_err(RefineError::Periodic)?;
+        self.periods += st.period_evaluations;
+        self.last = Some((p.to_vec(), st.clone()));
+        Ok(Point { p: p.to_vec(), state: st })
+    }
+
+    /// `(dPhi, dD)` along `(d, dp)` at `(x, p)` by central differences.
+    fn action(&mut self, x: &[f64], p: &[f64], d: &[f64], dp: &[f64]) -> Result<(Vec<f64>, [f64; 3]), RefineError> {
+        let d = pin(d, &self.pinned);
+        let nd = (norm(&d).powi(2) + norm(dp).powi(2)).sqrt();
+        if nd == 0.0 {
+            return Ok((vec![0.0; x.len()], [0.0; 3]));
+        }
+        let scale = (norm(x).powi(2) + norm(p).powi(2)).sqrt().max(MIN_SCALE);
+        let eps = CENTRAL_STEP * scale / nd;
+        let mut ends = Vec::with_capacity(2);
+        for sign in [1.0, -1.0] {
+            let xs: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + sign * eps * b).collect();
+            let ps: Vec<f64> = p.iter().zip(dp).map(|(a, b)| a + sign * eps * b).collect();
+            let forcing = self.space.forcing(&ps);
+            let input = |t: f64| forcing.input(t);
+            self.periods += 1;
+            ends.push(self.map.apply(&xs, &input).map_err(|e| RefineError::Periodic(e.into()))?);
+        }
+        let ds = ends[0].state.iter().zip(&ends[1].state).map(|(a, b)| (a - b) / (2.0 * eps)).collect();
+        let dd = [0, 1, 2].map(|i| (ends[0].displacement[i] - ends[1].displacement[i]) / (2.0 * eps));
+        Ok((ds, dd))
+    }
+
+    /// The gradient of the speed `v(p)` at the periodic state `pt`.
+    pub fn speed_gradient(&mut self, pt: &Point) -> Result<Vec<f64>, RefineError> {
+        let t = pt.state.period;
+        let x = pt.state.state.clone();
+        let disp: Vec<f64> = pt.state.mean_velocity.iter().map(|v| v * t).collect();
+        let dn = norm(&disp);
+        if dn == 0.0 {
+            return Err(RefineError::Invalid("the periodic state does not move: no speed gradient".into()));
+        }
+        let n = self.space.dim();
+        let zero_p = vec![0.0; n];
+        let mut basis = Recycled::default();
+        let mut grad = Vec::with_capacity(n);
+        for k in 0..n {
+            let mut e = vec![0.0; n];
+            e[k] = 1.0;
+            let (b, bd) = self.action(&x, &pt.p, &vec![0.0; x.len()], &e)?;
+            let xd = basis.solve(&b, &mut |u: &[f64]| {
+                let (ju, jd) = self.action(&x, &pt.p, u, &zero_p)?;
+                Ok((u.iter().zip(&ju).map(|(a, b)| a - b).collect(), jd))
+            })?;
+            let dd: Vec<f64> = (0..3).map(|i| bd[i] + xd[i]).collect();
+            grad.push(dot(&disp, &dd) / (dn * t));
+        }
+        Ok(grad)
+    }
+}
+
+/// A GCR basis of `A = I - Phi_x P` recycled across right-hand sides: pairs `(u, c = A u,
+/// dD(P u))` with the `c` orthonormal.
+#[derive(Default)]
+struct Recycled {
+    pairs: Vec<(Vec<f64>, Vec<f64>, [f64; 3])>,
+}
+
+type Action<'b> = dyn FnMut(&[f64]) -> Result<(Vec<f64>, [f64; 3]), RefineError> + 'b;
+
+impl Recycled {
+    /// Solves `A s = b` to [`SENSITIVITY_TOL`] and returns `D_x P s` (the displacement
+    /// change the state sensitivity causes).
+    fn solve(&mut self, b: &[f64], op: &mut Action<'_>) -> Result<[f64; 3], RefineError> {
+        let bn = norm(b);
+        let mut r = b.to_vec();
+        let mut xd = [0.0; 3];
+        if bn == 0.0 {
+            return Ok(xd);
+        }
+        let project = |pair: &(Vec<f64>, Vec<f64>, [f64; 3]), r: &mut Vec<f64>, xd: &mut [f64; 3]| {
+            let a = dot(&pair.1, r);
+            for (ri, ci) in r.iter_mut().zip(&pair.1) {
+                *ri -= a * ci;
+            }
+            for i in 0..3 {
+                xd[i] += a * pair.2[i];
+            }
+        };
+        for pair in &self.pairs {
+            project(pair, &mut r, &mut xd);
+        }
+        while norm(&r) > SENSITIVITY_TOL * bn {
+            if self.pairs.len() >= MAX_RECYCLED {
+                return Err(RefineError::Invalid(format!(
+                    "the sensitivity solve reached the relative residual {:.2e} with {MAX_RECYCLED} Krylov \
+                     vectors (target {SENSITIVITY_TOL:.0e})",
+                    norm(&r) / bn
+                )));
+            }
+            let mut u = r.clone();
+            let (mut c, mut du) = op(&u)?;
+            for (pu, pc, pd) in &self.pairs {
+                let beta = dot(&c, pc);
+                for (ci, x) in c.iter_mut().zip(pc) {
+                    *ci -= beta * x;
+                }
+                for (ui, x) in u.iter_mut().zip(pu) {
+                    *ui -= beta * x;
+                }
+                for i in 0..3 {
+                    du[i] -= beta * pd[i];
+                }
+            }
+            let cn = norm(&c);
+            if !(cn.is_finite() && cn > 0.0) {
+                return Err(RefineError::Invalid("the sensitivity solve broke down (I - dPhi singular)".into()));
+            }
+            let pair = (u.iter().map(|x| x / cn).collect(), c.iter().map(|x| x / cn).collect(), du.map(|x| x / cn));
+            project(&pair, &mut r, &mut xd);
+            self.pairs.push(pair);
+        }
+        Ok(xd)
+    }
+}
