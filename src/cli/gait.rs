@@ -21,6 +21,8 @@ pub enum GaitCommand {
     Basic(BasicArgs),
     /// The optimal gait of Theorem 1 at one frequency, or the global optimum over a range.
     Optimal(OptimalArgs),
+    /// The gait of least effort whose nonlinear periodic state swims at v_y (docs/refinement.md).
+    Refine(super::refine::RefineArgs),
 }
 
 /// Where and how a gait is reported, the same for both gait commands.
@@ -166,6 +168,7 @@ pub fn run(cmd: GaitCommand, color: bool) -> Result<(), CliError> {
     match cmd {
         GaitCommand::Basic(a) => run_basic(&a, color),
         GaitCommand::Optimal(a) => run_optimal(&a, color),
+        GaitCommand::Refine(a) => super::refine::run(&a, color),
     }
 }
 

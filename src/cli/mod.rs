@@ -10,6 +10,7 @@ mod load;
 mod model_args;
 mod modes;
 mod reduce;
+mod refine;
 mod reproduce;
 mod simulate;
 

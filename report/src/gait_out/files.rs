@@ -129,7 +129,10 @@ pub fn write_data_annotated(
         write_table(out, "inputs", &inputs_table(&r.inputs))?;
         out.write_npy("z_amplitude.npy", &[r.inputs.len()], &r.input_amplitudes())?;
         out.write_npy("z_phase.npy", &[r.inputs.len()], &r.input_phases())?;
-        out.write_text("gait_table.h", &gait_table_header_in(r, sys, params, real)?)?;
+        // the C table holds one harmonic: a multi-harmonic (refined) gait gets none
+        if r.harmonics.as_ref().is_none_or(|h| h.len() <= 1) {
+            out.write_text("gait_table.h", &gait_table_header_in(r, sys, params, real)?)?;
+        }
     }
     if let Some(curve) = &r.curve {
         write_table(out, "curve", &curve_table(curve))?;

@@ -120,7 +120,8 @@ pub fn run_one(
     s: &Settings,
 ) -> Result<SimResult, ReportError> {
     s.validate()?;
-    let drive = Drive::new(gait.omega, gait.z(), s.amplitude_scale);
+    // every harmonic of the gait (a refined gait has several)
+    let drive = Drive::with_harmonics(gait.omega, &gait.input_harmonics(), s.amplitude_scale);
     let opts = SimOptions {
         periods: s.periods,
         steps_per_period: s.steps_per_period,

@@ -84,7 +84,7 @@ pub fn run_periodic(
     let forcing = Forcing {
         omega: gait.omega,
         amplitude_scale: s.amplitude_scale,
-        harmonics: vec![Harmonic { order: 1, z: gait.z() }],
+        harmonics: gait.input_harmonics().into_iter().map(|(order, z)| Harmonic { order, z }).collect(),
     };
     let th = gait.theta.theta();
     let start = if th.len() == bil.n_theta() { Start::Shape(th) } else { Start::Rest };
