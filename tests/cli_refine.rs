@@ -34,7 +34,7 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let model = small_model(tmp.path());
     let out: PathBuf = tmp.path().join("r");
-    let o = refine(&model, &out, &["--omega", "8", "--harmonics", "2"]);
+    let o = refine(&model, &out, &["--omega", "8", "--harmonics", "3"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let printed: Value = serde_json::from_slice(&o.stdout).expect("gait.json on stdout");
     let written = read_json(&out.join("gait.json"));
@@ -43,7 +43,7 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     assert!(written["model_hash"].as_str().is_some_and(|h| h.starts_with("0x")));
     assert!(written["tunables"]["v_y"].is_number());
     let hs = written["harmonics"].as_array().expect("harmonics");
-    assert_eq!(hs.iter().map(|h| h["order"].as_u64().unwrap_or(0)).collect::<Vec<_>>(), vec![1, 2]);
+    assert_eq!(hs.iter().map(|h| h["order"].as_u64().unwrap_or(0)).collect::<Vec<_>>(), vec![1, 3]);
     let n_inputs = written["inputs"].as_array().map_or(0, Vec::len);
     assert!(hs.iter().all(|h| h["inputs"].as_array().map_or(0, Vec::len) == n_inputs));
     // the first harmonic is also `inputs`

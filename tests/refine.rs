@@ -34,13 +34,15 @@ fn speed_gradient_equals_central_differences_of_periodic_solves() {
     let model = small_model();
     let sys = GaitSystem::new(&model).unwrap();
     let g = optimal_gait(&sys, 8.0, &Cost::effort(), BranchChoice::Both, Method::Auto).unwrap();
-    let spec = BasisSpec { first_harmonic: 2, harmonics: 2, per_higher_harmonic: 1 };
+    let spec = BasisSpec { first_harmonic: 2, harmonics: 3, per_higher_harmonic: 1 };
     let space = ParamSpace::new(&sys, g.omega, &g.z(), g.branch, &spec).unwrap();
     let opts = PeriodicOptions { tolerance: 1e-12, max_newton: 20, ..PeriodicOptions::default() };
     let mut eval = Evaluator::new(ModelKind::Nonlinear, &model, &space, opts).unwrap();
     // a generic point: every parameter non-zero
-    let p: Vec<f64> = (0..space.dim()).map(|k| if k == 0 { 0.8 } else { 0.05 * (k as f64 - 2.5) }).collect();
-    let at = eval.point(&p, Some(&g.theta.theta()), false).unwrap();
+    let p: Vec<f64> = (0..space.dim()).map(|k| if k == 0 { 0.8 } else { 0.03 * (k as f64 - 2.5) }).collect();
+    // the linear prediction knows only the first harmonic: reach p from the start gait's state
+    eval.point(&space.start(0.8), Some(&g.theta.theta()), false).unwrap();
+    let at = eval.point(&p, None, false).unwrap();
     let t0 = std::time::Instant::now();
     let grad = eval.speed_gradient(&at).unwrap();
     eprintln!("gradient of {} parameters in {:.2} s", p.len(), t0.elapsed().as_secs_f64());
@@ -56,7 +58,7 @@ fn speed_gradient_equals_central_differences_of_periodic_solves() {
         }
         let fd = (speeds[0] - speeds[1]) / (2.0 * h);
         let err = (fd - grad[k]).abs() / scale;
-        eprintln!("d v / d p_{k}: adjoint-free {:.10e}, central differences {fd:.10e}, error {err:.2e}", grad[k]);
+        eprintln!("d v / d p_{k}: implicit function theorem {:.10e}, central differences {fd:.10e}, error {err:.2e}", grad[k]);
         assert!(err < 1e-6, "parameter {k}: gradient {} against central differences {fd}", grad[k]);
     }
 }

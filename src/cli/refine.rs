@@ -28,14 +28,15 @@ pub struct RefineArgs {
     /// Start from this gait.json (of the same model and tunables) instead of Theorem 1.
     #[arg(long, value_name = "gait.json")]
     pub from: Option<PathBuf>,
-    /// Highest input harmonic H (1: the first harmonic only).
+    /// Highest input harmonic H (1: the first harmonic only); odd orders 3, 5, .. <= H are
+    /// added (even ones would make the free body pitch steadily: docs/refinement.md).
     #[arg(long, default_value_t = 1)]
     pub harmonics: usize,
     /// Generalized eigenvectors of the Theorem-1 problem beyond the start input in the first
     /// harmonic (each a complex coefficient).
     #[arg(long, default_value_t = 3, value_name = "K")]
     pub basis: usize,
-    /// Eigenvectors of the Theorem-1 problem at h w per higher harmonic h = 2..H.
+    /// Eigenvectors of the Theorem-1 problem at h w per odd higher harmonic h = 3, 5, .. <= H.
     #[arg(long, default_value_t = 1, value_name = "M")]
     pub harmonic_basis: usize,
     /// Time steps per period of the periodic states.
@@ -245,10 +246,11 @@ fn search_row(
 ) -> Result<SearchRow, CliError> {
     let base = match theorem1(sys, w, prep) {
         Ok(b) => b,
-        Err(e) => {
-            let row = SearchRow { omega: w, bilinear_minimum, gamma: None, refinement: None, nonlinear_effort: None, error: Some(e.to_string()) };
+        Err(CliError::Failed(why)) => {
+            let row = SearchRow { omega: w, bilinear_minimum, gamma: None, refinement: None, nonlinear_effort: None, error: Some(why) };
             return Ok(row);
         }
+        Err(e) => return Err(e),
     };
     let mut row = SearchRow { omega: w, bilinear_minimum, gamma: base.gamma, refinement: None, nonlinear_effort: None, error: None };
     match refine(&prep.bilinear, sys, &start_of(&base, base.gamma), opts) {

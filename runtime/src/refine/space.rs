@@ -6,7 +6,12 @@
 //! imaginary partner is left out. Then come the next generalized eigenvectors of the
 //! Theorem-1 problem `Y z = lambda X z` at `w` (the directions of most bilinear thrust per
 //! effort after the optimum), each with a complex coefficient (two real parameters), and for
-//! every higher harmonic `h = 2..H` the leading eigenvectors of the same problem at `h w`.
+//! every odd higher harmonic `h = 3, 5, .. <= H` the leading eigenvectors of the same problem
+//! at `h w`. Even harmonics are left out: a first-harmonic input has the half-wave symmetry
+//! `u(t + T/2) = -u(t)`, which with the up-down mirror of a planar swimmer keeps its mean
+//! pitching moment zero; an even harmonic breaks it, the free body then pitches steadily
+//! (it swims in loops) and no periodic state exists (the shooting stalls at a residual
+//! proportional to the even harmonic's amplitude, measured on the coarse triangular model).
 //! Every direction is orthogonal to the others of its harmonic and has the norm of `z_s`, so
 //! the effort `mean(u^T u) = 1/2 sum_h |z_h|^2` is exactly `g0/2 |p|^2` with `g0 = |z_s|^2`.
 
@@ -25,7 +30,7 @@ const DEPENDENT: f64 = 1e-8;
 pub struct BasisSpec {
     /// Generalized eigenvectors of the first harmonic beyond the start input.
     pub first_harmonic: usize,
-    /// Highest harmonic order `H` (1: the first harmonic only).
+    /// Highest harmonic order `H` (1: the first harmonic only; only odd orders are used).
     pub harmonics: usize,
     /// Eigenvectors per higher harmonic.
     pub per_higher_harmonic: usize,
@@ -85,7 +90,8 @@ impl ParamSpace {
                 let mut kept: Vec<Vec<c64>> = vec![z_start.to_vec()];
         let mut dirs = vec![Direction { order: 1, b: z_start.to_vec(), thrust: rayleigh(first.0.as_ref(), &first.1, z_start) }];
         push_orthogonal(&mut dirs, &mut kept, &first, 1, spec.first_harmonic, g0);
-        for h in 2..=spec.harmonics {
+        // odd orders only: they keep the half-wave symmetry u(t + T/2) = -u(t) (see above)
+        for h in (3..=spec.harmonics).step_by(2) {
             let eig = eigen_directions(sys, h as f64 * omega, branch)?;
             let mut kept_h = Vec::new();
             push_orthogonal(&mut dirs, &mut kept_h, &eig, h, spec.per_higher_harmonic, g0);

@@ -235,7 +235,8 @@ pub fn minimize<S: Speed>(
         let mut accepted = None;
         for _ in 0..=MAX_HALVINGS {
             let q: Vec<f64> = cur.p.iter().zip(&d).map(|(a, b)| a + alpha * b).collect();
-            if let Restored::Reached(f) = restore(model, &q, 1.0, None, target, opts.feasibility_tol)? {
+            // a trial without a periodic state (or off the reachable set) counts as a failed step
+            if let Ok(Restored::Reached(f)) = restore(model, &q, 1.0, None, target, opts.feasibility_tol) {
                 if effort(&f.p) <= effort(&cur.p) + ARMIJO * alpha * slope {
                     accepted = Some(f);
                     break;
