@@ -12,7 +12,7 @@ use common::{code, num, read_json, stderr, wingc};
 fn small_model(dir: &Path) -> String {
     let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/triangular.wing"))
         .expect("models/triangular.wing");
-    let coarse = src.replace("param d   = 0.01  [m]", "param d   = 0.05  [m]");
+    let coarse = src.replace("param d   = 0.01  [m]", "param d   = 0.04  [m]");
     assert_ne!(coarse, src, "the spacing line of triangular.wing changed");
     let path = dir.join("small.wing");
     std::fs::write(&path, coarse).expect("write the model");
@@ -34,7 +34,7 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let model = small_model(tmp.path());
     let out: PathBuf = tmp.path().join("r");
-    let o = refine(&model, &out, &["--omega", "8", "--harmonics", "3"]);
+    let o = refine(&model, &out, &["--omega", "4", "--harmonics", "3"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let printed: Value = serde_json::from_slice(&o.stdout).expect("gait.json on stdout");
     let written = read_json(&out.join("gait.json"));
@@ -70,7 +70,7 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     let summary: Value = serde_json::from_slice(&o.stdout).expect("summary.json");
     // the speed over the last 4 periods from the recorded positions (the world-y share of
     // the velocity depends on the pitch the run settles at; the speed does not)
-    let speed = speed_over_last(&sim.join("timeseries.csv"), 4.0 * 2.0 * std::f64::consts::PI / 8.0);
+    let speed = speed_over_last(&sim.join("timeseries.csv"), 4.0 * 2.0 * std::f64::consts::PI / 4.0);
     assert!(num(&summary["mean_velocity"]) > 0.0);
     assert!((speed - v).abs() < 5e-3 * v, "simulated {speed} m/s against the periodic {v} m/s");
 }
@@ -111,7 +111,7 @@ fn an_unreachable_speed_writes_the_fastest_gait_and_fails() {
     let model = small_model(tmp.path());
     let out = tmp.path().join("r");
     // ten times the paper's speed: far beyond what any gait of the space reaches nonlinearly
-    let o = refine(&model, &out, &["--omega", "8", "--set", "v_y=4"]);
+    let o = refine(&model, &out, &["--omega", "4", "--set", "v_y=4"]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let e = stderr(&o);
     assert!(e.contains("no gait of the parameter space reaches") && e.contains("fastest found swims at"), "{e}");

@@ -8,11 +8,11 @@ use wing_runtime::refine::{refine, BasisSpec, Evaluator, ParamSpace, RefineOptio
 use wing_runtime::simulate::ModelKind;
 use wing_runtime::BilinearModel;
 
-/// The paper's triangular model at a coarse spacing (about 12 masses a wing): the same
+/// The paper's triangular model at a coarse spacing (about 15 masses a wing): the same
 /// physics, small enough for periodic solves in a fraction of a second.
 fn small_model() -> BilinearModel {
     let src = wing_models::source("triangular").expect("the built-in triangular model");
-    let coarse = src.replace("param d   = 0.01  [m]", "param d   = 0.05  [m]");
+    let coarse = src.replace("param d   = 0.01  [m]", "param d   = 0.04  [m]");
     assert_ne!(coarse, src, "the spacing line of triangular.wing changed");
     let model = wing_dsl::compile_source("small.wing", &coarse).expect("the coarse model checks");
     let sym = wing_compiler::compile(&model).expect("the coarse model compiles");
@@ -33,7 +33,7 @@ fn start_of(g: &GaitResult) -> StartGait {
 fn speed_gradient_equals_central_differences_of_periodic_solves() {
     let model = small_model();
     let sys = GaitSystem::new(&model).unwrap();
-    let g = optimal_gait(&sys, 8.0, &Cost::effort(), BranchChoice::Both, Method::Auto).unwrap();
+    let g = optimal_gait(&sys, 4.0, &Cost::effort(), BranchChoice::Both, Method::Auto).unwrap();
     let spec = BasisSpec { first_harmonic: 2, harmonics: 3, per_higher_harmonic: 1 };
     let space = ParamSpace::new(&sys, g.omega, &g.z(), g.branch, &spec).unwrap();
     let opts = PeriodicOptions { tolerance: 1e-12, max_newton: 20, ..PeriodicOptions::default() };
@@ -67,7 +67,7 @@ fn speed_gradient_equals_central_differences_of_periodic_solves() {
 fn refinement_reaches_the_target_at_no_more_effort_than_amplitude_scaling() {
     let model = small_model();
     let sys = GaitSystem::new(&model).unwrap();
-    let g = optimal_gait(&sys, 8.0, &Cost::effort(), BranchChoice::Both, Method::Auto).unwrap();
+    let g = optimal_gait(&sys, 4.0, &Cost::effort(), BranchChoice::Both, Method::Auto).unwrap();
     let opts = RefineOptions::default();
     let r = refine(&model, &sys, &start_of(&g), &opts).unwrap();
     eprintln!(

@@ -44,6 +44,13 @@ pub enum RefineError {
     Gait(GaitError),
     /// A periodic state that was needed does not exist or was not found.
     Periodic(PeriodicError),
+    /// The periodic state is unstable (largest Floquet multiplier modulus above 1).
+    Unstable {
+        /// The largest Floquet multiplier modulus.
+        floquet_max: f64,
+        /// Its speed, m/s.
+        speed: f64,
+    },
 }
 
 impl std::fmt::Display for RefineError {
@@ -52,6 +59,11 @@ impl std::fmt::Display for RefineError {
             RefineError::Invalid(s) => write!(f, "refinement: {s}"),
             RefineError::Gait(e) => write!(f, "refinement: {e}"),
             RefineError::Periodic(e) => write!(f, "refinement: {e}"),
+            RefineError::Unstable { floquet_max, speed } => write!(
+                f,
+                "refinement: the periodic state (speed {speed:.6} m/s) is unstable: its largest Floquet multiplier \
+                 has modulus {floquet_max:.4} > 1, so a robot started from rest would not settle on it"
+            ),
         }
     }
 }

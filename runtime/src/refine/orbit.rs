@@ -23,6 +23,10 @@ const MIN_SCALE: f64 = 1e-6;
 const SENSITIVITY_TOL: f64 = 1e-9;
 /// Most recycled Krylov vectors of one gradient.
 const MAX_RECYCLED: usize = 80;
+/// Arnoldi steps of the stability check of an intermediate periodic state.
+const STABILITY_DIM: usize = 6;
+/// A periodic state whose largest Floquet multiplier modulus exceeds this is unstable.
+pub const UNSTABLE: f64 = 1.0;
 
 /// The periodic states met so far and the cost counters.
 pub struct Evaluator<'a> {
@@ -104,9 +108,11 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    /// The periodic state at `p` (warm-started; `shape` is the linear prediction of the
-    /// first harmonic's response for a cold start). `floquet` asks for the full Floquet
-    /// analysis (otherwise one Arnoldi step).
+    /// The stable periodic state at `p` (warm-started; `shape` is the linear prediction of
+    /// the first harmonic's response for a cold start). `floquet` asks for the full Floquet
+    /// analysis (otherwise a few Arnoldi steps, enough to find an unstable multiplier). An
+    /// unstable state is an error: a gait whose steady state is unstable cannot be deployed
+    /// (a simulation from rest leaves it), so for the refinement it does not exist.
     pub fn point(
         &mut self,
         p: &[f64],
@@ -117,11 +123,14 @@ impl<'a> Evaluator<'a> {
         let start = self.warm_start(p, shape);
         let mut opts = self.opts.clone();
         if !floquet {
-            opts.floquet_dim = 1;
+            opts.floquet_dim = STABILITY_DIM;
         }
         self.solves += 1;
         let st = periodic_state(self.kind, self.model, &forcing, &start, &opts).map_err(RefineError::Periodic)?;
         self.periods += st.period_evaluations;
+        if st.floquet_max > UNSTABLE {
+            return Err(RefineError::Unstable { floquet_max: st.floquet_max, speed: st.speed });
+        }
         self.last = Some((p.to_vec(), st.clone()));
         Ok(Point { p: p.to_vec(), state: st })
     }

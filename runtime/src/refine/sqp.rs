@@ -233,14 +233,18 @@ pub fn minimize<S: Speed>(
         let slope = dot(&gf, &d);
         let mut alpha = 1.0;
         let mut accepted = None;
+        let mut failure = String::from("no trial lowered the effort");
         for _ in 0..=MAX_HALVINGS {
             let q: Vec<f64> = cur.p.iter().zip(&d).map(|(a, b)| a + alpha * b).collect();
-            // a trial without a periodic state (or off the reachable set) counts as a failed step
-            if let Ok(Restored::Reached(f)) = restore(model, &q, 1.0, None, target, opts.feasibility_tol) {
-                if effort(&f.p) <= effort(&cur.p) + ARMIJO * alpha * slope {
+            // a trial without a (stable) periodic state or off the reachable set is a failed step
+            match restore(model, &q, 1.0, None, target, opts.feasibility_tol) {
+                Ok(Restored::Reached(f)) if effort(&f.p) <= effort(&cur.p) + ARMIJO * alpha * slope => {
                     accepted = Some(f);
                     break;
                 }
+                Ok(Restored::Reached(_)) => failure = "the shortest trial step did not lower the effort".into(),
+                Ok(Restored::NotReached { why, .. }) => failure = why,
+                Err(e) => failure = e.to_string(),
             }
             alpha *= 0.5;
         }
@@ -250,7 +254,10 @@ pub fn minimize<S: Speed>(
                 cur = f;
             }
             None => {
-                let why = format!("the line search found no lower effort on the constraint (KKT residual {kkt:.2e})");
+                let why = format!(
+                    "the line search found no lower effort on the constraint (KKT residual {kkt:.2e}; last trial: \
+                     {failure})"
+                );
                 return Ok(done(false, Some(why), cur, history));
             }
         }
