@@ -54,8 +54,14 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     let (v, target) = (num(&r["nonlinear_mean_velocity"]), num(&r["target_velocity"]));
     assert!((v - target).abs() < 5e-3 * target, "{v} against {target}");
     assert!(num(&r["periodic_residual"]) < 1e-9);
-    assert!(num(&r["effort"]) <= num(&r["amplitude_only_effort"]) * (1.0 + 1e-9));
-    for key in ["bilinear_gamma", "amplitude_only_scale", "floquet_max", "wall_s"] {
+    // scaling alone turns over below v_y on this model (the start comes from the fastest-gait
+    // search); where it does reach v_y, the refined effort is at most its effort
+    match r["amplitude_only_effort"].as_f64() {
+        Some(base) => assert!(num(&r["effort"]) <= base * (1.0 + 1e-9)),
+        None => assert!(r["amplitude_only_why"].is_string() && !r["fastest_search"].as_array().expect("rings").is_empty()),
+    }
+    assert!(num(&r["floquet_max"]) < 1.0);
+    for key in ["bilinear_gamma", "theorem1_nonlinear_velocity", "floquet_max", "wall_s"] {
         assert!(num(&r[key]).is_finite(), "{key}");
     }
     assert!(r["iterations"].as_u64().is_some());
@@ -120,6 +126,10 @@ fn an_unreachable_speed_writes_the_fastest_gait_and_fails() {
     assert_eq!(ref_["reached"], false);
     assert!(ref_["amplitude_only_effort"].is_null());
     let v = num(&ref_["nonlinear_mean_velocity"]);
-    assert!(v > num(&ref_["theorem1_nonlinear_velocity"]) - 1e-12 && v < num(&ref_["target_velocity"]));
+    assert!(v > 0.0 && v < num(&ref_["target_velocity"]));
+    // the fastest gait is at least as fast as the start gait (when that has a periodic state)
+    if let Some(v1) = ref_["theorem1_nonlinear_velocity"].as_f64() {
+        assert!(v >= v1 - 1e-12, "{v} < {v1}");
+    }
     assert!(!ref_["fastest_search"].as_array().expect("the search's evidence").is_empty());
 }

@@ -71,7 +71,7 @@ fn refinement_reaches_the_target_at_no_more_effort_than_amplitude_scaling() {
     let opts = RefineOptions::default();
     let r = refine(&model, &sys, &start_of(&g), &opts).unwrap();
     eprintln!(
-        "start {:.5} m/s; amplitude-only {:?}; refined {:.6} m/s effort {:.4e} (gamma {:?}), {} iterations, kkt {:?}, \
+        "start {:?} m/s; amplitude-only {:?}; refined {:.6} m/s effort {:.4e} (gamma {:?}), {} iterations, kkt {:?}, \
          {} solves, {} periods, {:.2} s; stop {:?}; history {:?}",
         r.start_velocity,
         r.amplitude_only,
@@ -89,6 +89,13 @@ fn refinement_reaches_the_target_at_no_more_effort_than_amplitude_scaling() {
     assert!(r.reached, "not reached: {:?}", r.stop);
     assert!((r.nonlinear_mean_velocity - r.target_velocity).abs() < 5e-3 * r.target_velocity);
     assert!(r.periodic_residual < 1e-9, "residual {}", r.periodic_residual);
-    let base = r.amplitude_only.effort.expect("the amplitude-only baseline reaches the target here");
-    assert!(r.effort <= base * (1.0 + 1e-9), "refined {} > amplitude-only {base}", r.effort);
+    // here scaling alone turns over below v_y (measured: 0.296 m/s at S = 1, 0.274 at 1.16),
+    // so the start came from the fastest-gait search
+    match r.amplitude_only.effort {
+        Some(base) => assert!(r.effort <= base * (1.0 + 1e-9), "refined {} > amplitude-only {base}", r.effort),
+        None => assert!(!r.fastest_rings.is_empty() && r.amplitude_only.why.is_some()),
+    }
+    assert!(r.floquet_max < 1.0, "the refined state is unstable: {}", r.floquet_max);
+    // every accepted SQP step lowered the effort
+    assert!(r.history.windows(2).all(|h| h[1].0 <= h[0].0), "{:?}", r.history);
 }

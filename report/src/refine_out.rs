@@ -69,6 +69,7 @@ pub fn refinement_json(r: &Refinement) -> Value {
         "fastest_search": r.fastest_rings,
         "parameters": r.parameters,
         "parameter_orders": r.parameter_orders,
+        "gradient_residual": r.gradient_residual,
         "periodic_solves": r.periodic_solves,
         "periods_integrated": r.periods_integrated,
         "wall_s": r.wall_s,
@@ -107,7 +108,7 @@ pub fn summary(r: &Refinement) -> String {
     ));
     let rows = [
         ("bilinear gamma(w)", format!("{} N^2 m^2", opt(r.bilinear_gamma))),
-        ("Theorem-1 gait, nonlinear speed", format!("{:.6} m/s", r.start_velocity)),
+        ("Theorem-1 gait, nonlinear speed", r.start_velocity.map_or("no periodic state".into(), |v| format!("{v:.6} m/s"))),
         ("amplitude-only scale S", opt(r.amplitude_only.scale)),
         ("amplitude-only effort", format!("{} N^2 m^2", opt(r.amplitude_only.effort))),
         ("refined nonlinear speed", format!("{:.6} m/s", r.nonlinear_mean_velocity)),

@@ -140,8 +140,9 @@ pub struct Refinement {
     pub reached: bool,
     /// `gamma(w)` of Theorem 1.
     pub bilinear_gamma: Option<f64>,
-    /// The nonlinear periodic speed of the start gait at scale 1, m/s.
-    pub start_velocity: f64,
+    /// The nonlinear periodic speed of the start gait at scale 1, m/s (`None` when it has no
+    /// periodic state; given even when that state is unstable).
+    pub start_velocity: Option<f64>,
     /// The amplitude-only baseline.
     pub amplitude_only: AmplitudeOnly,
     /// Real parameters (coefficients of the directions).
@@ -172,6 +173,8 @@ pub struct Refinement {
     pub history: Vec<(f64, f64, f64)>,
     /// The fastest-gait search's effort levels (when the amplitude-only baseline missed).
     pub fastest_rings: Vec<Ring>,
+    /// The largest relative residual of the gradients' sensitivity solves.
+    pub gradient_residual: f64,
     /// Periodic solves made.
     pub periodic_solves: usize,
     /// Periods integrated in all.
@@ -202,6 +205,39 @@ struct Outcome {
     fastest: Option<fastest::Fastest<PeriodicState>>,
 }
 
+/// Scales of the start input tried, largest first, until one has a stable periodic state.
+const START_SCALES: [f64; 5] = [1.0, 0.5, 0.25, 0.125, 0.0625];
+
+/// The first stable periodic state on the start direction, and the start gait's own speed
+/// (scale 1; `None` when it has no periodic state, its speed when that state is unstable).
+fn first_point(
+    eval: &mut Evaluator<'_>,
+    space: &ParamSpace,
+    theta: &[Complex64],
+) -> Result<(Point, Option<f64>), RefineError> {
+    let mut own = None;
+    let mut last_err = None;
+    for s in START_SCALES {
+        let th: Vec<Complex64> = theta.iter().map(|t| t * s).collect();
+        match eval.point(&space.start(s), Some(&th), false) {
+            Ok(p) => {
+                if s == 1.0 {
+                    own = Some(p.speed());
+                }
+                return Ok((p, own));
+            }
+            Err(e) => {
+                if let (RefineError::Unstable { speed, .. }, true) = (&e, s == 1.0) {
+                    own = Some(*speed);
+                }
+                eval.forget();
+                last_err = Some(e);
+            }
+        }
+    }
+    Err(last_err.unwrap_or_else(|| RefineError::Invalid("no start scale".into())))
+}
+
 /// The amplitude-only baseline, and when it misses, the fastest-gait search (and a feasible
 /// point on its best direction, if it reaches the target).
 fn feasible_start(
@@ -212,8 +248,9 @@ fn feasible_start(
     opts: &RefineOptions,
 ) -> Result<Outcome, RefineError> {
     let p1 = space.start(1.0);
+    let s0 = first.p[0];
     let tol = opts.sqp.feasibility_tol;
-    match sqp::restore(eval, &p1, 1.0, Some((first.speed(), first.state.clone())), target, tol)? {
+    match sqp::restore(eval, &p1, s0, Some((first.speed(), first.state.clone())), target, tol)? {
         Restored::Reached(f) => {
             let amplitude = AmplitudeOnly {
                 scale: Some(f.p[0]),
@@ -225,7 +262,7 @@ fn feasible_start(
         }
         Restored::NotReached { tried, best, why } => {
             let amplitude = AmplitudeOnly { scale: None, effort: None, tried, why: Some(why) };
-            let best = best.unwrap_or(Feasible { p: p1, speed: first.speed(), at: first.state });
+            let best = best.unwrap_or(Feasible { p: first.p.clone(), speed: first.speed(), at: first.state });
             let fz = fastest::fastest(eval, space.g0, best, target, opts.rings, opts.ascent_steps)?;
             let feasible = if fz.reached {
                 match sqp::restore(eval, &fz.best.p, 1.0, Some((fz.best.speed, fz.best.at.clone())), target, tol)? {
@@ -253,8 +290,7 @@ pub fn refine(
     let mut inner = opts.periodic.clone();
     inner.tolerance *= INNER_LOOSENING;
     let mut eval = Evaluator::new(ModelKind::Nonlinear, model, &space, inner)?;
-    let first = eval.point(&space.start(1.0), Some(&start.theta), false)?;
-    let start_velocity = first.speed();
+    let (first, start_velocity) = first_point(&mut eval, &space, &start.theta)?;
     let found = feasible_start(&mut eval, &space, first, target, opts)?;
     let (point, sqp_out) = match found.feasible {
         Some(f) => {
@@ -298,6 +334,7 @@ pub fn refine(
         stop,
         history: sqp_out.map(|o| o.history).unwrap_or_default(),
         fastest_rings: found.fastest.map(|f| f.rings).unwrap_or_default(),
+        gradient_residual: eval.worst_sensitivity_residual(),
         periodic_solves: eval.solves,
         periods_integrated: eval.periods,
         wall_s: t0.elapsed().as_secs_f64(),

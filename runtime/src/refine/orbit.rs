@@ -4,9 +4,10 @@
 //! The speed of the periodic state `x*(p)` is `v(p) = |D(x*, p)| / T`, `D` the displacement
 //! over one period. With `Phi(x*, p) = x*`, the implicit function theorem gives
 //! `(I - Phi_x) x*_p = Phi_p` and `D_p total = D_x x*_p + D_p`; both Jacobians are applied
-//! as central directional differences of the discrete period map (second order: an error of
-//! about the square of the relative step, far below the tolerance of the periodic states),
-//! all right-hand sides share one recycled Krylov basis (GCR: a vector found for one
+//! as directional differences of the discrete period map: `Phi_p` (one direction per
+//! parameter) by central differences (second order), the Krylov vectors of `Phi_x` by
+//! one-sided differences from the stored end of the periodic state's period (one period
+//! each). All right-hand sides share one recycled Krylov basis (GCR: a vector found for one
 //! parameter serves every other), and the neutral body angles are held as in the shooting.
 
 use super::space::ParamSpace;
@@ -15,14 +16,20 @@ use crate::bilinear::BilinearModel;
 use crate::periodic::{neutral_coordinates, pin, periodic_state, PeriodicOptions, PeriodicState, Start};
 use crate::simulate::{ModelKind, PeriodMap};
 
-/// Relative step of the central directional differences.
+/// Relative step of the central directional differences (the input sensitivities).
 const CENTRAL_STEP: f64 = 1e-5;
+/// Relative step of the one-sided differences of the Krylov vectors (from the stored end of
+/// the periodic state's period: one period per vector).
+const FORWARD_STEP: f64 = 1e-7;
 /// The perturbation scale when the state is (nearly) zero.
 const MIN_SCALE: f64 = 1e-6;
 /// Relative residual of the sensitivity solves.
-const SENSITIVITY_TOL: f64 = 1e-9;
+const SENSITIVITY_TOL: f64 = 1e-7;
 /// Most recycled Krylov vectors of one gradient.
-const MAX_RECYCLED: usize = 80;
+const MAX_RECYCLED: usize = 100;
+/// A sensitivity solve that used every vector is accepted down to this relative residual
+/// (the optimizer needs a few digits; the residual reached is reported).
+const SENSITIVITY_ACCEPT: f64 = 1e-4;
 /// Arnoldi steps of the stability check of an intermediate periodic state.
 const STABILITY_DIM: usize = 6;
 /// A periodic state whose largest Floquet multiplier modulus exceeds this is unstable.
@@ -42,6 +49,8 @@ pub struct Evaluator<'a> {
     pub solves: usize,
     /// Periods integrated in all.
     pub periods: usize,
+    /// The largest relative residual any sensitivity solve ended at.
+    sensitivity_residual: f64,
 }
 
 /// A periodic state at a parameter point.
@@ -80,12 +89,17 @@ impl<'a> Evaluator<'a> {
         let map = PeriodMap::new(kind, model, period, opts.steps_per_period, opts.step_tolerance)
             .map_err(|e| RefineError::Periodic(e.into()))?;
         let pinned = neutral_coordinates(kind, model);
-        Ok(Evaluator { kind, model, space, opts, map, pinned, last: None, solves: 0, periods: 0 })
+        Ok(Evaluator { kind, model, space, opts, map, pinned, last: None, solves: 0, periods: 0, sensitivity_residual: 0.0 })
     }
 
     /// Sets the shooting tolerance of the next periodic states.
     pub fn set_tolerance(&mut self, tolerance: f64) {
         self.opts.tolerance = tolerance;
+    }
+
+    /// Forgets the warm start (the next state starts from the linear prediction).
+    pub fn forget(&mut self) {
+        self.last = None;
     }
 
     /// Seeds the warm start with a known state (for example the bilinear prediction's orbit).
@@ -158,6 +172,35 @@ impl<'a> Evaluator<'a> {
         Ok((ds, dd))
     }
 
+    /// `(dPhi, dD)` along `(d, 0)` at `(x, p)` by one-sided differences from the end `base`.
+    fn forward_action(
+        &mut self,
+        x: &[f64],
+        p: &[f64],
+        base: &crate::simulate::PeriodEnd,
+        d: &[f64],
+    ) -> Result<(Vec<f64>, [f64; 3]), RefineError> {
+        let d = pin(d, &self.pinned);
+        let nd = norm(&d);
+        if nd == 0.0 {
+            return Ok((vec![0.0; x.len()], [0.0; 3]));
+        }
+        let eps = FORWARD_STEP * norm(x).max(MIN_SCALE) / nd;
+        let xs: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + eps * b).collect();
+        let forcing = self.space.forcing(p);
+        let input = |t: f64| forcing.input(t);
+        self.periods += 1;
+        let end = self.map.apply(&xs, &input).map_err(|e| RefineError::Periodic(e.into()))?;
+        let ds = end.state.iter().zip(&base.state).map(|(a, b)| (a - b) / eps).collect();
+        let dd = [0, 1, 2].map(|i| (end.displacement[i] - base.displacement[i]) / eps);
+        Ok((ds, dd))
+    }
+
+    /// The largest relative residual any sensitivity solve ended at.
+    pub fn worst_sensitivity_residual(&self) -> f64 {
+        self.sensitivity_residual
+    }
+
     /// The gradient of the speed `v(p)` at the periodic state `pt`.
     pub fn speed_gradient(&mut self, pt: &Point) -> Result<Vec<f64>, RefineError> {
         let t = pt.state.period;
@@ -168,7 +211,10 @@ impl<'a> Evaluator<'a> {
             return Err(RefineError::Invalid("the periodic state does not move: no speed gradient".into()));
         }
         let n = self.space.dim();
-        let zero_p = vec![0.0; n];
+        let forcing = self.space.forcing(&pt.p);
+        let input = |t: f64| forcing.input(t);
+        self.periods += 1;
+        let base = self.map.apply(&x, &input).map_err(|e| RefineError::Periodic(e.into()))?;
         let mut basis = Recycled::default();
         let mut grad = Vec::with_capacity(n);
         for k in 0..n {
@@ -176,12 +222,13 @@ impl<'a> Evaluator<'a> {
             e[k] = 1.0;
             let (b, bd) = self.action(&x, &pt.p, &vec![0.0; x.len()], &e)?;
             let xd = basis.solve(&b, &mut |u: &[f64]| {
-                let (ju, jd) = self.action(&x, &pt.p, u, &zero_p)?;
+                let (ju, jd) = self.forward_action(&x, &pt.p, &base, u)?;
                 Ok((u.iter().zip(&ju).map(|(a, b)| a - b).collect(), jd))
             })?;
             let dd: Vec<f64> = (0..3).map(|i| bd[i] + xd[i]).collect();
             grad.push(dot(&disp, &dd) / (dn * t));
         }
+        self.sensitivity_residual = self.sensitivity_residual.max(basis.worst);
         Ok(grad)
     }
 }
@@ -191,6 +238,8 @@ impl<'a> Evaluator<'a> {
 #[derive(Default)]
 struct Recycled {
     pairs: Vec<(Vec<f64>, Vec<f64>, [f64; 3])>,
+    /// The largest relative residual a solve ended at.
+    worst: f64,
 }
 
 type Action<'b> = dyn FnMut(&[f64]) -> Result<(Vec<f64>, [f64; 3]), RefineError> + 'b;
@@ -218,6 +267,9 @@ impl Recycled {
             project(pair, &mut r, &mut xd);
         }
         while norm(&r) > SENSITIVITY_TOL * bn {
+            if self.pairs.len() >= MAX_RECYCLED && norm(&r) <= SENSITIVITY_ACCEPT * bn {
+                break;
+            }
             if self.pairs.len() >= MAX_RECYCLED {
                 return Err(RefineError::Invalid(format!(
                     "the sensitivity solve reached the relative residual {:.2e} with {MAX_RECYCLED} Krylov \
@@ -247,6 +299,7 @@ impl Recycled {
             project(&pair, &mut r, &mut xd);
             self.pairs.push(pair);
         }
+        self.worst = self.worst.max(norm(&r) / bn);
         Ok(xd)
     }
 }
