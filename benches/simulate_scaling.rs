@@ -46,7 +46,13 @@ fn main() {
             .iter()
             .map(|&j| Complex64::from_polar(2e-5, -20.0 * g.masses[g.joints[j].mass].position[1]))
             .collect();
-        let drive = Drive { omega: 8.0, z, amplitude_scale: 1.0 / refine as f64, ramp_periods: 1.0, higher_harmonics: Vec::new() };
+        let drive = Drive {
+            omega: 8.0,
+            z,
+            amplitude_scale: 1.0 / refine as f64,
+            ramp_periods: 1.0,
+            higher_harmonics: Vec::new(),
+        };
         let mut row = String::new();
         for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
             let time = |periods: usize| {

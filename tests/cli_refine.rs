@@ -58,7 +58,9 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     // search); where it does reach v_y, the refined effort is at most its effort
     match r["amplitude_only_effort"].as_f64() {
         Some(base) => assert!(num(&r["effort"]) <= base * (1.0 + 1e-9)),
-        None => assert!(r["amplitude_only_why"].is_string() && !r["fastest_search"].as_array().expect("rings").is_empty()),
+        None => {
+            assert!(r["amplitude_only_why"].is_string() && !r["fastest_search"].as_array().expect("rings").is_empty())
+        }
     }
     assert!(num(&r["floquet_max"]) < 1.0);
     for key in ["bilinear_gamma", "theorem1_nonlinear_velocity", "floquet_max", "wall_s"] {
@@ -71,7 +73,9 @@ fn refined_gait_json_and_a_simulation_from_rest_agree() {
     let sim = tmp.path().join("sim");
     let gait = out.join("gait.json");
     let args = ["simulate", &model, "--gait", s(&gait), "--model", "nonlinear", "--periods", "80"];
-    let o = wingc(&[&args[..], &["--average-periods", "4", "--initial-velocity", "0", "--out", s(&sim), "--json"]].concat());
+    let o = wingc(
+        &[&args[..], &["--average-periods", "4", "--initial-velocity", "0", "--out", s(&sim), "--json"]].concat(),
+    );
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let summary: Value = serde_json::from_slice(&o.stdout).expect("summary.json");
     // the speed over the last 4 periods from the recorded positions (the world-y share of

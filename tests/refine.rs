@@ -20,13 +20,7 @@ fn small_model() -> BilinearModel {
 }
 
 fn start_of(g: &GaitResult) -> StartGait {
-    StartGait {
-        omega: g.omega,
-        z: g.z(),
-        theta: g.theta.theta(),
-        branch: g.branch,
-        bilinear_gamma: g.gamma,
-    }
+    StartGait { omega: g.omega, z: g.z(), theta: g.theta.theta(), branch: g.branch, bilinear_gamma: g.gamma }
 }
 
 #[test]
@@ -58,7 +52,10 @@ fn speed_gradient_equals_central_differences_of_periodic_solves() {
         }
         let fd = (speeds[0] - speeds[1]) / (2.0 * h);
         let err = (fd - grad[k]).abs() / scale;
-        eprintln!("d v / d p_{k}: implicit function theorem {:.10e}, central differences {fd:.10e}, error {err:.2e}", grad[k]);
+        eprintln!(
+            "d v / d p_{k}: implicit function theorem {:.10e}, central differences {fd:.10e}, error {err:.2e}",
+            grad[k]
+        );
         assert!(err < 1e-6, "parameter {k}: gradient {} against central differences {fd}", grad[k]);
     }
 }

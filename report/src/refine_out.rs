@@ -108,14 +108,20 @@ pub fn summary(r: &Refinement) -> String {
     ));
     let rows = [
         ("bilinear gamma(w)", format!("{} N^2 m^2", opt(r.bilinear_gamma))),
-        ("Theorem-1 gait, nonlinear speed", r.start_velocity.map_or("no periodic state".into(), |v| format!("{v:.6} m/s"))),
+        (
+            "Theorem-1 gait, nonlinear speed",
+            r.start_velocity.map_or("no periodic state".into(), |v| format!("{v:.6} m/s")),
+        ),
         ("amplitude-only scale S", opt(r.amplitude_only.scale)),
         ("amplitude-only effort", format!("{} N^2 m^2", opt(r.amplitude_only.effort))),
         ("refined nonlinear speed", format!("{:.6} m/s", r.nonlinear_mean_velocity)),
         ("refined effort", format!("{} N^2 m^2", format_f64(r.effort))),
         ("periodic residual", format!("{:.3e}", r.periodic_residual)),
         ("largest Floquet multiplier", format!("{:.6}", r.floquet_max)),
-        ("SQP iterations (KKT residual)", format!("{} ({})", r.iterations, r.kkt.map_or("-".into(), |k| format!("{k:.2e}")))),
+        (
+            "SQP iterations (KKT residual)",
+            format!("{} ({})", r.iterations, r.kkt.map_or("-".into(), |k| format!("{k:.2e}"))),
+        ),
         ("periodic solves / periods", format!("{} / {}", r.periodic_solves, r.periods_integrated)),
         ("wall time", format!("{:.1} s", r.wall_s)),
     ];
@@ -182,7 +188,8 @@ pub fn search_verdict(rows: &[SearchRow]) -> Value {
 /// `effort_curve` (gamma and the nonlinear effort against w).
 pub fn write_search(dir: &Path, rows: &[SearchRow], curve: (&[f64], &[f64])) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = OutputDir::create(dir)?;
-    let doc = json!({"rows": rows, "verdict": search_verdict(rows), "gamma_curve": {"omega": curve.0, "gamma": curve.1}});
+    let doc =
+        json!({"rows": rows, "verdict": search_verdict(rows), "gamma_curve": {"omega": curve.0, "gamma": curve.1}});
     out.write_json("search.json", &doc)?;
     out.write_csv("search.csv", &search_table(rows))?;
     let w: Vec<f64> = rows.iter().map(|r| r.omega).collect();
@@ -206,7 +213,8 @@ pub fn write_search(dir: &Path, rows: &[SearchRow], curve: (&[f64], &[f64])) -> 
 
 /// The search study as text.
 pub fn search_summary(rows: &[SearchRow]) -> String {
-    let mut s = format!("{:>10}  {:>7}  {:>12}  {:>12}  {:>8}\n", "w [rad/s]", "minimum", "gamma", "nonlinear", "ratio");
+    let mut s =
+        format!("{:>10}  {:>7}  {:>12}  {:>12}  {:>8}\n", "w [rad/s]", "minimum", "gamma", "nonlinear", "ratio");
     for r in rows {
         let ratio = match (r.nonlinear_effort, r.gamma) {
             (Some(e), Some(g)) => format!("{:.3}", e / g),
@@ -225,9 +233,6 @@ pub fn search_summary(rows: &[SearchRow]) -> String {
         ));
     }
     let v = search_verdict(rows);
-    s.push_str(&format!(
-        "bilinear optimum {}, nonlinear optimum {}\n",
-        v["bilinear_optimum"], v["nonlinear_optimum"]
-    ));
+    s.push_str(&format!("bilinear optimum {}, nonlinear optimum {}\n", v["bilinear_optimum"], v["nonlinear_optimum"]));
     s
 }

@@ -8,7 +8,9 @@ use clap::Args;
 use std::path::PathBuf;
 use wing_report::refine_out::{self, SearchRow};
 use wing_report::simulation::{check_gait_provenance, read_gait};
-use wing_runtime::gait::{optimal_gait, search_curve, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions};
+use wing_runtime::gait::{
+    optimal_gait, search_curve, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
+};
 use wing_runtime::periodic::PeriodicOptions;
 use wing_runtime::refine::{refine, BasisSpec, RefineOptions, Refinement, SqpOptions, StartGait};
 
@@ -95,7 +97,8 @@ fn start_of(g: &GaitResult, gamma: Option<f64>) -> StartGait {
 /// The start gait: `--from` (checked against the model) or Theorem 1 at `--omega`.
 fn start_gait(args: &RefineArgs, sys: &GaitSystem, prep: &Prepared) -> Result<(StartGait, GaitResult), CliError> {
     let Some(path) = &args.from else {
-        let w = args.omega.ok_or_else(|| CliError::Usage("give --omega W, --from gait.json or --search LO..HI".into()))?;
+        let w =
+            args.omega.ok_or_else(|| CliError::Usage("give --omega W, --from gait.json or --search LO..HI".into()))?;
         let base = theorem1(sys, check_omega(w)?, prep)?;
         return Ok((start_of(&base, base.gamma), base));
     };
@@ -208,7 +211,8 @@ fn run_search(
     opts: &RefineOptions,
     (lo, hi): (f64, f64),
 ) -> Result<(), CliError> {
-    let curve = search_curve(sys, &SearchOptions::new(sys, lo, hi), None).map_err(|e| CliError::Failed(e.to_string()))?;
+    let curve =
+        search_curve(sys, &SearchOptions::new(sys, lo, hi), None).map_err(|e| CliError::Failed(e.to_string()))?;
     let minima: Vec<f64> = curve.local_minima.iter().map(|m| m.omega).collect();
     if minima.is_empty() {
         return Err(CliError::Failed(format!("gamma(w) has no feasible local minimum in {lo}..{hi} rad/s")));
@@ -247,12 +251,26 @@ fn search_row(
     let base = match theorem1(sys, w, prep) {
         Ok(b) => b,
         Err(CliError::Failed(why)) => {
-            let row = SearchRow { omega: w, bilinear_minimum, gamma: None, refinement: None, nonlinear_effort: None, error: Some(why) };
+            let row = SearchRow {
+                omega: w,
+                bilinear_minimum,
+                gamma: None,
+                refinement: None,
+                nonlinear_effort: None,
+                error: Some(why),
+            };
             return Ok(row);
         }
         Err(e) => return Err(e),
     };
-    let mut row = SearchRow { omega: w, bilinear_minimum, gamma: base.gamma, refinement: None, nonlinear_effort: None, error: None };
+    let mut row = SearchRow {
+        omega: w,
+        bilinear_minimum,
+        gamma: base.gamma,
+        refinement: None,
+        nonlinear_effort: None,
+        error: None,
+    };
     match refine(&prep.bilinear, sys, &start_of(&base, base.gamma), opts) {
         Ok(r) => {
             if let Some(dir) = &args.out {

@@ -2,7 +2,7 @@
 //! (docs/refinement.md#when-the-target-is-out-of-reach).
 //!
 //! The speed is maximized on spheres `|p| = r` (fixed effort `g0/2 r^2`) by projected
-//! gradient ascent, the sphere grown by a fixed factor after each, from the fastest
+//! gradient ascent, the sphere grown by 1.25 after each (1.1, then 1.04, when no periodic state is found at the larger one), from the fastest
 //! amplitude-only point. It stops as soon as a point reaches the target (the caller then
 //! refines from there), when the best speed of a sphere is below the previous sphere's
 //! (the speed turned over along the best direction: the evidence that more effort does not
@@ -12,8 +12,8 @@ use super::sqp::{Feasible, Speed};
 use super::RefineError;
 use serde::{Deserialize, Serialize};
 
-/// Growth of the sphere radius (effort grows by its square).
-pub const RING_GROWTH: f64 = 1.25;
+/// Growths of the sphere radius tried in turn (effort grows by their square).
+pub const RING_GROWTHS: [f64; 3] = [1.25, 1.1, 1.04];
 /// The first ascent step turns the point by about this angle (radians).
 const FIRST_TURN: f64 = 0.3;
 /// Halvings of an ascent step.
@@ -64,7 +64,8 @@ fn ascend<S: Speed>(
         if cur.speed >= target {
             break;
         }
-        let g = model.gradient(&cur.p, &cur.at)?;
+        // without a gradient the search stays at the fastest point so far
+        let Ok(g) = model.gradient(&cur.p, &cur.at) else { break };
         used += 1;
         let radial = dot(&g, &cur.p) / (r * r);
         let gt: Vec<f64> = g.iter().zip(&cur.p).map(|(a, b)| a - radial * b).collect();
@@ -130,11 +131,25 @@ pub fn fastest<S: Speed>(
             );
             break;
         }
-        let q: Vec<f64> = top.p.iter().map(|x| x * RING_GROWTH).collect();
-        match model.speed(&q) {
-            Ok((v, at)) => cur = Feasible { p: q, speed: v, at },
-            Err(e) => {
-                stop = format!("no periodic state at {RING_GROWTH} times the amplitude of the fastest gait: {e}");
+        // the next sphere; a smaller growth when the periodic state is lost on the way
+        let mut next = None;
+        let mut last_err = String::new();
+        for growth in RING_GROWTHS {
+            let q: Vec<f64> = top.p.iter().map(|x| x * growth).collect();
+            match model.speed(&q) {
+                Ok((v, at)) => {
+                    next = Some(Feasible { p: q, speed: v, at });
+                    break;
+                }
+                Err(e) => last_err = e.to_string(),
+            }
+        }
+        match next {
+            Some(n) => cur = n,
+            None => {
+                let g = RING_GROWTHS[RING_GROWTHS.len() - 1];
+                stop =
+                    format!("no stable periodic state at even {g} times the amplitude of the fastest gait: {last_err}");
                 break;
             }
         }

@@ -13,7 +13,7 @@
 use super::space::ParamSpace;
 use super::RefineError;
 use crate::bilinear::BilinearModel;
-use crate::periodic::{neutral_coordinates, pin, periodic_state, PeriodicOptions, PeriodicState, Start};
+use crate::periodic::{neutral_coordinates, periodic_state, pin, PeriodicOptions, PeriodicState, Start};
 use crate::simulate::{ModelKind, PeriodMap};
 
 /// Relative step of the central directional differences (the input sensitivities).
@@ -26,10 +26,13 @@ const MIN_SCALE: f64 = 1e-6;
 /// Relative residual of the sensitivity solves.
 const SENSITIVITY_TOL: f64 = 1e-7;
 /// Most recycled Krylov vectors of one gradient.
-const MAX_RECYCLED: usize = 100;
-/// A sensitivity solve that used every vector is accepted down to this relative residual
-/// (the optimizer needs a few digits; the residual reached is reported).
-const SENSITIVITY_ACCEPT: f64 = 1e-4;
+const MAX_RECYCLED: usize = 60;
+/// A sensitivity solve that used every vector is accepted down to this relative residual:
+/// on the paper's 400-mass model `I - Phi_x` has many slow, non-normal directions and GCR
+/// stalls near 1e-2 (measured at w = 39.88); such a gradient still gives descent directions
+/// (every accepted step lowers the effort), the optimizer just cannot certify the KKT
+/// tolerance. The residual reached is reported (`refinement.gradient_residual`).
+const SENSITIVITY_ACCEPT: f64 = 5e-2;
 /// Arnoldi steps of the stability check of an intermediate periodic state.
 const STABILITY_DIM: usize = 6;
 /// A periodic state whose largest Floquet multiplier modulus exceeds this is unstable.
@@ -89,7 +92,18 @@ impl<'a> Evaluator<'a> {
         let map = PeriodMap::new(kind, model, period, opts.steps_per_period, opts.step_tolerance)
             .map_err(|e| RefineError::Periodic(e.into()))?;
         let pinned = neutral_coordinates(kind, model);
-        Ok(Evaluator { kind, model, space, opts, map, pinned, last: None, solves: 0, periods: 0, sensitivity_residual: 0.0 })
+        Ok(Evaluator {
+            kind,
+            model,
+            space,
+            opts,
+            map,
+            pinned,
+            last: None,
+            solves: 0,
+            periods: 0,
+            sensitivity_residual: 0.0,
+        })
     }
 
     /// Sets the shooting tolerance of the next periodic states.

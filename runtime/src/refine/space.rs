@@ -87,8 +87,9 @@ impl ParamSpace {
             return Err(RefineError::Invalid("--harmonics must be at least 1".into()));
         }
         let first = eigen_directions(sys, omega, branch)?;
-                let mut kept: Vec<Vec<c64>> = vec![z_start.to_vec()];
-        let mut dirs = vec![Direction { order: 1, b: z_start.to_vec(), thrust: rayleigh(first.0.as_ref(), &first.1, z_start) }];
+        let mut kept: Vec<Vec<c64>> = vec![z_start.to_vec()];
+        let mut dirs =
+            vec![Direction { order: 1, b: z_start.to_vec(), thrust: rayleigh(first.0.as_ref(), &first.1, z_start) }];
         push_orthogonal(&mut dirs, &mut kept, &first, 1, spec.first_harmonic, g0);
         // odd orders only: they keep the half-wave symmetry u(t + T/2) = -u(t) (see above)
         for h in (3..=spec.harmonics).step_by(2) {

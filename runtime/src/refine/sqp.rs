@@ -199,7 +199,22 @@ pub fn minimize<S: Speed>(
     let mut last: Option<(Vec<f64>, Vec<f64>)> = None; // previous (p, grad v)
     let mut iterations = 0;
     loop {
-        let g = model.gradient(&cur.p, &cur.at)?;
+        let g = match model.gradient(&cur.p, &cur.at) {
+            Ok(g) => g,
+            // without a gradient the last feasible point is the answer, not converged
+            Err(e) => {
+                let why = format!("no speed gradient at iteration {}: {e}", iterations + 1);
+                return Ok(SqpOutcome {
+                    effort: effort(&cur.p),
+                    point: cur,
+                    kkt: f64::NAN,
+                    iterations,
+                    converged: false,
+                    stop: Some(why),
+                    history,
+                });
+            }
+        };
         iterations += 1;
         let gf: Vec<f64> = cur.p.iter().map(|x| g0 * x).collect();
         let gg = dot(&g, &g);
