@@ -24,6 +24,8 @@ pub enum GaitCommand {
     /// Optimal gaits on a grid of target speeds, with a C header that interpolates them for
     /// a controller (docs/controllers.md#speed-schedules).
     Schedule(super::schedule::ScheduleArgs),
+    /// The gait of least effort whose nonlinear periodic state swims at v_y (docs/refinement.md).
+    Refine(super::refine::RefineArgs),
 }
 
 /// Where and how a gait is reported, the same for both gait commands.
@@ -170,6 +172,7 @@ pub fn run(cmd: GaitCommand, color: bool) -> Result<(), CliError> {
         GaitCommand::Basic(a) => run_basic(&a, color),
         GaitCommand::Optimal(a) => run_optimal(&a, color),
         GaitCommand::Schedule(a) => super::schedule::run(&a, color),
+        GaitCommand::Refine(a) => super::refine::run(&a, color),
     }
 }
 

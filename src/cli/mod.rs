@@ -12,6 +12,7 @@ mod lsp;
 mod model_args;
 mod modes;
 mod reduce;
+mod refine;
 mod reproduce;
 mod schedule;
 mod simulate;

@@ -157,6 +157,7 @@ fn report(
         model_hash: None,
         tunables: None,
         validity: None,
+        harmonics: None,
     };
     if point.gamma.is_none() {
         return base;
@@ -246,6 +247,7 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         model_hash: None,
         tunables: None,
         validity: None,
+        harmonics: None,
     };
     result.refresh_validity(&sys.geometry);
     result
