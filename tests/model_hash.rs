@@ -43,9 +43,9 @@ fn one_coefficient_or_one_default_changes_the_hash() {
         // a tunable's default
         ("tunable k = 5.692090731e-3 [N*m/rad]", "tunable k = 5.692090732e-3 [N*m/rad]"),
         // a coefficient that is folded into numbers (the normal drag factor)
-        ("drag = (normal: 3 * rho", "drag = (normal: 3.0001 * rho"),
+        ("normal: 3 * rho", "normal: 3.0001 * rho"),
         // a plain parameter
-        ("param mu  = 1e-3  [Pa*s]", "param mu  = 1.001e-3  [Pa*s]"),
+        ("param mu = 1e-3 [Pa*s]", "param mu = 1.001e-3 [Pa*s]"),
     ];
     for (from, to) in edits {
         assert!(base.contains(from), "the triangular source changed: `{from}` not found");
