@@ -38,7 +38,8 @@ fn rows(path: &Path) -> Vec<(f64, f64, f64)> {
     assert_eq!(lines.next(), Some("t,v_cmd,v"), "{}: header", path.display());
     lines
         .map(|l| {
-            let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap_or_else(|_| panic!("bad number in `{l}`"))).collect();
+            let f: Vec<f64> =
+                l.split(',').map(|x| x.parse().unwrap_or_else(|_| panic!("bad number in `{l}`"))).collect();
             assert_eq!(f.len(), 3, "`{l}`");
             (f[0], f[1], f[2])
         })

@@ -51,7 +51,7 @@ proptest! {
         let src = source();
         let gaps = gaps(&src);
         let mut chosen: Vec<(usize, &str)> = edits.iter().map(|(i, f)| (gaps[i.index(gaps.len())], FILLERS[*f])).collect();
-        chosen.sort_by(|a, b| b.0.cmp(&a.0));
+        chosen.sort_by_key(|c| std::cmp::Reverse(c.0));
         chosen.dedup_by_key(|c| c.0);
         let mut text = src.clone();
         for (at, filler) in chosen {

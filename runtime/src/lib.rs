@@ -18,8 +18,8 @@ pub mod modes;
 pub mod nonlinear;
 pub mod periodic;
 pub mod reduce;
-pub mod schedule;
 pub mod refine;
+pub mod schedule;
 pub mod simulate;
 
 pub use wing_model::{bilinear, geometry, sparse};

@@ -92,11 +92,7 @@ fn model_at(name: &str, k: Option<f64>) -> Result<BilinearModel, ReportError> {
 fn tunables_at(name: &str, k: Option<f64>) -> Vec<(String, f64)> {
     let names = wing_models::tunable_names(name).unwrap_or(&[]);
     let params = wing_models::default_params(name).unwrap_or_default();
-    names
-        .iter()
-        .zip(params)
-        .map(|(n, v)| (n.to_string(), if *n == STIFFNESS { k.unwrap_or(v) } else { v }))
-        .collect()
+    names.iter().zip(params).map(|(n, v)| (n.to_string(), if *n == STIFFNESS { k.unwrap_or(v) } else { v })).collect()
 }
 
 /// The model file's value of the stiffness of `name`.

@@ -3,8 +3,8 @@
 
 use super::figures;
 use super::{
-    default_k, model_at, tunables_at, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary, SearchSummary, BASIC_OMEGA,
-    HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS, TARGET_FIRST_MODE, TRIANGULAR,
+    default_k, model_at, tunables_at, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary, SearchSummary,
+    BASIC_OMEGA, HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS, TARGET_FIRST_MODE, TRIANGULAR,
 };
 use crate::error::{failed, ReportError};
 use crate::gait_out::{solve_optimal, write_outputs, SolveOptions, Target};
@@ -197,7 +197,8 @@ pub fn optimal_gaits(
     let provenance = tunables_at(TRIANGULAR, Some(cal.value));
     let mut optimal = Vec::new();
     for w in OPTIMAL_OMEGAS {
-        let r = solve_optimal(&sys, Target::At(w), &SolveOptions::effort())?.with_provenance(tri.model_hash, &provenance);
+        let r =
+            solve_optimal(&sys, Target::At(w), &SolveOptions::effort())?.with_provenance(tri.model_hash, &provenance);
         let sub = format!("optimal_w{w}");
         dir.record_all(write_outputs(&dir.path(&sub), &r, &sys, &Study::params(cal))?);
         optimal.push((optimal_summary(w, &r, sub.clone()), r));

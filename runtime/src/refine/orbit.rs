@@ -273,8 +273,8 @@ impl Recycled {
             for (ri, ci) in r.iter_mut().zip(&pair.1) {
                 *ri -= a * ci;
             }
-            for i in 0..3 {
-                xd[i] += a * pair.2[i];
+            for (x, p) in xd.iter_mut().zip(&pair.2) {
+                *x += a * p;
             }
         };
         for pair in &self.pairs {
