@@ -38,8 +38,11 @@ fn comments(src: &str) -> usize {
 /// The model without its source spans, as text.
 fn meaning(src: &str) -> Option<String> {
     let m = wing_dsl::compile_source("m", src).ok()?;
-    let wings: Vec<_> =
-        m.wings.into_iter().map(|w| wing_dsl::model::Wing { planform_span: Default::default(), ..w }).collect();
+    let wings: Vec<_> = m
+        .wings
+        .into_iter()
+        .map(|w| wing_dsl::model::Wing { planform_span: Default::default(), spans: Default::default(), ..w })
+        .collect();
     Some(format!("{:?} {:?} {:?} {:?} {wings:?}", m.params, m.tunables, m.body, m.gait))
 }
 
