@@ -12,7 +12,7 @@ use common::{code, num, read_json, stderr, wingc};
 fn small_model(dir: &Path) -> String {
     let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/triangular.wing"))
         .expect("models/triangular.wing");
-    let coarse = src.replace("param d   = 0.01  [m]", "param d   = 0.04  [m]");
+    let coarse = src.replace("param d = 0.01 [m]", "param d = 0.04 [m]");
     assert_ne!(coarse, src, "the spacing line of triangular.wing changed");
     let path = dir.join("small.wing");
     std::fs::write(&path, coarse).expect("write the model");

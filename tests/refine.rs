@@ -12,7 +12,7 @@ use wing_runtime::BilinearModel;
 /// physics, small enough for periodic solves in a fraction of a second.
 fn small_model() -> BilinearModel {
     let src = wing_models::source("triangular").expect("the built-in triangular model");
-    let coarse = src.replace("param d   = 0.01  [m]", "param d   = 0.04  [m]");
+    let coarse = src.replace("param d = 0.01 [m]", "param d = 0.04 [m]");
     assert_ne!(coarse, src, "the spacing line of triangular.wing changed");
     let model = wing_dsl::compile_source("small.wing", &coarse).expect("the coarse model checks");
     let sym = wing_compiler::compile(&model).expect("the coarse model compiles");

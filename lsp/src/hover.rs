@@ -122,20 +122,7 @@ fn keyword(a: &Analysis, offset: usize) -> Option<(String, Span)> {
     (!forms.is_empty()).then(|| (forms.join("\n"), span))
 }
 
-/// Significant digits of a number shown in a hover, as `wingc check` shows them.
-const SIGNIFICANT_DIGITS: i32 = 7;
-
-/// A number with [`SIGNIFICANT_DIGITS`] significant digits, trailing zeros dropped.
+/// A number as `wingc check` shows it.
 pub fn number(x: f64) -> String {
-    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
-        return format!("{x:.6e}");
-    }
-    let magnitude = if x == 0.0 { 0 } else { x.abs().log10().floor() as i32 };
-    let decimals = (SIGNIFICANT_DIGITS - 1 - magnitude).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    wing_dsl::units::display_number(x)
 }

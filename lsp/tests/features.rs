@@ -96,7 +96,7 @@ fn definition_references_and_rename_of_a_parameter() {
     let unplaced = |m: wing_dsl::Model| {
         m.wings
             .into_iter()
-            .map(|w| wing_dsl::model::Wing { planform_span: Default::default(), ..w })
+            .map(|w| wing_dsl::model::Wing { planform_span: Default::default(), spans: Default::default(), ..w })
             .collect::<Vec<_>>()
     };
     assert_eq!(unplaced(a), unplaced(b), "renaming changes no value");

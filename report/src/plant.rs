@@ -5,7 +5,7 @@
 
 use crate::error::ReportError;
 use crate::output::{json_string, OutputDir};
-use crate::simulation::{recorded_masses, Settings};
+use crate::simulation::{drive_and_options, recorded_masses, Settings};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use wing_compiler::emit::c::StateSpaceTable;
@@ -15,7 +15,7 @@ use wing_model::ReducedPlant;
 use wing_runtime::gait::GaitResult;
 use wing_runtime::reduce::state_space::row_major;
 use wing_runtime::reduce::{simulate_plant, OutputKind, Plant, ReducedModel, StateSpace};
-use wing_runtime::simulate::{Drive, SimOptions, SimResult};
+use wing_runtime::simulate::SimResult;
 use wing_runtime::BilinearModel;
 
 /// One output row of the state-space model, as `state_space.json` lists it.
@@ -186,15 +186,6 @@ pub fn run_plant(
     let failed = |e: String| ReportError::Failed(e);
     let plant = Plant::new(red.plant(bil, params)).map_err(failed)?;
     let lift = red.plant_lift(bil, None).map_err(|e| failed(e.to_string()))?;
-    let drive = Drive::new(gait.omega, gait.z(), s.amplitude_scale);
-    let opts = SimOptions {
-        periods: s.periods,
-        steps_per_period: s.steps_per_period,
-        average_periods: s.average_periods,
-        record_every: s.record_every.max(1),
-        initial_forward_velocity: s.initial_velocity.unwrap_or(s.predicted_velocity(gait)),
-        target_velocity: Some(gait.v_y),
-        ..SimOptions::default()
-    };
+    let (drive, opts) = drive_and_options(gait, s);
     simulate_plant(&plant, &lift, &drive, &opts).map_err(|e| failed(e.to_string()))
 }

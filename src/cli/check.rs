@@ -194,23 +194,9 @@ fn summary_json(loaded: &Loaded) -> Value {
     })
 }
 
-/// Significant digits shown for a number (the calibrated `k = 5.692090731e-3` shows as 0.005692091).
-const SIGNIFICANT_DIGITS: i32 = 7;
-
-/// A number with [`SIGNIFICANT_DIGITS`] significant digits, trailing zeros dropped;
-/// scientific notation outside [1e-3, 1e6).
+/// A number as the tools show it (the calibrated `k = 5.692090731e-3` shows as 0.005692091).
 fn fmt(x: f64) -> String {
-    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
-        return format!("{x:.6e}");
-    }
-    let magnitude = if x == 0.0 { 0 } else { x.abs().log10().floor() as i32 };
-    let decimals = (SIGNIFICANT_DIGITS - 1 - magnitude).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    wing_dsl::units::display_number(x)
 }
 
 #[cfg(test)]

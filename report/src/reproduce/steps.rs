@@ -26,12 +26,6 @@ pub struct Study {
     pub kset: String,
 }
 
-impl Study {
-    fn params(cal: &Calibration) -> [(String, f64); 1] {
-        [(STIFFNESS.into(), cal.value)]
-    }
-}
-
 /// The stiffness calibration and the natural modes at the calibrated value.
 pub fn calibration(study: &mut Study) -> Result<(Calibration, BilinearModel), ReportError> {
     let k0 = default_k(TRIANGULAR)?;
@@ -138,7 +132,7 @@ pub fn basic_gaits(
     for (((sys, b), name), hash) in systems.iter().zip([HIGH, LOW]).zip(hashes) {
         let r = basic_result(sys, b, Some(w_basic)).with_provenance(hash, &tunables_at(name, Some(cal.value)));
         let sub = format!("basic_{name}");
-        dir.record_all(write_outputs(&dir.path(&sub), &r, sys, &Study::params(cal))?);
+        dir.record_all(write_outputs(&dir.path(&sub), &r, sys, &tunables_at(name, Some(cal.value)))?);
         let (outward_growth, corr_span, corr_radial) = growth(sys, &r);
         let summary = BasicSummary {
             model: name.into(),
@@ -200,7 +194,7 @@ pub fn optimal_gaits(
         let r =
             solve_optimal(&sys, Target::At(w), &SolveOptions::effort())?.with_provenance(tri.model_hash, &provenance);
         let sub = format!("optimal_w{w}");
-        dir.record_all(write_outputs(&dir.path(&sub), &r, &sys, &Study::params(cal))?);
+        dir.record_all(write_outputs(&dir.path(&sub), &r, &sys, &provenance)?);
         optimal.push((optimal_summary(w, &r, sub.clone()), r));
         let cmd = format!("wingc gait optimal {TRIANGULAR} --omega {w} {} --out {sub}", study.kset);
         study.rerun.push((format!("optimal gait at w = {w}"), cmd));
@@ -225,7 +219,7 @@ pub fn search(
         .with_provenance(model_hash, &tunables_at(TRIANGULAR, Some(cal.value)));
     let curve = found.curve.clone().ok_or_else(|| ReportError::Failed("the search returned no curve".into()))?;
     let sub = "search".to_string();
-    dir.record_all(write_outputs(&dir.path(&sub), &found, sys, &Study::params(cal))?);
+    dir.record_all(write_outputs(&dir.path(&sub), &found, sys, &tunables_at(TRIANGULAR, Some(cal.value)))?);
     let mut crossings = Vec::new();
     for &wc in &curve.crossings {
         let g = gammas_at(sys, wc, &opts.cost, &[Branch::Symmetric], Method::Auto).map_err(failed("crossing"))?;

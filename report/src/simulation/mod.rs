@@ -112,15 +112,9 @@ pub fn check_gait_provenance(
     }
 }
 
-/// Runs one simulation of `kind` driven by `gait`.
-pub fn run_one(
-    kind: ModelKind,
-    bil: &BilinearModel,
-    gait: &GaitResult,
-    s: &Settings,
-) -> Result<SimResult, ReportError> {
-    s.validate()?;
-    // every harmonic of the gait (a refined gait has several)
+/// The drive (every harmonic of the gait: a refined gait has several) and the simulator
+/// options of `s` for a run of `gait`, the same for every simulator.
+pub(crate) fn drive_and_options(gait: &GaitResult, s: &Settings) -> (Drive, SimOptions) {
     let drive = Drive::with_harmonics(gait.omega, &gait.input_harmonics(), s.amplitude_scale);
     let opts = SimOptions {
         periods: s.periods,
@@ -131,6 +125,18 @@ pub fn run_one(
         target_velocity: Some(gait.v_y),
         ..SimOptions::default()
     };
+    (drive, opts)
+}
+
+/// Runs one simulation of `kind` driven by `gait`.
+pub fn run_one(
+    kind: ModelKind,
+    bil: &BilinearModel,
+    gait: &GaitResult,
+    s: &Settings,
+) -> Result<SimResult, ReportError> {
+    s.validate()?;
+    let (drive, opts) = drive_and_options(gait, s);
     simulate(kind, bil, &drive, &opts).map_err(|e| ReportError::Failed(e.to_string()))
 }
 
