@@ -141,29 +141,6 @@ fn gait_optimal_on_a_reduced_model_matches_the_full_gait() {
 }
 
 #[test]
-fn gait_basic_on_a_reduced_model_lifts_the_shape_and_swims_at_v_y_on_the_full_model() {
-    let full = json(&wingc(&["gait", "basic", "triangular", "--omega", "4", "--json"]));
-    let lambda = num(&full["basic"]["lambda_o"]);
-    let mut errors = Vec::new();
-    for r in ["8", "32"] {
-        let red =
-            json(&wingc(&["gait", "basic", "triangular", "--omega", "4", "--modes", r, "--basis", "modal", "--json"]));
-        // the lifted shape is scaled on the full model: it swims at v_y there
-        assert!(num(&red["reduction"]["speed_error"]).abs() < 1e-9, "R = {r}: {}", red["reduction"]);
-        assert_eq!(red["theta"]["masses"].as_array().map(Vec::len), full["theta"]["masses"].as_array().map(Vec::len));
-        // a Rayleigh quotient of the full problem: at most the full model's largest ratio
-        let lr = num(&red["basic"]["lambda_o"]);
-        assert!(lr <= lambda * (1.0 + 1e-9), "R = {r}: lambda_o {lr} above the full {lambda}");
-        errors.push(1.0 - lr / lambda);
-    }
-    assert!(errors[1] <= errors[0] && errors[1] < 0.05, "the ratio does not approach the full one: {errors:?}");
-    // an enriched basis needs a frequency to be built at
-    let o = wingc(&["gait", "basic", "triangular", "--modes", "16"]);
-    assert_eq!(code(&o), 2, "{}", stderr(&o));
-    assert!(stderr(&o).contains("--basis modal"), "{}", stderr(&o));
-}
-
-#[test]
 fn gait_out_on_a_reduced_model_records_the_reduction() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let dir = tmp.path().join("g");

@@ -4,7 +4,7 @@
 
 use super::{BasisFamily, BasisKind, ReduceError, ReducedModel};
 use crate::gait::result::phase_reference;
-use crate::gait::{steady_speed, BasicGait, Factored, GaitResult, GaitSystem, ShapeReport};
+use crate::gait::{steady_speed, Factored, GaitResult, GaitSystem, ShapeReport};
 use crate::modes::ModeClass;
 use faer::c64;
 use serde::{Deserialize, Serialize};
@@ -179,22 +179,4 @@ mod tests {
         assert!(BasisFamily::ALL.iter().all(|f| f.kind(16, None, &[4.0]).family() == *f));
         assert_eq!(BasisFamily::Krylov.to_string(), "krylov");
     }
-}
-
-/// Lifts the basic gait `reduced` of `red.system` to the full model `full`: the shape
-/// `V th_R` over the full model's masses, normalized and with its thrust-to-curvature ratio
-/// and eigen-residual measured on the full model ([`BasicGait::from_shape`]), so that
-/// scaling it to swim at `v_y` uses the full model's forms.
-pub fn lift_basic(full: &GaitSystem, red: &ReducedModel, reduced: &BasicGait) -> Result<BasicGait, ReduceError> {
-    if reduced.shape.len() != red.r() {
-        return Err(ReduceError::Invalid(format!(
-            "a basic shape of {} entries for a reduced model of R = {}",
-            reduced.shape.len(),
-            red.r()
-        )));
-    }
-    let lifted = red.lift(&reduced.shape);
-    BasicGait::from_shape(full, &lifted[..full.n_masses]).ok_or_else(|| {
-        ReduceError::Invalid("the lifted basic shape bends no joint or makes no thrust on the full model".into())
-    })
 }

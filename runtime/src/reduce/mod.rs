@@ -19,7 +19,7 @@ pub mod state_space;
 
 pub use accuracy::{accuracy_at, AccuracyPoint};
 pub use basis::{build_basis, Basis, BasisFamily, BasisKind};
-pub use lift::{lift_basic, lift_gait, LiftedGait, Reduction};
+pub use lift::{lift_gait, LiftedGait, Reduction};
 pub use plant::{Plant, PlantError, PlantState};
 pub use plant_run::{simulate_plant, PlantLift};
 pub use state_space::{state_space, OutputKind, StateSpace};
