@@ -244,6 +244,26 @@ pub fn eval_unit(unit: &UnitExpr) -> Result<(f64, Dim), UnitError> {
     Ok((scale, dim))
 }
 
+/// Significant digits of a number as the tools show it ([`display_number`]).
+const DISPLAY_DIGITS: i32 = 7;
+
+/// A number as `wingc check` and the language server show it: 7 significant digits with
+/// trailing zeros dropped (so the rounding noise of a unit conversion is hidden), scientific
+/// notation outside [1e-3, 1e6).
+pub fn display_number(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
+        return format!("{x:.6e}");
+    }
+    let magnitude = if x == 0.0 { 0 } else { x.abs().log10().floor() as i32 };
+    let decimals = (DISPLAY_DIGITS - 1 - magnitude).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -318,25 +338,5 @@ mod tests {
         assert_eq!(Rational::from_f64(1.0 / 3.0), Rational::new(1, 3));
         assert_eq!(Rational::from_f64(std::f64::consts::PI), None);
         assert_eq!(Rational::new(1, 0), None);
-    }
-}
-
-/// Significant digits of a number as the tools show it ([`display_number`]).
-const DISPLAY_DIGITS: i32 = 7;
-
-/// A number as `wingc check` and the language server show it: 7 significant digits with
-/// trailing zeros dropped (so the rounding noise of a unit conversion is hidden), scientific
-/// notation outside [1e-3, 1e6).
-pub fn display_number(x: f64) -> String {
-    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) {
-        return format!("{x:.6e}");
-    }
-    let magnitude = if x == 0.0 { 0 } else { x.abs().log10().floor() as i32 };
-    let decimals = (DISPLAY_DIGITS - 1 - magnitude).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }
