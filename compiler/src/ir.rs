@@ -330,7 +330,8 @@ impl SymbolicBilinear {
             r_grad,
             r_hess: r_hess.into_iter().map(|core| ComMatrix { core }).collect(),
         };
-        BilinearModel::new(parts).map(|m| m.with_model_hash(self.model_hash()))
+        let limits = self.torque_limits(params);
+        BilinearModel::new(parts).map(|m| m.with_model_hash(self.model_hash()).with_torque_limits(limits))
     }
 
     /// The torque limit of each actuator (entries of `u`, in joint order) at `params`, N m;

@@ -64,6 +64,11 @@ pub struct BilinearModel {
     /// not made by the compiler, or read from a file written before the hash existed).
     #[serde(default)]
     pub model_hash: u64,
+    /// The torque limit of each actuator (entries of `u`, in input order), N m, `None` where
+    /// its wing sets no `torque_limit`; empty when the model sets no limit at all (or was
+    /// written before limits existed), so that such models compare and serialize as before.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub torque_limits: Vec<Option<f64>>,
 }
 
 /// Why a [`BilinearParts`] cannot serve as a locomotion model.
@@ -100,13 +105,20 @@ impl BilinearModel {
         let g = parts.r_grad[yy].clone();
         let l0_dense = parts.l0.to_dense(&parts.mu);
         let l0_ey = (0..parts.mu.len()).map(|a| l0_dense[a * n_r + iy]).collect();
-        Ok(BilinearModel { parts, lambda, q_y, a_y, g, l0_ey, model_hash: 0 })
+        Ok(BilinearModel { parts, lambda, q_y, a_y, g, l0_ey, model_hash: 0, torque_limits: Vec::new() })
     }
 
     /// The model with its compiler hash set (the generated code and the in-process path
     /// both call this with the same hash).
     pub fn with_model_hash(mut self, hash: u64) -> Self {
         self.model_hash = hash;
+        self
+    }
+
+    /// The model with its per-actuator torque limits set (see
+    /// [`BilinearModel::torque_limits`]); a list without any limit is stored as empty.
+    pub fn with_torque_limits(mut self, limits: Vec<Option<f64>>) -> Self {
+        self.torque_limits = if limits.iter().any(Option::is_some) { limits } else { Vec::new() };
         self
     }
 

@@ -266,7 +266,7 @@ fn finish_reduced(
         None => Vec::new(),
     };
     if output.json {
-        let json = gait_out::annotated_json(result, &extra)?;
+        let json = gait_out::annotated_json(result, &gait_out::with_limits(result, sys, &extra)?)?;
         println!("{}", wing_report::output::json_string(&json)?.trim_end());
         return Ok(());
     }
@@ -287,7 +287,9 @@ fn finish(result: &GaitResult, sys: &GaitSystem, output: &OutputArgs, prep: &Pre
         None => Vec::new(),
     };
     if output.json {
-        println!("{}", wing_report::output::json_string(result)?.trim_end());
+        // the same object as gait.json, the torque limits included
+        let json = gait_out::annotated_json(result, &gait_out::with_limits(result, sys, &Annotations::new())?)?;
+        println!("{}", wing_report::output::json_string(&json)?.trim_end());
         return Ok(());
     }
     print!("{}", gait_out::summary_table(result, sys, &prep.params));

@@ -8,7 +8,7 @@ use crate::output::{format_f64, OutputDir, Table};
 use std::path::PathBuf;
 use wing_compiler::emit::Real;
 use wing_runtime::gait::result::{InputEntry, MassEntry};
-use wing_runtime::gait::{Curve, GaitResult, GaitSystem};
+use wing_runtime::gait::{limit_report, Curve, GaitResult, GaitSystem};
 
 /// The table's values row by row, for an NPY array of shape `[rows, columns]`.
 fn row_major(table: &Table) -> Vec<f64> {
@@ -89,6 +89,17 @@ pub fn annotated_json(r: &GaitResult, extra: &Annotations) -> Result<serde_json:
     Ok(v)
 }
 
+/// `extra` with gait.json's `limits` added (docs/gait-json.md#limits) when the model sets a
+/// torque limit and the gait has inputs; `extra` unchanged otherwise.
+pub fn with_limits(r: &GaitResult, sys: &GaitSystem, extra: &Annotations) -> Result<Annotations, ReportError> {
+    let mut all = extra.clone();
+    if let Some(rep) = limit_report(r, &sys.torque_limits) {
+        let v = serde_json::to_value(rep).map_err(|e| ReportError::Failed(format!("gait.json limits: {e}")))?;
+        all.insert("limits".to_string(), v);
+    }
+    Ok(all)
+}
+
 /// Writes the data files of `r` into `out` (see the module docs), gait_table.h in double.
 pub fn write_data(
     out: &mut OutputDir,
@@ -100,7 +111,7 @@ pub fn write_data(
 }
 
 /// [`write_data`] with gait_table.h in precision `real` and `extra` added to gait.json
-/// (see [`annotated_json`]).
+/// (see [`annotated_json`]) and the torque limits (see [`with_limits`]).
 pub fn write_data_annotated(
     out: &mut OutputDir,
     r: &GaitResult,
@@ -109,6 +120,7 @@ pub fn write_data_annotated(
     real: Real,
     extra: &Annotations,
 ) -> Result<(), ReportError> {
+    let extra = &with_limits(r, sys, extra)?;
     if extra.is_empty() {
         out.write_json("gait.json", r)?;
     } else {

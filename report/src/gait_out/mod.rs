@@ -9,7 +9,7 @@ pub mod files;
 pub mod solve;
 pub mod summary;
 
-pub use files::{annotated_json, write_outputs, Annotations};
+pub use files::{annotated_json, with_limits, write_outputs, Annotations};
 pub use solve::{solve_optimal, SolveOptions, Target, DEFAULT_SEARCH_GRID};
 pub use summary::summary_table;
 

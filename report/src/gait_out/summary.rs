@@ -2,6 +2,7 @@
 
 use crate::output::format_f64;
 use std::fmt::Write;
+use wing_runtime::gait::limits::{limit_report, PeakMethod};
 use wing_runtime::gait::{GaitResult, GaitSystem};
 
 /// Local minima of a search listed in the summary.
@@ -154,6 +155,38 @@ fn validity_rows(s: &mut String, r: &GaitResult) {
     }
 }
 
+/// Each actuator's peak torque against its limit (docs/gait-json.md#limits), with a warning
+/// when the gait exceeds a limit.
+fn limit_rows(s: &mut String, r: &GaitResult, sys: &GaitSystem) {
+    let Some(l) = limit_report(r, &sys.torque_limits) else { return };
+    let worst = &l.per_actuator.iter().find(|a| a.index == l.worst_actuator);
+    let (peak, limit) = worst.map_or((f64::NAN, f64::NAN), |a| (a.peak, a.limit));
+    let bound = match l.peak_method {
+        PeakMethod::Amplitude => "",
+        PeakMethod::Sampled => ", peaks sampled over a period",
+    };
+    row(
+        s,
+        "torque / limit",
+        format!(
+            "{:.4} at input {} (joint {}: {peak:.6e} of {limit:.6e} N*m), {} actuators limited{bound}",
+            l.worst_ratio, l.worst_actuator, l.worst_joint, l.actuators_limited
+        ),
+    );
+    if let Some(v) = l.max_speed_within_limits {
+        row(s, "speed within limits", format!("{v:.6e} m/s  (bilinear: v_y / ratio^2, the same shape scaled)"));
+    }
+    if !l.within_limits {
+        let _ = writeln!(
+            s,
+            "  warning: the gait exceeds the torque limit of {} actuator(s), by {:.3}x at input {}",
+            l.per_actuator.iter().filter(|a| a.ratio > 1.0).count(),
+            l.worst_ratio,
+            l.worst_actuator
+        );
+    }
+}
+
 /// The summary of `r` (solved on `sys` with the tunables `params`) as printed by `wingc gait`.
 pub fn summary_table(r: &GaitResult, sys: &GaitSystem, params: &[(String, f64)]) -> String {
     let mut s = String::new();
@@ -163,5 +196,6 @@ pub fn summary_table(r: &GaitResult, sys: &GaitSystem, params: &[(String, f64)])
     check_rows(&mut s, r);
     search_rows(&mut s, r);
     validity_rows(&mut s, r);
+    limit_rows(&mut s, r, sys);
     s
 }

@@ -11,6 +11,7 @@
 
 pub mod basic;
 pub mod cost;
+pub mod limits;
 pub mod linalg;
 pub mod optimal;
 pub mod result;
@@ -22,6 +23,7 @@ pub mod validity;
 
 pub use basic::{basic_gait, BasicGait};
 pub use cost::Cost;
+pub use limits::{limit_report, LimitReport};
 pub use optimal::{basic_result, optimal_gait, optimal_search, steady_speed, transfer_matrix, BranchChoice};
 pub use result::{GaitKind, GaitResult, ShapeReport, Station};
 pub use search::{search_curve, Curve, CurvePoint, SearchOptions};

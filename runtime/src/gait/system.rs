@@ -291,6 +291,9 @@ pub struct GaitSystem {
     pub n_masses: usize,
     /// Number of actuators `l`.
     pub n_inputs: usize,
+    /// Each actuator's torque limit, N m (`None`: unlimited); empty when the model sets
+    /// none (see `BilinearModel::torque_limits`).
+    pub torque_limits: Vec<Option<f64>>,
     /// Target speed `v_y`.
     pub v_y: f64,
     /// `a_y = R_yy(0)`.
@@ -358,6 +361,7 @@ impl GaitSystem {
             n_theta,
             n_masses,
             n_inputs,
+            torque_limits: model.torque_limits.clone(),
             v_y,
             a_y,
             j0: dense_real(model, &p.j0),

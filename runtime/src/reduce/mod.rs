@@ -305,6 +305,7 @@ fn reduced_system(model: &BilinearModel, sys: &GaitSystem, basis: &Basis, m: &Re
         n_theta: r,
         n_masses: r,
         n_inputs: sys.n_inputs,
+        torque_limits: sys.torque_limits.clone(),
         v_y: sys.v_y,
         a_y: sys.a_y,
         j0: m.j0.clone(),
@@ -356,5 +357,6 @@ fn thrust_carrier(model: &BilinearModel, geometry: &Geometry, m: &ReducedMatrice
         g: m.g.clone(),
         l0_ey: m.l0_ey.clone(),
         model_hash: model.model_hash,
+        torque_limits: model.torque_limits.clone(),
     }
 }
