@@ -93,7 +93,7 @@ pub fn annotated_json(r: &GaitResult, extra: &Annotations) -> Result<serde_json:
 /// torque limit and the gait has inputs; `extra` unchanged otherwise.
 pub fn with_limits(r: &GaitResult, sys: &GaitSystem, extra: &Annotations) -> Result<Annotations, ReportError> {
     let mut all = extra.clone();
-    if let Some(rep) = limit_report(r, &sys.torque_limits) {
+    if let Some(rep) = limit_report(r, sys) {
         let v = serde_json::to_value(rep).map_err(|e| ReportError::Failed(format!("gait.json limits: {e}")))?;
         all.insert("limits".to_string(), v);
     }

@@ -158,7 +158,7 @@ fn validity_rows(s: &mut String, r: &GaitResult) {
 /// Each actuator's peak torque against its limit (docs/gait-json.md#limits), with a warning
 /// when the gait exceeds a limit.
 fn limit_rows(s: &mut String, r: &GaitResult, sys: &GaitSystem) {
-    let Some(l) = limit_report(r, &sys.torque_limits) else { return };
+    let Some(l) = limit_report(r, sys) else { return };
     let worst = &l.per_actuator.iter().find(|a| a.index == l.worst_actuator);
     let (peak, limit) = worst.map_or((f64::NAN, f64::NAN), |a| (a.peak, a.limit));
     let bound = match l.peak_method {
@@ -175,6 +175,9 @@ fn limit_rows(s: &mut String, r: &GaitResult, sys: &GaitSystem) {
     );
     if let Some(v) = l.max_speed_within_limits {
         row(s, "speed within limits", format!("{v:.6e} m/s  (bilinear: v_y / ratio^2, the same shape scaled)"));
+    }
+    if let Some(v) = l.max_speed_averaged {
+        row(s, "  with drag (10)", format!("{v:.6e} m/s  (averaged equation, th^H Q_y th kept)"));
     }
     if !l.within_limits {
         let _ = writeln!(

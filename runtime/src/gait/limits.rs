@@ -4,9 +4,13 @@
 //! The bilinear model's speed is quadratic in the input amplitude
 //! (docs/model.md#the-bilinear-model): scaling every input by `s` scales the speed by `s^2`.
 //! So the largest scale within the limits is `s = min_j limit_j / peak_j` over the limited
-//! actuators, and the fastest speed of this gait's shape is `s^2 v_y`, a bilinear prediction.
+//! actuators, and the fastest speed of this gait's shape is `s^2 v_y` to leading order, a
+//! bilinear prediction. The averaged equation (10) adds the amplitude-dependent drag
+//! `th^H Q_y th` to `2 a_y`; its speed of the scaled shape is reported beside it.
 
+use super::optimal::steady_speed;
 use super::result::GaitResult;
+use super::system::GaitSystem;
 use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -57,8 +61,12 @@ pub struct LimitReport {
     /// limited actuator moves).
     pub scale: Option<f64>,
     /// `s^2 v_y`, m/s: the bilinear prediction of the fastest speed of this gait's shape
-    /// within the limits (`null` when no limited actuator moves).
+    /// within the limits, to leading order (`null` when no limited actuator moves).
     pub max_speed_within_limits: Option<f64>,
+    /// The steady speed of the averaged equation (10) for the shape scaled by `s`, m/s,
+    /// which keeps the drag term `th^H Q_y th` (`null` for multi-harmonic gaits, or when no
+    /// limited actuator moves).
+    pub max_speed_averaged: Option<f64>,
     /// How the peaks were found.
     pub peak_method: PeakMethod,
     /// Every limited actuator, in input order.
@@ -81,10 +89,11 @@ fn peak_of(harmonics: &[(usize, c64)]) -> (f64, PeakMethod) {
     (peak, PeakMethod::Sampled)
 }
 
-/// The limit report of `r` under the per-actuator `limits` (input order); `None` when no
+/// The limit report of `r` (solved on `sys`) under `sys.torque_limits`; `None` when no
 /// actuator is limited, the gait has no inputs (a basic gait, an infeasible one), or the
 /// limits do not match the gait's inputs.
-pub fn limit_report(r: &GaitResult, limits: &[Option<f64>]) -> Option<LimitReport> {
+pub fn limit_report(r: &GaitResult, sys: &GaitSystem) -> Option<LimitReport> {
+    let limits = &sys.torque_limits;
     if r.inputs.is_empty() || limits.len() != r.inputs.len() || limits.iter().all(Option::is_none) {
         return None;
     }
@@ -110,9 +119,18 @@ pub fn limit_report(r: &GaitResult, limits: &[Option<f64>]) -> Option<LimitRepor
         within_limits: worst.ratio <= 1.0,
         scale,
         max_speed_within_limits: scale.map(|s| s * s * r.v_y),
+        max_speed_averaged: scale.and_then(|s| averaged_speed(r, sys, s, method)),
         peak_method: method,
         per_actuator,
     })
+}
+
+/// The averaged-equation speed of `r`'s shape scaled by `s` (single-harmonic gaits whose
+/// shape lives on `sys`'s coordinates).
+fn averaged_speed(r: &GaitResult, sys: &GaitSystem, s: f64, method: PeakMethod) -> Option<f64> {
+    let th: Vec<c64> = r.theta.theta().iter().map(|x| x * s).collect();
+    (method == PeakMethod::Amplitude && th.len() == sys.n_theta && r.omega > 0.0)
+        .then(|| steady_speed(sys, r.omega, &th))
 }
 
 #[cfg(test)]
