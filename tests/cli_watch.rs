@@ -32,22 +32,25 @@ fn forward(stream: impl Read + Send + 'static, tx: mpsc::Sender<String>) {
     });
 }
 
-/// Reads lines until one contains `needle`; all lines read, for messages.
-fn wait_for(rx: &mpsc::Receiver<String>, needle: &str, seen: &mut Vec<String>) {
+/// Reads lines until each of `needles` has appeared in a line read by this call; all
+/// lines read are kept in `seen`, for messages. The watcher's stdout and stderr are
+/// two pipes, so lines of one round may arrive in either order across the two.
+fn wait_for(rx: &mpsc::Receiver<String>, needles: &[&str], seen: &mut Vec<String>) {
     let deadline = Instant::now() + REACTION_BOUND;
+    let mut missing: Vec<&str> = needles.to_vec();
     while let Some(left) = deadline.checked_duration_since(Instant::now()) {
         match rx.recv_timeout(left) {
             Ok(line) => {
-                let found = line.contains(needle);
+                missing.retain(|needle| !line.contains(needle));
                 seen.push(line);
-                if found {
+                if missing.is_empty() {
                     return;
                 }
             }
             Err(_) => break,
         }
     }
-    panic!("no line with `{needle}` within {REACTION_BOUND:?}; output:\n{}", seen.join("\n"));
+    panic!("no line with {missing:?} within {REACTION_BOUND:?}; output:\n{}", seen.join("\n"));
 }
 
 #[test]
@@ -67,12 +70,10 @@ fn a_bad_edit_shows_the_error_and_a_good_one_checks_again() {
     forward(child.stderr.take().expect("stderr"), tx);
     let _watcher = Watcher(child);
     let mut seen = Vec::new();
-    wait_for(&rx, "model triangular", &mut seen);
-    wait_for(&rx, "== watching", &mut seen);
+    wait_for(&rx, &["model triangular", "== watching"], &mut seen);
     std::fs::write(&file, good.replace("[kg/m^3]", "[kg/m^2]")).expect("bad edit");
-    wait_for(&rx, "unit mismatch", &mut seen);
-    wait_for(&rx, "== watching", &mut seen);
+    wait_for(&rx, &["unit mismatch", "== watching"], &mut seen);
     std::fs::write(&file, &good).expect("good edit");
-    wait_for(&rx, "model triangular", &mut seen);
+    wait_for(&rx, &["model triangular", "== watching"], &mut seen);
     assert!(seen.iter().any(|l| l.contains("watched.wing:")), "the error names the file and place");
 }
