@@ -47,3 +47,51 @@ fn wingc_compile_writes_what_the_build_writes() {
         assert!(h == built_h, "C output of `wingc compile {spec}` differs from the build's");
     }
 }
+
+/// Runs `wingc compile FILE --rust DIR/m.rs` with `extra` arguments; the files it wrote.
+fn compile_rust(file: &Path, dir: &Path, extra: &[&str]) -> Vec<String> {
+    let out = Command::new(env!("CARGO_BIN_EXE_wingc"))
+        .arg("compile")
+        .arg(file)
+        .arg("--rust")
+        .arg(dir.join("m.rs"))
+        .args(extra)
+        .output()
+        .expect("wingc runs");
+    assert!(out.status.success(), "wingc compile failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).expect("dir").map(|e| e.expect("entry").file_name().to_string_lossy().into()).collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_large_model_gets_a_data_file_beside_its_module_and_a_paper_model_does_not() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let paper = root().join("models/triangular.wing");
+    let plain = dir.path().join("plain");
+    std::fs::create_dir(&plain).expect("mkdir");
+    assert_eq!(compile_rust(&paper, &plain, &[]), ["m.rs"], "the paper's model stays plain code");
+
+    // the same model at half the spacing holds about 2.4e5 constant numbers
+    let text = std::fs::read_to_string(&paper).expect("model").replace("param d = 0.01 [m]", "param d = 0.005 [m]");
+    assert!(text.contains("param d = 0.005 [m]"), "the spacing line was found");
+    let refined = dir.path().join("refined.wing");
+    std::fs::write(&refined, text).expect("write");
+    let big = dir.path().join("big");
+    std::fs::create_dir(&big).expect("mkdir");
+    assert_eq!(compile_rust(&refined, &big, &[]), ["m.rs", "m.rs.data"]);
+    let code = std::fs::read_to_string(big.join("m.rs")).expect("module");
+    assert!(code.contains("include_bytes!(\"m.rs.data\")"), "the module embeds its data file by its own name");
+    let data = std::fs::read(big.join("m.rs.data")).expect("data");
+    assert_eq!(&data[..8], b"WINGDAT1");
+    assert!(code.contains(&format!("DATA.len() == {}", data.len())), "the module records the data file's length");
+    assert!(code.len() < 100_000, "only code is left in the module: {} bytes", code.len());
+
+    let forced = dir.path().join("forced");
+    std::fs::create_dir(&forced).expect("mkdir");
+    assert_eq!(compile_rust(&paper, &forced, &["--data", "file"]), ["m.rs", "m.rs.data"]);
+    let inline = dir.path().join("inline");
+    std::fs::create_dir(&inline).expect("mkdir");
+    assert_eq!(compile_rust(&refined, &inline, &["--data", "inline"]), ["m.rs"]);
+}

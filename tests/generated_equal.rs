@@ -89,3 +89,33 @@ fn generated_models_equal_in_process_at_changed_tunables() {
         assert_ne!(at_default.a_y, generated.a_y, "{name}: a_y does not depend on v_y");
     }
 }
+
+/// The data-file form (the layout large models get) builds the same model, bit for bit,
+/// as the plain module, at the defaults and at changed tunables, with the same tables.
+#[test]
+fn the_data_file_form_equals_the_plain_module() {
+    use wing_models::data_file_form::triangular as file_form;
+    use wing_models::triangular as plain;
+    file_form::check_data().expect("the embedded data file belongs to its module");
+    for scale in [1.0, 1.7] {
+        let p = plain::Params::from_slice(&plain::Params::default().to_array().map(|x| x * scale)).expect("params");
+        let q = file_form::Params::from_slice(&p.to_array()).expect("params");
+        let a = serde_json::to_string(&plain::bilinear_model(&p).expect("builds")).expect("serializes");
+        let b = serde_json::to_string(&file_form::bilinear_model(&q).expect("builds")).expect("serializes");
+        assert!(a == b, "the data-file form differs from the plain module at scale {scale}");
+    }
+    assert_eq!(file_form::MODEL_HASH, plain::MODEL_HASH);
+    assert_eq!(file_form::MASSES.len(), plain::MASSES.len());
+    for (x, y) in file_form::MASSES.iter().zip(plain::MASSES.iter()) {
+        assert_eq!(
+            (x.wing, x.row, x.span_index, x.position, x.root_point, x.span_in, x.span_out, x.chord_prev, x.chord_next),
+            (y.wing, y.row, y.span_index, y.position, y.root_point, y.span_in, y.span_out, y.chord_prev, y.chord_next)
+        );
+    }
+    for (x, y) in file_form::JOINTS.iter().zip(plain::JOINTS.iter()) {
+        assert_eq!((x.wing, x.mass, x.stencil, x.actuated), (y.wing, y.mass, y.stencil, y.actuated));
+        assert_eq!(format!("{:?}", x.kind), format!("{:?}", y.kind));
+    }
+    assert_eq!(&file_form::ACTUATORS[..], &plain::ACTUATORS[..]);
+    assert_eq!(&file_form::K_ROW_IDX[..], &plain::K_ROW_IDX[..]);
+}

@@ -76,6 +76,8 @@ pub struct BilinearModel {
 pub enum ModelError {
     /// The forward axis y is fixed, so there is no rectifier equation.
     ForwardAxisFixed,
+    /// The constant-data file a generated module embeds does not belong to it.
+    Data(String),
 }
 
 impl std::fmt::Display for ModelError {
@@ -84,6 +86,7 @@ impl std::fmt::Display for ModelError {
             ModelError::ForwardAxisFixed => {
                 write!(f, "the forward axis y is fixed (`translation` must include y to swim)")
             }
+            ModelError::Data(why) => f.write_str(why),
         }
     }
 }

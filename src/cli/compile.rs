@@ -8,7 +8,7 @@ use super::reduce::{build_reduced, check_modes, default_frequencies, BasisArgs};
 use super::CliError;
 use clap::Args;
 use std::path::{Path, PathBuf};
-use wing_compiler::emit::{Options, Real};
+use wing_compiler::emit::{DataLayout, Options, Real};
 use wing_runtime::gait::GaitSystem;
 
 /// Arguments of `wingc compile`.
@@ -26,6 +26,10 @@ pub struct CompileArgs {
     /// The C header's floating-point type: float or double.
     #[arg(long, default_value = "double", value_name = "float|double")]
     pub real: Real,
+    /// Where the Rust module keeps its constant arrays: `auto` (in the code for models of
+    /// the paper's size, in `OUT.rs.data` beside the module for large ones), `inline`, `file`.
+    #[arg(long, default_value = "auto", value_name = "auto|inline|file")]
+    pub data: DataLayout,
     /// Emit the reduced plant on R basis vectors as the C header (needs --c; not with --rust).
     #[arg(long, value_name = "R", conflicts_with = "plant")]
     pub modes: Option<usize>,
@@ -57,14 +61,25 @@ pub fn run(args: &CompileArgs, color: bool) -> Result<(), CliError> {
     }
     if reduced {
         let text = plant_text(args, color)?;
-        return write(&[(c.clone(), Some(text))]);
+        return write(&[(c.clone(), Some(text.into_bytes()))]);
     }
     let loaded = load(&args.model.model, color)?;
-    let options = Options::for_source(Path::new(&loaded.file_name)).with_real(args.real);
-    // emit both before writing either, so a failure writes nothing
-    let rust_text = rust.as_ref().map(|_| wing_compiler::emit::rust::emit_with(&loaded.symbolic, &options));
-    let c_text = c.as_ref().map(|_| wing_compiler::emit::c::emit_with(&loaded.symbolic, &options));
-    write(&[(rust.clone(), rust_text), (c.clone(), c_text)])
+    let options = Options::for_source(Path::new(&loaded.file_name)).with_real(args.real).with_data(args.data);
+    // emit everything before writing anything, so a failure writes nothing
+    let mut outputs = Vec::new();
+    if let Some(path) = rust {
+        let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let data_file = wing_compiler::emit::rust::data_file_name(&file_name);
+        let out = wing_compiler::emit::rust::emit_files(&loaded.symbolic, &options, &data_file);
+        // the data file first: a module is never left naming a data file that is not there
+        if let Some((name, bytes)) = out.data {
+            outputs.push((Some(path.with_file_name(name)), Some(bytes)));
+        }
+        outputs.push((Some(path.clone()), Some(out.code.into_bytes())));
+    }
+    let c_text = c.as_ref().map(|_| wing_compiler::emit::c::emit_with(&loaded.symbolic, &options).into_bytes());
+    outputs.push((c.clone(), c_text));
+    write(&outputs)
 }
 
 /// The reduced plant's header: from `--plant` (checked against the model) or built with `--modes`.
@@ -90,11 +105,11 @@ fn plant_text(args: &CompileArgs, color: bool) -> Result<String, CliError> {
     Ok(wing_compiler::emit::c::plant_header(&plant, args.real, version))
 }
 
-fn write(outputs: &[(Option<PathBuf>, Option<String>)]) -> Result<(), CliError> {
-    for (path, text) in outputs {
-        if let (Some(path), Some(text)) = (path, text) {
-            wing_report::output::write_atomic(path, text.as_bytes())?;
-            println!("wrote {} ({} bytes)", path.display(), text.len());
+fn write(outputs: &[(Option<PathBuf>, Option<Vec<u8>>)]) -> Result<(), CliError> {
+    for (path, bytes) in outputs {
+        if let (Some(path), Some(bytes)) = (path, bytes) {
+            wing_report::output::write_atomic(path, bytes)?;
+            println!("wrote {} ({} bytes)", path.display(), bytes.len());
         }
     }
     Ok(())

@@ -25,7 +25,7 @@ pub use plant::{check_plant_for, read_plant};
 
 pub use registry::REGISTRY_FILE;
 
-use crate::emit::{self, Options, Real};
+use crate::emit::{self, DataLayout, Options, Real};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use wing_dsl::Diagnostics;
@@ -102,6 +102,9 @@ pub struct Emitted {
     pub source: PathBuf,
     /// The Rust module.
     pub rust: String,
+    /// The Rust module's data file `(name, bytes)`, for a model large enough to need one
+    /// (docs/generated-code.md#data-files); written beside the module.
+    pub rust_data: Option<(String, Vec<u8>)>,
     /// The C header.
     pub c: Option<String>,
     /// The model hash (`<MODEL>_MODEL_HASH`).
@@ -118,6 +121,11 @@ pub fn emit_file(path: &Path, with_c: bool) -> Result<Emitted, BuildError> {
 
 /// [`emit_file`] with the C header in precision `real`.
 pub fn emit_file_with(path: &Path, with_c: bool, real: Real) -> Result<Emitted, BuildError> {
+    emit_file_layout(path, with_c, real, DataLayout::Auto)
+}
+
+/// [`emit_file_with`] with the Rust module's constants placed as `data` says.
+pub fn emit_file_layout(path: &Path, with_c: bool, real: Real, data: DataLayout) -> Result<Emitted, BuildError> {
     let text = std::fs::read_to_string(path).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })?;
     let display = path.display().to_string();
     let model = wing_dsl::compile_source(&display, &text).map_err(|d| BuildError::Model(vec![d]))?;
@@ -130,11 +138,14 @@ pub fn emit_file_with(path: &Path, with_c: bool, real: Real) -> Result<Emitted, 
         };
         BuildError::Model(vec![Diagnostics::from_items(&display, &text, items)])
     })?;
-    let options = Options::for_source(path).with_real(real);
+    let options = Options::for_source(path).with_real(real).with_data(data);
+    let data_file = emit::rust::data_file_name(&format!("{}.rs", model.name));
+    let rust = emit::rust::emit_files(&symbolic, &options, &data_file);
     Ok(Emitted {
         name: model.name.clone(),
         source: path.to_path_buf(),
-        rust: emit::rust::emit_with(&symbolic, &options),
+        rust: rust.code,
+        rust_data: rust.data,
         c: with_c.then(|| emit::c::emit_with(&symbolic, &options)),
         model_hash: symbolic.model_hash(),
         tunables: symbolic.tunables.iter().map(|t| t.name.clone()).collect(),
@@ -174,10 +185,17 @@ pub fn stale_files(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Bu
     let mut stale = Vec::new();
     for f in wing_files(models_dir)? {
         let emitted = emit_file(&f, true)?;
-        let outputs = [("rs", Some(emitted.rust)), ("h", emitted.c)];
-        for (ext, text) in outputs {
+        let outputs = [
+            ("rs", Some(emitted.rust.into_bytes())),
+            ("h", emitted.c.map(String::into_bytes)),
+            ("rs.data", emitted.rust_data.map(|(_, bytes)| bytes)),
+        ];
+        for (ext, bytes) in outputs {
             let path = out_dir.join(format!("{}.{ext}", emitted.name));
-            if std::fs::read_to_string(&path).ok() != text {
+            if bytes.is_none() && ext == "rs.data" {
+                continue;
+            }
+            if std::fs::read(&path).ok() != bytes {
                 stale.push(path.clone());
             }
             expected.push(path);
@@ -187,7 +205,7 @@ pub fn stale_files(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Bu
     let mut extra = Vec::new();
     for entry in std::fs::read_dir(out_dir).map_err(io)? {
         let p = entry.map_err(io)?.path();
-        if p.extension().is_some_and(|e| e == "rs" || e == "h") && !expected.contains(&p) {
+        if p.extension().is_some_and(|e| e == "rs" || e == "h" || e == "data") && !expected.contains(&p) {
             extra.push(p);
         }
     }
@@ -207,6 +225,7 @@ pub struct Config {
     registry: bool,
     quiet: bool,
     plants: Vec<PathBuf>,
+    data: DataLayout,
 }
 
 impl Config {
@@ -283,6 +302,14 @@ impl Config {
         self
     }
 
+    /// Where the Rust modules keep their constant arrays (default [`DataLayout::Auto`]: in
+    /// the code for models of the paper's size, in a data file `<name>.rs.data` beside the
+    /// module for large ones, which rustc would otherwise spend minutes on).
+    pub fn data_layout(mut self, data: DataLayout) -> Self {
+        self.data = data;
+        self
+    }
+
     /// Do not print `cargo:` lines (when not run from a build script).
     pub fn quiet(mut self, yes: bool) -> Self {
         self.quiet = yes;
@@ -309,7 +336,7 @@ impl Config {
         let mut emitted: Vec<Emitted> = Vec::new();
         let mut failures = Vec::new();
         for f in &self.files {
-            match emit_file_with(f, self.c_header, self.c_real) {
+            match emit_file_layout(f, self.c_header, self.c_real, self.data) {
                 Ok(e) => {
                     if let Some(first) = emitted.iter().find(|o| o.name == e.name) {
                         return Err(BuildError::DuplicateModel {
@@ -332,34 +359,37 @@ impl Config {
         let mut written = Vec::new();
         if self.registry {
             let path = out_dir.join(REGISTRY_FILE);
-            write_if_changed(&path, &registry::registry(&emitted, &out_dir))?;
+            write_if_changed(&path, registry::registry(&emitted, &out_dir).as_bytes())?;
             written.push(path);
         }
         for e in emitted {
-            let mut outputs = vec![(out_dir.join(format!("{}.rs", e.name)), e.rust)];
-            if let Some(c) = e.c {
-                outputs.push((out_dir.join(format!("{}.h", e.name)), c));
+            let mut outputs = vec![(out_dir.join(format!("{}.rs", e.name)), e.rust.into_bytes())];
+            if let Some((name, bytes)) = e.rust_data {
+                outputs.push((out_dir.join(name), bytes));
             }
-            for (path, text) in outputs {
-                write_if_changed(&path, &text)?;
+            if let Some(c) = e.c {
+                outputs.push((out_dir.join(format!("{}.h", e.name)), c.into_bytes()));
+            }
+            for (path, bytes) in outputs {
+                write_if_changed(&path, &bytes)?;
                 written.push(path);
             }
         }
         for (name, text) in plants {
             let path = out_dir.join(name);
-            write_if_changed(&path, &text)?;
+            write_if_changed(&path, text.as_bytes())?;
             written.push(path);
         }
         Ok(written)
     }
 }
 
-/// Writes a file unless it already holds exactly `text` (keeps mtimes, avoids needless rebuilds).
-fn write_if_changed(path: &Path, text: &str) -> Result<(), BuildError> {
-    if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
+/// Writes a file unless it already holds exactly `bytes` (keeps mtimes, avoids needless rebuilds).
+fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<(), BuildError> {
+    if std::fs::read(path).is_ok_and(|old| old == bytes) {
         return Ok(());
     }
-    std::fs::write(path, text).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })
+    std::fs::write(path, bytes).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })
 }
 
 #[cfg(test)]

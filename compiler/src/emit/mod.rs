@@ -31,6 +31,50 @@ pub struct Options {
     pub source_name: Option<String>,
     /// The floating-point type of the C header (the Rust module is always `f64`).
     pub real: Real,
+    /// Where the Rust module keeps its constant arrays.
+    pub data: DataLayout,
+}
+
+/// Where a generated Rust module keeps its constant arrays (docs/generated-code.md#data-files).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DataLayout {
+    /// In the code up to [`DATA_FILE_THRESHOLD`] constant numbers, in a data file above.
+    #[default]
+    Auto,
+    /// Always in the code, as array initializers.
+    Inline,
+    /// Always in a little-endian data file beside the code, embedded with `include_bytes!`.
+    File,
+}
+
+/// Constant numbers (matrix patterns and values, geometry tables) above which
+/// [`DataLayout::Auto`] moves them into a data file: the paper's models (about 6 x 10^4
+/// numbers) stay plain code; the triangular model at half its spacing (about 2.4 x 10^5,
+/// 12 s of rustc) and anything finer get a data file.
+pub const DATA_FILE_THRESHOLD: usize = 100_000;
+
+impl std::str::FromStr for DataLayout {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(DataLayout::Auto),
+            "inline" => Ok(DataLayout::Inline),
+            "file" => Ok(DataLayout::File),
+            other => Err(format!("`{other}` is no data layout: use auto, inline or file")),
+        }
+    }
+}
+
+impl DataLayout {
+    /// Whether a module with `numbers` constant numbers gets a data file.
+    pub fn uses_file(self, numbers: usize) -> bool {
+        match self {
+            DataLayout::Auto => numbers > DATA_FILE_THRESHOLD,
+            DataLayout::Inline => false,
+            DataLayout::File => true,
+        }
+    }
 }
 
 impl Options {
@@ -38,7 +82,17 @@ impl Options {
     /// file name, so the output does not depend on where the file lives. Both the build
     /// ([`crate::build`]) and `wingc compile` use this, so their outputs are identical.
     pub fn for_source(path: &std::path::Path) -> Self {
-        Options { source_name: path.file_name().map(|n| n.to_string_lossy().into_owned()), real: Real::Double }
+        Options {
+            source_name: path.file_name().map(|n| n.to_string_lossy().into_owned()),
+            real: Real::Double,
+            data: DataLayout::Auto,
+        }
+    }
+
+    /// The same options with the data layout `data`.
+    pub fn with_data(mut self, data: DataLayout) -> Self {
+        self.data = data;
+        self
     }
 
     /// The same options with the C precision `real`.

@@ -8,6 +8,7 @@ use crate::emit::{
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
 use askama::Template;
+use wing_model::data::{DataBuilder, Section};
 use wing_model::geometry::JointKind;
 
 struct RustDialect {
@@ -54,6 +55,31 @@ struct RArray {
     body: Vec<String>,
     /// `(operands, entry lines, slot lines, count)` of a scatter table.
     scatter: Option<ScatterText>,
+    /// Where its constant arrays sit in the data file (data-file layout only).
+    sections: Option<ArraySections>,
+}
+
+/// The data-file sections of one array, as `Section { .. }` expressions.
+struct ArraySections {
+    col_ptr: String,
+    row_idx: String,
+    base: String,
+    scatter_entry: String,
+    scatter_slot: String,
+}
+
+/// The data file's identity and the geometry tables' sections (data-file layout only).
+struct DataFileText {
+    file: String,
+    len: usize,
+    hash: String,
+    mass_ints: String,
+    mass_links: String,
+    mass_reals: String,
+    joint_ints: String,
+    stencil_mass: String,
+    stencil_coeff: String,
+    actuators: String,
 }
 
 struct Field {
@@ -81,6 +107,14 @@ struct RustModule {
     r_hess: Vec<String>,
     /// True when the coefficients are per mass and per joint (a wing's properties vary).
     per_point: bool,
+    /// The data file, when the constant arrays live in one.
+    data: Option<DataFileText>,
+}
+
+/// The module's text and, in the data-file layout, the data file's bytes.
+pub(super) struct Written {
+    pub(super) code: String,
+    pub(super) data: Option<Vec<u8>>,
 }
 
 fn opt(x: Option<usize>) -> String {
@@ -100,12 +134,54 @@ const INDENT: usize = 4;
 /// See [`INDENT`].
 const WIDTH: usize = 116;
 
-pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
+/// The number of constant numbers a module holds (what [`crate::emit::DataLayout::Auto`] weighs).
+fn constant_numbers(s: &SymbolicBilinear, all: &[crate::emit::NamedArray]) -> usize {
+    let arrays: usize = all
+        .iter()
+        .map(|a| match &a.kind {
+            ArrayKind::Csc { col_ptr, row_idx, .. } => a.values.len() + col_ptr.len() + row_idx.len(),
+            ArrayKind::Dense => a.values.len(),
+        })
+        .sum();
+    let stencils: usize = s.lattice.joints.iter().map(|j| 2 * j.stencil.len() + 4).sum();
+    arrays + 13 * s.lattice.masses.len() + stencils
+}
+
+/// The module for `s`; `data_file` is the name the data file gets beside the module (read
+/// by `include_bytes!` relative to the module's own file) if the layout calls for one.
+pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) -> Written {
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
     let dialect = RustDialect { fields: fields.clone() };
     let header = header_lines(&s.model.name, options, "@");
-    let t = tables(s);
-    let a = module_arrays(s, &dialect);
+    let all = arrays(s);
+    let mut builder = options.data.uses_file(constant_numbers(s, &all)).then(DataBuilder::new);
+    let (t, table_sections) = match builder.as_mut() {
+        Some(b) => (
+            Tables { masses: vec![], joints: vec![], wings: wing_lines(s), actuators: vec![] },
+            Some(table_sections(s, b)),
+        ),
+        None => (tables(s), None),
+    };
+    let a = module_arrays(s, &dialect, all, builder.as_mut());
+    let data = builder.map(|b| {
+        let hash = crate::emit::hash::hex(b.hash());
+        (b.finish(), hash)
+    });
+    let data_text = match (table_sections, &data) {
+        (Some(ts), Some((bytes, hash))) => Some(DataFileText {
+            file: data_file.to_string(),
+            len: bytes.len(),
+            hash: hash.clone(),
+            mass_ints: ts[0].clone(),
+            mass_links: ts[1].clone(),
+            mass_reals: ts[2].clone(),
+            joint_ints: ts[3].clone(),
+            stencil_mass: ts[4].clone(),
+            stencil_coeff: ts[5].clone(),
+            actuators: ts[6].clone(),
+        }),
+        _ => None,
+    };
     let module = RustModule {
         header,
         name: s.model.name.clone(),
@@ -121,12 +197,53 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         r_grad: a.r_grad,
         r_hess: a.r_hess,
         per_point: s.points.is_some(),
+        data: data_text,
     };
-    match module.render() {
+    let code = match module.render() {
         Ok(text) => text,
         // rendering into a String cannot fail; keep the failure visible in the output anyway
         Err(e) => format!("compile_error!(\"wingc: template error: {e}\");\n"),
+    };
+    Written { code, data: data.map(|(bytes, _)| bytes) }
+}
+
+fn section(s: Section) -> String {
+    format!("Section {{ start: {}, len: {} }}", s.start, s.len)
+}
+
+/// The geometry tables into the data file: per mass `(wing, row, span_index)`, its four
+/// neighbour links, its position and root point; per joint `(kind, wing, mass, first
+/// stencil entry, stencil length, actuated)`; the stencils; the actuated joints.
+fn table_sections(s: &SymbolicBilinear, b: &mut DataBuilder) -> [String; 7] {
+    let masses = &s.lattice.masses;
+    let ints: Vec<usize> = masses.iter().flat_map(|m| [m.wing, m.row, m.span_index]).collect();
+    let links: Vec<Option<usize>> =
+        masses.iter().flat_map(|m| [m.span_in, m.span_out, m.chord_prev, m.chord_next]).collect();
+    let reals: Vec<f64> = masses.iter().flat_map(|m| m.position.into_iter().chain(m.root_point)).collect();
+    let mut joint_ints = Vec::new();
+    let (mut st_mass, mut st_coeff) = (Vec::new(), Vec::new());
+    for j in &s.lattice.joints {
+        let kind = match j.kind {
+            JointKind::Root => 0,
+            JointKind::Span => 1,
+            JointKind::Chord => 2,
+        };
+        joint_ints.extend([kind, j.wing, j.mass, st_mass.len(), j.stencil.len(), usize::from(j.actuated)]);
+        for (m, c) in &j.stencil {
+            st_mass.push(*m);
+            st_coeff.push(*c);
+        }
     }
+    let act: Vec<usize> = s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i).collect();
+    [
+        section(b.usizes(&ints)),
+        section(b.options(&links)),
+        section(b.f64s(&reals)),
+        section(b.usizes(&joint_ints)),
+        section(b.usizes(&st_mass)),
+        section(b.f64s(&st_coeff)),
+        section(b.usizes(&act)),
+    ]
 }
 
 /// The constants: name, sizes, which coordinates are free.
@@ -237,8 +354,16 @@ fn tables(s: &SymbolicBilinear) -> Tables {
             )
         })
         .collect();
-    let wings = s
-        .model
+    let wings = wing_lines(s);
+    let act: Vec<String> =
+        s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();
+    let actuators = wrap_list(&act, INDENT, WIDTH);
+    Tables { masses, joints, wings, actuators }
+}
+
+/// One `Wing { .. }` line per wing (small, so always in the code).
+fn wing_lines(s: &SymbolicBilinear) -> Vec<String> {
+    s.model
         .wings
         .iter()
         .enumerate()
@@ -256,11 +381,7 @@ fn tables(s: &SymbolicBilinear) -> Tables {
                 wing.mirror_of.as_ref().map_or_else(|| "None".to_string(), |m| format!("Some({})", rust_string(m)))
             )
         })
-        .collect();
-    let act: Vec<String> =
-        s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();
-    let actuators = wrap_list(&act, INDENT, WIDTH);
-    Tables { masses, joints, wings, actuators }
+        .collect()
 }
 
 /// Every array of the bilinear model, and the names of the per-axis families.
@@ -271,20 +392,53 @@ struct ModuleArrays {
     r_hess: Vec<String>,
 }
 
-fn module_arrays(s: &SymbolicBilinear, dialect: &RustDialect) -> ModuleArrays {
+/// The arrays as code; with a data `file`, their constant parts go into it instead.
+fn module_arrays(
+    s: &SymbolicBilinear,
+    dialect: &RustDialect,
+    all: Vec<crate::emit::NamedArray>,
+    mut file: Option<&mut DataBuilder>,
+) -> ModuleArrays {
     let mut out_arrays = Vec::new();
     let (mut l1, mut r_grad, mut r_hess) = (Vec::new(), Vec::new(), Vec::new());
-    for a in arrays(s) {
+    for a in all {
         let block = lower(&s.arena, &a.values, s.tunables.len());
         let (body, table) = array_body(dialect, &block, "let", "v");
-        let base: Vec<String> = block.base.iter().map(|x| dialect.num(*x)).collect();
-        let (csc, col_ptr, row_idx) = match &a.kind {
-            ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
-                Some((*nrows, *ncols)),
-                wrap_list(&col_ptr.iter().map(usize::to_string).collect::<Vec<_>>(), INDENT, WIDTH),
-                wrap_list(&row_idx.iter().map(usize::to_string).collect::<Vec<_>>(), INDENT, WIDTH),
-            ),
-            ArrayKind::Dense => (None, vec![], vec![]),
+        let csc = match &a.kind {
+            ArrayKind::Csc { nrows, ncols, .. } => Some((*nrows, *ncols)),
+            ArrayKind::Dense => None,
+        };
+        let (col_ptr, row_idx, base, sections) = match file.as_deref_mut() {
+            Some(b) => {
+                let (cp, ri) = match &a.kind {
+                    ArrayKind::Csc { col_ptr, row_idx, .. } => (b.usizes(col_ptr), b.usizes(row_idx)),
+                    ArrayKind::Dense => (b.usizes(&[]), b.usizes(&[])),
+                };
+                let base = b.f64s(&block.base);
+                let (entry, slot) = match crate::emit::scatter(&block) {
+                    Some(sc) => (b.usizes(&sc.entries), b.usizes(&sc.slots)),
+                    None => (b.usizes(&[]), b.usizes(&[])),
+                };
+                let sections = ArraySections {
+                    col_ptr: section(cp),
+                    row_idx: section(ri),
+                    base: section(base),
+                    scatter_entry: section(entry),
+                    scatter_slot: section(slot),
+                };
+                (vec![], vec![], vec![], Some(sections))
+            }
+            None => {
+                let (col_ptr, row_idx) = match &a.kind {
+                    ArrayKind::Csc { col_ptr, row_idx, .. } => (
+                        wrap_list(&col_ptr.iter().map(usize::to_string).collect::<Vec<_>>(), INDENT, WIDTH),
+                        wrap_list(&row_idx.iter().map(usize::to_string).collect::<Vec<_>>(), INDENT, WIDTH),
+                    ),
+                    ArrayKind::Dense => (vec![], vec![]),
+                };
+                let base: Vec<String> = block.base.iter().map(|x| dialect.num(*x)).collect();
+                (col_ptr, row_idx, wrap_list(&base, INDENT, WIDTH), None)
+            }
         };
         if a.name.starts_with("l1_") {
             l1.push(a.name.clone());
@@ -301,10 +455,11 @@ fn module_arrays(s: &SymbolicBilinear, dialect: &RustDialect) -> ModuleArrays {
             len: a.values.len(),
             col_ptr,
             row_idx,
-            base: wrap_list(&base, INDENT, WIDTH),
+            base,
             uses_params: block.uses_params(),
             body,
             scatter: table,
+            sections,
         });
     }
     ModuleArrays { arrays: out_arrays, l1, r_grad, r_hess }
