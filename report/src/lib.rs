@@ -11,6 +11,7 @@
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
 pub mod error;
+pub mod fmu;
 pub mod gait_out;
 pub mod modes;
 pub mod output;

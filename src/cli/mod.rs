@@ -6,6 +6,7 @@ mod compile;
 mod error;
 mod export;
 mod fmt;
+mod fmu;
 mod gait;
 mod load;
 mod lsp;
@@ -90,6 +91,9 @@ pub enum Command {
     Reduce(reduce::ReduceArgs),
     /// Simulate a gait with the reduced (10), bilinear (7) or nonlinear (6) equations.
     Simulate(simulate::SimulateArgs),
+    /// The reduced plant as an FMU (FMI 3.0 or 2.0) for Simulink, OpenModelica, FMPy
+    /// (docs/fmi.md).
+    Fmu(fmu::FmuArgs),
     /// Format .wing files in the canonical layout, in place (docs/editor.md).
     Fmt {
         /// The .wing files.
@@ -130,6 +134,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Gait(cmd) => gait::run(cmd, color),
         Command::Reduce(args) => reduce::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
+        Command::Fmu(args) => fmu::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),

@@ -14,6 +14,7 @@
 //! - [`c::emit`]: a header-only C99 file, names prefixed by the model's name.
 
 pub mod c;
+pub mod fmi;
 pub mod hash;
 mod real;
 pub mod rust;

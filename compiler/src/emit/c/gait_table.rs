@@ -65,13 +65,13 @@ struct GaitHeader {
 }
 
 /// Text that can sit inside a C comment or string literal: no comment end, quote or backslash.
-pub(super) fn c_safe(text: &str) -> String {
+pub(crate) fn c_safe(text: &str) -> String {
     text.replace("*/", "* /").replace(['"', '\\'], "_")
 }
 
 /// An array element: in double 17 significant digits in exponent form (reads back
 /// exactly), in float 9 with an `f` suffix; `NAN` / `INFINITY` (from math.h) when not finite.
-pub(super) fn element(x: f64, real: Real) -> String {
+pub(crate) fn element(x: f64, real: Real) -> String {
     match real {
         _ if !x.is_finite() => float_literal(x),
         Real::Double => format!("{x:.17e}"),

@@ -1,0 +1,152 @@
+//! `wingc fmu MODEL --modes R [--schedule schedule.json] [--fmi 3|2] --out NAME.fmu`: the
+//! reduced plant as a Functional Mock-up Unit for Simulink, OpenModelica, FMPy and other
+//! importers (docs/fmi.md).
+
+use super::model_args::{prepare, ModelArgs};
+use super::reduce::{build_reduced, check_modes, BasisArgs};
+use super::CliError;
+use clap::{Args, ValueEnum};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use wing_compiler::emit::fmi::{EmbeddedSchedule, FmiVersion, FmuSpec};
+use wing_report::fmu::{input_descriptions, output_rows, read_schedule, write_fmu};
+use wing_runtime::gait::GaitSystem;
+
+/// The equations an FMU integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PlantArg {
+    /// The reduced model (10) on R basis vectors (`--modes R`), the forward speed a state.
+    Reduced,
+    /// The bilinear model (7): not exported (docs/fmi.md#limits says why).
+    Bilinear,
+    /// The nonlinear equations (6): not exported (docs/fmi.md#limits says why).
+    Nonlinear,
+}
+
+/// The FMI version.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FmiArg {
+    /// FMI 3.0: Co-Simulation and Model Exchange in one FMU.
+    #[value(name = "3")]
+    V3,
+    /// FMI 2.0: Co-Simulation.
+    #[value(name = "2")]
+    V2,
+}
+
+/// Arguments of `wingc fmu`.
+#[derive(Debug, Args)]
+pub struct FmuArgs {
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The equations of the FMU.
+    #[arg(long, value_enum, default_value_t = PlantArg::Reduced)]
+    pub plant: PlantArg,
+    /// Number of basis vectors R of the reduced plant (1 ..= the number of coordinates).
+    #[arg(long, value_name = "R")]
+    pub modes: Option<usize>,
+    /// The basis of --modes.
+    #[command(flatten)]
+    pub basis: BasisArgs,
+    /// Frequencies the basis is enriched at, rad/s (default: 4 and 8); repeat or separate by
+    /// commas. `wingc simulate --modes R` enriches at its gait's frequency.
+    #[arg(long, value_name = "W", num_args = 1.., value_delimiter = ',')]
+    pub omega: Vec<f64>,
+    /// A schedule.json of `wingc gait schedule`: the FMU's input is then the commanded speed
+    /// and the schedule's gait drives the actuators (Co-Simulation only).
+    #[arg(long, value_name = "FILE")]
+    pub schedule: Option<PathBuf>,
+    /// The FMI version: 3 (Co-Simulation and Model Exchange) or 2 (Co-Simulation).
+    #[arg(long, value_enum, default_value_t = FmiArg::V3)]
+    pub fmi: FmiArg,
+    /// Write the sources only, without the Linux binary (no C compiler needed; the importer
+    /// compiles the FMU).
+    #[arg(long)]
+    pub source_only: bool,
+    /// Stop time of the FMU's default experiment, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub stop_time: f64,
+    /// Step size of the FMU's default experiment, s.
+    #[arg(long, default_value_t = 1e-3)]
+    pub step: f64,
+    /// The FMU file to write (NAME.fmu).
+    #[arg(long, short)]
+    pub out: PathBuf,
+}
+
+/// Why only the reduced plant is exported.
+const NOT_EXPORTED: &str = "an FMU of the bilinear (7) and nonlinear (6) equations is not generated: both \
+    need the whole lattice (every free axis's L(theta) and Q(theta), or the mass positions and rotations) \
+    and a sparse Newton solve per step, which the C plant does not have; export the reduced plant \
+    (--plant reduced --modes R, R up to the number of coordinates) and see docs/fmi.md#limits";
+
+/// Enrichment frequencies when none are given, rad/s.
+const DEFAULT_OMEGAS: [f64; 2] = [4.0, 8.0];
+
+/// Runs `wingc fmu`.
+pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
+    if args.plant != PlantArg::Reduced {
+        return Err(CliError::Failed(NOT_EXPORTED.into()));
+    }
+    let Some(modes) = args.modes else {
+        return Err(CliError::Usage(
+            "--modes R is required: the FMU integrates the reduced plant on R basis vectors".into(),
+        ));
+    };
+    if let Some(w) = args.omega.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+        return Err(CliError::Usage(format!("--omega must be positive frequencies in rad/s, got {w}")));
+    }
+    if !(args.stop_time.is_finite() && args.stop_time > 0.0 && args.step.is_finite() && args.step > 0.0) {
+        return Err(CliError::Usage("--stop-time and --step must be positive numbers of seconds".into()));
+    }
+    if args.out.extension().and_then(|e| e.to_str()) != Some("fmu") {
+        return Err(CliError::Usage(format!("--out {}: an FMU's file name ends in .fmu", args.out.display())));
+    }
+    let prep = prepare(&args.model, color)?;
+    let r = check_modes(modes, &prep.bilinear)?;
+    let schedule = match &args.schedule {
+        Some(path) => {
+            let (file, header) = read_schedule(path, &prep.bilinear, &prep.params)?;
+            let speeds = file.schedule.speeds();
+            let v_range = (speeds.first().copied().unwrap_or(0.0), speeds.last().copied().unwrap_or(0.0));
+            Some(EmbeddedSchedule { file_name: file.header.clone(), header, v_range })
+        }
+        None => None,
+    };
+    let show = std::io::stderr().is_terminal();
+    let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
+    let omegas = if args.omega.is_empty() { DEFAULT_OMEGAS.to_vec() } else { args.omega.clone() };
+    let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &omegas, show)?;
+    let plant = red.plant(&prep.bilinear, &prep.params);
+    let lift = red.plant_lift(&prep.bilinear, None).map_err(|e| CliError::Failed(e.to_string()))?;
+    let version = match args.fmi {
+        FmiArg::V3 => FmiVersion::Fmi3,
+        FmiArg::V2 => FmiVersion::Fmi2,
+    };
+    let spec = FmuSpec {
+        plant: &plant,
+        rows: output_rows(&lift, &prep.bilinear),
+        input_descriptions: input_descriptions(&prep.bilinear.parts.geometry),
+        schedule,
+        default_experiment: (args.stop_time, args.step),
+        wingc_version: env!("CARGO_PKG_VERSION"),
+    };
+    let files = write_fmu(&spec, version, args.source_only, &args.out)?;
+    let kind = match (version, spec.schedule.is_some()) {
+        (FmiVersion::Fmi3, false) => "FMI 3.0 Co-Simulation and Model Exchange",
+        (FmiVersion::Fmi3, true) => "FMI 3.0 Co-Simulation",
+        (FmiVersion::Fmi2, _) => "FMI 2.0 Co-Simulation",
+    };
+    println!(
+        "{kind} FMU of {} (reduced plant, R = {r} {} basis{}): {} variables, {} files{}",
+        plant.model,
+        plant.basis,
+        if spec.schedule.is_some() { ", driven by its speed schedule" } else { "" },
+        spec.variables(version).len(),
+        files.len(),
+        if args.source_only { ", sources only" } else { "" }
+    );
+    println!("wrote {}", args.out.display());
+    Ok(())
+}

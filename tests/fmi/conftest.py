@@ -1,0 +1,131 @@
+"""FMUs of the triangular model built once per session, and the gait that drives them.
+
+`wingc` is target/release/wingc of this repository unless WINGC names another binary.
+The oracle of every comparison is `wingc simulate`, a separate code path (the Rust plant
+stepper, the Rust drive of the gait), driven by the same gait and started at the same speed.
+"""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+WINGC = os.environ.get("WINGC", str(ROOT / "target" / "release" / "wingc"))
+MODEL = "triangular"
+OMEGA = 4.0
+MODES = 24
+# a start speed away from rest, so that the speed equation is exercised from the first step
+V0 = 0.05
+
+
+def wingc(*args):
+    """Runs wingc; returns the completed process (raises with its stderr on failure)."""
+    p = subprocess.run([WINGC, *map(str, args)], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise AssertionError(f"wingc {' '.join(map(str, args))} failed ({p.returncode}):\n{p.stderr}")
+    return p
+
+
+@pytest.fixture(scope="session")
+def work(tmp_path_factory):
+    return tmp_path_factory.mktemp("fmi")
+
+
+@pytest.fixture(scope="session")
+def gait(work):
+    """The optimal gait of the triangular model at w = 4 rad/s."""
+    wingc("gait", "optimal", MODEL, "--omega", OMEGA, "--out", work / "gait")
+    path = work / "gait" / "gait.json"
+    g = json.loads(path.read_text())
+    z = np.array([complex(a["re"], a["im"]) for a in g["inputs"]])
+    return {"path": path, "omega": g["omega"], "z": z}
+
+
+def build(work, name, *extra):
+    out = work / f"{name}.fmu"
+    wingc("fmu", MODEL, "--modes", MODES, "--omega", OMEGA, *extra, "--out", out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def fmu3(work):
+    """FMI 3.0, Co-Simulation and Model Exchange."""
+    return build(work, "tri3")
+
+
+@pytest.fixture(scope="session")
+def fmu2(work):
+    """FMI 2.0 Co-Simulation."""
+    return build(work, "tri2", "--fmi", "2")
+
+
+@pytest.fixture(scope="session")
+def schedule(work):
+    """A speed schedule of the triangular model and its FMU."""
+    wingc("gait", "schedule", MODEL, "--speeds", "0.1..0.3", "--n", "3", "--omega", OMEGA, "--out", work / "sched")
+    return work / "sched" / "schedule.json"
+
+
+@pytest.fixture(scope="session")
+def fmu3_schedule(work, schedule):
+    return build(work, "tri3s", "--schedule", schedule)
+
+
+@pytest.fixture(scope="session")
+def fmu2_schedule(work, schedule):
+    return build(work, "tri2s", "--schedule", schedule, "--fmi", "2")
+
+
+def ramp(t, period):
+    """The C2 smoothstep over the first period, as `wingc simulate` ramps its input in."""
+    x = np.clip(t / period, 0.0, 1.0)
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+
+
+def drive(gait, t):
+    """u(t) = ramp(t) Re[z e^{jwt}], one column per actuator: an independent evaluation of
+    the gait's input from gait.json."""
+    w = gait["omega"]
+    period = 2 * np.pi / w
+    e = np.exp(1j * w * np.asarray(t))
+    return ramp(np.asarray(t), period)[:, None] * (gait["z"][None, :] * e[:, None]).real
+
+
+def input_signals(gait, times, values):
+    """An FMPy input: a structured array with `time` and u_0 .. u_{l-1}."""
+    names = ["time"] + [f"u_{j}" for j in range(values.shape[1])]
+    sig = np.zeros(len(times), dtype=[(n, np.float64) for n in names])
+    sig["time"] = times
+    for j in range(values.shape[1]):
+        sig[f"u_{j}"] = values[:, j]
+    return sig
+
+
+def simulate_wingc(work, gait, name, periods, steps_per_period):
+    """`wingc simulate --model reduced --modes R`: the time series as a dict of columns."""
+    out = work / name
+    wingc(
+        "simulate", MODEL, "--gait", gait["path"], "--model", "reduced", "--modes", MODES,
+        "--periods", periods, "--steps-per-period", steps_per_period, "--average-periods", 1,
+        "--initial-velocity", V0, "--out", out,
+    )
+    data = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
+    return {n: data[n] for n in data.dtype.names}
+
+
+# A symmetric gait leaves yaw and roll at rounding level (1e-15 rad); such a column is
+# compared against this floor instead of its own largest value.
+ANGLE_FLOOR = 1e-9
+ANGLES = ("yaw", "roll", "pitch")
+
+
+def close(a, b, rel, name=""):
+    """max |a - b| <= rel max |b| (an angle's scale at least ANGLE_FLOOR rad)."""
+    a, b = np.asarray(a), np.asarray(b)
+    scale = max(np.max(np.abs(b)), ANGLE_FLOOR if name in ANGLES else 1e-300)
+    err = np.max(np.abs(a - b)) / scale
+    return err, err <= rel
