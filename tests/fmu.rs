@@ -24,7 +24,11 @@ fn plant() -> (ReducedPlant, wing_runtime::reduce::PlantLift, wing_runtime::Bili
     (red.plant(&m, &[("v_y".into(), m.parts.v_y)]), lift, m)
 }
 
-fn spec<'a>(p: &'a ReducedPlant, lift: &wing_runtime::reduce::PlantLift, m: &wing_runtime::BilinearModel) -> FmuSpec<'a> {
+fn spec<'a>(
+    p: &'a ReducedPlant,
+    lift: &wing_runtime::reduce::PlantLift,
+    m: &wing_runtime::BilinearModel,
+) -> FmuSpec<'a> {
     FmuSpec {
         plant: p,
         rows: output_rows(lift, m),
@@ -90,8 +94,7 @@ fn the_model_description_is_well_formed_and_lists_the_variables() {
         assert_eq!(at("yaw"), Some(vr["ROWS"]));
         assert_eq!(at("z_left_tip"), Some(vr["ROWS"] + 6));
         assert_eq!(at("tunable_v_y"), Some(vr["TUN"]));
-        let outputs: Vec<&str> =
-            listed.iter().filter(|l| l.2 == "output").map(|l| l.0.as_str()).collect();
+        let outputs: Vec<&str> = listed.iter().filter(|l| l.2 == "output").map(|l| l.0.as_str()).collect();
         assert_eq!(
             outputs,
             ["v_y", "y", "yaw", "roll", "pitch", "z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]
@@ -157,7 +160,7 @@ fn the_glue_compiles_with_strict_flags() {
         assert!(out.status.success(), "{version:?}:\n{}", String::from_utf8_lossy(&out.stderr));
         // every function of the standard is exported
         let nm = Command::new("nm").args(["-D", "--defined-only"]).arg(dir.path().join("fmu.so")).output();
-        if let Ok(nm) = nm.filter(|o| o.status.success()) {
+        if let Some(nm) = nm.ok().filter(|o| o.status.success()) {
             let syms = String::from_utf8_lossy(&nm.stdout).into_owned();
             let header = match version {
                 FmiVersion::Fmi3 => include_str!("../compiler/src/emit/fmi/headers/fmi3Functions.h"),
@@ -184,7 +187,8 @@ fn the_archive_holds_sources_and_binary() {
     // the same input gives the same archive (no time stamps)
     assert_eq!(bytes, archive(&files, Some(b"not really a binary"), FmiVersion::Fmi2, "triangular").expect("zip"));
     let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes)).expect("a zip");
-    let mut names: Vec<String> = zip.file_names().map(str::to_string).collect();
+    let mut names: Vec<String> =
+        (0..zip.len()).map(|i| zip.by_index(i).expect("entry").name().expect("a name").to_string()).collect();
     names.sort();
     for want in [
         "modelDescription.xml",
@@ -226,7 +230,8 @@ fn wingc_fmu_refuses_what_it_cannot_export() {
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("--modes R is required"));
     // no C compiler: exit 1, a hint, and no file
-    let r = wingc(&["fmu", "high_aspect_single", "--modes", "4", "--basis", "modal", "--out", o], Some("/nonexistent/cc"));
+    let r =
+        wingc(&["fmu", "high_aspect_single", "--modes", "4", "--basis", "modal", "--out", o], Some("/nonexistent/cc"));
     assert_eq!(r.status.code(), Some(1));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("cannot run the C compiler") && err.contains("--source-only"), "{err}");

@@ -6,6 +6,7 @@
 //! - [`simulation`]: one time simulation driven by a gait and its result directory;
 //! - [`modes`]: natural modes in words and the stiffness calibration;
 //! - [`reduce`]: a reduced-order model's accuracy and result directory;
+//! - [`fmu`]: an FMU of the reduced plant: output rows, the compiled binary, the archive;
 //! - [`refine_out`]: a nonlinear refined gait's result directory and the frequency study;
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.

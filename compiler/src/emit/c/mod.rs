@@ -7,8 +7,8 @@ mod schedule;
 mod state_space;
 mod writer;
 
-pub use gait_table::{gait_table, GaitTable};
 pub(crate) use gait_table::{c_safe, element};
+pub use gait_table::{gait_table, GaitTable};
 pub use plant::{plant_file_name, plant_header, PLANT_MAX_ITERATIONS, PLANT_TOL_DOUBLE, PLANT_TOL_FLOAT};
 pub use schedule::{schedule_file_name, schedule_header, ScheduleTable};
 pub use state_space::{state_space_file_name, state_space_header, OutputGroup, StateSpaceTable};

@@ -276,7 +276,8 @@ fn num(x: f64) -> String {
 fn fmu_description(spec: &FmuSpec) -> String {
     let p = spec.plant;
     let tunables: Vec<String> = p.tunables.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-    let drive = if spec.schedule.is_some() { "a commanded speed through its speed schedule" } else { "actuator torques" };
+    let drive =
+        if spec.schedule.is_some() { "a commanded speed through its speed schedule" } else { "actuator torques" };
     xml(&format!(
         "Reduced plant of model {} (R = {} {} basis of {} coordinates), driven by {drive}; matrices evaluated at {} (model hash {})",
         p.model,

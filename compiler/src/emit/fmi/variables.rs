@@ -203,8 +203,7 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
     } else {
         for j in 0..l.n_u {
             let d = spec.input_descriptions.get(j).cloned().unwrap_or_else(|| format!("actuator {j}"));
-            let mut v =
-                var(format!("u_{j}"), l.vr_u + j as u32, Causality::Input, VarKind::Torque, Some("N.m"), d);
+            let mut v = var(format!("u_{j}"), l.vr_u + j as u32, Causality::Input, VarKind::Torque, Some("N.m"), d);
             v.start = Some(0.0);
             out.push(v);
         }
@@ -226,8 +225,7 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
         Causality::Parameter,
         VarKind::Parameter,
         None,
-        "factor on every joint stiffness (K becomes stiffness_scale K); 1 is the model as reduced, must be >= 0"
-            .into(),
+        "factor on every joint stiffness (K becomes stiffness_scale K); 1 is the model as reduced, must be >= 0".into(),
     );
     ks.initial = Some("exact");
     ks.start = Some(1.0);
@@ -265,7 +263,7 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
         out.push(v);
     }
     if me {
-        for (base, what, unit) in [(l.vr_th, "th", "rad"), (l.vr_thd, "thd", "rad/s")] {
+        for (base, what) in [(l.vr_th, "th"), (l.vr_thd, "thd")] {
             for i in 0..l.r {
                 let mut v = var(
                     format!("{what}_{i}"),
@@ -280,7 +278,6 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
                 );
                 v.initial = Some("exact");
                 v.start = Some(0.0);
-                let _ = unit;
                 out.push(v);
             }
         }
@@ -310,7 +307,9 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
             Causality::Local,
             VarKind::Tunable,
             None,
-            format!("the tunable {name} the plant's matrices were evaluated at (fixed: make another FMU for another value)"),
+            format!(
+                "the tunable {name} the plant's matrices were evaluated at (fixed: make another FMU for another value)"
+            ),
         );
         v.initial = Some("exact");
         v.start = Some(*value);
