@@ -45,6 +45,7 @@ def test_co_simulation_equals_wingc_simulate(kind, request, gait, reference):
     for name in OUTPUTS:
         err, ok = close(res[name], reference[name], REL, name)
         worst[name] = err
+        print(f"{kind} co-simulation {name}: {err:.2e}")
         assert ok, f"{kind} {name}: relative error {err:.3e}"
     print(f"{kind}: worst relative error {max(worst.values()):.2e} ({max(worst, key=worst.get)})")
     # the run moved: the comparison is not of two zero series
