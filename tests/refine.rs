@@ -96,3 +96,43 @@ fn refinement_reaches_the_target_at_no_more_effort_than_amplitude_scaling() {
     // every accepted SQP step lowered the effort
     assert!(r.history.windows(2).all(|h| h[1].0 <= h[0].0), "{:?}", r.history);
 }
+
+/// The linearized period map (the tool behind docs/refinement.md#why-the-sensitivity-solve-stalls)
+/// against central differences of the period map itself about rest with no input (an
+/// equilibrium, so the differences see exactly the linearization), for random directions.
+#[test]
+fn linearized_monodromy_equals_differences_of_the_period_map_at_rest() {
+    use wing_runtime::simulate::PeriodMap;
+    let model = small_model();
+    for kind in [ModelKind::Nonlinear, ModelKind::Bilinear] {
+        let mut map = PeriodMap::new(kind, &model, 2.0 * std::f64::consts::PI / 4.0, 200, 1e-14).unwrap();
+        let mono = map.linearized_monodromy(0.0);
+        let n = map.state_len();
+        assert_eq!((mono.nrows(), mono.ncols()), (n, n));
+        let zero = |_t: f64| vec![0.0; model.n_inputs()];
+        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..3 {
+            let d: Vec<f64> = (0..n)
+                .map(|_| {
+                    s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                    ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+                })
+                .collect();
+            let eps = 1e-6;
+            let plus: Vec<f64> = d.iter().map(|v| eps * v).collect();
+            let minus: Vec<f64> = d.iter().map(|v| -eps * v).collect();
+            let a = map.apply(&plus, &zero).unwrap().state;
+            let b = map.apply(&minus, &zero).unwrap().state;
+            let (mut err, mut size) = (0.0f64, 0.0f64);
+            for i in 0..n {
+                let fd = (a[i] - b[i]) / (2.0 * eps);
+                let md: f64 = (0..n).map(|j| mono[(i, j)] * d[j]).sum();
+                err += (fd - md).powi(2);
+                size += fd * fd;
+            }
+            let rel = (err / size).sqrt();
+            eprintln!("{kind}: |M d - differences| / |differences| = {rel:.2e}");
+            assert!(rel < 1e-6, "{kind}: the linearized period map is off by {rel:.2e}");
+        }
+    }
+}

@@ -90,3 +90,122 @@ impl PeriodMap {
         one_period(self.kind, self.dyn_.as_mut(), input, (0.0, h, self.steps), &self.opts, state)
     }
 }
+
+/// Relative size of the central differences that linearize the midpoint residual (exact
+/// for the quadratic velocity terms; the rest is linear or smooth at the reference).
+const LINEARIZATION_STEP: f64 = 1e-6;
+
+impl PeriodMap {
+    /// The period map of the equations linearized about the straight, undeformed motion
+    /// `theta = 0`, `theta' = 0`, forward velocity `forward` (world y; the other velocities
+    /// zero) with no input, as a dense matrix over `(theta, theta', v)`: the product of the
+    /// linearized midpoint steps of [`PeriodMap::apply`]. It carries the rule's own damping:
+    /// once `w_k h >> 1` a mode of frequency `w_k` and damping rate `a` loses only about
+    /// `2 a / (w_k^2 h)` per step, far less than `a h / 2`. Its eigenvalues are the Floquet
+    /// multipliers of small motions, and they show how many slow directions a Krylov solve
+    /// on the period map must resolve (docs/refinement.md#why-the-sensitivity-solve-stalls).
+    pub fn linearized_monodromy(&self, forward: f64) -> nalgebra::DMatrix<f64> {
+        use nalgebra::DMatrix;
+        let nt = self.n_theta();
+        let nq = nt + self.velocity_axes().len();
+        let h = self.period / self.steps as f64;
+        let theta0 = vec![0.0; nt];
+        let mut x0 = vec![0.0; nq];
+        if let Some(iy) = self.velocity_axes().iter().position(|&a| a == 1) {
+            x0[nt + iy] = forward;
+        }
+        let delta0 = vec![0.0; nq];
+        let bu = vec![0.0; nt];
+        let dyn_ = self.dyn_.as_ref();
+        let eps = LINEARIZATION_STEP * forward.abs().max(1.0);
+        // the residual's Jacobians in delta (M), x_m (h R') and theta_m (h K'), by central differences
+        let mut m = DMatrix::<f64>::zeros(nq, nq);
+        let mut hr = DMatrix::<f64>::zeros(nq, nq);
+        let mut hk = DMatrix::<f64>::zeros(nq, nt);
+        let column = |f: &dyn Fn(f64) -> Vec<f64>| -> Vec<f64> {
+            let (p, q) = (f(eps), f(-eps));
+            p.iter().zip(&q).map(|(a, b)| (a - b) / (2.0 * eps)).collect()
+        };
+        for j in 0..nq {
+            let cm = column(&|s| {
+                let mut d = delta0.clone();
+                d[j] = s;
+                dyn_.residual(&theta0, &x0, &d, &bu, h)
+            });
+            let cr = column(&|s| {
+                let mut x = x0.clone();
+                x[j] += s;
+                dyn_.residual(&theta0, &x, &delta0, &bu, h)
+            });
+            for i in 0..nq {
+                m[(i, j)] = cm[i];
+                hr[(i, j)] = cr[i];
+            }
+            if j < nt {
+                let ck = column(&|s| {
+                    let mut t = theta0.clone();
+                    t[j] = s;
+                    dyn_.residual(&t, &x0, &delta0, &bu, h)
+                });
+                for i in 0..nq {
+                    hk[(i, j)] = ck[i];
+                }
+            }
+        }
+        // midpoint: theta_m = theta + h/2 w + h/4 delta_w, x_m = x + delta/2 (w = theta' = x[..nt]):
+        // M delta + hR (x + delta/2) + hK (theta + h/2 w + h/4 delta_w) = 0
+        let mut s = m + &hr * 0.5;
+        let mut g_x = -hr;
+        for j in 0..nt {
+            for i in 0..nq {
+                s[(i, j)] += 0.25 * h * hk[(i, j)];
+                g_x[(i, j)] -= 0.5 * h * hk[(i, j)];
+            }
+        }
+        let lu = s.lu();
+        // delta = G_t theta + G_x x
+        let g_t = lu.solve(&(-hk)).unwrap_or_else(|| DMatrix::zeros(nq, nt));
+        let g_x = lu.solve(&g_x).unwrap_or_else(|| DMatrix::zeros(nq, nq));
+        let len = nt + nq;
+        let mut c = DMatrix::<f64>::zeros(len, len);
+        // theta_1 = theta + h (w + delta_w / 2)
+        for i in 0..nt {
+            c[(i, i)] += 1.0;
+            c[(i, nt + i)] += h;
+            for j in 0..nt {
+                c[(i, j)] += 0.5 * h * g_t[(i, j)];
+            }
+            for j in 0..nq {
+                c[(i, nt + j)] += 0.5 * h * g_x[(i, j)];
+            }
+        }
+        // x_1 = x + delta
+        for i in 0..nq {
+            c[(nt + i, nt + i)] += 1.0;
+            for j in 0..nt {
+                c[(nt + i, j)] += g_t[(i, j)];
+            }
+            for j in 0..nq {
+                c[(nt + i, nt + j)] += g_x[(i, j)];
+            }
+        }
+        power(c, self.steps)
+    }
+}
+
+/// `c^n` by repeated squaring.
+fn power(mut c: nalgebra::DMatrix<f64>, mut n: usize) -> nalgebra::DMatrix<f64> {
+    let mut out = nalgebra::DMatrix::<f64>::identity(c.nrows(), c.ncols());
+    let mut first = true;
+    while n > 0 {
+        if n & 1 == 1 {
+            out = if first { c.clone() } else { &out * &c };
+            first = false;
+        }
+        n >>= 1;
+        if n > 0 {
+            c = &c * &c;
+        }
+    }
+    out
+}
