@@ -229,7 +229,7 @@ impl<'a> Evaluator<'a> {
         let input = |t: f64| forcing.input(t);
         self.periods += 1;
         let base = self.map.apply(&x, &input).map_err(|e| RefineError::Periodic(e.into()))?;
-        let mut basis = Recycled::default();
+        let mut basis = Recycled { steps: self.map.steps(), ..Recycled::default() };
         let mut grad = Vec::with_capacity(n);
         for k in 0..n {
             let mut e = vec![0.0; n];
@@ -251,6 +251,8 @@ impl<'a> Evaluator<'a> {
 /// dD(P u))` with the `c` orthonormal.
 #[derive(Default)]
 struct Recycled {
+    /// Steps per period of the map (for the message when the solve stalls).
+    steps: usize,
     pairs: Vec<(Vec<f64>, Vec<f64>, [f64; 3])>,
     /// The largest relative residual a solve ended at.
     worst: f64,
@@ -287,8 +289,11 @@ impl Recycled {
             if self.pairs.len() >= MAX_RECYCLED {
                 return Err(RefineError::Invalid(format!(
                     "the sensitivity solve reached the relative residual {:.2e} with {MAX_RECYCLED} Krylov \
-                     vectors (target {SENSITIVITY_TOL:.0e})",
-                    norm(&r) / bn
+                     vectors (target {SENSITIVITY_TOL:.0e}); with {} steps per period the midpoint rule may leave \
+                     lattice modes nearly undamped: try a larger --steps-per-period \
+                     (docs/refinement.md#why-the-sensitivity-solve-stalls)",
+                    norm(&r) / bn,
+                    self.steps
                 )));
             }
             let mut u = r.clone();
