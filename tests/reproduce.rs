@@ -94,6 +94,23 @@ fn reproduce_writes_a_complete_consistent_report() {
         assert!(html.contains(&format!("<td>{id}</td>")), "report.html has no row for {id}");
     }
 
+    // the animated views of the optimal gaits (docs/view.md): GIF inline, glTF binary and player linked
+    let anims = results["animations"].as_array().expect("animations");
+    assert_eq!(anims.len(), 2, "one view per optimal gait");
+    for (i, a) in anims.iter().enumerate() {
+        let rel = |k: &str| a[k].as_str().unwrap_or_else(|| panic!("animation {k}")).to_string();
+        let gif = std::fs::read(out.join(rel("gif"))).expect("the GIF");
+        assert!(gif.starts_with(b"GIF89a") && gif.len() > 10_000, "{} is not an animated GIF", rel("gif"));
+        let glb = std::fs::read(out.join(rel("glb"))).expect("the glTF binary");
+        assert_eq!(&glb[..4], b"glTF");
+        assert_eq!(u32::from_le_bytes([glb[8], glb[9], glb[10], glb[11]]) as usize, glb.len(), "GLB length field");
+        let page = std::fs::read_to_string(out.join(rel("html"))).expect("the player");
+        assert!(page.contains("<script id=\"glb\""), "the player embeds the binary");
+        assert!(md.contains(&format!("![Animation {}]({})", i + 1, rel("gif"))), "report.md lacks animation {i}");
+        assert!(a["caption"].as_str().unwrap_or("").contains("displacements and body angles x"));
+    }
+    assert_eq!(html.matches("src=\"data:image/gif;base64,").count(), anims.len());
+
     // numbers of the report = numbers of the subcommands
     let k = num(&results["calibration"]["value"]);
     let cal = wingc(&["calibrate", "triangular"]);

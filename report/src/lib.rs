@@ -7,6 +7,7 @@
 //! - [`modes`]: natural modes in words and the stiffness calibration;
 //! - [`reduce`]: a reduced-order model's accuracy and result directory;
 //! - [`refine_out`]: a nonlinear refined gait's result directory and the frequency study;
+//! - [`view`]: 3D views (glTF binary, the HTML player, animated GIF) of a gait or a mode;
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
@@ -21,5 +22,6 @@ pub mod refine_out;
 pub mod reproduce;
 pub mod schedule;
 pub mod simulation;
+pub mod view;
 
 pub use error::ReportError;

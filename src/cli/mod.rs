@@ -16,6 +16,7 @@ mod refine;
 mod reproduce;
 mod schedule;
 mod simulate;
+mod view;
 mod watch;
 
 pub use error::CliError;
@@ -110,6 +111,9 @@ pub enum Command {
         #[arg(last = true)]
         command: Vec<String>,
     },
+    /// The model in 3D, animated over a period of a gait or a natural mode: view.glb (glTF 2.0)
+    /// and view.html, a player that works offline (docs/view.md).
+    View(view::ViewArgs),
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
     Reproduce {
         /// Output directory.
@@ -133,6 +137,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Reproduce { out } => reproduce::run(&out),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),
+        Command::View(args) => view::run(&args, color),
         Command::Watch { model, command } => watch::run(&model, &command, color),
     }
 }

@@ -2,13 +2,15 @@
 //! planform, body angles and the cost curve gamma(w), with the study's titles, shared
 //! scales and captions (the drawing is [`crate::gait_out::figures`]'s).
 
-use super::{BasicSummary, FigureRef, OptimalSummary, SearchSummary};
+use super::{AnimationRef, BasicSummary, FigureRef, OptimalSummary, SearchSummary};
 use crate::error::ReportError;
 use crate::gait_out::figures::{
     amplitude_scale, draw_body_angles, draw_contours, draw_gamma_curve, draw_snapshots, GaitView,
 };
 use crate::output::OutputDir;
 use crate::plot::Marker;
+use crate::view::animation::animation_gif;
+use crate::view::{write_view, Motion, ViewOptions, ViewScene};
 use std::path::PathBuf;
 use wing_runtime::gait::{BasicGait, Curve, GaitResult, GaitSystem};
 
@@ -128,6 +130,50 @@ pub fn optimal_figures(
              period, from the harmonic solution theta(t) = Re[th e^{jwt}] (degrees)."
                 .into(),
         ));
+    }
+    Ok(out)
+}
+
+/// Size and frames of the animated GIFs (a divisor of the views' keys per period).
+const GIF_SIZE: (u16, u16) = (480, 320);
+const GIF_FRAMES: usize = 32;
+
+/// Animated 3D views of the optimal gaits (docs/view.md): `views/optimal_wW.glb` and `.html`,
+/// and `views/optimal_wW.gif` for the report, all of one scene with the automatic
+/// exaggeration, which the caption states.
+pub fn optimal_views(
+    dir: &mut OutputDir,
+    sys: &GaitSystem,
+    optimal: &[(OptimalSummary, GaitResult)],
+    model_hash: u64,
+    tunables: &[(String, f64)],
+) -> Result<Vec<AnimationRef>, ReportError> {
+    let mut out = Vec::new();
+    for (sum, r) in optimal {
+        let scene = ViewScene::build(&sys.geometry, &sys.name, &Motion::Gait(r), &ViewOptions::default())?;
+        let stem = format!("views/optimal_w{}", sum.omega);
+        let provenance = serde_json::json!({
+            "model": sys.name,
+            "model_hash": wing_runtime::gait::result::model_hash_text(model_hash),
+            "tunables": tunables.iter().map(|(n, v)| (n.clone(), serde_json::Value::from(*v))).collect::<serde_json::Map<_, _>>(),
+            "gait": format!("{}/gait.json", sum.dir),
+        });
+        write_view(dir, &stem, &scene, &provenance)?;
+        let gif = animation_gif(&scene, GIF_SIZE.0, GIF_SIZE.1, GIF_FRAMES)?;
+        dir.write_bytes(&format!("{stem}.gif"), &gif)?;
+        out.push(AnimationRef {
+            gif: format!("{stem}.gif"),
+            glb: format!("{stem}.glb"),
+            html: format!("{stem}.html"),
+            caption: format!(
+                "Optimal gait at w = {} rad/s over one period (T = {:.4} s), triangular wings and body seen from the \
+                 front right, above; {}. The same scene as a glTF binary for Blender or any glTF viewer, and as a \
+                 player that turns and scrubs.",
+                sum.omega,
+                scene.period,
+                scene.exaggeration_note()
+            ),
+        });
     }
     Ok(out)
 }

@@ -12,7 +12,7 @@ mod sims;
 mod steps;
 
 pub use results::{
-    BasicSummary, Calibration, Claim, FigureRef, ModeRow, OptimalSummary, Results, SearchSummary, SimRow,
+    AnimationRef, BasicSummary, Calibration, Claim, FigureRef, ModeRow, OptimalSummary, Results, SearchSummary, SimRow,
 };
 
 use crate::error::{failed, ReportError};
@@ -150,6 +150,7 @@ pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
         simulation: sim_rows,
         claims,
         figures: study.figures,
+        animations: study.animations,
         rerun: study.rerun,
         timing: Vec::new(),
     };

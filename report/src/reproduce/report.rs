@@ -16,6 +16,9 @@ enum Block {
     Table(Vec<String>, Vec<Vec<String>>),
     /// A figure: PNG path relative to the report, caption.
     Figure(String, String),
+    /// An animated view: GIF, glTF binary and HTML player paths relative to the report,
+    /// caption.
+    Animation(String, String, String, String),
     /// A block of commands.
     Code(String),
 }
@@ -27,6 +30,7 @@ fn md_cell(s: &str) -> String {
 fn to_markdown(blocks: &[Block]) -> String {
     let mut s = String::new();
     let mut fig = 0;
+    let mut anim = 0;
     for b in blocks {
         match b {
             Block::Heading(l, t) => s.push_str(&format!("{} {t}\n\n", "#".repeat(*l as usize))),
@@ -42,6 +46,13 @@ fn to_markdown(blocks: &[Block]) -> String {
             Block::Figure(png, caption) => {
                 fig += 1;
                 s.push_str(&format!("![Figure {fig}]({png})\n\n*Figure {fig}.* {caption}\n\n"));
+            }
+            Block::Animation(gif, glb, html, caption) => {
+                anim += 1;
+                s.push_str(&format!(
+                    "![Animation {anim}]({gif})\n\n*Animation {anim}.* {caption} Files: [{html}]({html}), \
+                     [{glb}]({glb}).\n\n"
+                ));
             }
             Block::Code(t) => s.push_str(&format!("```sh\n{t}\n```\n\n")),
         }
@@ -94,6 +105,7 @@ fn to_html(blocks: &[Block], dir: &OutputDir) -> Result<String, ReportError> {
          </style>\n</head>\n<body>\n",
     );
     let mut fig = 0;
+    let mut anim = 0;
     for b in blocks {
         match b {
             Block::Heading(l, t) => s.push_str(&format!("<h{l}>{}</h{l}>\n", inline(t))),
@@ -129,6 +141,24 @@ fn to_html(blocks: &[Block], dir: &OutputDir) -> Result<String, ReportError> {
                      <figcaption><b>Figure {fig}.</b> {}</figcaption>\n</figure>\n",
                     base64(&bytes),
                     inline(caption)
+                ));
+            }
+            Block::Animation(gif, glb, html, caption) => {
+                anim += 1;
+                let path = dir.path(gif);
+                let bytes = std::fs::read(&path)
+                    .map_err(|e| ReportError::Failed(format!("cannot read {}: {e}", path.display())))?;
+                // the GIF inline like the figures; the 3D files are linked, they are too big to inline
+                s.push_str(&format!(
+                    "<figure>\n<img alt=\"Animation {anim}\" src=\"data:image/gif;base64,{}\">\n\
+                     <figcaption><b>Animation {anim}.</b> {} Files: <a href=\"{}\">{}</a>, <a href=\"{}\">{}</a>.\
+                     </figcaption>\n</figure>\n",
+                    base64(&bytes),
+                    inline(caption),
+                    esc(html),
+                    esc(html),
+                    esc(glb),
+                    esc(glb)
                 ));
             }
             Block::Code(t) => s.push_str(&format!("<pre><code>{}</code></pre>\n", esc(t))),
@@ -325,6 +355,9 @@ fn optimal_blocks(r: &Results, b: &mut Vec<Block>) {
     warning_para(b, r.optimal.iter().map(|o| (format!("w = {} rad/s", num(o.omega)), &o.warnings)));
     for f in r.figures.iter().filter(|f| f.png.contains("optimal_")) {
         b.push(Figure(f.png.clone(), f.caption.clone()));
+    }
+    for a in &r.animations {
+        b.push(Animation(a.gif.clone(), a.glb.clone(), a.html.clone(), a.caption.clone()));
     }
 }
 

@@ -145,6 +145,20 @@ pub struct FigureRef {
     pub caption: String,
 }
 
+/// An animated 3D view of a gait (docs/view.md): the GIF shown in the report, and the glTF
+/// binary and HTML player of the same scene.
+#[derive(Clone, Debug, Serialize)]
+pub struct AnimationRef {
+    /// The animated GIF, relative to the output root.
+    pub gif: String,
+    /// The glTF binary.
+    pub glb: String,
+    /// The self-contained HTML player.
+    pub html: String,
+    /// Caption.
+    pub caption: String,
+}
+
 /// Everything `reproduce` measured: written as `results.json`, rendered as the report.
 #[derive(Clone, Debug, Serialize)]
 pub struct Results {
@@ -164,6 +178,8 @@ pub struct Results {
     pub claims: Vec<Claim>,
     /// Figures.
     pub figures: Vec<FigureRef>,
+    /// Animated 3D views of the optimal gaits.
+    pub animations: Vec<AnimationRef>,
     /// Commands that recompute each part.
     pub rerun: Vec<(String, String)>,
     /// Seconds per step.

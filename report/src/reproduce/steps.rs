@@ -3,8 +3,9 @@
 
 use super::figures;
 use super::{
-    default_k, model_at, tunables_at, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary, SearchSummary,
-    BASIC_OMEGA, HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS, TARGET_FIRST_MODE, TRIANGULAR,
+    default_k, model_at, tunables_at, AnimationRef, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary,
+    SearchSummary, BASIC_OMEGA, HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS, TARGET_FIRST_MODE,
+    TRIANGULAR,
 };
 use crate::error::{failed, ReportError};
 use crate::gait_out::{solve_optimal, write_outputs, SolveOptions, Target};
@@ -20,6 +21,8 @@ use wing_runtime::BilinearModel;
 pub struct Study {
     /// Figures with captions, in report order.
     pub figures: Vec<FigureRef>,
+    /// Animated views of gaits, in report order.
+    pub animations: Vec<AnimationRef>,
     /// `(what, command)` that recomputes each part.
     pub rerun: Vec<(String, String)>,
     /// The `--set` flag that gives the calibrated stiffness to a command.
@@ -201,6 +204,7 @@ pub fn optimal_gaits(
     }
     let figs = figures::optimal_figures(dir, &sys, &optimal)?;
     study.figures.extend(figs);
+    study.animations.extend(figures::optimal_views(dir, &sys, &optimal, tri.model_hash, &provenance)?);
     Ok((sys, optimal))
 }
 

@@ -1,0 +1,65 @@
+//! 3D views of a model and its motion (docs/view.md): the body and the wing surfaces as
+//! meshes, a gait or a natural mode as an animation over one period.
+//!
+//! - [`scene`]: the meshes and the motion sampled at keyed instants (no files);
+//! - [`glb`]: the scene as a glTF 2.0 binary;
+//! - [`html`]: `view.html`, a self-contained WebGL player with the binary inside;
+//! - [`animation`]: an animated GIF of the scene for reports.
+
+pub mod animation;
+pub mod glb;
+pub mod html;
+pub mod scene;
+
+pub use scene::{Motion, ViewMesh, ViewOptions, ViewScene};
+
+use crate::error::ReportError;
+use crate::output::OutputDir;
+use std::path::PathBuf;
+
+/// Writes `stem.glb` and `stem.html` (the player of the same binary) into `dir`; returns
+/// their paths. `provenance` goes into the binary's asset extras.
+pub fn write_view(
+    dir: &mut OutputDir,
+    stem: &str,
+    scene: &ViewScene,
+    provenance: &serde_json::Value,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let glb = glb::glb_bytes(scene, provenance)?;
+    let page = html::player_html(&scene.title, &scene.exaggeration_note(), &glb);
+    let glb_path = dir.write_bytes(&format!("{stem}.glb"), &glb)?;
+    let html_path = dir.write_text(&format!("{stem}.html"), &page)?;
+    Ok(vec![glb_path, html_path])
+}
+
+/// Reads a gait.json for a view of `bil`: any gait with a shape (basic, optimal or
+/// refined), refused when it was made for another model or other tunable values.
+pub fn read_view_gait(
+    path: &std::path::Path,
+    bil: &wing_runtime::BilinearModel,
+    params: &[(String, f64)],
+) -> Result<wing_runtime::gait::GaitResult, ReportError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ReportError::Failed(format!("cannot read the gait `{}`: {e}", path.display())))?;
+    let gait: wing_runtime::gait::GaitResult = serde_json::from_str(&text)
+        .map_err(|e| ReportError::Failed(format!("`{}` is not a gait.json: {e}", path.display())))?;
+    if gait.model != bil.parts.name {
+        return Err(ReportError::Failed(format!(
+            "the gait `{}` is for model `{}`, the model is `{}`",
+            path.display(),
+            gait.model,
+            bil.parts.name
+        )));
+    }
+    if let Some(problem) = gait.provenance_mismatch(bil.model_hash, params) {
+        return Err(ReportError::Failed(format!("{problem}\n  hint: solve the gait again for this model")));
+    }
+    if !(gait.omega.is_finite() && gait.omega > 0.0) {
+        return Err(ReportError::Failed(format!(
+            "the gait `{}` has no positive frequency ({} rad/s), so no period to animate",
+            path.display(),
+            gait.omega
+        )));
+    }
+    Ok(gait)
+}
