@@ -71,7 +71,7 @@ fn check_meshes(
                 assert_eq!(t.len(), targets, "{name}: morph targets");
                 assert!(t.iter().all(|t| t.len() == pos.len()));
                 let tri = idx.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-                out.push((name, pos, tri, t));
+                out.push((name.clone(), pos, tri, t));
             }
         }
     }
@@ -160,9 +160,7 @@ fn optimal_gait_view_reads_back_and_moves_like_the_gait() {
         let rot = rotations.as_ref().expect("the triangular model's body rotates");
         let [yaw, roll, pitch] = [snap.theta[n], snap.theta[n + 1], snap.theta[n + 2]].map(|a| s * a);
         let want = body_quaternion(yaw, roll, pitch);
-        for c in 0..4 {
-            assert!((f64::from(rot[key][c]) - want[c]).abs() < 1e-5, "rotation at key {key}");
-        }
+        assert!(rot[key].iter().zip(want).all(|(a, b)| (f64::from(*a) - b).abs() < 1e-5), "rotation at key {key}");
     }
 
     // the automatic exaggeration: the largest displacement is the documented fraction of the span

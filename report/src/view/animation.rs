@@ -100,18 +100,26 @@ impl Camera {
         let mut hi = [f64::NEG_INFINITY; 3];
         let all = scene.body.positions.iter().chain(scene.wings.iter().flat_map(|w| w.positions.iter()));
         for p in all {
-            for c in 0..3 {
-                lo[c] = lo[c].min(f64::from(p[c]));
-                hi[c] = hi[c].max(f64::from(p[c]));
+            for ((l, h), v) in lo.iter_mut().zip(hi.iter_mut()).zip(p) {
+                *l = l.min(f64::from(*v));
+                *h = h.max(f64::from(*v));
             }
         }
         let centre = [0, 1, 2].map(|c| 0.5 * (lo[c] + hi[c]));
-        let radius = (0.5 * dot(sub(hi, lo), sub(hi, lo)).sqrt()).max(1e-9);
         // the eye direction of the player's orbit; up stays +Y
         let toward = [PITCH.cos() * YAW.sin(), PITCH.sin(), PITCH.cos() * YAW.cos()];
         let right = normalize(cross([0.0, 1.0, 0.0], toward));
         let up = cross(toward, right);
-        let scale = 0.5 * width.min(height) as f64 / (1.1 * radius);
+        // the rest shape's extent on the screen, with room for the motion (its largest
+        // displacement is a fraction of the span, so a margin of a quarter of the extent)
+        let corners = (0..8).map(|c| [0, 1, 2].map(|k| if (c >> k) & 1 == 0 { lo[k] } else { hi[k] }));
+        let (mut half_w, mut half_h) = (1e-9f64, 1e-9f64);
+        for p in corners {
+            let d = sub(p, centre);
+            half_w = half_w.max(dot(d, right).abs());
+            half_h = half_h.max(dot(d, up).abs());
+        }
+        let scale = (0.5 * width as f64 / half_w).min(0.5 * height as f64 / half_h) / 1.25;
         Camera { centre, right, up, toward, scale, width, height }
     }
 

@@ -364,8 +364,8 @@ impl ViewScene {
             .map(|(v, p)| {
                 let mut q = *p;
                 for (t, wt) in m.targets.iter().zip(w) {
-                    for c in 0..3 {
-                        q[c] += wt * t[v][c];
+                    for (qc, tc) in q.iter_mut().zip(t[v]) {
+                        *qc += wt * tc;
                     }
                 }
                 q
@@ -422,9 +422,7 @@ mod tests {
         for v in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.3, -0.2, 0.9]] {
             let want = to_gltf(matmul(rz, matmul(ry, matmul(rx, v))));
             let got = rotate(q, to_gltf(v));
-            for k in 0..3 {
-                assert!((want[k] - got[k]).abs() < 1e-12, "{v:?}: {want:?} vs {got:?}");
-            }
+            assert!(want.iter().zip(&got).all(|(a, b)| (a - b).abs() < 1e-12), "{v:?}: {want:?} vs {got:?}");
         }
     }
 
