@@ -414,7 +414,7 @@ mod tests {
     #[test]
     fn quaternion_is_the_body_rotation_in_gltf_axes() {
         // oracle: R = Rz(a) Ry(b) Rx(c) as matrices in the body frame, then mapped to glTF axes
-        let (a, b, c) = (0.3, -0.7, 1.1);
+        let (a, b, c): (f64, f64, f64) = (0.3, -0.7, 1.1);
         let rz = [[a.cos(), -a.sin(), 0.0], [a.sin(), a.cos(), 0.0], [0.0, 0.0, 1.0]];
         let ry = [[b.cos(), 0.0, b.sin()], [0.0, 1.0, 0.0], [-b.sin(), 0.0, b.cos()]];
         let rx = [[1.0, 0.0, 0.0], [0.0, c.cos(), -c.sin()], [0.0, c.sin(), c.cos()]];
