@@ -78,8 +78,11 @@ fn check_meshes(
     out
 }
 
+/// The animation read back: key times, each wing's weights by node name, the rotations.
+type Keyed = (Vec<f32>, Vec<(String, Vec<f32>)>, Option<Vec<[f32; 4]>>);
+
 /// The animation's channels: key times (one period) and the outputs per target path.
-fn animation(doc: &gltf::Document, blob: &[u8]) -> (Vec<f32>, Vec<(String, Vec<f32>)>, Option<Vec<[f32; 4]>>) {
+fn animation(doc: &gltf::Document, blob: &[u8]) -> Keyed {
     let anim = doc.animations().next().expect("an animation");
     let mut times = None;
     let mut weights = Vec::new();

@@ -178,7 +178,7 @@ pub fn render_key(scene: &ViewScene, key: usize, width: usize, height: usize) ->
 /// key count), `width x height` pixels; the period is played in `max(T, 2 s)`.
 pub fn animation_gif(scene: &ViewScene, width: u16, height: u16, frames: usize) -> Result<Vec<u8>, ReportError> {
     let keys = scene.times.len().saturating_sub(1);
-    if frames == 0 || keys == 0 || keys % frames != 0 {
+    if keys == 0 || keys.checked_rem(frames) != Some(0) {
         return Err(ReportError::Invalid(format!("{frames} frames do not divide the {keys} keys of the view")));
     }
     let err = |e: gif::EncodingError| ReportError::Failed(format!("animated GIF: {e}"));

@@ -34,9 +34,7 @@ struct Builder {
 impl Builder {
     /// Appends `bytes` as a buffer view (4-byte aligned) with an optional GPU target.
     fn view(&mut self, bytes: &[u8], target: Option<json::buffer::Target>) -> Index<json::buffer::View> {
-        while self.bin.len() % 4 != 0 {
-            self.bin.push(0);
-        }
+        self.bin.resize(self.bin.len().next_multiple_of(4), 0);
         let offset = self.bin.len();
         self.bin.extend_from_slice(bytes);
         self.root.push(json::buffer::View {
@@ -204,9 +202,7 @@ fn document(scene: &ViewScene, provenance: &serde_json::Value) -> Result<(json::
     if !scene.times.is_empty() {
         animation(&mut b, scene, &wing_nodes, model_node);
     }
-    while b.bin.len() % 4 != 0 {
-        b.bin.push(0);
-    }
+    b.bin.resize(b.bin.len().next_multiple_of(4), 0);
     b.root.push(json::Buffer {
         byte_length: USize64(b.bin.len() as u64),
         name: None,
@@ -270,9 +266,7 @@ pub fn glb_bytes(scene: &ViewScene, provenance: &serde_json::Value) -> Result<Ve
     let (root, bin) = document(scene, provenance)?;
     let mut text = root.to_vec().map_err(|e| ReportError::Failed(format!("glTF JSON: {e}")))?;
     // chunks are 4-byte aligned: JSON padded with spaces, the buffer with zeros
-    while text.len() % 4 != 0 {
-        text.push(b' ');
-    }
+    text.resize(text.len().next_multiple_of(4), b' ');
     let total = 12 + 8 + text.len() + 8 + bin.len();
     let mut out = Vec::with_capacity(total);
     for word in [MAGIC, 2, total as u32, text.len() as u32, CHUNK_JSON] {

@@ -224,10 +224,13 @@ fn body_mesh(g: &Geometry) -> ViewMesh {
     ViewMesh { name: "body".into(), positions, triangles, targets: Vec::new() }
 }
 
+/// A wing's vertex positions (body frame), the theta index of each vertex, its triangles.
+type WingLattice = (Vec<[f64; 3]>, Vec<Option<usize>>, Vec<[u32; 3]>);
+
 /// The vertices of one wing (its root points, one per row, then its masses) with the theta
 /// index of each (`None` for a root point, which never moves) and the triangles of every
 /// lattice square with three or four vertices.
-fn wing_lattice(g: &Geometry, wing: usize) -> (Vec<[f64; 3]>, Vec<Option<usize>>, Vec<[u32; 3]>) {
+fn wing_lattice(g: &Geometry, wing: usize) -> WingLattice {
     let w = &g.wings[wing];
     let range = w.first_mass..w.first_mass + w.n_masses;
     let mut positions = Vec::new();
@@ -289,7 +292,7 @@ fn peak_displacement(g: &Geometry, shapes: &[Vec<f64>]) -> f64 {
 impl ViewScene {
     /// Samples `motion` on the geometry `g` (the model the motion was computed for).
     pub fn build(g: &Geometry, model: &str, motion: &Motion, opts: &ViewOptions) -> Result<ViewScene, ReportError> {
-        if opts.keys == 0 || opts.keys % 4 != 0 {
+        if opts.keys == 0 || opts.keys.checked_rem(4) != Some(0) {
             return Err(ReportError::Invalid(format!(
                 "keys per period must be a positive multiple of 4, got {}",
                 opts.keys
@@ -297,7 +300,8 @@ impl ViewScene {
         }
         let basis = Basis::of(motion, g.n_theta(), model)?;
         let at_rest = basis.vectors.is_empty();
-        if !at_rest && !(basis.period.is_finite() && basis.period > 0.0) {
+        let has_period = basis.period.is_finite() && basis.period > 0.0;
+        if !at_rest && !has_period {
             return Err(ReportError::Failed(format!(
                 "{} has no period (its frequency must be positive and finite)",
                 basis.title
