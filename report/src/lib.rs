@@ -8,6 +8,7 @@
 //! - [`reduce`]: a reduced-order model's accuracy and result directory;
 //! - [`fmu`]: an FMU of the reduced plant: output rows, the compiled binary, the archive;
 //! - [`refine_out`]: a nonlinear refined gait's result directory and the frequency study;
+//! - [`view`]: 3D views (glTF binary, the HTML player, animated GIF) of a gait or a mode;
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
@@ -23,5 +24,6 @@ pub mod refine_out;
 pub mod reproduce;
 pub mod schedule;
 pub mod simulation;
+pub mod view;
 
 pub use error::ReportError;

@@ -17,6 +17,7 @@ mod refine;
 mod reproduce;
 mod schedule;
 mod simulate;
+mod view;
 mod watch;
 
 pub use error::CliError;
@@ -114,6 +115,9 @@ pub enum Command {
         #[arg(last = true)]
         command: Vec<String>,
     },
+    /// The model in 3D, animated over a period of a gait or a natural mode: view.glb (glTF 2.0)
+    /// and view.html, a player that works offline (docs/view.md).
+    View(view::ViewArgs),
     /// The paper's study from the compiled-in models: figures, results.json, report.md/html.
     Reproduce {
         /// Output directory.
@@ -138,6 +142,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Reproduce { out } => reproduce::run(&out),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),
+        Command::View(args) => view::run(&args, color),
         Command::Watch { model, command } => watch::run(&model, &command, color),
     }
 }
