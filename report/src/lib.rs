@@ -6,6 +6,7 @@
 //! - [`simulation`]: one time simulation driven by a gait and its result directory;
 //! - [`modes`]: natural modes in words and the stiffness calibration;
 //! - [`reduce`]: a reduced-order model's accuracy and result directory;
+//! - [`place`]: an actuator placement's curve, table, figures and `place.json`;
 //! - [`refine_out`]: a nonlinear refined gait's result directory and the frequency study;
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
@@ -14,6 +15,7 @@ pub mod error;
 pub mod gait_out;
 pub mod modes;
 pub mod output;
+pub mod place;
 pub mod plant;
 pub mod plot;
 pub mod reduce;

@@ -7,6 +7,7 @@
 //! - [`modes`], [`gait`]: natural modes, the basic gait (8), Theorem 1;
 //! - [`simulate`]: time simulation of (10), (7) and (6);
 //! - [`periodic`]: their periodic steady states by shooting on the period map;
+//! - [`place`]: which joints to actuate, a given number of them, for the cheapest gait;
 //! - [`refine`]: gaits of least effort whose nonlinear periodic state swims at `v_y`.
 //!
 //! Output files and figures live in `wing-report`.
@@ -17,6 +18,7 @@ pub mod gait;
 pub mod modes;
 pub mod nonlinear;
 pub mod periodic;
+pub mod place;
 pub mod reduce;
 pub mod refine;
 pub mod schedule;

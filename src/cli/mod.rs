@@ -11,6 +11,7 @@ mod load;
 mod lsp;
 mod model_args;
 mod modes;
+mod place;
 mod reduce;
 mod refine;
 mod reproduce;
@@ -88,6 +89,9 @@ pub enum Command {
     /// A reduced-order model on R basis vectors and its accuracy against the full model
     /// (docs/reduction.md).
     Reduce(reduce::ReduceArgs),
+    /// Which joints to actuate: the cheapest optimal gait with M = 1..count actuators among
+    /// candidate joints, beside the fully actuated bound (docs/placement.md).
+    Place(place::PlaceArgs),
     /// Simulate a gait with the reduced (10), bilinear (7) or nonlinear (6) equations.
     Simulate(simulate::SimulateArgs),
     /// Format .wing files in the canonical layout, in place (docs/editor.md).
@@ -129,6 +133,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
         Command::Gait(cmd) => gait::run(cmd, color),
         Command::Reduce(args) => reduce::run(&args, color),
+        Command::Place(args) => place::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
         Command::Fmt { files, check } => fmt::run(&files, check, color),

@@ -146,7 +146,8 @@ pub fn gammas_at(
     branches.iter().map(|&b| solve_factored(sys, &mut fac, cost, b, method).map(|p| p.gamma)).collect()
 }
 
-fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+/// `n` log-spaced frequencies from `lo` to `hi` (both ends included, `hi` exactly).
+pub fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let (a, b) = (lo.ln(), hi.ln());
     (0..n).map(|i| if i + 1 == n { hi } else { (a + (b - a) * i as f64 / (n - 1) as f64).exp() }).collect()
 }

@@ -158,6 +158,22 @@ impl<'a> Factored<'a> {
         self.p.as_ref().expect("just set")
     }
 
+    /// `x <- A(w)^{-1} x` for any right-hand side `x` (length `n_theta`): placement solves
+    /// with the columns of joints that are not the model's actuators.
+    pub fn solve_in_place(&self, x: &mut [c64]) {
+        if let Some(sp) = &self.sparse {
+            sp.solve(x);
+            return;
+        }
+        let mut rhs = Mat::<c64>::from_fn(x.len(), 1, |i, _| x[i]);
+        if let Some(lu) = &self.dense {
+            lu.solve_in_place(rhs.as_mut());
+        }
+        for (i, v) in x.iter_mut().enumerate() {
+            *v = rhs[(i, 0)];
+        }
+    }
+
     /// `th = A^{-1} B z`.
     pub fn response(&self, sys: &GaitSystem, z: &[c64]) -> Vec<c64> {
         if let Some(sp) = &self.sparse {
