@@ -86,3 +86,60 @@ fn a_model_without_limits_has_no_limits_object() {
     assert!(j.get("limits").is_none(), "{}", j["limits"]);
     assert!(j.get("inputs").is_some());
 }
+
+#[test]
+fn every_schedule_point_reports_its_torques_against_the_limit() {
+    let s = json(&wingc(&["gait", "schedule", MANTA, "--speeds", "0.1..0.3", "--n", "3", "--omega", "4", "--json"]));
+    let points = s["points"].as_array().expect("points");
+    assert_eq!(points.len(), 3);
+    for p in points {
+        let l = &p["limits"];
+        // independently: the peak of a single harmonic is its amplitude
+        let amps: Vec<f64> = p["z"].as_array().expect("z").iter().map(|h| num(&h["amplitude"])).collect();
+        let peak = amps.iter().copied().fold(0.0, f64::max);
+        assert_eq!(l["actuators_limited"].as_u64(), Some(amps.len() as u64), "{p}");
+        assert!(rel(num(&l["worst_ratio"]), peak / MANTA_LIMIT) < 1e-12, "{l}");
+        let sc = MANTA_LIMIT / peak;
+        // the schedule point's design speed is its v
+        assert!(rel(num(&l["max_speed_within_limits"]), sc * sc * num(&p["speed"])) < 1e-12, "{l}");
+    }
+}
+
+/// A single wing with every spanwise joint actuated (as many inputs as masses, body fixed):
+/// the actuators produce any shape, so the basic gait gets the torques that drive it, and
+/// its limits; the triangular pair's free body cannot be driven into the basic shape.
+#[test]
+fn a_basic_gait_reports_its_torques_when_the_actuators_produce_its_shape() {
+    let src = std::fs::read_to_string("models/high_aspect_single.wing").expect("paper model");
+    let src = src.replace("  actuate = spanwise", "  actuate = spanwise\n  torque_limit = 1e-4 [N*m]");
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let path = tmp.path().join("limited.wing");
+    std::fs::write(&path, &src).expect("write model");
+    let g = json(&wingc(&["gait", "basic", path.to_str().expect("path"), "--omega", "10", "--json"]));
+    assert!(num(&g["basic"]["torque_residual"]) <= 1e-9, "{}", g["basic"]);
+    // the inputs drive the shape: A(w)^{-1} B z by the sparse solver equals the basic shape
+    let model = wing_dsl::compile_source("limited.wing", &src).expect("model checks");
+    let b = wing_compiler::build_bilinear(&model).expect("compiles");
+    let sys = GaitSystem::new(&b).expect("gait system");
+    let z: Vec<faer::c64> =
+        g["inputs"].as_array().expect("inputs").iter().map(|e| faer::c64::new(num(&e["re"]), num(&e["im"]))).collect();
+    assert_eq!(z.len(), sys.n_inputs);
+    let fac = wing_runtime::gait::Factored::new(&sys, 10.0).expect("factors");
+    let th = fac.response(&sys, &z);
+    let shape: Vec<faer::c64> = g["theta"]["masses"]
+        .as_array()
+        .expect("masses")
+        .iter()
+        .map(|e| faer::c64::new(num(&e["re"]), num(&e["im"])))
+        .collect();
+    let err = th.iter().zip(&shape).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    let top = shape.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    assert!(err <= 1e-7 * top, "driven shape off by {err:e} of {top:e}");
+    let amps = input_amplitudes(&g);
+    let peak = amps.iter().copied().fold(0.0, f64::max);
+    assert!(rel(num(&g["limits"]["worst_ratio"]), peak / 1e-4) < 1e-12, "{}", g["limits"]);
+    // six free body coordinates take the shape's reaction: no torques of the triangular pair make it
+    let t = json(&wingc(&["gait", "basic", "triangular", "--omega", "20", "--json"]));
+    assert!(num(&t["basic"]["torque_residual"]) > 1e-9, "{}", t["basic"]);
+    assert!(t["inputs"].as_array().map_or(true, |a| a.is_empty()));
+}

@@ -136,6 +136,22 @@ pub fn summary_table(f: &ScheduleFile) -> String {
             p.branch.to_string()
         );
     }
+    if s.points.iter().any(|p| p.limits.is_some()) {
+        let _ = writeln!(out, "  torque limits (worst peak / limit, fastest speed within the limits s^2 v):");
+        for p in &s.points {
+            if let Some(l) = &p.limits {
+                let fast = l.max_speed_within_limits.map_or_else(|| "-".into(), |v| format!("{v:.4e} m/s"));
+                let _ = writeln!(
+                    out,
+                    "  {:>8.4} {:>10.4} {:>8} joint {:<6} {fast}",
+                    p.speed,
+                    l.worst_ratio,
+                    if l.within_limits { "within" } else { "OVER" },
+                    l.worst_joint
+                );
+            }
+        }
+    }
     let _ = writeln!(out, "  midpoint errors (interpolated gait against the gait solved there):");
     let _ = writeln!(
         out,

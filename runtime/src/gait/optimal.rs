@@ -214,13 +214,50 @@ pub fn steady_speed(sys: &GaitSystem, w: f64, th: &[c64]) -> f64 {
     thrust / (2.0 * sys.a_y + drag)
 }
 
+/// A basic shape counts as produced by the actuators when the least-squares torques leave
+/// this relative residual `|B z - A(w) th| / |A(w) th|` or less.
+pub const REACHABLE: f64 = 1e-9;
+
+/// The torques `z` that produce the shape `th` at `w` in the least-squares sense,
+/// `min |B z - A(w) th|` (normal equations with a Cholesky factor of `B^T B`), and the
+/// relative residual; `None` when `B^T B` is singular or `A(w) th` vanishes.
+pub fn torques_for_shape(sys: &GaitSystem, w: f64, th: &[c64]) -> Option<(Vec<c64>, f64)> {
+    let n = sys.n_theta;
+    // A(w) th = (v_y Lambda + K - w^2 J0) th + j w D th from the real matrices (no complex copy)
+    let (v, w2) = (sys.v_y, w * w);
+    let f = Mat::<c64>::from_fn(n, 1, |i, _| {
+        let mut acc = c64::new(0.0, 0.0);
+        for (j, x) in th.iter().enumerate().take(n) {
+            let re = v * sys.lambda[(i, j)] + sys.k[(i, j)] - w2 * sys.j0[(i, j)];
+            acc += x * c64::new(re, w * sys.d[(i, j)]);
+        }
+        acc
+    });
+    let bc = sys.b_complex();
+    let g = sys.b.transpose() * &sys.b;
+    let llt = faer::linalg::solvers::Llt::new(g.as_ref(), faer::Side::Lower).ok()?;
+    let rhs = bc.adjoint() * &f;
+    let re = Mat::<f64>::from_fn(rhs.nrows(), 1, |i, _| rhs[(i, 0)].re);
+    let im = Mat::<f64>::from_fn(rhs.nrows(), 1, |i, _| rhs[(i, 0)].im);
+    use faer::linalg::solvers::Solve;
+    let (zr, zi) = (llt.solve(&re), llt.solve(&im));
+    let z: Vec<c64> = (0..rhs.nrows()).map(|i| c64::new(zr[(i, 0)], zi[(i, 0)])).collect();
+    let zm = Mat::<c64>::from_fn(z.len(), 1, |i, _| z[i]);
+    let r = &bc * &zm - &f;
+    let norm = |m: &Mat<c64>| (0..m.nrows()).map(|i| m[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+    let scale = norm(&f);
+    (scale > 0.0).then(|| (z, norm(&r) / scale))
+}
+
 /// The basic gait as a [`GaitResult`]: at `w` scaled to swim at `v_y` when possible, else
-/// (no `w`, or `w` at or below the shape's minimum frequency) the unit shape.
+/// (no `w`, or `w` at or below the shape's minimum frequency) the unit shape. When the
+/// actuators produce the scaled shape (see [`torques_for_shape`]) its torques are the inputs.
 pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> GaitResult {
     let scale = w.and_then(|w| basic.scale_at(sys, w));
     let mut th: Vec<c64> = basic.shape.iter().map(|x| x * scale.unwrap_or(1.0)).collect();
     th.resize(sys.n_theta, c64::new(0.0, 0.0));
     let omega = w.unwrap_or(0.0);
+    let torques = scale.and_then(|_| torques_for_shape(sys, omega, &th));
     let info = BasicInfo {
         lambda_o: basic.lambda_o,
         ratio: basic.ratio(omega),
@@ -228,6 +265,11 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         scale,
         speed: scale.map(|_| steady_speed(sys, omega, &th)),
         eigen_residual: basic.eigen_residual,
+        torque_residual: torques.as_ref().map(|t| t.1),
+    };
+    let inputs = match &torques {
+        Some((z, r)) if *r <= REACHABLE => GaitResult::input_entries(sys, z),
+        _ => Vec::new(),
     };
     let mut result = GaitResult {
         model: sys.name.clone(),
@@ -239,7 +281,7 @@ pub fn basic_result(sys: &GaitSystem, basic: &BasicGait, w: Option<f64>) -> Gait
         branch: Branch::Full,
         gamma: None,
         basic: Some(info),
-        inputs: Vec::new(),
+        inputs,
         theta: ShapeReport::new(sys, &th, w),
         checks: None,
         branches: None,

@@ -366,6 +366,11 @@ pub struct BasicInfo {
     pub speed: Option<f64>,
     /// Eigen-residual of `(j S) th = lambda Y_c th`.
     pub eigen_residual: f64,
+    /// `|B z - A(w) th| / |A(w) th|` for the least-squares torques `z` of the scaled shape:
+    /// the actuators produce the shape (and `inputs` holds `z`) when it is at most
+    /// [`super::optimal::REACHABLE`]; absent for the unit shape (docs/solver.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_residual: Option<f64>,
 }
 
 /// Which gait a [`GaitResult`] holds.

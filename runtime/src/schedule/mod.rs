@@ -108,6 +108,10 @@ pub struct SchedulePoint {
     pub speed_check: f64,
     /// The small-amplitude check of the gait.
     pub validity: Option<Validity>,
+    /// Each actuator's peak torque against its limit and the fastest speed of this point's
+    /// shape within the limits (docs/gait-json.md#limits); absent when the model sets none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<crate::gait::LimitReport>,
 }
 
 /// The interpolation error at one grid midpoint.

@@ -172,6 +172,8 @@ pub fn solve_schedule(
             }
         }
         let speed_check = plant.speed_under(g.omega, &z)?;
+        // a common phase does not change any peak: the limits of the solved gait hold for z
+        let limits = crate::gait::limit_report(&g, &plant.full);
         if let Some(last) = points.last().filter(|p| p.branch != g.branch) {
             warnings.push(format!(
                 "the optimal inputs change from {} at {} m/s to {} at {v} m/s: the gaits between are mixtures",
@@ -190,6 +192,7 @@ pub fn solve_schedule(
             joints: a.iter().map(|&x| Harmonic::of(x)).collect(),
             speed_check,
             validity: g.validity.clone(),
+            limits,
         });
         previous = Some(z);
     }
