@@ -223,7 +223,9 @@ fn basic_gait_scaled_unit_and_infeasible() {
     let b = &g["basic"];
     assert!(num(&b["lambda_o"]) > 0.0);
     assert!((num(&b["speed"]) - num(&g["v_y"])).abs() < 1e-9 * num(&g["v_y"]));
-    assert!(g["inputs"].as_array().expect("inputs").is_empty());
+    // every spanwise joint actuated and the body fixed: the actuators produce the shape
+    assert!(num(&b["torque_residual"]) <= 1e-9, "{b}");
+    assert_eq!(g["inputs"].as_array().expect("inputs").len(), g["theta"]["masses"].as_array().expect("masses").len());
     let w = g["theta"]["wave_counts"].as_array().expect("waves");
     assert_eq!(w.len(), 2);
     // without a frequency: the unit shape, largest amplitude 1

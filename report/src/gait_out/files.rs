@@ -8,7 +8,7 @@ use crate::output::{format_f64, OutputDir, Table};
 use std::path::PathBuf;
 use wing_compiler::emit::Real;
 use wing_runtime::gait::result::{InputEntry, MassEntry};
-use wing_runtime::gait::{limit_report, Curve, GaitResult, GaitSystem};
+use wing_runtime::gait::{limit_report, Curve, GaitKind, GaitResult, GaitSystem};
 
 /// The table's values row by row, for an NPY array of shape `[rows, columns]`.
 fn row_major(table: &Table) -> Vec<f64> {
@@ -142,7 +142,8 @@ pub fn write_data_annotated(
         out.write_npy("z_amplitude.npy", &[r.inputs.len()], &r.input_amplitudes())?;
         out.write_npy("z_phase.npy", &[r.inputs.len()], &r.input_phases())?;
         // the C table holds one harmonic: a multi-harmonic (refined) gait gets none
-        if r.harmonics.as_ref().is_none_or(|h| h.len() <= 1) {
+        // and a basic gait, which has no optimal cost, none either
+        if r.kind != GaitKind::Basic && r.harmonics.as_ref().is_none_or(|h| h.len() <= 1) {
             out.write_text("gait_table.h", &gait_table_header_in(r, sys, params, real)?)?;
         }
     }
