@@ -241,6 +241,40 @@ fn parse(stdout: &str) -> Printed {
     Printed { sets, patterns, order, hash }
 }
 
+/// The source of a paper model (compiled in) or of a design (`models/designs/NAME.wing`).
+fn model_source(name: &str) -> String {
+    match wing_models::source(name) {
+        Some(s) => s.to_string(),
+        None => std::fs::read_to_string(root().join("models/designs").join(format!("{name}.wing")))
+            .unwrap_or_else(|e| panic!("no model source for {name}: {e}")),
+    }
+}
+
+/// The designs (`models/designs/*.wing`, wings whose properties vary over the planform)
+/// emitted as C headers into `dir` in precision `real`.
+fn design_headers(dir: &Path, real: Real) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("models/designs"))
+        .expect("models/designs exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "wing"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 2, "the designs are there");
+    files
+        .iter()
+        .map(|path| {
+            let name = path.file_stem().and_then(|s| s.to_str()).expect("design name");
+            let source = std::fs::read_to_string(path).expect("design source");
+            let model = wing_dsl::compile_source(&format!("{name}.wing"), &source).expect("design compiles");
+            let symbolic = wing_compiler::compile(&model).expect("design compiles");
+            let options = Options::for_source(path).with_real(real);
+            let out = dir.join(format!("{name}.h"));
+            std::fs::write(&out, wing_compiler::emit::c::emit_with(&symbolic, &options)).expect("write header");
+            out
+        })
+        .collect()
+}
+
 /// Builds check.c against `hs` and compares every value with the in-process evaluation.
 fn compare_with_rust(hs: &[PathBuf], real: Real) {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -248,8 +282,8 @@ fn compare_with_rust(hs: &[PathBuf], real: Real) {
     let rtol = tolerance(real);
     for (header, exe) in hs.iter().zip(exes) {
         let name = header.file_stem().and_then(|s| s.to_str()).expect("name").to_string();
-        let source = wing_models::source(&name).unwrap_or_else(|| panic!("no model source for generated/{name}.h"));
-        let model = wing_dsl::compile_source(&format!("{name}.wing"), source).expect("model compiles");
+        let source = model_source(&name);
+        let model = wing_dsl::compile_source(&format!("{name}.wing"), &source).expect("model compiles");
         let symbolic = wing_compiler::compile(&model).expect("model compiles");
         let run = Command::new(&exe).output().expect("check runs");
         assert!(run.status.success(), "check_{name} failed");
@@ -315,6 +349,22 @@ fn float_c_numbers_equal_the_in_process_model_to_float_precision() {
     }
     let dir = tempfile::tempdir().expect("temp dir");
     compare_with_rust(&float_headers(dir.path()), Real::Float);
+}
+
+/// The designs' properties vary over the planform (per-mass and per-joint coefficients):
+/// their C headers hold the same numbers as the in-process path, at the defaults and at
+/// changed tunables.
+#[test]
+fn design_headers_with_varying_fields_equal_the_in_process_model() {
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found (CI installs it); the designs' C numbers were not checked");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    for h in design_headers(dir.path(), Real::Double) {
+        compile_alone("gcc", &[], &h, dir.path());
+    }
+    compare_with_rust(&design_headers(dir.path(), Real::Double), Real::Double);
 }
 
 #[test]

@@ -141,5 +141,5 @@ fn a_basic_gait_reports_its_torques_when_the_actuators_produce_its_shape() {
     // six free body coordinates take the shape's reaction: no torques of the triangular pair make it
     let t = json(&wingc(&["gait", "basic", "triangular", "--omega", "20", "--json"]));
     assert!(num(&t["basic"]["torque_residual"]) > 1e-9, "{}", t["basic"]);
-    assert!(t["inputs"].as_array().map_or(true, |a| a.is_empty()));
+    assert!(t["inputs"].as_array().is_none_or(|a| a.is_empty()));
 }

@@ -156,7 +156,7 @@ fn candidate_joints(
             None => edits.push((span.start, span.end, selection.to_string())),
         }
     }
-    edits.sort_by(|a, b| b.0.cmp(&a.0));
+    edits.sort_by_key(|e| std::cmp::Reverse(e.0));
     let mut edited = text.clone();
     for (a, b, new) in edits {
         edited.replace_range(a..b, &new);
