@@ -89,3 +89,38 @@ fn generated_models_equal_in_process_at_changed_tunables() {
         assert_ne!(at_default.a_y, generated.a_y, "{name}: a_y does not depend on v_y");
     }
 }
+
+/// The designs (fields over the planform: per-mass and per-joint coefficients) through the
+/// generated Rust code against the in-process path, at the defaults and changed tunables.
+#[test]
+fn generated_designs_with_varying_fields_equal_in_process() {
+    let names = wing_models::designs::names();
+    assert!(names.contains(&"manta") && names.contains(&"graded_fin"), "{names:?}");
+    for name in names {
+        let source = wing_models::designs::source(name).expect("source");
+        let model = wing_dsl::compile_source(&format!("{name}.wing"), source).expect("compiles");
+        let symbolic = wing_compiler::compile(&model).expect("compiles");
+        let defaults = wing_models::designs::default_params(name).expect("params");
+        assert_eq!(defaults, symbolic.default_params(), "{name}: the generated defaults");
+        let generated = wing_models::designs::bilinear(name).expect("generated design builds");
+        // the generated code does not carry torque limits (docs/generated-code.md): the rest must be equal
+        let without_limits = |m: wing_runtime::BilinearModel| m.with_torque_limits(Vec::new());
+        let reference = without_limits(symbolic.evaluate(&defaults).expect("builds"));
+        let n = check(name, &generated, &reference);
+        assert!(n >= reference.stored_entries(), "{name}: compared {n} numbers");
+        let changed: Vec<f64> = defaults.iter().map(|x| x * 1.5 + 0.01).collect();
+        let generated = wing_models::designs::bilinear_at(name, &changed).expect("known").expect("builds");
+        check(name, &generated, &without_limits(symbolic.evaluate(&changed).expect("builds")));
+        // properties vary over the planform: the test covers per-point coefficients
+        let g = &generated.parts.geometry;
+        let varies = |v: Vec<f64>| v.iter().any(|&x| x != v[0]);
+        let masses = varies(g.masses.iter().map(|m| m.mass).collect());
+        let spans: Vec<f64> = g
+            .joints
+            .iter()
+            .filter(|j| j.kind == wing_runtime::geometry::JointKind::Span)
+            .map(|j| j.stiffness)
+            .collect();
+        assert!(masses || varies(spans), "{name}: uniform masses and spanwise stiffness");
+    }
+}
