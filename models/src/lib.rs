@@ -28,6 +28,24 @@ pub mod data_file_form {
     }
 }
 
+/// The design models of `models/designs/` (wings whose properties vary over the planform,
+/// chosen actuator sets), compiled by the same build script into a registry of their own,
+/// so that their generated code is held equal to the compiler's in-process path. They are
+/// not among [`names`]: the command line's built-in models are the paper's.
+// a design's tunable may be written `D_0` (a plate bending stiffness): its `Params` field keeps
+// the name the model file gives it
+#[allow(non_snake_case)]
+pub mod designs {
+    include!(concat!(env!("OUT_DIR"), "/designs/wing-registry.rs"));
+
+    /// The bilinear model (7) of a design at its default parameters; `None` for an
+    /// unknown name.
+    pub fn bilinear(name: &str) -> Option<wing_model::bilinear::BilinearModel> {
+        let params = default_params(name)?;
+        bilinear_at(name, &params)?.ok()
+    }
+}
+
 /// The bilinear model (7) of a compiled-in model at its default parameters;
 /// `None` for an unknown name (or a model whose forward axis is fixed).
 pub fn bilinear(name: &str) -> Option<BilinearModel> {

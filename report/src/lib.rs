@@ -7,6 +7,7 @@
 //! - [`modes`]: natural modes in words and the stiffness calibration;
 //! - [`reduce`]: a reduced-order model's accuracy and result directory;
 //! - [`fmu`]: an FMU of the reduced plant: output rows, the compiled binary, the archive;
+//! - [`place`]: an actuator placement's curve, table, figures and `place.json`;
 //! - [`refine_out`]: a nonlinear refined gait's result directory and the frequency study;
 //! - [`view`]: 3D views (glTF binary, the HTML player, animated GIF) of a gait or a mode;
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
@@ -17,6 +18,7 @@ pub mod fmu;
 pub mod gait_out;
 pub mod modes;
 pub mod output;
+pub mod place;
 pub mod plant;
 pub mod plot;
 pub mod reduce;
