@@ -74,7 +74,27 @@ fn reduce_writes_the_plant_and_the_state_space_and_compile_reads_the_plant_back(
     let o = wingc(&["compile", "high_aspect_single", "--plant", s(&dir.join("plant.json")), "--c", s(&out)]);
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("not of `high_aspect_single`"), "{}", stderr(&o));
+    // the plant was made at the defaults: compiling it for other values is refused, and
+    // the same values given explicitly are accepted
+    let k = plant["tunables"]["k"].as_f64().expect("k recorded");
+    let other = format!("k={}", k * 1.01);
+    let o = wingc(&["compile", "triangular", "--set", &other, "--plant", s(&dir.join("plant.json")), "--c", s(&out)]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("made with tunables") && stderr(&o).contains(&other), "{}", stderr(&o));
     assert!(!out.exists(), "nothing written");
+    let same = format!("k={k}");
+    let o = wingc(&["compile", "triangular", "--set", &same, "--plant", s(&dir.join("plant.json")), "--c", s(&out)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // a plant edited to other values than the defaults is refused at the defaults
+    let edited = tmp.path().join("edited.json");
+    let mut p = plant.clone();
+    p["tunables"]["k"] = serde_json::json!(k * 2.0);
+    std::fs::write(&edited, serde_json::to_string(&p).expect("json")).expect("write");
+    let never = tmp.path().join("never2.h");
+    let o = wingc(&["compile", "triangular", "--plant", s(&edited), "--c", s(&never)]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains(&format!("k={}", k * 2.0)), "{}", stderr(&o));
+    assert!(!never.exists(), "nothing written");
 }
 
 #[test]

@@ -72,11 +72,11 @@ fn plant_text(args: &CompileArgs, color: bool) -> Result<String, CliError> {
     let failed = |e: wing_compiler::build::BuildError| CliError::Failed(e.to_string());
     let version = env!("CARGO_PKG_VERSION");
     if let Some(path) = &args.plant {
-        let loaded = load(&args.model.model, color)?;
+        // the values --set asks for (else the defaults): the plant must have been made at them
+        let prep = prepare(&args.model, color)?;
         let plant = wing_compiler::build::read_plant(path).map_err(failed)?;
-        let sym = &loaded.symbolic;
-        let names: Vec<String> = sym.tunables.iter().map(|t| t.name.clone()).collect();
-        wing_compiler::build::check_plant_for(path, &plant, &sym.model.name, sym.model_hash(), &names)
+        let sym = &prep.loaded.symbolic;
+        wing_compiler::build::check_plant_for(path, &plant, &sym.model.name, sym.model_hash(), &prep.params)
             .map_err(failed)?;
         return Ok(wing_compiler::emit::c::plant_header(&plant, args.real, version));
     }

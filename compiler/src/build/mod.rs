@@ -106,8 +106,9 @@ pub struct Emitted {
     pub c: Option<String>,
     /// The model hash (`<MODEL>_MODEL_HASH`).
     pub model_hash: u64,
-    /// The tunable parameters' names.
-    pub tunables: Vec<String>,
+    /// The tunable parameters: name and default value, declaration order (a build evaluates
+    /// nothing at other values, so a reduced plant must have been made at these).
+    pub tunables: Vec<(String, f64)>,
 }
 
 /// Compiles one `.wing` file to Rust (and C when `with_c`); the header names only the file name,
@@ -137,7 +138,7 @@ pub fn emit_file_with(path: &Path, with_c: bool, real: Real) -> Result<Emitted, 
         rust: emit::rust::emit_with(&symbolic, &options),
         c: with_c.then(|| emit::c::emit_with(&symbolic, &options)),
         model_hash: symbolic.model_hash(),
-        tunables: symbolic.tunables.iter().map(|t| t.name.clone()).collect(),
+        tunables: symbolic.tunables.iter().map(|t| (t.name.clone(), t.default)).collect(),
     })
 }
 
@@ -277,7 +278,9 @@ impl Config {
     /// Also write the C header of a reduced plant (`<model>_plant.h`, precision of
     /// [`Config::c_real`]) from a plant file written by `wingc reduce MODEL --modes R --out DIR`
     /// (`DIR/plant.json`). The plant's model must be one of the files compiled, with the same
-    /// model hash; otherwise the build fails with [`BuildError::Plant`] and writes nothing.
+    /// model hash, and the plant must have been made at the model's default tunable values
+    /// (its matrices are numbers at the values it records); otherwise the build fails with
+    /// [`BuildError::Plant`] and writes nothing.
     pub fn reduced_plant(mut self, path: impl AsRef<Path>) -> Self {
         self.plants.push(path.as_ref().to_path_buf());
         self

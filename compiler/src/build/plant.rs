@@ -1,11 +1,13 @@
 //! Reduced plants in a build: `Config::reduced_plant("plant.json")` emits the plant's C
 //! header (`<model>_plant.h`) from a plant file written by `wingc reduce --out DIR`. The
 //! basis needs eigen-solvers the build must not depend on, so it is computed once by
-//! `wingc reduce` and only read here; a file for another model (hash) is refused.
+//! `wingc reduce` and only read here; a file for another model (hash) or made at other
+//! tunable values than the model's defaults is refused.
 
 use super::{BuildError, Emitted};
 use crate::emit::{c, hash, Real};
 use std::path::{Path, PathBuf};
+use wing_model::provenance::tunables_mismatch;
 use wing_model::ReducedPlant;
 
 /// Reads a plant file (JSON) and checks it.
@@ -19,13 +21,15 @@ pub fn read_plant(path: &Path) -> Result<ReducedPlant, BuildError> {
 }
 
 /// Checks that the plant read from `path` was made for the model `name` with hash
-/// `model_hash` and these tunables (names).
+/// `model_hash` at these tunable values (name and value of each): the plant's matrices are
+/// numbers evaluated at the values it records, so a plant made at other values (or for
+/// other tunables) is refused.
 pub fn check_plant_for(
     path: &Path,
     plant: &ReducedPlant,
     name: &str,
     model_hash: u64,
-    tunables: &[String],
+    tunables: &[(String, f64)],
 ) -> Result<(), BuildError> {
     let bad = |why: String| BuildError::Plant { path: path.to_path_buf(), why };
     if plant.model != name {
@@ -39,12 +43,11 @@ pub fn check_plant_for(
             plant.model_hash
         )));
     }
-    let mut names: Vec<&String> = plant.tunables.keys().collect();
-    let mut want: Vec<&String> = tunables.iter().collect();
-    names.sort();
-    want.sort();
-    if names != want {
-        return Err(bad(format!("its tunables {names:?} are not the model's {want:?}")));
+    if let Some(problem) = tunables_mismatch(&plant.tunables, tunables) {
+        return Err(bad(format!(
+            "{problem}: its matrices are numbers at the values it records; run `wingc reduce` again with \
+             these values (`--set NAME=VALUE`)"
+        )));
     }
     Ok(())
 }
@@ -105,7 +108,7 @@ mod tests {
         let wing = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/triangular.wing");
         let emitted = emit_file(&wing, false).expect("compiles");
         let mut plant = plant_for(emitted.model_hash, "triangular");
-        plant.tunables = emitted.tunables.iter().map(|t| (t.clone(), 1.0)).collect();
+        plant.tunables = emitted.tunables.iter().cloned().collect();
         let file = tmp.join("plant.json");
         std::fs::write(&file, serde_json::to_string(&plant).expect("json")).expect("write");
         let out = tmp.join("ok");
@@ -114,15 +117,23 @@ mod tests {
         assert!(written.contains(&out.join("triangular_plant.h")), "{written:?}");
         let text = std::fs::read_to_string(out.join("triangular_plant.h")).expect("header");
         assert!(text.contains(&format!("#define TRIANGULAR_MODEL_HASH {}ULL", hash::hex(emitted.model_hash))));
+        // the same model at another value of one tunable, and with no tunables recorded
+        let (name, value) = emitted.tunables.first().cloned().expect("the triangular model has tunables");
+        let mut other_value = plant.clone();
+        other_value.tunables.insert(name.clone(), value * 1.01);
+        let mut no_tunables = plant.clone();
+        no_tunables.tunables.clear();
         for (bad, why) in [
-            (plant_for(emitted.model_hash ^ 1, "triangular"), "model hash"),
-            (plant_for(emitted.model_hash, "other"), "does not compile"),
+            (plant_for(emitted.model_hash ^ 1, "triangular"), "model hash".to_string()),
+            (plant_for(emitted.model_hash, "other"), "does not compile".to_string()),
+            (other_value, format!("{name}={}", value * 1.01)),
+            (no_tunables, "made with tunables (none)".to_string()),
         ] {
             std::fs::write(&file, serde_json::to_string(&bad).expect("json")).expect("write");
             let out = tmp.join("bad");
             let err = Config::new().out_dir(&out).quiet(true).file(&wing).reduced_plant(&file).compile();
             let err = err.expect_err("refused");
-            assert!(matches!(err, BuildError::Plant { .. }) && err.to_string().contains(why), "{err}");
+            assert!(matches!(err, BuildError::Plant { .. }) && err.to_string().contains(&why), "{err}");
             assert!(!out.exists(), "nothing written");
         }
         std::fs::write(&file, "{\"format\": 1}").expect("write");

@@ -48,6 +48,7 @@ use crate::geometry::{Angle, Geometry, JointKind};
 use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use wing_model::provenance::tunables_mismatch;
 use std::f64::consts::PI;
 
 /// Masses within this fraction of the largest amplitude are candidates for the phase reference.
@@ -478,10 +479,7 @@ pub struct ReIm {
     pub im: f64,
 }
 
-/// Relative tolerance when comparing recorded tunable values (they are written to JSON with
-/// round-trip digits, so equal values compare equal; this only absorbs a hand-edited file's
-/// last digit).
-pub const TUNABLE_RTOL: f64 = 1e-12;
+pub use wing_model::provenance::TUNABLE_RTOL;
 
 /// `0x` and 16 lower-case hex digits: the form of [`GaitResult::model_hash`].
 pub fn model_hash_text(hash: u64) -> String {
@@ -538,28 +536,8 @@ impl GaitResult {
         if let Some(h) = self.model_hash.as_deref().filter(|h| **h != ours) {
             problems.push(format!("it was solved for model hash {h}, the model's hash is {ours}"));
         }
-        if let Some(recorded) = &self.tunables {
-            let now: BTreeMap<String, f64> = tunables.iter().cloned().collect();
-            let same = recorded.len() == now.len()
-                && recorded
-                    .iter()
-                    .zip(&now)
-                    .all(|((a, x), (b, y))| a == b && (x == y || (x - y).abs() <= TUNABLE_RTOL * x.abs().max(y.abs())));
-            if !same {
-                let show = |m: &BTreeMap<String, f64>| {
-                    let items: Vec<String> = m.iter().map(|(n, v)| format!("{n}={v}")).collect();
-                    if items.is_empty() {
-                        "(none)".to_string()
-                    } else {
-                        items.join(" ")
-                    }
-                };
-                problems.push(format!(
-                    "it was solved with tunables {}, the model's are {}",
-                    show(recorded),
-                    show(&now)
-                ));
-            }
+        if let Some(problem) = self.tunables.as_ref().and_then(|r| tunables_mismatch(r, tunables)) {
+            problems.push(problem);
         }
         (!problems.is_empty())
             .then(|| format!("the gait of model `{}` is foreign: {}", self.model, problems.join("; ")))
