@@ -284,6 +284,31 @@ fn usage_and_model_errors_have_their_exit_codes() {
 }
 
 #[test]
+fn frequencies_with_no_usable_gait_fail_and_write_nothing() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let out = tmp.path().join("never");
+    let o = out.to_str().expect("utf-8");
+    for (args, says) in [
+        // K + v_y Lambda is singular at w = 0: the solve at w = 1e-9 does not swim at v_y
+        (&["gait", "optimal", "triangular", "--omega", "1e-9", "--out", o][..], "numerically singular"),
+        (
+            &["gait", "optimal", "triangular", "--omega", "1e-9", "--modes", "24", "--out", o][..],
+            "numerically singular",
+        ),
+        // the antisymmetric inputs alone reach no speed at w = 1e-9
+        (&["gait", "optimal", "triangular", "--omega", "1e-9", "--branch", "anti", "--out", o][..], "infeasible"),
+        // below min_omega no amplitude of the basic shape reaches v_y
+        (&["gait", "basic", "triangular", "--omega", "4", "--out", o][..], "no amplitude"),
+        (&["gait", "basic", "triangular", "--omega", "4", "--modes", "24", "--out", o][..], "no amplitude"),
+    ] {
+        let r = wingc(args);
+        assert_eq!(code(&r), 1, "{args:?}: {}", stderr(&r));
+        assert!(stderr(&r).contains(says), "{args:?}: {}", stderr(&r));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
+
+#[test]
 fn simulate_writes_series_summary_and_plot() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let gdir = tmp.path().join("g");

@@ -73,3 +73,41 @@ fn periodic_table_and_bad_requests() {
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(!stderr(&o).trim().is_empty());
 }
+
+#[test]
+fn periodic_state_on_a_reduced_model() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let g = gait(&tmp.path().join("g"));
+    let base = ["simulate", "triangular", "--gait", g.as_str(), "--model", "reduced", "--periodic", "--json"];
+    let out = tmp.path().join("p24");
+    let o = wingc(&[&base[..], &["--modes", "24", "--out", out.to_str().expect("utf-8")]].concat());
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let printed: Value = serde_json::from_slice(&o.stdout).expect("periodic.json on stdout");
+    let text = std::fs::read_to_string(out.join("periodic.json")).expect("periodic.json written");
+    let written: Value = serde_json::from_str(&text).expect("periodic.json parses");
+    assert_eq!(printed, written);
+    assert_eq!(written["equations"], "reduced");
+    assert_eq!(written["reduction"]["modes"], 24);
+    assert_eq!(written["reduction"]["basis"], "gait");
+    assert_eq!(written["state"]["theta"].as_array().map_or(0, Vec::len), 24, "the state is over R coordinates");
+    assert!(num(&written, "residual") < 1e-9, "{}", written["residual"]);
+    for key in ["floquet_max", "effort", "dissipated_power", "actuator_power", "speed"] {
+        assert!(num(&written, key).is_finite(), "{key}");
+    }
+    let (p_a, p_d) = (num(&written, "actuator_power"), num(&written, "dissipated_power"));
+    assert!((p_a - p_d).abs() < 1e-6 * p_d, "actuator {p_a} W, dissipated {p_d} W");
+    // the full-coordinate periodic state of the same equations: within the reduction's 1 %
+    let full: Value = serde_json::from_slice(&wingc(&base).stdout).expect("full-coordinate periodic.json");
+    assert!(full["reduction"].is_null());
+    let (v24, v) = (num(&written, "mean_velocity"), num(&full, "mean_velocity"));
+    assert!((v24 / v - 1.0).abs() < 0.01, "R = 24: {v24} m/s, full coordinates {v} m/s");
+    assert_eq!(num(&written, "effort"), num(&full, "effort"), "the same input");
+    // bad sizes and equations: exit 1, nothing written
+    let never = tmp.path().join("never");
+    for (r, eq) in [("0", "reduced"), ("404", "reduced"), ("24", "bilinear")] {
+        let args = ["simulate", "triangular", "--gait", &g, "--model", eq, "--periodic", "--modes", r];
+        let o = wingc(&[&args[..], &["--out", never.to_str().expect("utf-8")]].concat());
+        assert_eq!(code(&o), 1, "--modes {r} --model {eq}: {}", stderr(&o));
+        assert!(!never.exists(), "nothing written");
+    }
+}

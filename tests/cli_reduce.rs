@@ -141,6 +141,46 @@ fn gait_optimal_on_a_reduced_model_matches_the_full_gait() {
 }
 
 #[test]
+fn gait_basic_on_a_reduced_model_lifts_the_shape_and_swims_at_v_y_on_the_full_model() {
+    let full = json(&wingc(&["gait", "basic", "triangular", "--omega", "4", "--json"]));
+    let lambda = num(&full["basic"]["lambda_o"]);
+    let mut errors = Vec::new();
+    for (r, basis) in [("8", "modal"), ("24", "modal"), ("24", "gait")] {
+        let red =
+            json(&wingc(&["gait", "basic", "triangular", "--omega", "4", "--modes", r, "--basis", basis, "--json"]));
+        // the lifted shape is scaled on the full model: it swims at v_y there
+        assert!(num(&red["reduction"]["speed_error"]).abs() < 1e-9, "R = {r}: {}", red["reduction"]);
+        assert_eq!(red["reduction"]["modes"].as_u64(), r.parse().ok());
+        assert_eq!(red["theta"]["masses"].as_array().map(Vec::len), full["theta"]["masses"].as_array().map(Vec::len));
+        // a Rayleigh quotient of the full problem: at most the full model's largest ratio
+        let lr = num(&red["basic"]["lambda_o"]);
+        assert!(lr <= lambda * (1.0 + 1e-9), "R = {r}: lambda_o {lr} above the full {lambda}");
+        errors.push(1.0 - lr / lambda);
+    }
+    assert!(errors[1] <= errors[0] && errors[1] < 0.02, "the ratio does not approach the full one: {errors:?}");
+    assert!(errors[2] < 0.02, "gait basis R = 24: {errors:?}");
+    // bad sizes: exit 1 before anything is written
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let out = tmp.path().join("never");
+    for r in ["0", "404"] {
+        let o = wingc(&[
+            "gait",
+            "basic",
+            "triangular",
+            "--omega",
+            "4",
+            "--modes",
+            r,
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert_eq!(code(&o), 1, "--modes {r}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--modes must be between 1 and"), "{}", stderr(&o));
+        assert!(!out.exists(), "nothing written");
+    }
+}
+
+#[test]
 fn gait_out_on_a_reduced_model_records_the_reduction() {
     let tmp = tempfile::tempdir().expect("temporary directory");
     let dir = tmp.path().join("g");

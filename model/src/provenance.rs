@@ -28,7 +28,9 @@ pub fn tunables_mismatch(recorded: &BTreeMap<String, f64>, now: &[(String, f64)]
             .iter()
             .zip(&now)
             .all(|((a, x), (b, y))| a == b && (x == y || (x - y).abs() <= TUNABLE_RTOL * x.abs().max(y.abs())));
-    (!same).then(|| format!("it was made with tunables {}, the model's are {}", show_tunables(recorded), show_tunables(&now)))
+    (!same).then(|| {
+        format!("it was made with tunables {}, the model's are {}", show_tunables(recorded), show_tunables(&now))
+    })
 }
 
 #[cfg(test)]

@@ -5,14 +5,18 @@
 
 use crate::error::ReportError;
 use crate::output::{json_string, OutputDir};
+use crate::simulation::periodic::{forcing_of, periodic_error};
 use crate::simulation::{drive_and_options, recorded_masses, Settings};
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::time::Instant;
 use wing_compiler::emit::c::StateSpaceTable;
 use wing_compiler::emit::c::{plant_file_name, plant_header, state_space_file_name, state_space_header, OutputGroup};
 use wing_compiler::emit::Real;
 use wing_model::ReducedPlant;
+use wing_runtime::gait::Factored;
 use wing_runtime::gait::GaitResult;
+use wing_runtime::periodic::{periodic_plant_state, PeriodicOptions, PeriodicState, Start};
 use wing_runtime::reduce::state_space::row_major;
 use wing_runtime::reduce::{simulate_plant, OutputKind, Plant, ReducedModel, StateSpace};
 use wing_runtime::simulate::SimResult;
@@ -188,4 +192,31 @@ pub fn run_plant(
     let lift = red.plant_lift(bil, None).map_err(|e| failed(e.to_string()))?;
     let (drive, opts) = drive_and_options(gait, s);
     simulate_plant(&plant, &lift, &drive, &opts).map_err(|e| failed(e.to_string()))
+}
+
+/// The periodic steady state of the reduced equations (10) on the reduced coordinates of
+/// `red` driven by `gait` at the scale and step count of `s` (the plant's period map,
+/// `wing_runtime::periodic::periodic_plant_state`), started from the reduced model's linear
+/// response to the gait's input; yaw and roll (their basis rows) are held at `t = 0` as on
+/// the full coordinates. Returns it with its wall time.
+pub fn run_periodic_plant(
+    red: &ReducedModel,
+    bil: &BilinearModel,
+    params: &[(String, f64)],
+    gait: &GaitResult,
+    s: &Settings,
+) -> Result<(PeriodicState, f64), ReportError> {
+    s.validate()?;
+    let failed = |e: String| ReportError::Failed(e);
+    let forcing = forcing_of(gait, s);
+    let lift = red.plant_lift(bil, Some(&[])).map_err(|e| failed(e.to_string()))?;
+    // yaw and roll: nearly neutral in (10); pitch is not held there
+    let held: Vec<Vec<f64>> = lift.orientation.map(|[yaw, roll, _]| vec![yaw, roll]).unwrap_or_default();
+    let z = gait.z();
+    let th_r = Factored::new(&red.system, gait.omega).map_err(|e| failed(e.to_string()))?.response(&red.system, &z);
+    let opts = PeriodicOptions { steps_per_period: s.steps_per_period, ..PeriodicOptions::default() };
+    let t0 = Instant::now();
+    let plant = red.plant(bil, params);
+    let p = periodic_plant_state(&plant, &held, &forcing, &Start::Shape(th_r), &opts).map_err(periodic_error)?;
+    Ok((p, t0.elapsed().as_secs_f64()))
 }

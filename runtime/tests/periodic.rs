@@ -1,9 +1,13 @@
 //! Periodic steady states of the paper's triangular model (docs/simulate.md): the shooting
-//! residual, agreement with a long plain simulation, the small-amplitude limit and the
-//! states of the reduced and bilinear models.
+//! residual, agreement with a long plain simulation, the small-amplitude limit, the
+//! states of the reduced and bilinear models, and the reduced equations on a reduced
+//! plant's coordinates against a long plant run and the full-coordinate state.
 
-use wing_runtime::gait::{optimal_gait, BranchChoice, Cost, GaitResult, GaitSystem, Method};
-use wing_runtime::periodic::{periodic_state, Forcing, PeriodicError, PeriodicOptions, PeriodicState, Start};
+use wing_runtime::gait::{optimal_gait, BranchChoice, Cost, Factored, GaitResult, GaitSystem, Method};
+use wing_runtime::periodic::{
+    periodic_plant_state, periodic_state, Forcing, PeriodicError, PeriodicOptions, PeriodicState, Start,
+};
+use wing_runtime::reduce::{simulate_plant, BasisKind, Plant, ReducedModel};
 use wing_runtime::simulate::{simulate, Drive, ModelKind, SimOptions};
 use wing_runtime::BilinearModel;
 
@@ -137,4 +141,89 @@ fn too_few_iterations_say_what_was_reached() {
         periodic_state(ModelKind::Reduced, &model, &bad, &Start::Rest, &PeriodicOptions::default()),
         Err(PeriodicError::Invalid(_))
     ));
+}
+
+/// Relative gap allowed between the periodic speed of the reduced equations on the R = 24
+/// gait basis and on the full coordinates: the reduction's speed target of 1 %.
+const R24_SPEED_TOL: f64 = 1e-2;
+
+#[test]
+fn reduced_plant_periodic_state_matches_a_long_plant_run_and_the_full_coordinates() {
+    let model = triangular();
+    let sys = GaitSystem::new(&model).unwrap();
+    let w = 4.0;
+    let g = gait(&model, w);
+    let red = ReducedModel::new(&model, &sys, 24, &BasisKind::Gait { extra: 14, omegas: vec![w] }).unwrap();
+    let plant = red.plant(&model, &[]);
+    let lift = red.plant_lift(&model, Some(&[])).unwrap();
+    let held: Vec<Vec<f64>> = lift.orientation.clone().map(|[yaw, roll, _]| vec![yaw, roll]).unwrap_or_default();
+    assert_eq!(held.len(), 2, "the triangular model's body rotates");
+    let forcing = Forcing::from_drive(&Drive::new(w, g.z(), 1.0));
+    let th_r = Factored::new(&red.system, w).unwrap().response(&red.system, &g.z());
+    let t0 = std::time::Instant::now();
+    let p = periodic_plant_state(&plant, &held, &forcing, &Start::Shape(th_r), &PeriodicOptions::default())
+        .unwrap_or_else(|e| panic!("plant: {e}"));
+    eprintln!(
+        "plant R = 24: v = {:?}, residual {:.2e}, floquet {:?}, {} Newton, {} periods, {:.2} s",
+        p.mean_velocity,
+        p.residual,
+        p.floquet_leading,
+        p.iterations,
+        p.period_evaluations,
+        t0.elapsed().as_secs_f64()
+    );
+    assert!(p.residual < RESIDUAL, "residual {}", p.residual);
+    assert_eq!((p.n_theta, p.state.len()), (24, 49), "the state is over the reduced coordinates");
+    // quadratic stored energy: the midpoint rule balances work and dissipation exactly
+    let balance = (p.actuator_power - p.dissipated_power).abs() / p.dissipated_power;
+    assert!(balance < 1e-6, "power balance {balance}");
+    let effort = 0.5 * g.z().iter().map(|z| z.norm_sqr()).sum::<f64>();
+    assert!((p.effort - effort).abs() <= 1e-12 * effort, "effort {} vs {effort}", p.effort);
+    // a long plain run of the plant stepper (from rest at v_y) settles on the same speed
+    let rho = slowest_decay(&p);
+    assert!(rho < 0.99, "slowest multiplier {rho}");
+    let periods = ((1e-6f64).ln() / rho.ln()).ceil() as usize + 2;
+    let opts = SimOptions {
+        periods,
+        average_periods: 1,
+        initial_forward_velocity: model.parts.v_y,
+        record_every: 200,
+        ..SimOptions::default()
+    };
+    let long = simulate_plant(&Plant::new(plant.clone()).unwrap(), &lift, &Drive::new(w, g.z(), 1.0), &opts).unwrap();
+    let rel = (long.mean_velocity - p.forward_velocity()).abs() / p.forward_velocity();
+    eprintln!(
+        "{periods} periods: plant run {} vs periodic {} (rel {rel:.2e})",
+        long.mean_velocity,
+        p.forward_velocity()
+    );
+    assert!(rel < 1e-4, "plant run {} vs periodic {} over {periods} periods", long.mean_velocity, p.forward_velocity());
+    // the same equations on the full coordinates: the reduction's error only
+    let full = solve(ModelKind::Reduced, &model, &g, 1.0);
+    assert!(full.residual < RESIDUAL, "full-coordinate residual {}", full.residual);
+    let gap = p.forward_velocity() / full.forward_velocity() - 1.0;
+    eprintln!(
+        "periodic speed: plant {} full coordinates {} (gap {gap:.2e})",
+        p.forward_velocity(),
+        full.forward_velocity()
+    );
+    assert!(gap.abs() < R24_SPEED_TOL, "plant {} vs full {}", p.forward_velocity(), full.forward_velocity());
+}
+
+#[test]
+fn a_plant_periodic_state_refuses_bad_held_rows_and_inputs() {
+    let model = triangular();
+    let sys = GaitSystem::new(&model).unwrap();
+    let red = ReducedModel::new(&model, &sys, 8, &BasisKind::Modal).unwrap();
+    let plant = red.plant(&model, &[]);
+    let g = gait(&model, 8.0);
+    let forcing = Forcing::from_drive(&Drive::new(8.0, g.z(), 1.0));
+    let opts = PeriodicOptions::default();
+    let e = periodic_plant_state(&plant, &[vec![1.0; 3]], &forcing, &Start::Rest, &opts).unwrap_err();
+    assert!(matches!(e, PeriodicError::Invalid(_)) && e.to_string().contains("R = 8"), "{e}");
+    let short = Forcing::from_drive(&Drive::new(8.0, g.z()[..3].to_vec(), 1.0));
+    let e = periodic_plant_state(&plant, &[], &short, &Start::Rest, &opts).unwrap_err();
+    assert!(matches!(e, PeriodicError::Invalid(_)), "{e}");
+    let e = periodic_plant_state(&plant, &[], &forcing, &Start::Shape(vec![]), &opts).unwrap_err();
+    assert!(matches!(e, PeriodicError::Invalid(_)), "{e}");
 }

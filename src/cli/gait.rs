@@ -4,7 +4,7 @@
 
 use super::load::Loaded;
 use super::model_args::{prepare, ModelArgs, Prepared};
-use super::reduce::{check_modes, solve_reduced, BasisArgs};
+use super::reduce::{build_reduced, check_modes, default_frequencies, solve_reduced, BasisArgs};
 use super::CliError;
 use clap::{Args, Subcommand, ValueEnum};
 use std::io::IsTerminal;
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use wing_report::gait_out::{self, solve_optimal, Annotations, SolveOptions, Target, DEFAULT_SEARCH_GRID};
 use wing_report::output::format_f64;
 use wing_runtime::gait::{basic_gait, basic_result, BranchChoice, Cost, GaitResult, GaitSystem};
-use wing_runtime::reduce::Reduction;
+use wing_runtime::reduce::{reduced_basic_gait, Reduction};
 
 /// The two gait computations.
 #[derive(Debug, Subcommand)]
@@ -56,6 +56,14 @@ pub struct BasicArgs {
     /// gait block; without one the unit shape, largest entry 1, is reported).
     #[arg(long)]
     pub omega: Option<f64>,
+    /// Solve on a reduced-order model of R basis vectors (over its combinations with the body
+    /// angles at zero) and lift the shape back to the full coordinates, where it is scaled to
+    /// swim at v_y (docs/reduction.md#the-basic-gait-on-a-reduced-model).
+    #[arg(long, value_name = "R")]
+    pub modes: Option<usize>,
+    /// The reduced model's basis.
+    #[command(flatten)]
+    pub basis: BasisArgs,
     /// Output options.
     #[command(flatten)]
     pub output: OutputArgs,
@@ -180,8 +188,26 @@ fn run_basic(args: &BasicArgs, color: bool) -> Result<(), CliError> {
     let omega = args.omega.map(check_omega).transpose()?;
     let prep = prepare(&args.model, color)?;
     let omega = omega.or(prep.loaded.model.gait.omega);
+    let modes = args.modes.map(|r| check_modes(r, &prep.bilinear)).transpose()?;
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
-    let basic = basic_gait(&sys).map_err(|e| CliError::Failed(e.to_string()))?;
+    let failed = |e: &dyn std::fmt::Display| CliError::Failed(e.to_string());
+    let (basic, reduction) = match modes {
+        None => (basic_gait(&sys).map_err(|e| failed(&e))?, None),
+        Some(r) => {
+            let show = !args.output.quiet && !args.output.json && std::io::stdout().is_terminal();
+            // the basic shape has no frequency of its own: an enriched basis is built at the
+            // frequency it is scaled at, else at the frequencies `wingc reduce` compares at
+            let omegas = match omega {
+                Some(w) => vec![w],
+                None if args.basis.family().uses_frequencies() => {
+                    default_frequencies(&sys, &prep.loaded.model.gait, show)?
+                }
+                None => Vec::new(),
+            };
+            let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &omegas, show)?;
+            (reduced_basic_gait(&sys, &red).map_err(|e| failed(&e))?, Some(red.reduction()))
+        }
+    };
     if let Some(w) = omega.filter(|&w| basic.scale_at(&sys, w).is_none()) {
         return Err(CliError::Failed(format!(
             "no amplitude of the basic gait of {} reaches v_y = {} m/s at w = {w} rad/s: \
@@ -191,7 +217,16 @@ fn run_basic(args: &BasicArgs, color: bool) -> Result<(), CliError> {
             basic.min_omega
         )));
     }
-    finish(&basic_result(&sys, &basic, omega), &sys, &args.output, &prep)
+    let result = basic_result(&sys, &basic, omega);
+    match reduction {
+        None => finish(&result, &sys, &args.output, &prep),
+        Some(mut reduction) => {
+            // the lifted shape is scaled on the full model, so the full model swims at v_y
+            reduction.speed_full = result.basic.as_ref().and_then(|b| b.speed);
+            reduction.speed_error = reduction.speed_full.map(|v| v / sys.v_y - 1.0);
+            finish_reduced(&result, &reduction, &sys, &args.output, &prep)
+        }
+    }
 }
 
 /// The cost criterion of a command: `--cost`, else the model's gait block, else effort.

@@ -10,12 +10,13 @@ use super::CliError;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wing_report::output::format_f64;
-use wing_report::plant::run_plant;
+use wing_report::plant::{run_periodic_plant, run_plant};
 use wing_report::simulation::{
     check_gait_provenance, periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run,
     PeriodicSummary, Settings, Summary,
 };
 use wing_runtime::gait::GaitSystem;
+use wing_runtime::reduce::ReducedModel;
 use wing_runtime::simulate::{ModelKind, SimResult};
 
 /// The equations to integrate.
@@ -81,8 +82,9 @@ pub struct SimulateArgs {
     /// Simulate a gait even when it records another model hash or other tunable values.
     #[arg(long)]
     pub allow_foreign_gait: bool,
-    /// Integrate the reduced model (10) on R basis vectors with the plant stepper (the
-    /// reduced equations only: the bilinear and nonlinear equations need the lattice).
+    /// Integrate the reduced model (10) on R basis vectors with the plant stepper, or with
+    /// --periodic find its periodic state on them (the reduced equations only: the bilinear
+    /// and nonlinear equations need the lattice).
     #[arg(long, value_name = "R")]
     pub modes: Option<usize>,
     /// The basis of --modes (enriched at the gait's frequency).
@@ -95,6 +97,18 @@ const MODES_NEED_REDUCED: &str = "--modes R needs --model reduced: the bilinear 
     equations need the lattice (the drag of every free axis, L(theta) and Q(theta), or the mass positions), \
     which a projection on R basis vectors does not keep; the reduced model (10) needs only the forward-axis terms";
 
+/// The reduced model of `--modes R`, its basis enriched at the gait's frequency.
+fn reduced_for(
+    r: usize,
+    args: &SimulateArgs,
+    prep: &super::model_args::Prepared,
+    gait: &wing_runtime::gait::GaitResult,
+) -> Result<ReducedModel, CliError> {
+    let r = check_modes(r, &prep.bilinear)?;
+    let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
+    build_reduced(&prep.bilinear, &sys, r, &args.basis, &[gait.omega], false)
+}
+
 /// The reduced-coordinate run of `--modes R`.
 fn run_modes(
     r: usize,
@@ -103,9 +117,7 @@ fn run_modes(
     gait: &wing_runtime::gait::GaitResult,
     settings: &Settings,
 ) -> Result<SimResult, CliError> {
-    let r = check_modes(r, &prep.bilinear)?;
-    let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
-    let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &[gait.omega], false)?;
+    let red = reduced_for(r, args, prep, gait)?;
     Ok(run_plant(&red, &prep.bilinear, &prep.params, gait, settings)?)
 }
 
@@ -120,6 +132,10 @@ fn print_periodic(s: &PeriodicSummary, out: Option<&std::path::Path>) {
         format_f64(s.amplitude_scale),
         s.steps_per_period
     );
+    if let Some(r) = &s.reduction {
+        let basis = r.basis.map_or_else(|| "given".to_string(), |b| b.to_string());
+        println!("  on R = {} reduced coordinates ({basis} basis; the state is over them)", r.modes);
+    }
     println!("  residual |Phi_T(x) - x| / |x|  {:.3e}", s.residual);
     println!("  largest Floquet multiplier    {:.6}", s.floquet_max);
     let v = s.mean_velocity_vector;
@@ -188,9 +204,6 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     if args.modes.is_some() && args.equations != Equations::Reduced {
         return Err(CliError::Failed(MODES_NEED_REDUCED.into()));
     }
-    if args.modes.is_some() && args.periodic {
-        return Err(CliError::Failed("--periodic does not take --modes: it shoots on the full coordinates".into()));
-    }
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;
     if !args.allow_foreign_gait {
@@ -198,8 +211,18 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     }
     let gait_name = args.gait.display().to_string();
     if args.periodic {
-        let (p, wall) = run_periodic(args.equations.into(), &prep.bilinear, &gait, &settings)?;
-        let summary = periodic_summary(&p, &gait, &gait_name, &settings, wall);
+        let (p, wall, reduction) = match args.modes {
+            Some(r) => {
+                let red = reduced_for(r, args, &prep, &gait)?;
+                let (p, wall) = run_periodic_plant(&red, &prep.bilinear, &prep.params, &gait, &settings)?;
+                (p, wall, Some(red.reduction()))
+            }
+            None => {
+                let (p, wall) = run_periodic(args.equations.into(), &prep.bilinear, &gait, &settings)?;
+                (p, wall, None)
+            }
+        };
+        let summary = PeriodicSummary { reduction, ..periodic_summary(&p, &gait, &gait_name, &settings, wall) };
         if let Some(dir) = &args.out {
             write_periodic(dir, &summary)?;
         }

@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use wing_runtime::gait::{
     optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
 };
+use wing_runtime::schedule::solve::SPEED_CHECK_TOL;
 
 /// Log-spaced grid points of a frequency search unless the caller asks for another number
 /// (the solver's own default, see `wing_runtime::gait::search::DEFAULT_GRID`).
@@ -86,6 +87,23 @@ pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> R
             sys.name,
             format_f64(sys.v_y),
             result.branch
+        )));
+    }
+    // the solver's own check on the model it solved: a gait that does not swim at v_y comes
+    // from a numerically singular A(w) (w near 0, where K + v_y Lambda is singular)
+    let off = |speed: f64| {
+        let e = (speed / sys.v_y - 1.0).abs();
+        e.is_nan() || e > SPEED_CHECK_TOL
+    };
+    if let Some(c) = result.checks.as_ref().filter(|c| off(c.speed)) {
+        return Err(ReportError::Failed(format!(
+            "no usable gait of {} at w = {} rad/s: the solved gait swims at {:.6e} m/s in the averaged \
+             equation (10), not at v_y = {} m/s, because A(w) is numerically singular there; choose another \
+             frequency",
+            sys.name,
+            format_f64(result.omega),
+            c.speed,
+            format_f64(sys.v_y)
         )));
     }
     Ok(result)

@@ -5,7 +5,7 @@
 //! `wingc simulate` and the study of `wingc reproduce`.
 
 mod output;
-mod periodic;
+pub(crate) mod periodic;
 
 pub use output::{recorded_masses, write_run, RecordedMass, Summary};
 pub use periodic::{periodic_summary, run_periodic, write_periodic, PeriodicSummary, StateParts};

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wing_runtime::gait::GaitResult;
 use wing_runtime::periodic::{periodic_state, Forcing, Harmonic, PeriodicError, PeriodicOptions, PeriodicState, Start};
+use wing_runtime::reduce::Reduction;
 use wing_runtime::simulate::ModelKind;
 use wing_runtime::BilinearModel;
 
@@ -68,8 +69,11 @@ pub struct PeriodicSummary {
     pub period_evaluations: usize,
     /// Wall time of the shooting, s.
     pub wall_s: f64,
-    /// The periodic state.
+    /// The periodic state (over the `R` reduced coordinates when `reduction` is present).
     pub state: StateParts,
+    /// The reduced model the state was found on (`wingc simulate --periodic --modes R`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reduction: Option<Reduction>,
 }
 
 /// Finds the periodic state of `kind` driven by `gait` at the scale and step count of `s`,
@@ -81,20 +85,30 @@ pub fn run_periodic(
     s: &Settings,
 ) -> Result<(PeriodicState, f64), ReportError> {
     s.validate()?;
-    let forcing = Forcing {
-        omega: gait.omega,
-        amplitude_scale: s.amplitude_scale,
-        harmonics: gait.input_harmonics().into_iter().map(|(order, z)| Harmonic { order, z }).collect(),
-    };
+    let forcing = forcing_of(gait, s);
     let th = gait.theta.theta();
     let start = if th.len() == bil.n_theta() { Start::Shape(th) } else { Start::Rest };
     let opts = PeriodicOptions { steps_per_period: s.steps_per_period, ..PeriodicOptions::default() };
     let t0 = Instant::now();
-    let p = periodic_state(kind, bil, &forcing, &start, &opts).map_err(|e| match e {
+    let p = periodic_state(kind, bil, &forcing, &start, &opts).map_err(periodic_error)?;
+    Ok((p, t0.elapsed().as_secs_f64()))
+}
+
+/// The periodic input of `gait` at the scale of `s`, every harmonic.
+pub(crate) fn forcing_of(gait: &GaitResult, s: &Settings) -> Forcing {
+    Forcing {
+        omega: gait.omega,
+        amplitude_scale: s.amplitude_scale,
+        harmonics: gait.input_harmonics().into_iter().map(|(order, z)| Harmonic { order, z }).collect(),
+    }
+}
+
+/// Bad input is the caller's; the rest is a failure of the shooting.
+pub(crate) fn periodic_error(e: PeriodicError) -> ReportError {
+    match e {
         PeriodicError::Invalid(_) => ReportError::Invalid(e.to_string()),
         _ => ReportError::Failed(e.to_string()),
-    })?;
-    Ok((p, t0.elapsed().as_secs_f64()))
+    }
 }
 
 /// The summary of a periodic state driven by `gait` (read from `gait_name`).
@@ -133,6 +147,7 @@ pub fn periodic_summary(
             velocity: p.state[2 * nt..].to_vec(),
             velocity_axes: p.velocity_axes.clone(),
         },
+        reduction: None,
     }
 }
 

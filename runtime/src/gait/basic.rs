@@ -73,16 +73,47 @@ pub fn basic_gait(sys: &GaitSystem) -> Result<BasicGait, GaitError> {
         ));
     }
     let raw: Vec<c64> = (0..n).map(|i| e.vectors[(i, n - 1)]).collect();
-    let (r, amax) = phase_reference(&raw, n);
-    let shape: Vec<c64> = raw.iter().map(|x| x / (r * amax)).collect();
-    let mv = |m: &Mat<c64>, x: &[c64]| -> Vec<c64> { (0..n).map(|i| (0..n).map(|j| m[(i, j)] * x[j]).sum()).collect() };
-    let ys = mv(&yc, &shape);
-    let ss = mv(&js, &shape);
-    let curvature_form = cdot(&shape, &ys).re;
-    let qz = Mat::from_fn(n, n, |i, j| c64::new(sys.q_y[(i, j)], 0.0));
-    let drag_form = cdot(&shape, &mv(&qz, &shape)).re;
-    let res: Vec<c64> = ss.iter().zip(&ys).map(|(a, b)| a - b * lambda_o).collect();
-    let eigen_residual = cnorm(&res) / (lambda_o * cnorm(&ys));
-    let min_omega = (sys.v_y * drag_form / (lambda_o * curvature_form)).max(0.0);
-    Ok(BasicGait { lambda_o, shape, curvature_form, drag_form, min_omega, eigen_residual })
+    Ok(BasicGait::with_ratio(sys, &raw, lambda_o))
+}
+
+impl BasicGait {
+    /// A shape over the masses of `sys` that was not solved on `sys` (for example one lifted
+    /// from a reduced model) as a basic gait: normalized as [`basic_gait`] normalizes, with
+    /// `lambda_o` its Rayleigh quotient `th^H (j S) th / th^H Y_c th` on `sys` and
+    /// `eigen_residual` how far it is from the eigenvector of `sys`. `None` when the shape
+    /// has the wrong length, bends no joint or makes no thrust.
+    pub fn from_shape(sys: &GaitSystem, shape: &[c64]) -> Option<BasicGait> {
+        let n = sys.n_masses;
+        if shape.len() != n || n == 0 {
+            return None;
+        }
+        let y = |i: usize, j: usize| c64::new(sys.y_c[(i, j)], 0.0);
+        let js = |i: usize, j: usize| c64::new(0.0, sys.s[(i, j)]);
+        let form = |m: &dyn Fn(usize, usize) -> c64| -> f64 {
+            (0..n).map(|i| shape[i].conj() * (0..n).map(|j| m(i, j) * shape[j]).sum::<c64>()).sum::<c64>().re
+        };
+        let (curvature, thrust) = (form(&y), form(&js));
+        let lambda = thrust / curvature;
+        (curvature > 0.0 && lambda.is_finite() && lambda > 0.0).then(|| BasicGait::with_ratio(sys, shape, lambda))
+    }
+
+    /// The normalized gait of the shape `raw` whose thrust-to-curvature ratio is `lambda_o`.
+    fn with_ratio(sys: &GaitSystem, raw: &[c64], lambda_o: f64) -> BasicGait {
+        let n = sys.n_masses;
+        let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, sys.s[(i, j)]));
+        let yc = Mat::from_fn(n, n, |i, j| c64::new(sys.y_c[(i, j)], 0.0));
+        let (r, amax) = phase_reference(raw, n);
+        let shape: Vec<c64> = raw.iter().map(|x| x / (r * amax)).collect();
+        let mv =
+            |m: &Mat<c64>, x: &[c64]| -> Vec<c64> { (0..n).map(|i| (0..n).map(|j| m[(i, j)] * x[j]).sum()).collect() };
+        let ys = mv(&yc, &shape);
+        let ss = mv(&js, &shape);
+        let curvature_form = cdot(&shape, &ys).re;
+        let qz = Mat::from_fn(n, n, |i, j| c64::new(sys.q_y[(i, j)], 0.0));
+        let drag_form = cdot(&shape, &mv(&qz, &shape)).re;
+        let res: Vec<c64> = ss.iter().zip(&ys).map(|(a, b)| a - b * lambda_o).collect();
+        let eigen_residual = cnorm(&res) / (lambda_o * cnorm(&ys));
+        let min_omega = (sys.v_y * drag_form / (lambda_o * curvature_form)).max(0.0);
+        BasicGait { lambda_o, shape, curvature_form, drag_form, min_omega, eigen_residual }
+    }
 }

@@ -48,8 +48,8 @@ use crate::geometry::{Angle, Geometry, JointKind};
 use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use wing_model::provenance::tunables_mismatch;
 use std::f64::consts::PI;
+use wing_model::provenance::tunables_mismatch;
 
 /// Masses within this fraction of the largest amplitude are candidates for the phase reference.
 pub const PHASE_REFERENCE_TOL: f64 = 1e-9;

@@ -32,6 +32,7 @@ use crate::simulate::{Drive, ModelKind, PeriodEnd, PeriodMap, SimError};
 use krylov::{gmres, norm, ritz_moduli};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
+use wing_model::ReducedPlant;
 
 /// One harmonic of the input: `Re[z e^{j order w t}]` per actuator.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -268,12 +269,7 @@ fn relative_residual(end: &[f64], x: &[f64]) -> f64 {
 }
 
 /// The start state in the layout of `map`.
-fn start_state(
-    map: &PeriodMap,
-    model: &BilinearModel,
-    forcing: &Forcing,
-    start: &Start,
-) -> Result<Vec<f64>, PeriodicError> {
+fn start_state(map: &PeriodMap, v_y: f64, forcing: &Forcing, start: &Start) -> Result<Vec<f64>, PeriodicError> {
     let (nt, len) = (map.n_theta(), map.state_len());
     let s = forcing.amplitude_scale;
     let mut x = vec![0.0; len];
@@ -294,7 +290,7 @@ fn start_state(
         Start::Rest => {}
     }
     if let Some(iy) = map.velocity_axes().iter().position(|&a| a == 1) {
-        x[2 * nt + iy] = s * s * model.parts.v_y;
+        x[2 * nt + iy] = s * s * v_y;
     }
     Ok(x)
 }
@@ -309,13 +305,65 @@ pub fn periodic_state(
     opts: &PeriodicOptions,
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(model.n_inputs())?;
+    check_options(opts)?;
+    let map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
+    let held = Held::Coordinates(neutral_coordinates(kind, model));
+    let x = start_state(&map, model.parts.v_y, forcing, start)?;
+    shoot(map, forcing, x, &held, model.n_masses(), opts)
+}
+
+/// The periodic steady state of the reduced equations (10) on a reduced plant's `R`
+/// coordinates under `forcing` (the state is `(th_R, th_R', v)`; a [`Start::Shape`] is over
+/// the reduced coordinates). `held` are linear functionals of `th_R` held at their start
+/// values by the phase condition, as the full coordinates hold yaw and roll: the basis rows
+/// of those angles (their lift `V_a th_R`), so that the nearly neutral body rotations of a
+/// basis that keeps the rigid modes do not make the shooting drift.
+pub fn periodic_plant_state(
+    plant: &ReducedPlant,
+    held: &[Vec<f64>],
+    forcing: &Forcing,
+    start: &Start,
+    opts: &PeriodicOptions,
+) -> Result<PeriodicState, PeriodicError> {
+    forcing.validate(plant.n_inputs)?;
+    check_options(opts)?;
+    let map = PeriodMap::for_plant(plant, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
+    if let Some(bad) = held.iter().find(|h| h.len() != plant.r) {
+        return Err(PeriodicError::Invalid(format!("a held functional of length {} for R = {}", bad.len(), plant.r)));
+    }
+    let len = map.state_len();
+    let rows: Vec<Vec<f64>> = held
+        .iter()
+        .map(|h| {
+            let mut d = vec![0.0; len];
+            d[..h.len()].copy_from_slice(h);
+            d
+        })
+        .collect();
+    let held = Held::directions(&rows);
+    let x = start_state(&map, plant.v_y, forcing, start)?;
+    shoot(map, forcing, x, &held, plant.r, opts)
+}
+
+fn check_options(opts: &PeriodicOptions) -> Result<(), PeriodicError> {
     if !(opts.tolerance > 0.0 && opts.difference_step > 0.0) || opts.krylov_dim == 0 {
         return Err(PeriodicError::Invalid("tolerance, difference step and Krylov dimension must be positive".into()));
     }
-    let mut map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
+    Ok(())
+}
+
+/// Newton-Krylov shooting on `map` from `x`, with the phase condition `held`; `n_masses`
+/// lattice coordinates lead `theta` (the rest are body angles, weighted in the Floquet start).
+fn shoot(
+    mut map: PeriodMap,
+    forcing: &Forcing,
+    mut x: Vec<f64>,
+    held: &Held,
+    n_masses: usize,
+    opts: &PeriodicOptions,
+) -> Result<PeriodicState, PeriodicError> {
+    let kind = map.kind();
     let input = |t: f64| forcing.input(t);
-    let pinned = neutral_coordinates(kind, model);
-    let mut x = start_state(&map, model, forcing, start)?;
     let x_start = x.clone();
     let mut evals = 1;
     let mut end = map.apply(&x, &input)?;
@@ -338,14 +386,14 @@ pub fn periodic_state(
             x: &x,
             fx: &end.state,
             step: opts.difference_step,
-            pinned: &pinned,
+            held,
             evals: 0,
         };
         // forcing term: aim the linear solve at the tolerance, within the difference noise
         let eta = (opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
         let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
         evals += step.applications;
-        let dx = pin(&step.x, &pinned);
+        let dx = held.apply(&step.x);
         let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &dx, res)?;
         evals += used;
         if nres.is_nan() || nres >= res {
@@ -358,16 +406,9 @@ pub fn periodic_state(
         }
         (x, end, res) = (nx, nend, nres);
     }
-    let probe = pin(&floquet_probe(&x_start, &x, model.n_masses(), map.n_theta()), &pinned);
-    let mut jac = Jacobian {
-        map: &mut map,
-        input: &input,
-        x: &x,
-        fx: &end.state,
-        step: opts.difference_step,
-        pinned: &pinned,
-        evals: 0,
-    };
+    let probe = held.apply(&floquet_probe(&x_start, &x, n_masses, map.n_theta()));
+    let mut jac =
+        Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, held, evals: 0 };
     let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &probe, opts.floquet_dim.max(1))?;
     evals += jac.evals;
     Ok(finish(kind, forcing, &map, x, &end, res, leading, (iterations, evals)))
@@ -436,22 +477,69 @@ pub(crate) fn pin(d: &[f64], pinned: &[usize]) -> Vec<f64> {
     out
 }
 
+/// What the phase condition holds at `t = 0`: whole coordinates (the body angles of the full
+/// coordinates), or directions of the state (the angles' basis rows on reduced coordinates).
+enum Held {
+    /// These state coordinates.
+    Coordinates(Vec<usize>),
+    /// These orthonormal state directions.
+    Directions(Vec<Vec<f64>>),
+}
+
+impl Held {
+    /// Orthonormal directions spanning `rows` (Gram-Schmidt; dependent or zero rows dropped).
+    fn directions(rows: &[Vec<f64>]) -> Held {
+        let mut out: Vec<Vec<f64>> = Vec::new();
+        for row in rows {
+            let mut d = row.clone();
+            for q in &out {
+                let c: f64 = q.iter().zip(&d).map(|(a, b)| a * b).sum();
+                d.iter_mut().zip(q).for_each(|(x, y)| *x -= c * y);
+            }
+            let (n, n0) = (norm(&d), norm(row));
+            if n0 > 0.0 && n > HELD_INDEPENDENCE * n0 {
+                out.push(d.into_iter().map(|x| x / n).collect());
+            }
+        }
+        Held::Directions(out)
+    }
+
+    /// `d` without its held part.
+    fn apply(&self, d: &[f64]) -> Vec<f64> {
+        match self {
+            Held::Coordinates(pinned) => pin(d, pinned),
+            Held::Directions(qs) => {
+                let mut out = d.to_vec();
+                for q in qs {
+                    let c: f64 = q.iter().zip(&out).map(|(a, b)| a * b).sum();
+                    out.iter_mut().zip(q).for_each(|(x, y)| *x -= c * y);
+                }
+                out
+            }
+        }
+    }
+}
+
+/// A held row whose part independent of the earlier ones is below this fraction of its norm
+/// adds no direction.
+const HELD_INDEPENDENCE: f64 = 1e-8;
+
 /// The Jacobian action of the period map at `x` by one-sided directional differences,
-/// restricted to the directions that leave the pinned coordinates alone.
+/// restricted to the directions that leave the held ones alone.
 struct Jacobian<'a> {
     map: &'a mut PeriodMap,
     input: &'a dyn Fn(f64) -> Vec<f64>,
     x: &'a [f64],
     fx: &'a [f64],
     step: f64,
-    pinned: &'a [usize],
+    held: &'a Held,
     evals: usize,
 }
 
 impl Jacobian<'_> {
-    /// `dPhi_T P d` (`P` zeroes the pinned coordinates).
+    /// `dPhi_T P d` (`P` removes the held part).
     fn apply(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
-        let d = pin(d, self.pinned);
+        let d = self.held.apply(d);
         let dn = norm(&d);
         if dn == 0.0 {
             return Ok(vec![0.0; d.len()]);

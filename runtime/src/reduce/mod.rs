@@ -11,6 +11,7 @@
 //! explains the choice).
 
 pub mod accuracy;
+pub mod basic;
 pub mod basis;
 pub mod lift;
 pub mod plant;
@@ -18,6 +19,7 @@ pub mod plant_run;
 pub mod state_space;
 
 pub use accuracy::{accuracy_at, AccuracyPoint};
+pub use basic::reduced_basic_gait;
 pub use basis::{build_basis, Basis, BasisFamily, BasisKind};
 pub use lift::{lift_gait, LiftedGait, Reduction};
 pub use plant::{Plant, PlantError, PlantState};

@@ -24,6 +24,7 @@ mod error;
 mod full;
 mod linsolve;
 mod period;
+mod plant_dyn;
 mod reduced;
 mod stepper;
 

@@ -2,8 +2,9 @@
 //! state, for shooting methods (`crate::periodic`).
 
 use super::stepper::{one_period, PeriodEnd};
-use super::{bilinear, full, reduced, Dynamics, ModelKind, SimError, SimOptions};
+use super::{bilinear, full, plant_dyn, reduced, Dynamics, ModelKind, SimError, SimOptions};
 use crate::bilinear::BilinearModel;
+use wing_model::ReducedPlant;
 
 /// Fewest steps per period (the same bound as the simulator's).
 const MIN_STEPS: usize = super::MIN_STEPS_PER_PERIOD;
@@ -29,12 +30,7 @@ impl PeriodMap {
         steps: usize,
         newton_tol: f64,
     ) -> Result<Self, SimError> {
-        if !(period.is_finite() && period > 0.0) || steps < MIN_STEPS || !(newton_tol.is_finite() && newton_tol > 0.0) {
-            return Err(SimError::Invalid(format!(
-                "the period map needs a positive period, >= {MIN_STEPS} steps and a positive tolerance \
-                 (got {period}, {steps}, {newton_tol})"
-            )));
-        }
+        check(period, steps, newton_tol)?;
         let h = period / steps as f64;
         let dyn_: Box<dyn Dynamics> = match kind {
             ModelKind::Reduced => Box::new(reduced::Reduced::new(model, h)?),
@@ -46,6 +42,16 @@ impl PeriodMap {
         };
         let opts = SimOptions { newton_tol, ..SimOptions::default() };
         Ok(PeriodMap { kind, dyn_, period, steps, opts })
+    }
+
+    /// The period map of the reduced equations (10) on a reduced plant's `R` coordinates
+    /// (dense matrices; the state is `(th_R, th_R', v)`), over `period` seconds in `steps`
+    /// steps solved to the relative tolerance `newton_tol`.
+    pub fn for_plant(plant: &ReducedPlant, period: f64, steps: usize, newton_tol: f64) -> Result<Self, SimError> {
+        check(period, steps, newton_tol)?;
+        let dyn_: Box<dyn Dynamics> = Box::new(plant_dyn::PlantDynamics::new(plant)?);
+        let opts = SimOptions { newton_tol, ..SimOptions::default() };
+        Ok(PeriodMap { kind: ModelKind::Reduced, dyn_, period, steps, opts })
     }
 
     /// The equations stepped.
@@ -89,4 +95,15 @@ impl PeriodMap {
         let h = self.period / self.steps as f64;
         one_period(self.kind, self.dyn_.as_mut(), input, (0.0, h, self.steps), &self.opts, state)
     }
+}
+
+/// A positive period, enough steps and a positive tolerance.
+fn check(period: f64, steps: usize, newton_tol: f64) -> Result<(), SimError> {
+    if !(period.is_finite() && period > 0.0) || steps < MIN_STEPS || !(newton_tol.is_finite() && newton_tol > 0.0) {
+        return Err(SimError::Invalid(format!(
+            "the period map needs a positive period, >= {MIN_STEPS} steps and a positive tolerance \
+             (got {period}, {steps}, {newton_tol})"
+        )));
+    }
+    Ok(())
 }
