@@ -293,7 +293,7 @@ fn frequencies_with_no_usable_gait_fail_and_write_nothing() {
         (&["gait", "optimal", "triangular", "--omega", "1e-9", "--out", o][..], "numerically singular"),
         (
             &["gait", "optimal", "triangular", "--omega", "1e-9", "--modes", "24", "--out", o][..],
-            "numerically singular",
+            "is singular at w",
         ),
         // the antisymmetric inputs alone reach no speed at w = 1e-9
         (&["gait", "optimal", "triangular", "--omega", "1e-9", "--branch", "anti", "--out", o][..], "infeasible"),

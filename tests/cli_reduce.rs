@@ -142,12 +142,12 @@ fn gait_optimal_on_a_reduced_model_matches_the_full_gait() {
 
 #[test]
 fn gait_basic_on_a_reduced_model_lifts_the_shape_and_swims_at_v_y_on_the_full_model() {
-    let full = json(&wingc(&["gait", "basic", "triangular", "--omega", "4", "--json"]));
+    let full = json(&wingc(&["gait", "basic", "triangular", "--omega", "20", "--json"]));
     let lambda = num(&full["basic"]["lambda_o"]);
     let mut errors = Vec::new();
     for (r, basis) in [("8", "modal"), ("24", "modal"), ("24", "gait")] {
         let red =
-            json(&wingc(&["gait", "basic", "triangular", "--omega", "4", "--modes", r, "--basis", basis, "--json"]));
+            json(&wingc(&["gait", "basic", "triangular", "--omega", "20", "--modes", r, "--basis", basis, "--json"]));
         // the lifted shape is scaled on the full model: it swims at v_y there
         assert!(num(&red["reduction"]["speed_error"]).abs() < 1e-9, "R = {r}: {}", red["reduction"]);
         assert_eq!(red["reduction"]["modes"].as_u64(), r.parse().ok());
