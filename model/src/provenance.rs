@@ -1,6 +1,6 @@
 //! Where a result came from: the comparison of recorded tunable values with the values a
-//! model is evaluated at, shared by every reader of a result file (gaits, schedules, plants),
-//! so that a result made for one parameter set is never used with another.
+//! model is evaluated at, shared by the readers of gait files and plant files, so that a
+//! result made for one parameter set is never used with another.
 
 use std::collections::BTreeMap;
 
