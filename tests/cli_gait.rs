@@ -291,10 +291,7 @@ fn frequencies_with_no_usable_gait_fail_and_write_nothing() {
     for (args, says) in [
         // K + v_y Lambda is singular at w = 0: the solve at w = 1e-9 does not swim at v_y
         (&["gait", "optimal", "triangular", "--omega", "1e-9", "--out", o][..], "numerically singular"),
-        (
-            &["gait", "optimal", "triangular", "--omega", "1e-9", "--modes", "24", "--out", o][..],
-            "is singular at w",
-        ),
+        (&["gait", "optimal", "triangular", "--omega", "1e-9", "--modes", "24", "--out", o][..], "is singular at w"),
         // the antisymmetric inputs alone reach no speed at w = 1e-9
         (&["gait", "optimal", "triangular", "--omega", "1e-9", "--branch", "anti", "--out", o][..], "infeasible"),
         // below min_omega no amplitude of the basic shape reaches v_y

@@ -133,9 +133,22 @@ fn bad_sizes_sample_times_and_equations_fail_before_writing() {
     ]);
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("needs --model reduced"), "{}", stderr(&o));
-    let o =
-        wingc(&["simulate", "triangular", "--gait", s(&gait), "--model", "reduced", "--modes", "0", "--out", s(&out)]);
-    assert_eq!(code(&o), 1);
+    for r in ["0", "404"] {
+        let o = wingc(&[
+            "simulate",
+            "triangular",
+            "--gait",
+            s(&gait),
+            "--model",
+            "reduced",
+            "--modes",
+            r,
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(code(&o), 1, "simulate --modes {r}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--modes must be between 1 and"), "{}", stderr(&o));
+    }
     assert!(!out.exists() && !header.exists(), "nothing written");
     // and a good run: the plant on R = 24 swims at the full-coordinate reduced speed
     let runs: Vec<f64> = [Some("24"), None]

@@ -88,6 +88,9 @@ fn bad_requests_fail_and_write_nothing() {
         (vec!["--speeds", "0.1..0.4", "--omega=-1"], "positive frequency"),
         (vec!["--speeds", "0.1..0.4", "--search", "5..1"], "--search"),
         (vec!["--speeds", "0.1..0.4", "--omega", "4", "--modes", "0"], "--modes"),
+        (vec!["--speeds", "0.1..0.4", "--omega", "4", "--modes", "404"], "--modes must be between 1 and"),
+        // a speed no gait reaches at this frequency: K + v Lambda makes A(w) singular
+        (vec!["--speeds", "1000..2000", "--n", "2", "--omega", "4"], "no gait for the speed"),
         // K + v Lambda is singular at w = 0: no gait swims at w = 1e-9 rad/s
         (vec!["--speeds", "0.1..0.4", "--n", "2", "--omega", "1e-9"], "no gait for the speed 0.1 m/s"),
     ] {
