@@ -102,3 +102,22 @@ fn bad_requests_fail_and_write_nothing() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
+
+#[test]
+fn eight_grid_speeds_interpolate_within_one_percent_on_the_full_and_the_reduced_model() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for modes in [None, Some("24")] {
+        let out = dir.path().join(format!("s{}", modes.unwrap_or("full")));
+        let mut args = vec!["gait", "schedule", "triangular", "--speeds", "0.1..0.4", "--n", "8", "--omega", "4"];
+        args.extend(modes.map(|r| ["--modes", r]).iter().flatten());
+        args.extend(["--json", "--out", out.to_str().expect("utf-8")]);
+        let file = json(&wingc(&args));
+        let mids = file["midpoints"].as_array().expect("midpoints");
+        assert_eq!(mids.len(), 7);
+        for m in mids {
+            // the interpolated gait against the gait solved at the midpoint speed
+            let (e, s) = (num(&m["effort_error"]), num(&m["speed_error"]));
+            assert!(e.abs() < 0.01 && s.abs() < 0.01, "{modes:?} at {}: effort {e}, speed {s}", m["speed"]);
+        }
+    }
+}
