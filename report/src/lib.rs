@@ -1,5 +1,8 @@
 //! Results on disk and on screen, and the paper's study.
 //!
+//! - [`load`]: a model from a path or a built-in name, with parameter and tunable values;
+//! - [`export`]: `wingc export`'s `model.json` and matrices;
+//! - [`sweep`]: sweep files, their points, and a sweep's result directory;
 //! - [`output`]: result directories written atomically, JSON/CSV/NPY files;
 //! - [`plot`]: SVG and PNG figures over the planform and over time/frequency;
 //! - [`gait_out`]: a gait's solve, result directory, figures and text summary;
@@ -11,7 +14,9 @@
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
 pub mod error;
+pub mod export;
 pub mod gait_out;
+pub mod load;
 pub mod modes;
 pub mod output;
 pub mod plant;
@@ -21,5 +26,6 @@ pub mod refine_out;
 pub mod reproduce;
 pub mod schedule;
 pub mod simulation;
+pub mod sweep;
 
 pub use error::ReportError;

@@ -10,8 +10,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use wing_report::gait_out::{self, solve_optimal, Annotations, SolveOptions, Target, DEFAULT_SEARCH_GRID};
-use wing_report::output::format_f64;
-use wing_runtime::gait::{basic_gait, basic_result, BranchChoice, Cost, GaitResult, GaitSystem};
+use wing_runtime::gait::{BranchChoice, Cost, GaitResult, GaitSystem};
 use wing_runtime::reduce::Reduction;
 
 /// The two gait computations.
@@ -181,17 +180,7 @@ fn run_basic(args: &BasicArgs, color: bool) -> Result<(), CliError> {
     let prep = prepare(&args.model, color)?;
     let omega = omega.or(prep.loaded.model.gait.omega);
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
-    let basic = basic_gait(&sys).map_err(|e| CliError::Failed(e.to_string()))?;
-    if let Some(w) = omega.filter(|&w| basic.scale_at(&sys, w).is_none()) {
-        return Err(CliError::Failed(format!(
-            "no amplitude of the basic gait of {} reaches v_y = {} m/s at w = {w} rad/s: \
-             th_o^H (S(w) - v_y Q_y) th_o <= 0 at and below w = {:.6} rad/s",
-            sys.name,
-            format_f64(sys.v_y),
-            basic.min_omega
-        )));
-    }
-    finish(&basic_result(&sys, &basic, omega), &sys, &args.output, &prep)
+    finish(&gait_out::solve_basic(&sys, omega)?, &sys, &args.output, &prep)
 }
 
 /// The cost criterion of a command: `--cost`, else the model's gait block, else effort.

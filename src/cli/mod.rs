@@ -16,6 +16,7 @@ mod refine;
 mod reproduce;
 mod schedule;
 mod simulate;
+mod sweep;
 mod watch;
 
 pub use error::CliError;
@@ -90,6 +91,21 @@ pub enum Command {
     Reduce(reduce::ReduceArgs),
     /// Simulate a gait with the reduced (10), bilinear (7) or nonlinear (6) equations.
     Simulate(simulate::SimulateArgs),
+    /// A design sweep: every point of a TOML sweep file, in parallel, resuming finished
+    /// points; a table (CSV, NPY) and heat maps at the end (docs/sweeps.md).
+    Sweep {
+        /// The sweep file (TOML).
+        file: PathBuf,
+        /// Output directory (reused: finished points are kept).
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Worker threads (0: one per core).
+        #[arg(long, short, default_value_t = 0)]
+        jobs: usize,
+        /// No progress bar and no summary line.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Format .wing files in the canonical layout, in place (docs/editor.md).
     Fmt {
         /// The .wing files.
@@ -131,6 +147,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Reduce(args) => reduce::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
+        Command::Sweep { file, out, jobs, quiet } => sweep::run(&file, &out, jobs, quiet),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),
         Command::Watch { model, command } => watch::run(&model, &command, color),

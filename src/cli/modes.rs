@@ -1,7 +1,7 @@
 //! `wingc modes MODEL`: undamped natural frequencies, `(K - w^2 J0) x = 0`, as the table of
 //! [`wing_report::modes::modes_table`] or JSON; a spinner on a terminal while they are solved.
 
-use super::load::load;
+use super::load::{bilinear_of, load};
 use super::CliError;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -28,7 +28,7 @@ pub fn run(spec: &str, json: bool, count: usize, color: bool) -> Result<(), CliE
     let bar = spinner();
     bar.set_message(format!("compiling {spec}"));
     let loaded = load(spec, color);
-    let bil = loaded.and_then(|l| l.bilinear());
+    let bil = loaded.and_then(|l| bilinear_of(&l));
     let bil = match bil {
         Ok(b) => b,
         Err(e) => {

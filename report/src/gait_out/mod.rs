@@ -10,7 +10,9 @@ pub mod solve;
 pub mod summary;
 
 pub use files::{annotated_json, with_limits, write_outputs, Annotations};
-pub use solve::{solve_optimal, SolveOptions, Target, DEFAULT_SEARCH_GRID};
+pub use solve::{
+    solve_basic, solve_optimal, solve_optimal_cancellable, SolveOptions, Target, DEFAULT_SEARCH_GRID, MIN_SEARCH_GRID,
+};
 pub use summary::summary_table;
 
 use crate::error::ReportError;

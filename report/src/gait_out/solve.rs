@@ -5,8 +5,10 @@
 use crate::error::ReportError;
 use crate::output::format_f64;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use wing_runtime::gait::{
-    optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
+    basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
 };
 
 /// Log-spaced grid points of a frequency search unless the caller asks for another number
@@ -59,6 +61,17 @@ fn search_bar(grid: usize, (lo, hi): (f64, f64), show: bool) -> ProgressBar {
 /// Solves Theorem 1 at `target`. No feasible gait (nothing reaches v_y) is an error naming
 /// the frequency or the range.
 pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> Result<GaitResult, ReportError> {
+    solve_optimal_cancellable(sys, target, opts, None)
+}
+
+/// [`solve_optimal`] that a search stops early, with [`wing_runtime::gait::GaitError::Cancelled`]
+/// as a failure, once `cancel` is set (from another thread: the Python package's Ctrl-C).
+pub fn solve_optimal_cancellable(
+    sys: &GaitSystem,
+    target: Target,
+    opts: &SolveOptions,
+    cancel: Option<Arc<AtomicBool>>,
+) -> Result<GaitResult, ReportError> {
     if opts.grid < MIN_SEARCH_GRID {
         return Err(ReportError::Invalid(format!("--grid needs at least {MIN_SEARCH_GRID} points, got {}", opts.grid)));
     }
@@ -69,6 +82,7 @@ pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> R
             search.grid = opts.grid;
             search.cost = opts.cost;
             search.branches = opts.choice.branches(sys)?;
+            search.cancel = cancel;
             let bar = search_bar(opts.grid, range, opts.show_bar);
             let tick = |_done: usize, _total: usize| bar.inc(1);
             let r = optimal_search(sys, &search, Some(&tick));
@@ -89,6 +103,23 @@ pub fn solve_optimal(sys: &GaitSystem, target: Target, opts: &SolveOptions) -> R
         )));
     }
     Ok(result)
+}
+
+/// The basic gait (8), scaled to swim at v_y at `omega` when one is given (the unit shape,
+/// largest entry 1, otherwise). A frequency at which no amplitude reaches v_y is an error
+/// naming the lowest frequency that works.
+pub fn solve_basic(sys: &GaitSystem, omega: Option<f64>) -> Result<GaitResult, ReportError> {
+    let basic = basic_gait(sys)?;
+    if let Some(w) = omega.filter(|&w| basic.scale_at(sys, w).is_none()) {
+        return Err(ReportError::Failed(format!(
+            "no amplitude of the basic gait of {} reaches v_y = {} m/s at w = {w} rad/s: \
+             th_o^H (S(w) - v_y Q_y) th_o <= 0 at and below w = {:.6} rad/s",
+            sys.name,
+            format_f64(sys.v_y),
+            basic.min_omega
+        )));
+    }
+    Ok(basic_result(sys, &basic, omega))
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 //!   5, 7, 9, 11);
 //! - [`surface_snapshots`]: the wing surface(s) `z(x, y)` in 3D at several
 //!   instants (t = 0, T/4, T/2, 3T/4), on a common z range (Figs. 4, 6, 8, 10);
+//! - [`heat_map`]: a value over a two-parameter grid (a sweep), one cell per point;
 //! - [`line_plot`]: named series with gaps, linear or logarithmic axes and
 //!   marked points (gamma(w) with its branches, velocity against time).
 //!
@@ -23,12 +24,14 @@
 mod colormap;
 mod contour;
 mod glyphs;
+mod heatmap;
 mod layout;
 mod line;
 mod surface;
 
 pub use colormap::{ColorMap, ColorScale};
 pub use contour::{contour_over_planform, ContourPanel, Planform};
+pub use heatmap::{heat_map, HeatMap};
 pub use layout::PlanformLayout;
 pub use line::{line_plot, LinePlot, Marker, Series, SeriesStyle};
 pub use surface::{surface_snapshots, SurfaceFrame, Surfaces};

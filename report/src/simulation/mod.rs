@@ -7,7 +7,7 @@
 mod output;
 mod periodic;
 
-pub use output::{recorded_masses, write_run, RecordedMass, Summary};
+pub use output::{recorded_masses, series_table, summarize, write_run, RecordedMass, Summary};
 pub use periodic::{periodic_summary, run_periodic, write_periodic, PeriodicSummary, StateParts};
 
 use crate::error::ReportError;
@@ -70,13 +70,18 @@ impl Settings {
 pub fn read_gait(path: &Path, bil: &BilinearModel) -> Result<GaitResult, ReportError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| ReportError::Failed(format!("cannot read the gait `{}`: {e}", path.display())))?;
-    let gait: GaitResult = serde_json::from_str(&text)
-        .map_err(|e| ReportError::Failed(format!("`{}` is not a gait.json: {e}", path.display())))?;
+    parse_gait(&text, &path.display().to_string(), bil)
+}
+
+/// [`read_gait`] of the text of a gait.json, called `name` in messages.
+pub fn parse_gait(text: &str, name: &str, bil: &BilinearModel) -> Result<GaitResult, ReportError> {
+    let gait: GaitResult =
+        serde_json::from_str(text).map_err(|e| ReportError::Failed(format!("`{name}` is not a gait.json: {e}")))?;
     if gait.inputs.is_empty() {
         return Err(ReportError::Failed(format!(
             "`{}` holds a {} gait without actuator inputs; simulate needs the inputs z of an optimal gait \
              (wingc gait optimal ... --out DIR)",
-            path.display(),
+            name,
             crate::gait_out::kind_label(&gait)
         )));
     }

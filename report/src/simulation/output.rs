@@ -106,8 +106,9 @@ pub struct Summary {
     pub files: Vec<String>,
 }
 
-/// The time series: time, velocity, position, orientation, then the recorded masses.
-fn series_table(r: &SimResult, recorded: &[RecordedMass]) -> Table {
+/// The time series: time, velocity, position, orientation, then the recorded masses
+/// (the columns of timeseries.csv).
+pub fn series_table(r: &SimResult, recorded: &[RecordedMass]) -> Table {
     let ser = &r.series;
     let mut table = Table::new().column("t", ser.t.clone());
     let triples = [
@@ -159,28 +160,18 @@ fn velocity_figure(out: &mut OutputDir, r: &SimResult, gait: &GaitResult, s: &Se
     Ok(())
 }
 
-/// Writes the time series (CSV, NPY), the velocity figure and summary.json into `dir`; the
-/// recorded masses are named from `geometry`. Returns the summary and the files written.
-pub fn write_run(
-    dir: &std::path::Path,
+/// `summary.json` of run `r` of `gait` (named `gait_name`) with settings `s`, the recorded
+/// masses named in `recorded` and the result files `files`.
+pub fn summarize(
     r: &SimResult,
     gait: &GaitResult,
     gait_name: &str,
     s: &Settings,
-    geometry: &Geometry,
-) -> Result<(Summary, Vec<PathBuf>), ReportError> {
-    let mut out = OutputDir::create(dir)?;
-    let recorded = recorded_masses(geometry, &r.series.mass_ids);
-    let table = series_table(r, &recorded);
-    out.write_csv("timeseries.csv", &table)?;
-    let cols = table.columns();
-    let flat: Vec<f64> = (0..table.n_rows()).flat_map(|i| cols.iter().map(move |c| c.1[i])).collect();
-    out.write_npy("timeseries.npy", &[table.n_rows(), cols.len()], &flat)?;
-    velocity_figure(&mut out, r, gait, s)?;
+    recorded: Vec<RecordedMass>,
+    files: Vec<String>,
+) -> Summary {
     let predicted = s.predicted_velocity(gait);
-    let mut files: Vec<String> = out.relative_files().iter().map(|p| p.display().to_string()).collect();
-    files.push("summary.json".to_string());
-    let summary = Summary {
+    Summary {
         model: gait.model.clone(),
         equations: r.model,
         gait: gait_name.to_string(),
@@ -201,7 +192,30 @@ pub fn write_run(
         recorded_masses: r.series.mass_ids.clone(),
         recorded,
         files,
-    };
+    }
+}
+
+/// Writes the time series (CSV, NPY), the velocity figure and summary.json into `dir`; the
+/// recorded masses are named from `geometry`. Returns the summary and the files written.
+pub fn write_run(
+    dir: &std::path::Path,
+    r: &SimResult,
+    gait: &GaitResult,
+    gait_name: &str,
+    s: &Settings,
+    geometry: &Geometry,
+) -> Result<(Summary, Vec<PathBuf>), ReportError> {
+    let mut out = OutputDir::create(dir)?;
+    let recorded = recorded_masses(geometry, &r.series.mass_ids);
+    let table = series_table(r, &recorded);
+    out.write_csv("timeseries.csv", &table)?;
+    let cols = table.columns();
+    let flat: Vec<f64> = (0..table.n_rows()).flat_map(|i| cols.iter().map(move |c| c.1[i])).collect();
+    out.write_npy("timeseries.npy", &[table.n_rows(), cols.len()], &flat)?;
+    velocity_figure(&mut out, r, gait, s)?;
+    let mut files: Vec<String> = out.relative_files().iter().map(|p| p.display().to_string()).collect();
+    files.push("summary.json".to_string());
+    let summary = summarize(r, gait, gait_name, s, recorded, files);
     out.write_json("summary.json", &summary)?;
     Ok((summary, out.files().to_vec()))
 }

@@ -8,6 +8,8 @@ use super::system::{GaitError, GaitSystem};
 use super::theorem1::{solve_factored, Branch, Factored, Method};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// One frequency of the cost curve. `None` means no gait reaches `v_y` there (or `A(w)` is singular).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,6 +85,10 @@ pub struct SearchOptions {
     pub branches: Vec<Branch>,
     /// The eigenvalue method.
     pub method: Method,
+    /// Set from another thread to stop the search: each frequency checks it before it is
+    /// solved, and the search then fails with [`GaitError::Cancelled`] (an interactive
+    /// caller's Ctrl-C).
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 /// Default number of log-spaced grid points of a frequency search.
@@ -106,6 +112,15 @@ impl SearchOptions {
             cost: Cost::effort(),
             branches,
             method: Method::Auto,
+            cancel: None,
+        }
+    }
+
+    /// [`GaitError::Cancelled`] once the cancel flag is set.
+    fn check_cancel(&self) -> Result<(), GaitError> {
+        match &self.cancel {
+            Some(flag) if flag.load(Ordering::Relaxed) => Err(GaitError::Cancelled),
+            _ => Ok(()),
         }
     }
 
@@ -185,8 +200,9 @@ pub fn search_curve(
     let values: Vec<Vec<Option<f64>>> = grid
         .par_iter()
         .map(|&w| {
+            opts.check_cancel()?;
             let r = gammas_at(sys, w, &opts.cost, &opts.branches, opts.method);
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            let k = done.fetch_add(1, Ordering::Relaxed) + 1;
             if let Some(p) = progress {
                 p(k, grid.len());
             }
@@ -207,6 +223,7 @@ pub fn search_curve(
     for &b in &opts.branches {
         let f: Vec<f64> = points.iter().map(|p| get(p, b).unwrap_or(f64::INFINITY)).collect();
         let objective = |w: f64| -> Result<f64, GaitError> {
+            opts.check_cancel()?;
             Ok(gammas_at(sys, w, &opts.cost, &[b], opts.method)?[0].unwrap_or(f64::INFINITY))
         };
         let (found, used) = refine_grid_minima(&grid, &f, opts.rel_tol, &objective)?;
@@ -275,6 +292,7 @@ fn crossing(
     let mut used = 0;
     let mut f = |x: f64| -> Result<Option<(f64, f64)>, GaitError> {
         used += 2;
+        opts.check_cancel()?;
         let g = gammas_at(sys, x.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
         Ok(match (g[0], g[1]) {
             (Some(s), Some(an)) => Some((s - an, s.max(an))),

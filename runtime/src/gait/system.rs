@@ -34,6 +34,8 @@ pub enum GaitError {
     InvalidArgument(String),
     /// An eigenvalue computation failed.
     EigenFailed,
+    /// The caller asked the computation to stop (its cancel flag was set).
+    Cancelled,
 }
 
 impl std::fmt::Display for GaitError {
@@ -51,6 +53,7 @@ impl std::fmt::Display for GaitError {
             GaitError::NotMirrorSymmetric(why) => write!(f, "the model is not mirror-symmetric: {why}"),
             GaitError::InvalidArgument(why) => write!(f, "{why}"),
             GaitError::EigenFailed => write!(f, "the eigenvalue computation did not converge"),
+            GaitError::Cancelled => write!(f, "the computation was cancelled"),
         }
     }
 }

@@ -464,3 +464,28 @@ fn gait_json_keeps_its_strings_for_the_typed_fields() {
     let bad = json.to_string().replace("\"effort,power=0.5\"", "\"speed\"");
     assert!(serde_json::from_str::<GaitResult>(&bad).is_err());
 }
+
+#[test]
+fn a_set_cancel_flag_stops_a_search_after_the_points_already_running() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Arc;
+    let model = synthetic(Synth { seed: 82, ..Default::default() });
+    let sys = GaitSystem::new(&model).expect("system");
+    let flag = Arc::new(AtomicBool::new(false));
+    let opts = SearchOptions { grid: 64, cancel: Some(flag.clone()), ..SearchOptions::new(&sys, 1.0, 50.0) };
+    // the first completed frequency raises the flag, as a Ctrl-C handler would
+    let solved = AtomicUsize::new(0);
+    let progress = |_done: usize, _total: usize| {
+        solved.fetch_add(1, Ordering::Relaxed);
+        flag.store(true, Ordering::Relaxed);
+    };
+    assert!(matches!(search_curve(&sys, &opts, Some(&progress)), Err(GaitError::Cancelled)));
+    // at most one point per worker thread was under way when the flag rose
+    assert!(solved.load(Ordering::Relaxed) <= rayon::current_num_threads(), "{}", solved.load(Ordering::Relaxed));
+    // an unset flag changes nothing
+    flag.store(false, Ordering::Relaxed);
+    let plain = SearchOptions { grid: 64, ..SearchOptions::new(&sys, 1.0, 50.0) };
+    let a = search_curve(&sys, &opts, None).expect("search");
+    let b = search_curve(&sys, &plain, None).expect("search");
+    assert_eq!(a.points, b.points);
+}

@@ -1,0 +1,49 @@
+//! Rust errors as the package's Python exceptions (defined in `wingc/_errors.py`, so they
+//! carry attributes): `ModelError` for a model that cannot be loaded (the rendered
+//! diagnostics and their places), `SolveError` for a computation without an answer,
+//! `ValueError` for bad arguments.
+
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use wing_report::load::LoadError;
+use wing_report::ReportError;
+
+/// An instance of `wingc._errors.NAME` built from `args`, or a RuntimeError if the Python
+/// half of the package is missing.
+fn package_error<'py, A>(py: Python<'py>, name: &str, args: A) -> PyErr
+where
+    A: pyo3::call::PyCallArgs<'py>,
+{
+    let made = py.import("wingc._errors").and_then(|m| m.getattr(name)).and_then(|cls| cls.call1(args));
+    match made {
+        Ok(obj) => PyErr::from_value(obj),
+        Err(e) => PyRuntimeError::new_err(format!("wingc: cannot raise {name}: {e}")),
+    }
+}
+
+/// `wingc.ModelError(message, rendered, diagnostics_json, spans)`.
+pub fn load_error(py: Python<'_>, e: LoadError) -> PyErr {
+    match e {
+        LoadError::Model(d) => {
+            let located = serde_json::to_string(&d.located()).unwrap_or_else(|_| "[]".into());
+            let spans: Vec<(usize, usize)> =
+                d.items.iter().flat_map(|i| i.labels.iter().map(|(s, _)| (s.start, s.end))).collect();
+            let message = d.items.first().map(|i| i.message.clone()).unwrap_or_default();
+            package_error(py, "ModelError", (message, d.render(false), located, spans, d.file_name.clone()))
+        }
+        LoadError::Source(m) => {
+            package_error(py, "ModelError", (m.clone(), m, "[]".to_string(), Vec::<(usize, usize)>::new(), String::new()))
+        }
+        LoadError::Invalid(m) => PyValueError::new_err(m),
+        LoadError::Failed(m) => package_error(py, "SolveError", (m,)),
+    }
+}
+
+/// `ValueError` for a bad request, `wingc.SolveError` for a failed computation.
+pub fn report_error(py: Python<'_>, e: ReportError) -> PyErr {
+    match e {
+        ReportError::Invalid(m) => PyValueError::new_err(m),
+        ReportError::Failed(m) => package_error(py, "SolveError", (m,)),
+        ReportError::Output(o) => PyOSError::new_err(o.to_string()),
+    }
+}

@@ -1,0 +1,44 @@
+"""Shared fixtures: the wingc command line (the oracle the package is compared with) and
+small models written to a temporary folder, so that every test runs in seconds."""
+
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+import wingc
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def wingc_bin() -> str:
+    path = os.environ.get("WINGC", str(ROOT / "target" / "release" / "wingc"))
+    if not os.path.exists(path):
+        pytest.fail(f"the wingc binary is needed as the oracle: {path} (build it, or set WINGC)")
+    return path
+
+
+def run_cli(*args, check=True):
+    """Runs `wingc ARGS...` without colour; returns the CompletedProcess."""
+    r = subprocess.run([wingc_bin(), "--no-color", *map(str, args)], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise AssertionError(f"wingc {' '.join(map(str, args))} failed ({r.returncode}):\n{r.stderr}")
+    return r
+
+
+def coarse(tmp_path: pathlib.Path, name: str, spacing: float = 0.02) -> pathlib.Path:
+    """A built-in model at a coarser lattice spacing, as a file both sides read."""
+    m = wingc.load(name, params={"d": spacing})
+    path = tmp_path / f"{name}_coarse.wing"
+    path.write_text(m.source)
+    return path
+
+
+@pytest.fixture(scope="session")
+def models(tmp_path_factory):
+    d = tmp_path_factory.mktemp("models")
+    return {
+        "pair": coarse(d, "triangular"),
+        "single": coarse(d, "high_aspect_single"),
+    }

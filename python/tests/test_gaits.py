@@ -1,0 +1,83 @@
+"""Modes, gaits and simulations equal the command line's results."""
+
+import json
+
+import numpy as np
+import pytest
+
+import wingc
+from conftest import run_cli
+
+
+def cli_json(*args):
+    return json.loads(run_cli(*args).stdout)
+
+
+def test_optimal_gait_at_one_frequency_equals_the_cli(models):
+    path = models["pair"]
+    g = wingc.load(path).gait_optimal(omega=4.0)
+    ref = cli_json("gait", "optimal", path, "--omega", "4", "--json")
+    assert g.data == ref
+    assert g.gamma == ref["gamma"] and g.omega == 4.0 and g.branch == ref["branch"]
+    z = np.array([e["re"] + 1j * e["im"] for e in ref["inputs"]])
+    assert np.array_equal(g.z, z)
+    assert g.theta.shape == (len(ref["theta"]["masses"]) + len(ref["theta"]["angles"]),)
+    # the cost of the gait is its mean effort: gamma = mean(u^T u) = |z|^2 / 2
+    assert abs(0.5 * np.vdot(g.z, g.z).real - g.gamma) <= 1e-12 * g.gamma
+
+
+def test_search_basic_gait_and_tunables_equal_the_cli(tmp_path, models):
+    path = models["pair"]
+    m = wingc.load(path, k=6e-3)
+    g = m.gait_optimal(search=(1.0, 100.0), grid=16)
+    assert g.data == cli_json("gait", "optimal", path, "--search", "1..100", "--grid", "16", "--set", "k=6e-3", "--json")
+    curve = g.curve_arrays()
+    assert curve["omega"].shape == (16,) and np.nanmin(curve["gamma"]) >= g.gamma * (1 - 1e-9)
+    # the same numbers as the curve.csv the command line writes
+    run_cli("gait", "optimal", path, "--search", "1..100", "--grid", "16", "--set", "k=6e-3", "--out", tmp_path / "s")
+    csv = np.genfromtxt(tmp_path / "s" / "curve.csv", delimiter=",", names=True)
+    for k in ("omega", "gamma", "gamma_sym", "gamma_anti"):
+        assert np.array_equal(curve[k], csv[k], equal_nan=True), k
+    b = m.gait_basic(omega=4.0)
+    assert b.data == cli_json("gait", "basic", path, "--omega", "4", "--set", "k=6e-3", "--json")
+    assert b.gamma is None
+
+
+def test_modes_equal_the_cli(models):
+    path = models["single"]
+    modes = wingc.load(path).modes()
+    assert modes.data == cli_json("modes", path, "--json")
+    assert np.all(np.diff(modes.omega) >= 0) and modes.shapes.shape[0] == modes.n_theta
+
+
+def test_simulations_equal_the_cli(tmp_path, models):
+    path = models["pair"]
+    run_cli("gait", "optimal", path, "--omega", "4", "--out", tmp_path / "g")
+    gait_file = tmp_path / "g" / "gait.json"
+    m = wingc.load(path)
+    for eq in ("nonlinear", "bilinear", "reduced"):
+        out = tmp_path / f"sim-{eq}"
+        ref = cli_json("simulate", path, "--gait", gait_file, "--model", eq, "--periods", "2",
+                       "--steps-per-period", "60", "--average-periods", "1", "--out", out, "--json")
+        s = m.simulate(wingc.Gait.from_file(gait_file), model=eq, periods=2, steps_per_period=60, average_periods=1)
+        mine = dict(s.data)
+        for k in ("gait", "files"):
+            mine.pop(k), ref.pop(k)
+        assert mine == ref, eq
+        series = np.load(out / "timeseries.npy")
+        header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+        assert list(s.series) == header
+        assert np.array_equal(np.column_stack([s.series[c] for c in header]), series), eq
+    # a gait object solved in Python drives the same run as its file
+    g = m.gait_optimal(omega=4.0)
+    again = m.simulate(g, model="bilinear", periods=2, steps_per_period=60, average_periods=1)
+    assert again.mean_velocity == m.simulate(gait_file, model="bilinear", periods=2, steps_per_period=60,
+                                             average_periods=1).mean_velocity
+
+
+def test_a_gait_for_other_tunables_is_refused(models):
+    g = wingc.load(models["pair"]).gait_optimal(omega=4.0)
+    other = wingc.load(models["pair"], k=7e-3)
+    with pytest.raises(wingc.SolveError, match="tunable"):
+        other.simulate(g, model="bilinear", periods=2, steps_per_period=60, average_periods=1)
+    other.simulate(g, model="bilinear", periods=2, steps_per_period=60, average_periods=1, allow_foreign_gait=True)

@@ -1,0 +1,42 @@
+"""Ctrl-C stops a long search: the GIL is released while it runs and the signal is seen."""
+
+import subprocess
+import sys
+import textwrap
+
+CHILD = textwrap.dedent(
+    """
+    import os, signal, sys, threading
+    import wingc
+    m = wingc.load("triangular")
+    started = threading.Event()
+    # another Python thread runs while the search holds no GIL, and raises SIGINT as a
+    # user's Ctrl-C would
+    def interrupt():
+        started.wait()
+        ticks = 0
+        while ticks < 20:      # the main thread is inside the search; Python code still runs here
+            ticks += 1
+            threading.Event().wait(0.05)
+        print("ticks", ticks, flush=True)
+        os.kill(os.getpid(), signal.SIGINT)
+    threading.Thread(target=interrupt, daemon=True).start()
+    started.set()
+    try:
+        # 200000 frequencies on the full two-wing model: hours of work
+        m.gait_optimal(search=(0.5, 200.0), grid=200000)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(0)
+    print("finished", flush=True)
+    sys.exit(3)
+    """
+)
+
+
+def test_ctrl_c_interrupts_a_long_search():
+    # the bound is a safety net for a broken interrupt (the search would run for hours),
+    # not a measurement
+    r = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    assert r.stdout.splitlines() == ["ticks 20", "interrupted"], r.stdout

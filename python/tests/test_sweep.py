@@ -1,0 +1,131 @@
+"""Sweeps: the command line, Python's local run and a Dask cluster give identical results;
+a killed worker loses nothing; an interrupted run resumes; a changed file is recomputed."""
+
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import wingc
+import wingc.sweep
+from conftest import run_cli, wingc_bin
+
+# 4 x 3 x 2 = 24 points of a coarse single wing: span, root chord and the stiffness
+SWEEP = """
+model = "{model}"
+record = ["gait.gamma", "gait.omega", "gait.branch", "check.n_masses"]
+
+[vary]
+l_w = [0.12, 0.14, 0.16, 0.18]
+l_b = {{ from = 0.12, to = 0.16, n = 3 }}
+k = [5e-3, 6e-3]
+
+[compute]
+kind = "search"
+range = [1.0, 50.0]
+grid = 12
+"""
+
+
+@pytest.fixture
+def sweep_file(tmp_path, models):
+    path = tmp_path / "span_chord.toml"
+    path.write_text(SWEEP.format(model=models["single"].name))
+    (tmp_path / models["single"].name).write_text(models["single"].read_text())
+    return path
+
+
+def point_files(out):
+    return {p.name: p.read_bytes() for p in sorted((pathlib.Path(out) / "points").glob("*.json"))}
+
+
+def test_cli_and_python_local_runs_are_identical(tmp_path, sweep_file, models):
+    run_cli("sweep", sweep_file, "--out", tmp_path / "cli", "--jobs", "2")
+    table = wingc.sweep.run(sweep_file, out=tmp_path / "py", jobs=2)
+    assert table.values.shape == (24, 8) and table.computed == 24 and table.reused == 0
+    assert point_files(tmp_path / "cli") == point_files(tmp_path / "py")
+    for f in ("table.csv", "table.npy"):
+        assert (tmp_path / "cli" / f).read_bytes() == (tmp_path / "py" / f).read_bytes()
+    assert np.array_equal(table.values, np.load(tmp_path / "cli" / "table.npy"), equal_nan=True)
+    # every point is its own model: the span and the root chord change the lattice
+    assert len(set(table.column("check.n_masses"))) > 3 and not table.failed
+    # each row equals a direct solve of that point's model
+    p = table.points[13]
+    params = dict(p["params"])
+    m = wingc.load(models["single"], params={"l_w": params["l_w"], "l_b": params["l_b"]}, k=params["k"])
+    g = m.gait_optimal(search=(1.0, 50.0), grid=12)
+    assert dict(p["record"])["gait.gamma"] == g.gamma
+    # the heat maps of a three-parameter sweep are not drawn; the table is
+    assert not list((tmp_path / "cli").glob("heatmap-*"))
+
+
+def test_an_interrupted_run_resumes_with_identical_results_and_a_changed_file_is_redone(tmp_path, sweep_file):
+    full = tmp_path / "full"
+    run_cli("sweep", sweep_file, "--out", full, "--jobs", "1")
+    part = tmp_path / "part"
+    proc = subprocess.Popen([wingc_bin(), "sweep", str(sweep_file), "--out", str(part), "--jobs", "1", "-q"])
+    while len(list((part / "points").glob("*.json"))) < 4 and proc.poll() is None:
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    proc.wait()
+    done = len(list((part / "points").glob("*.json")))
+    assert proc.returncode != 0 and 4 <= done < 24, (proc.returncode, done)
+    # nothing half-written: every point file present is complete
+    for text in point_files(part).values():
+        json.loads(text)
+    out = run_cli("sweep", sweep_file, "--out", part, "--jobs", "2").stdout
+    assert f"{24 - done} computed, {done} already finished" in out
+    assert point_files(part) == point_files(full)
+    assert (part / "table.npy").read_bytes() == (full / "table.npy").read_bytes()
+    # a changed computation changes every point's hash: nothing old is kept
+    sweep_file.write_text(sweep_file.read_text().replace("grid = 12", "grid = 10"))
+    out = run_cli("sweep", sweep_file, "--out", part, "--jobs", "2").stdout
+    assert "24 computed, 0 already finished" in out
+
+
+@pytest.fixture
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as c, distributed.Client(c) as client:
+        yield client
+
+
+def test_a_dask_cluster_gives_the_local_results(tmp_path, sweep_file, cluster):
+    run_cli("sweep", sweep_file, "--out", tmp_path / "local", "--jobs", "2")
+    table = wingc.sweep.run(sweep_file, out=tmp_path / "dask", client=cluster)
+    assert table.computed == 24
+    assert point_files(tmp_path / "dask") == point_files(tmp_path / "local")
+    assert (tmp_path / "dask" / "table.npy").read_bytes() == (tmp_path / "local" / "table.npy").read_bytes()
+    # a second run finds everything finished
+    again = wingc.sweep.run(sweep_file, out=tmp_path / "dask", client=cluster)
+    assert (again.computed, again.reused) == (0, 24)
+
+
+def test_a_killed_worker_loses_no_point_and_duplicates_none(tmp_path, sweep_file, cluster):
+    run_cli("sweep", sweep_file, "--out", tmp_path / "local", "--jobs", "2")
+    out = tmp_path / "dask"
+    pids = list(cluster.run(os.getpid).values())
+    assert len(pids) == 2
+    killed = {}
+
+    def kill_one():
+        while len(list((out / "points").glob("*.json"))) < 3:
+            time.sleep(0.01)
+        killed["at"] = len(list((out / "points").glob("*.json")))
+        os.kill(pids[0], signal.SIGKILL)
+
+    t = threading.Thread(target=kill_one, daemon=True)
+    t.start()
+    table = wingc.sweep.run(sweep_file, out=out, client=cluster)
+    t.join(timeout=60)
+    assert "at" in killed and killed["at"] < 24, killed
+    assert table.computed == 24 and len(table.points) == 24
+    assert sorted(p["index"] for p in table.points) == list(range(24))
+    assert point_files(out) == point_files(tmp_path / "local")
