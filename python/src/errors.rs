@@ -31,9 +31,11 @@ pub fn load_error(py: Python<'_>, e: LoadError) -> PyErr {
             let message = d.items.first().map(|i| i.message.clone()).unwrap_or_default();
             package_error(py, "ModelError", (message, d.render(false), located, spans, d.file_name.clone()))
         }
-        LoadError::Source(m) => {
-            package_error(py, "ModelError", (m.clone(), m, "[]".to_string(), Vec::<(usize, usize)>::new(), String::new()))
-        }
+        LoadError::Source(m) => package_error(
+            py,
+            "ModelError",
+            (m.clone(), m, "[]".to_string(), Vec::<(usize, usize)>::new(), String::new()),
+        ),
         LoadError::Invalid(m) => PyValueError::new_err(m),
         LoadError::Failed(m) => package_error(py, "SolveError", (m,)),
     }

@@ -24,9 +24,7 @@ struct Inner {
 
 impl Inner {
     fn system(&self) -> Result<Arc<GaitSystem>, String> {
-        self.sys
-            .get_or_init(|| GaitSystem::new(&self.prep.bilinear).map(Arc::new).map_err(|e| e.to_string()))
-            .clone()
+        self.sys.get_or_init(|| GaitSystem::new(&self.prep.bilinear).map(Arc::new).map_err(|e| e.to_string())).clone()
     }
 }
 
@@ -199,11 +197,7 @@ impl NativeModel {
             "sym" | "symmetric" => BranchChoice::Sym,
             "anti" | "antisymmetric" => BranchChoice::Anti,
             "full" => BranchChoice::Full,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "branch `{other}`: expected both, sym, anti or full"
-                )))
-            }
+            other => return Err(PyValueError::new_err(format!("branch `{other}`: expected both, sym, anti or full"))),
         };
         let opts = SolveOptions { cost, choice, grid, show_bar: false };
         let inner = self.inner.clone();
@@ -239,9 +233,7 @@ impl NativeModel {
             "bilinear" => ModelKind::Bilinear,
             "nonlinear" | "full" => ModelKind::Nonlinear,
             other => {
-                return Err(PyValueError::new_err(format!(
-                    "model `{other}`: expected reduced, bilinear or nonlinear"
-                )))
+                return Err(PyValueError::new_err(format!("model `{other}`: expected reduced, bilinear or nonlinear")))
             }
         };
         let settings =

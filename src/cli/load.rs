@@ -2,8 +2,8 @@
 //! ([`wing_report::load`], shared with the Python package and sweeps).
 
 use super::CliError;
-pub use wing_report::load::{compile_text, read_source, Loaded, SourceError};
 use wing_report::load::LoadError;
+pub use wing_report::load::{compile_text, read_source, Loaded, SourceError};
 use wing_runtime::BilinearModel;
 
 /// The numeric bilinear model of `loaded` at the default parameters.

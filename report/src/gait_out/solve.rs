@@ -8,7 +8,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use wing_runtime::gait::{
-    basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method, SearchOptions,
+    basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method,
+    SearchOptions,
 };
 
 /// Log-spaced grid points of a frequency search unless the caller asks for another number

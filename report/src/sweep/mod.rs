@@ -56,8 +56,8 @@ impl Sweep {
         } else {
             relative.display().to_string()
         };
-        let (model_name, model_text) =
-            read_source(&model_spec).map_err(|e| ReportError::Invalid(format!("{file_name}: model: {}", source_message(&model_spec, &e))))?;
+        let (model_name, model_text) = read_source(&model_spec)
+            .map_err(|e| ReportError::Invalid(format!("{file_name}: model: {}", source_message(&model_spec, &e))))?;
         Sweep::from_parts(&file_name, &text, &model_name, &model_text)
     }
 

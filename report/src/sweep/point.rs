@@ -101,7 +101,8 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
     let tunable_names = &sweep.tunables;
     let (tunables, params): (Vec<_>, Vec<_>) = values.into_iter().partition(|(k, _)| tunable_names.contains(k));
     let text = override_params(&sweep.model_text, &params).map_err(|e| e.to_string())?;
-    let loaded = compile_text(sweep.model_name.clone(), &text).map_err(|d| LoadError::Model(Box::new(d)).to_string())?;
+    let loaded =
+        compile_text(sweep.model_name.clone(), &text).map_err(|d| LoadError::Model(Box::new(d)).to_string())?;
     let prep = prepare(loaded, &tunables).map_err(|e| e.to_string())?;
     let bil = &prep.bilinear;
     let mut out = json!({
@@ -134,11 +135,7 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
     };
     let (target, grid, choice) = gait_target;
     let sys = GaitSystem::new(bil).map_err(|e| e.to_string())?;
-    let opts = SolveOptions {
-        grid: grid.unwrap_or(gait_out::DEFAULT_SEARCH_GRID),
-        choice,
-        ..SolveOptions::effort()
-    };
+    let opts = SolveOptions { grid: grid.unwrap_or(gait_out::DEFAULT_SEARCH_GRID), choice, ..SolveOptions::effort() };
     let gait = gait_out::solve_optimal(&sys, target, &opts)
         .map_err(|e| e.to_string())?
         .with_provenance(bil.model_hash, &prep.params);

@@ -86,9 +86,7 @@ impl Compute {
             Compute::Check => &["check.n_masses", "check.n_theta", "check.n_inputs"],
             Compute::Modes => &["check.n_theta", "modes.first_elastic_omega"],
             Compute::Gait { .. } | Compute::Search { .. } => &["gait.gamma", "gait.omega", "gait.branch"],
-            Compute::Simulate { .. } => {
-                &["gait.gamma", "gait.omega", "simulation.mean_velocity", "simulation.ratio"]
-            }
+            Compute::Simulate { .. } => &["gait.gamma", "gait.omega", "simulation.mean_velocity", "simulation.ratio"],
         };
         r.iter().map(|s| s.to_string()).collect()
     }
