@@ -56,4 +56,4 @@ def test_other_bad_requests_are_python_exceptions(models):
     with pytest.raises(ValueError, match="periods"):
         m.simulate(m.gait_optimal(omega=4.0), periods=0)
     with pytest.raises(wingc.SolveError, match="without actuator inputs"):
-        m.simulate(m.gait_basic(omega=4.0), model="bilinear", periods=1)
+        m.simulate(m.gait_basic(omega=20.0), model="bilinear", periods=2, average_periods=1)

@@ -38,8 +38,8 @@ def test_search_basic_gait_and_tunables_equal_the_cli(tmp_path, models):
     csv = np.genfromtxt(tmp_path / "s" / "curve.csv", delimiter=",", names=True)
     for k in ("omega", "gamma", "gamma_sym", "gamma_anti"):
         assert np.array_equal(curve[k], csv[k], equal_nan=True), k
-    b = m.gait_basic(omega=4.0)
-    assert b.data == cli_json("gait", "basic", path, "--omega", "4", "--set", "k=6e-3", "--json")
+    b = m.gait_basic(omega=20.0)
+    assert b.data == cli_json("gait", "basic", path, "--omega", "20", "--set", "k=6e-3", "--json")
     assert b.gamma is None
 
 

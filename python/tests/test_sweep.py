@@ -48,7 +48,7 @@ def point_files(out):
 def test_cli_and_python_local_runs_are_identical(tmp_path, sweep_file, models):
     run_cli("sweep", sweep_file, "--out", tmp_path / "cli", "--jobs", "2")
     table = wingc.sweep.run(sweep_file, out=tmp_path / "py", jobs=2)
-    assert table.values.shape == (24, 8) and table.computed == 24 and table.reused == 0
+    assert table.values.shape == (24, 9) and table.computed == 24 and table.reused == 0
     assert point_files(tmp_path / "cli") == point_files(tmp_path / "py")
     for f in ("table.csv", "table.npy"):
         assert (tmp_path / "cli" / f).read_bytes() == (tmp_path / "py" / f).read_bytes()

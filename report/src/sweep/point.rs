@@ -168,7 +168,15 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
 pub fn run_point(sweep: &Sweep, index: usize) -> PointResult {
     let params = sweep.spec.point(index);
     let point_hash = point_hash(sweep, index);
-    match compute(sweep, index) {
+    // one thread per point: the solvers split their work by the thread count, which
+    // changes the last bits of a result, and a point must give the same numbers on a
+    // laptop and on a cluster worker (the points themselves run in parallel)
+    let serial = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+    let result = match serial {
+        Ok(pool) => pool.install(|| compute(sweep, index)),
+        Err(e) => Err(format!("cannot start a worker thread: {e}")),
+    };
+    match result {
         Ok(result) => PointResult {
             index,
             point_hash,
