@@ -49,7 +49,8 @@ impl Figure for HeatFigure<'_> {
             .margin(16)
             .x_label_area_size(60)
             .y_label_area_size(90)
-            .build_cartesian_2d((0..nx as i32).into_segmented(), (0..ny as i32).into_segmented())
+            // a segmented range a..b has b - a + 1 segments: one per grid value here
+            .build_cartesian_2d((0..nx as i32 - 1).into_segmented(), (0..ny as i32 - 1).into_segmented())
             .map_err(de)?;
         // a grid value under the centre of its cell, nothing elsewhere
         let label_of = |values: &[f64], v: &SegmentValue<i32>| match v {
@@ -68,8 +69,8 @@ impl Figure for HeatFigure<'_> {
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_labels(nx + 1)
-            .y_labels(ny + 1)
+            .x_labels(nx)
+            .y_labels(ny)
             .x_label_formatter(&fx)
             .y_label_formatter(&fy)
             .x_label_style(text(font_size::TICK))

@@ -81,6 +81,7 @@ fn number(v: &Value) -> f64 {
 fn csv_cell(v: &Value) -> String {
     match v {
         Value::Null => String::new(),
+        Value::Number(n) if n.is_i64() || n.is_u64() => n.to_string(),
         Value::Number(n) => n.as_f64().map(|x| format!("{x:?}")).unwrap_or_default(),
         Value::String(s) if s.contains([',', '"', '\n']) => format!("\"{}\"", s.replace('"', "\"\"")),
         Value::String(s) => s.clone(),
@@ -123,6 +124,8 @@ pub fn finish(sweep: &Sweep, out: &Path) -> Result<SweepTable, ReportError> {
         row.extend(p.record.iter().map(|(_, v)| number(v)));
         let mut cells: Vec<String> = row[..spec.axes.len() + 2].iter().map(|x| format!("{x:?}")).collect();
         cells[0] = p.index.to_string();
+        let ok = cells.len() - 1;
+        cells[ok] = if p.status == "ok" { "1" } else { "0" }.to_string();
         cells.extend(p.record.iter().map(|(_, v)| csv_cell(v)));
         csv.push_str(&cells.join(","));
         csv.push('\n');
@@ -160,7 +163,8 @@ fn heat_maps(sweep: &Sweep, out: &Path, points: &[PointResult]) -> Result<(), Re
         if !values.iter().any(|v| v.is_finite()) {
             continue;
         }
-        let title = format!("{name} over {} and {} ({})", xa.name, ya.name, sweep.model_name);
+        let model = Path::new(&sweep.model_name).file_stem().map(|s| s.to_string_lossy().into_owned());
+        let title = format!("{name} over {} and {} ({})", xa.name, ya.name, model.unwrap_or_default());
         let h = HeatMap {
             title: &title,
             x_label: &xa.name,
