@@ -225,7 +225,7 @@ impl SweepSpec {
             }
         }
         let total = axes.iter().try_fold(1usize, |acc, a| acc.checked_mul(a.values.len()));
-        if total.map_or(true, |t| t > MAX_POINTS) {
+        if total.is_none_or(|t| t > MAX_POINTS) {
             return Err(ReportError::Invalid(format!("{name}: more than {MAX_POINTS} points")));
         }
         let compute = raw.compute;
@@ -270,7 +270,7 @@ fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
     let positive = |w: f64| w.is_finite() && w > 0.0;
     let range_ok = |r: &[f64; 2]| r[0] > 0.0 && r[1] > r[0] && r[1].is_finite();
     let branch_ok = |b: &Option<String>| {
-        b.as_deref().map_or(true, |b| ["both", "sym", "anti", "full", "symmetric", "antisymmetric"].contains(&b))
+        b.as_deref().is_none_or(|b| ["both", "sym", "anti", "full", "symmetric", "antisymmetric"].contains(&b))
     };
     match c {
         Compute::Check | Compute::Modes => Ok(()),
