@@ -18,6 +18,7 @@ mod refine;
 mod reproduce;
 mod schedule;
 mod simulate;
+mod sweep;
 mod view;
 mod watch;
 
@@ -99,6 +100,21 @@ pub enum Command {
     /// The reduced plant as an FMU (FMI 3.0 or 2.0) for Simulink, OpenModelica, FMPy
     /// (docs/fmi.md).
     Fmu(fmu::FmuArgs),
+    /// A design sweep: every point of a TOML sweep file, in parallel, resuming finished
+    /// points; a table (CSV, NPY) and heat maps at the end (docs/sweeps.md).
+    Sweep {
+        /// The sweep file (TOML).
+        file: PathBuf,
+        /// Output directory (reused: finished points are kept).
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Worker threads (0: one per core).
+        #[arg(long, short, default_value_t = 0)]
+        jobs: usize,
+        /// No progress bar and no summary line.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Format .wing files in the canonical layout, in place (docs/editor.md).
     Fmt {
         /// The .wing files.
@@ -145,6 +161,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Fmu(args) => fmu::run(&args, color),
         Command::Reproduce { out } => reproduce::run(&out),
+        Command::Sweep { file, out, jobs, quiet } => sweep::run(&file, &out, jobs, quiet),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),
         Command::View(args) => view::run(&args, color),
