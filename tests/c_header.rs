@@ -313,7 +313,12 @@ fn compare_with_rust(hs: &[PathBuf], real: Real) {
                     let r = symbolic.arena.eval(e, &set.params);
                     let scale = r.abs().max(c.abs());
                     let tol = rtol * scale;
-                    assert!((r - c).abs() <= tol, "{name} set {s} ({real}): {}[{i}] = {c} in C, {r} in Rust", a.name);
+                    // NaN stands for "no limit" in the torque limits
+                    assert!(
+                        (r.is_nan() && c.is_nan()) || (r - c).abs() <= tol,
+                        "{name} set {s} ({real}): {}[{i}] = {c} in C, {r} in Rust",
+                        a.name
+                    );
                     if scale > 0.0 {
                         worst = worst.max((r - c).abs() / scale);
                     }

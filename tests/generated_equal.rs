@@ -133,14 +133,14 @@ fn generated_designs_with_varying_fields_equal_in_process() {
         let defaults = wing_models::designs::default_params(name).expect("params");
         assert_eq!(defaults, symbolic.default_params(), "{name}: the generated defaults");
         let generated = wing_models::designs::bilinear(name).expect("generated design builds");
-        // the generated code does not carry torque limits (docs/generated-code.md): the rest must be equal
-        let without_limits = |m: wing_runtime::BilinearModel| m.with_torque_limits(Vec::new());
-        let reference = without_limits(symbolic.evaluate(&defaults).expect("builds"));
+        // the torque limits are compared too (the manta sets them)
+        let reference = symbolic.evaluate(&defaults).expect("builds");
+        assert_eq!(!reference.torque_limits.is_empty(), *name == "manta", "{name}: which designs set torque limits");
         let n = check(name, &generated, &reference);
         assert!(n >= reference.stored_entries(), "{name}: compared {n} numbers");
         let changed: Vec<f64> = defaults.iter().map(|x| x * 1.5 + 0.01).collect();
         let generated = wing_models::designs::bilinear_at(name, &changed).expect("known").expect("builds");
-        check(name, &generated, &without_limits(symbolic.evaluate(&changed).expect("builds")));
+        check(name, &generated, &symbolic.evaluate(&changed).expect("builds"));
         // properties vary over the planform: the test covers per-point coefficients
         let g = &generated.parts.geometry;
         let varies = |v: Vec<f64>| v.iter().any(|&x| x != v[0]);

@@ -147,6 +147,10 @@ pub struct SymbolicBilinear {
     pub kinetic_cross: SymbolicMatrix,
     /// The r-r block of the mass matrix at 0 (`m_t I` by construction; kept as a check).
     pub kinetic_rr: Vec<ExprId>,
+    /// The torque limit of each actuator (entries of `u`), NaN where its wing sets none;
+    /// `None` when no actuator has one. The emitters carry it; [`SymbolicBilinear::evaluate`]
+    /// evaluates the same limits from the lattice ([`SymbolicBilinear::torque_limits`]).
+    pub torque_limits: Option<Vec<ExprId>>,
 }
 
 /// Every expression of a [`SymbolicBilinear`] in one fixed order, for one-pass evaluation.

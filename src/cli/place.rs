@@ -3,7 +3,7 @@
 //! gait, for `M = 1..count` (docs/placement.md).
 
 use super::gait::parse_range;
-use super::load::{compile_text, read_source, Loaded, SourceError};
+use super::load::{bilinear_of, compile_text, read_source, Loaded, SourceError};
 use super::model_args::{prepare, ModelArgs};
 use super::CliError;
 use clap::{ArgGroup, Args};
@@ -163,7 +163,7 @@ fn candidate_joints(
     }
     let shown = format!("{file_name} (actuate = {selection}, from --candidates)");
     let cand = compile_text(shown, &edited).map_err(|d| CliError::Model(d.render(color)))?;
-    let b = cand.bilinear()?;
+    let b = bilinear_of(&cand)?;
     let g = &b.parts.geometry;
     let same = g.joints.len() == geometry.joints.len()
         && g.joints.iter().zip(&geometry.joints).all(|(a, b)| a.kind == b.kind && a.mass == b.mass);

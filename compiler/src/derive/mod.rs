@@ -89,6 +89,7 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
     let n_act = stencils::joints(&mut ar, &mut acc, &lattice, &frame.points.joints);
     let m = assemble::collect(&mut ar, acc, &dims, n_act);
     let v_y = velocity_expr(model, &mut ar);
+    let torque_limits = torque_limit_exprs(&lattice, &mut ar);
     let Frame { wings, points, all_uniform, body, m_t, mu, .. } = frame;
     SymbolicBilinear {
         model: model.clone(),
@@ -112,7 +113,25 @@ pub fn derive(model: &Model, lattice: Lattice) -> SymbolicBilinear {
         r_hess: m.r_hess,
         kinetic_cross: m.kinetic_cross,
         kinetic_rr: m.kinetic_rr,
+        torque_limits,
     }
+}
+
+/// Each actuator's torque limit in the arena (NaN where its wing sets none), or `None` when
+/// the model sets no limit at all, so that models without limits emit exactly as before.
+fn torque_limit_exprs(lattice: &Lattice, ar: &mut Arena) -> Option<Vec<ExprId>> {
+    let actuated = || lattice.joints.iter().filter(|j| j.actuated);
+    if actuated().all(|j| j.torque_limit.is_none()) {
+        return None;
+    }
+    Some(
+        actuated()
+            .map(|j| match &j.torque_limit {
+                Some(e) => param_expr(ar, e),
+                None => ar.num(f64::NAN),
+            })
+            .collect(),
+    )
 }
 
 /// The target speed: the gait block's velocity, else a parameter named `v_y`,

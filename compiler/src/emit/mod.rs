@@ -238,8 +238,18 @@ pub fn arrays(s: &SymbolicBilinear) -> Vec<NamedArray> {
         let pq = pair(k);
         out.push(csc(&format!("r_hess_{pq}"), format!("Core of the Hessian of R_{pq} in theta at 0."), m));
     }
+    if let Some(limits) = &s.torque_limits {
+        out.push(dense(
+            TORQUE_LIMITS,
+            "Per actuator (entries of u): the torque limit |u_j| <= limit, N m; NaN where its wing sets none.",
+            limits.clone(),
+        ));
+    }
     out
 }
+
+/// Name of the array of actuator torque limits (emitted only for models that set one).
+pub const TORQUE_LIMITS: &str = "torque_limits";
 
 /// An operand of straight-line code.
 #[derive(Clone, Copy, Debug, PartialEq)]

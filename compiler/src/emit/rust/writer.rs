@@ -109,6 +109,8 @@ struct RustModule {
     per_point: bool,
     /// The data file, when the constant arrays live in one.
     data: Option<DataFileText>,
+    /// Whether the model sets actuator torque limits (then `bilinear_model` carries them).
+    limits: bool,
 }
 
 /// The module's text and, in the data-file layout, the data file's bytes.
@@ -198,6 +200,7 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) ->
         r_hess: a.r_hess,
         per_point: s.points.is_some(),
         data: data_text,
+        limits: s.torque_limits.is_some(),
     };
     let code = match module.render() {
         Ok(text) => text,
