@@ -80,9 +80,10 @@ fn hash_macro(name: &str) -> String {
     format!("{}_MODEL_HASH", name.to_uppercase())
 }
 
-/// Starts `compiler FLAGS extra check.c` against one header (`-c` when `exe` is None).
+/// Starts `compiler FLAGS extra check.c` against one header (`-c` unless `link`).
 fn spawn_check(compiler: &str, extra: &[&str], header: &Path, out: &Path, link: bool) -> std::process::Child {
     let name = header.file_stem().and_then(|s| s.to_str()).expect("header name");
+    let up = name.to_uppercase();
     let mut cmd = Command::new(compiler);
     cmd.args(FLAGS)
         .args(extra)
@@ -91,6 +92,7 @@ fn spawn_check(compiler: &str, extra: &[&str], header: &Path, out: &Path, link: 
         .arg(format!("-DWING_MODEL={name}"))
         .arg(format!("-DWING_HEADER=\"{name}.h\""))
         .arg(format!("-DWING_HASH={}", hash_macro(name)))
+        .args(["N_MASSES", "N_JOINTS", "N_STENCIL", "N_INPUTS"].map(|m| format!("-DWING_{m}={up}_{m}")))
         .arg(root().join("tests/c/check.c"))
         .arg("-o")
         .arg(out);
@@ -204,6 +206,8 @@ struct Printed {
     patterns: Patterns,
     order: Vec<String>,
     hash: Option<u64>,
+    /// The geometry lines (masses, joints, stencils, actuators) as printed.
+    geometry: Vec<String>,
 }
 
 fn parse(stdout: &str) -> Printed {
@@ -211,6 +215,7 @@ fn parse(stdout: &str) -> Printed {
     let mut sets: Vec<Set> = vec![Set::default(), Set::default()];
     let mut patterns: Patterns = HashMap::new();
     let mut order = Vec::new();
+    let mut geometry = Vec::new();
     for line in stdout.lines() {
         let f: Vec<&str> = line.split_whitespace().collect();
         let num = |s: &str| s.parse::<f64>().unwrap_or_else(|_| panic!("bad number in `{line}`"));
@@ -235,10 +240,11 @@ fn parse(stdout: &str) -> Printed {
                 assert_eq!(vals.len(), int(i));
                 vals.push(num(v));
             }
+            ["mass" | "joint" | "stencil" | "actuator", ..] => geometry.push(line.to_string()),
             _ => panic!("unexpected line from check.c: `{line}`"),
         }
     }
-    Printed { sets, patterns, order, hash }
+    Printed { sets, patterns, order, hash, geometry }
 }
 
 /// The source of a paper model (compiled in) or of a design (`models/designs/NAME.wing`).
@@ -279,7 +285,6 @@ fn design_headers(dir: &Path, real: Real) -> Vec<PathBuf> {
 fn compare_with_rust(hs: &[PathBuf], real: Real) {
     let dir = tempfile::tempdir().expect("temp dir");
     let exes = build_checks(hs, dir.path());
-    let rtol = tolerance(real);
     for (header, exe) in hs.iter().zip(exes) {
         let name = header.file_stem().and_then(|s| s.to_str()).expect("name").to_string();
         let source = model_source(&name);
@@ -287,54 +292,67 @@ fn compare_with_rust(hs: &[PathBuf], real: Real) {
         let symbolic = wing_compiler::compile(&model).expect("model compiles");
         let run = Command::new(&exe).output().expect("check runs");
         assert!(run.status.success(), "check_{name} failed");
-        let Printed { sets, patterns, order, hash } = parse(&String::from_utf8_lossy(&run.stdout));
-        assert_eq!(hash, Some(symbolic.model_hash()), "{name} ({real}): the header's model hash");
-        let expected = arrays(&symbolic);
-        assert_eq!(order, expected.iter().map(|a| a.name.clone()).collect::<Vec<_>>(), "{name}: array list");
-        let defaults: Vec<f64> = match real {
-            Real::Double => symbolic.default_params(),
-            // float literals: the defaults rounded to float
-            Real::Float => symbolic.default_params().iter().map(|&x| f64::from(x as f32)).collect(),
-        };
-        assert_eq!(sets[0].params, defaults, "{name}: C defaults");
-        assert_ne!(sets[0].params, sets[1].params, "{name}: the changed set must change something");
-        let mut compared = 0usize;
-        let mut moved = 0usize;
-        let mut worst = 0.0f64;
-        for (s, set) in sets.iter().enumerate() {
-            for a in &expected {
-                let got = &set.values[&a.name];
-                assert_eq!(got.len(), a.values.len(), "{name}: length of {}", a.name);
-                if let ArrayKind::Csc { col_ptr, row_idx, .. } = &a.kind {
-                    let (cp, ri) = &patterns[&a.name];
-                    assert_eq!((cp, ri), (col_ptr, row_idx), "{name}: pattern of {}", a.name);
+        let printed = parse(&String::from_utf8_lossy(&run.stdout));
+        check_printed(&name, &symbolic, &printed, real);
+    }
+}
+
+/// Compares what check.c printed for model `name` with the in-process evaluation.
+fn check_printed(name: &str, symbolic: &wing_compiler::SymbolicBilinear, printed: &Printed, real: Real) {
+    let rtol = tolerance(real);
+    let Printed { sets, patterns, order, hash, geometry } = printed;
+    let lattice = &symbolic.lattice;
+    let expected_lines = lattice.masses.len()
+        + lattice.joints.len()
+        + lattice.joints.iter().map(|j| j.stencil.len()).sum::<usize>()
+        + lattice.joints.iter().filter(|j| j.actuated).count();
+    assert_eq!(geometry.len(), expected_lines, "{name}: geometry lines");
+    assert_eq!(*hash, Some(symbolic.model_hash()), "{name} ({real}): the header's model hash");
+    let expected = arrays(symbolic);
+    assert_eq!(*order, expected.iter().map(|a| a.name.clone()).collect::<Vec<_>>(), "{name}: array list");
+    let defaults: Vec<f64> = match real {
+        Real::Double => symbolic.default_params(),
+        // float literals: the defaults rounded to float
+        Real::Float => symbolic.default_params().iter().map(|&x| f64::from(x as f32)).collect(),
+    };
+    assert_eq!(sets[0].params, defaults, "{name}: C defaults");
+    assert_ne!(sets[0].params, sets[1].params, "{name}: the changed set must change something");
+    let mut compared = 0usize;
+    let mut moved = 0usize;
+    let mut worst = 0.0f64;
+    for (s, set) in sets.iter().enumerate() {
+        for a in &expected {
+            let got = &set.values[&a.name];
+            assert_eq!(got.len(), a.values.len(), "{name}: length of {}", a.name);
+            if let ArrayKind::Csc { col_ptr, row_idx, .. } = &a.kind {
+                let (cp, ri) = &patterns[&a.name];
+                assert_eq!((cp, ri), (col_ptr, row_idx), "{name}: pattern of {}", a.name);
+            }
+            for (i, (&e, &c)) in a.values.iter().zip(got).enumerate() {
+                let r = symbolic.arena.eval(e, &set.params);
+                let scale = r.abs().max(c.abs());
+                let tol = rtol * scale;
+                // NaN stands for "no limit" in the torque limits
+                assert!(
+                    (r.is_nan() && c.is_nan()) || (r - c).abs() <= tol,
+                    "{name} set {s} ({real}): {}[{i}] = {c} in C, {r} in Rust",
+                    a.name
+                );
+                if scale > 0.0 {
+                    worst = worst.max((r - c).abs() / scale);
                 }
-                for (i, (&e, &c)) in a.values.iter().zip(got).enumerate() {
-                    let r = symbolic.arena.eval(e, &set.params);
-                    let scale = r.abs().max(c.abs());
-                    let tol = rtol * scale;
-                    // NaN stands for "no limit" in the torque limits
-                    assert!(
-                        (r.is_nan() && c.is_nan()) || (r - c).abs() <= tol,
-                        "{name} set {s} ({real}): {}[{i}] = {c} in C, {r} in Rust",
-                        a.name
-                    );
-                    if scale > 0.0 {
-                        worst = worst.max((r - c).abs() / scale);
-                    }
-                    compared += 1;
-                    if s == 1 && r != symbolic.arena.eval(e, &sets[0].params) {
-                        moved += 1;
-                    }
+                compared += 1;
+                if s == 1 && r != symbolic.arena.eval(e, &sets[0].params) {
+                    moved += 1;
                 }
             }
         }
-        assert!(compared > 1000, "{name}: only {compared} numbers compared");
-        assert!(moved > 0, "{name}: no value depends on the tunables");
-        eprintln!(
-            "{name} ({real}): {compared} C values equal to Rust's ({moved} moved with the tunables), worst {worst:.1e}"
-        );
     }
+    assert!(compared > 1000, "{name}: only {compared} numbers compared");
+    assert!(moved > 0, "{name}: no value depends on the tunables");
+    eprintln!(
+        "{name} ({real}): {compared} C values equal to Rust's ({moved} moved with the tunables), worst {worst:.1e}"
+    );
 }
 
 #[test]
@@ -406,4 +424,92 @@ fn controller_example_builds_and_prints_torques() {
     assert!(u0.iter().any(|u| *u != 0.0));
     let bad = Command::new(&exe).arg("x").output().expect("controller runs");
     assert_eq!(bad.status.code(), Some(2), "a bad argument is a usage error");
+}
+
+/// The data-file layout (docs/generated-code.md#data-files): the triangular model's header
+/// with its constants in `triangular.h.data` compiles cleanly (also for a Cortex-M4F), reads
+/// and checks the file, prints the same geometry as the inline header and the same values
+/// as the in-process model; the file holds the same bytes as the Rust module's data file;
+/// a damaged, truncated, foreign or missing file is refused with its reason.
+#[test]
+fn data_file_header_equals_the_inline_header_and_the_in_process_model() {
+    use wing_compiler::emit::DataLayout;
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found (CI installs it); the data-file header was not checked");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let name = "triangular";
+    let file = format!("{name}.wing");
+    let model = wing_dsl::compile_source(&file, &model_source(name)).expect("model compiles");
+    let symbolic = wing_compiler::compile(&model).expect("model compiles");
+    let options = Options::for_source(Path::new(&file)).with_data(DataLayout::File);
+    let data_name = wing_compiler::emit::c::data_file_name(&format!("{name}.h"));
+    let out = wing_compiler::emit::c::emit_files(&symbolic, &options, &data_name);
+    let (written_name, bytes) = out.data.expect("the file layout writes a data file");
+    assert_eq!(written_name, "triangular.h.data");
+    let rust = wing_compiler::emit::rust::emit_files(&symbolic, &options, "triangular.rs.data");
+    assert_eq!(rust.data.expect("rust data").1, bytes, "the C and the Rust data files are the same bytes");
+    // the header holds no array initializer of the lattice's size: it is small
+    let inline = std::fs::read_to_string(root().join("generated/triangular.h")).expect("inline header");
+    assert!(out.code.len() * 4 < inline.len(), "{} bytes against {} inline", out.code.len(), inline.len());
+    let data_dir = dir.path().join("data");
+    std::fs::create_dir(&data_dir).expect("dir");
+    let header = data_dir.join(format!("{name}.h"));
+    std::fs::write(&header, &out.code).expect("write header");
+    let data_path = data_dir.join(&written_name);
+    std::fs::write(&data_path, &bytes).expect("write data");
+    compile_alone("gcc", &[], &header, dir.path());
+    if arm_gcc_available() {
+        compile_alone("arm-none-eabi-gcc", &ARM_FLAGS, &header, dir.path());
+    }
+
+    let data_defines = ["-DWING_DATA=1", "-DWING_DATA_LEN=TRIANGULAR_DATA_FILE_LEN"];
+    let exe = dir.path().join("check_data");
+    let built = spawn_check("gcc", &data_defines, &header, &exe, true).wait_with_output().expect("gcc finishes");
+    assert!(built.status.success(), "check.c in the data layout:\n{}", String::from_utf8_lossy(&built.stderr));
+    let run = Command::new(&exe).arg(&data_path).output().expect("check runs");
+    assert!(run.status.success(), "check_data failed: {}", String::from_utf8_lossy(&run.stderr));
+    let printed = parse(&String::from_utf8_lossy(&run.stdout));
+    check_printed(name, &symbolic, &printed, Real::Double);
+
+    // the inline header prints the same geometry and patterns, line for line
+    let inline_exe = dir.path().join("check_inline");
+    let built = spawn_check("gcc", &[], &root().join("generated/triangular.h"), &inline_exe, true)
+        .wait_with_output()
+        .expect("gcc finishes");
+    assert!(built.status.success(), "{}", String::from_utf8_lossy(&built.stderr));
+    let inline_run = Command::new(&inline_exe).output().expect("inline check runs");
+    assert!(inline_run.status.success());
+    let inline_printed = parse(&String::from_utf8_lossy(&inline_run.stdout));
+    assert_eq!(printed.geometry, inline_printed.geometry, "the geometry tables of both layouts");
+    assert_eq!(printed.patterns, inline_printed.patterns, "the matrix patterns of both layouts");
+
+    // refused files: the reason is the status the header documents
+    let refused = |bytes: &[u8], what: &str| -> String {
+        let path = dir.path().join("refused.data");
+        std::fs::write(&path, bytes).expect("write");
+        let run = Command::new(&exe).arg(&path).output().expect("check runs");
+        assert_eq!(run.status.code(), Some(3), "{what}: refused");
+        String::from_utf8_lossy(&run.stderr).into_owned()
+    };
+    let mut damaged = bytes.clone();
+    let last = damaged.len() - 1;
+    damaged[last] ^= 1;
+    assert!(refused(&damaged, "one bit flipped").contains("refused: 3"), "bad hash");
+    assert!(refused(&bytes[..bytes.len() - 8], "truncated").contains("refused: 1"), "bad length");
+    let mut magic = bytes.clone();
+    magic[0] = b'X';
+    assert!(refused(&magic, "not a data file").contains("refused: 2"), "bad magic");
+    let missing = Command::new(&exe).arg(dir.path().join("missing.data")).output().expect("check runs");
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("refused: 4"), "unreadable");
+    // the data file of another model of the same size (another water density) is refused
+    let changed = model_source(name).replacen("param rho = 1000 [kg/m^3]", "param rho = 1010 [kg/m^3]", 1);
+    assert_ne!(changed, model_source(name), "the density line is in the model");
+    let other_model = wing_dsl::compile_source(&file, &changed).expect("compiles");
+    let other = wing_compiler::compile(&other_model).expect("compiles");
+    let other_bytes = wing_compiler::emit::c::emit_files(&other, &options, &data_name).data.expect("data").1;
+    assert_eq!(other_bytes.len(), bytes.len());
+    assert_ne!(other_bytes, bytes);
+    assert!(refused(&other_bytes, "another model's").contains("refused: 3"));
 }

@@ -95,3 +95,33 @@ fn a_large_model_gets_a_data_file_beside_its_module_and_a_paper_model_does_not()
     std::fs::create_dir(&inline).expect("mkdir");
     assert_eq!(compile_rust(&refined, &inline, &["--data", "inline"]), ["m.rs"]);
 }
+
+#[test]
+fn a_large_model_gets_a_c_data_file_with_the_rust_module_s_bytes() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let paper = root().join("models/triangular.wing");
+    let text = std::fs::read_to_string(&paper).expect("model").replace("param d = 0.01 [m]", "param d = 0.005 [m]");
+    let refined = dir.path().join("refined.wing");
+    std::fs::write(&refined, text).expect("write");
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).expect("mkdir");
+    let h = out_dir.join("m.h");
+    let names = compile_rust(&refined, &out_dir, &["--c", h.to_str().expect("utf-8")]);
+    assert_eq!(names, ["m.h", "m.h.data", "m.rs", "m.rs.data"]);
+    let c_data = std::fs::read(out_dir.join("m.h.data")).expect("C data");
+    assert_eq!(c_data, std::fs::read(out_dir.join("m.rs.data")).expect("Rust data"), "one layout, the same bytes");
+    let header = std::fs::read_to_string(&h).expect("header");
+    assert!(header.contains("`m.h.data`"), "the header names its data file");
+    assert!(header.contains(&format!("#define TRIANGULAR_DATA_FILE_LEN {}UL", c_data.len())));
+    assert!(header.len() < 150_000, "only code is left in the header: {} bytes", header.len());
+    // the paper's model stays a plain header unless asked
+    let plain = dir.path().join("plain");
+    std::fs::create_dir(&plain).expect("mkdir");
+    let ph = plain.join("m.h");
+    assert_eq!(compile_rust(&paper, &plain, &["--c", ph.to_str().expect("utf-8")]), ["m.h", "m.rs"]);
+    let forced = dir.path().join("forced");
+    std::fs::create_dir(&forced).expect("mkdir");
+    let fh = forced.join("m.h");
+    let names = compile_rust(&paper, &forced, &["--c", fh.to_str().expect("utf-8"), "--data", "file"]);
+    assert_eq!(names, ["m.h", "m.h.data", "m.rs", "m.rs.data"]);
+}

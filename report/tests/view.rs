@@ -112,7 +112,9 @@ fn optimal_gait_view_reads_back_and_moves_like_the_gait() {
     let bil = model("triangular");
     let g = &bil.parts.geometry;
     let gait = optimal(&bil, 4.0);
-    let scene = ViewScene::build(g, &bil.parts.name, &Motion::Gait(&gait), &ViewOptions::default()).expect("scene");
+    let scene =
+        ViewScene::build(g, &bil.parts.name, &Motion::Gait { gait: &gait, higher: &[] }, &ViewOptions::default())
+            .expect("scene");
     let bytes = glb_bytes(&scene, &serde_json::json!({"model": "triangular"})).expect("glb");
     let (doc, blob) = parse(&bytes);
     assert_eq!(doc.scenes().count(), 1);
@@ -246,7 +248,7 @@ fn at_rest_there_is_no_animation_and_bad_options_are_refused() {
     // a gait of another model does not fit
     let other = model("triangular");
     let gait = optimal(&other, 4.0);
-    let err = ViewScene::build(g, &bil.parts.name, &Motion::Gait(&gait), &ViewOptions::default());
+    let err = ViewScene::build(g, &bil.parts.name, &Motion::Gait { gait: &gait, higher: &[] }, &ViewOptions::default());
     assert!(err.is_err());
 }
 
@@ -254,8 +256,13 @@ fn at_rest_there_is_no_animation_and_bad_options_are_refused() {
 fn animated_gif_shows_the_wing_moving() {
     let bil = model("triangular");
     let gait = optimal(&bil, 8.0);
-    let scene = ViewScene::build(&bil.parts.geometry, &bil.parts.name, &Motion::Gait(&gait), &ViewOptions::default())
-        .expect("scene");
+    let scene = ViewScene::build(
+        &bil.parts.geometry,
+        &bil.parts.name,
+        &Motion::Gait { gait: &gait, higher: &[] },
+        &ViewOptions::default(),
+    )
+    .expect("scene");
     let bytes = animation_gif(&scene, 240, 160, 16).expect("gif");
     let mut opts = gif::DecodeOptions::new();
     opts.set_color_output(gif::ColorOutput::RGBA);
@@ -273,4 +280,110 @@ fn animated_gif_shows_the_wing_moving() {
     }
     assert!(frames.windows(2).all(|w| w[0] != w[1]), "consecutive frames differ: the wing moves");
     assert!(animation_gif(&scene, 240, 160, 7).is_err(), "7 frames do not divide 64 keys");
+}
+
+/// `A x = b` by Gaussian elimination with partial pivoting (the test's own solver).
+fn solve_dense(
+    mut a: Vec<Vec<num_complex::Complex64>>,
+    mut b: Vec<num_complex::Complex64>,
+) -> Vec<num_complex::Complex64> {
+    let n = b.len();
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| a[i][c].norm().total_cmp(&a[j][c].norm())).expect("rows");
+        a.swap(c, p);
+        b.swap(c, p);
+        let (top, rest) = a.split_at_mut(c + 1);
+        let pivot = &top[c];
+        for (r, row) in rest.iter_mut().enumerate() {
+            let f = row[c] / pivot[c];
+            for (x, p) in row[c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
+            }
+            let v = b[c];
+            b[c + 1 + r] -= f * v;
+        }
+    }
+    let mut x = vec![num_complex::Complex64::new(0.0, 0.0); n];
+    for r in (0..n).rev() {
+        let s: num_complex::Complex64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (b[r] - s) / a[r][r];
+    }
+    x
+}
+
+#[test]
+fn two_harmonic_gait_moves_as_the_sum_of_its_harmonics() {
+    use num_complex::Complex64 as C;
+    use wing_runtime::gait::result::{InputHarmonic, ReIm};
+    let bil = model("triangular");
+    let g = &bil.parts.geometry;
+    let mut gait = optimal(&bil, 4.0);
+    // a second harmonic of order 5 made by hand from the first: another phase per actuator
+    let z1 = gait.z();
+    let z5: Vec<C> = z1.iter().enumerate().map(|(j, z)| z * C::from_polar(0.4, 0.7 + 0.3 * j as f64)).collect();
+    let entry = |z: &[C]| z.iter().map(|v| ReIm { re: v.re, im: v.im }).collect();
+    gait.harmonics =
+        Some(vec![InputHarmonic { order: 1, inputs: entry(&z1) }, InputHarmonic { order: 5, inputs: entry(&z5) }]);
+    // without the fifth harmonic's shape the view is refused rather than showing less
+    let plain = Motion::Gait { gait: &gait, higher: &[] };
+    assert!(ViewScene::build(g, &bil.parts.name, &plain, &ViewOptions::default()).is_err());
+
+    let higher = wing_report::view::harmonic_shapes(&bil, &gait).expect("shapes");
+    assert_eq!(higher.iter().map(|h| h.order).collect::<Vec<_>>(), [5]);
+    let motion = Motion::Gait { gait: &gait, higher: &higher };
+    let scene = ViewScene::build(g, &bil.parts.name, &motion, &ViewOptions::default()).expect("scene");
+    let bytes = glb_bytes(&scene, &serde_json::json!({"model": "triangular"})).expect("glb");
+    let (doc, blob) = parse(&bytes);
+    let wings = check_meshes(&doc, &blob, 4);
+    let (times, weights, rotations) = animation(&doc, &blob);
+    // 16 keys per period of the fifth harmonic: 80, rounded up to a multiple of 64
+    assert_eq!(times.len(), 129, "keys");
+    let period = 2.0 * std::f64::consts::PI / gait.omega;
+    assert!(close(*times.last().expect("keys") as f64, period, 1e-6));
+
+    // oracle of the fifth harmonic's shape: A(5w) th = B z5 solved densely here
+    let sys = GaitSystem::new(&bil).expect("gait system");
+    let a = sys.dynamic_matrix(5.0 * gait.omega);
+    let n_t = sys.n_theta;
+    let rows = (0..n_t).map(|i| (0..n_t).map(|j| a[(i, j)]).collect()).collect();
+    let rhs = (0..n_t).map(|i| (0..sys.n_inputs).map(|j| z5[j] * sys.b[(i, j)]).sum()).collect();
+    let th5 = solve_dense(rows, rhs);
+    let th1 = gait.theta.theta();
+    let s = scene.exaggeration;
+    let n = g.n_masses();
+    let keys = times.len() - 1;
+    let scale = th1.iter().chain(&th5).take(n).map(|v| v.norm()).fold(0.0, f64::max);
+    let mut peak = 0.0f64;
+    for key in [0, keys / 4, keys / 2, 3 * keys / 4, 7] {
+        let t = f64::from(times[key]);
+        assert!(close(t, period * key as f64 / keys as f64, 1e-6));
+        // the first harmonic by the gait's own snapshot where there is one
+        let first: Vec<f64> = match gait.theta.snapshots.iter().find(|sn| sn.fraction * keys as f64 == key as f64) {
+            Some(sn) => sn.theta.clone(),
+            None => th1.iter().map(|v| (v * C::from_polar(1.0, gait.omega * t)).re).collect(),
+        };
+        let want: Vec<f64> =
+            first.iter().zip(&th5).map(|(a, b)| a + (b * C::from_polar(1.0, 5.0 * gait.omega * t)).re).collect();
+        peak = peak.max(want[..n].iter().fold(0.0, |m, v| m.max(v.abs())));
+        for (wi, (name, rest, _, targets)) in wings.iter().enumerate() {
+            let wt = &weights.iter().find(|w| &w.0 == name).expect("weights").1[4 * key..4 * key + 4];
+            let info = &g.wings[wi];
+            let first_v = rest.len() - info.n_masses;
+            for m in 0..info.n_masses {
+                let v = first_v + m;
+                let y: f32 = rest[v][1] + (0..4).map(|k| wt[k] * targets[k][v][1]).sum::<f32>();
+                let want = s * want[info.first_mass + m];
+                assert!((f64::from(y) - want).abs() <= 1e-5 * s * scale, "{name} mass {m} at key {key}: {y} vs {want}");
+            }
+        }
+        let rot = rotations.as_ref().expect("the body rotates");
+        let q = body_quaternion(s * want[n], s * want[n + 1], s * want[n + 2]);
+        assert!(rot[key].iter().zip(q).all(|(a, b)| (f64::from(*a) - b).abs() < 1e-5), "rotation at key {key}");
+    }
+    // the exaggeration is set by the summed motion
+    assert!(scene.peak_displacement >= peak * (1.0 - 1e-12), "{} < {peak}", scene.peak_displacement);
+    let span = g.wings.iter().flat_map(|w| w.planform.iter().map(|p| p[0])).fold(0.0, f64::max);
+    assert!(close(scene.exaggeration * scene.peak_displacement, AUTO_PEAK_FRACTION * span, 1e-9));
+    // the GIF follows the same keys: 32 frames divide 128
+    assert!(animation_gif(&scene, 120, 80, 32).is_ok());
 }

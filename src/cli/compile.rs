@@ -26,8 +26,9 @@ pub struct CompileArgs {
     /// The C header's floating-point type: float or double.
     #[arg(long, default_value = "double", value_name = "float|double")]
     pub real: Real,
-    /// Where the Rust module keeps its constant arrays: `auto` (in the code for models of
-    /// the paper's size, in `OUT.rs.data` beside the module for large ones), `inline`, `file`.
+    /// Where the Rust module and the C header keep their constant arrays: `auto` (in the
+    /// code for models of the paper's size, in `OUT.rs.data` / `OUT.h.data` beside the code
+    /// for large ones), `inline`, `file`.
     #[arg(long, default_value = "auto", value_name = "auto|inline|file")]
     pub data: DataLayout,
     /// Emit the reduced plant on R basis vectors as the C header (needs --c; not with --rust).
@@ -77,8 +78,15 @@ pub fn run(args: &CompileArgs, color: bool) -> Result<(), CliError> {
         }
         outputs.push((Some(path.clone()), Some(out.code.into_bytes())));
     }
-    let c_text = c.as_ref().map(|_| wing_compiler::emit::c::emit_with(&loaded.symbolic, &options).into_bytes());
-    outputs.push((c.clone(), c_text));
+    if let Some(path) = c {
+        let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let data_file = wing_compiler::emit::c::data_file_name(&file_name);
+        let out = wing_compiler::emit::c::emit_files(&loaded.symbolic, &options, &data_file);
+        if let Some((name, bytes)) = out.data {
+            outputs.push((Some(path.with_file_name(name)), Some(bytes)));
+        }
+        outputs.push((Some(path.clone()), Some(out.code.into_bytes())));
+    }
     write(&outputs)
 }
 

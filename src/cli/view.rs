@@ -7,7 +7,7 @@ use super::CliError;
 use clap::Args;
 use std::path::PathBuf;
 use wing_report::output::OutputDir;
-use wing_report::view::{read_view_gait, write_view, Motion, ViewOptions, ViewScene};
+use wing_report::view::{harmonic_shapes, read_view_gait, write_view, Motion, ViewOptions, ViewScene};
 use wing_runtime::gait::result::model_hash_text;
 use wing_runtime::modes::natural_modes;
 
@@ -45,12 +45,14 @@ pub fn run(args: &ViewArgs, color: bool) -> Result<(), CliError> {
         "tunables": tunables,
     });
     let gait;
+    let higher;
     let modes;
     let motion = match (&args.gait, args.mode) {
         (Some(path), _) => {
             gait = read_view_gait(path, bil, &prep.params)?;
             provenance["gait"] = path.display().to_string().into();
-            Motion::Gait(&gait)
+            higher = harmonic_shapes(bil, &gait)?;
+            Motion::Gait { gait: &gait, higher: &higher }
         }
         (None, Some(n)) => {
             modes = natural_modes(bil).map_err(|e| CliError::Failed(e.to_string()))?;

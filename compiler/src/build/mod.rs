@@ -107,6 +107,9 @@ pub struct Emitted {
     pub rust_data: Option<(String, Vec<u8>)>,
     /// The C header.
     pub c: Option<String>,
+    /// The C header's data file `(name, bytes)`, for a model large enough to need one;
+    /// written beside the header (the same bytes as [`Emitted::rust_data`]).
+    pub c_data: Option<(String, Vec<u8>)>,
     /// The model hash (`<MODEL>_MODEL_HASH`).
     pub model_hash: u64,
     /// The tunable parameters: name and default value, declaration order (a build evaluates
@@ -142,12 +145,19 @@ pub fn emit_file_layout(path: &Path, with_c: bool, real: Real, data: DataLayout)
     let options = Options::for_source(path).with_real(real).with_data(data);
     let data_file = emit::rust::data_file_name(&format!("{}.rs", model.name));
     let rust = emit::rust::emit_files(&symbolic, &options, &data_file);
+    let c = with_c
+        .then(|| emit::c::emit_files(&symbolic, &options, &emit::c::data_file_name(&format!("{}.h", model.name))));
+    let (c, c_data) = match c {
+        Some(out) => (Some(out.code), out.data),
+        None => (None, None),
+    };
     Ok(Emitted {
         name: model.name.clone(),
         source: path.to_path_buf(),
         rust: rust.code,
         rust_data: rust.data,
-        c: with_c.then(|| emit::c::emit_with(&symbolic, &options)),
+        c,
+        c_data,
         model_hash: symbolic.model_hash(),
         tunables: symbolic.tunables.iter().map(|t| (t.name.clone(), t.default)).collect(),
     })
@@ -190,10 +200,11 @@ pub fn stale_files(models_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Bu
             ("rs", Some(emitted.rust.into_bytes())),
             ("h", emitted.c.map(String::into_bytes)),
             ("rs.data", emitted.rust_data.map(|(_, bytes)| bytes)),
+            ("h.data", emitted.c_data.map(|(_, bytes)| bytes)),
         ];
         for (ext, bytes) in outputs {
             let path = out_dir.join(format!("{}.{ext}", emitted.name));
-            if bytes.is_none() && ext == "rs.data" {
+            if bytes.is_none() && ext.ends_with(".data") {
                 continue;
             }
             if std::fs::read(&path).ok() != bytes {
@@ -305,9 +316,10 @@ impl Config {
         self
     }
 
-    /// Where the Rust modules keep their constant arrays (default [`DataLayout::Auto`]: in
-    /// the code for models of the paper's size, in a data file `<name>.rs.data` beside the
-    /// module for large ones, which rustc would otherwise spend minutes on).
+    /// Where the Rust modules and C headers keep their constant arrays (default
+    /// [`DataLayout::Auto`]: in the code for models of the paper's size, in a data file
+    /// `<name>.rs.data` / `<name>.h.data` beside the code for large ones, which rustc and
+    /// gcc would otherwise spend minutes on).
     pub fn data_layout(mut self, data: DataLayout) -> Self {
         self.data = data;
         self
@@ -368,6 +380,10 @@ impl Config {
         for e in emitted {
             let mut outputs = vec![(out_dir.join(format!("{}.rs", e.name)), e.rust.into_bytes())];
             if let Some((name, bytes)) = e.rust_data {
+                outputs.push((out_dir.join(name), bytes));
+            }
+            // a data file before the code that names it
+            if let Some((name, bytes)) = e.c_data {
                 outputs.push((out_dir.join(name), bytes));
             }
             if let Some(c) = e.c {

@@ -14,6 +14,7 @@
 //! - [`c::emit`]: a header-only C99 file, names prefixed by the model's name.
 
 pub mod c;
+mod data_layout;
 pub mod fmi;
 pub mod hash;
 mod real;
@@ -32,11 +33,12 @@ pub struct Options {
     pub source_name: Option<String>,
     /// The floating-point type of the C header (the Rust module is always `f64`).
     pub real: Real,
-    /// Where the Rust module keeps its constant arrays.
+    /// Where the Rust module and the C header keep their constant arrays.
     pub data: DataLayout,
 }
 
-/// Where a generated Rust module keeps its constant arrays (docs/generated-code.md#data-files).
+/// Where a generated Rust module or C header keeps its constant arrays
+/// (docs/generated-code.md#data-files).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum DataLayout {
     /// In the code up to [`DATA_FILE_THRESHOLD`] constant numbers, in a data file above.
@@ -44,7 +46,8 @@ pub enum DataLayout {
     Auto,
     /// Always in the code, as array initializers.
     Inline,
-    /// Always in a little-endian data file beside the code, embedded with `include_bytes!`.
+    /// Always in a little-endian data file beside the code (embedded with `include_bytes!`
+    /// in Rust; supplied by the program and checked by `<model>_data_init` in C).
     File,
 }
 

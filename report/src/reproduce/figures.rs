@@ -150,7 +150,12 @@ pub fn optimal_views(
 ) -> Result<Vec<AnimationRef>, ReportError> {
     let mut out = Vec::new();
     for (sum, r) in optimal {
-        let scene = ViewScene::build(&sys.geometry, &sys.name, &Motion::Gait(r), &ViewOptions::default())?;
+        let scene = ViewScene::build(
+            &sys.geometry,
+            &sys.name,
+            &Motion::Gait { gait: r, higher: &[] },
+            &ViewOptions::default(),
+        )?;
         let stem = format!("views/optimal_w{}", sum.omega);
         let provenance = serde_json::json!({
             "model": sys.name,

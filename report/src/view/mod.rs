@@ -11,7 +11,7 @@ pub mod glb;
 pub mod html;
 pub mod scene;
 
-pub use scene::{Motion, ViewMesh, ViewOptions, ViewScene};
+pub use scene::{HarmonicShape, Motion, ViewMesh, ViewOptions, ViewScene};
 
 use crate::error::ReportError;
 use crate::output::OutputDir;
@@ -62,4 +62,35 @@ pub fn read_view_gait(
         )));
     }
     Ok(gait)
+}
+
+/// The shape of every harmonic of order 2 or more of the gait's input (refined gaits):
+/// `th_h = A(h w)^-1 B z_h`, the linear response at `h w` as the refinement computes it
+/// (docs/refinement.md). Empty for a single-harmonic gait, without building the gait system.
+pub fn harmonic_shapes(
+    bil: &wing_runtime::BilinearModel,
+    gait: &wing_runtime::gait::GaitResult,
+) -> Result<Vec<HarmonicShape>, ReportError> {
+    let higher: Vec<(usize, Vec<num_complex::Complex64>)> =
+        gait.input_harmonics().into_iter().filter(|h| h.0 != 1).collect();
+    if higher.is_empty() {
+        return Ok(Vec::new());
+    }
+    let sys = wing_runtime::gait::GaitSystem::new(bil).map_err(|e| ReportError::Failed(e.to_string()))?;
+    let mut out = Vec::with_capacity(higher.len());
+    for (h, z) in higher {
+        if h == 0 || z.len() != sys.n_inputs {
+            return Err(ReportError::Failed(format!(
+                "the gait's harmonic of order {h} has {} inputs; the model `{}` has {} actuators and \
+                 harmonics are numbered from 1",
+                z.len(),
+                bil.parts.name,
+                sys.n_inputs
+            )));
+        }
+        let fac = wing_runtime::gait::Factored::new(&sys, h as f64 * gait.omega)
+            .map_err(|e| ReportError::Failed(format!("the shape of harmonic {h}: {e}")))?;
+        out.push(HarmonicShape { order: h, theta: fac.response(&sys, &z) });
+    }
+    Ok(out)
 }

@@ -6,6 +6,7 @@
 //! point `(x, y, z)` (x right, y forward, z up) is `(-x, z, y)`, a proper rotation.
 
 use crate::error::ReportError;
+use num_complex::Complex64 as c64;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 use wing_runtime::gait::GaitResult;
@@ -14,6 +15,9 @@ use wing_runtime::modes::Mode;
 
 /// Keyed instants per period unless asked otherwise (the last key repeats the first).
 pub const DEFAULT_KEYS: usize = 64;
+
+/// Keyed intervals per period of the highest harmonic of a gait, at least.
+pub const KEYS_PER_HARMONIC_PERIOD: usize = 16;
 
 /// With the automatic exaggeration, the largest displacement over the period is this
 /// fraction of the longest wing span.
@@ -24,8 +28,15 @@ pub const AUTO_PEAK_FRACTION: f64 = 0.15;
 pub enum Motion<'a> {
     /// Nothing: the model at rest, without an animation.
     Rest,
-    /// A gait's shape `theta(t) = Re[th e^{jwt}]` (its fundamental harmonic).
-    Gait(&'a GaitResult),
+    /// A gait's shape `theta(t) = sum_h Re[th_h e^{j h w t}]`: the fundamental `th_1` is the
+    /// gait's own shape, `higher` has the shape of every other harmonic of its input
+    /// ([`super::harmonic_shapes`] computes them; empty for a single-harmonic gait).
+    Gait {
+        /// The gait.
+        gait: &'a GaitResult,
+        /// The shape of each harmonic of order 2 or more of the gait's input.
+        higher: &'a [HarmonicShape],
+    },
     /// A natural mode `x sin(w t)`; `number` is its 1-based place among the elastic modes.
     Mode {
         /// The mode.
@@ -35,6 +46,15 @@ pub enum Motion<'a> {
     },
 }
 
+/// The linear response `th_h = A(h w)^-1 B z_h` to one harmonic of a gait's input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HarmonicShape {
+    /// The harmonic order `h`.
+    pub order: usize,
+    /// `th_h` over theta (masses, then yaw, roll, pitch when the body may rotate).
+    pub theta: Vec<c64>,
+}
+
 /// How a scene is sampled.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViewOptions {
@@ -42,7 +62,9 @@ pub struct ViewOptions {
     /// largest displacement [`AUTO_PEAK_FRACTION`] of the longest span (a factor below 1
     /// when the motion is larger than that, as a mode shape of unit size is).
     pub exaggeration: Option<f64>,
-    /// Keyed intervals per period (a multiple of 4, so `T/4` is a key).
+    /// Keyed intervals per period (a multiple of 4, so `T/4` is a key); a gait whose
+    /// highest harmonic `H` needs more gets the smallest multiple of it with at least
+    /// [`KEYS_PER_HARMONIC_PERIOD`]` * H`.
     pub keys: usize,
 }
 
@@ -99,13 +121,20 @@ fn f32x3(p: [f64; 3]) -> [f32; 3] {
 }
 
 /// The motion as `sum_k w_k(t) v_k` over theta: the vectors `v_k`, the period and the
-/// weights at `t`.
+/// weights at `t`. A gait has two vectors per harmonic, `Re(th_h)` and `-Im(th_h)`, with
+/// the orders in `orders`; a mode has one.
 struct Basis {
     vectors: Vec<Vec<f64>>,
     period: f64,
     title: String,
     omega: f64,
-    is_gait: bool,
+    /// The harmonic order of each pair of vectors (gaits); empty for a mode.
+    orders: Vec<usize>,
+}
+
+/// `Re(th)` and `-Im(th)`: `Re[th e^{ja}] = Re(th) cos a - Im(th) sin a`.
+fn re_minus_im(th: &[c64]) -> [Vec<f64>; 2] {
+    [th.iter().map(|t| t.re).collect(), th.iter().map(|t| -t.im).collect()]
 }
 
 impl Basis {
@@ -116,11 +145,10 @@ impl Basis {
                 period: 0.0,
                 title: format!("{model} at rest"),
                 omega: 0.0,
-                is_gait: false,
+                orders: Vec::new(),
             }),
-            Motion::Gait(g) => {
-                let mut re = vec![0.0; n_theta];
-                let mut im = vec![0.0; n_theta];
+            Motion::Gait { gait: g, higher } => {
+                let mut th = vec![c64::new(0.0, 0.0); n_theta];
                 if g.theta.masses.len() + g.theta.angles.len() != n_theta {
                     return Err(ReportError::Failed(format!(
                         "the gait has {} shape coordinates, the model `{model}` has {n_theta}",
@@ -128,25 +156,47 @@ impl Basis {
                     )));
                 }
                 for m in &g.theta.masses {
-                    re[m.index] = m.value.re;
-                    im[m.index] = m.value.im;
+                    th[m.index] = c64::new(m.value.re, m.value.im);
                 }
                 let n = g.theta.masses.len();
                 for a in &g.theta.angles {
                     // theta orders the angles yaw, roll, pitch after the masses
                     let k = n + wing_runtime::geometry::Angle::ALL.iter().position(|x| *x == a.name).unwrap_or(0);
-                    re[k] = a.value.re;
-                    im[k] = a.value.im;
+                    th[k] = c64::new(a.value.re, a.value.im);
                 }
-                // Re[(a + jb) e^{jwt}] = a cos wt - b sin wt
-                let minus_im = im.iter().map(|v| -v).collect();
+                let [re, minus_im] = re_minus_im(&th);
+                let mut vectors = vec![re, minus_im];
+                let mut orders = vec![1];
+                // every harmonic of the input above the first needs its shape, and only those
+                let wanted: Vec<usize> = g.input_harmonics().iter().map(|h| h.0).filter(|&h| h != 1).collect();
+                for h in &wanted {
+                    let Some(s) = higher.iter().find(|s| s.order == *h) else {
+                        return Err(ReportError::Failed(format!(
+                            "the gait's input has harmonic {h} but the view was given no shape for it"
+                        )));
+                    };
+                    if s.theta.len() != n_theta {
+                        return Err(ReportError::Failed(format!(
+                            "the shape of harmonic {h} has {} coordinates, the model `{model}` has {n_theta}",
+                            s.theta.len()
+                        )));
+                    }
+                    vectors.extend(re_minus_im(&s.theta));
+                    orders.push(*h);
+                }
+                if let Some(s) = higher.iter().find(|s| !wanted.contains(&s.order)) {
+                    return Err(ReportError::Failed(format!(
+                        "a shape of harmonic {} was given, but the gait's input has no such harmonic",
+                        s.order
+                    )));
+                }
                 let what = crate::gait_out::kind_label(g);
                 Ok(Basis {
-                    vectors: vec![re, minus_im],
+                    vectors,
                     period: 2.0 * PI / g.omega,
                     title: format!("{what} gait of {} at w = {} rad/s", g.model, g.omega),
                     omega: g.omega,
-                    is_gait: true,
+                    orders,
                 })
             }
             Motion::Mode { mode, number } => {
@@ -161,7 +211,7 @@ impl Basis {
                     period: 2.0 * PI / mode.omega,
                     title: format!("elastic mode {number} of {model} (w = {:.6} rad/s)", mode.omega),
                     omega: mode.omega,
-                    is_gait: false,
+                    orders: Vec::new(),
                 })
             }
         }
@@ -172,8 +222,8 @@ impl Basis {
         let a = self.omega * t;
         if self.vectors.is_empty() {
             Vec::new()
-        } else if self.is_gait {
-            vec![a.cos(), a.sin()]
+        } else if !self.orders.is_empty() {
+            self.orders.iter().flat_map(|&h| [(h as f64 * a).cos(), (h as f64 * a).sin()]).collect()
         } else {
             vec![a.sin()]
         }
@@ -307,8 +357,10 @@ impl ViewScene {
                 basis.title
             )));
         }
-        let n_keys = if at_rest { 0 } else { opts.keys + 1 };
-        let times: Vec<f64> = (0..n_keys).map(|j| basis.period * j as f64 / opts.keys as f64).collect();
+        let highest = basis.orders.iter().copied().max().unwrap_or(1);
+        let keys = opts.keys * (KEYS_PER_HARMONIC_PERIOD * highest).div_ceil(opts.keys).max(1);
+        let n_keys = if at_rest { 0 } else { keys + 1 };
+        let times: Vec<f64> = (0..n_keys).map(|j| basis.period * j as f64 / keys as f64).collect();
         let shapes: Vec<Vec<f64>> = times.iter().map(|&t| basis.at(t)).collect();
         let peak = peak_displacement(g, &shapes);
         let exaggeration = match opts.exaggeration {

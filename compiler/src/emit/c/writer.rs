@@ -1,6 +1,7 @@
 //! Lays out the C header: prepares every line, the template arranges them.
 
 use super::keywords;
+use crate::emit::data_layout::{array_sections, constant_numbers, table_sections};
 use crate::emit::{
     array_body, arrays, axis_names, hash, header_lines, lower, wrap_list, ArrayKind, Dialect, NamedArray, Options,
     Real, ScatterText, FORMAT_VERSION,
@@ -8,6 +9,7 @@ use crate::emit::{
 use crate::ir::SymbolicBilinear;
 use crate::symbolic::Func;
 use askama::Template;
+use wing_model::data::DataBuilder;
 use wing_model::geometry::JointKind;
 
 struct CDialect {
@@ -50,6 +52,31 @@ struct CArray {
     body: Vec<String>,
     /// `(operands, entry lines, slot lines, count)` of a scatter table.
     scatter: Option<ScatterText>,
+    /// Where its constant parts start in the data file, in words (data-file layout only).
+    sections: Option<CArraySections>,
+}
+
+/// First words of one array's constant parts in the data file.
+struct CArraySections {
+    col_ptr: usize,
+    row_idx: usize,
+    base: usize,
+    scatter_entry: usize,
+    scatter_slot: usize,
+}
+
+/// The data file's identity and the first words of the geometry tables (data-file layout).
+struct CDataText {
+    file: String,
+    len: usize,
+    hash: String,
+    mass_ints: usize,
+    mass_links: usize,
+    mass_reals: usize,
+    joint_ints: usize,
+    stencil_mass: usize,
+    stencil_coeff: usize,
+    actuators: usize,
 }
 
 struct CField {
@@ -81,6 +108,14 @@ struct CHeader {
     wings: Vec<String>,
     body_size: String,
     arrays: Vec<CArray>,
+    /// The data file, when the constant arrays live in one.
+    data: Option<CDataText>,
+}
+
+/// The header's text and, in the data-file layout, the data file's bytes.
+pub(super) struct Written {
+    pub(super) code: String,
+    pub(super) data: Option<Vec<u8>>,
 }
 
 fn idx(x: Option<usize>) -> String {
@@ -117,7 +152,9 @@ fn nonempty(items: Vec<String>) -> Vec<String> {
     }
 }
 
-pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
+/// The header for `s`; `data_file` is the name its data file gets (named in the header's
+/// comments, read by the program) if the layout calls for one.
+pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) -> Written {
     let p = keywords::escape(&s.model.name);
     let up = p.to_uppercase();
     let fields: Vec<String> = s.tunables.iter().map(|t| keywords::escape(&t.name)).collect();
@@ -125,6 +162,9 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
     let dialect = CDialect { fields: fields.clone(), prefix: p.clone(), real };
     let header = header_lines(&s.model.name, options, "");
     let all = arrays(s);
+    let mut builder = options.data.uses_file(constant_numbers(s, &all)).then(DataBuilder::new);
+    // the same order as the Rust writer's: the tables, then the arrays
+    let table_sections = builder.as_mut().map(|b| table_sections(s, b));
     let mut defines = defines(s, all.len());
     defines.splice(
         0..0,
@@ -142,8 +182,35 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
             ),
         ],
     );
-    let t = tables(s, &up, real);
-    let (out_arrays, max_len) = header_arrays(s, all, &dialect, &up);
+    let mut t = tables(s, &up, real);
+    if table_sections.is_some() {
+        // the per-point tables are in the data file; the wings and planforms stay code
+        t.masses.clear();
+        t.stencil_mass.clear();
+        t.stencil_coeff.clear();
+        t.joints.clear();
+        t.act.clear();
+    }
+    let (out_arrays, max_len) = header_arrays(s, all, &dialect, &up, builder.as_mut());
+    let data = builder.map(|b| {
+        let hash = crate::emit::hash::hex(b.hash());
+        (b.finish(), hash)
+    });
+    let data_text = match (table_sections, &data) {
+        (Some(ts), Some((bytes, hash))) => Some(CDataText {
+            file: data_file.to_string(),
+            len: bytes.len(),
+            hash: hash.clone(),
+            mass_ints: ts.mass_ints.start,
+            mass_links: ts.mass_links.start,
+            mass_reals: ts.mass_reals.start,
+            joint_ints: ts.joint_ints.start,
+            stencil_mass: ts.stencil_mass.start,
+            stencil_coeff: ts.stencil_coeff.start,
+            actuators: ts.actuators.start,
+        }),
+        _ => None,
+    };
     defines.push((
         "MAX_ARRAY_LEN".into(),
         max_len.to_string(),
@@ -170,11 +237,13 @@ pub(crate) fn write(s: &SymbolicBilinear, options: &Options) -> String {
         wings: t.wings,
         body_size: vec3(real, s.model.body.size),
         arrays: out_arrays,
+        data: data_text,
     };
-    match doc.render() {
+    let code = match doc.render() {
         Ok(text) => text,
         Err(e) => format!("#error \"wingc: template error: {e}\"\n"),
-    }
+    };
+    Written { code, data: data.map(|(bytes, _)| bytes) }
 }
 
 /// Indent and width of wrapped number lists.
@@ -303,15 +372,35 @@ fn tables(s: &SymbolicBilinear, up: &str, real: Real) -> Tables {
 }
 
 /// Every array of the bilinear model, and the length of the longest.
-fn header_arrays(s: &SymbolicBilinear, all: Vec<NamedArray>, dialect: &CDialect, up: &str) -> (Vec<CArray>, usize) {
+/// With a data `file`, their constant parts go into it instead of the header.
+fn header_arrays(
+    s: &SymbolicBilinear,
+    all: Vec<NamedArray>,
+    dialect: &CDialect,
+    up: &str,
+    mut file: Option<&mut DataBuilder>,
+) -> (Vec<CArray>, usize) {
     let mut out_arrays = Vec::new();
     let mut max_len = 1;
     for a in all {
         let block = lower(&s.arena, &a.values, s.tunables.len());
         let temp_decl = format!("const {}_real", dialect.prefix);
         let (body, table) = array_body(dialect, &block, &temp_decl, "out");
-        let base: Vec<String> = block.base.iter().map(|x| dialect.real.literal(*x)).collect();
+        let sections = file.as_deref_mut().map(|b| {
+            let sec = array_sections(&a, &block, b);
+            CArraySections {
+                col_ptr: sec.col_ptr.start,
+                row_idx: sec.row_idx.start,
+                base: sec.base.start,
+                scatter_entry: sec.scatter_entry.start,
+                scatter_slot: sec.scatter_slot.start,
+            }
+        });
+        let in_code = sections.is_none();
+        let base: Vec<String> =
+            if in_code { block.base.iter().map(|x| dialect.real.literal(*x)).collect() } else { vec![] };
         let (csc, col_ptr, row_idx) = match &a.kind {
+            ArrayKind::Csc { nrows, ncols, .. } if !in_code => (Some((*nrows, *ncols)), vec![], vec![]),
             ArrayKind::Csc { nrows, ncols, col_ptr, row_idx } => (
                 Some((*nrows, *ncols)),
                 wrap_list(&nonempty(col_ptr.iter().map(usize::to_string).collect()), INDENT, WIDTH),
@@ -332,6 +421,7 @@ fn header_arrays(s: &SymbolicBilinear, all: Vec<NamedArray>, dialect: &CDialect,
             uses_params: block.uses_params(),
             body,
             scatter: table,
+            sections,
         });
     }
     (out_arrays, max_len)

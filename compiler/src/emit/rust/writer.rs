@@ -1,6 +1,7 @@
 //! Lays out the Rust module: prepares every line, the template arranges them.
 
 use super::keywords;
+use crate::emit::data_layout::{array_sections, constant_numbers, table_sections};
 use crate::emit::{
     array_body, arrays, axis_names, float_literal, header_lines, lower, wrap_list, ArrayKind, Dialect, Options,
     ScatterText,
@@ -136,19 +137,6 @@ const INDENT: usize = 4;
 /// See [`INDENT`].
 const WIDTH: usize = 116;
 
-/// The number of constant numbers a module holds (what [`crate::emit::DataLayout::Auto`] weighs).
-fn constant_numbers(s: &SymbolicBilinear, all: &[crate::emit::NamedArray]) -> usize {
-    let arrays: usize = all
-        .iter()
-        .map(|a| match &a.kind {
-            ArrayKind::Csc { col_ptr, row_idx, .. } => a.values.len() + col_ptr.len() + row_idx.len(),
-            ArrayKind::Dense => a.values.len(),
-        })
-        .sum();
-    let stencils: usize = s.lattice.joints.iter().map(|j| 2 * j.stencil.len() + 4).sum();
-    arrays + 13 * s.lattice.masses.len() + stencils
-}
-
 /// The module for `s`; `data_file` is the name the data file gets beside the module (read
 /// by `include_bytes!` relative to the module's own file) if the layout calls for one.
 pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) -> Written {
@@ -174,13 +162,13 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) ->
             file: data_file.to_string(),
             len: bytes.len(),
             hash: hash.clone(),
-            mass_ints: ts[0].clone(),
-            mass_links: ts[1].clone(),
-            mass_reals: ts[2].clone(),
-            joint_ints: ts[3].clone(),
-            stencil_mass: ts[4].clone(),
-            stencil_coeff: ts[5].clone(),
-            actuators: ts[6].clone(),
+            mass_ints: section(ts.mass_ints),
+            mass_links: section(ts.mass_links),
+            mass_reals: section(ts.mass_reals),
+            joint_ints: section(ts.joint_ints),
+            stencil_mass: section(ts.stencil_mass),
+            stencil_coeff: section(ts.stencil_coeff),
+            actuators: section(ts.actuators),
         }),
         _ => None,
     };
@@ -212,41 +200,6 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) ->
 
 fn section(s: Section) -> String {
     format!("Section {{ start: {}, len: {} }}", s.start, s.len)
-}
-
-/// The geometry tables into the data file: per mass `(wing, row, span_index)`, its four
-/// neighbour links, its position and root point; per joint `(kind, wing, mass, first
-/// stencil entry, stencil length, actuated)`; the stencils; the actuated joints.
-fn table_sections(s: &SymbolicBilinear, b: &mut DataBuilder) -> [String; 7] {
-    let masses = &s.lattice.masses;
-    let ints: Vec<usize> = masses.iter().flat_map(|m| [m.wing, m.row, m.span_index]).collect();
-    let links: Vec<Option<usize>> =
-        masses.iter().flat_map(|m| [m.span_in, m.span_out, m.chord_prev, m.chord_next]).collect();
-    let reals: Vec<f64> = masses.iter().flat_map(|m| m.position.into_iter().chain(m.root_point)).collect();
-    let mut joint_ints = Vec::new();
-    let (mut st_mass, mut st_coeff) = (Vec::new(), Vec::new());
-    for j in &s.lattice.joints {
-        let kind = match j.kind {
-            JointKind::Root => 0,
-            JointKind::Span => 1,
-            JointKind::Chord => 2,
-        };
-        joint_ints.extend([kind, j.wing, j.mass, st_mass.len(), j.stencil.len(), usize::from(j.actuated)]);
-        for (m, c) in &j.stencil {
-            st_mass.push(*m);
-            st_coeff.push(*c);
-        }
-    }
-    let act: Vec<usize> = s.lattice.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i).collect();
-    [
-        section(b.usizes(&ints)),
-        section(b.options(&links)),
-        section(b.f64s(&reals)),
-        section(b.usizes(&joint_ints)),
-        section(b.usizes(&st_mass)),
-        section(b.f64s(&st_coeff)),
-        section(b.usizes(&act)),
-    ]
 }
 
 /// The constants: name, sizes, which coordinates are free.
@@ -413,21 +366,13 @@ fn module_arrays(
         };
         let (col_ptr, row_idx, base, sections) = match file.as_deref_mut() {
             Some(b) => {
-                let (cp, ri) = match &a.kind {
-                    ArrayKind::Csc { col_ptr, row_idx, .. } => (b.usizes(col_ptr), b.usizes(row_idx)),
-                    ArrayKind::Dense => (b.usizes(&[]), b.usizes(&[])),
-                };
-                let base = b.f64s(&block.base);
-                let (entry, slot) = match crate::emit::scatter(&block) {
-                    Some(sc) => (b.usizes(&sc.entries), b.usizes(&sc.slots)),
-                    None => (b.usizes(&[]), b.usizes(&[])),
-                };
+                let sec = array_sections(&a, &block, b);
                 let sections = ArraySections {
-                    col_ptr: section(cp),
-                    row_idx: section(ri),
-                    base: section(base),
-                    scatter_entry: section(entry),
-                    scatter_slot: section(slot),
+                    col_ptr: section(sec.col_ptr),
+                    row_idx: section(sec.row_idx),
+                    base: section(sec.base),
+                    scatter_entry: section(sec.scatter_entry),
+                    scatter_slot: section(sec.scatter_slot),
                 };
                 (vec![], vec![], vec![], Some(sections))
             }
