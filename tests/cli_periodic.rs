@@ -111,3 +111,26 @@ fn periodic_state_on_a_reduced_model() {
         assert!(!never.exists(), "nothing written");
     }
 }
+
+#[test]
+fn both_time_stepping_rules_find_the_same_periodic_state() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let g = gait(&tmp.path().join("g"));
+    let run = |scheme: &str| -> Value {
+        let args =
+            ["simulate", "triangular", "--gait", &g, "--model", "nonlinear", "--periodic", "--amplitude-scale", "0.25"];
+        let o = wingc(&[&args[..], &["--scheme", scheme, "--json"]].concat());
+        assert_eq!(code(&o), 0, "{scheme}: {}", stderr(&o));
+        serde_json::from_slice(&o.stdout).expect("periodic.json on stdout")
+    };
+    let (mid, sdirk) = (run("midpoint"), run("sdirk2"));
+    assert_eq!(mid["scheme"], "midpoint");
+    assert_eq!(sdirk["scheme"], "sdirk2");
+    assert!(num(&sdirk, "residual") < 1e-9);
+    // two second-order rules at 200 steps per period: the same speed to well below 0.1 %
+    let (a, b) = (num(&mid, "mean_velocity"), num(&sdirk, "mean_velocity"));
+    assert!((a - b).abs() < 1e-3 * a.abs(), "midpoint {a} m/s, sdirk2 {b} m/s");
+    let bad = wingc(&["simulate", "triangular", "--gait", &g, "--model", "nonlinear", "--scheme", "euler", "-o", "x"]);
+    assert_eq!(code(&bad), 2, "an unknown rule is a usage error");
+    assert!(stderr(&bad).contains("midpoint or sdirk2"), "{}", stderr(&bad));
+}

@@ -102,10 +102,16 @@ fn refinement_reaches_the_target_at_no_more_effort_than_amplitude_scaling() {
 /// equilibrium, so the differences see exactly the linearization), for random directions.
 #[test]
 fn linearized_monodromy_equals_differences_of_the_period_map_at_rest() {
-    use wing_runtime::simulate::PeriodMap;
+    use wing_runtime::simulate::{PeriodMap, Scheme};
     let model = small_model();
-    for kind in [ModelKind::Nonlinear, ModelKind::Bilinear] {
-        let mut map = PeriodMap::new(kind, &model, 2.0 * std::f64::consts::PI / 4.0, 200, 1e-14).unwrap();
+    for (kind, scheme) in [
+        (ModelKind::Nonlinear, Scheme::Midpoint),
+        (ModelKind::Bilinear, Scheme::Midpoint),
+        (ModelKind::Nonlinear, Scheme::Sdirk2),
+        (ModelKind::Bilinear, Scheme::Sdirk2),
+    ] {
+        let period = (2.0 * std::f64::consts::PI / 4.0, 200);
+        let mut map = PeriodMap::with_scheme(kind, &model, period, 1e-14, scheme).unwrap();
         let mono = map.linearized_monodromy(0.0);
         let n = map.state_len();
         assert_eq!((mono.nrows(), mono.ncols()), (n, n));
@@ -131,8 +137,8 @@ fn linearized_monodromy_equals_differences_of_the_period_map_at_rest() {
                 size += fd * fd;
             }
             let rel = (err / size).sqrt();
-            eprintln!("{kind}: |M d - differences| / |differences| = {rel:.2e}");
-            assert!(rel < 1e-6, "{kind}: the linearized period map is off by {rel:.2e}");
+            eprintln!("{kind} ({scheme}): |M d - differences| / |differences| = {rel:.2e}");
+            assert!(rel < 1e-6, "{kind} ({scheme}): the linearized period map is off by {rel:.2e}");
         }
     }
 }

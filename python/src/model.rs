@@ -236,8 +236,15 @@ impl NativeModel {
                 return Err(PyValueError::new_err(format!("model `{other}`: expected reduced, bilinear or nonlinear")))
             }
         };
-        let settings =
-            Settings { periods, steps_per_period, average_periods, amplitude_scale, initial_velocity, record_every: 1 };
+        let settings = Settings {
+            periods,
+            steps_per_period,
+            average_periods,
+            amplitude_scale,
+            initial_velocity,
+            record_every: 1,
+            scheme: wing_runtime::simulate::Scheme::Midpoint,
+        };
         settings.validate().map_err(|e| report_error(py, e))?;
         let inner = self.inner.clone();
         let r = interrupt::run(py, None, move || {

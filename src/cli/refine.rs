@@ -44,6 +44,10 @@ pub struct RefineArgs {
     /// Time steps per period of the periodic states.
     #[arg(long, default_value_t = 200)]
     pub steps_per_period: usize,
+    /// The time-stepping rule of the periodic states: `midpoint` or `sdirk2` (L-stable,
+    /// which the paper-size models need for the speed gradient; docs/refinement.md).
+    #[arg(long, default_value = "midpoint", value_name = "midpoint|sdirk2")]
+    pub scheme: wing_runtime::simulate::Scheme,
     /// Most SQP iterations.
     #[arg(long, default_value_t = 12)]
     pub max_iterations: usize,
@@ -70,7 +74,11 @@ fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
             harmonics: args.harmonics,
             per_higher_harmonic: args.harmonic_basis,
         },
-        periodic: PeriodicOptions { steps_per_period: args.steps_per_period, ..PeriodicOptions::default() },
+        periodic: PeriodicOptions {
+            steps_per_period: args.steps_per_period,
+            scheme: args.scheme,
+            ..PeriodicOptions::default()
+        },
         sqp: SqpOptions { max_iterations: args.max_iterations, ..SqpOptions::default() },
         ..RefineOptions::default()
     })

@@ -17,7 +17,7 @@ use wing_report::simulation::{
 };
 use wing_runtime::gait::GaitSystem;
 use wing_runtime::reduce::ReducedModel;
-use wing_runtime::simulate::{ModelKind, SimResult};
+use wing_runtime::simulate::{ModelKind, Scheme, SimResult};
 
 /// The equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -59,9 +59,13 @@ pub struct SimulateArgs {
     /// Scale S of the gait's input amplitudes (the bilinear speed scales with S^2).
     #[arg(long, default_value_t = 1.0)]
     pub amplitude_scale: f64,
-    /// Time steps per period (implicit midpoint rule).
+    /// Time steps per period.
     #[arg(long, default_value_t = 200)]
     pub steps_per_period: usize,
+    /// The time-stepping rule: `midpoint` (energy-exact, the default) or `sdirk2` (L-stable:
+    /// damps the lattice modes a step does not resolve; docs/simulate.md#time-stepping).
+    #[arg(long, default_value = "midpoint", value_name = "midpoint|sdirk2")]
+    pub scheme: Scheme,
     /// The mean velocity is taken over this many last periods.
     #[arg(long, default_value_t = 2)]
     pub average_periods: usize,
@@ -198,6 +202,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         amplitude_scale: args.amplitude_scale,
         initial_velocity: args.initial_velocity,
         record_every: 1,
+        scheme: args.scheme,
     };
     // bad settings are usage errors before anything is loaded
     settings.validate()?;

@@ -36,6 +36,8 @@ fn settings(scale: f64) -> Settings {
         amplitude_scale: scale,
         initial_velocity: None,
         record_every: RECORD_EVERY,
+        // the paper's study: the rule its figures were measured with
+        scheme: wing_runtime::simulate::Scheme::Midpoint,
     }
 }
 

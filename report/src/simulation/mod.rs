@@ -13,7 +13,7 @@ pub use periodic::{periodic_summary, run_periodic, write_periodic, PeriodicSumma
 use crate::error::ReportError;
 use std::path::Path;
 use wing_runtime::gait::GaitResult;
-use wing_runtime::simulate::{simulate, Drive, ModelKind, SimOptions, SimResult};
+use wing_runtime::simulate::{simulate, Drive, ModelKind, Scheme, SimOptions, SimResult};
 use wing_runtime::BilinearModel;
 
 /// The fewest time steps per period the implicit midpoint rule is run with.
@@ -34,6 +34,8 @@ pub struct Settings {
     pub initial_velocity: Option<f64>,
     /// Keep every this many steps.
     pub record_every: usize,
+    /// The time-stepping rule.
+    pub scheme: Scheme,
 }
 
 impl Settings {
@@ -128,6 +130,7 @@ pub(crate) fn drive_and_options(gait: &GaitResult, s: &Settings) -> (Drive, SimO
         record_every: s.record_every.max(1),
         initial_forward_velocity: s.initial_velocity.unwrap_or(s.predicted_velocity(gait)),
         target_velocity: Some(gait.v_y),
+        scheme: s.scheme,
         ..SimOptions::default()
     };
     (drive, opts)
@@ -158,6 +161,7 @@ mod tests {
             amplitude_scale: 1.0,
             initial_velocity: None,
             record_every: 1,
+            scheme: Scheme::Midpoint,
         };
         assert!(ok.validate().is_ok());
         for bad in [

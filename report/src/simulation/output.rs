@@ -78,6 +78,8 @@ pub struct Summary {
     pub periods: usize,
     /// Time steps per period.
     pub steps_per_period: usize,
+    /// The time-stepping rule: `midpoint` or `sdirk2`.
+    pub scheme: wing_runtime::simulate::Scheme,
     /// Time step, s.
     pub step: f64,
     /// Initial forward velocity, m/s.
@@ -179,6 +181,7 @@ pub fn summarize(
         amplitude_scale: r.amplitude_scale,
         periods: r.periods,
         steps_per_period: s.steps_per_period,
+        scheme: s.scheme,
         step: r.step,
         initial_velocity: s.initial_velocity.unwrap_or(predicted),
         mean_velocity: r.mean_velocity,

@@ -41,6 +41,8 @@ pub struct PeriodicSummary {
     pub amplitude_scale: f64,
     /// Time steps per period of the period map.
     pub steps_per_period: usize,
+    /// The time-stepping rule of the period map: `midpoint` or `sdirk2`.
+    pub scheme: wing_runtime::simulate::Scheme,
     /// `|Phi_T(x) - x| / |x|` at the periodic state.
     pub residual: f64,
     /// The largest Floquet multiplier modulus (below 1: stable; the held neutral body angles left out).
@@ -88,7 +90,7 @@ pub fn run_periodic(
     let forcing = forcing_of(gait, s);
     let th = gait.theta.theta();
     let start = if th.len() == bil.n_theta() { Start::Shape(th) } else { Start::Rest };
-    let opts = PeriodicOptions { steps_per_period: s.steps_per_period, ..PeriodicOptions::default() };
+    let opts = PeriodicOptions { steps_per_period: s.steps_per_period, scheme: s.scheme, ..PeriodicOptions::default() };
     let t0 = Instant::now();
     let p = periodic_state(kind, bil, &forcing, &start, &opts).map_err(periodic_error)?;
     Ok((p, t0.elapsed().as_secs_f64()))
@@ -127,6 +129,7 @@ pub fn periodic_summary(
         omega: p.omega,
         amplitude_scale: s.amplitude_scale,
         steps_per_period: p.steps_per_period,
+        scheme: s.scheme,
         residual: p.residual,
         floquet_max: p.floquet_max,
         floquet_leading: p.floquet_leading.clone(),

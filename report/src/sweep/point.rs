@@ -154,6 +154,7 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
             amplitude_scale: 1.0,
             initial_velocity: None,
             record_every: 1,
+            scheme: wing_runtime::simulate::Scheme::Midpoint,
         };
         let run = simulation::run_one(kind, bil, &gait, &settings).map_err(|e| e.to_string())?;
         let recorded = simulation::recorded_masses(&bil.parts.geometry, &run.series.mass_ids);

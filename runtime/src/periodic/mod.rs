@@ -147,6 +147,9 @@ pub struct PeriodicOptions {
     pub difference_step: f64,
     /// Arnoldi steps for the Floquet multipliers.
     pub floquet_dim: usize,
+    /// The time-stepping rule of the period map (docs/simulate.md#time-stepping).
+    #[serde(default)]
+    pub scheme: crate::simulate::Scheme,
 }
 
 impl Default for PeriodicOptions {
@@ -159,6 +162,7 @@ impl Default for PeriodicOptions {
             step_tolerance: 1e-14,
             difference_step: 1e-7,
             floquet_dim: 10,
+            scheme: crate::simulate::Scheme::Midpoint,
         }
     }
 }
@@ -306,7 +310,13 @@ pub fn periodic_state(
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(model.n_inputs())?;
     check_options(opts)?;
-    let map = PeriodMap::new(kind, model, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
+    let map = PeriodMap::with_scheme(
+        kind,
+        model,
+        (forcing.period(), opts.steps_per_period),
+        opts.step_tolerance,
+        opts.scheme,
+    )?;
     let held = Held::Coordinates(neutral_coordinates(kind, model));
     let x = start_state(&map, model.parts.v_y, forcing, start)?;
     shoot(map, forcing, x, &held, model.n_masses(), opts)
@@ -327,7 +337,7 @@ pub fn periodic_plant_state(
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(plant.n_inputs)?;
     check_options(opts)?;
-    let map = PeriodMap::for_plant(plant, forcing.period(), opts.steps_per_period, opts.step_tolerance)?;
+    let map = PeriodMap::for_plant(plant, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme)?;
     if let Some(bad) = held.iter().find(|h| h.len() != plant.r) {
         return Err(PeriodicError::Invalid(format!("a held functional of length {} for R = {}", bad.len(), plant.r)));
     }

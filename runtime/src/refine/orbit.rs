@@ -89,8 +89,9 @@ impl<'a> Evaluator<'a> {
         opts: PeriodicOptions,
     ) -> Result<Self, RefineError> {
         let period = 2.0 * std::f64::consts::PI / space.omega;
-        let map = PeriodMap::new(kind, model, period, opts.steps_per_period, opts.step_tolerance)
-            .map_err(|e| RefineError::Periodic(e.into()))?;
+        let map =
+            PeriodMap::with_scheme(kind, model, (period, opts.steps_per_period), opts.step_tolerance, opts.scheme)
+                .map_err(|e| RefineError::Periodic(e.into()))?;
         let pinned = neutral_coordinates(kind, model);
         Ok(Evaluator {
             kind,
@@ -229,7 +230,7 @@ impl<'a> Evaluator<'a> {
         let input = |t: f64| forcing.input(t);
         self.periods += 1;
         let base = self.map.apply(&x, &input).map_err(|e| RefineError::Periodic(e.into()))?;
-        let mut basis = Recycled { steps: self.map.steps(), ..Recycled::default() };
+        let mut basis = Recycled { steps: self.map.steps(), scheme: self.map.scheme(), ..Recycled::default() };
         let mut grad = Vec::with_capacity(n);
         for k in 0..n {
             let mut e = vec![0.0; n];
@@ -253,6 +254,8 @@ impl<'a> Evaluator<'a> {
 struct Recycled {
     /// Steps per period of the map (for the message when the solve stalls).
     steps: usize,
+    /// The map's time-stepping rule (for the same message).
+    scheme: crate::simulate::Scheme,
     pairs: Vec<(Vec<f64>, Vec<f64>, [f64; 3])>,
     /// The largest relative residual a solve ended at.
     worst: f64,
@@ -287,13 +290,22 @@ impl Recycled {
                 break;
             }
             if self.pairs.len() >= MAX_RECYCLED {
+                let hint = match self.scheme {
+                    crate::simulate::Scheme::Midpoint => format!(
+                        "with {} steps per period the midpoint rule leaves the lattice modes it does not \
+                         resolve nearly undamped: try --scheme sdirk2 (L-stable) or a larger --steps-per-period",
+                        self.steps
+                    ),
+                    crate::simulate::Scheme::Sdirk2 => format!(
+                        "the period map at {} steps per period has more slow directions than the basis holds: \
+                         try a larger --steps-per-period",
+                        self.steps
+                    ),
+                };
                 return Err(RefineError::Invalid(format!(
                     "the sensitivity solve reached the relative residual {:.2e} with {MAX_RECYCLED} Krylov \
-                     vectors (target {SENSITIVITY_TOL:.0e}); with {} steps per period the midpoint rule may leave \
-                     lattice modes nearly undamped: try a larger --steps-per-period \
-                     (docs/refinement.md#why-the-sensitivity-solve-stalls)",
-                    norm(&r) / bn,
-                    self.steps
+                     vectors (target {SENSITIVITY_TOL:.0e}); {hint} (docs/refinement.md#why-the-sensitivity-solve-stalls)",
+                    norm(&r) / bn
                 )));
             }
             let mut u = r.clone();

@@ -124,6 +124,66 @@ impl Drive {
     }
 }
 
+/// The time-stepping rule (docs/simulate.md#time-stepping).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scheme {
+    /// The implicit midpoint rule: second order, symplectic, and energy-exact for the
+    /// quadratic parts, so the energy balance closes to rounding; but a mode it does not
+    /// resolve (`w_k h >> 1`) keeps its amplitude almost undamped from step to step.
+    #[default]
+    Midpoint,
+    /// The two-stage, stiffly accurate singly diagonally implicit Runge-Kutta method
+    /// (Alexander's, `gamma = 1 - 1/sqrt 2`): second order and L-stable, so a mode it does
+    /// not resolve loses nearly all of its amplitude within a step (the stability function
+    /// tends to 0 as `w_k h` grows), as fast as or faster than the drag damps it in the
+    /// exact equations; resolved modes are followed to second order. Each stage is one
+    /// implicit solve of the midpoint form, so a step costs about two midpoint steps, and
+    /// the energy balance closes only to the scheme's accuracy.
+    Sdirk2,
+}
+
+/// `gamma = 1 - 1/sqrt(2)` of [`Scheme::Sdirk2`].
+pub const SDIRK2_GAMMA: f64 = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
+
+impl Scheme {
+    /// The step of the implicit midpoint solves the scheme is made of, for a time step `h`:
+    /// `h` itself for the midpoint rule, `2 gamma h` for each SDIRK stage (a stage is a
+    /// midpoint solve of that length from a shifted base state).
+    pub fn stage_step(self, h: f64) -> f64 {
+        match self {
+            Scheme::Midpoint => h,
+            Scheme::Sdirk2 => 2.0 * SDIRK2_GAMMA * h,
+        }
+    }
+
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Midpoint => "midpoint",
+            Scheme::Sdirk2 => "sdirk2",
+        }
+    }
+}
+
+impl std::fmt::Display for Scheme {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Scheme {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "midpoint" => Ok(Scheme::Midpoint),
+            "sdirk2" => Ok(Scheme::Sdirk2),
+            other => Err(format!("`{other}` is no time-stepping scheme: use midpoint or sdirk2")),
+        }
+    }
+}
+
 /// Integration settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimOptions {
@@ -149,6 +209,9 @@ pub struct SimOptions {
     pub jacobian_reuse: usize,
     /// The target velocity to report; `None` takes the bilinear model's `v_y` where there is one.
     pub target_velocity: Option<f64>,
+    /// The time-stepping rule.
+    #[serde(default)]
+    pub scheme: Scheme,
 }
 
 impl Default for SimOptions {
@@ -164,6 +227,7 @@ impl Default for SimOptions {
             max_newton: 30,
             jacobian_reuse: 8,
             target_velocity: None,
+            scheme: Scheme::Midpoint,
         }
     }
 }
@@ -324,7 +388,7 @@ pub(crate) fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_mass
 /// `m_t v_y' + (a_y + theta^T Q_y theta) v_y + theta^T Lambda^T theta' = 0`, with `v_y` a state.
 pub fn simulate_reduced(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
     validate(drive, opts, model.n_inputs(), model.n_masses())?;
-    let h = drive.period() / opts.steps_per_period as f64;
+    let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
     let mut d = reduced::Reduced::new(model, h)?;
     run(ModelKind::Reduced, &mut d, &model.parts.geometry, drive, opts, Some(model.parts.v_y))
 }
@@ -333,7 +397,7 @@ pub fn simulate_reduced(model: &BilinearModel, drive: &Drive, opts: &SimOptions)
 /// `J0 theta'' + K theta + D theta' + L(theta) v = B u`, `m_t v' + L(theta)^T theta' + Q(theta) v = 0`.
 pub fn simulate_bilinear(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
     validate(drive, opts, model.n_inputs(), model.n_masses())?;
-    let h = drive.period() / opts.steps_per_period as f64;
+    let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
     let mut d = bilinear::Bilinear::new(model, h)?;
     run(ModelKind::Bilinear, &mut d, &model.parts.geometry, drive, opts, Some(model.parts.v_y))
 }
@@ -345,7 +409,7 @@ pub fn simulate_bilinear(model: &BilinearModel, drive: &Drive, opts: &SimOptions
 pub fn simulate_nonlinear(geometry: &Geometry, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
     let nl = crate::nonlinear::NonlinearModel::new(geometry);
     validate(drive, opts, nl.n_inputs(), geometry.n_masses())?;
-    let h = drive.period() / opts.steps_per_period as f64;
+    let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
     let mut d = full::Full::new(nl, h)?;
     run(ModelKind::Nonlinear, &mut d, geometry, drive, opts, None)
 }

@@ -2,7 +2,7 @@
 //! state, for shooting methods (`crate::periodic`).
 
 use super::stepper::{one_period, PeriodEnd};
-use super::{bilinear, full, plant_dyn, reduced, Dynamics, ModelKind, SimError, SimOptions};
+use super::{bilinear, full, plant_dyn, reduced, Dynamics, ModelKind, Scheme, SimError, SimOptions, SDIRK2_GAMMA};
 use crate::bilinear::BilinearModel;
 use wing_model::ReducedPlant;
 
@@ -30,8 +30,19 @@ impl PeriodMap {
         steps: usize,
         newton_tol: f64,
     ) -> Result<Self, SimError> {
+        Self::with_scheme(kind, model, (period, steps), newton_tol, Scheme::Midpoint)
+    }
+
+    /// [`PeriodMap::new`] with the time-stepping rule `scheme`.
+    pub fn with_scheme(
+        kind: ModelKind,
+        model: &BilinearModel,
+        (period, steps): (f64, usize),
+        newton_tol: f64,
+        scheme: Scheme,
+    ) -> Result<Self, SimError> {
         check(period, steps, newton_tol)?;
-        let h = period / steps as f64;
+        let h = scheme.stage_step(period / steps as f64);
         let dyn_: Box<dyn Dynamics> = match kind {
             ModelKind::Reduced => Box::new(reduced::Reduced::new(model, h)?),
             ModelKind::Bilinear => Box::new(bilinear::Bilinear::new(model, h)?),
@@ -40,17 +51,28 @@ impl PeriodMap {
                 Box::new(full::Full::new(nl, h)?)
             }
         };
-        let opts = SimOptions { newton_tol, ..SimOptions::default() };
+        let opts = SimOptions { newton_tol, scheme, ..SimOptions::default() };
         Ok(PeriodMap { kind, dyn_, period, steps, opts })
+    }
+
+    /// The time-stepping rule.
+    pub fn scheme(&self) -> Scheme {
+        self.opts.scheme
     }
 
     /// The period map of the reduced equations (10) on a reduced plant's `R` coordinates
     /// (dense matrices; the state is `(th_R, th_R', v)`), over `period` seconds in `steps`
-    /// steps solved to the relative tolerance `newton_tol`.
-    pub fn for_plant(plant: &ReducedPlant, period: f64, steps: usize, newton_tol: f64) -> Result<Self, SimError> {
+    /// steps of `scheme` solved to the relative tolerance `newton_tol`.
+    pub fn for_plant(
+        plant: &ReducedPlant,
+        (period, steps): (f64, usize),
+        newton_tol: f64,
+        scheme: Scheme,
+    ) -> Result<Self, SimError> {
         check(period, steps, newton_tol)?;
+        // the plant's dynamics take the step at each preparation, none is built in
         let dyn_: Box<dyn Dynamics> = Box::new(plant_dyn::PlantDynamics::new(plant)?);
-        let opts = SimOptions { newton_tol, ..SimOptions::default() };
+        let opts = SimOptions { newton_tol, scheme, ..SimOptions::default() };
         Ok(PeriodMap { kind: ModelKind::Reduced, dyn_, period, steps, opts })
     }
 
@@ -114,7 +136,9 @@ impl PeriodMap {
         use nalgebra::DMatrix;
         let nt = self.n_theta();
         let nq = nt + self.velocity_axes().len();
-        let h = self.period / self.steps as f64;
+        let step = self.period / self.steps as f64;
+        // the residual is that of a midpoint solve of the stage step
+        let h = self.opts.scheme.stage_step(step);
         let theta0 = vec![0.0; nt];
         let mut x0 = vec![0.0; nq];
         if let Some(iy) = self.velocity_axes().iter().position(|&a| a == 1) {
@@ -173,28 +197,58 @@ impl PeriodMap {
         let g_t = lu.solve(&(-hk)).unwrap_or_else(|| DMatrix::zeros(nq, nt));
         let g_x = lu.solve(&g_x).unwrap_or_else(|| DMatrix::zeros(nq, nq));
         let len = nt + nq;
-        let mut c = DMatrix::<f64>::zeros(len, len);
-        // theta_1 = theta + h (w + delta_w / 2)
-        for i in 0..nt {
-            c[(i, i)] += 1.0;
-            c[(i, nt + i)] += h;
-            for j in 0..nt {
-                c[(i, j)] += 0.5 * h * g_t[(i, j)];
+        // the solve as a map of the base state z = (theta, x): delta = G z
+        let mut g = DMatrix::<f64>::zeros(nq, len);
+        g.columns_mut(0, nt).copy_from(&g_t);
+        g.columns_mut(nt, nq).copy_from(&g_x);
+        let c = match self.opts.scheme {
+            Scheme::Midpoint => {
+                // theta_1 = theta + h (w + delta_w / 2), x_1 = x + delta
+                let mut c = DMatrix::<f64>::identity(len, len);
+                for i in 0..nt {
+                    c[(i, nt + i)] += h;
+                    for j in 0..len {
+                        c[(i, j)] += 0.5 * h * g[(i, j)];
+                    }
+                }
+                for i in 0..nq {
+                    for j in 0..len {
+                        c[(nt + i, j)] += g[(i, j)];
+                    }
+                }
+                c
             }
-            for j in 0..nq {
-                c[(i, nt + j)] += 0.5 * h * g_x[(i, j)];
+            Scheme::Sdirk2 => {
+                // a stage from the base z: Theta = theta + h/2 w + h/4 delta_w, X = x + delta / 2,
+                // X' = delta / h (h the stage step); stage 2's base is
+                // (theta + (1 - gamma) dt X_1[w], x + (1 - gamma) dt X_1'), and the step ends there
+                let mut stage = DMatrix::<f64>::identity(len, len);
+                for i in 0..nt {
+                    stage[(i, nt + i)] += 0.5 * h;
+                    for j in 0..len {
+                        stage[(i, j)] += 0.25 * h * g[(i, j)];
+                    }
+                }
+                for i in 0..nq {
+                    for j in 0..len {
+                        stage[(nt + i, j)] += 0.5 * g[(i, j)];
+                    }
+                }
+                let b = (1.0 - SDIRK2_GAMMA) * step;
+                let mut base2 = DMatrix::<f64>::identity(len, len);
+                for i in 0..nt {
+                    for j in 0..len {
+                        base2[(i, j)] += b * stage[(nt + i, j)];
+                    }
+                }
+                for i in 0..nq {
+                    for j in 0..len {
+                        base2[(nt + i, j)] += b * g[(i, j)] / h;
+                    }
+                }
+                &stage * &base2
             }
-        }
-        // x_1 = x + delta
-        for i in 0..nq {
-            c[(nt + i, nt + i)] += 1.0;
-            for j in 0..nt {
-                c[(nt + i, j)] += g_t[(i, j)];
-            }
-            for j in 0..nq {
-                c[(nt + i, nt + j)] += g_x[(i, j)];
-            }
-        }
+        };
         power(c, self.steps)
     }
 }

@@ -1,8 +1,13 @@
-//! The common time loop of the three models: implicit midpoint steps solved by a simplified
-//! Newton iteration with a reused matrix, the energy bookkeeping and the recorded series.
+//! The common time loop of the three models: implicit midpoint steps (or the two stages of
+//! the L-stable SDIRK method, each a midpoint solve from a shifted base) solved by a
+//! simplified Newton iteration with a reused matrix, the energy bookkeeping and the
+//! recorded series.
 
 use super::TimeSeries;
-use super::{default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, SimError, SimOptions, SimResult};
+use super::{
+    default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, Scheme, SimError, SimOptions, SimResult,
+    SDIRK2_GAMMA,
+};
 use crate::geometry::Geometry;
 
 /// A reused Newton matrix is refreshed after a step that needed more iterations than this.
@@ -152,6 +157,48 @@ impl<'a> Stepper<'a> {
             *xi += d;
         }
     }
+
+    /// One step of length `h` of the two-stage SDIRK method from `t0` (the stepper's own
+    /// `h` is the stage step `2 gamma h`): stage `i` solves
+    /// `X_i' = f(Theta_i, X_i)` with `X_i = xb_i + gamma h X_i'`, `Theta_i = thb_i + gamma h X_i`,
+    /// which is a midpoint solve of length `2 gamma h` from the base `(thb_i, xb_i)`: the
+    /// state for stage 1, `(theta + (1 - gamma) h X_1, x + (1 - gamma) h X_1')` for stage 2.
+    /// The method is stiffly accurate: the step ends at stage 2. Returns the stages
+    /// `(Theta_i, X_i, B u(t_i))` with the weights `1 - gamma`, `gamma` of the quadratures.
+    fn sdirk_step(
+        &mut self,
+        kind: ModelKind,
+        t0: f64,
+        h: f64,
+        input: &dyn Fn(f64) -> Vec<f64>,
+    ) -> Result<[Stage; 2], SimError> {
+        let g = SDIRK2_GAMMA;
+        let (theta0, x0) = (self.theta.clone(), self.x.clone());
+        let bu1 = self.dyn_.input_force(&input(t0 + g * h));
+        self.solve_step(kind, t0 + g * h, &bu1)?;
+        let first = Stage { weight: 1.0 - g, theta: self.theta_m.clone(), x: self.x_m.clone(), bu: bu1 };
+        let hs = self.h;
+        for ((t, t0i), w) in self.theta.iter_mut().zip(&theta0).zip(&first.x) {
+            *t = t0i + (1.0 - g) * h * w;
+        }
+        for ((xi, x0i), d) in self.x.iter_mut().zip(&x0).zip(&self.delta) {
+            *xi = x0i + (1.0 - g) * h * d / hs;
+        }
+        let bu2 = self.dyn_.input_force(&input(t0 + h));
+        self.solve_step(kind, t0 + h, &bu2)?;
+        let second = Stage { weight: g, theta: self.theta_m.clone(), x: self.x_m.clone(), bu: bu2 };
+        self.theta.copy_from_slice(&second.theta);
+        self.x.copy_from_slice(&second.x);
+        Ok([first, second])
+    }
+}
+
+/// One stage of an SDIRK step: its point `(Theta_i, X_i)`, its input force and its weight.
+struct Stage {
+    weight: f64,
+    theta: Vec<f64>,
+    x: Vec<f64>,
+    bu: Vec<f64>,
 }
 
 /// The recorded series: time, centre-of-mass velocity and position, orientation, and the
@@ -180,7 +227,7 @@ impl Recorder {
     }
 }
 
-/// The common time loop: implicit midpoint with simplified Newton.
+/// The common time loop: implicit midpoint (or SDIRK) with simplified Newton.
 pub(super) fn run(
     kind: ModelKind,
     dyn_: &mut dyn Dynamics,
@@ -194,6 +241,7 @@ pub(super) fn run(
     let nx = nt + axes.len();
     let h = drive.period() / opts.steps_per_period as f64;
     let total = opts.periods * opts.steps_per_period;
+    let input = |t: f64| drive.input(t);
     let avg_from = (opts.periods - opts.average_periods) * opts.steps_per_period;
     let forward = axes.iter().position(|&a| a == 1).map(|iy| nt + iy);
     let ids = opts.recorded_masses.clone().unwrap_or_else(|| default_recorded_masses(geometry));
@@ -207,9 +255,27 @@ pub(super) fn run(
     let mut pos = [0.0f64; 3];
     rec.record(0.0, &theta, &x, &pos);
     let stored_initial = dyn_.stored_energy(&theta, &x);
-    let mut st = Stepper::new(dyn_, opts, h, theta, x);
+    let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), theta, x);
     let (mut work, mut diss, mut sum_v) = (0.0, 0.0, 0.0);
     for step in 0..total {
+        if opts.scheme == Scheme::Sdirk2 {
+            let stages = st.sdirk_step(kind, step as f64 * h, h, &input)?;
+            for s in &stages {
+                let w = h * s.weight;
+                work += w * s.x[..nt].iter().zip(&s.bu).map(|(a, b)| a * b).sum::<f64>();
+                diss += w * st.dyn_.dissipation(&s.theta, &s.x);
+                for (c, &a) in axes.iter().enumerate() {
+                    pos[a] += w * s.x[nt + c];
+                }
+                if let (Some(iy), true) = (forward, step >= avg_from) {
+                    sum_v += w * s.x[iy];
+                }
+            }
+            if (step + 1) % opts.record_every == 0 || step + 1 == total {
+                rec.record((step + 1) as f64 * h, &st.theta, &st.x, &pos);
+            }
+            continue;
+        }
         let t_m = (step as f64 + 0.5) * h;
         let bu = st.dyn_.input_force(&drive.input(t_m));
         st.solve_step(kind, t_m, &bu)?;
@@ -274,8 +340,8 @@ pub struct PeriodEnd {
     pub iterations: usize,
 }
 
-/// `steps` midpoint steps of length `h` from `state = (theta, theta', v)` at `t0` with the
-/// input `u(t)`: the same steps as [`run`], started from a given state instead of rest.
+/// `steps` steps of length `h` (of `opts.scheme`) from `state = (theta, theta', v)` at `t0`
+/// with the input `u(t)`: the same steps as [`run`], started from a given state instead of rest.
 pub(super) fn one_period(
     kind: ModelKind,
     dyn_: &mut dyn Dynamics,
@@ -290,9 +356,20 @@ pub(super) fn one_period(
     if state.len() != nt + nx {
         return Err(SimError::Invalid(format!("a state of length {} for {} unknowns", state.len(), nt + nx)));
     }
-    let mut st = Stepper::new(dyn_, opts, h, state[..nt].to_vec(), state[nt..].to_vec());
+    let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), state[..nt].to_vec(), state[nt..].to_vec());
     let (mut work, mut diss, mut pos) = (0.0, 0.0, [0.0f64; 3]);
     for step in 0..steps {
+        if opts.scheme == Scheme::Sdirk2 {
+            for s in &st.sdirk_step(kind, t0 + step as f64 * h, h, input)? {
+                let w = h * s.weight;
+                work += w * s.x[..nt].iter().zip(&s.bu).map(|(a, b)| a * b).sum::<f64>();
+                diss += w * st.dyn_.dissipation(&s.theta, &s.x);
+                for (c, &a) in axes.iter().enumerate() {
+                    pos[a] += w * s.x[nt + c];
+                }
+            }
+            continue;
+        }
         let t_m = t0 + (step as f64 + 0.5) * h;
         let bu = st.dyn_.input_force(&input(t_m));
         st.solve_step(kind, t_m, &bu)?;

@@ -247,3 +247,86 @@ fn a_diverging_nonlinear_run_blames_the_nonlinear_model() {
     let msg = err.to_string();
     assert!(msg.contains("nonlinear") && !msg.contains("Q(theta)"), "{msg}");
 }
+
+/// The state at the end of a run: the last recorded shape and velocities.
+fn final_state(r: &SimResult) -> Vec<f64> {
+    let mut out = r.series.mass_z.last().expect("recorded").clone();
+    out.extend(r.series.velocity.last().expect("recorded"));
+    out.extend(r.series.orientation.last().expect("recorded"));
+    out
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn sdirk2_converges_to_second_order_to_the_same_motion_as_the_midpoint_rule() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 2e-3), 1.0);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+        // the reference: the midpoint rule at a step far below either scheme's error
+        let fine = SimOptions { steps_per_period: 3200, ..opts(2) };
+        let reference = final_state(&simulate(kind, &bm, &drive, &fine).expect("reference"));
+        let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 0.0);
+        let mut errors = Vec::new();
+        for spp in [50, 100, 200] {
+            let o = SimOptions { steps_per_period: spp, scheme: Scheme::Sdirk2, ..opts(2) };
+            let r = simulate(kind, &bm, &drive, &o).expect("sdirk2 simulates");
+            errors.push(max_diff(&final_state(&r), &reference) / scale);
+        }
+        eprintln!("{kind}: sdirk2 errors at 50, 100, 200 steps per period: {errors:?}");
+        assert!(errors[2] < 1e-2, "{kind}: {errors:?}");
+        assert!(errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0, "{kind}: not second order: {errors:?}");
+    }
+}
+
+#[test]
+fn sdirk2_energy_balance_closes_to_its_accuracy() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 2e-3), 1.0);
+    let mut res = Vec::new();
+    for spp in [100, 200] {
+        let o = SimOptions { steps_per_period: spp, scheme: Scheme::Sdirk2, ..opts(3) };
+        let r = simulate(ModelKind::Bilinear, &bm, &drive, &o).expect("simulates");
+        assert!(r.energy.actuator_work > 0.0);
+        res.push(r.energy.relative_residual);
+    }
+    assert!(res[0] < 1e-2, "{res:?}");
+    assert!(res[1] < res[0] / 3.0, "energy residual not second order: {res:?}");
+}
+
+#[test]
+fn sdirk2_damps_the_modes_it_does_not_resolve_and_the_midpoint_rule_does_not() {
+    // stiff joints and few steps: most lattice modes have w_k h >> 1
+    let mut spec = small_spec();
+    spec.k = 2.0;
+    spec.k_chord = 2.0;
+    let g = lattice_geometry(&spec);
+    let bm = fd_bilinear(&g, 0.08);
+    let period = 2.0 * std::f64::consts::PI / 4.0;
+    let moduli = |scheme: Scheme| -> Vec<f64> {
+        let map = PeriodMap::with_scheme(ModelKind::Bilinear, &bm, (period, 16), 1e-14, scheme).expect("map");
+        let mono = map.linearized_monodromy(0.0);
+        let mut m: Vec<f64> = mono.complex_eigenvalues().iter().map(|z| z.norm()).collect();
+        m.sort_by(|a, b| b.total_cmp(a));
+        m
+    };
+    let (mid, sdirk) = (moduli(Scheme::Midpoint), moduli(Scheme::Sdirk2));
+    // the rigid body's neutral multipliers are 1 in both; the slow ones are the rest above 0.5
+    let slow = |m: &[f64]| -> Vec<f64> { m.iter().copied().filter(|&x| x > 0.5 && (x - 1.0).abs() > 1e-9).collect() };
+    let (slow_mid, slow_sdirk) = (slow(&mid), slow(&sdirk));
+    eprintln!("slow multipliers: midpoint {}, sdirk2 {} ({slow_sdirk:?})", slow_mid.len(), slow_sdirk.len());
+    // the midpoint rule keeps dozens of unresolved lattice modes nearly undamped ...
+    assert!(slow_mid.len() >= 20, "the test needs unresolved modes: {mid:?}");
+    assert!(slow_mid.iter().filter(|&&x| x > 0.999).count() >= 20, "{mid:?}");
+    // ... sdirk2 damps them to nothing and keeps the resolved ones, which both rules agree on
+    assert!(slow_sdirk.len() <= 5, "sdirk2 {sdirk:?}");
+    for m in &slow_sdirk {
+        assert!(slow_mid.iter().any(|x| (x - m).abs() <= 1e-4 * m), "{m} is not a midpoint multiplier: {mid:?}");
+    }
+    assert!(sdirk.iter().filter(|&&x| x < 1e-6).count() >= 20, "{sdirk:?}");
+}
