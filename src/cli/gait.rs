@@ -9,9 +9,10 @@ use super::CliError;
 use clap::{Args, Subcommand, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use wing_report::gait_out::{self, solve_optimal, Annotations, SolveOptions, Target, DEFAULT_SEARCH_GRID};
-use wing_report::output::format_f64;
-use wing_runtime::gait::{basic_gait, basic_result, BranchChoice, Cost, GaitResult, GaitSystem};
+use wing_report::gait_out::{
+    self, scaled_basic, solve_optimal, Annotations, SolveOptions, Target, DEFAULT_SEARCH_GRID,
+};
+use wing_runtime::gait::{basic_gait, BranchChoice, Cost, GaitResult, GaitSystem};
 use wing_runtime::reduce::{reduced_basic_gait, Reduction};
 
 /// The two gait computations.
@@ -208,16 +209,7 @@ fn run_basic(args: &BasicArgs, color: bool) -> Result<(), CliError> {
             (reduced_basic_gait(&sys, &red).map_err(|e| failed(&e))?, Some(red.reduction()))
         }
     };
-    if let Some(w) = omega.filter(|&w| basic.scale_at(&sys, w).is_none()) {
-        return Err(CliError::Failed(format!(
-            "no amplitude of the basic gait of {} reaches v_y = {} m/s at w = {w} rad/s: \
-             th_o^H (S(w) - v_y Q_y) th_o <= 0 at and below w = {:.6} rad/s",
-            sys.name,
-            format_f64(sys.v_y),
-            basic.min_omega
-        )));
-    }
-    let result = basic_result(&sys, &basic, omega);
+    let result = scaled_basic(&sys, &basic, omega)?;
     match reduction {
         None => finish(&result, &sys, &args.output, &prep),
         Some(mut reduction) => {

@@ -8,8 +8,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use wing_runtime::gait::{
-    basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost, GaitResult, GaitSystem, Method,
-    SearchOptions,
+    basic_gait, basic_result, optimal_gait, optimal_search, BasicGait, BranchChoice, Cost, GaitResult, GaitSystem,
+    Method, SearchOptions,
 };
 use wing_runtime::schedule::solve::SPEED_CHECK_TOL;
 
@@ -128,7 +128,13 @@ pub fn solve_optimal_cancellable(
 /// largest entry 1, otherwise). A frequency at which no amplitude reaches v_y is an error
 /// naming the lowest frequency that works.
 pub fn solve_basic(sys: &GaitSystem, omega: Option<f64>) -> Result<GaitResult, ReportError> {
-    let basic = basic_gait(sys)?;
+    scaled_basic(sys, &basic_gait(sys)?, omega)
+}
+
+/// The result of a basic gait (of the full model, or lifted from a reduced one) scaled to
+/// swim at v_y at `omega` when one is given; the error of [`solve_basic`] where no
+/// amplitude reaches v_y.
+pub fn scaled_basic(sys: &GaitSystem, basic: &BasicGait, omega: Option<f64>) -> Result<GaitResult, ReportError> {
     if let Some(w) = omega.filter(|&w| basic.scale_at(sys, w).is_none()) {
         return Err(ReportError::Failed(format!(
             "no amplitude of the basic gait of {} reaches v_y = {} m/s at w = {w} rad/s: \
@@ -138,7 +144,7 @@ pub fn solve_basic(sys: &GaitSystem, omega: Option<f64>) -> Result<GaitResult, R
             basic.min_omega
         )));
     }
-    Ok(basic_result(sys, &basic, omega))
+    Ok(basic_result(sys, basic, omega))
 }
 
 #[cfg(test)]
