@@ -124,7 +124,7 @@ fn an_unreachable_speed_writes_the_fastest_gait_and_fails() {
     let o = refine(&model, &out, &["--omega", "4", "--set", "v_y=4"]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(e.contains("no gait of the parameter space reaches") && e.contains("fastest found swims at"), "{e}");
+    assert!(e.contains("was not reached") && e.contains("fastest gait found swims at"), "{e}");
     let r = read_json(&out.join("gait.json"));
     let ref_ = &r["refinement"];
     assert_eq!(ref_["reached"], false);

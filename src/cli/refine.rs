@@ -51,6 +51,10 @@ pub struct RefineArgs {
     /// Most SQP iterations.
     #[arg(long, default_value_t = 12)]
     pub max_iterations: usize,
+    /// Effort levels (spheres of growing effort) the fastest-gait search tries when scaling
+    /// does not reach v_y.
+    #[arg(long, default_value_t = 4, value_name = "N")]
+    pub effort_levels: usize,
     /// Grid points between consecutive bilinear minima of a --search.
     #[arg(long, default_value_t = 1)]
     pub between: usize,
@@ -65,8 +69,8 @@ pub struct RefineArgs {
 }
 
 fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
-    if args.harmonics == 0 || args.max_iterations == 0 {
-        return Err(CliError::Usage("--harmonics and --max-iterations must be at least 1".into()));
+    if args.harmonics == 0 || args.max_iterations == 0 || args.effort_levels == 0 {
+        return Err(CliError::Usage("--harmonics, --max-iterations and --effort-levels must be at least 1".into()));
     }
     Ok(RefineOptions {
         basis: BasisSpec {
@@ -80,6 +84,7 @@ fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
             ..PeriodicOptions::default()
         },
         sqp: SqpOptions { max_iterations: args.max_iterations, ..SqpOptions::default() },
+        rings: args.effort_levels,
         ..RefineOptions::default()
     })
 }
@@ -170,8 +175,8 @@ fn verdict(r: &Refinement, wrote: bool) -> Result<(), CliError> {
     let file = if wrote { "; gait.json records it" } else { "" };
     if !r.reached {
         return Err(CliError::Failed(format!(
-            "no gait of the parameter space reaches v_y = {} m/s at w = {} rad/s on the nonlinear equations: the \
-             fastest found swims at {:.6} m/s at effort {:.4e} N^2 m^2 (refinement.reached = false{file}); {}",
+            "v_y = {} m/s was not reached at w = {} rad/s on the nonlinear equations: the fastest gait found \
+             swims at {:.6} m/s at effort {:.4e} N^2 m^2 (refinement.reached = false{file}); {}",
             r.target_velocity,
             r.omega,
             r.nonlinear_mean_velocity,

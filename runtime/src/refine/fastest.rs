@@ -121,6 +121,17 @@ pub fn fastest<S: Speed>(
         if top.speed >= target {
             return Ok(Fastest { best, rings: out_rings, reached: true, stop: "reached the target".into(), gradients });
         }
+        if ring + 1 == rings {
+            // the search ends by its cap, not by evidence that the target is out of reach
+            stop = match ring.checked_sub(1).map(|k| out_rings[k].speed) {
+                Some(prev) if top.speed > prev => format!(
+                    "{rings} effort levels searched and the best speed was still rising ({prev:.4} to {:.4} m/s \
+                     on the last level): more effort levels may reach the target",
+                    top.speed
+                ),
+                _ => format!("{rings} effort levels searched"),
+            };
+        }
         if ring > 0 && top.speed < out_rings[ring - 1].speed {
             stop = format!(
                 "the best speed fell from {:.4} to {:.4} m/s as the effort grew from {:.4e} to {:.4e} N^2 m^2",
