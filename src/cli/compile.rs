@@ -69,25 +69,35 @@ pub fn run(args: &CompileArgs, color: bool) -> Result<(), CliError> {
     // emit everything before writing anything, so a failure writes nothing
     let mut outputs = Vec::new();
     if let Some(path) = rust {
-        let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let data_file = wing_compiler::emit::rust::data_file_name(&file_name);
+        let data_file = wing_compiler::emit::rust::data_file_name(&file_name(path));
         let out = wing_compiler::emit::rust::emit_files(&loaded.symbolic, &options, &data_file);
-        // the data file first: a module is never left naming a data file that is not there
-        if let Some((name, bytes)) = out.data {
-            outputs.push((Some(path.with_file_name(name)), Some(bytes)));
-        }
-        outputs.push((Some(path.clone()), Some(out.code.into_bytes())));
+        queue(&mut outputs, path, out.code, out.data);
     }
     if let Some(path) = c {
-        let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let data_file = wing_compiler::emit::c::data_file_name(&file_name);
+        let data_file = wing_compiler::emit::c::data_file_name(&file_name(path));
         let out = wing_compiler::emit::c::emit_files(&loaded.symbolic, &options, &data_file);
-        if let Some((name, bytes)) = out.data {
-            outputs.push((Some(path.with_file_name(name)), Some(bytes)));
-        }
-        outputs.push((Some(path.clone()), Some(out.code.into_bytes())));
+        queue(&mut outputs, path, out.code, out.data);
     }
     write(&outputs)
+}
+
+/// The file name of `path` (the name its data file is derived from).
+fn file_name(path: &Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// Queues the code for `path` and, before it, its data file beside it: code is never left
+/// naming a data file that is not there.
+fn queue(
+    outputs: &mut Vec<(Option<PathBuf>, Option<Vec<u8>>)>,
+    path: &Path,
+    code: String,
+    data: Option<(String, Vec<u8>)>,
+) {
+    if let Some((name, bytes)) = data {
+        outputs.push((Some(path.with_file_name(name)), Some(bytes)));
+    }
+    outputs.push((Some(path.to_path_buf()), Some(code.into_bytes())));
 }
 
 /// The reduced plant's header: from `--plant` (checked against the model) or built with `--modes`.

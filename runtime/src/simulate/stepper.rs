@@ -193,6 +193,69 @@ impl<'a> Stepper<'a> {
     }
 }
 
+impl Stepper<'_> {
+    /// One step of length `h` from `t0 + step h` by the options' scheme; the integrands at
+    /// its quadrature points go into `sums` (the forward velocity only where `forward` is
+    /// given: the averaging window).
+    fn step(
+        &mut self,
+        kind: ModelKind,
+        (t0, step, h): (f64, usize, f64),
+        input: &dyn Fn(f64) -> Vec<f64>,
+        (axes, forward): (&[usize], Option<usize>),
+        sums: &mut Sums,
+    ) -> Result<(), SimError> {
+        match self.opts.scheme {
+            Scheme::Midpoint => {
+                let t_m = t0 + (step as f64 + 0.5) * h;
+                let bu = self.dyn_.input_force(&input(t_m));
+                self.solve_step(kind, t_m, &bu)?;
+                sums.add(h, &*self.dyn_, (&self.theta_m, &self.x_m, &bu), (axes, forward));
+                self.advance();
+            }
+            Scheme::Sdirk2 => {
+                for s in &self.sdirk_step(kind, t0 + step as f64 * h, h, input)? {
+                    sums.add(h * s.weight, &*self.dyn_, (&s.theta, &s.x, &s.bu), (axes, forward));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What a run integrates over time, by the scheme's quadrature: actuator work, dissipated
+/// energy, the centre of mass's displacement and the forward velocity's integral.
+#[derive(Default)]
+struct Sums {
+    work: f64,
+    diss: f64,
+    pos: [f64; 3],
+    sum_v: f64,
+}
+
+impl Sums {
+    /// Adds `w` times the integrands at the point `(theta, x)` with the input force `bu`
+    /// (`axes`: the inertial axis of each velocity in `x` after theta'; `forward`: the
+    /// forward velocity's index in `x`, when it is being averaged).
+    fn add(
+        &mut self,
+        w: f64,
+        dyn_: &dyn Dynamics,
+        (theta, x, bu): (&[f64], &[f64], &[f64]),
+        (axes, forward): (&[usize], Option<usize>),
+    ) {
+        let nt = theta.len();
+        self.work += w * x[..nt].iter().zip(bu).map(|(a, b)| a * b).sum::<f64>();
+        self.diss += w * dyn_.dissipation(theta, x);
+        for (c, &a) in axes.iter().enumerate() {
+            self.pos[a] += w * x[nt + c];
+        }
+        if let Some(iy) = forward {
+            self.sum_v += w * x[iy];
+        }
+    }
+}
+
 /// One stage of an SDIRK step: its point `(Theta_i, X_i)`, its input force and its weight.
 struct Stage {
     weight: f64,
@@ -252,44 +315,15 @@ pub(super) fn run(
         x[iy] = opts.initial_forward_velocity;
     }
     let theta = vec![0.0; nt];
-    let mut pos = [0.0f64; 3];
-    rec.record(0.0, &theta, &x, &pos);
+    rec.record(0.0, &theta, &x, &[0.0; 3]);
     let stored_initial = dyn_.stored_energy(&theta, &x);
     let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), theta, x);
-    let (mut work, mut diss, mut sum_v) = (0.0, 0.0, 0.0);
+    let mut sums = Sums::default();
     for step in 0..total {
-        if opts.scheme == Scheme::Sdirk2 {
-            let stages = st.sdirk_step(kind, step as f64 * h, h, &input)?;
-            for s in &stages {
-                let w = h * s.weight;
-                work += w * s.x[..nt].iter().zip(&s.bu).map(|(a, b)| a * b).sum::<f64>();
-                diss += w * st.dyn_.dissipation(&s.theta, &s.x);
-                for (c, &a) in axes.iter().enumerate() {
-                    pos[a] += w * s.x[nt + c];
-                }
-                if let (Some(iy), true) = (forward, step >= avg_from) {
-                    sum_v += w * s.x[iy];
-                }
-            }
-            if (step + 1) % opts.record_every == 0 || step + 1 == total {
-                rec.record((step + 1) as f64 * h, &st.theta, &st.x, &pos);
-            }
-            continue;
-        }
-        let t_m = (step as f64 + 0.5) * h;
-        let bu = st.dyn_.input_force(&drive.input(t_m));
-        st.solve_step(kind, t_m, &bu)?;
-        work += h * st.x_m[..nt].iter().zip(&bu).map(|(a, b)| a * b).sum::<f64>();
-        diss += h * st.dyn_.dissipation(&st.theta_m, &st.x_m);
-        for (c, &a) in axes.iter().enumerate() {
-            pos[a] += h * st.x_m[nt + c];
-        }
-        if let (Some(iy), true) = (forward, step >= avg_from) {
-            sum_v += h * st.x_m[iy];
-        }
-        st.advance();
+        let averaged = forward.filter(|_| step >= avg_from);
+        st.step(kind, (0.0, step, h), &input, (&axes, averaged), &mut sums)?;
         if (step + 1) % opts.record_every == 0 || step + 1 == total {
-            rec.record((step + 1) as f64 * h, &st.theta, &st.x, &pos);
+            rec.record((step + 1) as f64 * h, &st.theta, &st.x, &sums.pos);
         }
     }
     let stored_final = st.dyn_.stored_energy(&st.theta, &st.x);
@@ -299,10 +333,10 @@ pub(super) fn run(
         amplitude_scale: drive.amplitude_scale,
         periods: opts.periods,
         step: h,
-        mean_velocity: sum_v / ((total - avg_from) as f64 * h),
+        mean_velocity: sums.sum_v / ((total - avg_from) as f64 * h),
         average_periods: opts.average_periods,
         target_velocity: opts.target_velocity.or(target),
-        energy: EnergyBalance::new(work, diss, stored_initial, stored_final),
+        energy: EnergyBalance::new(sums.work, sums.diss, stored_initial, stored_final),
         newton_iterations: st.iterations_total,
         max_newton_per_step: st.iterations_max,
         series: rec.series,
@@ -357,36 +391,17 @@ pub(super) fn one_period(
         return Err(SimError::Invalid(format!("a state of length {} for {} unknowns", state.len(), nt + nx)));
     }
     let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), state[..nt].to_vec(), state[nt..].to_vec());
-    let (mut work, mut diss, mut pos) = (0.0, 0.0, [0.0f64; 3]);
+    let mut sums = Sums::default();
     for step in 0..steps {
-        if opts.scheme == Scheme::Sdirk2 {
-            for s in &st.sdirk_step(kind, t0 + step as f64 * h, h, input)? {
-                let w = h * s.weight;
-                work += w * s.x[..nt].iter().zip(&s.bu).map(|(a, b)| a * b).sum::<f64>();
-                diss += w * st.dyn_.dissipation(&s.theta, &s.x);
-                for (c, &a) in axes.iter().enumerate() {
-                    pos[a] += w * s.x[nt + c];
-                }
-            }
-            continue;
-        }
-        let t_m = t0 + (step as f64 + 0.5) * h;
-        let bu = st.dyn_.input_force(&input(t_m));
-        st.solve_step(kind, t_m, &bu)?;
-        work += h * st.x_m[..nt].iter().zip(&bu).map(|(a, b)| a * b).sum::<f64>();
-        diss += h * st.dyn_.dissipation(&st.theta_m, &st.x_m);
-        for (c, &a) in axes.iter().enumerate() {
-            pos[a] += h * st.x_m[nt + c];
-        }
-        st.advance();
+        st.step(kind, (t0, step, h), input, (&axes, None), &mut sums)?;
     }
     let mut end = st.theta;
     end.extend_from_slice(&st.x);
     Ok(PeriodEnd {
         state: end,
-        displacement: pos,
-        actuator_work: work,
-        dissipated: diss,
+        displacement: sums.pos,
+        actuator_work: sums.work,
+        dissipated: sums.diss,
         iterations: st.iterations_total,
     })
 }
