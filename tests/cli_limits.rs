@@ -77,7 +77,11 @@ fn the_averaged_speed_of_the_scaled_shape_follows_equation_10() {
 /// `th^H Q_y th`.
 fn drag(sys: &GaitSystem, th: &[faer::c64]) -> f64 {
     let n = sys.n_theta;
-    (0..n).map(|i| (0..n).map(|j| (th[i].conj() * th[j] * sys.q_y[(i, j)]).re).sum::<f64>()).sum()
+    (0..n)
+        .map(|i| {
+            (0..n).map(|j| (th[i].conj() * th[j] * sys.dense.as_ref().expect("dense").q_y[(i, j)]).re).sum::<f64>()
+        })
+        .sum()
 }
 
 #[test]

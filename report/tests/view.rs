@@ -343,10 +343,12 @@ fn two_harmonic_gait_moves_as_the_sum_of_its_harmonics() {
 
     // oracle of the fifth harmonic's shape: A(5w) th = B z5 solved densely here
     let sys = GaitSystem::new(&bil).expect("gait system");
-    let a = sys.dynamic_matrix(5.0 * gait.omega);
+    let a = sys.dynamic_matrix(5.0 * gait.omega).expect("dense");
     let n_t = sys.n_theta;
     let rows = (0..n_t).map(|i| (0..n_t).map(|j| a[(i, j)]).collect()).collect();
-    let rhs = (0..n_t).map(|i| (0..sys.n_inputs).map(|j| z5[j] * sys.b[(i, j)]).sum()).collect();
+    let rhs = (0..n_t)
+        .map(|i| (0..sys.n_inputs).map(|j| z5[j] * sys.dense.as_ref().expect("dense").b[(i, j)]).sum())
+        .collect();
     let th5 = solve_dense(rows, rhs);
     let th1 = gait.theta.theta();
     let s = scene.exaggeration;

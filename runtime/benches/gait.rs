@@ -62,7 +62,7 @@ fn bench_evaluation(c: &mut Criterion) {
     let w = OMEGA;
     for (name, model) in models() {
         let sys = GaitSystem::new(&model).expect("gait system");
-        let dense_sys = sys.clone().dense_only();
+        let dense_sys = sys.clone().dense_only().expect("paper model");
         let n = sys.n_theta;
         let l = sys.n_inputs;
         let big = n > LARGE_MODEL;
@@ -73,10 +73,10 @@ fn bench_evaluation(c: &mut Criterion) {
         }
         // the dense reference: complex LU of A(w) with l right-hand sides, and one l x l
         // Hermitian eigendecomposition (of Y(w), formed outside the timing)
-        let b = sys.b_complex();
-        let a = sys.dynamic_matrix(w);
+        let b = sys.b_complex().expect("paper model");
+        let a = sys.dynamic_matrix(w).expect("paper model");
         let p = a.partial_piv_lu().solve(&b);
-        let y = hermitian_part(&(p.adjoint() * (sys.thrust_matrix(w) * &p)));
+        let y = hermitian_part(&(p.adjoint() * (sys.thrust_matrix(w).expect("paper model") * &p)));
         group.bench_function(BenchmarkId::new("baseline_lu_solve", n), |bench| {
             bench.iter(|| {
                 let lu = black_box(&a).partial_piv_lu();

@@ -9,11 +9,19 @@
 //! theta (the model's symmetry makes `K` and `J0` block-diagonal there), so every mode is
 //! cleanly one or the other even where frequencies coincide; the full problem is solved too
 //! and must give the same frequencies.
+//!
+//! Above [`MAX_DENSE_THETA`] coordinates (and on request, [`lowest_modes`]) only the rigid
+//! modes and the lowest few elastic ones are computed, by shift-invert Lanczos: the sparse
+//! factorization of `K + s J0` (the bordered form of the gait solvers, so the centre-of-mass
+//! coupling stays low rank) turns the lowest frequencies into the largest eigenvalues of
+//! `(K + s J0)^{-1} J0`, which is self-adjoint in the `J0` inner product. Each mirror class
+//! is solved on its own subspace, as in the dense path.
 
 use crate::bilinear::BilinearModel;
-use crate::gait::linalg::{dense_real, gen_sym_eigen_real};
-use crate::gait::system::{GaitError, Symmetry};
-use faer::Mat;
+use crate::gait::linalg::{dense_real, gen_sym_eigen_real, pseudo_random_vector};
+use crate::gait::sparse_op::{Pencil, SparseSystem};
+use crate::gait::system::{GaitError, SparseBasis, Symmetry, MAX_DENSE_THETA};
+use faer::{c64, Mat};
 use serde::{Deserialize, Serialize};
 
 /// Mirror class of a mode.
@@ -64,8 +72,13 @@ pub struct ModesResult {
     pub mirror_symmetric: bool,
     /// `max |w^2_full - w^2_subspaces| / max w^2`: agreement of the full and split problems.
     pub split_check: Option<f64>,
-    /// The modes, ascending in `w^2`.
+    /// The modes, ascending in `w^2` (rigid ones first).
     pub modes: Vec<Mode>,
+    /// `Some(count)` when only the rigid modes and the lowest `count` elastic ones were
+    /// computed (shift-invert Lanczos: models above the dense limit, or [`lowest_modes`]);
+    /// `None` when all `n_theta` modes were.
+    #[serde(default)]
+    pub lowest_only: Option<usize>,
 }
 
 impl ModesResult {
@@ -129,8 +142,45 @@ fn symmetric_fraction(sym: &Symmetry, x: &[f64], n_masses: usize) -> Option<f64>
     None
 }
 
-/// Natural modes of `model` from `(K - w^2 J0) x = 0`.
+/// `(w^2, rigid, class, shape)` of a computed mode, before numbering.
+type FoundMode = (f64, bool, Option<ModeClass>, Vec<f64>);
+
+/// The sorted `list` as numbered [`Mode`]s with normalized shapes.
+fn numbered_modes(list: Vec<FoundMode>, symmetry: Option<&Symmetry>, nm: usize) -> Vec<Mode> {
+    list.into_iter()
+        .enumerate()
+        .map(|(index, (w2, rigid, class, mut shape))| {
+            normalize_shape(&mut shape, nm);
+            let omega = if rigid { 0.0 } else { w2.max(0.0).sqrt() };
+            Mode {
+                index,
+                omega,
+                omega_squared: w2,
+                hertz: omega / (2.0 * std::f64::consts::PI),
+                rigid,
+                class,
+                symmetric_fraction: symmetry.and_then(|s| symmetric_fraction(s, &shape, nm)),
+                shape,
+            }
+        })
+        .collect()
+}
+
+/// Elastic modes [`natural_modes`] computes for a model above [`MAX_DENSE_THETA`] coordinates.
+pub const SPARSE_MODE_COUNT: usize = 12;
+
+/// Natural modes of `model` from `(K - w^2 J0) x = 0`: all of them up to
+/// [`MAX_DENSE_THETA`] coordinates, the rigid and the lowest [`SPARSE_MODE_COUNT`] elastic
+/// ones above (see [`lowest_modes`]).
 pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
+    if model.n_theta() > MAX_DENSE_THETA {
+        return lowest_modes(model, SPARSE_MODE_COUNT);
+    }
+    dense_modes(model)
+}
+
+/// All natural modes by dense generalized eigendecompositions.
+fn dense_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     let g = &model.parts.geometry;
     let n = model.n_theta();
     let nm = model.n_masses();
@@ -152,14 +202,15 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     let rigid_detected = full.values.iter().filter(|v| v.abs() <= RIGID_TOL * lmax).count();
     let symmetry = Symmetry::of(g).ok();
     // (w^2, rigid, class, shape) in ascending w^2
-    let mut list: Vec<(f64, bool, Option<ModeClass>, Vec<f64>)> = Vec::with_capacity(n);
+    let mut list: Vec<FoundMode> = Vec::with_capacity(n);
     let mut split_check = None;
     match &symmetry {
         Some(sym) => {
             let mut split_values = Vec::with_capacity(n);
+            let bases = sym.bases("the dense natural modes")?;
             for (basis, class, rigid_count) in [
-                (&sym.theta_sym, ModeClass::Symmetric, if g.rotation_free { 1 } else { 0 }),
-                (&sym.theta_anti, ModeClass::Antisymmetric, if g.rotation_free { 2 } else { 0 }),
+                (&bases.theta_sym, ModeClass::Symmetric, if g.rotation_free { 1 } else { 0 }),
+                (&bases.theta_anti, ModeClass::Antisymmetric, if g.rotation_free { 2 } else { 0 }),
             ] {
                 if basis.ncols() == 0 {
                     continue;
@@ -188,24 +239,7 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     }
     // rigid modes first (they are the lowest by construction), then ascending w^2
     list.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.total_cmp(&b.0)));
-    let modes = list
-        .into_iter()
-        .enumerate()
-        .map(|(index, (w2, rigid, class, mut shape))| {
-            normalize_shape(&mut shape, nm);
-            let omega = if rigid { 0.0 } else { w2.max(0.0).sqrt() };
-            Mode {
-                index,
-                omega,
-                omega_squared: w2,
-                hertz: omega / (2.0 * std::f64::consts::PI),
-                rigid,
-                class,
-                symmetric_fraction: symmetry.as_ref().and_then(|s| symmetric_fraction(s, &shape, nm)),
-                shape,
-            }
-        })
-        .collect();
+    let modes = numbered_modes(list, symmetry.as_ref(), nm);
     Ok(ModesResult {
         model: model.parts.name.clone(),
         n_theta: n,
@@ -214,12 +248,233 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
         mirror_symmetric: symmetry.is_some(),
         split_check,
         modes,
+        lowest_only: None,
     })
+}
+
+/// A Ritz pair is accepted when `|K x - w^2 J0 x|` is at most this fraction of
+/// `max|K_ij| |x| + (|w^2| + s) |J0 x|` (the first term is the scale of `K x` also for rigid
+/// modes, where `K x = 0`, as in the dense check).
+const LANCZOS_MODE_TOL: f64 = 1e-11;
+/// Largest Lanczos basis tried before giving up.
+const MAX_LANCZOS_BASIS: usize = 1200;
+/// The shift of the first attempt, (rad/s)^2; a second attempt shifts to the lowest
+/// elastic `w^2` the first one found.
+const FIRST_SHIFT: f64 = 1.0;
+
+/// The rigid modes and the lowest `count` elastic modes of `model`, at any size, by
+/// shift-invert Lanczos on each mirror class (see the module documentation). The result
+/// has `lowest_only = Some(count)` and no `split_check`; rigid modes are detected relative
+/// to the largest computed `w^2`.
+pub fn lowest_modes(model: &BilinearModel, count: usize) -> Result<ModesResult, GaitError> {
+    let g = &model.parts.geometry;
+    let n = model.n_theta();
+    let nm = model.n_masses();
+    if n == 0 {
+        return Err(GaitError::InvalidArgument("the model has no coordinates".into()));
+    }
+    let sparse = SparseSystem::new(model)?;
+    let symmetry = Symmetry::of(g).ok();
+    let rigid_expected = if g.rotation_free { 3 } else { 0 };
+    let classes: Vec<(Option<ModeClass>, usize, Option<&SparseBasis>)> = match &symmetry {
+        Some(sym) => vec![
+            (Some(ModeClass::Symmetric), if g.rotation_free { 1 } else { 0 }, Some(&sym.theta_sym_cols)),
+            (Some(ModeClass::Antisymmetric), if g.rotation_free { 2 } else { 0 }, Some(&sym.theta_anti_cols)),
+        ],
+        None => vec![(None, rigid_expected, None)],
+    };
+    let mu = &model.parts.mu;
+    let j0 = |x: &[f64]| model.parts.j0.mul_vec(mu, x);
+    let k = |x: &[f64]| model.parts.k.mul_vec(mu, x);
+    let k_scale = model.parts.k.core.iter().fold(0.0f64, |a, (_, _, v)| a.max(v.abs()));
+    let mut shift = FIRST_SHIFT;
+    let mut found: Option<Vec<FoundMode>> = None;
+    for _attempt in 0..2 {
+        let fac = sparse
+            .factor_pencil(Pencil::shifted_stiffness(shift))
+            .map_err(|_| GaitError::NotPositiveDefinite(format!("K + {shift} J0 (the shifted modal operator)")))?;
+        let solve = |x: &mut [f64]| {
+            let mut z: Vec<c64> = x.iter().map(|&v| c64::new(v, 0.0)).collect();
+            fac.solve(&mut z);
+            for (a, b) in x.iter_mut().zip(&z) {
+                *a = b.re;
+            }
+        };
+        let mut all = Vec::new();
+        let mut ok = true;
+        for (class, rigid, basis) in &classes {
+            let dim = basis.map_or(n, |b| b.len());
+            let wanted = (rigid + count).min(dim);
+            if wanted == 0 {
+                continue;
+            }
+            let project = |x: &mut [f64]| {
+                if let Some(cols) = basis {
+                    let mut out = vec![0.0; x.len()];
+                    for col in cols.iter() {
+                        let a: f64 = col.iter().map(|&(i, v)| v * x[i]).sum();
+                        for &(i, v) in col {
+                            out[i] += a * v;
+                        }
+                    }
+                    x.copy_from_slice(&out);
+                }
+            };
+            let problem = ShiftInvert { n, dim, shift, k_scale, j0: &j0, k: &k, solve: &solve, project: &project };
+            match problem.lowest(wanted) {
+                Some(pairs) => {
+                    for (c, (w2, x)) in pairs.into_iter().enumerate() {
+                        all.push((w2, c < *rigid, *class, x));
+                    }
+                }
+                None => ok = false,
+            }
+        }
+        if ok {
+            found = Some(all);
+            break;
+        }
+        // shift to the lowest elastic frequency found, where the wanted ones separate best
+        let lowest_elastic = all.iter().filter(|m| !m.1).map(|m| m.0).fold(f64::INFINITY, f64::min);
+        if !(lowest_elastic.is_finite() && lowest_elastic > 0.0) {
+            break;
+        }
+        shift = lowest_elastic;
+    }
+    let mut list = found.ok_or(GaitError::EigenFailed)?;
+    // rigid modes first, then ascending w^2; the lowest `count` elastic ones over the classes
+    list.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.total_cmp(&b.0)));
+    let n_rigid = list.iter().filter(|m| m.1).count();
+    list.truncate(n_rigid + count);
+    let lmax = list.iter().fold(0.0f64, |a, m| a.max(m.0.abs()));
+    let rigid_detected = list.iter().filter(|m| m.0.abs() <= RIGID_TOL * lmax).count();
+    let modes = numbered_modes(list, symmetry.as_ref(), nm);
+    Ok(ModesResult {
+        model: model.parts.name.clone(),
+        n_theta: n,
+        rigid_expected,
+        rigid_detected,
+        mirror_symmetric: symmetry.is_some(),
+        split_check: None,
+        modes,
+        lowest_only: Some(count),
+    })
+}
+
+/// One shift-invert Lanczos problem: `T = (K + s J0)^{-1} J0` on a mirror class of dimension
+/// `dim` (`project` is the orthogonal projector on it, which `T` commutes with).
+struct ShiftInvert<'a> {
+    n: usize,
+    dim: usize,
+    shift: f64,
+    /// Largest stored entry of `K`: the scale of `K x` (rigid modes have `K x = 0`).
+    k_scale: f64,
+    j0: &'a dyn Fn(&[f64]) -> Vec<f64>,
+    k: &'a dyn Fn(&[f64]) -> Vec<f64>,
+    solve: &'a dyn Fn(&mut [f64]),
+    project: &'a dyn Fn(&mut [f64]),
+}
+
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+impl ShiftInvert<'_> {
+    /// The `wanted` lowest `(w^2, x)` pairs, ascending, each meeting [`LANCZOS_MODE_TOL`];
+    /// `None` when even the largest basis does not get them.
+    fn lowest(&self, wanted: usize) -> Option<Vec<(f64, Vec<f64>)>> {
+        let mut m = (2 * wanted).max(wanted + 30).min(self.dim);
+        loop {
+            if let Some(pairs) = self.run(m, wanted) {
+                return Some(pairs);
+            }
+            if m >= self.dim.min(MAX_LANCZOS_BASIS) {
+                return None;
+            }
+            m = (2 * m).min(self.dim).min(MAX_LANCZOS_BASIS);
+        }
+    }
+
+    /// `m` Lanczos steps in the `J0` inner product with full reorthogonalization (the
+    /// projected matrix is formed from the Gram-Schmidt coefficients, Arnoldi style, and
+    /// symmetrized), then the Ritz pairs and their true residuals.
+    fn run(&self, m: usize, wanted: usize) -> Option<Vec<(f64, Vec<f64>)>> {
+        let n = self.n;
+        let mut q: Vec<Vec<f64>> = Vec::with_capacity(m);
+        let mut jq: Vec<Vec<f64>> = Vec::with_capacity(m);
+        let mut start: Vec<f64> = pseudo_random_vector(n, 0x6d6f646573).iter().map(|z| z.re).collect();
+        (self.project)(&mut start);
+        let js = (self.j0)(&start);
+        let norm = dot(&start, &js).sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return None;
+        }
+        q.push(start.iter().map(|v| v / norm).collect());
+        jq.push(js.iter().map(|v| v / norm).collect());
+        let mut h = vec![vec![0.0; m]; m];
+        let mut steps = m;
+        for j in 0..m {
+            let mut r = jq[j].clone();
+            (self.solve)(&mut r);
+            (self.project)(&mut r);
+            for _ in 0..2 {
+                for i in 0..=j {
+                    let c = dot(&jq[i], &r);
+                    h[i][j] += c;
+                    for (a, b) in r.iter_mut().zip(&q[i]) {
+                        *a -= c * b;
+                    }
+                }
+            }
+            if j + 1 == m {
+                break;
+            }
+            let jr = (self.j0)(&r);
+            let beta = dot(&r, &jr).max(0.0).sqrt();
+            // an invariant subspace: the basis is complete
+            if beta.is_nan() || beta <= 1e-13 * h[j][j].abs().max(f64::MIN_POSITIVE) {
+                steps = j + 1;
+                break;
+            }
+            h[j + 1][j] = beta;
+            q.push(r.iter().map(|v| v / beta).collect());
+            jq.push(jr.iter().map(|v| v / beta).collect());
+        }
+        let t = Mat::from_fn(steps, steps, |i, j| 0.5 * (h[i][j] + h[j][i]));
+        let eig = t.self_adjoint_eigen(faer::Side::Lower).ok()?;
+        let (vals, vecs) = (eig.S(), eig.U());
+        let mut pairs = Vec::with_capacity(wanted);
+        // descending Ritz values theta = 1 / (w^2 + s): the lowest frequencies first
+        for c in (0..steps).rev().take(wanted) {
+            let theta = vals[c];
+            if theta.is_nan() || theta <= 0.0 {
+                return None;
+            }
+            let mut x = vec![0.0; n];
+            for (i, qi) in q.iter().enumerate().take(steps) {
+                let y = vecs[(i, c)];
+                for (a, b) in x.iter_mut().zip(qi) {
+                    *a += y * b;
+                }
+            }
+            let w2 = 1.0 / theta - self.shift;
+            let (kx, jx) = ((self.k)(&x), (self.j0)(&x));
+            let res: f64 = kx.iter().zip(&jx).map(|(a, b)| (a - w2 * b).powi(2)).sum::<f64>().sqrt();
+            let nrm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+            let scale = self.k_scale * nrm(&x) + (w2.abs() + self.shift) * nrm(&jx);
+            if res.is_nan() || res > LANCZOS_MODE_TOL * scale {
+                return None;
+            }
+            pairs.push((w2, x));
+        }
+        (pairs.len() == wanted).then_some(pairs)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::linalg::solvers::Solve;
     use wing_testkit::{synthetic, Synth};
 
     fn check_modes(model: &BilinearModel, r: &ModesResult) {
@@ -269,6 +524,80 @@ mod tests {
         assert_eq!(rigid.iter().filter(|c| **c == Some(ModeClass::Symmetric)).count(), 1);
         assert!(r.first_elastic_omega().expect("elastic") > 0.0);
         assert!(serde_json::to_string(&r).is_ok());
+    }
+
+    /// The shift-invert Lanczos modes equal the dense ones: frequencies to 1e-10 relative
+    /// to the largest computed, shapes to 1e-8 (same class, same normalization).
+    fn check_lowest_against_dense(model: &BilinearModel, count: usize) {
+        let dense = dense_modes(model).expect("dense modes");
+        let sparse = lowest_modes(model, count).expect("sparse modes");
+        assert_eq!(sparse.lowest_only, Some(count));
+        let n_rigid = dense.modes.iter().filter(|m| m.rigid).count();
+        assert_eq!(sparse.modes.len(), (n_rigid + count).min(dense.modes.len()));
+        assert_eq!(sparse.rigid_detected, dense.rigid_detected);
+        let scale = sparse.modes.last().expect("modes").omega_squared;
+        // rigid modes: the same number per class (their order is rounding noise)
+        let rigid_classes = |r: &ModesResult| {
+            let mut c: Vec<String> = r.modes.iter().filter(|m| m.rigid).map(|m| format!("{:?}", m.class)).collect();
+            c.sort();
+            c
+        };
+        assert_eq!(rigid_classes(&sparse), rigid_classes(&dense));
+        // elastic modes class by class (across classes frequencies can coincide, and their
+        // order is then rounding noise): each class's list is a prefix of the dense one's
+        for class in [None, Some(ModeClass::Symmetric), Some(ModeClass::Antisymmetric)] {
+            let of = |r: &ModesResult| r.elastic().filter(|m| m.class == class).cloned().collect::<Vec<_>>();
+            let (a_list, b_list) = (of(&sparse), of(&dense));
+            assert!(a_list.len() <= b_list.len());
+            for (a, b) in a_list.iter().zip(&b_list) {
+                let d = (a.omega_squared - b.omega_squared).abs() / scale;
+                assert!(d < 1e-10, "mode {}: w^2 {} vs {} ({d:e})", a.index, a.omega_squared, b.omega_squared);
+                // the shape lies in the dense eigenspace of its frequency (a cluster where
+                // frequencies nearly coincide, as on a fore-aft symmetric rectangle)
+                let cluster: Vec<&Mode> =
+                    b_list.iter().filter(|m| (m.omega_squared - a.omega_squared).abs() <= 1e-6 * scale).collect();
+                let k = cluster.len();
+                let g = Mat::from_fn(k, k, |i, j| dot(&cluster[i].shape, &cluster[j].shape));
+                let rhs = Mat::from_fn(k, 1, |i, _| dot(&cluster[i].shape, &a.shape));
+                let c = g.partial_piv_lu().solve(&rhs);
+                let mut r = a.shape.clone();
+                for (i, m) in cluster.iter().enumerate() {
+                    for (ri, vi) in r.iter_mut().zip(&m.shape) {
+                        *ri -= c[(i, 0)] * vi;
+                    }
+                }
+                let rel = (dot(&r, &r) / dot(&a.shape, &a.shape)).sqrt();
+                assert!(
+                    rel < 1e-8,
+                    "{} mode {} ({class:?}, w^2 {}): {rel:e} of the shape is outside the dense eigenspace",
+                    model.parts.name,
+                    a.index,
+                    a.omega_squared
+                );
+            }
+        }
+        // and the lowest frequencies over all classes agree in order
+        for (a, b) in sparse.elastic().zip(dense.elastic()) {
+            let d = (a.omega_squared - b.omega_squared).abs() / scale;
+            assert!(d < 1e-10, "mode {}: w^2 {} vs {} ({d:e})", a.index, a.omega_squared, b.omega_squared);
+        }
+    }
+
+    #[test]
+    fn lowest_modes_equal_the_dense_ones_on_random_models() {
+        for seed in [3, 4, 9] {
+            check_lowest_against_dense(&synthetic(Synth { seed, ..Default::default() }), 6);
+        }
+        let single = synthetic(Synth { two_wings: false, rotation_free: false, seed: 6, ..Default::default() });
+        check_lowest_against_dense(&single, 5);
+    }
+
+    #[test]
+    fn lowest_modes_equal_the_dense_ones_on_the_paper_models() {
+        for name in wing_models::names() {
+            let model = wing_models::bilinear(name).expect("built-in model");
+            check_lowest_against_dense(&model, 12);
+        }
     }
 
     #[test]

@@ -119,7 +119,9 @@ fn the_zero_order_hold_model_matches_a_fine_rk4_and_c_picks_what_it_claims() {
     for (row, kind) in ss.outputs.iter().enumerate() {
         let expect = match *kind {
             OutputKind::ForwardVelocity => x0[nx - 1],
-            OutputKind::JointAngle(j) => (0..m.n_theta()).map(|i| sys.b[(i, j)] * theta[i]).sum(),
+            OutputKind::JointAngle(j) => {
+                (0..m.n_theta()).map(|i| sys.dense.as_ref().expect("small model").b[(i, j)] * theta[i]).sum()
+            }
             OutputKind::Deflection(i) => theta[i],
         };
         assert!((y[row] - expect).abs() <= 1e-12 * (1e-3 + expect.abs()), "row {row} {kind:?}: {} vs {expect}", y[row]);

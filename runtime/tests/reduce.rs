@@ -70,7 +70,7 @@ fn reduced_matrices_are_projections_of_the_dense_ones() {
         let want_b = v.transpose() * &b;
         assert!(max_diff(&red.matrices.b, &want_b) <= 1e-12 * max_abs(&want_b));
         // the reduced gait system reads exactly these matrices
-        assert_eq!(max_diff(&red.system.k, &red.matrices.k), 0.0);
+        assert_eq!(max_diff(&red.system.dense.as_ref().expect("reduced systems are dense").k, &red.matrices.k), 0.0);
         // J0-orthonormal basis
         assert!(max_diff(&red.matrices.j0, &Mat::identity(12, 12)) < 1e-10);
         assert_eq!(red.basis.n_modes, 12 - kind.extra());

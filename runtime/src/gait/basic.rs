@@ -3,7 +3,7 @@
 
 use super::linalg::{cdot, cnorm, gen_herm_eigen};
 use super::result::phase_reference;
-use super::system::{GaitError, GaitSystem};
+use super::system::{DenseMatrices, GaitError, GaitSystem};
 use faer::{c64, Mat};
 use serde::{Deserialize, Serialize};
 
@@ -59,8 +59,9 @@ pub fn basic_gait(sys: &GaitSystem) -> Result<BasicGait, GaitError> {
     if n == 0 {
         return Err(GaitError::InvalidArgument("the model has no masses".into()));
     }
-    let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, sys.s[(i, j)]));
-    let yc = Mat::from_fn(n, n, |i, j| c64::new(sys.y_c[(i, j)], 0.0));
+    let m = sys.dense("the basic gait")?;
+    let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, m.s[(i, j)]));
+    let yc = Mat::from_fn(n, n, |i, j| c64::new(m.y_c[(i, j)], 0.0));
     let e = gen_herm_eigen(&js, &yc, "Y_c").map_err(|_| {
         GaitError::NotPositiveDefinite(
             "the curvature matrix Y_c = T_c^T T_c (some shape bends no joint, so the ratio is unbounded)".into(),
@@ -73,7 +74,7 @@ pub fn basic_gait(sys: &GaitSystem) -> Result<BasicGait, GaitError> {
         ));
     }
     let raw: Vec<c64> = (0..n).map(|i| e.vectors[(i, n - 1)]).collect();
-    Ok(BasicGait::with_ratio(sys, &raw, lambda_o))
+    Ok(BasicGait::with_ratio(sys, m, &raw, lambda_o))
 }
 
 impl BasicGait {
@@ -81,27 +82,28 @@ impl BasicGait {
     /// from a reduced model) as a basic gait: normalized as [`basic_gait`] normalizes, with
     /// `lambda_o` its Rayleigh quotient `th^H (j S) th / th^H Y_c th` on `sys` and
     /// `eigen_residual` how far it is from the eigenvector of `sys`. `None` when the shape
-    /// has the wrong length, bends no joint or makes no thrust.
+    /// has the wrong length, bends no joint or makes no thrust, or `sys` has no dense matrices.
     pub fn from_shape(sys: &GaitSystem, shape: &[c64]) -> Option<BasicGait> {
         let n = sys.n_masses;
         if shape.len() != n || n == 0 {
             return None;
         }
-        let y = |i: usize, j: usize| c64::new(sys.y_c[(i, j)], 0.0);
-        let js = |i: usize, j: usize| c64::new(0.0, sys.s[(i, j)]);
+        let m = sys.dense.as_ref()?;
+        let y = |i: usize, j: usize| c64::new(m.y_c[(i, j)], 0.0);
+        let js = |i: usize, j: usize| c64::new(0.0, m.s[(i, j)]);
         let form = |m: &dyn Fn(usize, usize) -> c64| -> f64 {
             (0..n).map(|i| shape[i].conj() * (0..n).map(|j| m(i, j) * shape[j]).sum::<c64>()).sum::<c64>().re
         };
         let (curvature, thrust) = (form(&y), form(&js));
         let lambda = thrust / curvature;
-        (curvature > 0.0 && lambda.is_finite() && lambda > 0.0).then(|| BasicGait::with_ratio(sys, shape, lambda))
+        (curvature > 0.0 && lambda.is_finite() && lambda > 0.0).then(|| BasicGait::with_ratio(sys, m, shape, lambda))
     }
 
     /// The normalized gait of the shape `raw` whose thrust-to-curvature ratio is `lambda_o`.
-    fn with_ratio(sys: &GaitSystem, raw: &[c64], lambda_o: f64) -> BasicGait {
+    fn with_ratio(sys: &GaitSystem, m: &DenseMatrices, raw: &[c64], lambda_o: f64) -> BasicGait {
         let n = sys.n_masses;
-        let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, sys.s[(i, j)]));
-        let yc = Mat::from_fn(n, n, |i, j| c64::new(sys.y_c[(i, j)], 0.0));
+        let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, m.s[(i, j)]));
+        let yc = Mat::from_fn(n, n, |i, j| c64::new(m.y_c[(i, j)], 0.0));
         let (r, amax) = phase_reference(raw, n);
         let shape: Vec<c64> = raw.iter().map(|x| x / (r * amax)).collect();
         let mv =
@@ -109,7 +111,7 @@ impl BasicGait {
         let ys = mv(&yc, &shape);
         let ss = mv(&js, &shape);
         let curvature_form = cdot(&shape, &ys).re;
-        let qz = Mat::from_fn(n, n, |i, j| c64::new(sys.q_y[(i, j)], 0.0));
+        let qz = Mat::from_fn(n, n, |i, j| c64::new(m.q_y[(i, j)], 0.0));
         let drag_form = cdot(&shape, &mv(&qz, &shape)).re;
         let res: Vec<c64> = ss.iter().zip(&ys).map(|(a, b)| a - b * lambda_o).collect();
         let eigen_residual = cnorm(&res) / (lambda_o * cnorm(&ys));

@@ -60,7 +60,7 @@ impl Cost {
     }
 
     /// `X(w)` given `P(w)` (`n_theta x l`), Hermitian.
-    pub fn matrix(&self, sys: &GaitSystem, w: f64, p: &Mat<c64>) -> Mat<c64> {
+    pub fn matrix(&self, sys: &GaitSystem, w: f64, p: &Mat<c64>) -> Result<Mat<c64>, super::GaitError> {
         let l = p.ncols();
         let mut x = Mat::<c64>::zeros(l, l);
         if self.effort != 0.0 {
@@ -71,16 +71,18 @@ impl Cost {
         if self.curvature != 0.0 {
             let nm = sys.n_masses;
             let pz = p.subrows(0, nm);
-            let yc = Mat::from_fn(nm, nm, |i, j| c64::new(sys.y_c[(i, j)], 0.0));
+            let y_c = &sys.dense("the curvature cost")?.y_c;
+            let yc = Mat::from_fn(nm, nm, |i, j| c64::new(y_c[(i, j)], 0.0));
             let m = pz.adjoint() * (&yc * pz);
             x += m * faer::Scale(c64::new(0.5 * self.curvature, 0.0));
         }
         if self.power != 0.0 {
-            let dc = Mat::from_fn(sys.n_theta, sys.n_theta, |i, j| c64::new(sys.d[(i, j)], 0.0));
+            let d = &sys.dense("the power cost")?.d;
+            let dc = Mat::from_fn(sys.n_theta, sys.n_theta, |i, j| c64::new(d[(i, j)], 0.0));
             let m = p.adjoint() * (&dc * p);
             x += m * faer::Scale(c64::new(0.5 * self.power * w * w, 0.0));
         }
-        super::linalg::hermitian_part(&x)
+        Ok(super::linalg::hermitian_part(&x))
     }
 }
 

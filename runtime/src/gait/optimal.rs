@@ -187,9 +187,14 @@ fn checks(sys: &GaitSystem, fac: &mut Factored, cost: &Cost, z: &[c64], th: &[c6
     let cost_value = if cost.is_effort_only() {
         0.5 * cost.effort * zz
     } else {
-        let x = cost.matrix(sys, w, fac.p(sys));
-        let xz: Vec<c64> = (0..x.nrows()).map(|i| (0..x.ncols()).map(|j| x[(i, j)] * z[j]).sum()).collect();
-        cdot(z, &xz).re
+        // a non-effort gait comes from the dense solve, so the matrices exist; NaN if not
+        match cost.matrix(sys, w, fac.p(sys)) {
+            Ok(x) => {
+                let xz: Vec<c64> = (0..x.nrows()).map(|i| (0..x.ncols()).map(|j| x[(i, j)] * z[j]).sum()).collect();
+                cdot(z, &xz).re
+            }
+            Err(_) => f64::NAN,
+        }
     };
     let speed = steady_speed(sys, w, th);
     Checks { z_y_z, mean_u_u: 0.5 * zz, cost: cost_value, eigen_residual, speed }
@@ -197,20 +202,19 @@ fn checks(sys: &GaitSystem, fac: &mut Factored, cost: &Cost, z: &[c64], th: &[c6
 
 /// The steady speed of the averaged rectifier equation (10) for the harmonic shape `th`:
 /// `v = th^H S(w) th / (2 a_y + th^H Q_y th)`.
+/// Both forms come from the structured thrust form (O(nnz)): `H` at speed 0 is `j w S`, and
+/// `H` at frequency 0 and speed -1 is `Q_y`.
 pub fn steady_speed(sys: &GaitSystem, w: f64, th: &[c64]) -> f64 {
     let n = sys.n_theta;
-    let mut thrust = 0.0;
-    let mut drag = 0.0;
-    for i in 0..n {
-        let mut si = c64::new(0.0, 0.0);
-        let mut qi = c64::new(0.0, 0.0);
-        for (j, tj) in th.iter().enumerate().take(n) {
-            si += tj * c64::new(0.0, w * sys.s[(i, j)]);
-            qi += tj * sys.q_y[(i, j)];
-        }
-        thrust += (th[i].conj() * si).re;
-        drag += (th[i].conj() * qi).re;
+    let mut x = vec![c64::new(0.0, 0.0); n];
+    for (a, b) in x.iter_mut().zip(th) {
+        *a = *b;
     }
+    let mut out = vec![c64::new(0.0, 0.0); n];
+    sys.thrust.apply_at(w, 0.0, &x, &mut out);
+    let thrust = cdot(&x, &out).re;
+    sys.thrust.apply_at(0.0, -1.0, &x, &mut out);
+    let drag = cdot(&x, &out).re;
     thrust / (2.0 * sys.a_y + drag)
 }
 
@@ -220,21 +224,23 @@ pub const REACHABLE: f64 = 1e-9;
 
 /// The torques `z` that produce the shape `th` at `w` in the least-squares sense,
 /// `min |B z - A(w) th|` (normal equations with a Cholesky factor of `B^T B`), and the
-/// relative residual; `None` when `B^T B` is singular or `A(w) th` vanishes.
+/// relative residual; `None` when `B^T B` is singular, `A(w) th` vanishes or `sys` has no
+/// dense matrices.
 pub fn torques_for_shape(sys: &GaitSystem, w: f64, th: &[c64]) -> Option<(Vec<c64>, f64)> {
     let n = sys.n_theta;
+    let m = sys.dense.as_ref()?;
     // A(w) th = (v_y Lambda + K - w^2 J0) th + j w D th from the real matrices (no complex copy)
     let (v, w2) = (sys.v_y, w * w);
     let f = Mat::<c64>::from_fn(n, 1, |i, _| {
         let mut acc = c64::new(0.0, 0.0);
         for (j, x) in th.iter().enumerate().take(n) {
-            let re = v * sys.lambda[(i, j)] + sys.k[(i, j)] - w2 * sys.j0[(i, j)];
-            acc += x * c64::new(re, w * sys.d[(i, j)]);
+            let re = v * m.lambda[(i, j)] + m.k[(i, j)] - w2 * m.j0[(i, j)];
+            acc += x * c64::new(re, w * m.d[(i, j)]);
         }
         acc
     });
-    let bc = sys.b_complex();
-    let g = sys.b.transpose() * &sys.b;
+    let bc = sys.b_complex().ok()?;
+    let g = m.b.transpose() * &m.b;
     let llt = faer::linalg::solvers::Llt::new(g.as_ref(), faer::Side::Lower).ok()?;
     let rhs = bc.adjoint() * &f;
     let re = Mat::<f64>::from_fn(rhs.nrows(), 1, |i, _| rhs[(i, 0)].re);

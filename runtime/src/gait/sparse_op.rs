@@ -53,8 +53,29 @@ pub struct SparseSystem {
     thrust: ThrustForm,
 }
 
-fn entry_value(coef: &[f64; 4], constant: f64, v: f64, w: f64) -> c64 {
-    c64::new(v * coef[0] + coef[1] - w * w * coef[3] + constant, w * coef[2])
+/// The weights of a combination `c_Lambda Lambda + c_K K + c_D D + c_J J0` of the model
+/// matrices (complex), whose bordered form [`SparseSystem::factor_pencil`] factors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pencil {
+    /// Weights of `[Lambda, K, D, J0]`.
+    pub weights: [c64; 4],
+}
+
+impl Pencil {
+    /// `A(w) = v Lambda + K + j w D - w^2 J0`, the operator of Theorem 1.
+    pub fn dynamic(w: f64, v: f64) -> Pencil {
+        Pencil { weights: [c64::new(v, 0.0), c64::new(1.0, 0.0), c64::new(0.0, w), c64::new(-w * w, 0.0)] }
+    }
+
+    /// `K + s J0`, the shifted stiffness of the modal solver (positive definite for `s > 0`).
+    pub fn shifted_stiffness(s: f64) -> Pencil {
+        Pencil { weights: [c64::new(0.0, 0.0), c64::new(1.0, 0.0), c64::new(0.0, 0.0), c64::new(s, 0.0)] }
+    }
+
+    fn value(&self, coef: &[f64; 4], constant: f64) -> c64 {
+        let w = &self.weights;
+        w[0] * coef[0] + w[1] * coef[1] + w[2] * coef[2] + w[3] * coef[3] + constant
+    }
 }
 
 /// Seed of the random right-hand side of the solve check.
@@ -206,17 +227,26 @@ impl SparseSystem {
     /// `SingularDynamics` when it is (numerically) singular. The speed is an argument, not
     /// part of the symbolic data, so one analysis serves every target speed.
     pub fn factor(&self, w: f64, v: f64) -> Result<SparseFactored<'_>, GaitError> {
-        let values: Vec<c64> = self.ss_vals.iter().map(|(coef, k)| entry_value(coef, *k, v, w)).collect();
+        let mut f = self.factor_pencil(Pencil::dynamic(w, v)).map_err(|_| GaitError::SingularDynamics(w))?;
+        f.omega = w;
+        f.v_y = v;
+        Ok(f)
+    }
+
+    /// Factors the bordered form of any combination of the model matrices (the same
+    /// symbolic analysis serves every one); `SingularDynamics(NaN)` when it is singular.
+    pub fn factor_pencil(&self, pencil: Pencil) -> Result<SparseFactored<'_>, GaitError> {
+        let singular = GaitError::SingularDynamics(f64::NAN);
+        let values: Vec<c64> = self.ss_vals.iter().map(|(coef, k)| pencil.value(coef, *k)).collect();
         let mat = SparseColMatRef::new(self.symbolic_mat.as_ref(), &values);
-        let lu =
-            Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat).map_err(|_| GaitError::SingularDynamics(w))?;
+        let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat).map_err(|_| singular.clone())?;
         let n_s = self.symbolic_mat.nrows();
         let g = self.g_list.len();
         let mut m_sg = Mat::<c64>::zeros(n_s, g);
         let mut m_gs = Mat::<c64>::zeros(g, n_s);
         let mut m_gg = Mat::<c64>::zeros(g, g);
         for &(r, c, coef, k) in &self.other {
-            let val = entry_value(&coef, k, v, w);
+            let val = pencil.value(&coef, k);
             match (self.s_index[r], self.s_index[c]) {
                 (usize::MAX, usize::MAX) => m_gg[(self.g_index[r], self.g_index[c])] += val,
                 (usize::MAX, sc) => m_gs[(self.g_index[r], sc)] += val,
@@ -231,7 +261,7 @@ impl SparseSystem {
         lu.solve_adjoint_in_place(wadj.as_mut());
         let schur = &m_gg - &m_gs * &wmat;
         let schur_lu = schur.partial_piv_lu();
-        let f = SparseFactored { sys: self, lu, m_sg, m_gs, wmat, wadj, schur_lu, omega: w, v_y: v };
+        let f = SparseFactored { sys: self, lu, m_sg, m_gs, wmat, wadj, schur_lu, pencil, omega: 0.0, v_y: 0.0 };
         // a residual check on one solve detects a numerically singular A(w) (tiny pivots)
         let x0 = super::linalg::pseudo_random_vector(self.n, CHECK_SEED);
         let mut x = x0.clone();
@@ -241,7 +271,7 @@ impl SparseSystem {
         let err = ax.iter().zip(&x0).map(|(a, b)| (a - b).norm_sqr()).sum::<f64>().sqrt();
         let scale = super::linalg::cnorm(&x0);
         if err.is_nan() || err > SOLVE_CHECK_TOL * scale {
-            return Err(GaitError::SingularDynamics(w));
+            return Err(singular);
         }
         Ok(f)
     }
@@ -257,9 +287,11 @@ pub struct SparseFactored<'a> {
     wmat: Mat<c64>,
     wadj: Mat<c64>,
     schur_lu: faer::linalg::solvers::PartialPivLu<c64>,
-    /// Frequency.
+    /// The combination factored.
+    pencil: Pencil,
+    /// Frequency (of `A(w)`; 0 for another pencil).
     pub omega: f64,
-    /// Target speed the factors were built for.
+    /// Target speed the factors were built for (of `A(w)`; 0 for another pencil).
     pub v_y: f64,
 }
 
@@ -313,10 +345,9 @@ impl SparseFactored<'_> {
         }
     }
 
-    /// `y = A(w) x` in structured form (for checks).
+    /// `y = A(w) x` (or the factored pencil's matrix times `x`) in structured form (for checks).
     pub fn apply_a(&self, x: &[c64], y: &mut [c64]) {
         let s = self.sys;
-        let w = self.omega;
         let n = s.n;
         let mut ext = vec![c64::new(0.0, 0.0); n + 2];
         ext[..n].copy_from_slice(x);
@@ -338,13 +369,13 @@ impl SparseFactored<'_> {
                 let r = s_inv[row_idx[k]];
                 let (coef, _) = &s.ss_vals[k];
                 if r <= n && c <= n {
-                    out[r] += entry_value(coef, 0.0, self.v_y, w) * ext[c];
+                    out[r] += self.pencil.value(coef, 0.0) * ext[c];
                 }
             }
         }
         for &(r, c, coef, _) in &s.other {
             if r <= n && c <= n {
-                out[r] += entry_value(&coef, 0.0, self.v_y, w) * ext[c];
+                out[r] += self.pencil.value(&coef, 0.0) * ext[c];
             }
         }
         for i in 0..n {

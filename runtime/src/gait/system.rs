@@ -36,6 +36,14 @@ pub enum GaitError {
     EigenFailed,
     /// The caller asked the computation to stop (its cancel flag was set).
     Cancelled,
+    /// The computation needs the dense model matrices, which are kept only for models of
+    /// at most [`MAX_DENSE_THETA`] coordinates (names the computation and the model's size).
+    NeedsDense {
+        /// What needs them.
+        what: String,
+        /// The model's number of coordinates.
+        n_theta: usize,
+    },
 }
 
 impl std::fmt::Display for GaitError {
@@ -54,6 +62,13 @@ impl std::fmt::Display for GaitError {
             GaitError::InvalidArgument(why) => write!(f, "{why}"),
             GaitError::EigenFailed => write!(f, "the eigenvalue computation did not converge"),
             GaitError::Cancelled => write!(f, "the computation was cancelled"),
+            GaitError::NeedsDense { what, n_theta } => write!(
+                f,
+                "{what} needs the dense model matrices, which are kept for models of at most \
+                 {MAX_DENSE_THETA} coordinates; this model has {n_theta} (the Theorem-1 gait, \
+                 the frequency search and the natural modes work at any size; use a coarser \
+                 lattice spacing for this one)"
+            ),
         }
     }
 }
@@ -69,32 +84,41 @@ pub struct Symmetry {
     pub mass_mirror: Vec<usize>,
     /// Mirror image of each input (index into u).
     pub input_mirror: Vec<usize>,
-    /// Orthonormal basis of the symmetric inputs, `l x l_s`.
+    /// Orthonormal basis of the symmetric inputs, `l x l_s`, column by column as
+    /// `(row, value)` lists (one or two entries each).
+    pub input_sym_cols: SparseBasis,
+    /// Orthonormal basis of the antisymmetric inputs, `l x l_a`, column by column.
+    pub input_anti_cols: SparseBasis,
+    /// Orthonormal basis of the symmetric theta, `n_theta x n_s`, column by column (for
+    /// reduced coordinates: the selection of those whose basis vector is symmetric).
+    pub theta_sym_cols: SparseBasis,
+    /// Orthonormal basis of the antisymmetric theta, `n_theta x n_a`, column by column.
+    pub theta_anti_cols: SparseBasis,
+    /// The four bases as dense matrices; `None` above [`MAX_DENSE_THETA`] coordinates, where
+    /// half of `n_theta^2` numbers per basis would not fit in memory.
+    pub dense: Option<SymmetryBases>,
+}
+
+/// The mirror bases of a [`Symmetry`] as dense matrices (orthonormal columns).
+#[derive(Clone, Debug)]
+pub struct SymmetryBases {
+    /// Symmetric inputs, `l x l_s`.
     pub input_sym: Mat<f64>,
-    /// Orthonormal basis of the antisymmetric inputs, `l x l_a`.
+    /// Antisymmetric inputs, `l x l_a`.
     pub input_anti: Mat<f64>,
-    /// Orthonormal basis of the symmetric theta, `n_theta x n_s`.
+    /// Symmetric theta, `n_theta x n_s`.
     pub theta_sym: Mat<f64>,
-    /// Orthonormal basis of the antisymmetric theta, `n_theta x n_a`.
+    /// Antisymmetric theta, `n_theta x n_a`.
     pub theta_anti: Mat<f64>,
-    /// `input_sym` column by column as `(row, value)` lists (one or two entries each).
-    pub input_sym_cols: Vec<Vec<(usize, f64)>>,
-    /// `input_anti` column by column.
-    pub input_anti_cols: Vec<Vec<(usize, f64)>>,
 }
 
 /// A basis matrix with one or two entries per column, kept as column lists.
 pub type SparseBasis = Vec<Vec<(usize, f64)>>;
 
 /// Orthonormal bases `(sym, anti)` of the subspaces of `R^m` on which the involution
-/// `mirror` acts as `+1` and `-1`; `extra_sym`/`extra_anti` are coordinates (beyond the
-/// mirrored range `0..mirror.len()`) belonging entirely to one of them.
-fn involution_bases(
-    m: usize,
-    mirror: &[usize],
-    extra_sym: &[usize],
-    extra_anti: &[usize],
-) -> (Mat<f64>, Mat<f64>, SparseBasis, SparseBasis) {
+/// `mirror` acts as `+1` and `-1`, as column lists; `extra_sym`/`extra_anti` are
+/// coordinates (beyond the mirrored range `0..mirror.len()`) belonging entirely to one of them.
+fn involution_bases(mirror: &[usize], extra_sym: &[usize], extra_anti: &[usize]) -> (SparseBasis, SparseBasis) {
     let h = std::f64::consts::FRAC_1_SQRT_2;
     let mut sym: Vec<Vec<(usize, f64)>> = Vec::new();
     let mut anti: Vec<Vec<(usize, f64)>> = Vec::new();
@@ -108,16 +132,18 @@ fn involution_bases(
     }
     sym.extend(extra_sym.iter().map(|&i| vec![(i, 1.0)]));
     anti.extend(extra_anti.iter().map(|&i| vec![(i, 1.0)]));
-    let build = |cols: &[Vec<(usize, f64)>]| {
-        let mut b = Mat::zeros(m, cols.len());
-        for (c, entries) in cols.iter().enumerate() {
-            for &(r, v) in entries {
-                b[(r, c)] = v;
-            }
+    (sym, anti)
+}
+
+/// The `m x cols.len()` dense matrix of a column-list basis.
+pub fn dense_basis(m: usize, cols: &[Vec<(usize, f64)>]) -> Mat<f64> {
+    let mut b = Mat::zeros(m, cols.len());
+    for (c, entries) in cols.iter().enumerate() {
+        for &(r, v) in entries {
+            b[(r, c)] = v;
         }
-        b
-    };
-    (build(&sym), build(&anti), sym, anti)
+    }
+    b
 }
 
 impl Symmetry {
@@ -155,18 +181,31 @@ impl Symmetry {
         let n_theta = geometry.n_theta();
         let (extra_sym, extra_anti): (Vec<usize>, Vec<usize>) =
             if geometry.rotation_free { (vec![n + 2], vec![n, n + 1]) } else { (vec![], vec![]) };
-        let (theta_sym, theta_anti, _, _) = involution_bases(n_theta, &mass_mirror, &extra_sym, &extra_anti);
-        let (input_sym, input_anti, input_sym_cols, input_anti_cols) =
-            involution_bases(actuated.len(), &input_mirror, &[], &[]);
+        let (theta_sym_cols, theta_anti_cols) = involution_bases(&mass_mirror, &extra_sym, &extra_anti);
+        let (input_sym_cols, input_anti_cols) = involution_bases(&input_mirror, &[], &[]);
+        let l = actuated.len();
+        let dense = (n_theta <= MAX_DENSE_THETA).then(|| SymmetryBases {
+            input_sym: dense_basis(l, &input_sym_cols),
+            input_anti: dense_basis(l, &input_anti_cols),
+            theta_sym: dense_basis(n_theta, &theta_sym_cols),
+            theta_anti: dense_basis(n_theta, &theta_anti_cols),
+        });
         Ok(Symmetry {
             mass_mirror,
             input_mirror,
-            input_sym,
-            input_anti,
-            theta_sym,
-            theta_anti,
             input_sym_cols,
             input_anti_cols,
+            theta_sym_cols,
+            theta_anti_cols,
+            dense,
+        })
+    }
+
+    /// The dense bases, or [`GaitError::NeedsDense`] naming `what` needs them.
+    pub fn bases(&self, what: &str) -> Result<&SymmetryBases, GaitError> {
+        self.dense.as_ref().ok_or_else(|| GaitError::NeedsDense {
+            what: what.to_string(),
+            n_theta: self.theta_sym_cols.len() + self.theta_anti_cols.len(),
         })
     }
 
@@ -276,12 +315,58 @@ impl ThrustForm {
     }
 }
 
-/// Largest `n_theta` for which [`GaitSystem::new`] keeps its dense copies (seven `n_theta^2`
-/// matrices, about 0.9 GB at this size); larger models get a clear error instead of an
-/// allocation failure.
+/// Largest `n_theta` for which [`GaitSystem::new`] keeps dense copies of the model matrices
+/// (eight `n_theta^2` matrices, about 1 GB at this size). Larger models are solved on the
+/// sparse path only (Theorem 1, the search, the natural modes); what needs the dense
+/// matrices (the basic gait, the curvature and power costs, reduction) says so with
+/// [`GaitError::NeedsDense`] instead of failing to allocate.
 pub const MAX_DENSE_THETA: usize = 4096;
 
-/// Dense data of one model for the gait solvers, built once.
+/// Dense copies of the model matrices, for the solvers that need them (models of at most
+/// [`MAX_DENSE_THETA`] coordinates, and every reduced model).
+#[derive(Clone, Debug)]
+pub struct DenseMatrices {
+    /// `J0`.
+    pub j0: Mat<f64>,
+    /// `K`.
+    pub k: Mat<f64>,
+    /// `D`.
+    pub d: Mat<f64>,
+    /// `Lambda`.
+    pub lambda: Mat<f64>,
+    /// `S = (Lambda - Lambda^T) / 2`.
+    pub s: Mat<f64>,
+    /// `Q_y`.
+    pub q_y: Mat<f64>,
+    /// `B`, `n_theta x l`.
+    pub b: Mat<f64>,
+    /// `Y_c = T_c^T T_c`, `T_c = T_tau / d` over all joints (masses only).
+    pub y_c: Mat<f64>,
+}
+
+impl DenseMatrices {
+    /// The dense matrices of `model` (symmetrized `Q_y`).
+    fn of(model: &BilinearModel) -> DenseMatrices {
+        let n_theta = model.n_theta();
+        let p = &model.parts;
+        let lambda = dense_real(model, &model.lambda);
+        let s = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (lambda[(i, j)] - lambda[(j, i)]));
+        let q_raw = dense_real(model, &model.q_y);
+        let q_y = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (q_raw[(i, j)] + q_raw[(j, i)]));
+        DenseMatrices {
+            j0: dense_real(model, &p.j0),
+            k: dense_real(model, &p.k),
+            d: dense_real(model, &p.d),
+            lambda,
+            s,
+            q_y,
+            b: dense_csc(&p.b),
+            y_c: curvature_matrix(&p.geometry),
+        }
+    }
+}
+
+/// The data of one model for the gait solvers, built once.
 #[derive(Clone, Debug)]
 pub struct GaitSystem {
     /// Model name.
@@ -301,22 +386,8 @@ pub struct GaitSystem {
     pub v_y: f64,
     /// `a_y = R_yy(0)`.
     pub a_y: f64,
-    /// `J0`.
-    pub j0: Mat<f64>,
-    /// `K`.
-    pub k: Mat<f64>,
-    /// `D`.
-    pub d: Mat<f64>,
-    /// `Lambda`.
-    pub lambda: Mat<f64>,
-    /// `S = (Lambda - Lambda^T) / 2`.
-    pub s: Mat<f64>,
-    /// `Q_y`.
-    pub q_y: Mat<f64>,
-    /// `B`, `n_theta x l`.
-    pub b: Mat<f64>,
-    /// `Y_c = T_c^T T_c`, `T_c = T_tau / d` over all joints (masses only).
-    pub y_c: Mat<f64>,
+    /// The dense matrices; `None` above [`MAX_DENSE_THETA`] coordinates (see [`GaitSystem::dense`]).
+    pub dense: Option<DenseMatrices>,
     /// The mirror symmetry, when the model has one.
     pub symmetry: Option<Symmetry>,
     /// Why the model is not mirror-symmetric (when `symmetry` is `None`).
@@ -325,10 +396,14 @@ pub struct GaitSystem {
     pub sparse: Option<std::sync::Arc<SparseSystem>>,
     /// `H(w)` in structured form.
     pub thrust: ThrustForm,
+    /// The mirror defect of the model's matrices, measured on their sparse cores at
+    /// construction (see [`GaitSystem::symmetry_defect`]); `None` for reduced systems.
+    pub core_symmetry_defect: Option<f64>,
 }
 
 impl GaitSystem {
-    /// Dense matrices of `model` at its target speed `parts.v_y`.
+    /// The gait data of `model` at its target speed `parts.v_y`: the sparse factorization
+    /// data always (when its analysis succeeds), dense copies up to [`MAX_DENSE_THETA`].
     pub fn new(model: &BilinearModel) -> Result<GaitSystem, GaitError> {
         let p = &model.parts;
         let v_y = p.v_y;
@@ -342,22 +417,19 @@ impl GaitSystem {
         if n_inputs == 0 {
             return Err(GaitError::NoActuators);
         }
-        if n_theta > MAX_DENSE_THETA {
-            return Err(GaitError::InvalidArgument(format!(
-                "the model has {n_theta} coordinates; the gait solvers keep dense copies of the model \
-                 matrices and support at most {MAX_DENSE_THETA} (use a coarser lattice spacing)"
-            )));
-        }
-        let lambda = dense_real(model, &model.lambda);
-        let s = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (lambda[(i, j)] - lambda[(j, i)]));
-        let q_raw = dense_real(model, &model.q_y);
-        let q_y = Mat::from_fn(n_theta, n_theta, |i, j| 0.5 * (q_raw[(i, j)] + q_raw[(j, i)]));
+        let sparse = match SparseSystem::new(model) {
+            Ok(s) => Some(std::sync::Arc::new(s)),
+            // the dense LU remains available when the symbolic analysis fails
+            Err(_) if n_theta <= MAX_DENSE_THETA => None,
+            Err(e) => return Err(e),
+        };
+        let dense = (n_theta <= MAX_DENSE_THETA).then(|| DenseMatrices::of(model));
         let geometry = p.geometry.clone();
-        let y_c = curvature_matrix(&geometry);
         let (symmetry, no_symmetry_reason) = match Symmetry::of(&geometry) {
             Ok(s) => (Some(s), None),
             Err(why) => (None, Some(why)),
         };
+        let core_symmetry_defect = symmetry.as_ref().map(|s| core_mirror_defect(model, s));
         Ok(GaitSystem {
             name: p.name.clone(),
             geometry,
@@ -367,20 +439,18 @@ impl GaitSystem {
             torque_limits: model.torque_limits.clone(),
             v_y,
             a_y,
-            j0: dense_real(model, &p.j0),
-            k: dense_real(model, &p.k),
-            d: dense_real(model, &p.d),
-            lambda,
-            s,
-            q_y,
-            b: dense_csc(&p.b),
-            y_c,
+            dense,
             symmetry,
             no_symmetry_reason,
-            // the dense LU remains available when the symbolic analysis fails
-            sparse: SparseSystem::new(model).ok().map(std::sync::Arc::new),
+            sparse,
             thrust: ThrustForm::new(model),
+            core_symmetry_defect,
         })
+    }
+
+    /// The dense matrices, or [`GaitError::NeedsDense`] naming `what` needs them.
+    pub fn dense(&self, what: &str) -> Result<&DenseMatrices, GaitError> {
+        self.dense.as_ref().ok_or_else(|| GaitError::NeedsDense { what: what.to_string(), n_theta: self.n_theta })
     }
 
     /// The same system designed for the target speed `v` in place of the model's `v_y`
@@ -404,28 +474,32 @@ impl GaitSystem {
     }
 
     /// The same system with the sparse path switched off (every `A(w)` factored densely):
-    /// for benchmarks and cross-checks.
-    pub fn dense_only(mut self) -> GaitSystem {
+    /// for benchmarks and cross-checks. Errors when the system has no dense matrices.
+    pub fn dense_only(mut self) -> Result<GaitSystem, GaitError> {
+        self.dense("the dense-only cross-check")?;
         self.sparse = None;
-        self
+        Ok(self)
     }
 
     /// `A(w) = v_y Lambda + K + j w D - w^2 J0` (the operator of the shape equation (10)).
-    pub fn dynamic_matrix(&self, w: f64) -> Mat<c64> {
+    pub fn dynamic_matrix(&self, w: f64) -> Result<Mat<c64>, GaitError> {
+        let m = self.dense("the dense A(w)")?;
         let (v, w2) = (self.v_y, w * w);
-        Mat::from_fn(self.n_theta, self.n_theta, |i, j| {
-            c64::new(v * self.lambda[(i, j)] + self.k[(i, j)] - w2 * self.j0[(i, j)], w * self.d[(i, j)])
-        })
+        Ok(Mat::from_fn(self.n_theta, self.n_theta, |i, j| {
+            c64::new(v * m.lambda[(i, j)] + m.k[(i, j)] - w2 * m.j0[(i, j)], w * m.d[(i, j)])
+        }))
     }
 
     /// `H(w) = S(w) - v_y Q_y` with `S(w) = j w S`: Hermitian, the thrust form of Theorem 1.
-    pub fn thrust_matrix(&self, w: f64) -> Mat<c64> {
-        Mat::from_fn(self.n_theta, self.n_theta, |i, j| c64::new(-self.v_y * self.q_y[(i, j)], w * self.s[(i, j)]))
+    pub fn thrust_matrix(&self, w: f64) -> Result<Mat<c64>, GaitError> {
+        let m = self.dense("the dense H(w)")?;
+        Ok(Mat::from_fn(self.n_theta, self.n_theta, |i, j| c64::new(-self.v_y * m.q_y[(i, j)], w * m.s[(i, j)])))
     }
 
     /// `B` as a complex matrix.
-    pub fn b_complex(&self) -> Mat<c64> {
-        Mat::from_fn(self.n_theta, self.n_inputs, |i, j| c64::new(self.b[(i, j)], 0.0))
+    pub fn b_complex(&self) -> Result<Mat<c64>, GaitError> {
+        let m = self.dense("the dense B")?;
+        Ok(Mat::from_fn(self.n_theta, self.n_inputs, |i, j| c64::new(m.b[(i, j)], 0.0)))
     }
 
     /// The mirror symmetry or an error naming why there is none.
@@ -435,22 +509,71 @@ impl GaitSystem {
         })
     }
 
-    /// Largest relative asymmetry of the model's matrices in the mirror basis:
-    /// `max |V_s^T M V_a| / max |M|` over `J0, K, D, S, Q_y` (zero for an exactly symmetric model).
+    /// Largest relative asymmetry of the model's matrices under the mirror map (zero for an
+    /// exactly symmetric model). For a full model it is measured on the sparse cores at
+    /// construction: `max |C_ij - s_i s_j C_m(i)m(j)| / max |C|` over the cores of
+    /// `J0, K, D, Lambda, Q_y` (`m` the mirror map, `s` its signs: -1 on yaw and roll), which
+    /// works at any size. A reduced system has no cores; there it is
+    /// `max |V_s^T M V_a| / max |M|` of the dense matrices in the mirror basis.
     pub fn symmetry_defect(&self) -> Option<f64> {
         let sym = self.symmetry.as_ref()?;
+        if let Some(d) = self.core_symmetry_defect {
+            return Some(d);
+        }
+        let (dm, bases) = (self.dense.as_ref()?, sym.dense.as_ref()?);
+        let (theta_sym, theta_anti) = (&bases.theta_sym, &bases.theta_anti);
         let mut worst: f64 = 0.0;
-        for m in [&self.j0, &self.k, &self.d, &self.s, &self.q_y] {
+        for m in [&dm.j0, &dm.k, &dm.d, &dm.s, &dm.q_y] {
             let scale = max_abs(m);
             if scale == 0.0 {
                 continue;
             }
-            let c = sym.theta_sym.transpose() * m * &sym.theta_anti;
-            let c2 = sym.theta_anti.transpose() * m * &sym.theta_sym;
+            let c = theta_sym.transpose() * m * theta_anti;
+            let c2 = theta_anti.transpose() * m * theta_sym;
             worst = worst.max(max_abs(&c) / scale).max(max_abs(&c2) / scale);
         }
         Some(worst)
     }
+}
+
+/// The mirror defect of the cores of `J0, K, D, Lambda, Q_y` (see [`GaitSystem::symmetry_defect`]).
+/// Core indices are theta's (masses, then the angles) and `zeta = mu^T theta` last, which
+/// the mirror map keeps.
+fn core_mirror_defect(model: &BilinearModel, sym: &Symmetry) -> f64 {
+    let n = model.n_theta();
+    let nm = sym.mass_mirror.len();
+    // (image, sign) of each core index: masses by the mirror map, pitch kept, roll and yaw
+    // flip sign (the theta_anti extras of `Symmetry::of`), zeta kept
+    let image = |i: usize| -> (usize, f64) {
+        if i < nm {
+            (sym.mass_mirror[i], 1.0)
+        } else if i < n && model.parts.geometry.rotation_free && i < nm + 2 {
+            (i, -1.0)
+        } else {
+            (i, 1.0)
+        }
+    };
+    let p = &model.parts;
+    let mut worst: f64 = 0.0;
+    for m in [&p.j0, &p.k, &p.d, &model.lambda, &model.q_y] {
+        let mut entries: HashMap<(usize, usize), f64> = HashMap::new();
+        let mut scale: f64 = 0.0;
+        for (r, c, v) in m.core.iter() {
+            *entries.entry((r, c)).or_insert(0.0) += v;
+        }
+        for v in entries.values() {
+            scale = scale.max(v.abs());
+        }
+        if scale == 0.0 {
+            continue;
+        }
+        for (&(r, c), &v) in &entries {
+            let ((mr, sr), (mc, sc)) = (image(r), image(c));
+            let mirrored = entries.get(&(mr, mc)).copied().unwrap_or(0.0) * sr * sc;
+            worst = worst.max((v - mirrored).abs() / scale);
+        }
+    }
+    worst
 }
 
 /// `Y_c = T_c^T T_c` over the masses, `T_c = T_tau / d` (each joint divided by its wing's spacing):

@@ -14,9 +14,9 @@ fn mv(a: &Mat<c64>, x: &[c64]) -> Vec<c64> {
 
 /// `Y(w)` formed independently of the solver: dense LU solve for P, explicit products.
 fn reference_y(sys: &GaitSystem, w: f64) -> (Mat<c64>, Mat<c64>) {
-    let a = sys.dynamic_matrix(w);
-    let p = a.full_piv_lu().solve(sys.b_complex());
-    let h = sys.thrust_matrix(w);
+    let a = sys.dynamic_matrix(w).expect("dense");
+    let p = a.full_piv_lu().solve(sys.b_complex().expect("dense"));
+    let h = sys.thrust_matrix(w).expect("dense");
     let y = p.adjoint() * &h * &p;
     let s = 1.0 / (2.0 * sys.a_y * sys.v_y);
     (Mat::from_fn(y.nrows(), y.ncols(), |i, j| y[(i, j)] * s), p)
@@ -56,7 +56,7 @@ fn sparse_bordered_factorization_matches_dense() {
         let model = synthetic(Synth { rotation_free, seed: 91, ..Default::default() });
         let sys = GaitSystem::new(&model).expect("system");
         assert!(sys.sparse.is_some(), "the sparse path is available");
-        let dense = sys.clone().dense_only();
+        let dense = sys.clone().dense_only().expect("dense");
         let mut rng = Rng::new(3);
         let z: Vec<c64> = (0..sys.n_inputs).map(|_| rng.complex()).collect();
         for &w in &[0.5, 3.0, 11.0] {
@@ -216,7 +216,7 @@ fn other_costs_are_optimal_too() {
         let pt = solve_at(&sys, w, &cost, Branch::Full, Method::Auto).expect("solves");
         assert!(!pt.lanczos);
         let gamma = pt.gamma.expect("feasible");
-        let x = cost.matrix(&sys, w, &p);
+        let x = cost.matrix(&sys, w, &p).expect("dense");
         assert!((quad(&y, &pt.z) - 1.0).abs() < 1e-9);
         assert!((quad(&x, &pt.z) - gamma).abs() < 1e-9 * gamma, "{cost}");
         assert!(pt.eigen_residual < 1e-7);
@@ -279,8 +279,8 @@ fn basic_gait_maximizes_the_ratio() {
     let amax = bg.shape.iter().map(|x| x.norm()).fold(0.0, f64::max);
     let top = bg.shape.iter().position(|x| x.norm() >= amax * (1.0 - 1e-9)).expect("some");
     assert!((bg.shape[top] - c64::new(1.0, 0.0)).norm() < 1e-12, "largest entry is 1");
-    let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, sys.s[(i, j)]));
-    let yc = Mat::from_fn(n, n, |i, j| c64::new(sys.y_c[(i, j)], 0.0));
+    let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, sys.dense.as_ref().expect("dense").s[(i, j)]));
+    let yc = Mat::from_fn(n, n, |i, j| c64::new(sys.dense.as_ref().expect("dense").y_c[(i, j)], 0.0));
     let ratio = |t: &[c64]| quad(&js, t) / quad(&yc, t);
     assert!((ratio(&bg.shape) - bg.lambda_o).abs() < 1e-10 * bg.lambda_o);
     let mut rng = Rng::new(17);

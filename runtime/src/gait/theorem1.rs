@@ -99,7 +99,8 @@ pub struct Factored<'a> {
     /// Frequency.
     pub omega: f64,
     sparse: Option<SparseFactored<'a>>,
-    dense: Option<PartialPivLu<c64>>,
+    /// The dense LU and the `B` it solves against.
+    dense: Option<(PartialPivLu<c64>, &'a Mat<f64>)>,
     /// `P(w) = A^{-1} B`, formed on demand (dense path).
     p: Option<Mat<c64>>,
 }
@@ -122,7 +123,8 @@ impl<'a> Factored<'a> {
         if !(w.is_finite() && w >= 0.0) {
             return Err(super::GaitError::InvalidArgument(format!("frequency must be finite and >= 0, got {w}")));
         }
-        let a = sys.dynamic_matrix(w);
+        let a = sys.dynamic_matrix(w)?;
+        let b = &sys.dense("the dense A(w)")?.b;
         let lu = a.partial_piv_lu();
         let u = lu.U();
         let n = u.nrows();
@@ -137,7 +139,7 @@ impl<'a> Factored<'a> {
         if dmin.is_nan() || dmin <= SINGULAR_PIVOT * dmax {
             return Err(super::GaitError::SingularDynamics(w));
         }
-        Ok(Factored { omega: w, sparse: None, dense: Some(lu), p: None })
+        Ok(Factored { omega: w, sparse: None, dense: Some((lu, b)), p: None })
     }
 
     /// Whether the sparse bordered factorization is in use.
@@ -150,7 +152,9 @@ impl<'a> Factored<'a> {
         if self.p.is_none() {
             let p = match (&self.sparse, &self.dense) {
                 (Some(sp), _) => sp.p_matrix(),
-                (None, Some(lu)) => lu.solve(sys.b_complex()),
+                (None, Some((lu, b))) => {
+                    lu.solve(Mat::from_fn(sys.n_theta, sys.n_inputs, |i, j| c64::new(b[(i, j)], 0.0)))
+                }
                 (None, None) => unreachable!("a Factored always holds a factorization"),
             };
             self.p = Some(p);
@@ -166,7 +170,7 @@ impl<'a> Factored<'a> {
             return;
         }
         let mut rhs = Mat::<c64>::from_fn(x.len(), 1, |i, _| x[i]);
-        if let Some(lu) = &self.dense {
+        if let Some((lu, _)) = &self.dense {
             lu.solve_in_place(rhs.as_mut());
         }
         for (i, v) in x.iter_mut().enumerate() {
@@ -180,17 +184,17 @@ impl<'a> Factored<'a> {
             return sp.response(z);
         }
         let mut rhs = Mat::<c64>::zeros(sys.n_theta, 1);
-        for i in 0..sys.n_theta {
-            let mut s = c64::new(0.0, 0.0);
-            for (j, zj) in z.iter().enumerate() {
-                let bij = sys.b[(i, j)];
-                if bij != 0.0 {
-                    s += zj * bij;
+        if let Some((lu, b)) = &self.dense {
+            for i in 0..sys.n_theta {
+                let mut s = c64::new(0.0, 0.0);
+                for (j, zj) in z.iter().enumerate() {
+                    let bij = b[(i, j)];
+                    if bij != 0.0 {
+                        s += zj * bij;
+                    }
                 }
+                rhs[(i, 0)] = s;
             }
-            rhs[(i, 0)] = s;
-        }
-        if let Some(lu) = &self.dense {
             lu.solve_in_place(rhs.as_mut());
         }
         (0..sys.n_theta).map(|i| rhs[(i, 0)]).collect()
@@ -207,19 +211,19 @@ impl<'a> Factored<'a> {
         let mut hv = vec![c64::new(0.0, 0.0); n];
         sys.thrust.apply(self.omega, &th, &mut hv);
         let mut ht = Mat::<c64>::from_fn(n, 1, |i, _| hv[i]);
-        if let Some(lu) = &self.dense {
-            lu.solve_adjoint_in_place(ht.as_mut());
-        }
         let scale = 1.0 / (2.0 * sys.a_y * sys.v_y);
-        for (j, o) in out.iter_mut().enumerate() {
-            let mut s = c64::new(0.0, 0.0);
-            for i in 0..n {
-                let bij = sys.b[(i, j)];
-                if bij != 0.0 {
-                    s += ht[(i, 0)] * bij;
+        if let Some((lu, b)) = &self.dense {
+            lu.solve_adjoint_in_place(ht.as_mut());
+            for (j, o) in out.iter_mut().enumerate() {
+                let mut s = c64::new(0.0, 0.0);
+                for i in 0..n {
+                    let bij = b[(i, j)];
+                    if bij != 0.0 {
+                        s += ht[(i, 0)] * bij;
+                    }
                 }
+                *o = s * scale;
             }
-            *o = s * scale;
         }
     }
 
@@ -235,18 +239,21 @@ impl<'a> Factored<'a> {
     }
 }
 
-/// The basis of a branch's inputs (`None` for the full space), dense and as column lists.
-fn branch_basis(sys: &GaitSystem, branch: Branch) -> Result<Option<(&Mat<f64>, &SparseBasis)>, super::GaitError> {
+/// The basis of a branch's inputs as column lists (`None` for the full space).
+fn branch_basis(sys: &GaitSystem, branch: Branch) -> Result<Option<&SparseBasis>, super::GaitError> {
     Ok(match branch {
         Branch::Full => None,
-        Branch::Symmetric => {
-            let s = sys.require_symmetry()?;
-            Some((&s.input_sym, &s.input_sym_cols))
-        }
-        Branch::Antisymmetric => {
-            let s = sys.require_symmetry()?;
-            Some((&s.input_anti, &s.input_anti_cols))
-        }
+        Branch::Symmetric => Some(&sys.require_symmetry()?.input_sym_cols),
+        Branch::Antisymmetric => Some(&sys.require_symmetry()?.input_anti_cols),
+    })
+}
+
+/// The basis of a branch's inputs as a dense matrix (`None` for the full space).
+fn branch_basis_dense(sys: &GaitSystem, branch: Branch) -> Result<Option<&Mat<f64>>, super::GaitError> {
+    Ok(match branch {
+        Branch::Full => None,
+        Branch::Symmetric => Some(&sys.require_symmetry()?.bases("the dense Theorem-1 solve")?.input_sym),
+        Branch::Antisymmetric => Some(&sys.require_symmetry()?.bases("the dense Theorem-1 solve")?.input_anti),
     })
 }
 
@@ -331,7 +338,7 @@ fn solve_lanczos(
     cost: &Cost,
     branch: Branch,
 ) -> Result<Option<Theorem1Point>, super::GaitError> {
-    let u = branch_basis(sys, branch)?.map(|b| b.1);
+    let u = branch_basis(sys, branch)?;
     let l = sys.n_inputs;
     let m = u.map_or(l, |u| u.len());
     if m == 0 {
@@ -378,10 +385,11 @@ fn solve_dense(
     branch: Branch,
 ) -> Result<Theorem1Point, super::GaitError> {
     let w = fac.omega;
-    let basis = branch_basis(sys, branch)?;
-    let u = basis.map(|b| b.0);
+    // `P = A^{-1} B` and `Y` are dense `n_theta x l` and `l x l`: only for models with dense matrices
+    sys.dense("the dense Theorem-1 solve (a cost other than effort, or a Lanczos run that did not converge)")?;
+    let u = branch_basis_dense(sys, branch)?;
     let y_full = fac.y_matrix(sys);
-    let x_full = cost.matrix(sys, w, fac.p(sys));
+    let x_full = cost.matrix(sys, w, fac.p(sys))?;
     let (y, x) = match u {
         None => (y_full, x_full),
         Some(u) => {
@@ -412,7 +420,7 @@ fn solve_dense(
     let eigen_residual = cnorm(&res) / (lambda_rq.abs() * cnorm(&xz));
     let s = 1.0 / zyz.sqrt();
     let zu: Vec<c64> = zu.iter().map(|a| a * s).collect();
-    let z = expand(basis.map(|b| b.1), sys.n_inputs, &zu);
+    let z = expand(branch_basis(sys, branch)?, sys.n_inputs, &zu);
     let theta = fac.response(sys, &z);
     Ok(Theorem1Point {
         omega: w,

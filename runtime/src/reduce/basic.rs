@@ -70,7 +70,7 @@ pub fn reduced_basic_gait(full: &GaitSystem, red: &ReducedModel) -> Result<Basic
     }
     let m = &red.matrices;
     // S = (Lambda - Lambda^T) / 2 of the reduced system, over all R coordinates
-    let js = p.transpose() * &red.system.s * &p;
+    let js = p.transpose() * &red.system.dense("the reduced basic gait")?.s * &p;
     let yc = p.transpose() * &m.y_c * &p;
     let js = Mat::from_fn(k, k, |i, j| c64::new(0.0, js[(i, j)]));
     let yc = Mat::from_fn(k, k, |i, j| c64::new(0.5 * (yc[(i, j)] + yc[(j, i)]), 0.0));

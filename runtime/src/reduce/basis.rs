@@ -5,7 +5,8 @@
 use super::ReduceError;
 use crate::bilinear::BilinearModel;
 use crate::gait::linalg::gen_sym_eigen_real;
-use crate::gait::{solve_at, Branch, Cost, Factored, GaitError, GaitSystem, Method, Symmetry};
+use crate::gait::system::SymmetryBases;
+use crate::gait::{solve_at, Branch, Cost, Factored, GaitError, GaitSystem, Method};
 use crate::modes::{natural_modes, ModeClass};
 use faer::linalg::solvers::{Llt, Solve};
 use faer::Mat;
@@ -181,7 +182,7 @@ pub fn build_basis(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &Bas
             "{extra} enrichment vectors leave no room for the modes in a basis of {r} (need extra < R)"
         )));
     }
-    let j0 = symmetric(&sys.j0);
+    let j0 = symmetric(&sys.dense("model reduction")?.j0);
     let modes = natural_modes(model)?;
     let candidates = match kind {
         _ if extra == 0 => Vec::new(),
@@ -193,7 +194,10 @@ pub fn build_basis(model: &BilinearModel, sys: &GaitSystem, r: usize, kind: &Bas
         BasisKind::Krylov { omegas, .. } => krylov_candidates(sys, omegas)?,
         BasisKind::Gait { omegas, .. } => gait_candidates(sys, omegas)?,
     };
-    let symmetry = sys.symmetry.as_ref();
+    let symmetry = match &sys.symmetry {
+        Some(s) => Some(s.bases("model reduction")?),
+        None => None,
+    };
     // when the candidates span fewer than `extra` new directions, more modes fill the basis
     let mut want_modes = r - extra;
     loop {
@@ -238,27 +242,33 @@ struct Candidates {
 }
 
 /// The input bases of the mirror classes (or the identity for a model without symmetry).
-fn input_classes(sys: &GaitSystem) -> Vec<(Option<ModeClass>, Mat<f64>)> {
-    match &sys.symmetry {
-        Some(s) => vec![
-            (Some(ModeClass::Symmetric), s.input_sym.clone()),
-            (Some(ModeClass::Antisymmetric), s.input_anti.clone()),
-        ],
+/// The input basis of one mirror class (`None`: all inputs of a model without symmetry).
+type InputClass = (Option<ModeClass>, Mat<f64>);
+
+fn input_classes(sys: &GaitSystem) -> Result<Vec<InputClass>, GaitError> {
+    Ok(match &sys.symmetry {
+        Some(s) => {
+            let b = s.bases("model reduction")?;
+            vec![
+                (Some(ModeClass::Symmetric), b.input_sym.clone()),
+                (Some(ModeClass::Antisymmetric), b.input_anti.clone()),
+            ]
+        }
         None => vec![(None, Mat::identity(sys.n_inputs, sys.n_inputs))],
-    }
+    })
 }
 
 /// Columns of `(K + sigma J0)^{-1} B U` for the input basis `U` of each class.
 fn static_candidates(sys: &GaitSystem, sigma: f64) -> Result<Vec<Candidates>, ReduceError> {
     let n = sys.n_theta;
-    let a = Mat::from_fn(n, n, |i, j| {
-        0.5 * (sys.k[(i, j)] + sys.k[(j, i)]) + sigma * 0.5 * (sys.j0[(i, j)] + sys.j0[(j, i)])
-    });
+    let dm = sys.dense("model reduction")?;
+    let a =
+        Mat::from_fn(n, n, |i, j| 0.5 * (dm.k[(i, j)] + dm.k[(j, i)]) + sigma * 0.5 * (dm.j0[(i, j)] + dm.j0[(j, i)]));
     let llt = Llt::new(a.as_ref(), Side::Lower)
         .map_err(|_| ReduceError::Gait(GaitError::NotPositiveDefinite("K + sigma J0 (static correction)".into())))?;
     let mut out = Vec::new();
-    for (class, u) in input_classes(sys) {
-        let x = llt.solve(&sys.b * &u);
+    for (class, u) in input_classes(sys)? {
+        let x = llt.solve(&dm.b * &u);
         out.push(Candidates { class, vectors: (0..x.ncols()).map(|j| (0..n).map(|i| x[(i, j)]).collect()).collect() });
     }
     Ok(out)
@@ -280,7 +290,7 @@ fn gait_candidates(sys: &GaitSystem, omegas: &[f64]) -> Result<Vec<Candidates>, 
     let n = sys.n_theta;
     for &w in omegas {
         // A(w)^H, for the adjoint shapes A^{-H} H th_o that make z_o an exact eigenvector of Y_R
-        let adjoint = sys.dynamic_matrix(w).adjoint().to_owned().partial_piv_lu();
+        let adjoint = sys.dynamic_matrix(w)?.adjoint().to_owned().partial_piv_lu();
         for (k, (_, b)) in branches.iter().enumerate() {
             let p = solve_at(sys, w, &Cost::effort(), *b, Method::Auto)?;
             if p.theta.is_empty() {
@@ -304,7 +314,7 @@ fn krylov_candidates(sys: &GaitSystem, omegas: &[f64]) -> Result<Vec<Candidates>
     if omegas.is_empty() {
         return Err(ReduceError::Invalid("a Krylov basis needs at least one expansion frequency".into()));
     }
-    let classes = input_classes(sys);
+    let classes = input_classes(sys)?;
     let mut out: Vec<Candidates> = classes.iter().map(|(c, _)| Candidates { class: *c, vectors: Vec::new() }).collect();
     for &w in omegas {
         let mut fac = Factored::new(sys, w)?;
@@ -333,7 +343,7 @@ fn krylov_candidates(sys: &GaitSystem, omegas: &[f64]) -> Result<Vec<Candidates>
 /// A growing J0-orthonormal basis, each vector kept in its mirror class.
 struct J0Basis<'a> {
     j0: &'a Mat<f64>,
-    symmetry: Option<&'a Symmetry>,
+    symmetry: Option<&'a SymmetryBases>,
     columns: Vec<Vec<f64>>,
     /// `J0 v` of each column, so that projections cost O(n).
     images: Vec<Vec<f64>>,
@@ -341,7 +351,7 @@ struct J0Basis<'a> {
 }
 
 impl<'a> J0Basis<'a> {
-    fn new(j0: &'a Mat<f64>, symmetry: Option<&'a Symmetry>) -> Self {
+    fn new(j0: &'a Mat<f64>, symmetry: Option<&'a SymmetryBases>) -> Self {
         J0Basis { j0, symmetry, columns: Vec::new(), images: Vec::new(), classes: Vec::new() }
     }
 

@@ -27,7 +27,7 @@ pub use plant_run::{simulate_plant, PlantLift};
 pub use state_space::{state_space, OutputKind, StateSpace};
 
 use crate::bilinear::{BilinearModel, BilinearParts};
-use crate::gait::system::{curvature_matrix, ThrustForm};
+use crate::gait::system::{curvature_matrix, dense_basis, DenseMatrices, SparseBasis, SymmetryBases, ThrustForm};
 use crate::gait::{GaitError, GaitSystem, Symmetry, Theorem1Point};
 use crate::geometry::Geometry;
 use crate::modes::ModeClass;
@@ -187,7 +187,8 @@ impl ReducedModel {
         }
         let v = &basis.vectors;
         let project = |m: &Mat<f64>| v.transpose() * m * v;
-        let j0 = project(&sys.j0);
+        let dm = sys.dense("model reduction")?;
+        let j0 = project(&dm.j0);
         let defect = (0..r)
             .flat_map(|i| (0..r).map(move |j| (i, j)))
             .map(|(i, j)| (j0[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs())
@@ -203,11 +204,11 @@ impl ReducedModel {
         let matvec = |x: &[f64]| -> Vec<f64> { (0..r).map(|j| (0..n).map(|i| v[(i, j)] * x[i]).sum()).collect() };
         let matrices = ReducedMatrices {
             j0,
-            k: project(&sys.k),
-            d: project(&sys.d),
-            lambda: project(&sys.lambda),
-            q_y: project(&sys.q_y),
-            b: v.transpose() * &sys.b,
+            k: project(&dm.k),
+            d: project(&dm.d),
+            lambda: project(&dm.lambda),
+            q_y: project(&dm.q_y),
+            b: v.transpose() * &dm.b,
             y_c: vz.transpose() * curvature_matrix(&model.parts.geometry) * &vz,
             g: matvec(&model.g),
             l0_ey: matvec(&model.l0_ey),
@@ -240,10 +241,11 @@ const CLASS_TOL: f64 = 1e-10;
 /// Every column of `basis` lies in the class it is labelled with.
 fn check_classes(sym: &Symmetry, basis: &Basis) -> Result<(), ReduceError> {
     let v = &basis.vectors;
+    let bases = sym.bases("model reduction")?;
     for (j, class) in basis.classes.iter().enumerate() {
         let other = match class {
-            Some(ModeClass::Symmetric) => &sym.theta_anti,
-            Some(ModeClass::Antisymmetric) => &sym.theta_sym,
+            Some(ModeClass::Symmetric) => &bases.theta_anti,
+            Some(ModeClass::Antisymmetric) => &bases.theta_sym,
             None => {
                 return Err(ReduceError::BadBasis("a mirror-symmetric model needs a class for every vector".into()))
             }
@@ -276,20 +278,26 @@ fn reduced_geometry(g: &Geometry) -> Geometry {
 /// The mirror symmetry in reduced coordinates: the inputs as in the full model, the
 /// coordinates split by the class of their basis vector.
 fn reduced_symmetry(full: &Symmetry, classes: &[Option<ModeClass>]) -> Symmetry {
-    let select = |want: ModeClass| {
-        let idx: Vec<usize> = (0..classes.len()).filter(|&j| classes[j] == Some(want)).collect();
-        let mut m = Mat::zeros(classes.len(), idx.len());
-        for (c, &j) in idx.iter().enumerate() {
-            m[(j, c)] = 1.0;
-        }
-        m
+    let select = |want: ModeClass| -> SparseBasis {
+        (0..classes.len()).filter(|&j| classes[j] == Some(want)).map(|j| vec![(j, 1.0)]).collect()
     };
+    let (theta_sym_cols, theta_anti_cols) = (select(ModeClass::Symmetric), select(ModeClass::Antisymmetric));
+    let (l, r) = (full.input_mirror.len(), classes.len());
+    let dense = Some(SymmetryBases {
+        input_sym: dense_basis(l, &full.input_sym_cols),
+        input_anti: dense_basis(l, &full.input_anti_cols),
+        theta_sym: dense_basis(r, &theta_sym_cols),
+        theta_anti: dense_basis(r, &theta_anti_cols),
+    });
     Symmetry {
         // the reduced coordinates have no mirror images of their own
         mass_mirror: Vec::new(),
-        theta_sym: select(ModeClass::Symmetric),
-        theta_anti: select(ModeClass::Antisymmetric),
-        ..full.clone()
+        input_mirror: full.input_mirror.clone(),
+        input_sym_cols: full.input_sym_cols.clone(),
+        input_anti_cols: full.input_anti_cols.clone(),
+        theta_sym_cols,
+        theta_anti_cols,
+        dense,
     }
 }
 
@@ -310,18 +318,22 @@ fn reduced_system(model: &BilinearModel, sys: &GaitSystem, basis: &Basis, m: &Re
         torque_limits: sys.torque_limits.clone(),
         v_y: sys.v_y,
         a_y: sys.a_y,
-        j0: m.j0.clone(),
-        k: m.k.clone(),
-        d: m.d.clone(),
-        lambda: m.lambda.clone(),
-        s,
-        q_y: m.q_y.clone(),
-        b: m.b.clone(),
-        y_c: m.y_c.clone(),
+        dense: Some(DenseMatrices {
+            j0: m.j0.clone(),
+            k: m.k.clone(),
+            d: m.d.clone(),
+            lambda: m.lambda.clone(),
+            s,
+            q_y: m.q_y.clone(),
+            b: m.b.clone(),
+            y_c: m.y_c.clone(),
+        }),
         symmetry,
         no_symmetry_reason: sys.no_symmetry_reason.clone(),
         sparse: None,
         thrust: ThrustForm::new(&thrust_model),
+        // no sparse cores: the defect is measured on the dense matrices
+        core_symmetry_defect: None,
     }
 }
 

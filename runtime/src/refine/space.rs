@@ -17,6 +17,7 @@
 
 use super::RefineError;
 use crate::gait::linalg::herm_eigen;
+use crate::gait::system::dense_basis;
 use crate::gait::{Branch, Factored, GaitSystem};
 use crate::periodic::{Forcing, Harmonic};
 use faer::{c64, Mat};
@@ -188,8 +189,12 @@ fn eigen_directions(sys: &GaitSystem, w: f64, branch: Branch) -> Result<EigenDir
     let y = fac.y_matrix(sys);
     let u = match branch {
         Branch::Full => None,
-        Branch::Symmetric => Some(sys.require_symmetry().map_err(RefineError::Gait)?.input_sym.clone()),
-        Branch::Antisymmetric => Some(sys.require_symmetry().map_err(RefineError::Gait)?.input_anti.clone()),
+        Branch::Symmetric => {
+            Some(dense_basis(sys.n_inputs, &sys.require_symmetry().map_err(RefineError::Gait)?.input_sym_cols))
+        }
+        Branch::Antisymmetric => {
+            Some(dense_basis(sys.n_inputs, &sys.require_symmetry().map_err(RefineError::Gait)?.input_anti_cols))
+        }
     };
     let yu = match &u {
         None => y,

@@ -1,0 +1,75 @@
+//! Bytes held by the sparse factorization of `A(4)` of the triangular model at several
+//! lattice spacings, counted by a counting allocator (docs/scale.md#storage): a measurement,
+//! not a test, because the target it measures (growth at most like `n log n`) is missed.
+//!
+//! `cargo run --release --example factor_storage [D,D,...]` (default 0.01,0.005,0.0025,0.00125)
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use wing_report::load::{compile_text, override_params, prepare, read_source};
+use wing_runtime::gait::sparse_op::SparseSystem;
+
+/// The system allocator, counting the bytes currently allocated.
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        LIVE.fetch_add(layout.size(), Ordering::Relaxed);
+        System.alloc(layout)
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+        System.dealloc(ptr, layout)
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        LIVE.fetch_add(new_size, Ordering::Relaxed);
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// `(masses, stored entries of the bordered matrix, bytes held by the symbolic analysis,
+/// bytes held by the numeric factors)` of `A(4)` of the triangular model at spacing `d`.
+fn factor_bytes(d: f64) -> (usize, usize, usize, usize) {
+    let (_, text) = read_source("triangular").expect("built-in model");
+    let text = override_params(&text, &[("d".into(), d)]).expect("override");
+    let loaded = compile_text("triangular.wing".into(), &text).unwrap_or_else(|_| panic!("compiles at d = {d}"));
+    let model = prepare(loaded, &[]).expect("evaluates").bilinear;
+    let before = LIVE.load(Ordering::Relaxed);
+    let system = SparseSystem::new(&model).expect("symbolic analysis");
+    let analysis = LIVE.load(Ordering::Relaxed).saturating_sub(before);
+    let factors = system.factor(4.0, model.parts.v_y).expect("factors");
+    let held = LIVE.load(Ordering::Relaxed).saturating_sub(before);
+    drop(factors);
+    (model.n_masses(), system.nnz(), analysis, held - analysis)
+}
+
+fn main() {
+    // a first factorization allocates what lives for the whole process (thread pools, caches)
+    factor_bytes(0.01);
+    let spacings: Vec<f64> = match std::env::args().nth(1) {
+        Some(v) => v.split(',').filter_map(|x| x.parse().ok()).collect(),
+        None => vec![0.01, 0.005, 0.0025, 0.00125],
+    };
+    println!(
+        "| d (m) | masses | entries | analysis (bytes) | factors (bytes) | factors / (n ln n) | growth exponent |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|");
+    let mut last: Option<(usize, usize)> = None;
+    for d in spacings {
+        let (n, nnz, analysis, factors) = factor_bytes(d);
+        let per = factors as f64 / (n as f64 * (n as f64).ln());
+        let exponent = last.map_or("-".to_string(), |(n0, f0)| {
+            format!("{:.2}", (factors as f64 / f0 as f64).ln() / (n as f64 / n0 as f64).ln())
+        });
+        println!("| {d} | {n} | {nnz} | {analysis} | {factors} | {per:.1} | {exponent} |");
+        last = Some((n, factors));
+    }
+}
