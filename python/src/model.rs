@@ -213,8 +213,9 @@ impl NativeModel {
 
     /// Simulates the gait of `gait_json` (a gait.json text) with the `equations` (`reduced`,
     /// `bilinear` or `nonlinear`): `(summary_json, columns, values)` with `summary.json`'s
-    /// object and the time series column by column (timeseries.csv's columns).
-    #[pyo3(signature = (gait_json, equations, periods, steps_per_period, average_periods, amplitude_scale, initial_velocity, allow_foreign_gait))]
+    /// object and the time series column by column (timeseries.csv's columns). `scheme` is
+    /// the time step, `midpoint` or `sdirk2` (docs/simulate.md#time-stepping).
+    #[pyo3(signature = (gait_json, equations, periods, steps_per_period, average_periods, amplitude_scale, initial_velocity, allow_foreign_gait, scheme))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of `wingc simulate`
     fn simulate(
         &self,
@@ -227,7 +228,9 @@ impl NativeModel {
         amplitude_scale: f64,
         initial_velocity: Option<f64>,
         allow_foreign_gait: bool,
+        scheme: &str,
     ) -> PyResult<(String, Vec<String>, Vec<Vec<f64>>)> {
+        let scheme: wing_runtime::simulate::Scheme = scheme.parse().map_err(PyValueError::new_err)?;
         let kind = match equations {
             "reduced" => ModelKind::Reduced,
             "bilinear" => ModelKind::Bilinear,
@@ -243,7 +246,7 @@ impl NativeModel {
             amplitude_scale,
             initial_velocity,
             record_every: 1,
-            scheme: wing_runtime::simulate::Scheme::Midpoint,
+            scheme,
         };
         settings.validate().map_err(|e| report_error(py, e))?;
         let inner = self.inner.clone();

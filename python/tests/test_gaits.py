@@ -68,6 +68,17 @@ def test_simulations_equal_the_cli(tmp_path, models):
         header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
         assert list(s.series) == header
         assert np.array_equal(np.column_stack([s.series[c] for c in header]), series), eq
+    # the L-stable step, as `--scheme sdirk2` gives it
+    out = tmp_path / "sim-sdirk2"
+    ref = cli_json("simulate", path, "--gait", gait_file, "--model", "nonlinear", "--periods", "2",
+                   "--steps-per-period", "60", "--average-periods", "1", "--scheme", "sdirk2", "--out", out, "--json")
+    s = m.simulate(gait_file, model="nonlinear", periods=2, steps_per_period=60, average_periods=1, scheme="sdirk2")
+    mine = dict(s.data)
+    for k in ("gait", "files"):
+        mine.pop(k), ref.pop(k)
+    assert mine == ref and mine["scheme"] == "sdirk2"
+    with pytest.raises(ValueError, match="no time-stepping scheme"):
+        m.simulate(gait_file, model="nonlinear", periods=2, scheme="euler")
     # a gait object solved in Python drives the same run as its file
     g = m.gait_optimal(omega=4.0)
     again = m.simulate(g, model="bilinear", periods=2, steps_per_period=60, average_periods=1)

@@ -2,10 +2,18 @@
 //! grid evaluated in parallel (rayon), every local minimum of the grid bracketed and refined
 //! by Brent's method in `ln w` to `1e-6` relative in `w`; the branch crossings of a
 //! mirror-symmetric model located by bisection to the same tolerance.
+//!
+//! Continuation (the default): the grid is split into one contiguous run per thread, and
+//! along a run each Lanczos solve starts from the optimal inputs of the previous frequency
+//! (with a small pseudo-random part, so that no direction is missing from the start); the
+//! refinement and the crossings start from the nearest grid point's inputs. The values are
+//! the same eigenpairs to the Lanczos tolerance, reached with fewer operator applications.
 
 use super::cost::Cost;
+use super::linalg::{cnorm, pseudo_random_vector};
 use super::system::{GaitError, GaitSystem};
-use super::theorem1::{solve_factored, Branch, Factored, Method};
+use super::theorem1::{solve_factored_from, Branch, Factored, Method};
+use faer::c64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -89,6 +97,9 @@ pub struct SearchOptions {
     /// solved, and the search then fails with [`GaitError::Cancelled`] (an interactive
     /// caller's Ctrl-C).
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Start each Lanczos solve from the optimal inputs at a neighbouring frequency (see the
+    /// module documentation); `false` starts every solve afresh (the plain grid search).
+    pub continuation: bool,
 }
 
 /// Default number of log-spaced grid points of a frequency search.
@@ -113,6 +124,7 @@ impl SearchOptions {
             branches,
             method: Method::Auto,
             cancel: None,
+            continuation: true,
         }
     }
 
@@ -153,12 +165,56 @@ pub fn gammas_at(
     branches: &[Branch],
     method: Method,
 ) -> Result<Vec<Option<f64>>, GaitError> {
+    Ok(gammas_from(sys, w, cost, branches, method, &[])?.into_iter().map(|(g, _)| g).collect())
+}
+
+/// Optimal inputs of one branch at one frequency, the start of the next solve (empty when
+/// infeasible).
+type Start = Vec<c64>;
+
+/// `(gamma, optimal inputs)` of each branch at one frequency.
+type PointSolves = Vec<(Option<f64>, Start)>;
+
+/// Weight of the pseudo-random part of a continuation start, relative to the previous inputs.
+const START_MIX: f64 = 1e-2;
+
+/// The start of a Lanczos solve from the inputs `z` of a neighbouring frequency: `z/|z|`
+/// plus [`START_MIX`] of a fixed pseudo-random unit vector, so that the start has a part in
+/// every direction (the top eigenvector may change between frequencies). Empty when `z` is.
+fn continuation_start(z: &[c64]) -> Start {
+    let nz = cnorm(z);
+    if !(nz > 0.0 && nz.is_finite()) {
+        return Vec::new();
+    }
+    let r = pseudo_random_vector(z.len(), 0xc0_47_1e);
+    let nr = cnorm(&r);
+    z.iter().zip(&r).map(|(a, b)| a / nz + b * (START_MIX / nr)).collect()
+}
+
+/// `gamma` of each branch at `w` and the optimal inputs (empty when infeasible), each
+/// Lanczos solve started from `starts[k]` when given (see [`continuation_start`]).
+pub fn gammas_from(
+    sys: &GaitSystem,
+    w: f64,
+    cost: &Cost,
+    branches: &[Branch],
+    method: Method,
+    starts: &[Start],
+) -> Result<PointSolves, GaitError> {
     let mut fac = match Factored::new(sys, w) {
         Ok(f) => f,
-        Err(GaitError::SingularDynamics(_)) => return Ok(vec![None; branches.len()]),
+        Err(GaitError::SingularDynamics(_)) => return Ok(vec![(None, Vec::new()); branches.len()]),
         Err(e) => return Err(e),
     };
-    branches.iter().map(|&b| solve_factored(sys, &mut fac, cost, b, method).map(|p| p.gamma)).collect()
+    branches
+        .iter()
+        .enumerate()
+        .map(|(k, &b)| {
+            let start = starts.get(k).filter(|s| !s.is_empty()).map(|s| continuation_start(s));
+            let p = solve_factored_from(sys, &mut fac, cost, b, method, start.as_deref())?;
+            Ok((p.gamma, p.z))
+        })
+        .collect()
 }
 
 /// `n` log-spaced frequencies from `lo` to `hi` (both ends included, `hi` exactly).
@@ -198,18 +254,45 @@ pub fn search_curve(
     }
     let grid = log_grid(opts.lo, opts.hi, opts.grid);
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let values: Vec<Vec<Option<f64>>> = grid
-        .par_iter()
-        .map(|&w| {
-            opts.check_cancel()?;
-            let r = gammas_at(sys, w, &opts.cost, &opts.branches, opts.method);
-            let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if let Some(p) = progress {
-                p(k, grid.len());
+    // one contiguous run of the grid per thread; with continuation each solve starts from
+    // the previous frequency's inputs
+    let run = if opts.continuation { grid.len().div_ceil(rayon::current_num_threads().max(1)) } else { 1 };
+    let evaluated: Vec<PointSolves> = grid
+        .par_chunks(run)
+        .map(|ws| -> Result<Vec<PointSolves>, GaitError> {
+            let mut starts: Vec<Start> = Vec::new();
+            let mut out = Vec::with_capacity(ws.len());
+            for &w in ws {
+                opts.check_cancel()?;
+                let r = gammas_from(sys, w, &opts.cost, &opts.branches, opts.method, &starts)?;
+                if opts.continuation {
+                    starts = r.iter().map(|(_, z)| z.clone()).collect();
+                }
+                out.push(r);
+                let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if let Some(p) = progress {
+                    p(k, grid.len());
+                }
             }
-            r
+            Ok(out)
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+        .collect();
+    let values: Vec<Vec<Option<f64>>> = evaluated.iter().map(|r| r.iter().map(|(g, _)| *g).collect()).collect();
+    // the grid inputs of branch k nearest to w, the start of a refinement solve there
+    let nearest_start = |k: usize, w: f64| -> Vec<Start> {
+        if !opts.continuation {
+            return Vec::new();
+        }
+        let i = grid
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1.ln() - w.ln()).abs().total_cmp(&(b.1.ln() - w.ln()).abs()))
+            .map_or(0, |(i, _)| i);
+        vec![evaluated[i][k].1.clone()]
+    };
     let mut points: Vec<CurvePoint> =
         grid.iter().map(|&omega| CurvePoint { omega, gamma: None, gamma_sym: None, gamma_anti: None }).collect();
     for (p, vals) in points.iter_mut().zip(&values) {
@@ -221,11 +304,12 @@ pub fn search_curve(
     let tol_ln = opts.rel_tol.ln_1p();
     // refine every grid minimum of every branch
     let mut minima: Vec<LocalMinimum> = Vec::new();
-    for &b in &opts.branches {
+    for (k, &b) in opts.branches.iter().enumerate() {
         let f: Vec<f64> = points.iter().map(|p| get(p, b).unwrap_or(f64::INFINITY)).collect();
         let objective = |w: f64| -> Result<f64, GaitError> {
             opts.check_cancel()?;
-            Ok(gammas_at(sys, w, &opts.cost, &[b], opts.method)?[0].unwrap_or(f64::INFINITY))
+            let r = gammas_from(sys, w, &opts.cost, &[b], opts.method, &nearest_start(k, w))?;
+            Ok(r[0].0.unwrap_or(f64::INFINITY))
         };
         let (found, used) = refine_grid_minima(&grid, &f, opts.rel_tol, &objective)?;
         evaluations += used;
@@ -250,12 +334,28 @@ pub fn search_curve(
                 if d0 == 0.0 {
                     crossings.push(points[k].omega);
                 } else if d0 * d1 < 0.0 {
-                    brackets.push((points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1));
+                    brackets.push((k, points[k].omega.ln(), d0, points[k + 1].omega.ln(), d1));
                 }
             }
         }
-        let found: Vec<Result<(f64, usize), GaitError>> =
-            brackets.par_iter().map(|&(a, da, b, db)| crossing(sys, opts, a, da, b, db, tol_ln)).collect();
+        let found: Vec<Result<(f64, usize), GaitError>> = brackets
+            .par_iter()
+            .map(|&(k, a, da, b, db)| {
+                // the inputs of both branches at the bracket's left grid point
+                let starts: Vec<Start> = if opts.continuation {
+                    [Branch::Symmetric, Branch::Antisymmetric]
+                        .iter()
+                        .map(|b| {
+                            let i = opts.branches.iter().position(|x| x == b);
+                            i.map_or_else(Vec::new, |i| evaluated[k][i].1.clone())
+                        })
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                crossing(sys, opts, a, da, b, db, tol_ln, &starts)
+            })
+            .collect();
         for r in found {
             let (c, used) = r?;
             evaluations += used;
@@ -281,6 +381,7 @@ pub fn search_curve(
 /// opposite signs) by Brent's method (bisection, secant and inverse quadratic steps) to `tol`
 /// in `ln w`, or until the branches agree to [`BRANCHES_AGREE`] relative. Returns the crossing frequency
 /// and the number of branch evaluations used.
+#[allow(clippy::too_many_arguments)]
 fn crossing(
     sys: &GaitSystem,
     opts: &SearchOptions,
@@ -289,12 +390,15 @@ fn crossing(
     b: f64,
     fb: f64,
     tol: f64,
+    starts: &[Start],
 ) -> Result<(f64, usize), GaitError> {
     let mut used = 0;
     let mut f = |x: f64| -> Result<Option<(f64, f64)>, GaitError> {
         used += 2;
         opts.check_cancel()?;
-        let g = gammas_at(sys, x.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method)?;
+        let g =
+            gammas_from(sys, x.exp(), &opts.cost, &[Branch::Symmetric, Branch::Antisymmetric], opts.method, starts)?;
+        let g: Vec<Option<f64>> = g.into_iter().map(|(v, _)| v).collect();
         Ok(match (g[0], g[1]) {
             (Some(s), Some(an)) => Some((s - an, s.max(an))),
             _ => None,

@@ -489,3 +489,44 @@ fn a_set_cancel_flag_stops_a_search_after_the_points_already_running() {
     let b = search_curve(&sys, &plain, None).expect("search");
     assert_eq!(a.points, b.points);
 }
+
+/// The continuation search (each Lanczos solve started from a neighbouring frequency's
+/// inputs) finds what the plain grid search finds: every grid value to 1e-9, the same local
+/// minima and crossings to the refinement tolerance, on every paper model and on random ones.
+#[test]
+fn continuation_search_equals_the_plain_grid_search() {
+    let mut models: Vec<crate::BilinearModel> =
+        wing_models::names().iter().map(|n| wing_models::bilinear(n).expect("built-in model")).collect();
+    models.push(synthetic(Synth { seed: 11, ..Default::default() }));
+    models.push(synthetic(Synth { two_wings: false, rotation_free: false, seed: 12, ..Default::default() }));
+    for model in &models {
+        let sys = GaitSystem::new(model).expect("system");
+        let cont = SearchOptions { grid: 48, ..SearchOptions::new(&sys, 0.5, 60.0) };
+        assert!(cont.continuation, "continuation is the default");
+        let plain = SearchOptions { continuation: false, ..cont.clone() };
+        let a = search_curve(&sys, &cont, None).expect("continuation search");
+        let b = search_curve(&sys, &plain, None).expect("plain search");
+        let name = &model.parts.name;
+        let close = |x: Option<f64>, y: Option<f64>, tol: f64| match (x, y) {
+            (Some(x), Some(y)) => (x / y - 1.0).abs() <= tol,
+            (None, None) => true,
+            _ => false,
+        };
+        for (p, q) in a.points.iter().zip(&b.points) {
+            assert_eq!(p.omega, q.omega);
+            for (x, y) in [(p.gamma, q.gamma), (p.gamma_sym, q.gamma_sym), (p.gamma_anti, q.gamma_anti)] {
+                assert!(close(x, y, 1e-9), "{name} at w = {}: {x:?} vs {y:?}", p.omega);
+            }
+        }
+        assert_eq!(a.local_minima.len(), b.local_minima.len(), "{name}");
+        for (m, n) in a.local_minima.iter().zip(&b.local_minima) {
+            assert_eq!(m.branch, n.branch, "{name}");
+            assert!((m.omega / n.omega - 1.0).abs() <= 4.0 * cont.rel_tol, "{name}: {} vs {}", m.omega, n.omega);
+            assert!(close(Some(m.gamma), Some(n.gamma), 1e-9), "{name}: {} vs {}", m.gamma, n.gamma);
+        }
+        assert_eq!(a.crossings.len(), b.crossings.len(), "{name}");
+        for (c, d) in a.crossings.iter().zip(&b.crossings) {
+            assert!((c / d - 1.0).abs() <= 4.0 * cont.rel_tol, "{name}: crossing {c} vs {d}");
+        }
+    }
+}

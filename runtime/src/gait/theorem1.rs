@@ -91,6 +91,9 @@ pub struct Theorem1Point {
     pub eigen_residual: f64,
     /// Whether the Lanczos path produced it (else dense).
     pub lanczos: bool,
+    /// Applications of `Y(w)` of the Lanczos run (0 on the dense path); not serialized.
+    #[serde(skip)]
+    pub matvecs: usize,
 }
 
 /// The factorization of `A(w)` at one frequency, shared by all branches at `w`: the sparse
@@ -293,13 +296,29 @@ pub fn solve_factored(
     branch: Branch,
     method: Method,
 ) -> Result<Theorem1Point, super::GaitError> {
+    solve_factored_from(sys, fac, cost, branch, method, None)
+}
+
+/// [`solve_factored`] with the Lanczos run started from the inputs `start` (length `l`,
+/// any scale; e.g. the optimal inputs at a nearby frequency) instead of a fixed
+/// pseudo-random vector: the continuation of the frequency search. The result is the same
+/// eigenpair to the Lanczos tolerance; only the number of operator applications changes.
+/// An empty or vanishing `start` falls back to the pseudo-random one.
+pub fn solve_factored_from(
+    sys: &GaitSystem,
+    fac: &mut Factored<'_>,
+    cost: &Cost,
+    branch: Branch,
+    method: Method,
+    start: Option<&[c64]>,
+) -> Result<Theorem1Point, super::GaitError> {
     cost.validate().map_err(super::GaitError::InvalidArgument)?;
     let use_lanczos = match method {
         Method::Auto | Method::Lanczos => cost.is_effort_only(),
         Method::Dense => false,
     };
     if use_lanczos {
-        if let Some(point) = solve_lanczos(sys, fac, cost, branch)? {
+        if let Some(point) = solve_lanczos(sys, fac, cost, branch, start)? {
             return Ok(point);
         }
     }
@@ -328,6 +347,7 @@ fn infeasible(w: f64, branch: Branch, lambda_max: f64, lanczos: bool) -> Theorem
         theta: Vec::new(),
         eigen_residual: 0.0,
         lanczos,
+        matvecs: 0,
     }
 }
 
@@ -337,6 +357,7 @@ fn solve_lanczos(
     fac: &mut Factored<'_>,
     cost: &Cost,
     branch: Branch,
+    start: Option<&[c64]>,
 ) -> Result<Option<Theorem1Point>, super::GaitError> {
     let u = branch_basis(sys, branch)?;
     let l = sys.n_inputs;
@@ -351,7 +372,11 @@ fn solve_lanczos(
         let r = restrict(u, &buf);
         y.copy_from_slice(&r);
     };
-    let start = pseudo_random_vector(m, LANCZOS_SEED ^ m as u64);
+    let warm = start.filter(|z| z.len() == l).map(|z| restrict(u, z)).filter(|x| {
+        let n = cnorm(x);
+        n > 0.0 && n.is_finite()
+    });
+    let start = warm.unwrap_or_else(|| pseudo_random_vector(m, LANCZOS_SEED ^ m as u64));
     let Some(top) = lanczos_max(m, &mut op, &start, LANCZOS_TOL, LANCZOS_BASIS, LANCZOS_RESTARTS) else {
         return Ok(None);
     };
@@ -374,6 +399,7 @@ fn solve_lanczos(
         theta,
         eigen_residual: top.residual / top.value.abs(),
         lanczos: true,
+        matvecs: top.matvecs,
     }))
 }
 
@@ -431,6 +457,7 @@ fn solve_dense(
         theta,
         eigen_residual,
         lanczos: false,
+        matvecs: 0,
     })
 }
 

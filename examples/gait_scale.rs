@@ -1,0 +1,70 @@
+//! Where the time of Theorem 1 goes on refined models (docs/scale.md#figures): for the
+//! triangular model at several lattice spacings, the compile, the gait system, one sparse
+//! factorization of `A(4)`, one Lanczos run per branch (with its operator applications), and
+//! optionally the whole frequency search. A benchmark, not a test.
+//!
+//! `cargo run --release --example gait_scale [D,D,...] [--search]` (default 0.01,0.005,0.0025)
+
+use std::time::Instant;
+use wing_report::load::{compile_text, override_params, prepare, read_source};
+use wing_runtime::gait::theorem1::solve_factored;
+use wing_runtime::gait::{optimal_search, Branch, Cost, Factored, GaitSystem, Method, SearchOptions};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let search = args.iter().any(|a| a == "--search");
+    let spacings: Vec<f64> = args
+        .iter()
+        .find(|a| !a.starts_with("--"))
+        .map(|v| v.split(',').filter_map(|x| x.parse().ok()).collect())
+        .unwrap_or_else(|| vec![0.01, 0.005, 0.0025]);
+    println!("| d (m) | masses | compile | gait system | factor A(4) | Lanczos sym | Lanczos anti | search 0.2..50 |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for d in spacings {
+        let t = Instant::now();
+        let (_, text) = read_source("triangular").expect("built-in model");
+        let text = override_params(&text, &[("d".into(), d)]).expect("override");
+        let Ok(loaded) = compile_text("triangular.wing".into(), &text) else {
+            eprintln!("d = {d}: does not compile");
+            continue;
+        };
+        let model = prepare(loaded, &[]).expect("evaluates").bilinear;
+        let t_compile = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let sys = GaitSystem::new(&model).expect("gait system");
+        let t_sys = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let mut fac = Factored::new(&sys, 4.0).expect("factors");
+        let t_factor = t.elapsed().as_secs_f64();
+        let mut lanczos = Vec::new();
+        for b in [Branch::Symmetric, Branch::Antisymmetric] {
+            let t = Instant::now();
+            let p = solve_factored(&sys, &mut fac, &Cost::effort(), b, Method::Auto).expect("Theorem 1");
+            lanczos.push(format!("{:.3} s ({} applications)", t.elapsed().as_secs_f64(), p.matvecs));
+        }
+        let t_search = if search {
+            let mut parts = Vec::new();
+            for continuation in [true, false] {
+                let t = Instant::now();
+                let opts = SearchOptions { continuation, ..SearchOptions::new(&sys, 0.2, 50.0) };
+                let r = optimal_search(&sys, &opts, None).expect("search");
+                parts.push(format!(
+                    "{}: {:.2} s (w* = {:.6}, gamma* = {:.6e})",
+                    if continuation { "continuation" } else { "plain" },
+                    t.elapsed().as_secs_f64(),
+                    r.omega,
+                    r.gamma.unwrap_or(f64::NAN)
+                ));
+            }
+            parts.join("; ")
+        } else {
+            "-".into()
+        };
+        println!(
+            "| {d} | {} | {t_compile:.2} s | {t_sys:.2} s | {t_factor:.3} s | {} | {} | {t_search} |",
+            model.n_masses(),
+            lanczos[0],
+            lanczos[1]
+        );
+    }
+}
