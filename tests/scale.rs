@@ -1,12 +1,12 @@
 //! The solvers above the dense limit (docs/scale.md): the triangular model at a quarter of
 //! the paper's spacing (6,400 masses, 6,403 coordinates, past `MAX_DENSE_THETA = 4096`) has
-//! no dense matrices; Theorem 1 and the natural modes run on the sparse path, and what needs
-//! the dense matrices says so. The sparse paths equal the dense ones on the paper models and
+//! no dense matrices; Theorem 1, the basic gait and the natural modes run on the sparse path,
+//! and what needs the dense matrices says so. The sparse paths equal the dense ones on the paper models and
 //! on random models in the runtime's unit tests (`gait::tests`, `modes::tests`).
 
 use wing_report::load::{compile_text, override_params, prepare, read_source};
 use wing_runtime::gait::system::MAX_DENSE_THETA;
-use wing_runtime::gait::{basic_gait, optimal_gait, BranchChoice, Cost, GaitError, GaitSystem, Method};
+use wing_runtime::gait::{basic_gait, basic_result, optimal_gait, BranchChoice, Cost, GaitError, GaitSystem, Method};
 use wing_runtime::modes::{natural_modes, ModeClass};
 use wing_runtime::BilinearModel;
 
@@ -66,6 +66,21 @@ fn natural_modes_of_a_model_above_the_dense_limit() {
 }
 
 #[test]
+fn the_basic_gait_of_a_model_above_the_dense_limit() {
+    let model = triangular_at(0.0025);
+    let sys = GaitSystem::new(&model).expect("gait system");
+    let basic = basic_gait(&sys).expect("sparse basic gait");
+    assert!(basic.lambda_o > 0.0 && basic.eigen_residual < 1e-8, "{basic:?}");
+    let r = basic_result(&sys, &basic, Some(12.0));
+    let info = r.basic.as_ref().expect("basic info");
+    assert!(info.scale.is_some(), "w = 12 is above the minimum frequency {}", basic.min_omega);
+    assert!((info.speed.expect("speed") / sys.v_y - 1.0).abs() < 1e-8, "{:?}", info.speed);
+    // a pure mirror class
+    let fr = r.theta.symmetric_fraction.expect("fraction");
+    assert!(fr < 1e-12 || fr > 1.0 - 1e-12, "{fr}");
+}
+
+#[test]
 fn what_needs_the_dense_matrices_says_so() {
     let model = triangular_at(0.0025);
     let sys = GaitSystem::new(&model).expect("gait system");
@@ -74,8 +89,6 @@ fn what_needs_the_dense_matrices_says_so() {
         assert!(matches!(e, GaitError::NeedsDense { n_theta: 6403, .. }), "{e:?}");
         assert!(text.contains(what) && text.contains("4096") && text.contains("6403"), "{text}");
     };
-    let Err(e) = basic_gait(&sys) else { panic!("the basic gait was not refused") };
-    needs_dense(e, "the basic gait");
     let curvature = Cost { effort: 1.0, curvature: 1.0, power: 0.0 };
     let Err(e) = optimal_gait(&sys, 4.0, &curvature, BranchChoice::Both, Method::Auto) else {
         panic!("the curvature cost was not refused")

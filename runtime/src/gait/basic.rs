@@ -1,9 +1,11 @@
 //! The basic gait (8), paper section 3.2, on the shape coordinates only (docs/model.md#the-basic-gait):
 //! the shape maximizing the thrust-to-curvature ratio, `(j S) th = lambda Y_c th`.
 
-use super::linalg::{cdot, cnorm, gen_herm_eigen};
+use super::linalg::{cdot, cnorm, gen_herm_eigen, pseudo_random_vector};
 use super::result::phase_reference;
 use super::system::{DenseMatrices, GaitError, GaitSystem};
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
 use faer::{c64, Mat};
 use serde::{Deserialize, Serialize};
 
@@ -51,30 +53,253 @@ impl BasicGait {
     }
 }
 
-/// Computes the basic gait of `sys`: `Y_c` is reduced by its Cholesky factor. Errors when
-/// `Y_c` is singular (a lattice where some shape has no curvature at any joint) or when no
-/// shape produces thrust (`S_zz = 0`).
+/// Computes the basic gait of `sys`: `Y_c` is reduced by its Cholesky factor (dense), or
+/// above the dense limit the top eigenpair comes from Lanczos in the `Y_c` inner product on
+/// a sparse Cholesky factorization of `Y_c` (docs/scale.md). Errors when `Y_c` is singular (a
+/// lattice where some shape has no curvature at any joint) or when no shape produces thrust
+/// (`S_zz = 0`).
 pub fn basic_gait(sys: &GaitSystem) -> Result<BasicGait, GaitError> {
     let n = sys.n_masses;
     if n == 0 {
         return Err(GaitError::InvalidArgument("the model has no masses".into()));
     }
-    let m = sys.dense("the basic gait")?;
+    let Some(m) = sys.dense.as_ref() else {
+        return sparse_basic_gait(sys);
+    };
     let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, m.s[(i, j)]));
     let yc = Mat::from_fn(n, n, |i, j| c64::new(m.y_c[(i, j)], 0.0));
-    let e = gen_herm_eigen(&js, &yc, "Y_c").map_err(|_| {
-        GaitError::NotPositiveDefinite(
-            "the curvature matrix Y_c = T_c^T T_c (some shape bends no joint, so the ratio is unbounded)".into(),
-        )
-    })?;
+    let e = gen_herm_eigen(&js, &yc, "Y_c").map_err(|_| singular_curvature())?;
     let lambda_o = e.values[n - 1];
     if lambda_o.is_nan() || lambda_o <= 0.0 {
-        return Err(GaitError::InvalidArgument(
-            "no shape produces thrust: S = (Lambda - Lambda^T)/2 vanishes on the shape coordinates".into(),
-        ));
+        return Err(no_thrust());
     }
     let raw: Vec<c64> = (0..n).map(|i| e.vectors[(i, n - 1)]).collect();
-    Ok(BasicGait::with_ratio(sys, m, &raw, lambda_o))
+    Ok(BasicGait::with_ratio(sys, &DenseForms(m), &raw, lambda_o))
+}
+
+fn singular_curvature() -> GaitError {
+    GaitError::NotPositiveDefinite(
+        "the curvature matrix Y_c = T_c^T T_c (some shape bends no joint, so the ratio is unbounded)".into(),
+    )
+}
+
+fn no_thrust() -> GaitError {
+    GaitError::InvalidArgument(
+        "no shape produces thrust: S = (Lambda - Lambda^T)/2 vanishes on the shape coordinates".into(),
+    )
+}
+
+/// The three forms over the masses a basic gait is measured with: `j S_zz z`, `Y_c z`, `Q_zz z`.
+trait ShapeForms {
+    fn js(&self, z: &[c64]) -> Vec<c64>;
+    fn yc(&self, z: &[c64]) -> Vec<c64>;
+    fn qz(&self, z: &[c64]) -> Vec<c64>;
+}
+
+/// The forms from the dense matrices.
+struct DenseForms<'a>(&'a DenseMatrices);
+
+fn dense_mv(n: usize, z: &[c64], a: impl Fn(usize, usize) -> c64) -> Vec<c64> {
+    (0..n).map(|i| (0..n).map(|j| a(i, j) * z[j]).sum()).collect()
+}
+
+impl ShapeForms for DenseForms<'_> {
+    fn js(&self, z: &[c64]) -> Vec<c64> {
+        dense_mv(z.len(), z, |i, j| c64::new(0.0, self.0.s[(i, j)]))
+    }
+    fn yc(&self, z: &[c64]) -> Vec<c64> {
+        dense_mv(z.len(), z, |i, j| c64::new(self.0.y_c[(i, j)], 0.0))
+    }
+    fn qz(&self, z: &[c64]) -> Vec<c64> {
+        dense_mv(z.len(), z, |i, j| c64::new(self.0.q_y[(i, j)], 0.0))
+    }
+}
+
+/// The forms from the structured thrust form and the sparse `Y_c`.
+struct SparseForms<'a> {
+    sys: &'a GaitSystem,
+    y_c: SparseColMat<usize, f64>,
+}
+
+impl SparseForms<'_> {
+    /// The masses rows of `H(w) [z; 0]` at speed `v` (`w = 1, v = 0`: `j S`; `w = 0, v = -1`: `Q_y`).
+    fn thrust(&self, w: f64, v: f64, z: &[c64]) -> Vec<c64> {
+        let n_theta = self.sys.n_theta;
+        let mut x = vec![c64::new(0.0, 0.0); n_theta];
+        x[..z.len()].copy_from_slice(z);
+        let mut out = vec![c64::new(0.0, 0.0); n_theta];
+        self.sys.thrust.apply_at(w, v, &x, &mut out);
+        out.truncate(z.len());
+        out
+    }
+}
+
+impl ShapeForms for SparseForms<'_> {
+    fn js(&self, z: &[c64]) -> Vec<c64> {
+        self.thrust(1.0, 0.0, z)
+    }
+    fn yc(&self, z: &[c64]) -> Vec<c64> {
+        let a = self.y_c.as_ref();
+        let mut out = vec![c64::new(0.0, 0.0); z.len()];
+        for (j, zj) in z.iter().enumerate() {
+            let (rows, vals) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
+            for (&i, &v) in rows.iter().zip(vals) {
+                out[i] += zj * v;
+            }
+        }
+        out
+    }
+    fn qz(&self, z: &[c64]) -> Vec<c64> {
+        self.thrust(0.0, -1.0, z)
+    }
+}
+
+/// `Y_c` over the masses as a sparse matrix (both triangles), from the joint stencils.
+fn curvature_sparse(sys: &GaitSystem) -> Result<SparseColMat<usize, f64>, GaitError> {
+    let g = &sys.geometry;
+    let mut t: Vec<Triplet<usize, usize, f64>> = Vec::new();
+    for joint in &g.joints {
+        let d = g.wings[joint.wing].spacing;
+        for &(a, ca) in &joint.stencil {
+            for &(b, cb) in &joint.stencil {
+                t.push(Triplet::new(a, b, ca * cb / (d * d)));
+            }
+        }
+    }
+    let n = sys.n_masses;
+    SparseColMat::try_new_from_triplets(n, n, &t)
+        .map_err(|e| GaitError::InvalidArgument(format!("the curvature matrix: {e:?}")))
+}
+
+/// A Ritz pair of the sparse basic gait is accepted at this relative residual. The residual
+/// has a rounding floor that grows with the refinement, because `Y_c` is a squared
+/// second-difference operator (about `5e-10` at 6,400 masses, while the eigenvalue has
+/// converged to 15 digits); the residual reached is reported as `eigen_residual`.
+const SPARSE_BASIC_TOL: f64 = 1e-8;
+/// Largest Lanczos basis of the sparse basic gait.
+const SPARSE_BASIC_MAX_BASIS: usize = 800;
+
+/// The basic gait above the dense limit: the largest eigenvalue of `Y_c^{-1} (j S_zz)`,
+/// which is self-adjoint in the `Y_c` inner product, per mirror class (see [`top_pair`]).
+fn sparse_basic_gait(sys: &GaitSystem) -> Result<BasicGait, GaitError> {
+    let n = sys.n_masses;
+    let forms = SparseForms { sys, y_c: curvature_sparse(sys)? };
+    let llt = forms.y_c.sp_cholesky(faer::Side::Lower).map_err(|_| singular_curvature())?;
+    let solve = |x: &mut Vec<c64>| {
+        let mut re = Mat::<f64>::from_fn(n, 1, |i, _| x[i].re);
+        let mut im = Mat::<f64>::from_fn(n, 1, |i, _| x[i].im);
+        llt.solve_in_place(re.as_mut());
+        llt.solve_in_place(im.as_mut());
+        for (i, v) in x.iter_mut().enumerate() {
+            *v = c64::new(re[(i, 0)], im[(i, 0)]);
+        }
+    };
+    // each mirror class on its own: the two wings make the top eigenvalue nearly double
+    // otherwise, and Lanczos would not separate the pair
+    let mirror = sys.symmetry.as_ref().map(|s| s.mass_mirror.clone());
+    let classes: Vec<Option<f64>> = match mirror {
+        Some(_) => vec![Some(1.0), Some(-1.0)],
+        None => vec![None],
+    };
+    let mut best: Option<(f64, Vec<c64>)> = None;
+    for sign in classes {
+        let project = |x: &mut [c64]| {
+            if let (Some(sign), Some(map)) = (sign, &mirror) {
+                let y: Vec<c64> = (0..x.len()).map(|i| (x[i] + x[map[i]] * sign) * 0.5).collect();
+                x.copy_from_slice(&y);
+            }
+        };
+        if let Some((lambda, x)) = top_pair(&forms, &solve, &project, n)? {
+            if best.as_ref().is_none_or(|b| lambda > b.0) {
+                best = Some((lambda, x));
+            }
+        }
+    }
+    let (lambda, x) = best.ok_or_else(no_thrust)?;
+    Ok(BasicGait::with_ratio(sys, &forms, &x, lambda))
+}
+
+/// The largest eigenpair of `Y_c^{-1} (j S)` on the subspace `project` keeps, by Lanczos in the
+/// `Y_c` inner product with full reorthogonalization, restarted from scratch with a larger
+/// basis until the true residual meets [`SPARSE_BASIC_TOL`]; `None` when the subspace is
+/// empty or makes no thrust.
+fn top_pair(
+    forms: &SparseForms,
+    solve: &dyn Fn(&mut Vec<c64>),
+    project: &dyn Fn(&mut [c64]),
+    n: usize,
+) -> Result<Option<(f64, Vec<c64>)>, GaitError> {
+    let mut m = 60.min(n);
+    loop {
+        // Lanczos vectors q (Y_c-orthonormal) and Y_c q
+        let mut q: Vec<Vec<c64>> = Vec::with_capacity(m);
+        let mut yq: Vec<Vec<c64>> = Vec::with_capacity(m);
+        let mut start = pseudo_random_vector(n, 0xba51c);
+        project(&mut start);
+        let ys = forms.yc(&start);
+        let norm = cdot(&start, &ys).re.sqrt();
+        if norm.is_nan() {
+            return Err(singular_curvature());
+        }
+        if norm == 0.0 {
+            return Ok(None);
+        }
+        q.push(start.iter().map(|v| v / norm).collect());
+        yq.push(ys.iter().map(|v| v / norm).collect());
+        let mut h = Mat::<c64>::zeros(m, m);
+        let mut steps = m;
+        for j in 0..m {
+            // r = Y_c^{-1} j S q_j; <q_i, r>_Yc = q_i^H j S q_j
+            let mut r = forms.js(&q[j]);
+            solve(&mut r);
+            project(&mut r);
+            for _ in 0..2 {
+                for i in 0..=j {
+                    let c = cdot(&yq[i], &r);
+                    h[(i, j)] += c;
+                    for (a, b) in r.iter_mut().zip(&q[i]) {
+                        *a -= c * b;
+                    }
+                }
+            }
+            if j + 1 == m {
+                break;
+            }
+            let yr = forms.yc(&r);
+            let beta = cdot(&r, &yr).re.max(0.0).sqrt();
+            if beta.is_nan() || beta <= 1e-13 * h[(j, j)].norm().max(f64::MIN_POSITIVE) {
+                steps = j + 1;
+                break;
+            }
+            h[(j + 1, j)] = c64::new(beta, 0.0);
+            q.push(r.iter().map(|v| v / beta).collect());
+            yq.push(yr.iter().map(|v| v / beta).collect());
+        }
+        let t = Mat::<c64>::from_fn(steps, steps, |i, j| (h[(i, j)] + h[(j, i)].conj()) * 0.5);
+        let eig = t.self_adjoint_eigen(faer::Side::Lower).map_err(|_| GaitError::EigenFailed)?;
+        let top = steps - 1;
+        let lambda = eig.S()[top].re;
+        if lambda.is_nan() || lambda <= 0.0 {
+            return Ok(None);
+        }
+        let mut x = vec![c64::new(0.0, 0.0); n];
+        for (i, qi) in q.iter().enumerate().take(steps) {
+            let y = eig.U()[(i, top)];
+            for (a, b) in x.iter_mut().zip(qi) {
+                *a += y * b;
+            }
+        }
+        let (sx, yx) = (forms.js(&x), forms.yc(&x));
+        let res: Vec<c64> = sx.iter().zip(&yx).map(|(a, b)| a - b * lambda).collect();
+        // a basis that stopped early spans an invariant subspace: the pair is exact
+        if cnorm(&res) <= SPARSE_BASIC_TOL * lambda * cnorm(&yx) || steps < m {
+            return Ok(Some((lambda, x)));
+        }
+        if m >= n.min(SPARSE_BASIC_MAX_BASIS) {
+            return Err(GaitError::EigenFailed);
+        }
+        m = (2 * m).min(n).min(SPARSE_BASIC_MAX_BASIS);
+    }
 }
 
 impl BasicGait {
@@ -88,31 +313,22 @@ impl BasicGait {
         if shape.len() != n || n == 0 {
             return None;
         }
-        let m = sys.dense.as_ref()?;
-        let y = |i: usize, j: usize| c64::new(m.y_c[(i, j)], 0.0);
-        let js = |i: usize, j: usize| c64::new(0.0, m.s[(i, j)]);
-        let form = |m: &dyn Fn(usize, usize) -> c64| -> f64 {
-            (0..n).map(|i| shape[i].conj() * (0..n).map(|j| m(i, j) * shape[j]).sum::<c64>()).sum::<c64>().re
-        };
-        let (curvature, thrust) = (form(&y), form(&js));
+        let forms = DenseForms(sys.dense.as_ref()?);
+        let (curvature, thrust) = (cdot(shape, &forms.yc(shape)).re, cdot(shape, &forms.js(shape)).re);
         let lambda = thrust / curvature;
-        (curvature > 0.0 && lambda.is_finite() && lambda > 0.0).then(|| BasicGait::with_ratio(sys, m, shape, lambda))
+        (curvature > 0.0 && lambda.is_finite() && lambda > 0.0)
+            .then(|| BasicGait::with_ratio(sys, &forms, shape, lambda))
     }
 
     /// The normalized gait of the shape `raw` whose thrust-to-curvature ratio is `lambda_o`.
-    fn with_ratio(sys: &GaitSystem, m: &DenseMatrices, raw: &[c64], lambda_o: f64) -> BasicGait {
+    fn with_ratio(sys: &GaitSystem, forms: &dyn ShapeForms, raw: &[c64], lambda_o: f64) -> BasicGait {
         let n = sys.n_masses;
-        let js = Mat::from_fn(n, n, |i, j| c64::new(0.0, m.s[(i, j)]));
-        let yc = Mat::from_fn(n, n, |i, j| c64::new(m.y_c[(i, j)], 0.0));
         let (r, amax) = phase_reference(raw, n);
         let shape: Vec<c64> = raw.iter().map(|x| x / (r * amax)).collect();
-        let mv =
-            |m: &Mat<c64>, x: &[c64]| -> Vec<c64> { (0..n).map(|i| (0..n).map(|j| m[(i, j)] * x[j]).sum()).collect() };
-        let ys = mv(&yc, &shape);
-        let ss = mv(&js, &shape);
+        let ys = forms.yc(&shape);
+        let ss = forms.js(&shape);
         let curvature_form = cdot(&shape, &ys).re;
-        let qz = Mat::from_fn(n, n, |i, j| c64::new(m.q_y[(i, j)], 0.0));
-        let drag_form = cdot(&shape, &mv(&qz, &shape)).re;
+        let drag_form = cdot(&shape, &forms.qz(&shape)).re;
         let res: Vec<c64> = ss.iter().zip(&ys).map(|(a, b)| a - b * lambda_o).collect();
         let eigen_residual = cnorm(&res) / (lambda_o * cnorm(&ys));
         let min_omega = (sys.v_y * drag_form / (lambda_o * curvature_form)).max(0.0);

@@ -65,9 +65,9 @@ impl std::fmt::Display for GaitError {
             GaitError::NeedsDense { what, n_theta } => write!(
                 f,
                 "{what} needs the dense model matrices, which are kept for models of at most \
-                 {MAX_DENSE_THETA} coordinates; this model has {n_theta} (the Theorem-1 gait, \
-                 the frequency search and the natural modes work at any size; use a coarser \
-                 lattice spacing for this one)"
+                 {MAX_DENSE_THETA} coordinates; this model has {n_theta} (the Theorem-1 gait with \
+                 the effort cost, the frequency search, the basic gait and the natural modes work \
+                 at any size; use a coarser lattice spacing for this one)"
             ),
         }
     }
@@ -317,8 +317,8 @@ impl ThrustForm {
 
 /// Largest `n_theta` for which [`GaitSystem::new`] keeps dense copies of the model matrices
 /// (eight `n_theta^2` matrices, about 1 GB at this size). Larger models are solved on the
-/// sparse path only (Theorem 1, the search, the natural modes); what needs the dense
-/// matrices (the basic gait, the curvature and power costs, reduction) says so with
+/// sparse path only (Theorem 1, the search, the basic gait, the natural modes); what needs
+/// the dense matrices (the curvature and power costs, reduction) says so with
 /// [`GaitError::NeedsDense`] instead of failing to allocate.
 pub const MAX_DENSE_THETA: usize = 4096;
 

@@ -530,3 +530,29 @@ fn continuation_search_equals_the_plain_grid_search() {
         }
     }
 }
+
+/// The sparse basic gait (Lanczos in the `Y_c` inner product, used above the dense limit)
+/// equals the dense one on every paper model and on random models.
+#[test]
+fn sparse_basic_gait_equals_the_dense_one() {
+    let mut models: Vec<crate::BilinearModel> =
+        wing_models::names().iter().map(|n| wing_models::bilinear(n).expect("built-in model")).collect();
+    models.push(synthetic(Synth { seed: 21, ..Default::default() }));
+    models.push(synthetic(Synth { two_wings: false, rotation_free: false, seed: 22, ..Default::default() }));
+    for model in &models {
+        let sys = GaitSystem::new(model).expect("system");
+        let dense = basic_gait(&sys).expect("dense basic gait");
+        let mut sparse_only = sys.clone();
+        sparse_only.dense = None;
+        let sparse = basic_gait(&sparse_only).expect("sparse basic gait");
+        let name = &model.parts.name;
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        assert!(rel(sparse.lambda_o, dense.lambda_o) < 1e-10, "{name}: {} vs {}", sparse.lambda_o, dense.lambda_o);
+        assert!(rel(sparse.curvature_form, dense.curvature_form) < 1e-8, "{name}");
+        assert!(rel(sparse.drag_form, dense.drag_form) < 1e-8, "{name}");
+        assert!((sparse.min_omega - dense.min_omega).abs() <= 1e-8 * dense.min_omega.max(1e-300), "{name}");
+        let ds = sparse.shape.iter().zip(&dense.shape).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+        assert!(ds < 1e-7, "{name}: shapes differ by {ds:e}");
+        assert!(sparse.eigen_residual < 1e-9, "{name}: residual {}", sparse.eigen_residual);
+    }
+}
