@@ -77,7 +77,7 @@ fn the_basic_gait_of_a_model_above_the_dense_limit() {
     assert!((info.speed.expect("speed") / sys.v_y - 1.0).abs() < 1e-8, "{:?}", info.speed);
     // a pure mirror class
     let fr = r.theta.symmetric_fraction.expect("fraction");
-    assert!(fr < 1e-12 || fr > 1.0 - 1e-12, "{fr}");
+    assert!(!(1e-12..=1.0 - 1e-12).contains(&fr), "{fr}");
 }
 
 #[test]
