@@ -74,6 +74,9 @@ fn reproduce_writes_a_complete_consistent_report() {
 
     // report.md: a row per claim with a verdict, every figure referenced with a caption
     let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    // without --deep the mesh convergence section says how to get it, and results.json has none
+    assert!(md.contains("## Mesh convergence") && md.contains("wingc reproduce --deep"), "convergence section");
+    assert!(results["convergence"].is_null());
     for id in CLAIMS {
         let row = md.lines().find(|l| l.starts_with(&format!("| {id} |"))).unwrap_or_else(|| panic!("no row for {id}"));
         assert!(

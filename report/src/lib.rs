@@ -16,6 +16,7 @@
 //! - [`reproduce`]: the paper's study (claims, Markdown/HTML report, figures, simulations);
 //! - [`error`]: [`ReportError`], what failed and whether the request was at fault.
 
+pub mod converge;
 pub mod error;
 pub mod export;
 pub mod fmu;

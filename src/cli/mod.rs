@@ -3,6 +3,7 @@
 mod calibrate;
 mod check;
 mod compile;
+mod converge;
 mod error;
 mod export;
 mod fmt;
@@ -86,6 +87,9 @@ pub enum Command {
         #[arg(long, default_value_t = 4.0)]
         omega: f64,
     },
+    /// Mesh convergence: the model at spacings d_0 / 2^k with observed orders and
+    /// Richardson estimates (docs/convergence.md).
+    Converge(converge::ConvergeArgs),
     /// Gaits: the basic gait (8) and the optimal gait of Theorem 1 (docs/solver.md).
     #[command(subcommand)]
     Gait(gait::GaitCommand),
@@ -143,6 +147,10 @@ pub enum Command {
         /// Output directory.
         #[arg(long, short, default_value = "out/paper")]
         out: PathBuf,
+        /// Add the mesh convergence of the triangular model (400 to 25,600 masses, several
+        /// minutes; docs/convergence.md).
+        #[arg(long)]
+        deep: bool,
     },
 }
 
@@ -155,12 +163,13 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Modes { model, json, count } => modes::run(&model, json, count, color),
         Command::Compile(args) => compile::run(&args, color),
         Command::Calibrate { model, param, omega } => calibrate::run(&model, &param, omega, color),
+        Command::Converge(args) => converge::run(&args, color),
         Command::Gait(cmd) => gait::run(cmd, color),
         Command::Reduce(args) => reduce::run(&args, color),
         Command::Place(args) => place::run(&args, color),
         Command::Simulate(args) => simulate::run(&args, color),
         Command::Fmu(args) => fmu::run(&args, color),
-        Command::Reproduce { out } => reproduce::run(&out),
+        Command::Reproduce { out, deep } => reproduce::run(&out, deep),
         Command::Sweep { file, out, jobs, quiet } => sweep::run(&file, &out, jobs, quiet),
         Command::Fmt { files, check } => fmt::run(&files, check, color),
         Command::Lsp => lsp::run(),

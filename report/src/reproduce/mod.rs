@@ -41,6 +41,8 @@ const BASIC_OMEGA: f64 = 20.0;
 const REPORTED_MODES: usize = 12;
 /// Steps of the study, for the progress lines.
 const STEPS: usize = 7;
+/// Levels of the `--deep` mesh convergence study (400 to 25,600 masses of the triangular model).
+const DEEP_LEVELS: usize = 4;
 
 /// Progress lines on stdout (a log that reads well in a terminal and in CI).
 struct Progress {
@@ -107,8 +109,8 @@ fn default_k(name: &str) -> Result<f64, ReportError> {
 }
 
 /// Runs the study and writes everything into `out`; `show_bar`: a progress bar for the search.
-pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
-    let mut p = Progress::new(STEPS);
+pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
+    let mut p = Progress::new(STEPS + usize::from(deep));
     let mut dir = OutputDir::create(out)?;
     let mut study = steps::Study::default();
 
@@ -134,6 +136,15 @@ pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
     study.rerun.extend(sim_rerun);
     p.done("simulations");
 
+    let convergence = if deep {
+        p.begin("mesh convergence of the triangular model: 4 levels, 400 to 25,600 masses (--deep)");
+        let c = deep_convergence(&mut dir, &mut study)?;
+        p.done("mesh convergence");
+        Some(c)
+    } else {
+        None
+    };
+
     p.begin("judging the paper's claims");
     let basic: Vec<BasicSummary> = basics.into_iter().map(|b| b.0).collect();
     let optimal: Vec<OptimalSummary> = optimal.into_iter().map(|o| o.0).collect();
@@ -148,6 +159,7 @@ pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
         optimal,
         search,
         simulation: sim_rows,
+        convergence,
         claims,
         figures: study.figures,
         animations: study.animations,
@@ -163,4 +175,40 @@ pub fn run(out: &Path, show_bar: bool) -> Result<(), ReportError> {
     println!("wrote {} files to {} in {:.1} s", dir.files().len(), out.display(), p.start.elapsed().as_secs_f64());
     println!("report: {}", dir.path("report.md").display());
     Ok(())
+}
+
+/// The `--deep` step: `wingc converge triangular --levels 4` into `convergence/`, its figures
+/// and its rerun command recorded in the study.
+fn deep_convergence(
+    dir: &mut OutputDir,
+    study: &mut steps::Study,
+) -> Result<crate::converge::Convergence, ReportError> {
+    use crate::converge::{converge, write, ConvergeOptions};
+    let (file, text) =
+        crate::load::read_source(TRIANGULAR).map_err(|e| ReportError::Failed(format!("{TRIANGULAR}: {e:?}")))?;
+    let opts = ConvergeOptions {
+        levels: DEEP_LEVELS,
+        spacing_param: "d".into(),
+        omegas: OPTIMAL_OMEGAS.to_vec(),
+        search: Some(SEARCH),
+        tunables: tunables_at(TRIANGULAR, None),
+    };
+    let c = converge(&file, &text, &opts, &|k, d, n| println!("      level {k}: d = {d:e} m, {n} masses"))?;
+    let files = write(&dir.path("convergence"), &c)?;
+    dir.record_all(files);
+    for (stem, caption) in [
+        ("convergence", "Mesh convergence of the triangular model: each quantity over its Richardson estimate (or its finest value), against the lattice spacing."),
+        ("convergence_error", "Relative error of each quantity to its Richardson estimate, log-log."),
+    ] {
+        if dir.path(&format!("convergence/{stem}.png")).exists() {
+            study.figures.push(FigureRef { png: format!("convergence/{stem}.png"), caption: caption.into() });
+        }
+    }
+    study.rerun.push((
+        "mesh convergence (--deep)".into(),
+        format!(
+            "wingc converge {TRIANGULAR} --levels {DEEP_LEVELS} --omega 4 --omega 8 --search 0.2..50 --out convergence"
+        ),
+    ));
+    Ok(c)
 }

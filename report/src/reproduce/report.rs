@@ -462,6 +462,42 @@ fn rerun_blocks(r: &Results, b: &mut Vec<Block>) {
 }
 
 /// The run time of each step.
+/// The mesh convergence study (`--deep`), or how to get it.
+fn convergence_blocks(r: &Results, b: &mut Vec<Block>) {
+    use Block::*;
+    b.push(Heading(2, "Mesh convergence (docs/convergence.md)".into()));
+    let Some(c) = &r.convergence else {
+        b.push(Para(
+            "Not computed in this run: `wingc reproduce --deep` adds the triangular model at 400, 1,600, 6,400 and \
+             25,600 masses (`wingc converge triangular --levels 4`), with observed orders and Richardson estimates; \
+             it takes several minutes."
+                .into(),
+        ));
+        return;
+    };
+    b.push(Para(c.statement.clone()));
+    let mut header = vec!["quantity".to_string()];
+    header.extend(c.levels.iter().map(|l| format!("{} masses", l.masses)));
+    header.extend(["order p", "estimate", "change from the paper's lattice"].map(String::from));
+    let rows = c
+        .estimates
+        .iter()
+        .map(|e| {
+            let mut row = vec![e.quantity.clone()];
+            let cell = |v: Option<f64>| v.map_or("-".to_string(), num);
+            row.extend(e.values.iter().map(|v| cell(*v)));
+            row.push(e.order.map_or("-".into(), |p| format!("{p:.2}")));
+            row.push(cell(e.limit));
+            row.push(e.change_from_coarsest.map_or("-".into(), |x| format!("{:+.2} %", 100.0 * x)));
+            row
+        })
+        .collect();
+    b.push(Table(header, rows));
+    for f in r.figures.iter().filter(|f| f.png.starts_with("convergence/")) {
+        b.push(Figure(f.png.clone(), f.caption.clone()));
+    }
+}
+
 fn timing_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
     b.push(Heading(2, "Run time".into()));
@@ -480,6 +516,7 @@ fn blocks(r: &Results) -> Vec<Block> {
     optimal_blocks(r, &mut b);
     search_blocks(r, &mut b);
     simulation_blocks(r, &mut b);
+    convergence_blocks(r, &mut b);
     rerun_blocks(r, &mut b);
     timing_blocks(r, &mut b);
     b

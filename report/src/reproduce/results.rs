@@ -174,6 +174,8 @@ pub struct Results {
     pub search: SearchSummary,
     /// Simulation checks (empty when the simulator is not available).
     pub simulation: Vec<SimRow>,
+    /// The mesh convergence study of `--deep` (null without it).
+    pub convergence: Option<crate::converge::Convergence>,
     /// Claims.
     pub claims: Vec<Claim>,
     /// Figures.

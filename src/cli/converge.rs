@@ -1,0 +1,109 @@
+//! `wingc converge MODEL --levels L [--scaling paper] [--omega W ...] [--search LO..HI |
+//! --no-search] [--spacing-param d] [--out DIR] [--json]`: the model at spacings
+//! `d_0 / 2^k`, `k = 0..L-1`, with observed orders and Richardson estimates
+//! (docs/convergence.md).
+
+use super::gait::parse_range;
+use super::model_args::{prepare, ModelArgs};
+use super::CliError;
+use clap::Args;
+use std::path::PathBuf;
+use wing_report::converge::{converge, table, write, ConvergeOptions};
+
+/// Frequencies of the fixed-frequency `gamma` when neither `--omega` nor the gait block gives one.
+const DEFAULT_OMEGAS: [f64; 2] = [4.0, 8.0];
+
+/// Arguments of `wingc converge`.
+#[derive(Debug, Args)]
+pub struct ConvergeArgs {
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Number of levels L: spacings d_0, d_0/2, ..., d_0/2^(L-1) (3 or more give observed orders).
+    #[arg(long)]
+    pub levels: usize,
+    /// How the coefficients follow the spacing: `paper` (as the model file defines them).
+    #[arg(long, default_value = "paper")]
+    pub scaling: String,
+    /// A frequency of the fixed-frequency gamma, rad/s (repeatable; default: the gait
+    /// block's frequency, else 4 and 8).
+    #[arg(long)]
+    pub omega: Vec<f64>,
+    /// The range of the optimum search, `LO..HI` rad/s (default: the gait block's `search`).
+    #[arg(long, value_name = "LO..HI")]
+    pub search: Option<String>,
+    /// Skip the optimum search (the most expensive part of a level).
+    #[arg(long, conflicts_with = "search")]
+    pub no_search: bool,
+    /// The parameter every wing's `spacing` is set from.
+    #[arg(long, default_value = "d")]
+    pub spacing_param: String,
+    /// Write converge.json, convergence.csv and the figures into this directory.
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Print converge.json instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress lines.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Runs `wingc converge`.
+pub fn run(args: &ConvergeArgs, color: bool) -> Result<(), CliError> {
+    match args.scaling.as_str() {
+        "paper" => {}
+        "continuum" => {
+            return Err(CliError::Usage(
+                "--scaling continuum is not available: write the wings with continuum-consistent properties \
+                 (`bending = (span: .., chord: .., root: ..)`, `density` and `thickness`, `areal_drag`), which \
+                 refine to a continuum limit under --scaling paper (docs/convergence.md)"
+                    .into(),
+            ))
+        }
+        other => return Err(CliError::Usage(format!("unknown scaling `{other}` (expected paper)"))),
+    }
+    let prepared = prepare(&args.model, color)?;
+    let gait = &prepared.loaded.model.gait;
+    let omegas = if !args.omega.is_empty() {
+        args.omega.clone()
+    } else if let Some(w) = gait.omega {
+        vec![w]
+    } else {
+        DEFAULT_OMEGAS.to_vec()
+    };
+    let search = if args.no_search {
+        None
+    } else if let Some(s) = &args.search {
+        Some(parse_range(s).map_err(|e| CliError::Usage(format!("--search: {e}")))?)
+    } else {
+        gait.search
+    };
+    let opts = ConvergeOptions {
+        levels: args.levels,
+        spacing_param: args.spacing_param.clone(),
+        omegas,
+        search,
+        tunables: prepared.params.clone(),
+    };
+    let quiet = args.quiet || args.json;
+    let progress = |k: usize, d: f64, masses: usize| {
+        if !quiet {
+            eprintln!("level {k}: d = {d:e} m, {masses} masses");
+        }
+    };
+    let loaded = &prepared.loaded;
+    let study = converge(&loaded.file_name, &loaded.text, &opts, &progress)?;
+    if let Some(dir) = &args.out {
+        let files = write(dir, &study)?;
+        if !quiet {
+            eprintln!("wrote {} files to {}", files.len(), dir.display());
+        }
+    }
+    if args.json {
+        println!("{}", wing_report::output::json_string(&study)?);
+    } else {
+        print!("{}", table(&study));
+    }
+    Ok(())
+}
