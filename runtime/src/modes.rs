@@ -145,9 +145,24 @@ fn symmetric_fraction(sym: &Symmetry, x: &[f64], n_masses: usize) -> Option<f64>
 /// `(w^2, rigid, class, shape)` of a computed mode, before numbering.
 type FoundMode = (f64, bool, Option<ModeClass>, Vec<f64>);
 
-/// The sorted `list` as numbered [`Mode`]s with normalized shapes.
-fn numbered_modes(list: Vec<FoundMode>, symmetry: Option<&Symmetry>, nm: usize) -> Vec<Mode> {
-    list.into_iter()
+/// The counts and checks of a [`ModesResult`] besides its modes.
+struct ModeCounts {
+    rigid_expected: usize,
+    rigid_detected: usize,
+    split_check: Option<f64>,
+    lowest_only: Option<usize>,
+}
+
+/// The result of the sorted `list`: numbered [`Mode`]s with normalized shapes.
+fn modes_result(
+    model: &BilinearModel,
+    symmetry: Option<&Symmetry>,
+    list: Vec<FoundMode>,
+    c: ModeCounts,
+) -> ModesResult {
+    let nm = model.n_masses();
+    let modes = list
+        .into_iter()
         .enumerate()
         .map(|(index, (w2, rigid, class, mut shape))| {
             normalize_shape(&mut shape, nm);
@@ -163,7 +178,17 @@ fn numbered_modes(list: Vec<FoundMode>, symmetry: Option<&Symmetry>, nm: usize) 
                 shape,
             }
         })
-        .collect()
+        .collect();
+    ModesResult {
+        model: model.parts.name.clone(),
+        n_theta: model.n_theta(),
+        rigid_expected: c.rigid_expected,
+        rigid_detected: c.rigid_detected,
+        mirror_symmetric: symmetry.is_some(),
+        split_check: c.split_check,
+        modes,
+        lowest_only: c.lowest_only,
+    }
 }
 
 /// Elastic modes [`natural_modes`] computes for a model above [`MAX_DENSE_THETA`] coordinates.
@@ -183,7 +208,6 @@ pub fn natural_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
 fn dense_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     let g = &model.parts.geometry;
     let n = model.n_theta();
-    let nm = model.n_masses();
     if n > crate::gait::system::MAX_DENSE_THETA {
         return Err(GaitError::InvalidArgument(format!(
             "the model has {n} coordinates; the modal solver is dense and supports at most {} \
@@ -239,17 +263,8 @@ fn dense_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     }
     // rigid modes first (they are the lowest by construction), then ascending w^2
     list.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.total_cmp(&b.0)));
-    let modes = numbered_modes(list, symmetry.as_ref(), nm);
-    Ok(ModesResult {
-        model: model.parts.name.clone(),
-        n_theta: n,
-        rigid_expected,
-        rigid_detected,
-        mirror_symmetric: symmetry.is_some(),
-        split_check,
-        modes,
-        lowest_only: None,
-    })
+    let counts = ModeCounts { rigid_expected, rigid_detected, split_check, lowest_only: None };
+    Ok(modes_result(model, symmetry.as_ref(), list, counts))
 }
 
 /// A Ritz pair is accepted when `|K x - w^2 J0 x|` is at most this fraction of
@@ -269,7 +284,6 @@ const FIRST_SHIFT: f64 = 1.0;
 pub fn lowest_modes(model: &BilinearModel, count: usize) -> Result<ModesResult, GaitError> {
     let g = &model.parts.geometry;
     let n = model.n_theta();
-    let nm = model.n_masses();
     if n == 0 {
         return Err(GaitError::InvalidArgument("the model has no coordinates".into()));
     }
@@ -348,17 +362,8 @@ pub fn lowest_modes(model: &BilinearModel, count: usize) -> Result<ModesResult, 
     list.truncate(n_rigid + count);
     let lmax = list.iter().fold(0.0f64, |a, m| a.max(m.0.abs()));
     let rigid_detected = list.iter().filter(|m| m.0.abs() <= RIGID_TOL * lmax).count();
-    let modes = numbered_modes(list, symmetry.as_ref(), nm);
-    Ok(ModesResult {
-        model: model.parts.name.clone(),
-        n_theta: n,
-        rigid_expected,
-        rigid_detected,
-        mirror_symmetric: symmetry.is_some(),
-        split_check: None,
-        modes,
-        lowest_only: Some(count),
-    })
+    let counts = ModeCounts { rigid_expected, rigid_detected, split_check: None, lowest_only: Some(count) };
+    Ok(modes_result(model, symmetry.as_ref(), list, counts))
 }
 
 /// One shift-invert Lanczos problem: `T = (K + s J0)^{-1} J0` on a mirror class of dimension
