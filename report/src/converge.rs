@@ -27,6 +27,10 @@ pub const CONVERGE_MODES: usize = 6;
 /// holding a sparse factorization; measured 13 to 16 kB per mass for one, docs/scale.md).
 pub const BYTES_PER_MASS: f64 = 32e3;
 
+/// Most levels a study may ask for (12 levels multiply the masses by 4^11, far past the
+/// language's limit for any wing of more than one mass).
+pub const MAX_LEVELS: usize = 12;
+
 /// What to compute.
 #[derive(Clone, Debug)]
 pub struct ConvergeOptions {
@@ -166,8 +170,10 @@ fn available_memory() -> Option<f64> {
 /// Checks the request before any solve: the level count, the language's mass limit at the
 /// finest level and the memory it would need. Returns the coarsest model and its spacing.
 fn plan(file: &str, text: &str, opts: &ConvergeOptions) -> Result<(BilinearModel, f64), ReportError> {
-    if opts.levels == 0 {
-        return Err(ReportError::Invalid("--levels must be at least 1 (3 or more give observed orders)".into()));
+    if opts.levels == 0 || opts.levels > MAX_LEVELS {
+        return Err(ReportError::Invalid(format!(
+            "--levels must be 1 to {MAX_LEVELS} (3 or more give observed orders; each level has 4 times the masses)"
+        )));
     }
     if opts.omegas.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
         return Err(ReportError::Invalid("every --omega must be a positive frequency".into()));
@@ -200,7 +206,14 @@ fn plan(file: &str, text: &str, opts: &ConvergeOptions) -> Result<(BilinearModel
         }
     }
     let finest = model0.n_masses() as f64 * refine;
-    let need = finest * BYTES_PER_MASS;
+    // the sparse solves of the finest level, or the dense matrices (eight n_theta^2) of the
+    // largest level still on the dense path, whichever is more
+    let extra = model0.n_theta() as f64 - model0.n_masses() as f64;
+    let dense_peak = (0..opts.levels)
+        .map(|k| model0.n_masses() as f64 * 4f64.powi(k as i32) + extra)
+        .filter(|&n| n <= wing_runtime::gait::system::MAX_DENSE_THETA as f64)
+        .fold(0.0, f64::max);
+    let need = (finest * BYTES_PER_MASS).max(8.0 * 8.0 * dense_peak * dense_peak);
     if let Some(have) = available_memory() {
         if need > have {
             return Err(ReportError::Invalid(format!(
@@ -493,9 +506,11 @@ mod tests {
             "{too_many}"
         );
         let none = converge(&file, &text, &options(0), &|_, _, _| panic!("no level may start")).unwrap_err();
-        assert!(none.to_string().contains("at least 1"), "{none}");
+        assert!(none.to_string().contains("1 to 12"), "{none}");
         let wrong = ConvergeOptions { spacing_param: "l_w".into(), ..options(2) };
         let e = converge(&file, &text, &wrong, &|_, _, _| {}).unwrap_err();
+        let huge = converge(&file, &text, &options(1 << 31), &|_, _, _| panic!("no level may start")).unwrap_err();
+        assert!(huge.to_string().contains("1 to 12"), "{huge}");
         assert!(e.to_string().contains("spacing"), "{e}");
         let unknown = ConvergeOptions { spacing_param: "h".into(), ..options(2) };
         let e = converge(&file, &text, &unknown, &|_, _, _| panic!("no level may start")).unwrap_err();

@@ -94,8 +94,15 @@ pub fn modes_table(modes: &ModesResult, n_translations: usize, count: usize) -> 
         s,
         "coordinates: {} in all, of which {n_translations} free body translations: no force depends on where the \
          body is, so they enter the bilinear model (7) through their velocities only and (K - w^2 J0) x = 0 is posed \
-         on the {n} others (shapes and orientation angles), giving {n} modes",
-        n + n_translations
+         on the {n} others (shapes and orientation angles), giving {}",
+        n + n_translations,
+        match modes.lowest_only {
+            None => format!("{n} modes"),
+            Some(c) => format!(
+                "{n} modes, of which only the rigid ones and the lowest {c} elastic ones are computed (shift-invert \
+                 Lanczos on a sparse factorization above 4096 coordinates)"
+            ),
+        }
     );
     if nothing_restrained(modes) {
         let _ = writeln!(

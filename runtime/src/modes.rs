@@ -62,7 +62,7 @@ pub struct Mode {
 pub struct ModesResult {
     /// Model name.
     pub model: String,
-    /// Number of theta coordinates (= number of modes).
+    /// Number of theta coordinates (= number of modes; `modes` holds fewer when `lowest_only`).
     pub n_theta: usize,
     /// Rigid modes the model must have: 3 for rotation-free models (yaw, roll, pitch), else 0.
     pub rigid_expected: usize,
@@ -290,17 +290,64 @@ pub fn lowest_modes(model: &BilinearModel, count: usize) -> Result<ModesResult, 
     let sparse = SparseSystem::new(model)?;
     let symmetry = Symmetry::of(g).ok();
     let rigid_expected = if g.rotation_free { 3 } else { 0 };
-    let classes: Vec<(Option<ModeClass>, usize, Option<&SparseBasis>)> = match &symmetry {
+    // the rigid modes are the free rotations, which K does not restrain: the orientation
+    // angles' coordinates (pitch symmetric, yaw and roll antisymmetric, as in
+    // `Symmetry::of`). They are taken exactly and deflated from the Lanczos runs, which
+    // then look for elastic modes only (a repeated rigid frequency would otherwise be found
+    // only through rounding).
+    let nm = model.n_masses();
+    let angles = |list: &[usize]| -> Vec<usize> {
+        if g.rotation_free {
+            list.iter().map(|a| nm + a).collect()
+        } else {
+            Vec::new()
+        }
+    };
+    let classes: Vec<(Option<ModeClass>, Vec<usize>, Option<&SparseBasis>)> = match &symmetry {
         Some(sym) => vec![
-            (Some(ModeClass::Symmetric), if g.rotation_free { 1 } else { 0 }, Some(&sym.theta_sym_cols)),
-            (Some(ModeClass::Antisymmetric), if g.rotation_free { 2 } else { 0 }, Some(&sym.theta_anti_cols)),
+            (Some(ModeClass::Symmetric), angles(&[2]), Some(&sym.theta_sym_cols)),
+            (Some(ModeClass::Antisymmetric), angles(&[0, 1]), Some(&sym.theta_anti_cols)),
         ],
-        None => vec![(None, rigid_expected, None)],
+        None => vec![(None, angles(&[0, 1, 2]), None)],
     };
     let mu = &model.parts.mu;
     let j0 = |x: &[f64]| model.parts.j0.mul_vec(mu, x);
     let k = |x: &[f64]| model.parts.k.mul_vec(mu, x);
     let k_scale = model.parts.k.core.iter().fold(0.0f64, |a, (_, _, v)| a.max(v.abs()));
+    let nrm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+    // J0-orthonormal rigid shapes of each class, checked to be null vectors of K
+    let mut rigid_shapes: Vec<Vec<(Vec<f64>, Vec<f64>)>> = Vec::with_capacity(classes.len());
+    for (_, coords, _) in &classes {
+        let mut shapes: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+        for &c in coords {
+            let mut x = vec![0.0; n];
+            x[c] = 1.0;
+            for _ in 0..2 {
+                for (q, jq) in &shapes {
+                    let a = dot(jq, &x);
+                    for (xi, qi) in x.iter_mut().zip(q) {
+                        *xi -= a * qi;
+                    }
+                }
+            }
+            let jx = j0(&x);
+            let norm = dot(&x, &jx).sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return Err(GaitError::NotPositiveDefinite("the inertia matrix J0 on the orientation angles".into()));
+            }
+            let (x, jx): (Vec<f64>, Vec<f64>) =
+                (x.iter().map(|v| v / norm).collect(), jx.iter().map(|v| v / norm).collect());
+            if nrm(&k(&x)) > LANCZOS_MODE_TOL * (k_scale * nrm(&x) + FIRST_SHIFT * nrm(&jx)) {
+                return Err(GaitError::InvalidArgument(
+                    "the stiffness K restrains an orientation angle, so the rigid modes are not the free rotations; \
+                     the sparse modal solver needs them to be (use a model of at most 4096 coordinates)"
+                        .into(),
+                ));
+            }
+            shapes.push((x, jx));
+        }
+        rigid_shapes.push(shapes);
+    }
     let mut shift = FIRST_SHIFT;
     let mut found: Option<Vec<FoundMode>> = None;
     for _attempt in 0..2 {
@@ -316,12 +363,16 @@ pub fn lowest_modes(model: &BilinearModel, count: usize) -> Result<ModesResult, 
         };
         let mut all = Vec::new();
         let mut ok = true;
-        for (class, rigid, basis) in &classes {
-            let dim = basis.map_or(n, |b| b.len());
-            let wanted = (rigid + count).min(dim);
+        for ((class, _, basis), rigid) in classes.iter().zip(&rigid_shapes) {
+            for (x, _) in rigid {
+                all.push((0.0, true, *class, x.clone()));
+            }
+            let dim = basis.map_or(n, |b| b.len()).saturating_sub(rigid.len());
+            let wanted = count.min(dim);
             if wanted == 0 {
                 continue;
             }
+            // onto the class, J0-orthogonal to its rigid shapes
             let project = |x: &mut [f64]| {
                 if let Some(cols) = basis {
                     let mut out = vec![0.0; x.len()];
@@ -333,12 +384,18 @@ pub fn lowest_modes(model: &BilinearModel, count: usize) -> Result<ModesResult, 
                     }
                     x.copy_from_slice(&out);
                 }
+                for (q, jq) in rigid {
+                    let a = dot(jq, x);
+                    for (xi, qi) in x.iter_mut().zip(q) {
+                        *xi -= a * qi;
+                    }
+                }
             };
             let problem = ShiftInvert { n, dim, shift, k_scale, j0: &j0, k: &k, solve: &solve, project: &project };
             match problem.lowest(wanted) {
                 Some(pairs) => {
-                    for (c, (w2, x)) in pairs.into_iter().enumerate() {
-                        all.push((w2, c < *rigid, *class, x));
+                    for (w2, x) in pairs {
+                        all.push((w2, false, *class, x));
                     }
                 }
                 None => ok = false,

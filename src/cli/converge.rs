@@ -79,13 +79,18 @@ pub fn run(args: &ConvergeArgs, color: bool) -> Result<(), CliError> {
     } else {
         gait.search
     };
-    let opts = ConvergeOptions {
-        levels: args.levels,
-        spacing_param: args.spacing_param.clone(),
-        omegas,
-        search,
-        tunables: prepared.params.clone(),
-    };
+    // only the tunables given with --set: the others keep the defaults each level's model
+    // file defines (a default may depend on the spacing)
+    let tunables: Vec<(String, f64)> = prepared
+        .params
+        .iter()
+        .filter(|(name, _)| {
+            args.model.set.iter().any(|item| item.split_once('=').is_some_and(|(n, _)| n.trim() == name))
+        })
+        .cloned()
+        .collect();
+    let opts =
+        ConvergeOptions { levels: args.levels, spacing_param: args.spacing_param.clone(), omegas, search, tunables };
     let quiet = args.quiet || args.json;
     let progress = |k: usize, d: f64, masses: usize| {
         if !quiet {

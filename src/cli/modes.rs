@@ -6,7 +6,8 @@ use super::CliError;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::Duration;
-use wing_runtime::modes::natural_modes;
+use wing_runtime::gait::system::MAX_DENSE_THETA;
+use wing_runtime::modes::{lowest_modes, natural_modes, SPARSE_MODE_COUNT};
 
 /// How often the spinner redraws.
 const TICK: Duration = Duration::from_millis(120);
@@ -37,7 +38,13 @@ pub fn run(spec: &str, json: bool, count: usize, color: bool) -> Result<(), CliE
         }
     };
     bar.set_message(format!("solving (K - w^2 J0) x = 0 on {} coordinates", bil.n_theta()));
-    let modes = natural_modes(&bil).map_err(|e| CliError::Failed(e.to_string()));
+    // above the dense limit only the lowest modes are computed: as many as the table lists
+    let modes = if bil.n_theta() > MAX_DENSE_THETA {
+        lowest_modes(&bil, count.max(SPARSE_MODE_COUNT))
+    } else {
+        natural_modes(&bil)
+    }
+    .map_err(|e| CliError::Failed(e.to_string()));
     bar.finish_and_clear();
     let modes = modes?;
     if json {

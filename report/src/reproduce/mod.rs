@@ -191,7 +191,8 @@ fn deep_convergence(
         spacing_param: "d".into(),
         omegas: OPTIMAL_OMEGAS.to_vec(),
         search: Some(SEARCH),
-        tunables: tunables_at(TRIANGULAR, None),
+        // every tunable at the default each level's model file gives it
+        tunables: Vec::new(),
     };
     let c = converge(&file, &text, &opts, &|k, d, n| println!("      level {k}: d = {d:e} m, {n} masses"))?;
     let files = write(&dir.path("convergence"), &c)?;

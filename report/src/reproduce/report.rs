@@ -461,7 +461,6 @@ fn rerun_blocks(r: &Results, b: &mut Vec<Block>) {
     b.push(Code(r.rerun.iter().map(|(what, cmd)| format!("# {what}\n{cmd}")).collect::<Vec<_>>().join("\n")));
 }
 
-/// The run time of each step.
 /// The mesh convergence study (`--deep`), or how to get it.
 fn convergence_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
@@ -498,6 +497,7 @@ fn convergence_blocks(r: &Results, b: &mut Vec<Block>) {
     }
 }
 
+/// The run time of each step.
 fn timing_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
     b.push(Heading(2, "Run time".into()));

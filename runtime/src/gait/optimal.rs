@@ -187,13 +187,18 @@ fn checks(sys: &GaitSystem, fac: &mut Factored, cost: &Cost, z: &[c64], th: &[c6
     let cost_value = if cost.is_effort_only() {
         0.5 * cost.effort * zz
     } else {
-        // a non-effort gait comes from the dense solve, so the matrices exist; NaN if not
-        match cost.matrix(sys, w, fac.p(sys)) {
-            Ok(x) => {
-                let xz: Vec<c64> = (0..x.nrows()).map(|i| (0..x.ncols()).map(|j| x[(i, j)] * z[j]).sum()).collect();
-                cdot(z, &xz).re
+        // a non-effort gait comes from the dense solve, so the dense matrices exist (checked
+        // before `P` is formed); NaN, never a made-up cost, if they did not
+        if sys.dense.is_none() {
+            f64::NAN
+        } else {
+            match cost.matrix(sys, w, fac.p(sys)) {
+                Ok(x) => {
+                    let xz: Vec<c64> = (0..x.nrows()).map(|i| (0..x.ncols()).map(|j| x[(i, j)] * z[j]).sum()).collect();
+                    cdot(z, &xz).re
+                }
+                Err(_) => f64::NAN,
             }
-            Err(_) => f64::NAN,
         }
     };
     let speed = steady_speed(sys, w, th);

@@ -3,7 +3,7 @@
 //! by Brent's method in `ln w` to `1e-6` relative in `w`; the branch crossings of a
 //! mirror-symmetric model located by bisection to the same tolerance.
 //!
-//! Continuation (the default): the grid is split into one contiguous run per thread, and
+//! Continuation (the default): the grid is split into a fixed number of contiguous runs, and
 //! along a run each Lanczos solve starts from the optimal inputs of the previous frequency
 //! (with a small pseudo-random part, so that no direction is missing from the start); the
 //! refinement and the crossings start from the nearest grid point's inputs. The values are
@@ -175,6 +175,10 @@ type Start = Vec<c64>;
 /// `(gamma, optimal inputs)` of each branch at one frequency.
 type PointSolves = Vec<(Option<f64>, Start)>;
 
+/// Contiguous runs the grid is cut into for the continuation (each starts afresh; runs go
+/// to threads in parallel).
+const CONTINUATION_RUNS: usize = 8;
+
 /// Weight of the pseudo-random part of a continuation start, relative to the previous inputs.
 const START_MIX: f64 = 1e-2;
 
@@ -254,9 +258,10 @@ pub fn search_curve(
     }
     let grid = log_grid(opts.lo, opts.hi, opts.grid);
     let done = std::sync::atomic::AtomicUsize::new(0);
-    // one contiguous run of the grid per thread; with continuation each solve starts from
-    // the previous frequency's inputs
-    let run = if opts.continuation { grid.len().div_ceil(rayon::current_num_threads().max(1)) } else { 1 };
+    // a fixed number of contiguous runs of the grid (not one per thread, so that the values
+    // do not depend on the machine); with continuation each solve starts from the previous
+    // frequency's inputs
+    let run = if opts.continuation { grid.len().div_ceil(CONTINUATION_RUNS) } else { 1 };
     let evaluated: Vec<PointSolves> = grid
         .par_chunks(run)
         .map(|ws| -> Result<Vec<PointSolves>, GaitError> {

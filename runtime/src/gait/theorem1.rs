@@ -150,7 +150,9 @@ impl<'a> Factored<'a> {
         self.sparse.is_some()
     }
 
-    /// `P(w) = A^{-1} B`, formed once.
+    /// `P(w) = A^{-1} B`, a dense `n_theta x l` matrix on either path, formed once: for the
+    /// solvers that need the dense matrices anyway (check `sys.dense` before calling it on
+    /// a large model).
     pub fn p(&mut self, sys: &GaitSystem) -> &Mat<c64> {
         if self.p.is_none() {
             let p = match (&self.sparse, &self.dense) {

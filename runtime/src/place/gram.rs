@@ -25,6 +25,8 @@ pub struct ThrustGram {
 impl ThrustGram {
     /// `Y_c(w)` for the candidate joints `joints` of `sys`'s model.
     pub fn new(sys: &GaitSystem, joints: &[usize], w: f64) -> Result<ThrustGram, GaitError> {
+        // `P` and `H P` over the candidates are dense `n_theta x C`
+        sys.dense("actuator placement")?;
         let fac = Factored::new(sys, w)?;
         let n = sys.n_theta;
         let c = joints.len();

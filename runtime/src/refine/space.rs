@@ -185,6 +185,8 @@ fn restrict(u: Option<&Mat<f64>>, z: &[c64]) -> Vec<c64> {
 type EigenDirections = (Option<Mat<f64>>, Mat<c64>, Vec<Vec<c64>>);
 
 fn eigen_directions(sys: &GaitSystem, w: f64, branch: Branch) -> Result<EigenDirections, RefineError> {
+    // `Y(w)` is formed densely here (`l x l`, from `P = A^{-1} B`, `n_theta x l`)
+    sys.dense("the refinement's parameter space").map_err(RefineError::Gait)?;
     let mut fac = Factored::new(sys, w).map_err(RefineError::Gait)?;
     let y = fac.y_matrix(sys);
     let u = match branch {
