@@ -8,7 +8,7 @@ use crate::simulation::recorded_masses;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use wing_compiler::emit::fmi::{FmiVersion, FmuFile, FmuSpec, OutputRow};
+use wing_compiler::emit::fmi::{Deflection, FmiVersion, FmuFile, FmuSources, OutputRow};
 use wing_runtime::reduce::PlantLift;
 use wing_runtime::BilinearModel;
 
@@ -45,6 +45,23 @@ pub fn output_rows(lift: &PlantLift, bil: &BilinearModel) -> Vec<OutputRow> {
         rows.push(OutputRow { name, description, unit: "m", row: row.clone() });
     }
     rows
+}
+
+/// The deflection outputs of a bilinear FMU: the masses `wingc simulate` records, named as
+/// in its time series.
+pub fn deflections(geometry: &wing_model::geometry::Geometry) -> Vec<Deflection> {
+    let ids = wing_runtime::simulate::default_recorded_masses(geometry);
+    recorded_masses(geometry, &ids)
+        .into_iter()
+        .map(|m| Deflection {
+            description: format!(
+                "body-frame z displacement of mass {} ({} of wing {}, middle chordwise row)",
+                m.index, m.station, m.wing
+            ),
+            name: m.column,
+            index: m.index,
+        })
+        .collect()
 }
 
 /// The C compiler used for the binary: `$CC`, else `cc`.
@@ -126,10 +143,11 @@ pub fn archive(
     Ok(zip.finish().map_err(zip_err)?.into_inner())
 }
 
-/// Builds the FMU of `spec` for `version` (compiling the binary unless `source_only`) and
-/// writes it to `out` atomically. Returns the archive's file names.
+/// Builds the FMU of `spec` (a reduced or a bilinear plant) for `version` (compiling the
+/// binary unless `source_only`) and writes it to `out` atomically. Returns the archive's
+/// file names.
 pub fn write_fmu(
-    spec: &FmuSpec,
+    spec: &dyn FmuSources,
     version: FmiVersion,
     source_only: bool,
     out: &Path,

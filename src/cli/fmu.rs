@@ -1,6 +1,7 @@
-//! `wingc fmu MODEL --modes R [--schedule schedule.json] [--fmi 3|2] --out NAME.fmu`: the
-//! reduced plant as a Functional Mock-up Unit for Simulink, OpenModelica, FMPy and other
-//! importers (docs/fmi.md).
+//! `wingc fmu MODEL --modes R [--schedule schedule.json] [--fmi 3|2] --out NAME.fmu` (the
+//! reduced plant) or `wingc fmu MODEL --plant bilinear [--fmi 3|2] --out NAME.fmu` (the
+//! bilinear model (7) of the whole lattice) as a Functional Mock-up Unit for Simulink,
+//! OpenModelica, FMPy and other importers (docs/fmi.md).
 
 use super::model_args::{prepare, ModelArgs};
 use super::reduce::{build_reduced, check_modes, BasisArgs};
@@ -8,8 +9,8 @@ use super::CliError;
 use clap::{Args, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use wing_compiler::emit::fmi::{EmbeddedSchedule, FmiVersion, FmuSpec};
-use wing_report::fmu::{input_descriptions, output_rows, read_schedule, write_fmu};
+use wing_compiler::emit::fmi::{BilinearFmuSpec, EmbeddedSchedule, FmiVersion, FmuSpec, MAX_BILINEAR_COORDINATES};
+use wing_report::fmu::{deflections, input_descriptions, output_rows, read_schedule, write_fmu};
 use wing_runtime::gait::GaitSystem;
 
 /// The equations an FMU integrates.
@@ -17,7 +18,7 @@ use wing_runtime::gait::GaitSystem;
 pub enum PlantArg {
     /// The reduced model (10) on R basis vectors (`--modes R`), the forward speed a state.
     Reduced,
-    /// The bilinear model (7): not exported (docs/fmi.md#limits says why).
+    /// The bilinear model (7) over the whole lattice, every free translation a state.
     Bilinear,
     /// The nonlinear equations (6): not exported (docs/fmi.md#limits says why).
     Nonlinear,
@@ -75,19 +76,28 @@ pub struct FmuArgs {
     pub out: PathBuf,
 }
 
-/// Why only the reduced plant is exported.
-const NOT_EXPORTED: &str = "an FMU of the bilinear (7) and nonlinear (6) equations is not generated: both \
-    need the whole lattice (every free axis's L(theta) and Q(theta), or the mass positions and rotations) \
-    and a sparse Newton solve per step, which the C plant does not have; export the reduced plant \
-    (--plant reduced --modes R, R up to the number of coordinates) and see docs/fmi.md#limits";
+/// Why the nonlinear equations are not exported.
+const NOT_EXPORTED: &str = "an FMU of the nonlinear equations (6) is not generated: they are evaluated by \
+    wingc's runtime (the mass positions and rotations, the configuration-dependent inertia and drag), \
+    not by the generated C, which holds the bilinear model; export the bilinear plant (--plant bilinear) \
+    or the reduced plant (--plant reduced --modes R) and see docs/fmi.md#limits";
 
 /// Enrichment frequencies when none are given, rad/s.
 const DEFAULT_OMEGAS: [f64; 2] = [4.0, 8.0];
 
 /// Runs `wingc fmu`.
 pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
-    if args.plant != PlantArg::Reduced {
+    if args.plant == PlantArg::Nonlinear {
         return Err(CliError::Failed(NOT_EXPORTED.into()));
+    }
+    if !(args.stop_time.is_finite() && args.stop_time > 0.0 && args.step.is_finite() && args.step > 0.0) {
+        return Err(CliError::Usage("--stop-time and --step must be positive numbers of seconds".into()));
+    }
+    if args.out.extension().and_then(|e| e.to_str()) != Some("fmu") {
+        return Err(CliError::Usage(format!("--out {}: an FMU's file name ends in .fmu", args.out.display())));
+    }
+    if args.plant == PlantArg::Bilinear {
+        return run_bilinear(args, color);
     }
     let Some(modes) = args.modes else {
         return Err(CliError::Usage(
@@ -96,12 +106,6 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     };
     if let Some(w) = args.omega.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
         return Err(CliError::Usage(format!("--omega must be positive frequencies in rad/s, got {w}")));
-    }
-    if !(args.stop_time.is_finite() && args.stop_time > 0.0 && args.step.is_finite() && args.step > 0.0) {
-        return Err(CliError::Usage("--stop-time and --step must be positive numbers of seconds".into()));
-    }
-    if args.out.extension().and_then(|e| e.to_str()) != Some("fmu") {
-        return Err(CliError::Usage(format!("--out {}: an FMU's file name ends in .fmu", args.out.display())));
     }
     let prep = prepare(&args.model, color)?;
     let r = check_modes(modes, &prep.bilinear)?;
@@ -120,10 +124,7 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &omegas, show)?;
     let plant = red.plant(&prep.bilinear, &prep.params);
     let lift = red.plant_lift(&prep.bilinear, None).map_err(|e| CliError::Failed(e.to_string()))?;
-    let version = match args.fmi {
-        FmiArg::V3 => FmiVersion::Fmi3,
-        FmiArg::V2 => FmiVersion::Fmi2,
-    };
+    let version = version(args);
     let spec = FmuSpec {
         plant: &plant,
         rows: output_rows(&lift, &prep.bilinear),
@@ -143,6 +144,76 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         plant.model,
         plant.basis,
         if spec.schedule.is_some() { ", driven by its speed schedule" } else { "" },
+        spec.variables(version).len(),
+        files.len(),
+        if args.source_only { ", sources only" } else { "" }
+    );
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
+
+/// The FMI version of the arguments.
+fn version(args: &FmuArgs) -> FmiVersion {
+    match args.fmi {
+        FmiArg::V3 => FmiVersion::Fmi3,
+        FmiArg::V2 => FmiVersion::Fmi2,
+    }
+}
+
+/// `wingc fmu MODEL --plant bilinear`: the bilinear model (7) of the whole lattice, its
+/// matrices evaluated by the model's own C header at the FMU's tunable parameters.
+fn run_bilinear(args: &FmuArgs, color: bool) -> Result<(), CliError> {
+    let reduced_only = [
+        (args.modes.is_some(), "--modes"),
+        (args.schedule.is_some(), "--schedule"),
+        (!args.omega.is_empty(), "--omega"),
+    ];
+    if let Some((_, flag)) = reduced_only.iter().find(|(given, _)| *given) {
+        return Err(CliError::Usage(format!(
+            "{flag} belongs to the reduced plant: the bilinear plant integrates every coordinate and takes \
+             torques (leave out {flag}, or use --plant reduced)"
+        )));
+    }
+    let prep = prepare(&args.model, color)?;
+    let bil = &prep.bilinear;
+    let geometry = &bil.parts.geometry;
+    let n_theta = bil.n_theta();
+    if n_theta > MAX_BILINEAR_COORDINATES {
+        return Err(CliError::Failed(format!(
+            "{} has {n_theta} coordinates; a bilinear FMU takes at most {MAX_BILINEAR_COORDINATES} (its step \
+             factors a dense matrix of (n + 3)^2 numbers, {:.0} MB here): export the reduced plant \
+             (--plant reduced --modes R) instead",
+            prep.loaded.model.name,
+            8e-6 * ((n_theta + 3) as f64).powi(2)
+        )));
+    }
+    let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
+    let header = wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options);
+    let spec = BilinearFmuSpec {
+        model: &prep.loaded.model.name,
+        model_hash: wing_runtime::gait::result::model_hash_text(bil.model_hash),
+        header: &header,
+        n_theta,
+        n_masses: geometry.n_masses(),
+        n_inputs: bil.n_inputs(),
+        free_axes: geometry.free_axis_list(),
+        rotation_free: geometry.rotation_free,
+        tunables: prep.params.clone(),
+        deflections: deflections(geometry),
+        input_descriptions: input_descriptions(geometry),
+        default_experiment: (args.stop_time, args.step),
+        wingc_version: env!("CARGO_PKG_VERSION"),
+    };
+    let version = version(args);
+    let files = write_fmu(&spec, version, args.source_only, &args.out)?;
+    let kind = match version {
+        FmiVersion::Fmi3 => "FMI 3.0 Co-Simulation and Model Exchange",
+        FmiVersion::Fmi2 => "FMI 2.0 Co-Simulation",
+    };
+    println!(
+        "{kind} FMU of {} (bilinear plant, {n_theta} coordinates, {} free translations): {} variables, {} files{}",
+        spec.model,
+        spec.free_axes.len(),
         spec.variables(version).len(),
         files.len(),
         if args.source_only { ", sources only" } else { "" }

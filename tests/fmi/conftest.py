@@ -80,19 +80,35 @@ def fmu2_schedule(work, schedule):
     return build(work, "tri2s", "--schedule", schedule, "--fmi", "2")
 
 
+@pytest.fixture(scope="session")
+def bil3(work):
+    """FMI 3.0 bilinear plant (7), Co-Simulation and Model Exchange."""
+    out = work / "bil3.fmu"
+    wingc("fmu", MODEL, "--plant", "bilinear", "--out", out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def bil2(work):
+    """FMI 2.0 bilinear plant (7), Co-Simulation."""
+    out = work / "bil2.fmu"
+    wingc("fmu", MODEL, "--plant", "bilinear", "--fmi", "2", "--out", out)
+    return out
+
+
 def ramp(t, period):
     """The C2 smoothstep over the first period, as `wingc simulate` ramps its input in."""
     x = np.clip(t / period, 0.0, 1.0)
     return x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 
 
-def drive(gait, t):
-    """u(t) = ramp(t) Re[z e^{jwt}], one column per actuator: an independent evaluation of
-    the gait's input from gait.json."""
+def drive(gait, t, scale=1.0):
+    """u(t) = ramp(t) Re[S z e^{jwt}], one column per actuator: an independent evaluation of
+    the gait's input from gait.json (S: `wingc simulate --amplitude-scale`)."""
     w = gait["omega"]
     period = 2 * np.pi / w
     e = np.exp(1j * w * np.asarray(t))
-    return ramp(np.asarray(t), period)[:, None] * (gait["z"][None, :] * e[:, None]).real
+    return ramp(np.asarray(t), period)[:, None] * (scale * gait["z"][None, :] * e[:, None]).real
 
 
 def input_signals(gait, times, values):
@@ -105,11 +121,13 @@ def input_signals(gait, times, values):
     return sig
 
 
-def simulate_wingc(work, gait, name, periods, steps_per_period):
-    """`wingc simulate --model reduced --modes R`: the time series as a dict of columns."""
+def simulate_wingc(work, gait, name, periods, steps_per_period, *extra):
+    """`wingc simulate --model reduced --modes R` (or, with `extra`, the model and options it
+    names): the time series as a dict of columns."""
     out = work / name
+    model = list(extra) if extra else ["--model", "reduced", "--modes", MODES]
     wingc(
-        "simulate", MODEL, "--gait", gait["path"], "--model", "reduced", "--modes", MODES,
+        "simulate", MODEL, "--gait", gait["path"], *model,
         "--periods", periods, "--steps-per-period", steps_per_period, "--average-periods", 1,
         "--initial-velocity", V0, "--out", out,
     )

@@ -9,7 +9,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-KINDS = ["fmu3", "fmu2"]
+KINDS = ["fmu3", "fmu2", "bil3", "bil2"]
 
 
 class Log:
@@ -114,6 +114,20 @@ def test_steps_the_integrator_cannot_take(kind, request):
     step(0.0, 1e-3)
     s.terminate()
     s.freeInstance()
+
+
+@pytest.mark.parametrize("kind", ["bil3", "bil2"])
+def test_a_negative_tunable_stiffness_is_refused_at_initialization(kind, request):
+    """The bilinear FMU evaluates its matrices at the tunables when initialization ends: a
+    negative joint stiffness there is an error with the reason, not a plant."""
+    log = Log()
+    with pytest.raises(Exception):
+        run(request.getfixturevalue(kind), log, start_values={"tunable_k": -0.001})
+    assert log.has("negative diagonal entry"), log.messages
+    log = Log()
+    with pytest.raises(Exception):
+        run(request.getfixturevalue(kind), log, start_values={"tunable_k": float("nan")})
+    assert log.has("tunable_k = nan"), log.messages
 
 
 def test_a_foreign_instantiation_token_is_refused(fmu3):

@@ -5,8 +5,10 @@
 //! for every model. Packaging into a zip and compiling the binary happen downstream
 //! (`wing_report::fmu`); this module only renders text.
 
+mod bilinear;
 mod variables;
 
+pub use bilinear::{BilinearFmuSpec, BilinearLayout, Deflection, MAX_BILINEAR_COORDINATES};
 pub use variables::{Causality, VarKind, Variable};
 
 use super::c::{c_safe, element, plant_file_name, plant_header};
@@ -158,11 +160,7 @@ impl FmuSpec<'_> {
         if let Some(s) = &self.schedule {
             h.str(&s.header);
         }
-        let a = h.finish();
-        h.u64(a);
-        let b = h.finish();
-        let hex = format!("{a:016x}{b:016x}");
-        format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+        token_text(h)
     }
 
     /// The variables of the FMU in the order of `modelDescription.xml` for `version`.
@@ -172,12 +170,17 @@ impl FmuSpec<'_> {
 
     /// `modelDescription.xml`.
     pub fn model_description(&self, version: FmiVersion) -> String {
-        let vars = self.variables(version);
-        let render = match version {
-            FmiVersion::Fmi3 => Fmi3Xml::new(self, &vars).render(),
-            FmiVersion::Fmi2 => Fmi2Xml::new(self, &vars).render(),
+        let head = XmlHead {
+            name: xml(&self.plant.model),
+            identifier: xml(&self.model_identifier()),
+            token: self.token(),
+            description: fmu_description(self),
+            version: xml(self.wingc_version),
+            stop: num(self.default_experiment.0),
+            step: num(self.default_experiment.1),
+            me: self.schedule.is_none(),
         };
-        render.unwrap_or_else(|e| format!("<!-- wingc: template error: {} -->\n", xml(&e.to_string())))
+        render_model_description(head, &self.variables(version), version)
     }
 
     /// The configuration header `wingc_fmu_config.h`: sizes, value references, output rows.
@@ -230,16 +233,50 @@ impl FmuSpec<'_> {
 
     /// `sources/buildDescription.xml` of FMI 3: one source file, C99, `-lm`.
     fn build_description(&self) -> String {
-        format!(
-            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-             <fmiBuildDescription fmiVersion=\"3.0\">\n  \
-             <BuildConfiguration modelIdentifier=\"{}\" description=\"C99; link with the math library (-lm)\">\n    \
-             <SourceFileSet language=\"C99\">\n      <SourceFile name=\"{}\"/>\n    </SourceFileSet>\n    \
-             <Library name=\"m\"/>\n  </BuildConfiguration>\n</fmiBuildDescription>\n",
-            xml(&self.model_identifier()),
-            FmiVersion::Fmi3.glue_file()
-        )
+        build_description(&self.model_identifier())
     }
+}
+
+/// What packaging needs of an FMU's specification: its files and its model identifier.
+pub trait FmuSources {
+    /// Every file of the source FMU for `version` (no binary).
+    fn files(&self, version: FmiVersion) -> Vec<FmuFile>;
+    /// The model identifier (the binary's file name).
+    fn model_identifier(&self) -> String;
+}
+
+impl FmuSources for FmuSpec<'_> {
+    fn files(&self, version: FmiVersion) -> Vec<FmuFile> {
+        FmuSpec::files(self, version)
+    }
+
+    fn model_identifier(&self) -> String {
+        FmuSpec::model_identifier(self)
+    }
+}
+
+/// `sources/buildDescription.xml` of FMI 3 for the model `identifier`: one source file,
+/// C99, `-lm`.
+fn build_description(identifier: &str) -> String {
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+         <fmiBuildDescription fmiVersion=\"3.0\">\n  \
+         <BuildConfiguration modelIdentifier=\"{}\" description=\"C99; link with the math library (-lm)\">\n    \
+         <SourceFileSet language=\"C99\">\n      <SourceFile name=\"{}\"/>\n    </SourceFileSet>\n    \
+         <Library name=\"m\"/>\n  </BuildConfiguration>\n</fmiBuildDescription>\n",
+        xml(identifier),
+        FmiVersion::Fmi3.glue_file()
+    )
+}
+
+/// A token of 128 bits from the hash `h` of everything the FMU is made of, in the
+/// `{8-4-4-4-12}` form importers expect.
+fn token_text(mut h: Fnv64) -> String {
+    let a = h.finish();
+    h.u64(a);
+    let b = h.finish();
+    let hex = format!("{a:016x}{b:016x}");
+    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
 }
 
 /// The glue source of `version` (the same for every model).
@@ -334,6 +371,28 @@ fn units() -> Vec<(&'static str, &'static str)> {
     UNITS.iter().chain(TORQUE_UNITS.iter()).copied().collect()
 }
 
+/// The attributes of `modelDescription.xml` beside the variables (every text escaped).
+struct XmlHead {
+    name: String,
+    identifier: String,
+    token: String,
+    description: String,
+    version: String,
+    stop: String,
+    step: String,
+    /// Whether the FMU offers Model Exchange (FMI 3 only).
+    me: bool,
+}
+
+/// `modelDescription.xml` of `version` with the attributes `head` and the variables `vars`.
+fn render_model_description(head: XmlHead, vars: &[Variable], version: FmiVersion) -> String {
+    let render = match version {
+        FmiVersion::Fmi3 => Fmi3Xml::new(head, vars).render(),
+        FmiVersion::Fmi2 => Fmi2Xml::new(head, vars).render(),
+    };
+    render.unwrap_or_else(|e| format!("<!-- wingc: template error: {} -->\n", xml(&e.to_string())))
+}
+
 #[derive(Template)]
 #[template(path = "fmi3_model_description.xml.txt", escape = "none")]
 struct Fmi3Xml {
@@ -353,22 +412,22 @@ struct Fmi3Xml {
 }
 
 impl Fmi3Xml {
-    fn new(spec: &FmuSpec, vars: &[Variable]) -> Self {
+    fn new(head: XmlHead, vars: &[Variable]) -> Self {
         let pick = |f: &dyn Fn(&Variable) -> bool| vars.iter().filter(|v| f(v)).map(|v| v.vr).collect::<Vec<_>>();
         Fmi3Xml {
-            name: xml(&spec.plant.model),
-            identifier: xml(&spec.model_identifier()),
-            token: spec.token(),
-            description: fmu_description(spec),
-            version: xml(spec.wingc_version),
+            name: head.name,
+            identifier: head.identifier,
+            token: head.token,
+            description: head.description,
+            version: head.version,
             units: units(),
-            stop: num(spec.default_experiment.0),
-            step: num(spec.default_experiment.1),
+            stop: head.stop,
+            step: head.step,
             vars: xml_vars(vars),
             outputs: pick(&|v| v.causality == Causality::Output),
             derivatives: pick(&|v| v.kind == VarKind::Derivative),
             initial_unknowns: pick(&|v| v.initial == Some("calculated")),
-            me: spec.schedule.is_none(),
+            me: head.me,
         }
     }
 }
@@ -392,19 +451,19 @@ struct Fmi2Xml {
 }
 
 impl Fmi2Xml {
-    fn new(spec: &FmuSpec, vars: &[Variable]) -> Self {
+    fn new(head: XmlHead, vars: &[Variable]) -> Self {
         let pick = |f: &dyn Fn(&Variable) -> bool| {
             vars.iter().enumerate().filter(|(_, v)| f(v)).map(|(i, _)| i + 1).collect::<Vec<_>>()
         };
         Fmi2Xml {
-            name: xml(&spec.plant.model),
-            identifier: xml(&spec.model_identifier()),
-            token: spec.token(),
-            description: fmu_description(spec),
-            version: xml(spec.wingc_version),
+            name: head.name,
+            identifier: head.identifier,
+            token: head.token,
+            description: head.description,
+            version: head.version,
             units: units(),
-            stop: num(spec.default_experiment.0),
-            step: num(spec.default_experiment.1),
+            stop: head.stop,
+            step: head.step,
             vars: xml_vars(vars),
             outputs: pick(&|v| v.causality == Causality::Output),
             initial_unknowns: pick(&|v| v.initial == Some("calculated")),

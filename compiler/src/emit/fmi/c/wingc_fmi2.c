@@ -109,7 +109,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 void fmi2FreeInstance(fmi2Component c)
 {
     if (c != NULL) {
-        free(WF2_CORE(c));
+        wf_free(WF2_CORE(c));
         free(c);
     }
 }

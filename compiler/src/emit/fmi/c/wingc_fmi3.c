@@ -58,7 +58,7 @@ static fmi3Instance wf3_instantiate(fmi3String instanceName, fmi3String instanti
     if (instantiationToken == NULL || strcmp(instantiationToken, WF_TOKEN) != 0) {
         wf_logf(g->core, 1, "instantiation token %s does not match this FMU's %s: the model description is from another FMU",
                 instantiationToken != NULL ? instantiationToken : "(none)", WF_TOKEN);
-        free(g->core);
+        wf_free(g->core);
         free(g);
         return NULL;
     }
@@ -154,7 +154,7 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
 void fmi3FreeInstance(fmi3Instance instance)
 {
     if (instance != NULL) {
-        free(WF3_CORE(instance));
+        wf_free(WF3_CORE(instance));
         free(instance);
     }
 }

@@ -81,6 +81,12 @@ static wf_instance *wf_new(const char *name, wf_log_fn log, void *env)
     return in;
 }
 
+/* Frees an instance of wf_new (NULL is allowed). */
+static void wf_free(wf_instance *in)
+{
+    free(in);
+}
+
 /* Back to the state after wf_new (the logger stays). */
 static void wf_reset(wf_instance *in)
 {

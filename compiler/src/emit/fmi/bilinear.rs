@@ -1,0 +1,386 @@
+//! The FMU of a model's bilinear plant (7) over the whole lattice (docs/fmi.md#the-bilinear-plant):
+//! the model's own generated C header (in double, its data inline) evaluates the sparse
+//! matrices at the FMU's tunable parameters, and a model-independent core
+//! (`c/wingc_fmu_bilinear.h`, shipped as `sources/wingc_fmu_core.h`) integrates the
+//! equations with the same implicit-midpoint steps as `wingc simulate --model bilinear`.
+
+use super::variables::{Causality, VarKind, Variable};
+use super::{build_description, glue, num, render_model_description, xml, FmiVersion, FmuFile, FmuSources};
+use super::{XmlHead, CONFIG_FILE, STANDARD_HEADERS};
+use crate::emit::c::c_safe;
+use crate::emit::hash::Fnv64;
+use askama::Template;
+
+/// The most coordinates a bilinear FMU takes: its Newton step factors a dense matrix of
+/// `(n_theta + n_r)^2` numbers (32 MB at this size, and `n^3/3` flops per refresh).
+pub const MAX_BILINEAR_COORDINATES: usize = 2048;
+
+/// The core of the bilinear plant (the same for every model).
+const CORE: &str = include_str!("c/wingc_fmu_bilinear.h");
+
+/// One deflection output: the body-frame z displacement of one mass.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deflection {
+    /// The variable name (`z_right_tip`, as in `wingc simulate`'s time series).
+    pub name: String,
+    /// What it is, for the description attribute.
+    pub description: String,
+    /// The mass's coordinate index in theta.
+    pub index: usize,
+}
+
+/// Everything an FMU of a model's bilinear plant is made of.
+#[derive(Clone, Debug)]
+pub struct BilinearFmuSpec<'a> {
+    /// The model's name (`model NAME` of the `.wing` file).
+    pub model: &'a str,
+    /// The model hash, as `0x...` text.
+    pub model_hash: String,
+    /// The model's generated C header in double with its data inline (`emit::c::emit_with`).
+    pub header: &'a str,
+    /// Coordinates n_theta.
+    pub n_theta: usize,
+    /// Point masses n (the orientation angles follow them in theta).
+    pub n_masses: usize,
+    /// Actuator inputs l.
+    pub n_inputs: usize,
+    /// The inertial axis (0 x, 1 y, 2 z) of each free translation, in the model's order.
+    pub free_axes: Vec<usize>,
+    /// Whether the body rotates (yaw, roll and pitch are then theta's last three entries).
+    pub rotation_free: bool,
+    /// The tunables with their start values, declaration order.
+    pub tunables: Vec<(String, f64)>,
+    /// The deflection outputs.
+    pub deflections: Vec<Deflection>,
+    /// What each actuator input is.
+    pub input_descriptions: Vec<String>,
+    /// The default experiment: stop time and step size, s.
+    pub default_experiment: (f64, f64),
+    /// The generating wingc's version.
+    pub wingc_version: &'a str,
+}
+
+/// The value-reference layout, shared by the XML and the C configuration header.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BilinearLayout {
+    /// First torque input.
+    pub vr_u: u32,
+    /// Initial forward speed.
+    pub vr_v0: u32,
+    /// Stiffness scale.
+    pub vr_kscale: u32,
+    /// First tunable parameter.
+    pub vr_tun: u32,
+    /// First free translation velocity.
+    pub vr_vel: u32,
+    /// First free position.
+    pub vr_pos: u32,
+    /// First orientation angle.
+    pub vr_ori: u32,
+    /// Orientation angles (3 with a free rotation, else 0).
+    pub n_ori: usize,
+    /// First deflection.
+    pub vr_defl: u32,
+    /// First coordinate (a continuous state).
+    pub vr_th: u32,
+    /// First coordinate rate.
+    pub vr_thd: u32,
+    /// First derivative (th', th'', v', r' in that order).
+    pub vr_der: u32,
+    /// One past the last value reference.
+    pub vr_end: u32,
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+impl BilinearFmuSpec<'_> {
+    /// The model identifier: the C prefix of the model (also the binary's file name).
+    pub fn model_identifier(&self) -> String {
+        crate::emit::c::keywords::escape(self.model)
+    }
+
+    /// The model header's file name inside `sources/`.
+    pub fn header_file(&self) -> String {
+        format!("{}.h", self.model_identifier())
+    }
+
+    /// The value-reference layout.
+    pub fn layout(&self) -> BilinearLayout {
+        let n = |k: usize| k as u32;
+        let nr = n(self.free_axes.len());
+        let nt = n(self.n_theta);
+        let vr_u = 1;
+        let vr_v0 = vr_u + n(self.n_inputs);
+        let vr_kscale = vr_v0 + 1;
+        let vr_tun = vr_kscale + 1;
+        let vr_vel = vr_tun + n(self.tunables.len());
+        let vr_pos = vr_vel + nr;
+        let vr_ori = vr_pos + nr;
+        let n_ori = if self.rotation_free { 3 } else { 0 };
+        let vr_defl = vr_ori + n(n_ori);
+        let vr_th = vr_defl + n(self.deflections.len());
+        let vr_thd = vr_th + nt;
+        let vr_der = vr_thd + nt;
+        let vr_end = vr_der + 2 * nt + 2 * nr;
+        BilinearLayout { vr_u, vr_v0, vr_kscale, vr_tun, vr_vel, vr_pos, vr_ori, n_ori, vr_defl, vr_th, vr_thd, vr_der, vr_end }
+    }
+
+    /// The instantiation token: a fingerprint of the model header and the outputs.
+    pub fn token(&self) -> String {
+        let mut h = Fnv64::default();
+        h.str("bilinear");
+        h.str(&self.model_hash);
+        h.str(self.header);
+        for (k, v) in &self.tunables {
+            h.str(k);
+            h.f64(*v);
+        }
+        for d in &self.deflections {
+            h.str(&d.name);
+            h.usize(d.index);
+        }
+        super::token_text(h)
+    }
+
+    /// The variables of the FMU in the order of `modelDescription.xml` for `version`.
+    pub fn variables(&self, version: FmiVersion) -> Vec<Variable> {
+        let l = self.layout();
+        let me = version.model_exchange();
+        let mut out = Vec::new();
+        let var = |name: String, vr: u32, causality, kind, unit, description: String| Variable {
+            name,
+            vr,
+            causality,
+            initial: None,
+            start: None,
+            unit,
+            description,
+            derivative_of: None,
+            kind,
+        };
+        if version == FmiVersion::Fmi3 {
+            out.push(var("time".into(), 0, Causality::Independent, VarKind::Time, Some("s"), "time".into()));
+        }
+        for j in 0..self.n_inputs {
+            let d = self.input_descriptions.get(j).cloned().unwrap_or_else(|| format!("actuator {j}"));
+            let mut v = var(format!("u_{j}"), l.vr_u + j as u32, Causality::Input, VarKind::Torque, Some("N.m"), d);
+            v.start = Some(0.0);
+            out.push(v);
+        }
+        let mut param = |name: String, vr: u32, unit, description: String, start: f64| {
+            let mut v = var(name, vr, Causality::Parameter, VarKind::Parameter, unit, description);
+            v.initial = Some("exact");
+            v.start = Some(start);
+            out.push(v);
+        };
+        param(
+            "v0".into(),
+            l.vr_v0,
+            Some("m/s"),
+            "initial forward (y) speed of the body (the shape starts at rest)".into(),
+            0.0,
+        );
+        param(
+            "stiffness_scale".into(),
+            l.vr_kscale,
+            None,
+            "factor on every joint stiffness (K becomes stiffness_scale K); 1 is the model, must be >= 0".into(),
+            1.0,
+        );
+        for (i, (name, value)) in self.tunables.iter().enumerate() {
+            param(
+                format!("tunable_{name}"),
+                l.vr_tun + i as u32,
+                None,
+                format!("the model's tunable {name} (its .wing file's units); the matrices are evaluated at it when initialization ends"),
+                *value,
+            );
+        }
+        let mut output = |name: String, vr: u32, unit, description: String| {
+            let mut v = var(name, vr, Causality::Output, VarKind::Velocity, Some(unit), description);
+            v.initial = Some("calculated");
+            out.push(v);
+        };
+        for (c, &a) in self.free_axes.iter().enumerate() {
+            output(
+                format!("v_{}", AXES[a]),
+                l.vr_vel + c as u32,
+                "m/s",
+                format!("centre-of-mass velocity along body {}", AXES[a]),
+            );
+        }
+        for (c, &a) in self.free_axes.iter().enumerate() {
+            output(
+                AXES[a].to_string(),
+                l.vr_pos + c as u32,
+                "m",
+                format!("centre-of-mass position along {}, the integral of v_{} from 0", AXES[a], AXES[a]),
+            );
+        }
+        if self.rotation_free {
+            for (k, (name, what)) in [
+                ("yaw", "yaw angle (about body z)"),
+                ("roll", "roll angle (about body y)"),
+                ("pitch", "pitch angle (about body x)"),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                output(name.into(), l.vr_ori + k as u32, "rad", format!("{what}: coordinate {} of theta", self.n_masses + k));
+            }
+        }
+        for (k, d) in self.deflections.iter().enumerate() {
+            output(d.name.clone(), l.vr_defl + k as u32, "m", d.description.clone());
+        }
+        for v in out.iter_mut().filter(|v| v.causality == Causality::Output) {
+            v.kind = if v.unit == Some("m/s") { VarKind::Velocity } else { VarKind::Row };
+        }
+        if me {
+            let coordinate = |i: usize| {
+                if i < self.n_masses {
+                    format!("z of mass {i}")
+                } else {
+                    ["yaw", "roll", "pitch"].get(i - self.n_masses).map_or("angle".into(), |a| a.to_string())
+                }
+            };
+            for (base, what) in [(l.vr_th, "th"), (l.vr_thd, "thd")] {
+                for i in 0..self.n_theta {
+                    let mut v = var(
+                        format!("{what}_{i}"),
+                        base + i as u32,
+                        Causality::Local,
+                        VarKind::State,
+                        Some(match (what, i < self.n_masses) {
+                            ("th", true) => "m",
+                            ("th", false) => "rad",
+                            (_, true) => "m/s",
+                            _ => "rad/s",
+                        }),
+                        format!(
+                            "coordinate {i} of theta ({}){} (a continuous state)",
+                            coordinate(i),
+                            if what == "thd" { ", its rate" } else { "" }
+                        ),
+                    );
+                    v.initial = Some("exact");
+                    v.start = Some(0.0);
+                    out.push(v);
+                }
+            }
+            let mut states: Vec<(u32, String, &'static str)> = Vec::new();
+            for i in 0..self.n_theta {
+                states.push((l.vr_th + i as u32, format!("th_{i}"), if i < self.n_masses { "m/s" } else { "rad/s" }));
+            }
+            for i in 0..self.n_theta {
+                states.push((l.vr_thd + i as u32, format!("thd_{i}"), if i < self.n_masses { "m/s2" } else { "rad/s2" }));
+            }
+            for (c, &a) in self.free_axes.iter().enumerate() {
+                states.push((l.vr_vel + c as u32, format!("v_{}", AXES[a]), "m/s2"));
+            }
+            for (c, &a) in self.free_axes.iter().enumerate() {
+                states.push((l.vr_pos + c as u32, AXES[a].to_string(), "m/s"));
+            }
+            for (k, (state, name, unit)) in states.into_iter().enumerate() {
+                let mut d = var(
+                    format!("der({name})"),
+                    l.vr_der + k as u32,
+                    Causality::Local,
+                    VarKind::Derivative,
+                    Some(unit),
+                    format!("time derivative of {name}"),
+                );
+                d.initial = Some("calculated");
+                d.derivative_of = Some(state);
+                out.push(d);
+            }
+        }
+        out
+    }
+
+    /// `modelDescription.xml`.
+    pub fn model_description(&self, version: FmiVersion) -> String {
+        let tunables: Vec<String> = self.tunables.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let head = XmlHead {
+            name: xml(self.model),
+            identifier: xml(&self.model_identifier()),
+            token: self.token(),
+            description: xml(&format!(
+                "Bilinear plant (7) of model {} over all {} coordinates, driven by actuator torques; \
+                 tunables (start values) {} (model hash {})",
+                self.model,
+                self.n_theta,
+                if tunables.is_empty() { "none".into() } else { tunables.join(", ") },
+                self.model_hash
+            )),
+            version: xml(self.wingc_version),
+            stop: num(self.default_experiment.0),
+            step: num(self.default_experiment.1),
+            me: true,
+        };
+        render_model_description(head, &self.variables(version), version)
+    }
+
+    /// The configuration header `wingc_fmu_config.h`: the model header's names for the core
+    /// and the value references.
+    pub fn config_header(&self) -> String {
+        let prefix = self.model_identifier();
+        let forward = self.free_axes.iter().position(|&a| a == 1).map_or(-1, |c| c as i64);
+        let cfg = BilinearConfig {
+            model: c_safe(self.model),
+            version: c_safe(self.wingc_version),
+            p: prefix.clone(),
+            up: prefix.to_uppercase(),
+            header_file: self.header_file(),
+            token: self.token(),
+            axes: if self.free_axes.is_empty() { vec![0] } else { self.free_axes.clone() },
+            forward,
+            defl: if self.deflections.is_empty() { vec![0] } else { self.deflections.iter().map(|d| d.index).collect() },
+            n_defl: self.deflections.len(),
+            l: self.layout(),
+        };
+        cfg.render().unwrap_or_else(|e| format!("#error \"wingc: template error: {}\"\n", c_safe(&e.to_string())))
+    }
+
+    /// Every file of the source FMU for `version` (no binary).
+    pub fn files(&self, version: FmiVersion) -> Vec<FmuFile> {
+        let file = |path: String, text: String| FmuFile { path, bytes: text.into_bytes() };
+        let mut out = vec![file("modelDescription.xml".into(), self.model_description(version))];
+        if version == FmiVersion::Fmi3 {
+            out.push(file("sources/buildDescription.xml".into(), build_description(&self.model_identifier())));
+        }
+        out.push(file(format!("sources/{}", version.glue_file()), glue(version).to_string()));
+        out.push(file("sources/wingc_fmu_core.h".into(), CORE.to_string()));
+        out.push(file(format!("sources/{CONFIG_FILE}"), self.config_header()));
+        out.push(file(format!("sources/{}", self.header_file()), self.header.to_string()));
+        for (name, text) in STANDARD_HEADERS {
+            out.push(file(format!("sources/{name}"), text.to_string()));
+        }
+        out
+    }
+}
+
+impl FmuSources for BilinearFmuSpec<'_> {
+    fn files(&self, version: FmiVersion) -> Vec<FmuFile> {
+        BilinearFmuSpec::files(self, version)
+    }
+
+    fn model_identifier(&self) -> String {
+        BilinearFmuSpec::model_identifier(self)
+    }
+}
+
+#[derive(Template)]
+#[template(path = "fmu_bilinear_config.h.txt", escape = "none")]
+struct BilinearConfig {
+    model: String,
+    version: String,
+    p: String,
+    up: String,
+    header_file: String,
+    token: String,
+    axes: Vec<usize>,
+    forward: i64,
+    defl: Vec<usize>,
+    n_defl: usize,
+    l: BilinearLayout,
+}
