@@ -8,9 +8,9 @@ use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
 use std::process::Command;
-use wing_compiler::emit::fmi::{Causality, FmiVersion, FmuSpec, VarKind};
+use wing_compiler::emit::fmi::{BilinearFmuSpec, Causality, FmiVersion, FmuSources, FmuSpec, VarKind};
 use wing_model::ReducedPlant;
-use wing_report::fmu::{archive, input_descriptions, output_rows};
+use wing_report::fmu::{archive, deflections, input_descriptions, output_rows};
 use wing_runtime::gait::GaitSystem;
 use wing_runtime::reduce::{BasisKind, ReducedModel};
 
@@ -134,7 +134,7 @@ fn gcc() -> bool {
     found
 }
 
-fn write_sources(s: &FmuSpec, version: FmiVersion, dir: &Path) {
+fn write_sources(s: &dyn FmuSources, version: FmiVersion, dir: &Path) {
     for f in s.files(version).iter().filter(|f| f.path.starts_with("sources/")) {
         std::fs::write(dir.join(&f.path["sources/".len()..]), &f.bytes).expect("write");
     }
@@ -216,16 +216,136 @@ fn wingc(args: &[&str], cc: Option<&str>) -> std::process::Output {
     cmd.output().expect("wingc runs")
 }
 
+/// The generated C header of a paper model (checked in, and fresh: tests/generated_fresh.rs).
+fn header(name: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("generated").join(format!("{name}.h")))
+        .expect("generated header")
+}
+
+/// The bilinear FMU of a paper model, as `wingc fmu MODEL --plant bilinear` makes it.
+fn bilinear_spec<'a>(name: &'a str, header: &'a str, m: &wing_runtime::BilinearModel) -> BilinearFmuSpec<'a> {
+    let g = &m.parts.geometry;
+    BilinearFmuSpec {
+        model: name,
+        model_hash: wing_runtime::gait::result::model_hash_text(m.model_hash),
+        header,
+        n_theta: m.n_theta(),
+        n_masses: g.n_masses(),
+        n_inputs: m.n_inputs(),
+        free_axes: g.free_axis_list(),
+        rotation_free: g.rotation_free,
+        tunables: wing_models::tunable_names(name)
+            .expect("names")
+            .iter()
+            .map(|n| n.to_string())
+            .zip(wing_models::default_params(name).expect("defaults"))
+            .collect(),
+        deflections: deflections(g),
+        input_descriptions: input_descriptions(g),
+        default_experiment: (10.0, 1e-3),
+        wingc_version: "test",
+    }
+}
+
+#[test]
+fn the_bilinear_model_description_lists_the_variables_of_the_c_core() {
+    for name in ["triangular", "high_aspect_single"] {
+        let m = wing_models::bilinear(name).expect("model");
+        let text = header(name);
+        let s = bilinear_spec(name, &text, &m);
+        let vr = defines(&s.config_header());
+        let (nt, nr) = (m.n_theta() as u32, s.free_axes.len() as u32);
+        for version in [FmiVersion::Fmi3, FmiVersion::Fmi2] {
+            let xml = s.model_description(version);
+            let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{name} {version:?}: {e}"));
+            let tag = if version == FmiVersion::Fmi3 { "Float64" } else { "ScalarVariable" };
+            let listed: Vec<(String, u32)> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name(tag))
+                .map(|n| {
+                    let vr = n.attribute("valueReference").expect("vr").parse().expect("a number");
+                    (n.attribute("name").expect("name").to_string(), vr)
+                })
+                .collect();
+            let want = s.variables(version);
+            assert_eq!(listed.len(), want.len());
+            let at = |name: &str| listed.iter().find(|l| l.0 == name).map(|l| l.1);
+            assert_eq!(at("u_0"), Some(vr["U"]));
+            assert_eq!(at("v0"), Some(vr["V0"]));
+            assert_eq!(at("stiffness_scale"), Some(vr["KSCALE"]));
+            assert_eq!(at("tunable_v_y"), Some(vr["TUN"]));
+            assert_eq!(at("tunable_k"), Some(vr["TUN"] + 1));
+            assert_eq!(at("v_y"), Some(vr["VEL"] + s.free_axes.iter().position(|&a| a == 1).expect("y") as u32));
+            assert_eq!(at("y"), Some(vr["POS"] + s.free_axes.iter().position(|&a| a == 1).expect("y") as u32));
+            assert_eq!(at("yaw"), s.rotation_free.then_some(vr["ORI"]));
+            assert_eq!(at(&s.deflections[0].name), Some(vr["DEFL"]));
+            // every value reference is below the end, and none is used twice
+            let mut vrs: Vec<u32> = listed.iter().map(|l| l.1).collect();
+            vrs.sort_unstable();
+            vrs.dedup();
+            assert_eq!(vrs.len(), listed.len(), "{name}: a value reference used twice");
+            assert!(vrs.iter().all(|&v| v < vr["END"]));
+            let states = want.iter().filter(|v| v.kind == VarKind::Derivative).count() as u32;
+            if version == FmiVersion::Fmi3 {
+                assert_eq!(states, 2 * nt + 2 * nr);
+                assert_eq!(at(&format!("th_{}", nt - 1)), Some(vr["TH"] + nt - 1));
+                assert_eq!(at("thd_0"), Some(vr["THD"]));
+                assert_eq!(at("der(th_0)"), Some(vr["DER"]));
+                assert_eq!(vr["END"], vr["DER"] + 2 * nt + 2 * nr);
+            } else {
+                assert_eq!(states, 0);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_bilinear_glue_compiles_with_strict_flags() {
+    if !gcc() {
+        return;
+    }
+    for (name, versions) in
+        [("triangular", &[FmiVersion::Fmi3, FmiVersion::Fmi2][..]), ("high_aspect_single", &[FmiVersion::Fmi3][..])]
+    {
+        let m = wing_models::bilinear(name).expect("model");
+        let text = header(name);
+        let s = bilinear_spec(name, &text, &m);
+        for &version in versions {
+            let dir = tempfile::tempdir().expect("tempdir");
+            write_sources(&s, version, dir.path());
+            let out = Command::new("gcc")
+                .current_dir(dir.path())
+                .args(["-std=c99", "-O0", "-Wall", "-Wextra", "-Werror", "-pedantic", "-fPIC", "-I.", "-c"])
+                .arg(version.glue_file())
+                .args(["-o", "fmu.o"])
+                .output()
+                .expect("gcc runs");
+            assert!(out.status.success(), "{name} {version:?}:\n{}", String::from_utf8_lossy(&out.stderr));
+        }
+    }
+}
+
 #[test]
 fn wingc_fmu_refuses_what_it_cannot_export() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("x.fmu");
     let o = out.to_str().expect("utf-8");
-    for plant in ["bilinear", "nonlinear"] {
-        let r = wingc(&["fmu", "high_aspect_single", "--modes", "4", "--plant", plant, "--out", o], None);
-        assert_eq!(r.status.code(), Some(1), "{plant}");
-        assert!(String::from_utf8_lossy(&r.stderr).contains("docs/fmi.md#limits"));
-    }
+    let r = wingc(&["fmu", "high_aspect_single", "--plant", "nonlinear", "--out", o], None);
+    assert_eq!(r.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("docs/fmi.md#limits"));
+    // the reduced plant's options with the bilinear plant: a usage error that says so
+    let r = wingc(&["fmu", "high_aspect_single", "--plant", "bilinear", "--modes", "4", "--out", o], None);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("--modes belongs to the reduced plant"));
+    // a bilinear plant above the dense limit is refused before any work
+    let fine = wing_models::source("triangular").expect("source").replace("param d = 0.01 [m]", "param d = 0.0025 [m]");
+    let wing = dir.path().join("fine.wing");
+    std::fs::write(&wing, fine).expect("write");
+    let r = wingc(&["fmu", wing.to_str().expect("utf-8"), "--plant", "bilinear", "--out", o], None);
+    assert_eq!(r.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains("6403 coordinates") && err.contains("--plant reduced"), "{err}");
+    assert!(!out.exists());
     let r = wingc(&["fmu", "high_aspect_single", "--out", o], None);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("--modes R is required"));

@@ -211,9 +211,10 @@ fn run_bilinear(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         FmiVersion::Fmi2 => "FMI 2.0 Co-Simulation",
     };
     println!(
-        "{kind} FMU of {} (bilinear plant, {n_theta} coordinates, {} free translations): {} variables, {} files{}",
+        "{kind} FMU of {} (bilinear plant, {n_theta} coordinates, {} free translation{}): {} variables, {} files{}",
         spec.model,
         spec.free_axes.len(),
+        if spec.free_axes.len() == 1 { "" } else { "s" },
         spec.variables(version).len(),
         files.len(),
         if args.source_only { ", sources only" } else { "" }

@@ -122,7 +122,21 @@ impl BilinearFmuSpec<'_> {
         let vr_thd = vr_th + nt;
         let vr_der = vr_thd + nt;
         let vr_end = vr_der + 2 * nt + 2 * nr;
-        BilinearLayout { vr_u, vr_v0, vr_kscale, vr_tun, vr_vel, vr_pos, vr_ori, n_ori, vr_defl, vr_th, vr_thd, vr_der, vr_end }
+        BilinearLayout {
+            vr_u,
+            vr_v0,
+            vr_kscale,
+            vr_tun,
+            vr_vel,
+            vr_pos,
+            vr_ori,
+            n_ori,
+            vr_defl,
+            vr_th,
+            vr_thd,
+            vr_der,
+            vr_end,
+        }
     }
 
     /// The instantiation token: a fingerprint of the model header and the outputs.
@@ -226,7 +240,12 @@ impl BilinearFmuSpec<'_> {
             .into_iter()
             .enumerate()
             {
-                output(name.into(), l.vr_ori + k as u32, "rad", format!("{what}: coordinate {} of theta", self.n_masses + k));
+                output(
+                    name.into(),
+                    l.vr_ori + k as u32,
+                    "rad",
+                    format!("{what}: coordinate {} of theta", self.n_masses + k),
+                );
             }
         }
         for (k, d) in self.deflections.iter().enumerate() {
@@ -272,7 +291,11 @@ impl BilinearFmuSpec<'_> {
                 states.push((l.vr_th + i as u32, format!("th_{i}"), if i < self.n_masses { "m/s" } else { "rad/s" }));
             }
             for i in 0..self.n_theta {
-                states.push((l.vr_thd + i as u32, format!("thd_{i}"), if i < self.n_masses { "m/s2" } else { "rad/s2" }));
+                states.push((
+                    l.vr_thd + i as u32,
+                    format!("thd_{i}"),
+                    if i < self.n_masses { "m/s2" } else { "rad/s2" },
+                ));
             }
             for (c, &a) in self.free_axes.iter().enumerate() {
                 states.push((l.vr_vel + c as u32, format!("v_{}", AXES[a]), "m/s2"));
@@ -334,8 +357,16 @@ impl BilinearFmuSpec<'_> {
             token: self.token(),
             axes: if self.free_axes.is_empty() { vec![0] } else { self.free_axes.clone() },
             forward,
-            defl: if self.deflections.is_empty() { vec![0] } else { self.deflections.iter().map(|d| d.index).collect() },
+            defl: if self.deflections.is_empty() {
+                vec![0]
+            } else {
+                self.deflections.iter().map(|d| d.index).collect()
+            },
             n_defl: self.deflections.len(),
+            n_theta: self.n_theta,
+            n_inputs: self.n_inputs,
+            n_free: self.free_axes.len(),
+            n_tunables: self.tunables.len(),
             l: self.layout(),
         };
         cfg.render().unwrap_or_else(|e| format!("#error \"wingc: template error: {}\"\n", c_safe(&e.to_string())))
@@ -382,5 +413,9 @@ struct BilinearConfig {
     forward: i64,
     defl: Vec<usize>,
     n_defl: usize,
+    n_theta: usize,
+    n_inputs: usize,
+    n_free: usize,
+    n_tunables: usize,
     l: BilinearLayout,
 }
