@@ -1,7 +1,7 @@
 //! `wingc fmu MODEL --modes R [--schedule schedule.json] [--fmi 3|2] --out NAME.fmu` (the
-//! reduced plant) or `wingc fmu MODEL --plant bilinear [--fmi 3|2] --out NAME.fmu` (the
-//! bilinear model (7) of the whole lattice) as a Functional Mock-up Unit for Simulink,
-//! OpenModelica, FMPy and other importers (docs/fmi.md).
+//! reduced plant) or `wingc fmu MODEL --plant bilinear|nonlinear [--fmi 3|2] --out NAME.fmu`
+//! (the bilinear model (7) or the nonlinear equations (6) of the whole lattice) as a
+//! Functional Mock-up Unit for Simulink, OpenModelica, FMPy and other importers (docs/fmi.md).
 
 use super::model_args::{prepare, ModelArgs};
 use super::reduce::{build_reduced, check_modes, BasisArgs};
@@ -9,7 +9,7 @@ use super::CliError;
 use clap::{Args, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use wing_compiler::emit::fmi::{BilinearFmuSpec, EmbeddedSchedule, FmiVersion, FmuSpec, MAX_BILINEAR_COORDINATES};
+use wing_compiler::emit::fmi::{EmbeddedSchedule, FmiVersion, FmuSpec, LatticeFmuSpec, LatticePlant, MAX_LATTICE_COORDINATES};
 use wing_report::fmu::{deflections, input_descriptions, output_rows, read_schedule, write_fmu};
 use wing_runtime::gait::GaitSystem;
 
@@ -20,7 +20,7 @@ pub enum PlantArg {
     Reduced,
     /// The bilinear model (7) over the whole lattice, every free translation a state.
     Bilinear,
-    /// The nonlinear equations (6): not exported (docs/fmi.md#limits says why).
+    /// The nonlinear equations (6) over the whole lattice, evaluated at any configuration.
     Nonlinear,
 }
 
@@ -76,28 +76,19 @@ pub struct FmuArgs {
     pub out: PathBuf,
 }
 
-/// Why the nonlinear equations are not exported.
-const NOT_EXPORTED: &str = "an FMU of the nonlinear equations (6) is not generated: they are evaluated by \
-    wingc's runtime (the mass positions and rotations, the configuration-dependent inertia and drag), \
-    not by the generated C, which holds the bilinear model; export the bilinear plant (--plant bilinear) \
-    or the reduced plant (--plant reduced --modes R) and see docs/fmi.md#limits";
-
 /// Enrichment frequencies when none are given, rad/s.
 const DEFAULT_OMEGAS: [f64; 2] = [4.0, 8.0];
 
 /// Runs `wingc fmu`.
 pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
-    if args.plant == PlantArg::Nonlinear {
-        return Err(CliError::Failed(NOT_EXPORTED.into()));
-    }
     if !(args.stop_time.is_finite() && args.stop_time > 0.0 && args.step.is_finite() && args.step > 0.0) {
         return Err(CliError::Usage("--stop-time and --step must be positive numbers of seconds".into()));
     }
     if args.out.extension().and_then(|e| e.to_str()) != Some("fmu") {
         return Err(CliError::Usage(format!("--out {}: an FMU's file name ends in .fmu", args.out.display())));
     }
-    if args.plant == PlantArg::Bilinear {
-        return run_bilinear(args, color);
+    if args.plant != PlantArg::Reduced {
+        return run_lattice(args, color);
     }
     let Some(modes) = args.modes else {
         return Err(CliError::Usage(
@@ -160,9 +151,10 @@ fn version(args: &FmuArgs) -> FmiVersion {
     }
 }
 
-/// `wingc fmu MODEL --plant bilinear`: the bilinear model (7) of the whole lattice, its
-/// matrices evaluated by the model's own C header at the FMU's tunable parameters.
-fn run_bilinear(args: &FmuArgs, color: bool) -> Result<(), CliError> {
+/// `wingc fmu MODEL --plant bilinear|nonlinear`: the bilinear model (7) of the whole lattice,
+/// its matrices evaluated by the model's own C header at the FMU's tunable parameters, or
+/// the nonlinear equations (6) from the geometry at the model's tunables.
+fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     let reduced_only = [
         (args.modes.is_some(), "--modes"),
         (args.schedule.is_some(), "--schedule"),
@@ -170,29 +162,40 @@ fn run_bilinear(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     ];
     if let Some((_, flag)) = reduced_only.iter().find(|(given, _)| *given) {
         return Err(CliError::Usage(format!(
-            "{flag} belongs to the reduced plant: the bilinear plant integrates every coordinate and takes \
-             torques (leave out {flag}, or use --plant reduced)"
+            "{flag} belongs to the reduced plant: the {} plant integrates every coordinate and takes \
+             torques (leave out {flag}, or use --plant reduced)",
+            plant_name(args.plant)
         )));
     }
     let prep = prepare(&args.model, color)?;
     let bil = &prep.bilinear;
     let geometry = &bil.parts.geometry;
     let n_theta = bil.n_theta();
-    if n_theta > MAX_BILINEAR_COORDINATES {
+    if n_theta > MAX_LATTICE_COORDINATES {
         return Err(CliError::Failed(format!(
-            "{} has {n_theta} coordinates; a bilinear FMU takes at most {MAX_BILINEAR_COORDINATES} (its step \
+            "{} has {n_theta} coordinates; a {} FMU takes at most {MAX_LATTICE_COORDINATES} (its step \
              factors a dense matrix of (n + 3)^2 numbers, {:.0} MB here): export the reduced plant \
              (--plant reduced --modes R) instead",
             prep.loaded.model.name,
+            plant_name(args.plant),
             8e-6 * ((n_theta + 3) as f64).powi(2)
         )));
     }
-    let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
-    let header = wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options);
-    let spec = BilinearFmuSpec {
+    let header = match args.plant {
+        PlantArg::Bilinear => {
+            let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
+            wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options)
+        }
+        _ => String::new(),
+    };
+    let plant = match args.plant {
+        PlantArg::Bilinear => LatticePlant::Bilinear { header: &header },
+        _ => LatticePlant::Nonlinear { geometry },
+    };
+    let spec = LatticeFmuSpec {
         model: &prep.loaded.model.name,
         model_hash: wing_runtime::gait::result::model_hash_text(bil.model_hash),
-        header: &header,
+        plant,
         n_theta,
         n_masses: geometry.n_masses(),
         n_inputs: bil.n_inputs(),
@@ -211,8 +214,9 @@ fn run_bilinear(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         FmiVersion::Fmi2 => "FMI 2.0 Co-Simulation",
     };
     println!(
-        "{kind} FMU of {} (bilinear plant, {n_theta} coordinates, {} free translation{}): {} variables, {} files{}",
+        "{kind} FMU of {} ({} plant, {n_theta} coordinates, {} free translation{}): {} variables, {} files{}",
         spec.model,
+        spec.plant_name(),
         spec.free_axes.len(),
         if spec.free_axes.len() == 1 { "" } else { "s" },
         spec.variables(version).len(),
@@ -221,4 +225,13 @@ fn run_bilinear(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     );
     println!("wrote {}", args.out.display());
     Ok(())
+}
+
+/// The name of a lattice plant in messages.
+fn plant_name(plant: PlantArg) -> &'static str {
+    match plant {
+        PlantArg::Reduced => "reduced",
+        PlantArg::Bilinear => "bilinear",
+        PlantArg::Nonlinear => "nonlinear",
+    }
 }

@@ -5,10 +5,10 @@
 //! for every model. Packaging into a zip and compiling the binary happen downstream
 //! (`wing_report::fmu`); this module only renders text.
 
-mod bilinear;
+mod lattice;
 mod variables;
 
-pub use bilinear::{BilinearFmuSpec, BilinearLayout, Deflection, MAX_BILINEAR_COORDINATES};
+pub use lattice::{Deflection, LatticeFmuSpec, LatticeLayout, LatticePlant, MAX_LATTICE_COORDINATES};
 pub use variables::{Causality, VarKind, Variable};
 
 use super::c::{c_safe, element, plant_file_name, plant_header};
