@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
 use std::process::Command;
-use wing_compiler::emit::fmi::{BilinearFmuSpec, Causality, FmiVersion, FmuSources, FmuSpec, VarKind};
+use wing_compiler::emit::fmi::{Causality, FmiVersion, FmuSources, FmuSpec, LatticeFmuSpec, LatticePlant, VarKind};
 use wing_model::ReducedPlant;
 use wing_report::fmu::{archive, deflections, input_descriptions, output_rows};
 use wing_runtime::gait::GaitSystem;
@@ -222,13 +222,18 @@ fn header(name: &str) -> String {
         .expect("generated header")
 }
 
-/// The bilinear FMU of a paper model, as `wingc fmu MODEL --plant bilinear` makes it.
-fn bilinear_spec<'a>(name: &'a str, header: &'a str, m: &wing_runtime::BilinearModel) -> BilinearFmuSpec<'a> {
+/// The lattice FMU of a paper model, as `wingc fmu MODEL --plant bilinear|nonlinear` makes
+/// it (`header` empty: the nonlinear plant).
+fn lattice_spec<'a>(name: &'a str, header: &'a str, m: &'a wing_runtime::BilinearModel) -> LatticeFmuSpec<'a> {
     let g = &m.parts.geometry;
-    BilinearFmuSpec {
+    LatticeFmuSpec {
         model: name,
         model_hash: wing_runtime::gait::result::model_hash_text(m.model_hash),
-        header,
+        plant: if header.is_empty() {
+            LatticePlant::Nonlinear { geometry: g }
+        } else {
+            LatticePlant::Bilinear { header }
+        },
         n_theta: m.n_theta(),
         n_masses: g.n_masses(),
         n_inputs: m.n_inputs(),
@@ -248,11 +253,16 @@ fn bilinear_spec<'a>(name: &'a str, header: &'a str, m: &wing_runtime::BilinearM
 }
 
 #[test]
-fn the_bilinear_model_description_lists_the_variables_of_the_c_core() {
-    for name in ["triangular", "high_aspect_single"] {
+fn the_lattice_model_description_lists_the_variables_of_the_c_core() {
+    for (name, plant) in [
+        ("triangular", "bilinear"),
+        ("high_aspect_single", "bilinear"),
+        ("triangular", "nonlinear"),
+        ("high_aspect_single", "nonlinear"),
+    ] {
         let m = wing_models::bilinear(name).expect("model");
-        let text = header(name);
-        let s = bilinear_spec(name, &text, &m);
+        let text = if plant == "bilinear" { header(name) } else { String::new() };
+        let s = lattice_spec(name, &text, &m);
         let vr = defines(&s.config_header());
         let (nt, nr) = (m.n_theta() as u32, s.free_axes.len() as u32);
         for version in [FmiVersion::Fmi3, FmiVersion::Fmi2] {
@@ -275,6 +285,9 @@ fn the_bilinear_model_description_lists_the_variables_of_the_c_core() {
             assert_eq!(at("stiffness_scale"), Some(vr["KSCALE"]));
             assert_eq!(at("tunable_v_y"), Some(vr["TUN"]));
             assert_eq!(at("tunable_k"), Some(vr["TUN"] + 1));
+            let tunable = want.iter().find(|v| v.name == "tunable_k").expect("tunable_k");
+            let parameter = if plant == "bilinear" { Causality::Parameter } else { Causality::Local };
+            assert_eq!(tunable.causality, parameter, "{name} {plant}");
             assert_eq!(at("v_y"), Some(vr["VEL"] + s.free_axes.iter().position(|&a| a == 1).expect("y") as u32));
             assert_eq!(at("y"), Some(vr["POS"] + s.free_axes.iter().position(|&a| a == 1).expect("y") as u32));
             assert_eq!(at("yaw"), s.rotation_free.then_some(vr["ORI"]));
@@ -300,16 +313,19 @@ fn the_bilinear_model_description_lists_the_variables_of_the_c_core() {
 }
 
 #[test]
-fn the_bilinear_glue_compiles_with_strict_flags() {
+fn the_lattice_glue_compiles_with_strict_flags() {
     if !gcc() {
         return;
     }
-    for (name, versions) in
-        [("triangular", &[FmiVersion::Fmi3, FmiVersion::Fmi2][..]), ("high_aspect_single", &[FmiVersion::Fmi3][..])]
-    {
+    for (name, plant, versions) in [
+        ("triangular", "bilinear", &[FmiVersion::Fmi3, FmiVersion::Fmi2][..]),
+        ("high_aspect_single", "bilinear", &[FmiVersion::Fmi3][..]),
+        ("triangular", "nonlinear", &[FmiVersion::Fmi3, FmiVersion::Fmi2][..]),
+        ("high_aspect_single", "nonlinear", &[FmiVersion::Fmi3][..]),
+    ] {
         let m = wing_models::bilinear(name).expect("model");
-        let text = header(name);
-        let s = bilinear_spec(name, &text, &m);
+        let text = if plant == "bilinear" { header(name) } else { String::new() };
+        let s = lattice_spec(name, &text, &m);
         for &version in versions {
             let dir = tempfile::tempdir().expect("tempdir");
             write_sources(&s, version, dir.path());
@@ -320,7 +336,7 @@ fn the_bilinear_glue_compiles_with_strict_flags() {
                 .args(["-o", "fmu.o"])
                 .output()
                 .expect("gcc runs");
-            assert!(out.status.success(), "{name} {version:?}:\n{}", String::from_utf8_lossy(&out.stderr));
+            assert!(out.status.success(), "{name} {plant} {version:?}:\n{}", String::from_utf8_lossy(&out.stderr));
         }
     }
 }
@@ -330,22 +346,29 @@ fn wingc_fmu_refuses_what_it_cannot_export() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("x.fmu");
     let o = out.to_str().expect("utf-8");
-    let r = wingc(&["fmu", "high_aspect_single", "--plant", "nonlinear", "--out", o], None);
+    // the reduced plant's options with a lattice plant: a usage error that says so
+    for (plant, flag) in [("bilinear", "--modes"), ("nonlinear", "--omega")] {
+        let value = if flag == "--modes" { "4" } else { "4.0" };
+        let r = wingc(&["fmu", "high_aspect_single", "--plant", plant, flag, value, "--out", o], None);
+        assert_eq!(r.status.code(), Some(2), "{plant}");
+        assert!(String::from_utf8_lossy(&r.stderr).contains(&format!("{flag} belongs to the reduced plant")));
+    }
+    // a negative stiffness is refused before anything is written
+    let r = wingc(&["fmu", "triangular", "--plant", "nonlinear", "--set", "k=-0.001", "--out", o], None);
     assert_eq!(r.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("docs/fmi.md#limits"));
-    // the reduced plant's options with the bilinear plant: a usage error that says so
-    let r = wingc(&["fmu", "high_aspect_single", "--plant", "bilinear", "--modes", "4", "--out", o], None);
-    assert_eq!(r.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("--modes belongs to the reduced plant"));
-    // a bilinear plant above the dense limit is refused before any work
+    assert!(String::from_utf8_lossy(&r.stderr).contains("negative stiffness"));
+    assert!(!out.exists());
+    // a lattice plant above the dense limit is refused before any work
     let fine = wing_models::source("triangular").expect("source").replace("param d = 0.01 [m]", "param d = 0.0025 [m]");
     let wing = dir.path().join("fine.wing");
     std::fs::write(&wing, fine).expect("write");
-    let r = wingc(&["fmu", wing.to_str().expect("utf-8"), "--plant", "bilinear", "--out", o], None);
-    assert_eq!(r.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&r.stderr);
-    assert!(err.contains("6403 coordinates") && err.contains("--plant reduced"), "{err}");
-    assert!(!out.exists());
+    for plant in ["bilinear", "nonlinear"] {
+        let r = wingc(&["fmu", wing.to_str().expect("utf-8"), "--plant", plant, "--out", o], None);
+        assert_eq!(r.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(err.contains("6403 coordinates") && err.contains("--plant reduced"), "{err}");
+        assert!(!out.exists());
+    }
     let r = wingc(&["fmu", "high_aspect_single", "--out", o], None);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("--modes R is required"));

@@ -9,7 +9,9 @@ use super::CliError;
 use clap::{Args, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use wing_compiler::emit::fmi::{EmbeddedSchedule, FmiVersion, FmuSpec, LatticeFmuSpec, LatticePlant, MAX_LATTICE_COORDINATES};
+use wing_compiler::emit::fmi::{
+    EmbeddedSchedule, FmiVersion, FmuSpec, LatticeFmuSpec, LatticePlant, MAX_LATTICE_COORDINATES,
+};
 use wing_report::fmu::{deflections, input_descriptions, output_rows, read_schedule, write_fmu};
 use wing_runtime::gait::GaitSystem;
 
@@ -179,6 +181,13 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
             prep.loaded.model.name,
             plant_name(args.plant),
             8e-6 * ((n_theta + 3) as f64).powi(2)
+        )));
+    }
+    if let Some(j) = geometry.joints.iter().position(|j| j.stiffness < 0.0 || j.stiffness.is_nan()) {
+        return Err(CliError::Failed(format!(
+            "joint {j} of {} has the stiffness {} at these tunables: a negative stiffness has no rest state \
+             (check the --set values)",
+            prep.loaded.model.name, geometry.joints[j].stiffness
         )));
     }
     let header = match args.plant {

@@ -96,6 +96,22 @@ def bil2(work):
     return out
 
 
+@pytest.fixture(scope="session")
+def nl3(work):
+    """FMI 3.0 nonlinear plant (6), Co-Simulation and Model Exchange."""
+    out = work / "nl3.fmu"
+    wingc("fmu", MODEL, "--plant", "nonlinear", "--out", out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def nl2(work):
+    """FMI 2.0 nonlinear plant (6), Co-Simulation."""
+    out = work / "nl2.fmu"
+    wingc("fmu", MODEL, "--plant", "nonlinear", "--fmi", "2", "--out", out)
+    return out
+
+
 def ramp(t, period):
     """The C2 smoothstep over the first period, as `wingc simulate` ramps its input in."""
     x = np.clip(t / period, 0.0, 1.0)

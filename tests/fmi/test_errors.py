@@ -9,7 +9,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-KINDS = ["fmu3", "fmu2", "bil3", "bil2"]
+KINDS = ["fmu3", "fmu2", "bil3", "bil2", "nl3", "nl2"]
 
 
 class Log:
@@ -128,6 +128,21 @@ def test_a_negative_tunable_stiffness_is_refused_at_initialization(kind, request
     with pytest.raises(Exception):
         run(request.getfixturevalue(kind), log, start_values={"tunable_k": float("nan")})
     assert log.has("tunable_k = nan"), log.messages
+
+
+@pytest.mark.parametrize("kind", ["nl3", "nl2"])
+def test_the_nonlinear_plant_refuses_to_set_its_tunables(kind, request):
+    """The nonlinear plant's geometry is numbers: its tunables are constants, and setting one
+    is an error that says so (the instance goes on)."""
+    log = Log()
+    md, s, step = instance(request.getfixturevalue(kind), log)
+    vr = next(v.valueReference for v in md.modelVariables if v.name == "tunable_k")
+    with pytest.raises(Exception):
+        s.setReal([vr], [0.01]) if md.fmiVersion == "2.0" else s.setFloat64([vr], [0.01])
+    assert log.has(f"value reference {vr} cannot be set"), log.messages
+    step(0.0, 1e-3)
+    s.terminate()
+    s.freeInstance()
 
 
 def test_a_foreign_instantiation_token_is_refused(fmu3):

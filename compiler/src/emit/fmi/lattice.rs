@@ -537,8 +537,18 @@ fn nonlinear_tables(g: &Geometry) -> String {
     }
     let nj = g.joints.len();
     arr("int", "wf_joint_start", nj + 1, start);
-    arr("int", "wf_stencil_mass", total, g.joints.iter().flat_map(|j| j.stencil.iter().map(|p| p.0.to_string())).collect());
-    arr("double", "wf_stencil_coeff", total, g.joints.iter().flat_map(|j| j.stencil.iter().map(|p| num(p.1))).collect());
+    arr(
+        "int",
+        "wf_stencil_mass",
+        total,
+        g.joints.iter().flat_map(|j| j.stencil.iter().map(|p| p.0.to_string())).collect(),
+    );
+    arr(
+        "double",
+        "wf_stencil_coeff",
+        total,
+        g.joints.iter().flat_map(|j| j.stencil.iter().map(|p| num(p.1))).collect(),
+    );
     arr("double", "wf_joint_k", nj, g.joints.iter().map(|j| num(j.stiffness)).collect());
     let actuated: Vec<String> =
         g.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();

@@ -68,6 +68,18 @@ static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
                  8e-6 * (double)WF_NX * WF_NX);
         return -1;
     }
+    for (i = 0; i < WF_NJ; ++i) {
+        if (!(wf_joint_k[i] >= 0.0)) {
+            snprintf(why, n, "joint %d has the stiffness %g: a negative stiffness has no rest state", i, wf_joint_k[i]);
+            return -1;
+        }
+    }
+    for (i = 0; i < WF_NM; ++i) {
+        if (!(wf_mass[i] > 0.0)) {
+            snprintf(why, n, "mass %d is %g kg: every point mass must be positive", i, wf_mass[i]);
+            return -1;
+        }
+    }
     for (k = 0; k < 3; ++k) {
         eq->c0[k] = 0.0;
         for (i = 0; i < WF_NM; ++i) {
