@@ -1,6 +1,7 @@
 //! Cost per simulated period of the reduced (10), bilinear (7) and nonlinear (6)
-//! models on the compiled triangular model, at d = 0.01, 0.005, 0.0025 m (n x 4 per
-//! halving): the growth should be linear in the masses.
+//! models on the compiled triangular model, at d = 0.01, 0.005, 0.0025, 0.00125 m (400 to
+//! 25,600 masses, n x 4 per halving), with the exponents of `a n^p` fitted by least squares
+//! on log-log axes: the growth should be at most n log n (p about 1.13 over this range).
 //!
 //! Run with `cargo bench --bench simulate_scaling`. The drive is a small travelling
 //! wave (linear regime), the same shape at every refinement. The marginal cost
@@ -38,7 +39,8 @@ fn main() {
         "{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "masses", "reduced", "(setup)", "bilinear", "(setup)", "nonlinear", "(setup)"
     );
-    for refine in [1, 2, 4] {
+    let mut rows: Vec<(f64, [f64; 6])> = Vec::new();
+    for refine in [1, 2, 4, 8] {
         let bil = refined(refine);
         let g = &bil.parts.geometry;
         let z: Vec<Complex64> = g
@@ -54,7 +56,8 @@ fn main() {
             higher_harmonics: Vec::new(),
         };
         let mut row = String::new();
-        for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+        let mut figures = [0.0; 6];
+        for (k, kind) in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear].into_iter().enumerate() {
             let time = |periods: usize| {
                 let opts = SimOptions { periods, ..SimOptions::default() };
                 let t = Instant::now();
@@ -63,8 +66,41 @@ fn main() {
             };
             let (t2, t4) = (time(2), time(4));
             let per_period = (t4 - t2) / 2.0;
-            row.push_str(&format!(" {:>10.4} {:>10.4}", per_period, t2 - 2.0 * per_period));
+            let setup = t2 - 2.0 * per_period;
+            figures[2 * k] = per_period;
+            figures[2 * k + 1] = setup;
+            row.push_str(&format!(" {:>10.4} {:>10.4}", per_period, setup));
         }
         println!("{:>8}{row}", bil.n_masses());
+        rows.push((bil.n_masses() as f64, figures));
     }
+    let n: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    let exponent = |k: usize| fitted_exponent(&n, &rows.iter().map(|r| r.1[k]).collect::<Vec<_>>());
+    let nlogn: Vec<f64> = n.iter().map(|n| n * n.ln()).collect();
+    println!(
+        "{:>8} {:>10.2} {:>10.2} {:>10.2} {:>10.2} {:>10.2} {:>10.2}",
+        "exponent",
+        exponent(0),
+        exponent(1),
+        exponent(2),
+        exponent(3),
+        exponent(4),
+        exponent(5)
+    );
+    println!("(n log n over the same range: exponent {:.2})", fitted_exponent(&n, &nlogn));
+}
+
+/// The exponent p of the least-squares fit `t = a n^p` on log-log axes (NaN when a time is
+/// not positive: a setup below the timer's resolution).
+fn fitted_exponent(n: &[f64], t: &[f64]) -> f64 {
+    if t.iter().any(|&t| t <= 0.0) {
+        return f64::NAN;
+    }
+    let x: Vec<f64> = n.iter().map(|n| n.ln()).collect();
+    let y: Vec<f64> = t.iter().map(|t| t.ln()).collect();
+    let m = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / m, y.iter().sum::<f64>() / m);
+    let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
 }

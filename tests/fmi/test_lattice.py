@@ -23,11 +23,10 @@ PERIODS = 3
 STEPS = 200
 REL = 1e-6
 # per plant: the FMU fixtures (FMI 3, FMI 2), the amplitude scale, and the Model Exchange
-# horizon in periods (the nonlinear plant factors the dense M(theta) at every right-hand
-# side, about 14 ms, so its run is shorter)
+# horizon in periods
 PLANTS = {
     "bilinear": ("bil3", "bil2", 0.5, 1.0),
-    "nonlinear": ("nl3", "nl2", 1.0, 0.25),
+    "nonlinear": ("nl3", "nl2", 1.0, 1.0),
 }
 
 

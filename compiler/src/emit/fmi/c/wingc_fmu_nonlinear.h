@@ -18,8 +18,7 @@
 #define WF_NG (1 + 3 * WF_ROT + WF_NR)
 
 /* The nonlinear plant's scratch: the configuration-dependent quantities at the current
-   th (the pose, the masses' body points and drag tensors) and the dense M for the
-   accelerations. */
+   th (the pose, the masses' body points and drag tensors) and the structured M's rows. */
 typedef struct {
     double rot[9];     /* R(phi), body to inertial, row-major */
     double e[9];       /* E(phi): w = E phi' (zero when the rotation is fixed) */
@@ -30,8 +29,7 @@ typedef struct {
     double *vm;        /* mass velocities, inertial (3 per mass) */
     double *fm;        /* forces on the masses, inertial (3 per mass) */
     double *col;       /* a unit vector over q, and a column */
-    double *mm;        /* dense M(th) and its LU (WF_NX^2), for the accelerations */
-    int *piv;
+    double *hrows;     /* the rows of H of the structured M(th), WF_NG per mass */
     double *f;         /* forces over q */
     double c0[3];      /* centre of mass at the nominal shape */
 } wf_equations;
@@ -43,8 +41,7 @@ static void wf_eq_release(wf_equations *eq)
     free(eq->vm);
     free(eq->fm);
     free(eq->col);
-    free(eq->mm);
-    free(eq->piv);
+    free(eq->hrows);
     free(eq->f);
     memset(eq, 0, sizeof *eq);
 }
@@ -59,11 +56,10 @@ static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
     eq->vm = (double *)malloc(sizeof(double) * 3 * WF_NM);
     eq->fm = (double *)malloc(sizeof(double) * 3 * WF_NM);
     eq->col = (double *)malloc(sizeof(double) * 2 * WF_NX);
-    eq->mm = (double *)malloc(sizeof(double) * (size_t)WF_NX * WF_NX);
-    eq->piv = (int *)malloc(sizeof(int) * WF_NX);
+    eq->hrows = (double *)malloc(sizeof(double) * WF_NG * WF_NM);
     eq->f = (double *)malloc(sizeof(double) * WF_NX);
     if (eq->pt == NULL || eq->drag == NULL || eq->vm == NULL || eq->fm == NULL || eq->col == NULL ||
-        eq->mm == NULL || eq->piv == NULL || eq->f == NULL) {
+        eq->hrows == NULL || eq->f == NULL) {
         snprintf(why, n, "out of memory: the nonlinear plant of %d coordinates needs %.0f MB", WF_NT,
                  8e-6 * (double)WF_NX * WF_NX);
         return -1;
@@ -476,30 +472,145 @@ static int wf_eq_jacobian(wf_equations *eq, double h, double s, const double *th
     return 0;
 }
 
-/* q'' = M(th)^{-1} (B u - h(th, q') - R(th) q' - s K th): M made dense and factored at each
-   call (n_q^3 / 3 flops). */
+/* G_b (3 x WF_NG, row-major): the body centre's velocity per global rate g = (zeta, phi, r_t),
+   r_b' = G_b g'. Column 0 is -F R e_z, columns 1..3 F R [c]x E, then a unit column per free
+   translation. */
+static void wf_g_body(const wf_equations *eq, double *gb)
+{
+    int r, k, c;
+    memset(gb, 0, sizeof(double) * 3 * WF_NG);
+    for (r = 0; r < 3; ++r) {
+        gb[r * WF_NG] = wf_axis_free[r] ? -eq->rot[3 * r + 2] : 0.0;
+    }
+    if (WF_ROT) {
+        const double cx[9] = {0.0, -eq->c[2], eq->c[1], eq->c[2], 0.0, -eq->c[0], -eq->c[1], eq->c[0], 0.0};
+        double rc[9], rce[9];
+        wf_m3m(eq->rot, cx, rc);
+        wf_m3m(rc, eq->e, rce);
+        for (r = 0; r < 3; ++r) {
+            for (k = 0; k < 3; ++k) {
+                gb[r * WF_NG + 1 + k] = wf_axis_free[r] ? rce[3 * r + k] : 0.0;
+            }
+        }
+    }
+    for (c = 0; c < WF_NR; ++c) {
+        gb[wf_axes[c] * WF_NG + 1 + 3 * WF_ROT + c] = 1.0;
+    }
+}
+
+/* q'' = M(th)^{-1} (B u - h(th, q') - R(th) q' - s K th), with M in its structured form
+   M = D + H Pi + Pi^T H^T + Pi^T C_g Pi (wing_runtime::nonlinear::StructuredMatrix): D the
+   masses m_i, H one row m_i G_i^T a per mass, C_g = sum m_i G_i^T G_i + m_b G_b^T G_b
+   + E^T J_b E, Pi the map to g. Writing it as D' + U S U^T (D' with 1 on the rows of the
+   angles and translations, U = [H~ Pi^T], S = [[0 I] [I C_g - P]]) the Woodbury identity
+   solves it in O(n WF_NG^2). */
 static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, const double *x, const double *bu,
                                double *acc)
 {
-    double *e = eq->col, *out = eq->col + WF_NX;
-    int i, j;
+    enum { K = WF_NG, K2 = 2 * WF_NG };
+    const double ez[3] = {0.0, 0.0, 1.0};
+    double gb[3 * WF_NG], cg[WF_NG * WF_NG], a[3], small[K2 * K2], rhs[K2];
+    double *h = eq->hrows;
+    int i, r, c, k, p;
+    int piv[K2];
     wf_other_forces(eq, s, theta, x, bu, acc);
     for (i = 0; i < WF_NX; ++i) {
         acc[i] = -acc[i];
     }
-    memset(e, 0, sizeof(double) * WF_NX);
-    for (j = 0; j < WF_NX; ++j) {
-        e[j] = 1.0;
-        wf_inertia_mul(eq, e, out);
-        e[j] = 0.0;
-        for (i = 0; i < WF_NX; ++i) {
-            eq->mm[i * WF_NX + j] = out[i];
+    wf_g_body(eq, gb);
+    wf_m3v(eq->rot, ez, a);
+    memset(cg, 0, sizeof cg);
+    for (i = 0; i < WF_NM; ++i) {
+        double gi[3 * WF_NG];
+        const double m = wf_mass[i];
+        memcpy(gi, gb, sizeof gi);
+        if (WF_ROT) {
+            const double *pt = eq->pt + 3 * i;
+            const double px[9] = {0.0, -pt[2], pt[1], pt[2], 0.0, -pt[0], -pt[1], pt[0], 0.0};
+            double rp[9], rpe[9];
+            wf_m3m(eq->rot, px, rp);
+            wf_m3m(rp, eq->e, rpe);
+            for (r = 0; r < 3; ++r) {
+                for (k = 0; k < 3; ++k) {
+                    gi[r * WF_NG + 1 + k] -= rpe[3 * r + k];
+                }
+            }
+        }
+        for (c = 0; c < K; ++c) {
+            h[i * K + c] = m * (gi[c] * a[0] + gi[WF_NG + c] * a[1] + gi[2 * WF_NG + c] * a[2]);
+            for (k = 0; k < K; ++k) {
+                cg[c * K + k] += m * (gi[c] * gi[k] + gi[WF_NG + c] * gi[WF_NG + k] + gi[2 * WF_NG + c] * gi[2 * WF_NG + k]);
+            }
         }
     }
-    if (wf_lu(eq->mm, eq->piv, WF_NX) != 0) {
+    for (c = 0; c < K; ++c) {
+        for (k = 0; k < K; ++k) {
+            cg[c * K + k] += wf_body[0] * (gb[c] * gb[k] + gb[WF_NG + c] * gb[WF_NG + k] + gb[2 * WF_NG + c] * gb[2 * WF_NG + k]);
+        }
+    }
+    if (WF_ROT) {
+        for (c = 0; c < 3; ++c) {
+            for (k = 0; k < 3; ++k) {
+                double acc_ = 0.0;
+                for (p = 0; p < 3; ++p) {
+                    acc_ += eq->e[3 * p + c] * wf_body[1 + p] * eq->e[3 * p + k];
+                }
+                cg[(1 + c) * K + 1 + k] += acc_;
+            }
+        }
+    }
+    /* y = D'^{-1} b, and U^T y; U's columns: H~ e_c (c < K), then Pi^T e_c */
+#define WF_U(col, row) ((col) < K ? ((row) < WF_NM ? h[(row) * K + (col)] : 0.0) \
+                                  : ((col) == K ? ((row) < WF_NM ? wf_mass[row] / WF_M_T : 0.0) \
+                                                : ((row) == WF_NM + (col) - K - 1 ? 1.0 : 0.0)))
+    for (i = 0; i < WF_NM; ++i) {
+        acc[i] /= wf_mass[i];
+    }
+    /* S^{-1} + U^T D'^{-1} U, with S^{-1} = [[-(C_g - P) I] [I 0]] */
+    for (r = 0; r < K2; ++r) {
+        for (c = 0; c < K2; ++c) {
+            double v = 0.0;
+            if (r < K && c < K) {
+                v = -(cg[r * K + c] - (r == c && r > 0 ? 1.0 : 0.0));
+            } else if (r - K == c || c - K == r) {
+                v = 1.0;
+            }
+            small[r * K2 + c] = v;
+        }
+    }
+    for (r = 0; r < K2; ++r) {
+        double t = 0.0;
+        for (i = 0; i < WF_NM; ++i) {
+            t += WF_U(r, i) * acc[i];
+        }
+        for (i = WF_NM; i < WF_NX; ++i) {
+            t += WF_U(r, i) * acc[i];
+        }
+        rhs[r] = t;
+        for (c = 0; c < K2; ++c) {
+            double v = 0.0;
+            for (i = 0; i < WF_NM; ++i) {
+                v += WF_U(r, i) * WF_U(c, i) / wf_mass[i];
+            }
+            for (i = WF_NM; i < WF_NX; ++i) {
+                v += WF_U(r, i) * WF_U(c, i);
+            }
+            small[r * K2 + c] += v;
+        }
+    }
+    if (wf_lu(small, piv, K2) != 0) {
         return -1;
     }
-    wf_lu_solve(eq->mm, eq->piv, WF_NX, acc);
+    wf_lu_solve(small, piv, K2, rhs);
+    /* x = y - D'^{-1} U z */
+    for (i = 0; i < WF_NX; ++i) {
+        double t = 0.0;
+        for (c = 0; c < K2; ++c) {
+            t += WF_U(c, i) * rhs[c];
+        }
+        acc[i] -= i < WF_NM ? t / wf_mass[i] : t;
+    }
+#undef WF_U
     return 0;
 }
 
