@@ -222,18 +222,19 @@ fn header(name: &str) -> String {
         .expect("generated header")
 }
 
-/// The lattice FMU of a paper model, as `wingc fmu MODEL --plant bilinear|nonlinear` makes
-/// it (`header` empty: the nonlinear plant).
-fn lattice_spec<'a>(name: &'a str, header: &'a str, m: &'a wing_runtime::BilinearModel) -> LatticeFmuSpec<'a> {
+/// The lattice FMU of a paper model, as `wingc fmu MODEL --plant bilinear|nonlinear` makes it.
+fn lattice_spec<'a>(
+    name: &'a str,
+    plant: LatticePlant,
+    header: &'a str,
+    m: &'a wing_runtime::BilinearModel,
+) -> LatticeFmuSpec<'a> {
     let g = &m.parts.geometry;
     LatticeFmuSpec {
         model: name,
         model_hash: wing_runtime::gait::result::model_hash_text(m.model_hash),
-        plant: if header.is_empty() {
-            LatticePlant::Nonlinear { geometry: g }
-        } else {
-            LatticePlant::Bilinear { header }
-        },
+        plant,
+        header,
         n_theta: m.n_theta(),
         n_masses: g.n_masses(),
         n_inputs: m.n_inputs(),
@@ -261,8 +262,9 @@ fn the_lattice_model_description_lists_the_variables_of_the_c_core() {
         ("high_aspect_single", "nonlinear"),
     ] {
         let m = wing_models::bilinear(name).expect("model");
-        let text = if plant == "bilinear" { header(name) } else { String::new() };
-        let s = lattice_spec(name, &text, &m);
+        let text = header(name);
+        let kind = if plant == "bilinear" { LatticePlant::Bilinear } else { LatticePlant::Nonlinear };
+        let s = lattice_spec(name, kind, &text, &m);
         let vr = defines(&s.config_header());
         let (nt, nr) = (m.n_theta() as u32, s.free_axes.len() as u32);
         for version in [FmiVersion::Fmi3, FmiVersion::Fmi2] {
@@ -286,8 +288,7 @@ fn the_lattice_model_description_lists_the_variables_of_the_c_core() {
             assert_eq!(at("tunable_v_y"), Some(vr["TUN"]));
             assert_eq!(at("tunable_k"), Some(vr["TUN"] + 1));
             let tunable = want.iter().find(|v| v.name == "tunable_k").expect("tunable_k");
-            let parameter = if plant == "bilinear" { Causality::Parameter } else { Causality::Local };
-            assert_eq!(tunable.causality, parameter, "{name} {plant}");
+            assert_eq!(tunable.causality, Causality::Parameter, "{name} {plant}");
             assert_eq!(at("v_y"), Some(vr["VEL"] + s.free_axes.iter().position(|&a| a == 1).expect("y") as u32));
             assert_eq!(at("y"), Some(vr["POS"] + s.free_axes.iter().position(|&a| a == 1).expect("y") as u32));
             assert_eq!(at("yaw"), s.rotation_free.then_some(vr["ORI"]));
@@ -324,8 +325,9 @@ fn the_lattice_glue_compiles_with_strict_flags() {
         ("high_aspect_single", "nonlinear", &[FmiVersion::Fmi3][..]),
     ] {
         let m = wing_models::bilinear(name).expect("model");
-        let text = if plant == "bilinear" { header(name) } else { String::new() };
-        let s = lattice_spec(name, &text, &m);
+        let text = header(name);
+        let kind = if plant == "bilinear" { LatticePlant::Bilinear } else { LatticePlant::Nonlinear };
+        let s = lattice_spec(name, kind, &text, &m);
         for &version in versions {
             let dir = tempfile::tempdir().expect("tempdir");
             write_sources(&s, version, dir.path());

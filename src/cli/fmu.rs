@@ -153,9 +153,9 @@ fn version(args: &FmuArgs) -> FmiVersion {
     }
 }
 
-/// `wingc fmu MODEL --plant bilinear|nonlinear`: the bilinear model (7) of the whole lattice,
-/// its matrices evaluated by the model's own C header at the FMU's tunable parameters, or
-/// the nonlinear equations (6) from the geometry at the model's tunables.
+/// `wingc fmu MODEL --plant bilinear|nonlinear`: the bilinear model (7) or the nonlinear
+/// equations (6) of the whole lattice, from the model's own C header evaluated at the FMU's
+/// tunable parameters.
 fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     let reduced_only = [
         (args.modes.is_some(), "--modes"),
@@ -190,21 +190,14 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
             prep.loaded.model.name, geometry.joints[j].stiffness
         )));
     }
-    let header = match args.plant {
-        PlantArg::Bilinear => {
-            let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
-            wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options)
-        }
-        _ => String::new(),
-    };
-    let plant = match args.plant {
-        PlantArg::Bilinear => LatticePlant::Bilinear { header: &header },
-        _ => LatticePlant::Nonlinear { geometry },
-    };
+    let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
+    let header = wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options);
+    let plant = if args.plant == PlantArg::Bilinear { LatticePlant::Bilinear } else { LatticePlant::Nonlinear };
     let spec = LatticeFmuSpec {
         model: &prep.loaded.model.name,
         model_hash: wing_runtime::gait::result::model_hash_text(bil.model_hash),
         plant,
+        header: &header,
         n_theta,
         n_masses: geometry.n_masses(),
         n_inputs: bil.n_inputs(),

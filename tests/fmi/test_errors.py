@@ -116,33 +116,18 @@ def test_steps_the_integrator_cannot_take(kind, request):
     s.freeInstance()
 
 
-@pytest.mark.parametrize("kind", ["bil3", "bil2"])
+@pytest.mark.parametrize("kind", ["bil3", "bil2", "nl3", "nl2"])
 def test_a_negative_tunable_stiffness_is_refused_at_initialization(kind, request):
-    """The bilinear FMU evaluates its matrices at the tunables when initialization ends: a
-    negative joint stiffness there is an error with the reason, not a plant."""
+    """The lattice FMUs evaluate their coefficients at the tunables when initialization
+    ends: a negative joint stiffness there is an error with the reason, not a plant."""
     log = Log()
     with pytest.raises(Exception):
         run(request.getfixturevalue(kind), log, start_values={"tunable_k": -0.001})
-    assert log.has("negative diagonal entry"), log.messages
+    assert log.has("a negative stiffness has no rest state"), log.messages
     log = Log()
     with pytest.raises(Exception):
         run(request.getfixturevalue(kind), log, start_values={"tunable_k": float("nan")})
     assert log.has("tunable_k = nan"), log.messages
-
-
-@pytest.mark.parametrize("kind", ["nl3", "nl2"])
-def test_the_nonlinear_plant_refuses_to_set_its_tunables(kind, request):
-    """The nonlinear plant's geometry is numbers: its tunables are constants, and setting one
-    is an error that says so (the instance goes on)."""
-    log = Log()
-    md, s, step = instance(request.getfixturevalue(kind), log)
-    vr = next(v.valueReference for v in md.modelVariables if v.name == "tunable_k")
-    with pytest.raises(Exception):
-        s.setReal([vr], [0.01]) if md.fmiVersion == "2.0" else s.setFloat64([vr], [0.01])
-    assert log.has(f"value reference {vr} cannot be set"), log.messages
-    step(0.0, 1e-3)
-    s.terminate()
-    s.freeInstance()
 
 
 def test_a_foreign_instantiation_token_is_refused(fmu3):

@@ -82,16 +82,18 @@ def test_co_simulation_equals_wingc_simulate(plant, version, request, work, gait
     assert abs(ref["v_z"]).max() > 1e-4 and abs(ref["pitch"]).max() > 1e-3
 
 
-def test_a_tunable_parameter_changes_the_bilinear_plant(work, bil3, gait):
-    """The bilinear plant's tunables are parameters: the FMU with tunable_k = 1.5 k equals
-    `wingc simulate --set k=...`, and differs from the default plant."""
-    md = read_model_description(str(bil3))
+@pytest.mark.parametrize("plant", list(PLANTS))
+def test_a_tunable_parameter_changes_the_plant(plant, request, work, gait):
+    """The tunables are parameters: the FMU with tunable_k = 1.5 k equals `wingc simulate
+    --set k=...`, and differs from the default plant."""
+    fmu = request.getfixturevalue(PLANTS[plant][0])
+    md = read_model_description(str(fmu))
     k = 1.5 * float(next(v.start for v in md.modelVariables if v.name == "tunable_k"))
-    args = model_args("bilinear")
-    ref = simulate_wingc(work, gait, "bil_k", 1, STEPS, *args, "--set", f"k={k!r}", "--allow-foreign-gait")
-    res = co_simulate(bil3, gait, PLANTS["bilinear"][2], 1, {"v0": V0, "tunable_k": k})
-    compare("tunable_k", res, ref)
-    default = simulate_wingc(work, gait, "bil_k0", 1, STEPS, *args)
+    args = model_args(plant)
+    ref = simulate_wingc(work, gait, f"{plant}_k", 1, STEPS, *args, "--set", f"k={k!r}", "--allow-foreign-gait")
+    res = co_simulate(fmu, gait, PLANTS[plant][2], 1, {"v0": V0, "tunable_k": k})
+    compare(f"{plant} tunable_k", res, ref)
+    default = simulate_wingc(work, gait, f"{plant}_k0", 1, STEPS, *args)
     assert abs(default["z_right_tip"] - ref["z_right_tip"]).max() > 1e-2 * abs(ref["z_right_tip"]).max()
 
 
@@ -162,15 +164,9 @@ def test_the_lattice_fmu_lists_its_variables(plant, request):
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     assert outputs == OUTPUTS
     params = {v.name: float(v.start) for v in md.modelVariables if v.causality == "parameter"}
-    consts = {v.name: float(v.start) for v in md.modelVariables if v.variability == "constant"}
-    tunables = {"tunable_v_y", "tunable_k"}
-    if plant == "bilinear":
-        assert set(params) == {"v0", "stiffness_scale"} | tunables and not consts
-        assert params["tunable_v_y"] == pytest.approx(0.4)
-    else:
-        # the nonlinear plant's geometry is numbers: its tunables are constants
-        assert set(params) == {"v0", "stiffness_scale"} and set(consts) == tunables
-        assert consts["tunable_v_y"] == pytest.approx(0.4)
+    assert set(params) == {"v0", "stiffness_scale", "tunable_v_y", "tunable_k"}
+    assert params["tunable_v_y"] == pytest.approx(0.4)
+    assert not [v for v in md.modelVariables if v.variability == "constant"]
     states = [d.variable.derivative.name for d in md.derivatives]
     assert states[:2] == ["th_0", "th_1"] and states[-6:] == ["v_x", "v_y", "v_z", "x", "y", "z"]
     md2 = read_model_description(str(fmu2))

@@ -1,8 +1,8 @@
 //! The FMU of a plant over the whole lattice (docs/fmi.md#the-lattice-plants): the bilinear
-//! model (7), whose sparse matrices the model's own generated C header (in double, its data
-//! inline) evaluates at the FMU's tunable parameters, or the nonlinear equations (6),
-//! evaluated at any configuration from geometry tables written into the configuration
-//! header. A model-independent core (`c/wingc_fmu_lattice.h`, shipped as
+//! model (7) or the nonlinear equations (6). Both take their data from the model's own
+//! generated C header (in double, its data inline), evaluated at the FMU's tunable
+//! parameters: the bilinear plant its sparse matrices, the nonlinear plant its geometry
+//! tables and coefficients. A model-independent core (`c/wingc_fmu_lattice.h`, shipped as
 //! `sources/wingc_fmu_core.h`) integrates either with the same implicit-midpoint steps as
 //! `wingc simulate --model bilinear|nonlinear`; the equations are
 //! `sources/wingc_fmu_equations.h` (`c/wingc_fmu_bilinear.h` or `c/wingc_fmu_nonlinear.h`).
@@ -14,8 +14,6 @@ use crate::emit::c::{c_safe, element};
 use crate::emit::hash::Fnv64;
 use crate::emit::Real;
 use askama::Template;
-use std::fmt::Write as _;
-use wing_model::geometry::Geometry;
 
 /// The most coordinates a lattice FMU takes: its Newton step factors a dense matrix of
 /// `(n_theta + n_r)^2` numbers (32 MB at this size, and `n^3/3` flops per refresh).
@@ -28,21 +26,14 @@ const BILINEAR: &str = include_str!("c/wingc_fmu_bilinear.h");
 /// The nonlinear equations.
 const NONLINEAR: &str = include_str!("c/wingc_fmu_nonlinear.h");
 
-/// Which equations a lattice FMU integrates, with what it needs for them.
-#[derive(Clone, Copy, Debug)]
-pub enum LatticePlant<'a> {
-    /// The bilinear model (7): the model's generated C header in double with its data inline
-    /// (`emit::c::emit_with`), evaluated at the FMU's tunable parameters.
-    Bilinear {
-        /// The header's text.
-        header: &'a str,
-    },
-    /// The nonlinear equations (6), from the geometry at the tunables the FMU was made for
-    /// (they are then constants of the FMU).
-    Nonlinear {
-        /// The numeric geometry.
-        geometry: &'a Geometry,
-    },
+/// Which equations a lattice FMU integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LatticePlant {
+    /// The bilinear model (7): the header's sparse matrices at the tunables.
+    Bilinear,
+    /// The nonlinear equations (6): the header's geometry tables and coefficients at the
+    /// tunables, evaluated at any configuration.
+    Nonlinear,
 }
 
 /// One deflection output: the body-frame z displacement of one mass.
@@ -63,8 +54,11 @@ pub struct LatticeFmuSpec<'a> {
     pub model: &'a str,
     /// The model hash, as `0x...` text.
     pub model_hash: String,
-    /// The equations and their data.
-    pub plant: LatticePlant<'a>,
+    /// The equations.
+    pub plant: LatticePlant,
+    /// The model's generated C header in double with its data inline (`emit::c::emit_with`):
+    /// both plants evaluate its arrays at the FMU's tunable parameters.
+    pub header: &'a str,
     /// Coordinates n_theta.
     pub n_theta: usize,
     /// Point masses n (the orientation angles follow them in theta).
@@ -75,8 +69,7 @@ pub struct LatticeFmuSpec<'a> {
     pub free_axes: Vec<usize>,
     /// Whether the body rotates (yaw, roll and pitch are then theta's last three entries).
     pub rotation_free: bool,
-    /// The tunables, declaration order: the start values of the bilinear plant's parameters,
-    /// the values the nonlinear plant's geometry was evaluated at.
+    /// The tunables with their start values, declaration order.
     pub tunables: Vec<(String, f64)>,
     /// The deflection outputs.
     pub deflections: Vec<Deflection>,
@@ -122,17 +115,11 @@ pub struct LatticeLayout {
 const AXES: [&str; 3] = ["x", "y", "z"];
 
 impl LatticeFmuSpec<'_> {
-    /// Whether the tunables are parameters (the bilinear plant) or constants (the nonlinear
-    /// plant, whose geometry tables are numbers).
-    pub fn tunables_are_parameters(&self) -> bool {
-        matches!(self.plant, LatticePlant::Bilinear { .. })
-    }
-
     /// The plant's name in descriptions: `bilinear` or `nonlinear`.
     pub fn plant_name(&self) -> &'static str {
         match self.plant {
-            LatticePlant::Bilinear { .. } => "bilinear",
-            LatticePlant::Nonlinear { .. } => "nonlinear",
+            LatticePlant::Bilinear => "bilinear",
+            LatticePlant::Nonlinear => "nonlinear",
         }
     }
 
@@ -141,17 +128,9 @@ impl LatticeFmuSpec<'_> {
         crate::emit::c::keywords::escape(self.model)
     }
 
-    /// The model header's file name inside `sources/` (the bilinear plant's).
+    /// The model header's file name inside `sources/`.
     pub fn header_file(&self) -> String {
         format!("{}.h", self.model_identifier())
-    }
-
-    /// The nonlinear plant's geometry tables as C (empty for the bilinear plant).
-    fn tables(&self) -> String {
-        match self.plant {
-            LatticePlant::Bilinear { .. } => String::new(),
-            LatticePlant::Nonlinear { geometry } => nonlinear_tables(geometry),
-        }
     }
 
     /// The value-reference layout.
@@ -194,10 +173,7 @@ impl LatticeFmuSpec<'_> {
         let mut h = Fnv64::default();
         h.str(self.plant_name());
         h.str(&self.model_hash);
-        match self.plant {
-            LatticePlant::Bilinear { header } => h.str(header),
-            LatticePlant::Nonlinear { .. } => h.str(&self.tables()),
-        }
+        h.str(self.header);
         for (k, v) in &self.tunables {
             h.str(k);
             h.f64(*v);
@@ -256,31 +232,21 @@ impl LatticeFmuSpec<'_> {
             "factor on every joint stiffness (K becomes stiffness_scale K); 1 is the model, must be >= 0".into(),
             1.0,
         );
-        if self.tunables_are_parameters() {
-            for (i, (name, value)) in self.tunables.iter().enumerate() {
-                param(
-                    &mut out,
-                    format!("tunable_{name}"),
-                    l.vr_tun + i as u32,
-                    None,
-                    format!("the model's tunable {name} (its .wing file's units); the matrices are evaluated at it when initialization ends"),
-                    *value,
-                );
-            }
-        } else {
-            for (i, (name, value)) in self.tunables.iter().enumerate() {
-                let mut v = var(
-                    format!("tunable_{name}"),
-                    l.vr_tun + i as u32,
-                    Causality::Local,
-                    VarKind::Tunable,
-                    None,
-                    format!("the tunable {name} the plant's geometry was evaluated at (fixed: make another FMU for another value)"),
-                );
-                v.initial = Some("exact");
-                v.start = Some(*value);
-                out.push(v);
-            }
+        for (i, (name, value)) in self.tunables.iter().enumerate() {
+            param(
+                &mut out,
+                format!("tunable_{name}"),
+                l.vr_tun + i as u32,
+                None,
+                format!(
+                    "the model's tunable {name} (its .wing file's units); the {} are evaluated at it when initialization ends",
+                    match self.plant {
+                        LatticePlant::Bilinear => "matrices",
+                        LatticePlant::Nonlinear => "masses, drag and stiffness coefficients",
+                    }
+                ),
+                *value,
+            );
         }
         let mut output = |name: String, vr: u32, unit, description: String| {
             let mut v = var(name, vr, Causality::Output, VarKind::Velocity, Some(unit), description);
@@ -292,7 +258,10 @@ impl LatticeFmuSpec<'_> {
                 format!("v_{}", AXES[a]),
                 l.vr_vel + c as u32,
                 "m/s",
-                format!("centre-of-mass velocity along body {}", AXES[a]),
+                format!(
+                    "centre-of-mass velocity along {} (the translation rate r_t', as the simulator records it)",
+                    AXES[a]
+                ),
             );
         }
         for (c, &a) in self.free_axes.iter().enumerate() {
@@ -402,12 +371,12 @@ impl LatticeFmuSpec<'_> {
             description: xml(&format!(
                 "{} of model {} over all {} coordinates, driven by actuator torques; tunables {} {} (model hash {})",
                 match self.plant {
-                    LatticePlant::Bilinear { .. } => "Bilinear plant (7)",
-                    LatticePlant::Nonlinear { .. } => "Nonlinear plant (6)",
+                    LatticePlant::Bilinear => "Bilinear plant (7)",
+                    LatticePlant::Nonlinear => "Nonlinear plant (6)",
                 },
                 self.model,
                 self.n_theta,
-                if self.tunables_are_parameters() { "(start values)" } else { "(fixed)" },
+                "(start values)",
                 if tunables.is_empty() { "none".into() } else { tunables.join(", ") },
                 self.model_hash
             )),
@@ -430,16 +399,8 @@ impl LatticeFmuSpec<'_> {
             plant: self.plant_name(),
             p: prefix.clone(),
             up: prefix.to_uppercase(),
-            header_file: match self.plant {
-                LatticePlant::Bilinear { .. } => Some(self.header_file()),
-                LatticePlant::Nonlinear { .. } => None,
-            },
-            tables: self.tables(),
-            rotation_free: u8::from(self.rotation_free),
-            n_masses: self.n_masses,
-            tunable_names: self.tunables.iter().map(|(k, _)| format!("\"{}\"", c_safe(k))).collect(),
+            header_file: self.header_file(),
             tunable_values: self.tunables.iter().map(|(_, v)| element(*v, Real::Double)).collect(),
-            parameters: u8::from(self.tunables_are_parameters()),
             token: self.token(),
             axes: if self.free_axes.is_empty() { vec![0] } else { self.free_axes.clone() },
             forward,
@@ -468,15 +429,12 @@ impl LatticeFmuSpec<'_> {
         out.push(file(format!("sources/{}", version.glue_file()), glue(version).to_string()));
         out.push(file("sources/wingc_fmu_core.h".into(), CORE.to_string()));
         out.push(file(format!("sources/{CONFIG_FILE}"), self.config_header()));
-        match self.plant {
-            LatticePlant::Bilinear { header } => {
-                out.push(file("sources/wingc_fmu_equations.h".into(), BILINEAR.to_string()));
-                out.push(file(format!("sources/{}", self.header_file()), header.to_string()));
-            }
-            LatticePlant::Nonlinear { .. } => {
-                out.push(file("sources/wingc_fmu_equations.h".into(), NONLINEAR.to_string()));
-            }
-        }
+        let equations = match self.plant {
+            LatticePlant::Bilinear => BILINEAR,
+            LatticePlant::Nonlinear => NONLINEAR,
+        };
+        out.push(file("sources/wingc_fmu_equations.h".into(), equations.to_string()));
+        out.push(file(format!("sources/{}", self.header_file()), self.header.to_string()));
         for (name, text) in STANDARD_HEADERS {
             out.push(file(format!("sources/{name}"), text.to_string()));
         }
@@ -494,71 +452,6 @@ impl FmuSources for LatticeFmuSpec<'_> {
     }
 }
 
-/// The geometry of the nonlinear plant as C arrays (docs/fmi.md#the-lattice-plants): per
-/// mass its mass, drag coefficients, side, nominal position, root point and neighbours; the
-/// body; the joints' stencils, stiffnesses and the actuated joints.
-fn nonlinear_tables(g: &Geometry) -> String {
-    let num = |x: f64| element(x, Real::Double);
-    let idx = |i: Option<usize>| i.map_or(-1, |i| i as i64);
-    let list = |items: Vec<String>| if items.is_empty() { "0".to_string() } else { items.join(", ") };
-    let mut s = String::new();
-    let n = g.masses.len();
-    let mut arr = |ty: &str, name: &str, len: usize, items: Vec<String>| {
-        let _ = writeln!(s, "static const {ty} {name}[{}] = {{{}}};", len.max(1), list(items));
-    };
-    arr("double", "wf_mass", n, g.masses.iter().map(|m| num(m.mass)).collect());
-    arr("double", "wf_cn", n, g.masses.iter().map(|m| num(m.c_n)).collect());
-    arr("double", "wf_ct", n, g.masses.iter().map(|m| num(m.c_t)).collect());
-    arr("double", "wf_side", n, g.masses.iter().map(|m| num(g.wings.get(m.wing).map_or(1.0, |w| w.side))).collect());
-    arr("double", "wf_pos", 3 * n, g.masses.iter().flat_map(|m| m.position.map(num)).collect());
-    arr("double", "wf_root", 3 * n, g.masses.iter().flat_map(|m| m.root_point.map(num)).collect());
-    arr(
-        "int",
-        "wf_nbr",
-        4 * n,
-        g.masses
-            .iter()
-            .flat_map(|m| [m.span_in, m.span_out, m.chord_prev, m.chord_next].map(|i| idx(i).to_string()))
-            .collect(),
-    );
-    let b = &g.body;
-    arr(
-        "double",
-        "wf_body",
-        7,
-        [b.mass, b.inertia[0], b.inertia[1], b.inertia[2], b.drag[0], b.drag[1], b.drag[2]].map(num).to_vec(),
-    );
-    arr("int", "wf_axis_free", 3, g.free_axes.map(|f| u8::from(f).to_string()).to_vec());
-    let mut start = vec!["0".to_string()];
-    let mut total = 0;
-    for j in &g.joints {
-        total += j.stencil.len();
-        start.push(total.to_string());
-    }
-    let nj = g.joints.len();
-    arr("int", "wf_joint_start", nj + 1, start);
-    arr(
-        "int",
-        "wf_stencil_mass",
-        total,
-        g.joints.iter().flat_map(|j| j.stencil.iter().map(|p| p.0.to_string())).collect(),
-    );
-    arr(
-        "double",
-        "wf_stencil_coeff",
-        total,
-        g.joints.iter().flat_map(|j| j.stencil.iter().map(|p| num(p.1))).collect(),
-    );
-    arr("double", "wf_joint_k", nj, g.joints.iter().map(|j| num(j.stiffness)).collect());
-    let actuated: Vec<String> =
-        g.joints.iter().enumerate().filter(|(_, j)| j.actuated).map(|(i, _)| i.to_string()).collect();
-    let na = actuated.len();
-    arr("int", "wf_actuated", na, actuated);
-    let _ = writeln!(s, "#define WF_NJ {nj}");
-    let _ = writeln!(s, "#define WF_M_T {}", num(g.total_mass()));
-    s
-}
-
 #[derive(Template)]
 #[template(path = "fmu_lattice_config.h.txt", escape = "none")]
 struct LatticeConfig {
@@ -567,13 +460,8 @@ struct LatticeConfig {
     plant: &'static str,
     p: String,
     up: String,
-    header_file: Option<String>,
-    tables: String,
-    rotation_free: u8,
-    n_masses: usize,
-    tunable_names: Vec<String>,
+    header_file: String,
     tunable_values: Vec<String>,
-    parameters: u8,
     token: String,
     axes: Vec<usize>,
     forward: i64,

@@ -29,16 +29,6 @@ static double wf_dot(const double *a, const double *b, int n)
     return acc;
 }
 
-/* A sparse matrix of the model header (pattern from the header, values owned). */
-typedef struct {
-    int nrows;
-    int ncols;
-    int nnz;
-    const int *col_ptr;
-    const int *row_idx;
-    double *val;
-} wf_csc;
-
 /* The bilinear plant at its tunables. */
 typedef struct {
     double *mu;                /* mu_a = m_a / m_t over th */
@@ -84,58 +74,6 @@ static void wf_eq_release(wf_equations *eq)
     free(eq->j0piv);
     free(eq->work);
     memset(eq, 0, sizeof *eq);
-}
-
-/* The array of the model header called `name`, or NULL. */
-static const wf_array *wf_find(const char *name)
-{
-    int i;
-    for (i = 0; i < WF_N_ARRAYS; ++i) {
-        if (strcmp(wf_arrays[i].name, name) == 0) {
-            return &wf_arrays[i];
-        }
-    }
-    return NULL;
-}
-
-/* Evaluates the array `name` at p into a new buffer of its values; checks its shape
-   (nrows x ncols, sparse or dense) and that every value is finite. */
-static int wf_eval(const char *name, const wf_params *p, int nrows, int ncols, int sparse, wf_csc *out,
-                   double **dense, char *why, size_t n)
-{
-    const wf_array *a = wf_find(name);
-    double *val;
-    int i;
-    if (a == NULL || a->nrows != nrows || a->ncols != ncols || (a->col_ptr != NULL) != (sparse != 0)) {
-        snprintf(why, n, "the model header has no array %s of %d x %d: the FMU's sources do not belong together",
-                 name, nrows, ncols);
-        return -1;
-    }
-    val = (double *)malloc(sizeof(double) * (size_t)(a->len > 0 ? a->len : 1));
-    if (val == NULL) {
-        snprintf(why, n, "out of memory evaluating %s", name);
-        return -1;
-    }
-    a->values(p, val);
-    for (i = 0; i < a->len; ++i) {
-        if (!isfinite(val[i])) {
-            snprintf(why, n, "entry %d of %s is not finite at the tunables given: check the tunable parameters", i,
-                     name);
-            free(val);
-            return -1;
-        }
-    }
-    if (sparse) {
-        out->nrows = a->nrows;
-        out->ncols = a->ncols;
-        out->nnz = a->len;
-        out->col_ptr = a->col_ptr;
-        out->row_idx = a->row_idx;
-        out->val = val;
-    } else {
-        *dense = val;
-    }
-    return 0;
 }
 
 /* y = E^T C E x (C a core over (th, zeta)), or with `transpose` y = E^T C^T E x. */

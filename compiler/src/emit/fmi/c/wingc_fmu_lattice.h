@@ -1,8 +1,9 @@
 /* The FMU instance of a wingc plant over the whole lattice (the bilinear model (7) or the
  * nonlinear equations (6)), shared by the FMI 3 and FMI 2 glue (wingc_fmi3.c, wingc_fmi2.c);
  * in the FMU it is sources/wingc_fmu_core.h. It is the same for every model and both plants:
- * what is the model's comes from wingc_fmu_config.h (generated), and the equations from
- * wingc_fmu_equations.h (one per plant). See docs/fmi.md of wingc.
+ * what is the model's comes from wingc_fmu_config.h (generated) and the model's generated C
+ * header it includes (whose arrays give the coefficients at the tunable parameters), and
+ * the equations from wingc_fmu_equations.h (one per plant). See docs/fmi.md of wingc.
  *
  * The state is (th, x) with x = (th', v): th the coordinates (the masses' z displacements,
  * then yaw, roll and pitch when the rotation is free), v the free centre-of-mass velocities.
@@ -22,7 +23,8 @@
  * with s the parameter stiffness_scale. Co-Simulation: a communication step of length h is
  * one implicit-midpoint step (th_m = th + h/2 th' + h/4 delta_th', x_m = x + delta/2), solved
  * by Newton's method with a dense LU of the Jacobian, reused over steps and refreshed when
- * the iteration slows down: the same steps as `wingc simulate --model bilinear|nonlinear`.
+ * the iteration slows down: the step of `wingc simulate --model bilinear|nonlinear`, solved
+ * to a tighter tolerance (the two agree to the simulator's Newton tolerance).
  * Model Exchange: the states (th, th', v, r) and their derivatives.
  *
  * Every failure (a bad parameter, a non-finite input, a step the integrator cannot take)
@@ -121,6 +123,68 @@ static void wf_lu_solve(const double *a, const int *piv, int n, double *b)
         }
         b[i] = acc / a[i * n + i];
     }
+}
+
+/* A sparse matrix of the model header (pattern from the header, values owned). */
+typedef struct {
+    int nrows;
+    int ncols;
+    int nnz;
+    const int *col_ptr;
+    const int *row_idx;
+    double *val;
+} wf_csc;
+
+/* The array of the model header called `name`, or NULL. */
+static const wf_array *wf_find(const char *name)
+{
+    int i;
+    for (i = 0; i < WF_N_ARRAYS; ++i) {
+        if (strcmp(wf_arrays[i].name, name) == 0) {
+            return &wf_arrays[i];
+        }
+    }
+    return NULL;
+}
+
+/* Evaluates the array `name` at p into a new buffer of its values; checks its shape
+   (nrows x ncols, sparse or dense) and that every value is finite. */
+static int wf_eval(const char *name, const wf_params *p, int nrows, int ncols, int sparse, wf_csc *out,
+                   double **dense, char *why, size_t n)
+{
+    const wf_array *a = wf_find(name);
+    double *val;
+    int i;
+    if (a == NULL || a->nrows != nrows || a->ncols != ncols || (a->col_ptr != NULL) != (sparse != 0)) {
+        snprintf(why, n, "the model header has no array %s of %d x %d: the FMU's sources do not belong together",
+                 name, nrows, ncols);
+        return -1;
+    }
+    val = (double *)malloc(sizeof(double) * (size_t)(a->len > 0 ? a->len : 1));
+    if (val == NULL) {
+        snprintf(why, n, "out of memory evaluating %s", name);
+        return -1;
+    }
+    a->values(p, val);
+    for (i = 0; i < a->len; ++i) {
+        if (!isfinite(val[i])) {
+            snprintf(why, n, "entry %d of %s is not finite at the tunables given: check the tunable parameters", i,
+                     name);
+            free(val);
+            return -1;
+        }
+    }
+    if (sparse) {
+        out->nrows = a->nrows;
+        out->ncols = a->ncols;
+        out->nnz = a->len;
+        out->col_ptr = a->col_ptr;
+        out->row_idx = a->row_idx;
+        out->val = val;
+    } else {
+        *dense = val;
+    }
+    return 0;
 }
 
 #include "wingc_fmu_equations.h"
@@ -261,14 +325,6 @@ static int wf_build(wf_instance *in)
         return 0;
     }
     wf_release(in);
-    in->jac = (double *)malloc(sizeof(double) * (size_t)WF_NX * WF_NX);
-    in->piv = (int *)malloc(sizeof(int) * (size_t)WF_NX);
-    if (in->jac == NULL || in->piv == NULL) {
-        wf_logf(in, 1, "out of memory: the plant of %d coordinates needs %.0f MB", WF_NT,
-                8e-6 * (double)WF_NX * WF_NX);
-        wf_release(in);
-        return -1;
-    }
     why[0] = '\0';
     if (wf_eq_build(&in->eq, in->tun, why, sizeof why) != 0) {
         wf_logf(in, 1, "%s", why);
@@ -296,6 +352,9 @@ static int wf_initialize(wf_instance *in)
 static int wf_derivatives(wf_instance *in, double *der)
 {
     int j, c;
+    if (wf_check_parameters(in) != 0) {
+        return -1;
+    }
     for (j = 0; j < WF_NU; ++j) {
         if (!isfinite(in->u[j])) {
             wf_logf(in, 1, "input u_%d is not a finite number", j);
@@ -315,6 +374,13 @@ static int wf_derivatives(wf_instance *in, double *der)
     }
     for (c = 0; c < WF_NR; ++c) {
         der[2 * WF_NT + WF_NR + c] = in->x[WF_NT + c];
+    }
+    for (j = 0; j < WF_N_STATES; ++j) {
+        if (!isfinite(der[j])) {
+            wf_logf(in, 1, "the derivative of continuous state %d is not finite: the state or the inputs are out of "
+                    "the plant's range", j);
+            return -1;
+        }
     }
     return 0;
 }
@@ -352,6 +418,9 @@ static int wf_set_states(wf_instance *in, const double *x)
         in->x[WF_NT + c] = x[2 * WF_NT + c];
         in->pos[wf_axes[c]] = x[2 * WF_NT + WF_NR + c];
     }
+    /* a state set from outside: the last step's increment no longer predicts the next */
+    memset(in->delta, 0, sizeof in->delta);
+    in->jac_h = 0.0;
     return 0;
 }
 #endif
@@ -411,8 +480,7 @@ static int wf_set(wf_instance *in, unsigned vr, double value)
             return -1;
         }
         in->u[vr - WF_VR_U] = value;
-    } else if (vr == WF_VR_V0 || vr == WF_VR_KSCALE ||
-               (WF_TUNABLES_ARE_PARAMETERS && vr >= WF_VR_TUN && vr < WF_VR_TUN + WF_N_TUNABLES)) {
+    } else if (vr == WF_VR_V0 || vr == WF_VR_KSCALE || (vr >= WF_VR_TUN && vr < WF_VR_TUN + WF_N_TUNABLES)) {
         if (in->initialized) {
             wf_logf(in, 1, "the parameter with value reference %u is fixed: it can be set only before "
                     "initialization ends", vr);
@@ -439,6 +507,8 @@ static int wf_set(wf_instance *in, unsigned vr, double value)
         } else {
             in->x[vr - WF_VR_THD] = value;
         }
+        memset(in->delta, 0, sizeof in->delta);
+        in->jac_h = 0.0;
     } else {
         wf_logf(in, 1, "the variable with value reference %u cannot be set", vr);
         return -1;
@@ -461,6 +531,19 @@ static void wf_midpoint(wf_instance *in, double h)
 /* Makes and factors the Jacobian of the midpoint equations at the current midpoint. */
 static int wf_refresh(wf_instance *in, double h)
 {
+    if (in->jac == NULL) {
+        /* made on the first step: Model Exchange never needs it */
+        in->jac = (double *)malloc(sizeof(double) * (size_t)WF_NX * WF_NX);
+        in->piv = (int *)malloc(sizeof(int) * (size_t)WF_NX);
+        if (in->jac == NULL || in->piv == NULL) {
+            free(in->jac);
+            free(in->piv);
+            in->jac = NULL;
+            in->piv = NULL;
+            in->jac_h = 0.0;
+            return -1;
+        }
+    }
     if (wf_eq_jacobian(&in->eq, h, in->k_scale, in->thm, in->xm, in->jac) != 0 ||
         wf_lu(in->jac, in->piv, WF_NX) != 0) {
         in->jac_h = 0.0;
@@ -562,6 +645,15 @@ static int wf_do_step(wf_instance *in, double h)
                         : "the iteration diverged: the step is too long or the motion diverged");
         return -1;
     }
+    for (i = 0; i < WF_NX; ++i) {
+        if (!isfinite(in->x[i] + in->delta[i]) || (i < WF_NT && !isfinite(in->theta[i] + h * in->xm[i]))) {
+            memcpy(in->delta, in->start, sizeof in->delta);
+            in->jac_h = 0.0;
+            wf_logf(in, 1, "step from t = %g s of length h = %g s failed: the new state is not finite: the step is "
+                    "too long or the motion diverged", in->t, h);
+            return -1;
+        }
+    }
     for (i = 0; i < WF_NT; ++i) {
         in->theta[i] += h * in->xm[i];
     }
@@ -577,7 +669,8 @@ static int wf_do_step(wf_instance *in, double h)
     return 0;
 singular:
     memcpy(in->delta, in->start, sizeof in->delta);
-    wf_logf(in, 1, "step from t = %g s of length h = %g s failed: the step Jacobian is singular", in->t, h);
+    wf_logf(in, 1, "step from t = %g s of length h = %g s failed: the step Jacobian is singular (or there is no "
+            "memory for it)", in->t, h);
     return -1;
 }
 

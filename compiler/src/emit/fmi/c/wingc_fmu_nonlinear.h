@@ -4,9 +4,10 @@
  *
  *   M(th) q'' + h(th, q') + s K th + R(th) q' = B u,    q = (th, r_t)
  *
- * evaluated at any configuration, without Taylor expansion, from the geometry tables of
- * wingc_fmu_config.h: the masses' nominal positions, neighbours and coefficients, the body,
- * the joints. It follows wing_runtime::nonlinear of wingc step by step: the velocity of
+ * evaluated at any configuration, without Taylor expansion, from the model's generated C
+ * header (included by wingc_fmu_config.h): its tables of the masses (nominal positions,
+ * neighbours), the joints (stencils) and the wings, and its coefficient arrays (masses,
+ * drag, stiffness, body) evaluated at the FMU's tunable parameters. It follows wing_runtime::nonlinear of wingc step by step: the velocity of
  * mass i is r_i' = r_b' + R (w x P_i + z_i' e_z), P_i = p_i + z_i e_z the body-frame point,
  * R = Rz(yaw) Ry(roll) Rx(pitch), w = E(phi) phi' the body angular velocity, and every
  * product M x, R q', h(th, q') is a generalized force sum_i W_i^T f_i, O(n).
@@ -17,9 +18,21 @@
 /* global coordinates of the structured velocity map: zeta, the angles, r_t */
 #define WF_NG (1 + 3 * WF_ROT + WF_NR)
 
-/* The nonlinear plant's scratch: the configuration-dependent quantities at the current
-   th (the pose, the masses' body points and drag tensors) and the structured M's rows. */
+/* The nonlinear plant at its tunables: the geometry and coefficients, and the scratch of
+   the configuration-dependent quantities at the current th (the pose, the masses' body
+   points and drag tensors) and the structured M's rows. */
 typedef struct {
+    double *mass;      /* m_i */
+    double *cn;        /* normal drag c_n per mass */
+    double *ct;        /* tangential drag c_t per mass */
+    double *side;      /* the wing side s = +1 / -1 per mass */
+    double *pos;       /* nominal body-frame position (3 per mass) */
+    double *root;      /* root point of the mass's row (3 per mass) */
+    int *nbr;          /* span_in, span_out, chord_prev, chord_next (4 per mass, -1: none) */
+    double *jk;        /* stiffness per joint */
+    double body[7];    /* m_b, J_b (x, y, z), a_b (x, y, z) */
+    double m_t;        /* total mass */
+    int free_ax[3];    /* 1 on the free translation axes */
     double rot[9];     /* R(phi), body to inertial, row-major */
     double e[9];       /* E(phi): w = E phi' (zero when the rotation is fixed) */
     double c[3];       /* centre of mass of masses and body, body frame: c_0 + zeta e_z */
@@ -36,6 +49,14 @@ typedef struct {
 
 static void wf_eq_release(wf_equations *eq)
 {
+    free(eq->mass);
+    free(eq->cn);
+    free(eq->ct);
+    free(eq->side);
+    free(eq->pos);
+    free(eq->root);
+    free(eq->nbr);
+    free(eq->jk);
     free(eq->pt);
     free(eq->drag);
     free(eq->vm);
@@ -46,11 +67,25 @@ static void wf_eq_release(wf_equations *eq)
     memset(eq, 0, sizeof *eq);
 }
 
+/* The geometry from the model header's tables and its coefficients at the tunables: per
+   wing (m_i, c_n, c_t, spanwise and chordwise stiffness; the root joints take the spanwise
+   one) for a uniform model, per mass and per joint for one with fields. */
 static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
 {
+    wf_params p = wf_params_default();
+    double *coef = NULL, *jst = NULL, *bodyc = NULL, *mt = NULL;
+    const wf_array *per_mass = wf_find("mass_coefficients");
     int i, k;
-    (void)tun;
     memset(eq, 0, sizeof *eq);
+    wf_params_from_array(&p, tun);
+    eq->mass = (double *)malloc(sizeof(double) * WF_NM);
+    eq->cn = (double *)malloc(sizeof(double) * WF_NM);
+    eq->ct = (double *)malloc(sizeof(double) * WF_NM);
+    eq->side = (double *)malloc(sizeof(double) * WF_NM);
+    eq->pos = (double *)malloc(sizeof(double) * 3 * WF_NM);
+    eq->root = (double *)malloc(sizeof(double) * 3 * WF_NM);
+    eq->nbr = (int *)malloc(sizeof(int) * 4 * WF_NM);
+    eq->jk = (double *)malloc(sizeof(double) * (WF_N_JOINTS > 0 ? WF_N_JOINTS : 1));
     eq->pt = (double *)malloc(sizeof(double) * 3 * WF_NM);
     eq->drag = (double *)malloc(sizeof(double) * 9 * WF_NM);
     eq->vm = (double *)malloc(sizeof(double) * 3 * WF_NM);
@@ -58,28 +93,86 @@ static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
     eq->col = (double *)malloc(sizeof(double) * 2 * WF_NX);
     eq->hrows = (double *)malloc(sizeof(double) * WF_NG * WF_NM);
     eq->f = (double *)malloc(sizeof(double) * WF_NX);
-    if (eq->pt == NULL || eq->drag == NULL || eq->vm == NULL || eq->fm == NULL || eq->col == NULL ||
-        eq->hrows == NULL || eq->f == NULL) {
-        snprintf(why, n, "out of memory: the nonlinear plant of %d coordinates needs %.0f MB", WF_NT,
-                 8e-6 * (double)WF_NX * WF_NX);
+    if (eq->mass == NULL || eq->cn == NULL || eq->ct == NULL || eq->side == NULL || eq->pos == NULL ||
+        eq->root == NULL || eq->nbr == NULL || eq->jk == NULL || eq->pt == NULL || eq->drag == NULL ||
+        eq->vm == NULL || eq->fm == NULL || eq->col == NULL || eq->hrows == NULL || eq->f == NULL) {
+        snprintf(why, n, "out of memory: the nonlinear plant of %d masses", WF_NM);
         return -1;
     }
-    for (i = 0; i < WF_NJ; ++i) {
-        if (!(wf_joint_k[i] >= 0.0)) {
-            snprintf(why, n, "joint %d has the stiffness %g: a negative stiffness has no rest state", i, wf_joint_k[i]);
+    if (wf_eval("body_coefficients", &p, 7, 1, 0, NULL, &bodyc, why, n) != 0 ||
+        wf_eval("total_mass", &p, 1, 1, 0, NULL, &mt, why, n) != 0) {
+        free(bodyc);
+        return -1;
+    }
+    memcpy(eq->body, bodyc, sizeof eq->body);
+    eq->m_t = mt[0];
+    free(bodyc);
+    free(mt);
+    if (per_mass != NULL) {
+        if (wf_eval("mass_coefficients", &p, 3 * WF_NM, 1, 0, NULL, &coef, why, n) != 0 ||
+            wf_eval("joint_stiffness", &p, WF_N_JOINTS, 1, 0, NULL, &jst, why, n) != 0) {
+            free(coef);
+            return -1;
+        }
+        for (i = 0; i < WF_NM; ++i) {
+            eq->mass[i] = coef[3 * i];
+            eq->cn[i] = coef[3 * i + 1];
+            eq->ct[i] = coef[3 * i + 2];
+        }
+        for (i = 0; i < WF_N_JOINTS; ++i) {
+            eq->jk[i] = jst[i];
+        }
+    } else {
+        if (wf_eval("wing_coefficients", &p, 5 * WF_N_WINGS, 1, 0, NULL, &coef, why, n) != 0) {
+            return -1;
+        }
+        for (i = 0; i < WF_NM; ++i) {
+            const double *w = coef + 5 * wf_masses[i].wing;
+            eq->mass[i] = w[0];
+            eq->cn[i] = w[1];
+            eq->ct[i] = w[2];
+        }
+        for (i = 0; i < WF_N_JOINTS; ++i) {
+            const double *w = coef + 5 * wf_joints[i].wing;
+            eq->jk[i] = wf_joints[i].kind == WF_JOINT_CHORD ? w[4] : w[3];
+        }
+    }
+    free(coef);
+    free(jst);
+    for (i = 0; i < WF_NM; ++i) {
+        eq->side[i] = wf_wings[wf_masses[i].wing].side;
+        for (k = 0; k < 3; ++k) {
+            eq->pos[3 * i + k] = wf_masses[i].position[k];
+            eq->root[3 * i + k] = wf_masses[i].root_point[k];
+        }
+        eq->nbr[4 * i] = wf_masses[i].span_in;
+        eq->nbr[4 * i + 1] = wf_masses[i].span_out;
+        eq->nbr[4 * i + 2] = wf_masses[i].chord_prev;
+        eq->nbr[4 * i + 3] = wf_masses[i].chord_next;
+    }
+    eq->free_ax[0] = WF_FREE_X;
+    eq->free_ax[1] = WF_FREE_Y;
+    eq->free_ax[2] = WF_FREE_Z;
+    if (!(eq->m_t > 0.0)) {
+        snprintf(why, n, "the total mass is %g kg at the tunables given: it must be positive", eq->m_t);
+        return -1;
+    }
+    for (i = 0; i < WF_N_JOINTS; ++i) {
+        if (!(eq->jk[i] >= 0.0)) {
+            snprintf(why, n, "joint %d has the stiffness %g: a negative stiffness has no rest state", i, eq->jk[i]);
             return -1;
         }
     }
     for (i = 0; i < WF_NM; ++i) {
-        if (!(wf_mass[i] > 0.0)) {
-            snprintf(why, n, "mass %d is %g kg: every point mass must be positive", i, wf_mass[i]);
+        if (!(eq->mass[i] > 0.0)) {
+            snprintf(why, n, "mass %d is %g kg: every point mass must be positive", i, eq->mass[i]);
             return -1;
         }
     }
     for (k = 0; k < 3; ++k) {
         eq->c0[k] = 0.0;
         for (i = 0; i < WF_NM; ++i) {
-            eq->c0[k] += wf_pos[3 * i + k] * (wf_mass[i] / WF_M_T);
+            eq->c0[k] += eq->pos[3 * i + k] * (eq->mass[i] / eq->m_t);
         }
     }
     return 0;
@@ -130,7 +223,7 @@ static void wf_at(wf_equations *eq, const double *theta)
     double zeta = 0.0;
     int i, k;
     for (i = 0; i < WF_NM; ++i) {
-        zeta += (wf_mass[i] / WF_M_T) * theta[i];
+        zeta += (eq->mass[i] / eq->m_t) * theta[i];
     }
     for (k = 0; k < 3; ++k) {
         eq->phi[k] = WF_ROT ? theta[WF_NM + k] : 0.0;
@@ -156,17 +249,17 @@ static void wf_at(wf_equations *eq, const double *theta)
     eq->c[1] = eq->c0[1];
     eq->c[2] = eq->c0[2] + zeta;
     for (i = 0; i < WF_NM; ++i) {
-        eq->pt[3 * i] = wf_pos[3 * i];
-        eq->pt[3 * i + 1] = wf_pos[3 * i + 1];
-        eq->pt[3 * i + 2] = wf_pos[3 * i + 2] + theta[i];
+        eq->pt[3 * i] = eq->pos[3 * i];
+        eq->pt[3 * i + 1] = eq->pos[3 * i + 1];
+        eq->pt[3 * i + 2] = eq->pos[3 * i + 2] + theta[i];
     }
     for (i = 0; i < WF_NM; ++i) {
-        const int *nb = wf_nbr + 4 * i;
+        const int *nb = eq->nbr + 4 * i;
         const double *here = eq->pt + 3 * i;
         double inner[3], ts[3], tc[3], cr[3], norm, s;
         int r, q;
         for (k = 0; k < 3; ++k) {
-            inner[k] = nb[0] >= 0 ? eq->pt[3 * nb[0] + k] : wf_root[3 * i + k];
+            inner[k] = nb[0] >= 0 ? eq->pt[3 * nb[0] + k] : eq->root[3 * i + k];
         }
         for (k = 0; k < 3; ++k) {
             ts[k] = (nb[1] >= 0 ? eq->pt[3 * nb[1] + k] : here[k]) - inner[k];
@@ -184,14 +277,14 @@ static void wf_at(wf_equations *eq, const double *theta)
         }
         wf_cross(ts, tc, cr);
         norm = sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-        s = wf_side[i] / norm;
+        s = eq->side[i] / norm;
         for (k = 0; k < 3; ++k) {
             cr[k] *= s;
         }
         for (r = 0; r < 3; ++r) {
             for (q = 0; q < 3; ++q) {
                 const double nn = cr[r] * cr[q];
-                eq->drag[9 * i + 3 * r + q] = nn * wf_cn[i] + ((r == q ? 1.0 : 0.0) - nn) * wf_ct[i];
+                eq->drag[9 * i + 3 * r + q] = nn * eq->cn[i] + ((r == q ? 1.0 : 0.0) - nn) * eq->ct[i];
             }
         }
     }
@@ -204,7 +297,7 @@ static void wf_velocities(wf_equations *eq, const double *qdot, double *body, do
     double zeta_dot = 0.0, rt_dot[3] = {0.0, 0.0, 0.0}, t[3], t2[3];
     int i, k, c;
     for (i = 0; i < WF_NM; ++i) {
-        zeta_dot += (wf_mass[i] / WF_M_T) * qdot[i];
+        zeta_dot += (eq->mass[i] / eq->m_t) * qdot[i];
     }
     for (k = 0; k < 3; ++k) {
         phi_dot[k] = WF_ROT ? qdot[WF_NM + k] : 0.0;
@@ -218,7 +311,7 @@ static void wf_velocities(wf_equations *eq, const double *qdot, double *body, do
     t[2] += zeta_dot;
     wf_m3v(eq->rot, t, t2);
     for (k = 0; k < 3; ++k) {
-        body[k] = wf_axis_free[k] ? rt_dot[k] - t2[k] : 0.0;
+        body[k] = eq->free_ax[k] ? rt_dot[k] - t2[k] : 0.0;
     }
     for (i = 0; i < WF_NM; ++i) {
         wf_cross(omega, eq->pt + 3 * i, t);
@@ -257,14 +350,14 @@ static void wf_generalized_force(wf_equations *eq, const double *fb, const doubl
     /* G_b^T total: column 0 is -F R e_z, columns 1..3 F R [c]x E, then the unit columns of r_t */
     gsum[0] = 0.0;
     for (k = 0; k < 3; ++k) {
-        if (wf_axis_free[k]) {
+        if (eq->free_ax[k]) {
             gsum[0] -= a[k] * total[k];
         }
     }
     if (WF_ROT) {
         double ft[3], rtf[3], cxe[3];
         for (k = 0; k < 3; ++k) {
-            ft[k] = wf_axis_free[k] ? total[k] : 0.0;
+            ft[k] = eq->free_ax[k] ? total[k] : 0.0;
         }
         /* (F R [c]x E)^T ft = E^T [c]x^T R^T ft = -E^T (c x (R^T ft)) */
         wf_m3tv(eq->rot, ft, rtf);
@@ -281,7 +374,7 @@ static void wf_generalized_force(wf_equations *eq, const double *fb, const doubl
         gsum[1 + 3 * WF_ROT + c] = total[wf_axes[c]];
     }
     for (i = 0; i < WF_NM; ++i) {
-        out[i] += (wf_mass[i] / WF_M_T) * gsum[0];
+        out[i] += (eq->mass[i] / eq->m_t) * gsum[0];
     }
     if (WF_ROT) {
         wf_m3tv(eq->e, moment, t);
@@ -302,12 +395,12 @@ static void wf_inertia_mul(wf_equations *eq, const double *x, double *out)
     wf_velocities(eq, x, body, omega, phi_dot);
     for (i = 0; i < WF_NM; ++i) {
         for (k = 0; k < 3; ++k) {
-            eq->fm[3 * i + k] = eq->vm[3 * i + k] * wf_mass[i];
+            eq->fm[3 * i + k] = eq->vm[3 * i + k] * eq->mass[i];
         }
     }
     for (k = 0; k < 3; ++k) {
-        tau[k] = wf_body[1 + k] * omega[k];
-        fb[k] = body[k] * wf_body[0];
+        tau[k] = eq->body[1 + k] * omega[k];
+        fb[k] = body[k] * eq->body[0];
     }
     wf_generalized_force(eq, fb, tau, out);
 }
@@ -326,7 +419,7 @@ static void wf_damping_mul(wf_equations *eq, const double *qdot, double *out)
     }
     wf_m3tv(eq->rot, body, t);
     for (k = 0; k < 3; ++k) {
-        t2[k] = wf_body[4 + k] * t[k];
+        t2[k] = eq->body[4 + k] * t[k];
     }
     wf_m3v(eq->rot, t2, fb);
     wf_generalized_force(eq, fb, zero, out);
@@ -348,7 +441,7 @@ static void wf_velocity_force(wf_equations *eq, const double *qdot, double *out)
         wdot0[2] = -bd * gd * cg + ad * (-bd * sb * cg - gd * cb * sg);
     }
     for (i = 0; i < WF_NM; ++i) {
-        zeta_dot += (wf_mass[i] / WF_M_T) * qdot[i];
+        zeta_dot += (eq->mass[i] / eq->m_t) * qdot[i];
     }
     /* accel(pt, zd) = w0' x pt + w x (w x pt) + 2 zd (w x e_z) */
 #define WF_ACCEL(pt, zd, out_)                                                                                        \
@@ -364,38 +457,39 @@ static void wf_velocity_force(wf_equations *eq, const double *qdot, double *out)
     WF_ACCEL(eq->c, zeta_dot, acc);
     wf_m3v(eq->rot, acc, t);
     for (k = 0; k < 3; ++k) {
-        ab[k] = wf_axis_free[k] ? -t[k] : 0.0;
+        ab[k] = eq->free_ax[k] ? -t[k] : 0.0;
     }
     for (i = 0; i < WF_NM; ++i) {
         WF_ACCEL(eq->pt + 3 * i, qdot[i], acc);
         wf_m3v(eq->rot, acc, t2);
         for (k = 0; k < 3; ++k) {
-            eq->fm[3 * i + k] = (ab[k] + t2[k]) * wf_mass[i];
+            eq->fm[3 * i + k] = (ab[k] + t2[k]) * eq->mass[i];
         }
     }
 #undef WF_ACCEL
     for (k = 0; k < 3; ++k) {
-        jw[k] = wf_body[1 + k] * w[k];
+        jw[k] = eq->body[1 + k] * w[k];
     }
     wf_cross(w, jw, t);
     for (k = 0; k < 3; ++k) {
-        tau[k] = wf_body[1 + k] * wdot0[k] + t[k];
-        fb[k] = ab[k] * wf_body[0];
+        tau[k] = eq->body[1 + k] * wdot0[k] + t[k];
+        fb[k] = ab[k] * eq->body[0];
     }
     wf_generalized_force(eq, fb, tau, out);
 }
 
-/* out (over th) += s K th. */
-static void wf_stiffness_add(double s, const double *theta, double *out)
+/* out (over th) += s K th: K = T_tau^T diag(k_j) T_tau over the joints' stencils. */
+static void wf_stiffness_add(const wf_equations *eq, double s, const double *theta, double *out)
 {
     int j, p;
-    for (j = 0; j < WF_NJ; ++j) {
+    for (j = 0; j < WF_N_JOINTS; ++j) {
+        const int p0 = wf_joints[j].stencil_start, p1 = p0 + wf_joints[j].stencil_len;
         double a = 0.0;
-        for (p = wf_joint_start[j]; p < wf_joint_start[j + 1]; ++p) {
+        for (p = p0; p < p1; ++p) {
             a += wf_stencil_coeff[p] * theta[wf_stencil_mass[p]];
         }
-        for (p = wf_joint_start[j]; p < wf_joint_start[j + 1]; ++p) {
-            out[wf_stencil_mass[p]] += s * wf_joint_k[j] * a * wf_stencil_coeff[p];
+        for (p = p0; p < p1; ++p) {
+            out[wf_stencil_mass[p]] += s * eq->jk[j] * a * wf_stencil_coeff[p];
         }
     }
 }
@@ -406,8 +500,9 @@ static void wf_eq_input_force(wf_equations *eq, const double *u, double *bu)
     (void)eq;
     memset(bu, 0, sizeof(double) * WF_NT);
     for (a = 0; a < WF_NU; ++a) {
-        const int j = wf_actuated[a];
-        for (p = wf_joint_start[j]; p < wf_joint_start[j + 1]; ++p) {
+        const int j = wf_actuators[a];
+        const int p0 = wf_joints[j].stencil_start, p1 = p0 + wf_joints[j].stencil_len;
+        for (p = p0; p < p1; ++p) {
             bu[wf_stencil_mass[p]] += wf_stencil_coeff[p] * u[a];
         }
     }
@@ -427,7 +522,7 @@ static void wf_other_forces(wf_equations *eq, double s, const double *theta, con
     for (i = 0; i < WF_NT; ++i) {
         r[i] -= bu[i];
     }
-    wf_stiffness_add(s, theta, r);
+    wf_stiffness_add(eq, s, theta, r);
 }
 
 /* r = M(th_m) delta + h (h(th_m, x_m) + R(th_m) x_m + s K th_m - B u). */
@@ -461,10 +556,11 @@ static int wf_eq_jacobian(wf_equations *eq, double h, double s, const double *th
             m[i * WF_NX + j] = out[i] + 0.5 * h * eq->f[i];
         }
     }
-    for (j = 0; j < WF_NJ; ++j) {
-        const double w = 0.25 * h * h * s * wf_joint_k[j];
-        for (p = wf_joint_start[j]; p < wf_joint_start[j + 1]; ++p) {
-            for (q = wf_joint_start[j]; q < wf_joint_start[j + 1]; ++q) {
+    for (j = 0; j < WF_N_JOINTS; ++j) {
+        const double w = 0.25 * h * h * s * eq->jk[j];
+        const int p0 = wf_joints[j].stencil_start, p1 = p0 + wf_joints[j].stencil_len;
+        for (p = p0; p < p1; ++p) {
+            for (q = p0; q < p1; ++q) {
                 m[wf_stencil_mass[p] * WF_NX + wf_stencil_mass[q]] += w * wf_stencil_coeff[p] * wf_stencil_coeff[q];
             }
         }
@@ -480,7 +576,7 @@ static void wf_g_body(const wf_equations *eq, double *gb)
     int r, k, c;
     memset(gb, 0, sizeof(double) * 3 * WF_NG);
     for (r = 0; r < 3; ++r) {
-        gb[r * WF_NG] = wf_axis_free[r] ? -eq->rot[3 * r + 2] : 0.0;
+        gb[r * WF_NG] = eq->free_ax[r] ? -eq->rot[3 * r + 2] : 0.0;
     }
     if (WF_ROT) {
         const double cx[9] = {0.0, -eq->c[2], eq->c[1], eq->c[2], 0.0, -eq->c[0], -eq->c[1], eq->c[0], 0.0};
@@ -489,7 +585,7 @@ static void wf_g_body(const wf_equations *eq, double *gb)
         wf_m3m(rc, eq->e, rce);
         for (r = 0; r < 3; ++r) {
             for (k = 0; k < 3; ++k) {
-                gb[r * WF_NG + 1 + k] = wf_axis_free[r] ? rce[3 * r + k] : 0.0;
+                gb[r * WF_NG + 1 + k] = eq->free_ax[r] ? rce[3 * r + k] : 0.0;
             }
         }
     }
@@ -522,7 +618,7 @@ static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, 
     memset(cg, 0, sizeof cg);
     for (i = 0; i < WF_NM; ++i) {
         double gi[3 * WF_NG];
-        const double m = wf_mass[i];
+        const double m = eq->mass[i];
         memcpy(gi, gb, sizeof gi);
         if (WF_ROT) {
             const double *pt = eq->pt + 3 * i;
@@ -545,7 +641,7 @@ static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, 
     }
     for (c = 0; c < K; ++c) {
         for (k = 0; k < K; ++k) {
-            cg[c * K + k] += wf_body[0] * (gb[c] * gb[k] + gb[WF_NG + c] * gb[WF_NG + k] + gb[2 * WF_NG + c] * gb[2 * WF_NG + k]);
+            cg[c * K + k] += eq->body[0] * (gb[c] * gb[k] + gb[WF_NG + c] * gb[WF_NG + k] + gb[2 * WF_NG + c] * gb[2 * WF_NG + k]);
         }
     }
     if (WF_ROT) {
@@ -553,7 +649,7 @@ static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, 
             for (k = 0; k < 3; ++k) {
                 double acc_ = 0.0;
                 for (p = 0; p < 3; ++p) {
-                    acc_ += eq->e[3 * p + c] * wf_body[1 + p] * eq->e[3 * p + k];
+                    acc_ += eq->e[3 * p + c] * eq->body[1 + p] * eq->e[3 * p + k];
                 }
                 cg[(1 + c) * K + 1 + k] += acc_;
             }
@@ -561,10 +657,10 @@ static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, 
     }
     /* y = D'^{-1} b, and U^T y; U's columns: H~ e_c (c < K), then Pi^T e_c */
 #define WF_U(col, row) ((col) < K ? ((row) < WF_NM ? h[(row) * K + (col)] : 0.0) \
-                                  : ((col) == K ? ((row) < WF_NM ? wf_mass[row] / WF_M_T : 0.0) \
+                                  : ((col) == K ? ((row) < WF_NM ? eq->mass[row] / eq->m_t : 0.0) \
                                                 : ((row) == WF_NM + (col) - K - 1 ? 1.0 : 0.0)))
     for (i = 0; i < WF_NM; ++i) {
-        acc[i] /= wf_mass[i];
+        acc[i] /= eq->mass[i];
     }
     /* S^{-1} + U^T D'^{-1} U, with S^{-1} = [[-(C_g - P) I] [I 0]] */
     for (r = 0; r < K2; ++r) {
@@ -590,7 +686,7 @@ static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, 
         for (c = 0; c < K2; ++c) {
             double v = 0.0;
             for (i = 0; i < WF_NM; ++i) {
-                v += WF_U(r, i) * WF_U(c, i) / wf_mass[i];
+                v += WF_U(r, i) * WF_U(c, i) / eq->mass[i];
             }
             for (i = WF_NM; i < WF_NX; ++i) {
                 v += WF_U(r, i) * WF_U(c, i);
@@ -608,7 +704,7 @@ static int wf_eq_accelerations(wf_equations *eq, double s, const double *theta, 
         for (c = 0; c < K2; ++c) {
             t += WF_U(c, i) * rhs[c];
         }
-        acc[i] -= i < WF_NM ? t / wf_mass[i] : t;
+        acc[i] -= i < WF_NM ? t / eq->mass[i] : t;
     }
 #undef WF_U
     return 0;
