@@ -9,6 +9,7 @@ and (7) diverges (docs/model.md, choices and departures), in `wingc simulate` as
 The nonlinear plant takes it at full amplitude."""
 
 import ctypes
+import json
 
 import numpy as np
 import pytest
@@ -172,3 +173,38 @@ def test_the_lattice_fmu_lists_its_variables(plant, request):
     md2 = read_model_description(str(fmu2))
     assert md2.modelExchange is None and md2.coSimulation is not None
     assert [v.name for v in md2.modelVariables if v.causality == "output"] == OUTPUTS
+
+
+@pytest.mark.parametrize("plant", list(PLANTS))
+def test_a_single_wing_model(plant, work):
+    """A single-wing model (rotation and x, z fixed: one free translation, no orientation)
+    through the same core: FMI 3 Co-Simulation against `wingc simulate` to 1e-6."""
+    from conftest import wingc
+
+    model = "low_aspect_single"
+    gdir = work / f"gait_{model}"
+    if not (gdir / "gait.json").exists():
+        wingc("gait", "optimal", model, "--omega", 4.0, "--out", gdir)
+    g = json.loads((gdir / "gait.json").read_text())
+    gait = {"path": gdir / "gait.json", "omega": g["omega"],
+            "z": np.array([complex(a["re"], a["im"]) for a in g["inputs"]])}
+    fmu = work / f"{model}_{plant}.fmu"
+    wingc("fmu", model, "--plant", plant, "--out", fmu)
+    out = work / f"{model}_{plant}_sim"
+    wingc("simulate", model, "--gait", gait["path"], "--model", plant, "--amplitude-scale", 0.5,
+          "--periods", 2, "--steps-per-period", STEPS, "--average-periods", 1, "--initial-velocity", V0,
+          "--out", out)
+    data = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
+    names = ["v_y", "y", "z_right_root", "z_right_tip"]
+    md = read_model_description(str(fmu))
+    assert [v.name for v in md.modelVariables if v.causality == "output"] == names
+    h = 2 * np.pi / gait["omega"] / STEPS
+    t = np.arange(2 * STEPS + 1) * h
+    res = simulate_fmu(str(fmu), fmi_type="CoSimulation", start_time=0.0, stop_time=t[-1], output_interval=h,
+                       input=input_signals(gait, t, drive(gait, t + h / 2, 0.5)), start_values={"v0": V0},
+                       output=names)
+    for name in names:
+        err = np.max(np.abs(res[name] - data[name])) / np.max(np.abs(data[name]))
+        print(f"{model} {plant} {name}: {err:.2e}")
+        assert err <= REL, f"{model} {plant} {name}: relative error {err:.3e}"
+    assert data["v_y"][-1] > V0
