@@ -5,6 +5,7 @@ The oracle of every comparison is `wingc simulate`, a separate code path (the Ru
 stepper, the Rust drive of the gait), driven by the same gait and started at the same speed.
 """
 
+import ctypes
 import json
 import os
 import pathlib
@@ -163,3 +164,49 @@ def close(a, b, rel, name=""):
     scale = max(np.max(np.abs(b)), ANGLE_FLOOR if name in ANGLES else 1e-300)
     err = np.max(np.abs(a - b)) / scale
     return err, err <= rel
+
+
+def model_exchange(fmu, gait, scale, t_out, outputs):
+    """The FMU's Model Exchange interface through FMPy's FMI 3 API, integrated by scipy's
+    LSODA (rtol 1e-11) with the input u(t) set at the exact time of every right-hand-side
+    evaluation, from rest at speed V0: the outputs at the times `t_out`, as a dict."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi3 import FMU3Model
+    from scipy.integrate import solve_ivp
+
+    md = read_model_description(str(fmu))
+    by = {v.name: v.valueReference for v in md.modelVariables}
+    m = FMU3Model(guid=md.instantiationToken, unzipDirectory=extract(str(fmu)),
+                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName="me")
+    m.instantiate()
+    m.setFloat64([by["v0"]], [V0])
+    m.enterInitializationMode(startTime=0.0)
+    m.exitInitializationMode()
+    m.enterContinuousTimeMode()
+    nx = len(md.derivatives)
+    x0 = (ctypes.c_double * nx)()
+    m.getContinuousStates(x0, nx)
+    u_vr = [by[f"u_{j}"] for j in range(len(gait["z"]))]
+    out_vr = [by[n] for n in outputs]
+    xb, dxb = (ctypes.c_double * nx)(), (ctypes.c_double * nx)()
+
+    def rhs(t, x):
+        m.setTime(t)
+        m.setFloat64(u_vr, list(drive(gait, np.array([t]), scale)[0]))
+        xb[:] = list(x)
+        m.setContinuousStates(xb, nx)
+        m.getContinuousStateDerivatives(dxb, nx)
+        return np.array(dxb[:])
+
+    sol = solve_ivp(rhs, (0.0, t_out[-1]), np.array(x0[:]), method="LSODA", rtol=1e-11, atol=1e-14, t_eval=t_out)
+    assert sol.success, sol.message
+    got = {n: [] for n in outputs}
+    for k in range(len(t_out)):
+        xb[:] = list(sol.y[:, k])
+        m.setContinuousStates(xb, nx)
+        for n, v in zip(outputs, m.getFloat64(out_vr)):
+            got[n].append(v)
+    m.terminate()
+    m.freeInstance()
+    got["n_states"] = nx
+    return got

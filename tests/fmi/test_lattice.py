@@ -8,15 +8,13 @@ amplitude: at full amplitude the bilinear model's drag polynomial Q(theta) loses
 and (7) diverges (docs/model.md, choices and departures), in `wingc simulate` as in the FMU.
 The nonlinear plant takes it at full amplitude."""
 
-import ctypes
 import json
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.fmi3 import FMU3Model
+from fmpy import read_model_description, simulate_fmu
 
-from conftest import V0, drive, input_signals, simulate_wingc
+from conftest import V0, drive, input_signals, model_exchange, simulate_wingc
 
 OUTPUTS = ["v_x", "v_y", "v_z", "x", "y", "z", "yaw", "roll", "pitch",
            "z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]
@@ -104,52 +102,16 @@ def test_model_exchange_equals_wingc_simulate(plant, request, work, gait):
     with the input set at the exact time of every right-hand-side evaluation, against
     `wingc simulate` Richardson-extrapolated from 3200 and 6400 steps per period onto the
     grid of 200 (what the second-order rule leaves is far below 1e-6)."""
-    from scipy.integrate import solve_ivp
-
     fixture, _, scale, periods = PLANTS[plant]
     fmu = request.getfixturevalue(fixture)
     coarse = simulate_wingc(work, gait, f"{plant}_me_1", 1, 3200, *model_args(plant))
     fine = simulate_wingc(work, gait, f"{plant}_me_2", 1, 6400, *model_args(plant))
     n_out = int(round(periods * STEPS)) + 1
     ref = {n: ((4 * fine[n][::32] - coarse[n][::16]) / 3)[:n_out] for n in OUTPUTS}
-    md = read_model_description(str(fmu))
-    by = {v.name: v.valueReference for v in md.modelVariables}
-    m = FMU3Model(guid=md.instantiationToken, unzipDirectory=extract(str(fmu)),
-                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName="me")
-    m.instantiate()
-    m.setFloat64([by["v0"]], [V0])
-    m.enterInitializationMode(startTime=0.0)
-    m.exitInitializationMode()
-    m.enterContinuousTimeMode()
-    nx = len(md.derivatives)
-    assert nx == 2 * 403 + 2 * 3
-    x0 = (ctypes.c_double * nx)()
-    m.getContinuousStates(x0, nx)
-    u_vr = [by[f"u_{j}"] for j in range(len(gait["z"]))]
-    out_vr = [by[n] for n in OUTPUTS]
-    xb, dxb = (ctypes.c_double * nx)(), (ctypes.c_double * nx)()
-
-    def rhs(t, x):
-        m.setTime(t)
-        m.setFloat64(u_vr, list(drive(gait, np.array([t]), scale)[0]))
-        xb[:] = list(x)
-        m.setContinuousStates(xb, nx)
-        m.getContinuousStateDerivatives(dxb, nx)
-        return np.array(dxb[:])
-
     period = 2 * np.pi / gait["omega"]
-    end = (n_out - 1) * period / STEPS
-    t_out = np.minimum(np.arange(n_out) * (period / STEPS), end)
-    sol = solve_ivp(rhs, (0.0, end), np.array(x0[:]), method="LSODA", rtol=1e-11, atol=1e-14, t_eval=t_out)
-    assert sol.success, sol.message
-    got = {n: [] for n in OUTPUTS}
-    for k in range(len(t_out)):
-        xb[:] = list(sol.y[:, k])
-        m.setContinuousStates(xb, nx)
-        for n, v in zip(OUTPUTS, m.getFloat64(out_vr)):
-            got[n].append(v)
-    m.terminate()
-    m.freeInstance()
+    t_out = np.arange(n_out) * (period / STEPS)
+    got = model_exchange(fmu, gait, scale, t_out, OUTPUTS)
+    assert got["n_states"] == 2 * 403 + 2 * 3
     for name in OUTPUTS:
         err = rel_error(got, ref, name)
         print(f"{plant} model exchange {name}: {err:.2e}")

@@ -3,12 +3,9 @@ same plant, gait and start speed, to 1e-6 relative (of each output's largest val
 
 import numpy as np
 import pytest
-import ctypes
+from fmpy import simulate_fmu
 
-from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.fmi3 import FMU3Model
-
-from conftest import MODES, V0, close, drive, input_signals, simulate_wingc
+from conftest import MODES, V0, close, drive, input_signals, model_exchange, simulate_wingc
 
 OUTPUTS = ["v_y", "y", "yaw", "roll", "pitch", "z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]
 PERIODS = 3
@@ -66,47 +63,12 @@ def test_model_exchange_equals_wingc_simulate(work, fmu3, gait):
     LSODA with the input set at the exact time of every right-hand-side evaluation, against
     `wingc simulate`. (`fmpy simulate` itself holds the inputs between output points: its
     CVode right-hand side does not re-apply them, see the next test.)"""
-    from scipy.integrate import solve_ivp
-
     periods = 2
     ref = me_reference(work, gait, periods)
-    md = read_model_description(str(fmu3))
-    by = {v.name: v.valueReference for v in md.modelVariables}
-    m = FMU3Model(guid=md.instantiationToken, unzipDirectory=extract(str(fmu3)),
-                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName="me")
-    m.instantiate()
-    m.setFloat64([by["v0"]], [V0])
-    m.enterInitializationMode(startTime=0.0)
-    m.exitInitializationMode()
-    m.enterContinuousTimeMode()
-    nx = 2 * MODES + 2
-    x0 = (ctypes.c_double * nx)()
-    m.getContinuousStates(x0, nx)
-    u_vr = [by[f"u_{j}"] for j in range(len(gait["z"]))]
-    out_vr = [by[n] for n in OUTPUTS]
-    xb, dxb = (ctypes.c_double * nx)(), (ctypes.c_double * nx)()
-
-    def rhs(t, x):
-        m.setTime(t)
-        m.setFloat64(u_vr, list(drive(gait, np.array([t]))[0]))
-        xb[:] = list(x)
-        m.setContinuousStates(xb, nx)
-        m.getContinuousStateDerivatives(dxb, nx)
-        return np.array(dxb[:])
-
     period = 2 * np.pi / gait["omega"]
     t_out = np.minimum(np.arange(periods * STEPS + 1) * (period / STEPS), periods * period)
-    sol = solve_ivp(rhs, (0.0, periods * period), np.array(x0[:]), method="LSODA", rtol=1e-11, atol=1e-14,
-                    t_eval=t_out)
-    assert sol.success, sol.message
-    got = {n: [] for n in OUTPUTS}
-    for k in range(len(t_out)):
-        xb[:] = list(sol.y[:, k])
-        m.setContinuousStates(xb, nx)
-        for n, v in zip(OUTPUTS, m.getFloat64(out_vr)):
-            got[n].append(v)
-    m.terminate()
-    m.freeInstance()
+    got = model_exchange(fmu3, gait, 1.0, t_out, OUTPUTS)
+    assert got["n_states"] == 2 * MODES + 2
     for name in OUTPUTS:
         err, ok = close(got[name], ref[name], REL, name)
         print(f"model exchange {name}: {err:.2e}")

@@ -9,7 +9,7 @@
 
 use super::variables::{Causality, VarKind, Variable};
 use super::{build_description, glue, num, render_model_description, xml, FmiVersion, FmuFile, FmuSources};
-use super::{XmlHead, CONFIG_FILE, STANDARD_HEADERS};
+use super::{XmlHead, COMMON, CONFIG_FILE, STANDARD_HEADERS};
 use crate::emit::c::{c_safe, element};
 use crate::emit::hash::Fnv64;
 use crate::emit::Real;
@@ -189,27 +189,9 @@ impl LatticeFmuSpec<'_> {
     pub fn variables(&self, version: FmiVersion) -> Vec<Variable> {
         let l = self.layout();
         let me = version.model_exchange();
-        let mut out = Vec::new();
-        let var = |name: String, vr: u32, causality, kind, unit, description: String| Variable {
-            name,
-            vr,
-            causality,
-            initial: None,
-            start: None,
-            unit,
-            description,
-            derivative_of: None,
-            kind,
-        };
-        if version == FmiVersion::Fmi3 {
-            out.push(var("time".into(), 0, Causality::Independent, VarKind::Time, Some("s"), "time".into()));
-        }
-        for j in 0..self.n_inputs {
-            let d = self.input_descriptions.get(j).cloned().unwrap_or_else(|| format!("actuator {j}"));
-            let mut v = var(format!("u_{j}"), l.vr_u + j as u32, Causality::Input, VarKind::Torque, Some("N.m"), d);
-            v.start = Some(0.0);
-            out.push(v);
-        }
+        let mut out = Variable::leading(version);
+        out.extend(Variable::torques(l.vr_u, self.n_inputs, &self.input_descriptions));
+        let var = Variable::new;
         let param = |out: &mut Vec<Variable>, name: String, vr: u32, unit, description: String, start: f64| {
             let mut v = var(name, vr, Causality::Parameter, VarKind::Parameter, unit, description);
             v.initial = Some("exact");
@@ -428,6 +410,7 @@ impl LatticeFmuSpec<'_> {
         }
         out.push(file(format!("sources/{}", version.glue_file()), glue(version).to_string()));
         out.push(file("sources/wingc_fmu_core.h".into(), CORE.to_string()));
+        out.push(file("sources/wingc_fmu_common.h".into(), COMMON.to_string()));
         out.push(file(format!("sources/{CONFIG_FILE}"), self.config_header()));
         let equations = match self.plant {
             LatticePlant::Bilinear => BILINEAR,

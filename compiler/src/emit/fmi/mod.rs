@@ -122,6 +122,8 @@ const STANDARD_HEADERS: [(&str, &str); 7] = [
 /// The model-independent C of every FMU: the instance and its equations, and one glue file
 /// per FMI version.
 const CORE: &str = include_str!("c/wingc_fmu_core.h");
+/// What every core shares: the logger and the common parameter checks.
+const COMMON: &str = include_str!("c/wingc_fmu_common.h");
 const GLUE3: &str = include_str!("c/wingc_fmi3.c");
 const GLUE2: &str = include_str!("c/wingc_fmi2.c");
 
@@ -217,6 +219,7 @@ impl FmuSpec<'_> {
         }
         out.push(file(format!("sources/{}", version.glue_file()), glue(version).to_string()));
         out.push(file("sources/wingc_fmu_core.h".into(), CORE.to_string()));
+        out.push(file("sources/wingc_fmu_common.h".into(), COMMON.to_string()));
         out.push(file(format!("sources/{CONFIG_FILE}"), self.config_header()));
         out.push(file(
             format!("sources/{}", plant_file_name(&self.plant.model)),

@@ -81,6 +81,41 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// A variable with no `initial`, `start` or derivative (set those on the result).
+    pub fn new(
+        name: String,
+        vr: u32,
+        causality: Causality,
+        kind: VarKind,
+        unit: Option<&'static str>,
+        description: String,
+    ) -> Variable {
+        Variable { name, vr, causality, initial: None, start: None, unit, description, derivative_of: None, kind }
+    }
+
+    /// The variables every FMU starts with: `time` (FMI 3 only).
+    pub(super) fn leading(version: FmiVersion) -> Vec<Variable> {
+        if version == FmiVersion::Fmi3 {
+            vec![Variable::new("time".into(), 0, Causality::Independent, VarKind::Time, Some("s"), "time".into())]
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// The actuator torques `u_0 ..` from value reference `vr_u` (start 0), each described by
+    /// its entry of `descriptions`.
+    pub(super) fn torques(vr_u: u32, n: usize, descriptions: &[String]) -> Vec<Variable> {
+        (0..n)
+            .map(|j| {
+                let d = descriptions.get(j).cloned().unwrap_or_else(|| format!("actuator {j}"));
+                let mut v =
+                    Variable::new(format!("u_{j}"), vr_u + j as u32, Causality::Input, VarKind::Torque, Some("N.m"), d);
+                v.start = Some(0.0);
+                v
+            })
+            .collect()
+    }
+
     /// The `variability` attribute.
     pub fn variability(&self) -> &'static str {
         match self.kind {
@@ -171,21 +206,8 @@ impl Layout {
 pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
     let l = Layout::new(spec);
     let me = version.model_exchange() && spec.schedule.is_none();
-    let mut out = Vec::new();
-    let var = |name: String, vr: u32, causality, kind, unit, description: String| Variable {
-        name,
-        vr,
-        causality,
-        initial: None,
-        start: None,
-        unit,
-        description,
-        derivative_of: None,
-        kind,
-    };
-    if version == FmiVersion::Fmi3 {
-        out.push(var("time".into(), 0, Causality::Independent, VarKind::Time, Some("s"), "time".into()));
-    }
+    let mut out = Variable::leading(version);
+    let var = Variable::new;
     if let Some(s) = &spec.schedule {
         let mut v = var(
             "v_cmd".into(),
@@ -201,12 +223,7 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
         v.start = Some(s.v_range.0);
         out.push(v);
     } else {
-        for j in 0..l.n_u {
-            let d = spec.input_descriptions.get(j).cloned().unwrap_or_else(|| format!("actuator {j}"));
-            let mut v = var(format!("u_{j}"), l.vr_u + j as u32, Causality::Input, VarKind::Torque, Some("N.m"), d);
-            v.start = Some(0.0);
-            out.push(v);
-        }
+        out.extend(Variable::torques(l.vr_u, l.n_u, &spec.input_descriptions));
     }
     let mut v0 = var(
         "v0".into(),

@@ -14,19 +14,11 @@
 #ifndef WINGC_FMU_CORE_H
 #define WINGC_FMU_CORE_H
 
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
+#include "wingc_fmu_common.h"
 #include "wingc_fmu_config.h"
 
 /* number of continuous states: th, th', v_y, y */
 #define WF_N_STATES (2 * WF_R + 2)
-
-/* The importer's logger, wrapped by the glue: error = 1 for an error, 0 for information. */
-typedef void (*wf_log_fn)(void *env, const char *instance, int error, const char *message);
 
 /* One instance. */
 typedef struct {
@@ -46,24 +38,8 @@ typedef struct {
 #if WF_HAS_SCHEDULE
     double joint_ref[WF_SCHEDULE_NJ]; /* the schedule's joint references (not an output) */
 #endif
-    char name[128];         /* instance name, for the log */
-    wf_log_fn log;
-    void *env;
+    wf_logger lg;           /* where its messages go */
 } wf_instance;
-
-/* Logs a formatted message. */
-static void wf_logf(wf_instance *in, int error, const char *fmt, ...)
-{
-    char buf[512];
-    va_list ap;
-    if (in == NULL || in->log == NULL) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    in->log(in->env, in->name, error, buf);
-}
 
 /* A new instance at rest with the default parameters (NULL when out of memory). */
 static wf_instance *wf_new(const char *name, wf_log_fn log, void *env)
@@ -72,9 +48,7 @@ static wf_instance *wf_new(const char *name, wf_log_fn log, void *env)
     if (in == NULL) {
         return NULL;
     }
-    in->log = log;
-    in->env = env;
-    snprintf(in->name, sizeof in->name, "%s", name != NULL ? name : "wingc");
+    wf_logger_init(&in->lg, name, log, env);
     in->k_scale = 1.0;
     in->v0 = 0.0;
     wf_plant_init(&in->s, 0.0);
@@ -90,14 +64,9 @@ static void wf_free(wf_instance *in)
 /* Back to the state after wf_new (the logger stays). */
 static void wf_reset(wf_instance *in)
 {
-    wf_log_fn log = in->log;
-    void *env = in->env;
-    char name[sizeof in->name];
-    memcpy(name, in->name, sizeof name);
+    wf_logger lg = in->lg;
     memset(in, 0, sizeof *in);
-    in->log = log;
-    in->env = env;
-    memcpy(in->name, name, sizeof name);
+    in->lg = lg;
     in->k_scale = 1.0;
     wf_plant_init(&in->s, 0.0);
 }
@@ -105,13 +74,7 @@ static void wf_reset(wf_instance *in)
 /* Checks the parameters; logs and returns -1 when one is out of range. */
 static int wf_check_parameters(wf_instance *in)
 {
-    if (!(isfinite(in->k_scale) && in->k_scale >= 0.0)) {
-        wf_logf(in, 1, "stiffness_scale = %g: it must be a finite number >= 0 (a negative stiffness has no rest state)",
-                in->k_scale);
-        return -1;
-    }
-    if (!isfinite(in->v0)) {
-        wf_logf(in, 1, "v0 = %g: the initial forward speed must be finite", in->v0);
+    if (wf_check_common(&in->lg, in->k_scale, in->v0) != 0) {
         return -1;
     }
     return 0;

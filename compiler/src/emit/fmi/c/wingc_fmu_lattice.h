@@ -33,12 +33,7 @@
 #ifndef WINGC_FMU_CORE_H
 #define WINGC_FMU_CORE_H
 
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
+#include "wingc_fmu_common.h"
 #include "wingc_fmu_config.h"
 
 /* unknowns of a step: th' and the free translation velocities */
@@ -57,9 +52,6 @@
 #define WF_STALL_RATIO 0.5
 #define WF_STALL_TOLERANCE_FACTOR 300.0
 #define WF_STALL_MIN_ITERATIONS 2
-
-/* The importer's logger, wrapped by the glue: error = 1 for an error, 0 for information. */
-typedef void (*wf_log_fn)(void *env, const char *instance, int error, const char *message);
 
 /* LU with partial pivoting of the n x n row-major matrix a, in place; -1 when singular. */
 static int wf_lu(double *a, int *piv, int n)
@@ -213,24 +205,8 @@ typedef struct {
     double r[WF_NX];           /* residual, then Newton correction */
     double start[WF_NX];       /* the step's predictor */
     double bu[WF_NT];          /* B u */
-    char name[128];            /* instance name, for the log */
-    wf_log_fn log;
-    void *env;
+    wf_logger lg;              /* where its messages go */
 } wf_instance;
-
-/* Logs a formatted message. */
-static void wf_logf(wf_instance *in, int error, const char *fmt, ...)
-{
-    char buf[512];
-    va_list ap;
-    if (in == NULL || in->log == NULL) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    in->log(in->env, in->name, error, buf);
-}
 
 /* Frees the plant and the Jacobian (they are made again when needed). */
 static void wf_release(wf_instance *in)
@@ -271,9 +247,7 @@ static wf_instance *wf_new(const char *name, wf_log_fn log, void *env)
     if (in == NULL) {
         return NULL;
     }
-    in->log = log;
-    in->env = env;
-    snprintf(in->name, sizeof in->name, "%s", name != NULL ? name : "wingc");
+    wf_logger_init(&in->lg, name, log, env);
     wf_defaults(in);
     return in;
 }
@@ -298,13 +272,7 @@ static void wf_reset(wf_instance *in)
 static int wf_check_parameters(wf_instance *in)
 {
     int i;
-    if (!(isfinite(in->k_scale) && in->k_scale >= 0.0)) {
-        wf_logf(in, 1, "stiffness_scale = %g: it must be a finite number >= 0 (a negative stiffness has no rest state)",
-                in->k_scale);
-        return -1;
-    }
-    if (!isfinite(in->v0)) {
-        wf_logf(in, 1, "v0 = %g: the initial forward speed must be finite", in->v0);
+    if (wf_check_common(&in->lg, in->k_scale, in->v0) != 0) {
         return -1;
     }
     for (i = 0; i < WF_N_TUNABLES; ++i) {
