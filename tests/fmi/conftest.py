@@ -81,36 +81,35 @@ def fmu2_schedule(work, schedule):
     return build(work, "tri2s", "--schedule", schedule, "--fmi", "2")
 
 
+def lattice_fmu(work, plant, fmi):
+    """`wingc fmu triangular --plant PLANT --fmi FMI`: a plant over the whole lattice."""
+    out = work / f"{plant}{fmi}.fmu"
+    wingc("fmu", MODEL, "--plant", plant, "--fmi", fmi, "--out", out)
+    return out
+
+
 @pytest.fixture(scope="session")
 def bil3(work):
     """FMI 3.0 bilinear plant (7), Co-Simulation and Model Exchange."""
-    out = work / "bil3.fmu"
-    wingc("fmu", MODEL, "--plant", "bilinear", "--out", out)
-    return out
+    return lattice_fmu(work, "bilinear", 3)
 
 
 @pytest.fixture(scope="session")
 def bil2(work):
     """FMI 2.0 bilinear plant (7), Co-Simulation."""
-    out = work / "bil2.fmu"
-    wingc("fmu", MODEL, "--plant", "bilinear", "--fmi", "2", "--out", out)
-    return out
+    return lattice_fmu(work, "bilinear", 2)
 
 
 @pytest.fixture(scope="session")
 def nl3(work):
     """FMI 3.0 nonlinear plant (6), Co-Simulation and Model Exchange."""
-    out = work / "nl3.fmu"
-    wingc("fmu", MODEL, "--plant", "nonlinear", "--out", out)
-    return out
+    return lattice_fmu(work, "nonlinear", 3)
 
 
 @pytest.fixture(scope="session")
 def nl2(work):
     """FMI 2.0 nonlinear plant (6), Co-Simulation."""
-    out = work / "nl2.fmu"
-    wingc("fmu", MODEL, "--plant", "nonlinear", "--fmi", "2", "--out", out)
-    return out
+    return lattice_fmu(work, "nonlinear", 2)
 
 
 def ramp(t, period):
