@@ -4,6 +4,7 @@
 
 use super::load::Loaded;
 use super::model_args::{prepare, ModelArgs, Prepared};
+use super::progress::{self, Step};
 use super::reduce::{build_reduced, check_modes, default_frequencies, solve_reduced, BasisArgs};
 use super::CliError;
 use clap::{Args, Subcommand, ValueEnum};
@@ -190,10 +191,14 @@ fn run_basic(args: &BasicArgs, color: bool) -> Result<(), CliError> {
     let prep = prepare(&args.model, color)?;
     let omega = omega.or(prep.loaded.model.gait.omega);
     let modes = args.modes.map(|r| check_modes(r, &prep.bilinear)).transpose()?;
+    let step = Step::start(&setting_up(&prep), progress::shown(args.output.quiet || args.output.json));
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
     let failed = |e: &dyn std::fmt::Display| CliError::Failed(e.to_string());
     let (basic, reduction) = match modes {
-        None => (basic_gait(&sys).map_err(|e| failed(&e))?, None),
+        None => {
+            step.say(&format!("solving the basic gait on {} coordinates", prep.bilinear.n_theta()));
+            (basic_gait(&sys).map_err(|e| failed(&e))?, None)
+        }
         Some(r) => {
             let show = !args.output.quiet && !args.output.json && std::io::stdout().is_terminal();
             // the basic shape has no frequency of its own: an enriched basis is built at the
@@ -205,6 +210,7 @@ fn run_basic(args: &BasicArgs, color: bool) -> Result<(), CliError> {
                 }
                 None => Vec::new(),
             };
+            drop(step);
             let red = build_reduced(&prep.bilinear, &sys, r, &args.basis, &omegas, show)?;
             (reduced_basic_gait(&sys, &red).map_err(|e| failed(&e))?, Some(red.reduction()))
         }
@@ -266,11 +272,23 @@ fn run_optimal(args: &OptimalArgs, color: bool) -> Result<(), CliError> {
     };
     let target = target_of(omega, args.search, &prep.loaded)?;
     let modes = args.modes.map(|r| check_modes(r, &prep.bilinear)).transpose()?;
+    let step = Step::start(&setting_up(&prep), progress::shown(args.output.quiet || args.output.json));
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
     let Some(r) = modes else {
-        let result = solve_optimal(&sys, target, &opts)?;
+        let result = match target {
+            Target::At(w) => {
+                step.say(&format!("solving Theorem 1 at w = {w} rad/s on {} coordinates", prep.bilinear.n_theta()));
+                solve_optimal(&sys, target, &opts)
+            }
+            // a search draws its own progress bar
+            Target::Search(_) => {
+                drop(step);
+                solve_optimal(&sys, target, &opts)
+            }
+        }?;
         return finish(&result, &sys, &args.output, &prep);
     };
+    drop(step);
     let lifted = solve_reduced(&prep.bilinear, &sys, r, &args.basis, target, &opts)?;
     finish_reduced(&lifted.result, &lifted.reduction, &sys, &args.output, &prep)
 }
@@ -324,4 +342,9 @@ fn finish(result: &GaitResult, sys: &GaitSystem, output: &OutputArgs, prep: &Pre
         println!("wrote {} files to {}", written.len(), dir.display());
     }
     Ok(())
+}
+
+/// What a spinner says while the gait system of `prep` is made.
+fn setting_up(prep: &Prepared) -> String {
+    format!("setting up the gait system of {} ({} coordinates)", prep.loaded.model.name, prep.bilinear.n_theta())
 }

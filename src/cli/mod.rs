@@ -14,6 +14,7 @@ mod lsp;
 mod model_args;
 mod modes;
 mod place;
+mod progress;
 mod reduce;
 mod refine;
 mod reproduce;

@@ -1,6 +1,7 @@
 //! The model argument and its `--set` overrides, shared by the gait and simulate commands.
 
 use super::load::{load, Loaded};
+use super::progress::{shown, Step};
 use super::CliError;
 use clap::Args;
 use wing_runtime::BilinearModel;
@@ -37,6 +38,8 @@ pub fn not_a_tunable(name: &str, loaded: &Loaded) -> CliError {
 
 /// Loads `args.model` and evaluates it with the overrides of `args.set`.
 pub fn prepare(args: &ModelArgs, color: bool) -> Result<Prepared, CliError> {
+    // a refined model takes seconds to compile; the spinner goes to stderr only
+    let _step = Step::start(&format!("compiling {}", args.model), shown(false));
     let loaded = load(&args.model, color)?;
     let sym = &loaded.symbolic;
     let mut values = sym.default_params();

@@ -3,12 +3,11 @@
 //! `--modes R --basis KIND` flags `wingc gait optimal` shares.
 
 use super::model_args::{prepare, ModelArgs};
+use super::progress::Step;
 use super::CliError;
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::time::Duration;
 use wing_report::gait_out::{solve_optimal, SolveOptions, Target};
 use wing_report::plant::plant_files;
 use wing_report::reduce::{summary_table, write_reduce_dir, ReduceReport};
@@ -23,8 +22,6 @@ const SLOW_OMEGAS: [f64; 2] = [4.0, 8.0];
 const DEFAULT_SEARCH: (f64, f64) = (0.2, 50.0);
 /// Frequencies of the enrichment of a reduced model for a search range: log-spaced over it.
 const RANGE_BASIS_POINTS: usize = 5;
-/// Spinner refresh interval.
-const TICK: Duration = Duration::from_millis(120);
 
 /// The basis kinds of `--basis` (docs/reduction.md#bases).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -103,29 +100,6 @@ pub struct ReduceArgs {
     /// No progress output and no "wrote N files" line.
     #[arg(long, short)]
     pub quiet: bool,
-}
-
-/// A spinner on stderr for one long step, drawn only when `show`.
-pub struct Step(ProgressBar);
-
-impl Step {
-    /// Starts the step `what`.
-    pub fn start(what: &str, show: bool) -> Step {
-        let target = if show { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
-        let bar = ProgressBar::with_draw_target(None, target);
-        if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} ({elapsed})") {
-            bar.set_style(style);
-        }
-        bar.set_message(what.to_string());
-        bar.enable_steady_tick(TICK);
-        Step(bar)
-    }
-}
-
-impl Drop for Step {
-    fn drop(&mut self) {
-        self.0.finish_and_clear();
-    }
 }
 
 /// `r` checked against the model's coordinates before anything is computed or written.

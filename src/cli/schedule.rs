@@ -4,7 +4,8 @@
 
 use super::gait::{parse_range, target_of, BranchArg};
 use super::model_args::{prepare, ModelArgs};
-use super::reduce::{build_reduced, check_modes, log_grid, BasisArgs, Step};
+use super::progress::Step;
+use super::reduce::{build_reduced, check_modes, log_grid, BasisArgs};
 use super::CliError;
 use clap::Args;
 use std::io::IsTerminal;

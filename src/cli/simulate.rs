@@ -5,6 +5,7 @@
 //! steady state instead and writes `periodic.json` (docs/simulate.md#periodic-steady-states).
 
 use super::model_args::{prepare, ModelArgs};
+use super::progress::{self, Step};
 use super::reduce::{build_reduced, check_modes, BasisArgs};
 use super::CliError;
 use clap::{Args, ValueEnum};
@@ -215,6 +216,19 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         check_gait_provenance(&gait, &prep.bilinear, &prep.params)?;
     }
     let gait_name = args.gait.display().to_string();
+    let what = format!(
+        "{} the {} equations of {} ({} coordinates{})",
+        if args.periodic {
+            "finding the periodic state of".to_string()
+        } else {
+            format!("simulating {} periods of", args.periods)
+        },
+        format!("{:?}", args.equations).to_lowercase(),
+        prep.loaded.model.name,
+        prep.bilinear.n_theta(),
+        args.modes.map_or(String::new(), |r| format!(", reduced to {r}"))
+    );
+    let step = Step::start(&what, progress::shown(args.json));
     if args.periodic {
         let (p, wall, reduction) = match args.modes {
             Some(r) => {
@@ -227,6 +241,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
                 (p, wall, None)
             }
         };
+        drop(step);
         let summary = PeriodicSummary { reduction, ..periodic_summary(&p, &gait, &gait_name, &settings, wall) };
         if let Some(dir) = &args.out {
             write_periodic(dir, &summary)?;
@@ -245,6 +260,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         Some(r) => run_modes(r, args, &prep, &gait, &settings)?,
         None => run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?,
     };
+    drop(step);
     let geometry = &prep.bilinear.parts.geometry;
     let (summary, files) = write_run(out, &r, &gait, &gait_name, &settings, geometry)?;
     if args.json {
