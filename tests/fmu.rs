@@ -248,6 +248,7 @@ fn lattice_spec<'a>(
             .collect(),
         deflections: deflections(g),
         input_descriptions: input_descriptions(g),
+        schedule: None,
         default_experiment: (10.0, 1e-3),
         wingc_version: "test",
     }

@@ -102,15 +102,7 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     }
     let prep = prepare(&args.model, color)?;
     let r = check_modes(modes, &prep.bilinear)?;
-    let schedule = match &args.schedule {
-        Some(path) => {
-            let (file, header) = read_schedule(path, &prep.bilinear, &prep.params)?;
-            let speeds = file.schedule.speeds();
-            let v_range = (speeds.first().copied().unwrap_or(0.0), speeds.last().copied().unwrap_or(0.0));
-            Some(EmbeddedSchedule { file_name: file.header.clone(), header, v_range })
-        }
-        None => None,
-    };
+    let schedule = args.schedule.as_ref().map(|path| embedded_schedule(path, &prep)).transpose()?;
     let show = std::io::stderr().is_terminal();
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;
     let omegas = if args.omega.is_empty() { DEFAULT_OMEGAS.to_vec() } else { args.omega.clone() };
@@ -127,13 +119,9 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         wingc_version: env!("CARGO_PKG_VERSION"),
     };
     let files = write_fmu(&spec, version, args.source_only, &args.out)?;
-    let kind = match (version, spec.schedule.is_some()) {
-        (FmiVersion::Fmi3, false) => "FMI 3.0 Co-Simulation and Model Exchange",
-        (FmiVersion::Fmi3, true) => "FMI 3.0 Co-Simulation",
-        (FmiVersion::Fmi2, _) => "FMI 2.0 Co-Simulation",
-    };
     println!(
-        "{kind} FMU of {} (reduced plant, R = {r} {} basis{}): {} variables, {} files{}",
+        "{} FMU of {} (reduced plant, R = {r} {} basis{}): {} variables, {} files{}",
+        kind(version, spec.schedule.is_some()),
         plant.model,
         plant.basis,
         if spec.schedule.is_some() { ", driven by its speed schedule" } else { "" },
@@ -157,15 +145,11 @@ fn version(args: &FmuArgs) -> FmiVersion {
 /// equations (6) of the whole lattice, from the model's own C header evaluated at the FMU's
 /// tunable parameters.
 fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
-    let reduced_only = [
-        (args.modes.is_some(), "--modes"),
-        (args.schedule.is_some(), "--schedule"),
-        (!args.omega.is_empty(), "--omega"),
-    ];
+    let reduced_only = [(args.modes.is_some(), "--modes"), (!args.omega.is_empty(), "--omega")];
     if let Some((_, flag)) = reduced_only.iter().find(|(given, _)| *given) {
         return Err(CliError::Usage(format!(
-            "{flag} belongs to the reduced plant: the {} plant integrates every coordinate and takes \
-             torques (leave out {flag}, or use --plant reduced)",
+            "{flag} belongs to the reduced plant: the {} plant integrates every coordinate \
+             (leave out {flag}, or use --plant reduced)",
             plant_name(args.plant)
         )));
     }
@@ -193,6 +177,7 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
     let header = wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options);
     let plant = if args.plant == PlantArg::Bilinear { LatticePlant::Bilinear } else { LatticePlant::Nonlinear };
+    let schedule = args.schedule.as_ref().map(|path| embedded_schedule(path, &prep)).transpose()?;
     let spec = LatticeFmuSpec {
         model: &prep.loaded.model.name,
         model_hash: wing_runtime::gait::result::model_hash_text(bil.model_hash),
@@ -206,21 +191,20 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         tunables: prep.params.clone(),
         deflections: deflections(geometry),
         input_descriptions: input_descriptions(geometry),
+        schedule,
         default_experiment: (args.stop_time, args.step),
         wingc_version: env!("CARGO_PKG_VERSION"),
     };
     let version = version(args);
     let files = write_fmu(&spec, version, args.source_only, &args.out)?;
-    let kind = match version {
-        FmiVersion::Fmi3 => "FMI 3.0 Co-Simulation and Model Exchange",
-        FmiVersion::Fmi2 => "FMI 2.0 Co-Simulation",
-    };
     println!(
-        "{kind} FMU of {} ({} plant, {n_theta} coordinates, {} free translation{}): {} variables, {} files{}",
+        "{} FMU of {} ({} plant, {n_theta} coordinates, {} free translation{}{}): {} variables, {} files{}",
+        kind(version, spec.schedule.is_some()),
         spec.model,
         spec.plant_name(),
         spec.free_axes.len(),
         if spec.free_axes.len() == 1 { "" } else { "s" },
+        if spec.schedule.is_some() { ", driven by its speed schedule" } else { "" },
         spec.variables(version).len(),
         files.len(),
         if args.source_only { ", sources only" } else { "" }
@@ -235,5 +219,22 @@ fn plant_name(plant: PlantArg) -> &'static str {
         PlantArg::Reduced => "reduced",
         PlantArg::Bilinear => "bilinear",
         PlantArg::Nonlinear => "nonlinear",
+    }
+}
+
+/// A schedule.json made for this model and these tunables, with its C header in double.
+fn embedded_schedule(path: &std::path::Path, prep: &super::model_args::Prepared) -> Result<EmbeddedSchedule, CliError> {
+    let (file, header) = read_schedule(path, &prep.bilinear, &prep.params)?;
+    let speeds = file.schedule.speeds();
+    let v_range = (speeds.first().copied().unwrap_or(0.0), speeds.last().copied().unwrap_or(0.0));
+    Ok(EmbeddedSchedule { file_name: file.header.clone(), header, v_range })
+}
+
+/// What an FMU offers, in words.
+fn kind(version: FmiVersion, scheduled: bool) -> &'static str {
+    match (version, scheduled) {
+        (FmiVersion::Fmi3, false) => "FMI 3.0 Co-Simulation and Model Exchange",
+        (FmiVersion::Fmi3, true) => "FMI 3.0 Co-Simulation",
+        (FmiVersion::Fmi2, _) => "FMI 2.0 Co-Simulation",
     }
 }

@@ -81,11 +81,17 @@ def fmu2_schedule(work, schedule):
     return build(work, "tri2s", "--schedule", schedule, "--fmi", "2")
 
 
-def lattice_fmu(work, plant, fmi):
+def lattice_fmu(work, plant, fmi, *extra):
     """`wingc fmu triangular --plant PLANT --fmi FMI`: a plant over the whole lattice."""
-    out = work / f"{plant}{fmi}.fmu"
-    wingc("fmu", MODEL, "--plant", plant, "--fmi", fmi, "--out", out)
+    out = work / f"{plant}{fmi}{'s' if extra else ''}.fmu"
+    wingc("fmu", MODEL, "--plant", plant, "--fmi", fmi, *extra, "--out", out)
     return out
+
+
+@pytest.fixture(scope="session")
+def nl3_schedule(work, schedule):
+    """FMI 3.0 nonlinear plant driven by its speed schedule (Co-Simulation)."""
+    return lattice_fmu(work, "nonlinear", 3, "--schedule", schedule)
 
 
 @pytest.fixture(scope="session")

@@ -18,8 +18,10 @@ STEPS = 200
 PERIODS = 2
 
 
-@pytest.mark.parametrize("kind", ["fmu3_schedule", "fmu2_schedule"])
-def test_schedule_at_a_grid_speed_equals_its_grid_gait(kind, request, schedule, fmu3):
+@pytest.mark.parametrize("kind,plain_kind", [("fmu3_schedule", "fmu3"), ("fmu2_schedule", "fmu3"),
+                                             ("nl3_schedule", "nl3")])
+def test_schedule_at_a_grid_speed_equals_its_grid_gait(kind, plain_kind, request, schedule):
+    fmu3 = request.getfixturevalue(plain_kind)
     s = json.loads(schedule.read_text())
     point = s["points"][1]
     v, w = point["speed"], point["omega"]

@@ -8,7 +8,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-KINDS = ["fmu3", "fmu2", "fmu3_schedule", "fmu2_schedule", "bil3", "bil2", "nl3", "nl2"]
+KINDS = ["fmu3", "fmu2", "fmu3_schedule", "fmu2_schedule", "bil3", "bil2", "nl3", "nl2", "nl3_schedule"]
 
 
 @pytest.mark.parametrize("kind", KINDS)

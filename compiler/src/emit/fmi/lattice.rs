@@ -9,7 +9,7 @@
 
 use super::variables::{Causality, VarKind, Variable};
 use super::{build_description, glue, num, render_model_description, xml, FmiVersion, FmuFile, FmuSources};
-use super::{XmlHead, COMMON, CONFIG_FILE, STANDARD_HEADERS};
+use super::{EmbeddedSchedule, XmlHead, COMMON, CONFIG_FILE, STANDARD_HEADERS};
 use crate::emit::c::{c_safe, element};
 use crate::emit::hash::Fnv64;
 use crate::emit::Real;
@@ -75,6 +75,9 @@ pub struct LatticeFmuSpec<'a> {
     pub deflections: Vec<Deflection>,
     /// What each actuator input is.
     pub input_descriptions: Vec<String>,
+    /// The speed schedule driving the inputs, when the FMU takes a commanded speed
+    /// (Co-Simulation only).
+    pub schedule: Option<EmbeddedSchedule>,
     /// The default experiment: stop time and step size, s.
     pub default_experiment: (f64, f64),
     /// The generating wingc's version.
@@ -84,8 +87,14 @@ pub struct LatticeFmuSpec<'a> {
 /// The value-reference layout, shared by the XML and the C configuration header.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LatticeLayout {
+    /// 1 with a schedule.
+    pub has_schedule: u8,
+    /// Torque inputs (0 with a schedule).
+    pub n_u: usize,
     /// First torque input.
     pub vr_u: u32,
+    /// The commanded speed (with a schedule).
+    pub vr_vcmd: u32,
     /// Initial forward speed.
     pub vr_v0: u32,
     /// Stiffness scale.
@@ -138,8 +147,11 @@ impl LatticeFmuSpec<'_> {
         let n = |k: usize| k as u32;
         let nr = n(self.free_axes.len());
         let nt = n(self.n_theta);
+        let has_schedule = u8::from(self.schedule.is_some());
+        let n_u = if self.schedule.is_some() { 0 } else { self.n_inputs };
         let vr_u = 1;
-        let vr_v0 = vr_u + n(self.n_inputs);
+        let vr_vcmd = vr_u + n(n_u);
+        let vr_v0 = vr_vcmd + u32::from(has_schedule);
         let vr_kscale = vr_v0 + 1;
         let vr_tun = vr_kscale + 1;
         let vr_vel = vr_tun + n(self.tunables.len());
@@ -152,7 +164,10 @@ impl LatticeFmuSpec<'_> {
         let vr_der = vr_thd + nt;
         let vr_end = vr_der + 2 * nt + 2 * nr;
         LatticeLayout {
+            has_schedule,
+            n_u,
             vr_u,
+            vr_vcmd,
             vr_v0,
             vr_kscale,
             vr_tun,
@@ -182,15 +197,21 @@ impl LatticeFmuSpec<'_> {
             h.str(&d.name);
             h.usize(d.index);
         }
+        if let Some(s) = &self.schedule {
+            h.str(&s.header);
+        }
         super::token_text(h)
     }
 
     /// The variables of the FMU in the order of `modelDescription.xml` for `version`.
     pub fn variables(&self, version: FmiVersion) -> Vec<Variable> {
         let l = self.layout();
-        let me = version.model_exchange();
+        let me = version.model_exchange() && self.schedule.is_none();
         let mut out = Variable::leading(version);
-        out.extend(Variable::torques(l.vr_u, self.n_inputs, &self.input_descriptions));
+        match &self.schedule {
+            Some(s) => out.push(Variable::commanded_speed(l.vr_vcmd, s)),
+            None => out.extend(Variable::torques(l.vr_u, l.n_u, &self.input_descriptions)),
+        }
         let var = Variable::new;
         let param = |out: &mut Vec<Variable>, name: String, vr: u32, unit, description: String, start: f64| {
             let mut v = var(name, vr, Causality::Parameter, VarKind::Parameter, unit, description);
@@ -365,7 +386,7 @@ impl LatticeFmuSpec<'_> {
             version: xml(self.wingc_version),
             stop: num(self.default_experiment.0),
             step: num(self.default_experiment.1),
-            me: true,
+            me: self.schedule.is_none(),
         };
         render_model_description(head, &self.variables(version), version)
     }
@@ -383,6 +404,8 @@ impl LatticeFmuSpec<'_> {
             up: prefix.to_uppercase(),
             header_file: self.header_file(),
             tunable_values: self.tunables.iter().map(|(_, v)| element(*v, Real::Double)).collect(),
+            schedule_file: self.schedule.as_ref().map(|s| s.file_name.clone()),
+            vcmd_start: element(self.schedule.as_ref().map_or(0.0, |s| s.v_range.0), Real::Double),
             token: self.token(),
             axes: if self.free_axes.is_empty() { vec![0] } else { self.free_axes.clone() },
             forward,
@@ -418,6 +441,9 @@ impl LatticeFmuSpec<'_> {
         };
         out.push(file("sources/wingc_fmu_equations.h".into(), equations.to_string()));
         out.push(file(format!("sources/{}", self.header_file()), self.header.to_string()));
+        if let Some(s) = &self.schedule {
+            out.push(file(format!("sources/{}", s.file_name), s.header.clone()));
+        }
         for (name, text) in STANDARD_HEADERS {
             out.push(file(format!("sources/{name}"), text.to_string()));
         }
@@ -445,6 +471,8 @@ struct LatticeConfig {
     up: String,
     header_file: String,
     tunable_values: Vec<String>,
+    schedule_file: Option<String>,
+    vcmd_start: String,
     token: String,
     axes: Vec<usize>,
     forward: i64,

@@ -116,6 +116,24 @@ impl Variable {
             .collect()
     }
 
+    /// The commanded speed of an FMU driven by the speed schedule `s` (start: its lowest
+    /// grid speed).
+    pub(super) fn commanded_speed(vr: u32, s: &super::EmbeddedSchedule) -> Variable {
+        let mut v = Variable::new(
+            "v_cmd".into(),
+            vr,
+            Causality::Input,
+            VarKind::CommandedSpeed,
+            Some("m/s"),
+            format!(
+                "commanded forward speed: the schedule's gait for it drives the actuators (grid {} .. {} m/s; clamped outside)",
+                s.v_range.0, s.v_range.1
+            ),
+        );
+        v.start = Some(s.v_range.0);
+        v
+    }
+
     /// The `variability` attribute.
     pub fn variability(&self) -> &'static str {
         match self.kind {
@@ -209,19 +227,7 @@ pub(super) fn list(spec: &FmuSpec, version: FmiVersion) -> Vec<Variable> {
     let mut out = Variable::leading(version);
     let var = Variable::new;
     if let Some(s) = &spec.schedule {
-        let mut v = var(
-            "v_cmd".into(),
-            l.vr_vcmd,
-            Causality::Input,
-            VarKind::CommandedSpeed,
-            Some("m/s"),
-            format!(
-                "commanded forward speed: the schedule's gait for it drives the actuators (grid {} .. {} m/s; clamped outside)",
-                s.v_range.0, s.v_range.1
-            ),
-        );
-        v.start = Some(s.v_range.0);
-        out.push(v);
+        out.push(Variable::commanded_speed(l.vr_vcmd, s));
     } else {
         out.extend(Variable::torques(l.vr_u, l.n_u, &spec.input_descriptions));
     }

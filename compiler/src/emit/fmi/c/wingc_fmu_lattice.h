@@ -25,7 +25,9 @@
  * by Newton's method with a dense LU of the Jacobian, reused over steps and refreshed when
  * the iteration slows down: the step of `wingc simulate --model bilinear|nonlinear`, solved
  * to a tighter tolerance (the two agree to the simulator's Newton tolerance).
- * Model Exchange: the states (th, th', v, r) and their derivatives.
+ * Model Exchange: the states (th, th', v, r) and their derivatives. With a speed schedule
+ * (WF_HAS_SCHEDULE) the input is the commanded speed, and the schedule's gait drives the
+ * actuators: Co-Simulation only.
  *
  * Every failure (a bad parameter, a non-finite input, a step the integrator cannot take)
  * is logged through the importer's callback and returned as an error; nothing here aborts.
@@ -187,6 +189,12 @@ typedef struct {
     int initialized;           /* 1 once initialization is over: parameters are fixed */
     int ready;                 /* 1 when eq belongs to the current parameters */
     double u[WF_NU];           /* actuator torques, N m */
+    double v_cmd;              /* commanded speed (with a schedule), m/s */
+    double phase;              /* the schedule's phase, rad */
+    double half_step;          /* half the previous step (the schedule's phase lags by it) */
+#if WF_HAS_SCHEDULE
+    double joint_ref[WF_SCHEDULE_NJ]; /* the schedule's joint references (not an output) */
+#endif
     double v0;                 /* parameter: initial forward speed, m/s */
     double k_scale;            /* parameter: factor on the stiffness */
     double tun[WF_TUN_LEN];    /* the model's tunables, declaration order */
@@ -232,6 +240,9 @@ static void wf_defaults(wf_instance *in)
         in->tun[i] = wf_tunables[i];
     }
     memset(in->u, 0, sizeof in->u);
+    in->v_cmd = WF_VCMD_START;
+    in->phase = 0.0;
+    in->half_step = 0.0;
     memset(in->theta, 0, sizeof in->theta);
     memset(in->x, 0, sizeof in->x);
     memset(in->delta, 0, sizeof in->delta);
@@ -398,8 +409,10 @@ static int wf_get(wf_instance *in, unsigned vr, double *value)
 {
     if (vr == WF_VR_TIME) {
         *value = in->t;
-    } else if (vr >= WF_VR_U && vr < WF_VR_U + WF_NU) {
+    } else if (vr >= WF_VR_U && vr < WF_VR_U + WF_N_U) {
         *value = in->u[vr - WF_VR_U];
+    } else if (WF_HAS_SCHEDULE && vr == WF_VR_VCMD) {
+        *value = in->v_cmd;
     } else if (vr == WF_VR_V0) {
         *value = in->v0;
     } else if (vr == WF_VR_KSCALE) {
@@ -442,12 +455,18 @@ static int wf_get(wf_instance *in, unsigned vr, double *value)
    value is not allowed. */
 static int wf_set(wf_instance *in, unsigned vr, double value)
 {
-    if (vr >= WF_VR_U && vr < WF_VR_U + WF_NU) {
+    if (vr >= WF_VR_U && vr < WF_VR_U + WF_N_U) {
         if (!isfinite(value)) {
             wf_logf(in, 1, "input u_%u = %g: an actuator torque must be a finite number", vr - WF_VR_U, value);
             return -1;
         }
         in->u[vr - WF_VR_U] = value;
+    } else if (WF_HAS_SCHEDULE && vr == WF_VR_VCMD) {
+        if (!isfinite(value)) {
+            wf_logf(in, 1, "input v_cmd = %g: the commanded speed must be a finite number", value);
+            return -1;
+        }
+        in->v_cmd = value;
     } else if (vr == WF_VR_V0 || vr == WF_VR_KSCALE || (vr >= WF_VR_TUN && vr < WF_VR_TUN + WF_N_TUNABLES)) {
         if (in->initialized) {
             wf_logf(in, 1, "the parameter with value reference %u is fixed: it can be set only before "
@@ -572,10 +591,17 @@ static int wf_newton(wf_instance *in, double h)
 static int wf_do_step(wf_instance *in, double h)
 {
     int i, c, it, fresh = 0;
+#if WF_HAS_SCHEDULE
+    double phase = in->phase;
+#endif
     if (!(isfinite(h) && h > 0.0)) {
         wf_logf(in, 1, "communication step size %g: it must be a finite positive number", h);
         return -1;
     }
+#if WF_HAS_SCHEDULE
+    /* the step takes its input at the midpoint: the phase runs half a step ahead */
+    (void)wf_schedule_eval(in->v_cmd, in->half_step + 0.5 * h, &phase, in->u, in->joint_ref);
+#endif
     for (i = 0; i < WF_NU; ++i) {
         if (!isfinite(in->u[i])) {
             wf_logf(in, 1, "input u_%d is not a finite number", i);
@@ -634,6 +660,10 @@ static int wf_do_step(wf_instance *in, double h)
     in->age += 1;
     in->last_it = it;
     in->t += h;
+#if WF_HAS_SCHEDULE
+    in->phase = phase;
+    in->half_step = 0.5 * h;
+#endif
     return 0;
 singular:
     memcpy(in->delta, in->start, sizeof in->delta);
