@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from conftest import V0, drive, input_signals, model_exchange, simulate_wingc
+from conftest import ROOT, V0, drive, input_signals, model_exchange, simulate_wingc
 
 OUTPUTS = ["v_x", "v_y", "v_z", "x", "y", "z", "yaw", "roll", "pitch",
            "z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]
@@ -137,27 +137,36 @@ def test_the_lattice_fmu_lists_its_variables(plant, request):
     assert [v.name for v in md2.modelVariables if v.causality == "output"] == OUTPUTS
 
 
-@pytest.mark.parametrize("plant", list(PLANTS))
-def test_a_single_wing_model(plant, work):
+SINGLE_WINGS = {
+    # uniform: the per-wing coefficients of the model header
+    "low_aspect_single": ("low_aspect_single", ["z_right_root", "z_right_tip"]),
+    # graded over the planform: the per-mass and per-joint coefficients
+    "graded_fin": (str(ROOT / "models" / "designs" / "graded_fin.wing"), ["z_fin_root", "z_fin_tip"]),
+}
+
+
+@pytest.mark.parametrize("plant,model", [(p, m) for p in PLANTS for m in SINGLE_WINGS])
+def test_a_single_wing_model(plant, model, work):
     """A single-wing model (rotation and x, z fixed: one free translation, no orientation)
-    through the same core: FMI 3 Co-Simulation against `wingc simulate` to 1e-6."""
+    through the same core, uniform and graded: FMI 3 Co-Simulation against `wingc simulate`
+    to 1e-6."""
     from conftest import wingc
 
-    model = "low_aspect_single"
+    source, deflections = SINGLE_WINGS[model]
     gdir = work / f"gait_{model}"
     if not (gdir / "gait.json").exists():
-        wingc("gait", "optimal", model, "--omega", 4.0, "--out", gdir)
+        wingc("gait", "optimal", source, "--omega", 4.0, "--out", gdir)
     g = json.loads((gdir / "gait.json").read_text())
     gait = {"path": gdir / "gait.json", "omega": g["omega"],
             "z": np.array([complex(a["re"], a["im"]) for a in g["inputs"]])}
     fmu = work / f"{model}_{plant}.fmu"
-    wingc("fmu", model, "--plant", plant, "--out", fmu)
+    wingc("fmu", source, "--plant", plant, "--out", fmu)
     out = work / f"{model}_{plant}_sim"
-    wingc("simulate", model, "--gait", gait["path"], "--model", plant, "--amplitude-scale", 0.5,
+    wingc("simulate", source, "--gait", gait["path"], "--model", plant, "--amplitude-scale", 0.5,
           "--periods", 2, "--steps-per-period", STEPS, "--average-periods", 1, "--initial-velocity", V0,
           "--out", out)
     data = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
-    names = ["v_y", "y", "z_right_root", "z_right_tip"]
+    names = ["v_y", "y", *deflections]
     md = read_model_description(str(fmu))
     assert [v.name for v in md.modelVariables if v.causality == "output"] == names
     h = 2 * np.pi / gait["omega"] / STEPS
