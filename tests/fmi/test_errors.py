@@ -130,6 +130,29 @@ def test_a_negative_tunable_stiffness_is_refused_at_initialization(kind, request
     assert log.has("tunable_k = nan"), log.messages
 
 
+@pytest.mark.parametrize("kind", KINDS)
+def test_no_step_after_terminate(kind, request):
+    """After Terminate only Reset and FreeInstance make sense: a step is an error that says
+    so, and after Reset the instance steps again."""
+    log = Log()
+    md, s, step = instance(request.getfixturevalue(kind), log)
+    step(0.0, 1e-3)
+    s.terminate()
+    with pytest.raises(Exception):
+        step(1e-3, 1e-3)
+    assert log.has("after fmi3Terminate" if md.fmiVersion == "3.0" else "after fmi2Terminate"), log.messages
+    s.reset()
+    if md.fmiVersion == "3.0":
+        s.enterInitializationMode(startTime=0.0)
+    else:
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+    s.exitInitializationMode()
+    step(0.0, 1e-3)
+    s.terminate()
+    s.freeInstance()
+
+
 def test_a_foreign_instantiation_token_is_refused(fmu3):
     md = read_model_description(str(fmu3))
     d = extract(str(fmu3))

@@ -14,6 +14,7 @@ typedef struct {
     char name[128];
     int logging;
     int failed; /* a step failed: only fmi2GetStatus, fmi2Reset, fmi2Terminate and fmi2FreeInstance make sense */
+    int terminated; /* fmi2Terminate was called: only fmi2Reset and fmi2FreeInstance make sense */
 } wf2_instance;
 
 /* The logger the core calls: errors always, information when logging is on. */
@@ -147,7 +148,11 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
-    return c != NULL ? fmi2OK : fmi2Error;
+    if (c == NULL) {
+        return fmi2Error;
+    }
+    ((wf2_instance *)c)->terminated = 1;
+    return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c)
@@ -157,6 +162,7 @@ fmi2Status fmi2Reset(fmi2Component c)
     }
     wf_reset(WF2_CORE(c));
     ((wf2_instance *)c)->failed = 0;
+    ((wf2_instance *)c)->terminated = 0;
     return fmi2OK;
 }
 
@@ -199,6 +205,10 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     in = WF2_CORE(c);
     if (!in->initialized) {
         wf_logf(in, 1, "fmi2DoStep before fmi2ExitInitializationMode");
+        return fmi2Error;
+    }
+    if (((wf2_instance *)c)->terminated) {
+        wf_logf(in, 1, "fmi2DoStep after fmi2Terminate: reset or free the instance");
         return fmi2Error;
     }
     if (!isfinite(currentCommunicationPoint)) {

@@ -410,6 +410,10 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
         wf_logf(in, 1, "fmi3DoStep before fmi3ExitInitializationMode");
         return fmi3Error;
     }
+    if (((wf3_instance *)instance)->terminated) {
+        wf_logf(in, 1, "fmi3DoStep after fmi3Terminate: reset or free the instance");
+        return fmi3Error;
+    }
     if (!isfinite(currentCommunicationPoint)) {
         wf_logf(in, 1, "communication point %g is not finite", currentCommunicationPoint);
         return fmi3Error;
