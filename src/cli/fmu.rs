@@ -119,17 +119,8 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         wingc_version: env!("CARGO_PKG_VERSION"),
     };
     let files = write_fmu(&spec, version, args.source_only, &args.out)?;
-    println!(
-        "{} FMU of {} (reduced plant, R = {r} {} basis{}): {} variables, {} files{}",
-        kind(version, spec.schedule.is_some()),
-        plant.model,
-        plant.basis,
-        if spec.schedule.is_some() { ", driven by its speed schedule" } else { "" },
-        spec.variables(version).len(),
-        files.len(),
-        if args.source_only { ", sources only" } else { "" }
-    );
-    println!("wrote {}", args.out.display());
+    let what = format!("reduced plant, R = {r} {} basis", plant.basis);
+    report(args, version, (&plant.model, &what), spec.schedule.is_some(), (spec.variables(version).len(), files.len()));
     Ok(())
 }
 
@@ -197,19 +188,13 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     };
     let version = version(args);
     let files = write_fmu(&spec, version, args.source_only, &args.out)?;
-    println!(
-        "{} FMU of {} ({} plant, {n_theta} coordinates, {} free translation{}{}): {} variables, {} files{}",
-        kind(version, spec.schedule.is_some()),
-        spec.model,
+    let n_free = spec.free_axes.len();
+    let what = format!(
+        "{} plant, {n_theta} coordinates, {n_free} free translation{}",
         spec.plant_name(),
-        spec.free_axes.len(),
-        if spec.free_axes.len() == 1 { "" } else { "s" },
-        if spec.schedule.is_some() { ", driven by its speed schedule" } else { "" },
-        spec.variables(version).len(),
-        files.len(),
-        if args.source_only { ", sources only" } else { "" }
+        if n_free == 1 { "" } else { "s" }
     );
-    println!("wrote {}", args.out.display());
+    report(args, version, (spec.model, &what), spec.schedule.is_some(), (spec.variables(version).len(), files.len()));
     Ok(())
 }
 
@@ -237,4 +222,18 @@ fn kind(version: FmiVersion, scheduled: bool) -> &'static str {
         (FmiVersion::Fmi3, true) => "FMI 3.0 Co-Simulation",
         (FmiVersion::Fmi2, _) => "FMI 2.0 Co-Simulation",
     }
+}
+
+/// Prints what was written: the FMU kind, the model and its plant `what`, the counts of
+/// variables and files.
+fn report(args: &FmuArgs, version: FmiVersion, (model, what): (&str, &str), scheduled: bool, counts: (usize, usize)) {
+    println!(
+        "{} FMU of {model} ({what}{}): {} variables, {} files{}",
+        kind(version, scheduled),
+        if scheduled { ", driven by its speed schedule" } else { "" },
+        counts.0,
+        counts.1,
+        if args.source_only { ", sources only" } else { "" }
+    );
+    println!("wrote {}", args.out.display());
 }

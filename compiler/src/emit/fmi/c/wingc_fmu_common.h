@@ -60,4 +60,20 @@ static int wf_check_common(const wf_logger *lg, double k_scale, double v0)
     return 0;
 }
 
+/* Stores an input value in *slot; logs and returns -1 when it is not finite (`what` names
+   it, `index` its number or -1). */
+static int wf_set_input(const wf_logger *lg, double *slot, double value, const char *what, int index)
+{
+    if (!isfinite(value)) {
+        if (index >= 0) {
+            wf_log_at(lg, 1, "input u_%d = %g: an actuator torque must be a finite number", index, value);
+        } else {
+            wf_log_at(lg, 1, "input %s = %g: the commanded speed must be a finite number", what, value);
+        }
+        return -1;
+    }
+    *slot = value;
+    return 0;
+}
+
 #endif /* WINGC_FMU_COMMON_H */

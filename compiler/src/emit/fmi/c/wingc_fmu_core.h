@@ -224,17 +224,9 @@ static int wf_get(wf_instance *in, unsigned vr, double *value)
 static int wf_set(wf_instance *in, unsigned vr, double value)
 {
     if (vr >= WF_VR_U && vr < WF_VR_U + WF_N_U) {
-        if (!isfinite(value)) {
-            wf_logf(in, 1, "input u_%u = %g: an actuator torque must be a finite number", vr - WF_VR_U, value);
-            return -1;
-        }
-        in->u[vr - WF_VR_U] = value;
+        return wf_set_input(&in->lg, &in->u[vr - WF_VR_U], value, "u", (int)(vr - WF_VR_U));
     } else if (WF_HAS_SCHEDULE && vr == WF_VR_VCMD) {
-        if (!isfinite(value)) {
-            wf_logf(in, 1, "input v_cmd = %g: the commanded speed must be a finite number", value);
-            return -1;
-        }
-        in->v_cmd = value;
+        return wf_set_input(&in->lg, &in->v_cmd, value, "v_cmd", -1);
     } else if (vr == WF_VR_V0 || vr == WF_VR_KSCALE) {
         if (in->initialized) {
             wf_logf(in, 1, "%s is a fixed parameter: it can be set only before initialization ends",
