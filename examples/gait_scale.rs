@@ -1,18 +1,23 @@
 //! Where the time of Theorem 1 goes on refined models (docs/scale.md#figures): for the
 //! triangular model at several lattice spacings, the compile, the gait system, one sparse
 //! factorization of `A(4)`, one Lanczos run per branch (with its operator applications), and
-//! optionally the whole frequency search. A benchmark, not a test.
+//! optionally the whole frequency search (surrogate, continuation grid and plain grid, or
+//! the surrogate alone). A benchmark, not a test.
 //!
-//! `cargo run --release --example gait_scale [D,D,...] [--search]` (default 0.01,0.005,0.0025)
+//! `cargo run --release --example gait_scale [D,D,...] [--search | --surrogate]` (default
+//! 0.01,0.005,0.0025)
 
 use std::time::Instant;
 use wing_report::load::{compile_text, override_params, prepare, read_source};
 use wing_runtime::gait::theorem1::solve_factored;
-use wing_runtime::gait::{optimal_search, Branch, Cost, Factored, GaitSystem, Method, SearchOptions};
+use wing_runtime::gait::{
+    optimal_search, Branch, Cost, Factored, GaitSystem, Method, SearchOptions, SearchStrategy, SurrogateOptions,
+};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let search = args.iter().any(|a| a == "--search");
+    let surrogate_only = args.iter().any(|a| a == "--surrogate");
     let spacings: Vec<f64> = args
         .iter()
         .find(|a| !a.starts_with("--"))
@@ -42,15 +47,21 @@ fn main() {
             let p = solve_factored(&sys, &mut fac, &Cost::effort(), b, Method::Auto).expect("Theorem 1");
             lanczos.push(format!("{:.3} s ({} applications)", t.elapsed().as_secs_f64(), p.matvecs));
         }
-        let t_search = if search {
+        let t_search = if search || surrogate_only {
+            let surrogate = SearchStrategy::Surrogate(SurrogateOptions::default());
+            let mut kinds = vec![("surrogate", true, surrogate)];
+            if !surrogate_only {
+                kinds.push(("continuation", true, SearchStrategy::Grid));
+                kinds.push(("plain", false, SearchStrategy::Grid));
+            }
             let mut parts = Vec::new();
-            for continuation in [true, false] {
+            for (name, continuation, strategy) in kinds {
                 let t = Instant::now();
-                let opts = SearchOptions { continuation, ..SearchOptions::new(&sys, 0.2, 50.0) };
+                let opts = SearchOptions { continuation, strategy, ..SearchOptions::new(&sys, 0.2, 50.0) };
                 let r = optimal_search(&sys, &opts, None).expect("search");
+                let evaluations = r.curve.as_ref().map_or(0, |c| c.evaluations);
                 parts.push(format!(
-                    "{}: {:.2} s (w* = {:.6}, gamma* = {:.6e})",
-                    if continuation { "continuation" } else { "plain" },
+                    "{name}: {:.2} s, {evaluations} evaluations (w* = {:.8}, gamma* = {:.10e})",
                     t.elapsed().as_secs_f64(),
                     r.omega,
                     r.gamma.unwrap_or(f64::NAN)

@@ -216,6 +216,39 @@ fn search_gives_the_curve_and_its_minimum() {
     assert_eq!((num(&g["curve"]["lo"]), num(&g["curve"]["hi"])), (0.2, 50.0));
 }
 
+/// `--surrogate` reports the grid search's optimum, says how it sampled, marks the minima
+/// it left unrefined, and writes the same files (the curve is its samples).
+#[test]
+fn surrogate_search_reports_the_grid_optimum_and_how_it_sampled() {
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let dir = tmp.path().join("s");
+    let out = dir.to_str().expect("utf-8");
+    let o = wingc(&["gait", "optimal", "triangular", "--search", "0.2..50", "--surrogate", "--quiet", "--out", out]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let s = read_json(&dir.join("gait.json"));
+    let g = json(&wingc(&["gait", "optimal", "triangular", "--search", "0.2..50", "--json"]));
+    assert!((num(&s["gamma"]) / num(&g["gamma"]) - 1.0).abs() <= 1e-9);
+    assert!((num(&s["omega"]) / num(&g["omega"]) - 1.0).abs() <= 4e-6);
+    assert_eq!(s["branch"], g["branch"]);
+    let curve = &s["curve"];
+    let summary = &curve["surrogate"];
+    let points = curve["points"].as_array().expect("points");
+    assert_eq!(summary["samples"].as_u64(), Some(points.len() as u64));
+    assert_eq!(summary["options"]["coarse"].as_u64(), Some(24));
+    assert!(g["curve"].get("surrogate").is_none(), "a grid search has no surrogate object");
+    assert!(num(&curve["evaluations"]) < num(&g["curve"]["evaluations"]));
+    assert!(curve["crossings"].as_array().expect("crossings").is_empty());
+    let minima = curve["local_minima"].as_array().expect("minima");
+    assert!(minima.iter().any(|m| m["refined"] == false), "the triangular curve has minima far above the best");
+    assert!(minima[0].get("refined").is_none(), "the optimum is refined (the field is only written when false)");
+    let (_, rows) = csv(&dir.join("curve.csv"));
+    assert_eq!(rows.len(), points.len());
+    assert_figure(&dir, "gamma_curve");
+    let table = wingc(&["gait", "optimal", "triangular", "--search", "0.2..50", "--surrogate"]);
+    let text = String::from_utf8_lossy(&table.stdout);
+    assert!(text.contains("surrogate samples") && text.contains("not refined"), "{text}");
+}
+
 #[test]
 fn basic_gait_scaled_unit_and_infeasible() {
     let g = json(&wingc(&["gait", "basic", "high_aspect_single", "--omega", "20", "--json"]));
@@ -272,6 +305,8 @@ fn usage_and_model_errors_have_their_exit_codes() {
         (&["gait", "optimal", "triangular", "--omega", "-1"][..], 2),
         (&["gait", "optimal", "triangular", "--omega", "4", "--cost", "speed"][..], 2),
         (&["gait", "optimal", "triangular", "--omega", "4", "--branch", "left"][..], 2),
+        (&["gait", "optimal", "triangular", "--omega", "4", "--surrogate"][..], 2),
+        (&["gait", "optimal", "triangular", "--search", "1..50", "--surrogate", "--grid", "12"][..], 2),
         (&["gait", "optimal", "triangular", "--omega", "4", "--set", "k"][..], 2),
         (&["gait", "optimal", "high_aspect_single"][..], 2),
         (&["gait", "optimal", "triangular", "--omega", "4", "--set", "nope=1"][..], 1),

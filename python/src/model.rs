@@ -161,8 +161,10 @@ impl NativeModel {
     /// The optimal gait of Theorem 1 as the JSON of `wingc gait optimal --json`, at
     /// `omega`, or the global optimum over `search = (lo, hi)` on `grid` points; `cost`
     /// = `(effort, curvature, power)` weights (default: the model's gait block, else effort);
-    /// `branch` one of `both`, `sym`, `anti`, `full`. A search stops on Ctrl-C.
-    #[pyo3(signature = (omega=None, search=None, grid=gait_out::DEFAULT_SEARCH_GRID, cost=None, branch="both"))]
+    /// `branch` one of `both`, `sym`, `anti`, `full`; `surrogate=True` searches with the
+    /// surrogate (`wingc gait optimal --surrogate`). A search stops on Ctrl-C.
+    #[pyo3(signature = (omega=None, search=None, grid=gait_out::DEFAULT_SEARCH_GRID, cost=None, branch="both", surrogate=false))]
+    #[allow(clippy::too_many_arguments)] // the keyword arguments of a Python method
     fn gait_optimal(
         &self,
         py: Python<'_>,
@@ -171,6 +173,7 @@ impl NativeModel {
         grid: usize,
         cost: Option<(f64, f64, f64)>,
         branch: &str,
+        surrogate: bool,
     ) -> PyResult<String> {
         let model = &self.inner.prep.loaded.model;
         let target = match (omega, search, model.gait.omega, model.gait.search) {
@@ -199,7 +202,11 @@ impl NativeModel {
             "full" => BranchChoice::Full,
             other => return Err(PyValueError::new_err(format!("branch `{other}`: expected both, sym, anti or full"))),
         };
-        let opts = SolveOptions { cost, choice, grid, show_bar: false };
+        if surrogate && matches!(target, Target::At(_)) {
+            return Err(PyValueError::new_err("surrogate=True applies to a search: give search=(LO, HI)"));
+        }
+        let surrogate = surrogate.then(wing_runtime::gait::SurrogateOptions::default);
+        let opts = SolveOptions { cost, choice, grid, surrogate, show_bar: false };
         let inner = self.inner.clone();
         let cancel = Arc::new(AtomicBool::new(false));
         let flag = cancel.clone();

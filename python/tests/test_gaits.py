@@ -43,6 +43,20 @@ def test_search_basic_gait_and_tunables_equal_the_cli(tmp_path, models):
     assert b.gamma is None
 
 
+def test_surrogate_search_equals_the_cli_and_the_grid_optimum(models):
+    path = models["pair"]
+    m = wingc.load(path)
+    s = m.gait_optimal(search=(1.0, 100.0), surrogate=True)
+    assert s.data == cli_json("gait", "optimal", path, "--search", "1..100", "--surrogate", "--json")
+    g = m.gait_optimal(search=(1.0, 100.0))
+    assert abs(s.gamma / g.gamma - 1) <= 1e-9 and abs(s.omega / g.omega - 1) <= 4e-6
+    summary = s.data["curve"]["surrogate"]
+    assert summary["samples"] == len(s.data["curve"]["points"]) and not summary["capped"]
+    assert s.data["curve"]["evaluations"] < g.data["curve"]["evaluations"]
+    with pytest.raises(ValueError, match="applies to a search"):
+        m.gait_optimal(omega=4.0, surrogate=True)
+
+
 def test_modes_equal_the_cli(models):
     path = models["single"]
     modes = wingc.load(path).modes()

@@ -344,16 +344,18 @@ class Model:
 
     def gait_optimal(self, omega: Optional[float] = None, *, search: Optional[Tuple[float, float]] = None,
                      grid: int = 96, cost: Union[None, str, Mapping[str, float]] = None,
-                     branch: str = "both") -> Gait:
+                     branch: str = "both", surrogate: bool = False) -> Gait:
         """The optimal gait of Theorem 1 at ``omega``, or the global optimum over
         ``search=(lo, hi)`` rad/s on ``grid`` log-spaced points (``wingc gait optimal``).
 
         ``cost``: ``"effort"``, ``"curvature"``, ``"power"`` or weights such as
         ``{"effort": 1, "power": 0.1}`` (default: the model's gait block, else effort).
-        ``branch``: ``both``, ``sym``, ``anti`` or ``full``. Ctrl-C stops a search.
+        ``branch``: ``both``, ``sym``, ``anti`` or ``full``. ``surrogate=True`` searches with
+        the surrogate (``--surrogate``: the same optimum from fewer evaluations; ``grid`` is
+        then unused). Ctrl-C stops a search.
         """
         return Gait(json.loads(self._native.gait_optimal(omega, None if search is None else tuple(search),
-                                                         grid, _cost_weights(cost), branch)))
+                                                         grid, _cost_weights(cost), branch, surrogate)))
 
     def simulate(self, gait: Union[Gait, str, os.PathLike], model: str = "nonlinear", *, periods: int = 10,
                  steps_per_period: int = 200, average_periods: int = 2, amplitude_scale: float = 1.0,

@@ -47,6 +47,7 @@ class NativeModel:
         grid: int = 96,
         cost: Optional[Tuple[float, float, float]] = None,
         branch: str = "both",
+        surrogate: bool = False,
     ) -> str:
         """`wingc gait optimal --json`; a search stops on Ctrl-C."""
     def simulate(

@@ -17,7 +17,7 @@ use crate::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use serde::Serialize;
 use std::path::Path;
 use wing_runtime::gait::{basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost};
-use wing_runtime::gait::{GaitSystem, Method, SearchOptions};
+use wing_runtime::gait::{GaitSystem, Method, SearchOptions, SearchStrategy, SurrogateOptions};
 use wing_runtime::modes::natural_modes;
 use wing_runtime::BilinearModel;
 
@@ -243,7 +243,13 @@ fn solve_level(k: usize, d: f64, model: &BilinearModel, opts: &ConvergeOptions) 
     }
     let optimum = match opts.search {
         Some((lo, hi)) => {
-            let r = optimal_search(&sys, &SearchOptions::new(&sys, lo, hi), None).map_err(failed("the search"))?;
+            // the surrogate finds the grid search's optimum (to 1e-9) from about a quarter of
+            // the evaluations, which is most of a fine level's cost
+            let search = SearchOptions {
+                strategy: SearchStrategy::Surrogate(SurrogateOptions::default()),
+                ..SearchOptions::new(&sys, lo, hi)
+            };
+            let r = optimal_search(&sys, &search, None).map_err(failed("the search"))?;
             r.gamma.map(|g| Optimum { omega: r.omega, gamma: g })
         }
         None => None,

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use wing_report::gait_out::{
     self, scaled_basic, solve_optimal, Annotations, SolveOptions, Target, DEFAULT_SEARCH_GRID,
 };
-use wing_runtime::gait::{basic_gait, BranchChoice, Cost, GaitResult, GaitSystem};
+use wing_runtime::gait::{basic_gait, BranchChoice, Cost, GaitResult, GaitSystem, SurrogateOptions};
 use wing_runtime::reduce::{reduced_basic_gait, Reduction};
 
 /// The two gait computations.
@@ -117,8 +117,13 @@ pub struct OptimalArgs {
     #[arg(long, value_enum, default_value_t = BranchArg::Both)]
     pub branch: BranchArg,
     /// Number of log-spaced grid points of a search.
-    #[arg(long, default_value_t = DEFAULT_SEARCH_GRID)]
+    #[arg(long, default_value_t = DEFAULT_SEARCH_GRID, conflicts_with = "surrogate")]
     pub grid: usize,
+    /// Search with the surrogate: a coarse grid and adaptive samples locate the minima, and
+    /// only those near the best are refined exactly. The same optimum from about a quarter
+    /// of the evaluations; the curve is sampled unevenly (docs/scale.md#the-surrogate-search).
+    #[arg(long)]
+    pub surrogate: bool,
     /// Solve on a reduced-order model of R basis vectors and lift the gait back to the full
     /// coordinates (docs/reduction.md).
     #[arg(long, value_name = "R")]
@@ -268,9 +273,15 @@ fn run_optimal(args: &OptimalArgs, color: bool) -> Result<(), CliError> {
         cost: cost_of(args.cost, &prep.loaded)?,
         choice: args.branch.into(),
         grid: args.grid,
+        surrogate: args.surrogate.then(SurrogateOptions::default),
         show_bar: !args.output.quiet && !args.output.json && std::io::stdout().is_terminal(),
     };
     let target = target_of(omega, args.search, &prep.loaded)?;
+    if args.surrogate && matches!(target, Target::At(_)) {
+        return Err(CliError::Usage(
+            "--surrogate applies to a frequency search: give --search LO..HI instead of --omega".into(),
+        ));
+    }
     let modes = args.modes.map(|r| check_modes(r, &prep.bilinear)).transpose()?;
     let step = Step::start(&setting_up(&prep), progress::shown(args.output.quiet || args.output.json));
     let sys = GaitSystem::new(&prep.bilinear).map_err(|e| CliError::Failed(e.to_string()))?;

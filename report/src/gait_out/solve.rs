@@ -9,7 +9,7 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use wing_runtime::gait::{
     basic_gait, basic_result, optimal_gait, optimal_search, BasicGait, BranchChoice, Cost, GaitResult, GaitSystem,
-    Method, SearchOptions,
+    Method, SearchOptions, SearchStrategy, SurrogateOptions,
 };
 use wing_runtime::schedule::solve::SPEED_CHECK_TOL;
 
@@ -38,6 +38,9 @@ pub struct SolveOptions {
     pub choice: BranchChoice,
     /// Grid points of a search (at least [`MIN_SEARCH_GRID`]).
     pub grid: usize,
+    /// Search with the surrogate instead of the grid (`grid` is then unused): the same
+    /// optimum from far fewer evaluations, the curve sampled adaptively (docs/scale.md).
+    pub surrogate: Option<SurrogateOptions>,
     /// Draw a progress bar on stderr during a search.
     pub show_bar: bool,
 }
@@ -45,7 +48,13 @@ pub struct SolveOptions {
 impl SolveOptions {
     /// Actuation effort, both branches, the default grid, no progress bar.
     pub fn effort() -> Self {
-        SolveOptions { cost: Cost::effort(), choice: BranchChoice::Both, grid: DEFAULT_SEARCH_GRID, show_bar: false }
+        SolveOptions {
+            cost: Cost::effort(),
+            choice: BranchChoice::Both,
+            grid: DEFAULT_SEARCH_GRID,
+            surrogate: None,
+            show_bar: false,
+        }
     }
 }
 
@@ -85,8 +94,15 @@ pub fn solve_optimal_cancellable(
             search.cost = opts.cost;
             search.branches = opts.choice.branches(sys)?;
             search.cancel = cancel;
+            if let Some(o) = opts.surrogate {
+                search.strategy = SearchStrategy::Surrogate(o);
+            }
             let bar = search_bar(opts.grid, range, opts.show_bar);
-            let tick = |_done: usize, _total: usize| bar.inc(1);
+            // a surrogate search learns its total as it samples
+            let tick = |done: usize, total: usize| {
+                bar.set_length(total as u64);
+                bar.set_position(done as u64);
+            };
             let r = optimal_search(sys, &search, Some(&tick));
             bar.finish_and_clear();
             r?

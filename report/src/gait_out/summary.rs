@@ -109,11 +109,20 @@ fn check_rows(s: &mut String, r: &GaitResult) {
 fn search_rows(s: &mut String, r: &GaitResult) {
     let Some(curve) = &r.curve else { return };
     let feasible = curve.points.iter().filter(|p| p.best().is_some()).count();
+    let sampling = match &curve.surrogate {
+        None => "grid points".to_string(),
+        Some(sg) => format!(
+            "surrogate samples ({} coarse, {} rounds{})",
+            sg.options.coarse,
+            sg.rounds,
+            if sg.capped { ", sample budget reached" } else { "" }
+        ),
+    };
     row(
         s,
         "search",
         format!(
-            "[{}, {}] rad/s, {} grid points ({feasible} feasible), {} evaluations",
+            "[{}, {}] rad/s, {} {sampling} ({feasible} feasible), {} evaluations",
             format_f64(curve.lo),
             format_f64(curve.hi),
             curve.points.len(),
@@ -122,11 +131,18 @@ fn search_rows(s: &mut String, r: &GaitResult) {
     );
     for m in curve.local_minima.iter().take(SHOWN_MINIMA) {
         let end = if m.at_boundary { " (range end)" } else { "" };
-        row(s, "  local minimum", format!("{} w = {:.6} rad/s gamma = {:.6e}{end}", m.branch, m.omega, m.gamma));
+        let estimate = if m.refined { "" } else { " (best sample, not refined: far above the optimum)" };
+        row(
+            s,
+            "  local minimum",
+            format!("{} w = {:.6} rad/s gamma = {:.6e}{end}{estimate}", m.branch, m.omega, m.gamma),
+        );
     }
     if !curve.crossings.is_empty() {
         let c: Vec<String> = curve.crossings.iter().map(|w| format!("{w:.6}")).collect();
         row(s, "  branch crossings", format!("w = {} rad/s", c.join(", ")));
+    } else if curve.surrogate.is_some() {
+        row(s, "  branch crossings", "not located by the surrogate search (search without --surrogate)".into());
     }
 }
 

@@ -174,14 +174,26 @@ const INVARIANT_SUBSPACE: f64 = 1e-14;
 const ACCEPT_FACTOR: f64 = 10.0;
 /// ... or this many times at an invariant subspace.
 const FINAL_ACCEPT_FACTOR: f64 = 1e3;
+/// A restart that leaves the eigenvalue unchanged to this relative amount ...
+const STAGNANT_VALUE: f64 = 1e-10;
+/// ... and the residual above this fraction of the previous restart's has reached the
+/// operator's rounding floor (the sparse solves of a badly conditioned `A(w)` on a fine
+/// lattice: about 2e-9 at 25,600 masses and low frequency), accepted up to ...
+const STAGNANT_RESIDUAL: f64 = 0.5;
+/// ... this relative residual, which the result reports.
+const FLOOR_ACCEPT: f64 = 1e-7;
 
 /// Largest (algebraic) eigenpair of the Hermitian operator `op` on `C^m` by Lanczos
 /// with full reorthogonalization and explicit restarts from the best Ritz vector.
 ///
 /// Converged when the residual is at most `tol * max(|lambda_max|, EIGEN_FLOOR ||op||)`:
 /// relative to the wanted eigenvalue, so that `1/lambda_max` (the gait cost) is accurate
-/// even when the operator has much larger negative eigenvalues. Returns `None` when it
-/// does not converge; callers then fall back to a dense eigendecomposition.
+/// even when the operator has much larger negative eigenvalues. An operator applied with
+/// rounding errors above that (sparse solves of a badly conditioned matrix) has a residual
+/// floor: a restart that changes neither the value (to 1e-10) nor the residual (by half)
+/// has reached it, and is accepted when the relative residual is at most 1e-7; the residual
+/// is returned, and reported by the callers. Returns `None` when it does not converge;
+/// callers then fall back to a dense eigendecomposition.
 pub fn lanczos_max(
     m: usize,
     op: &mut dyn FnMut(&[c64], &mut [c64]),
@@ -197,6 +209,8 @@ pub fn lanczos_max(
     let mut v0 = start.to_vec();
     let mut matvecs = 0usize;
     let mut norm_est: f64 = 0.0;
+    // (value, relative residual) of the previous restart
+    let mut previous: Option<(f64, f64)> = None;
     for _restart in 0..=max_restarts {
         let nv = cnorm(&v0);
         if !(nv > 0.0 && nv.is_finite()) {
@@ -260,9 +274,18 @@ pub fn lanczos_max(
         let scale = value.abs().max(EIGEN_FLOOR * norm_est);
         // the true residual may exceed the Ritz estimate a little; at an invariant subspace
         // (done) nothing better will come, so a looser bound is accepted there
-        if residual <= ACCEPT_FACTOR * tol * scale || (done && residual <= FINAL_ACCEPT_FACTOR * tol * scale) {
+        let relative = residual / scale;
+        // a restart that changed neither the value nor (much) the residual: the floor
+        let stagnant = previous.is_some_and(|(v, r): (f64, f64)| {
+            (value - v).abs() <= STAGNANT_VALUE * value.abs() && relative >= STAGNANT_RESIDUAL * r
+        });
+        if residual <= ACCEPT_FACTOR * tol * scale
+            || (done && residual <= FINAL_ACCEPT_FACTOR * tol * scale)
+            || (stagnant && relative <= FLOOR_ACCEPT)
+        {
             return Some(TopEigen { value, vector: x, residual, norm_estimate: norm_est, matvecs });
         }
+        previous = Some((value, relative));
         v0 = x;
     }
     None
@@ -413,6 +436,34 @@ mod tests {
             let want = dense.values[n - 1];
             assert!((top.value - want).abs() <= 1e-9 * want.abs().max(1.0), "n={n}: {} vs {want}", top.value);
             assert!(top.residual <= 1e-8 * want.abs().max(1.0));
+        }
+    }
+
+    /// An operator with rounding noise above the tolerance: the restarts stagnate at the
+    /// noise floor, which is accepted (and reported) when small, refused when not.
+    #[test]
+    fn lanczos_accepts_a_small_rounding_floor_and_refuses_a_large_one() {
+        let n = 60;
+        let a = random_herm(n, 7);
+        let want = herm_eigen(&a).expect("eigen").values[n - 1];
+        for (noise, accepted) in [(1e-9, true), (1e-4, false)] {
+            let mut calls = 0u64;
+            let mut op = |x: &[c64], y: &mut [c64]| {
+                calls += 1;
+                let e = pseudo_random_vector(n, 1000 + calls);
+                let nx = cnorm(x);
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi = (0..n).map(|j| a[(i, j)] * x[j]).sum::<c64>() + e[i] * (noise * nx);
+                }
+            };
+            let start = pseudo_random_vector(n, 99);
+            let top = lanczos_max(n, &mut op, &start, 1e-12, 80, 6);
+            assert_eq!(top.is_some(), accepted, "noise {noise}");
+            if let Some(top) = top {
+                assert!((top.value - want).abs() <= 1e-7 * want.abs(), "{} vs {want}", top.value);
+                let relative = top.residual / top.value.abs();
+                assert!(relative > 1e-11 && relative <= 1e-7, "the floor is reported: {relative:e}");
+            }
         }
     }
 

@@ -8,9 +8,15 @@
 //! (with a small pseudo-random part, so that no direction is missing from the start); the
 //! refinement and the crossings start from the nearest grid point's inputs. The values are
 //! the same eigenpairs to the Lanczos tolerance, reached with fewer operator applications.
+//!
+//! Surrogate ([`SearchStrategy::Surrogate`], opt-in): a coarse grid and adaptive samples
+//! chosen by [`super::surrogate`] locate the minima; only the competitive ones are refined,
+//! with exact evaluations, so the optimum equals the grid search's to the refinement
+//! tolerance at a fraction of the evaluations. It does not locate the branch crossings.
 
 use super::cost::Cost;
 use super::linalg::{cnorm, pseudo_random_vector};
+use super::surrogate::{locate, SurrogateOptions};
 use super::system::{GaitError, GaitSystem};
 use super::theorem1::{solve_factored_from, Branch, Factored, Method};
 use faer::c64;
@@ -50,6 +56,36 @@ pub struct LocalMinimum {
     pub gamma: f64,
     /// Whether it sits at an end of the search range.
     pub at_boundary: bool,
+    /// Whether it was refined with exact evaluations (always, in the grid search). A
+    /// surrogate search leaves minima far above the best unrefined: then `omega` and `gamma`
+    /// are the best sample of the minimum (`gamma` an upper bound of the true minimum).
+    #[serde(default = "refined_default", skip_serializing_if = "is_true")]
+    pub refined: bool,
+}
+
+fn refined_default() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+/// How a surrogate search went (see [`SearchStrategy::Surrogate`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SurrogateSummary {
+    /// The settings.
+    pub options: SurrogateOptions,
+    /// Frequencies sampled in all (the curve's points).
+    pub samples: usize,
+    /// Rounds of adaptive sampling after the coarse grid.
+    pub rounds: usize,
+    /// Whether the sample budget stopped the sampling early.
+    pub capped: bool,
+    /// Minima refined with exact evaluations.
+    pub refined: usize,
+    /// Minima left as estimates (far above the best).
+    pub estimated: usize,
 }
 
 /// The cost curve and what the search found on it.
@@ -73,6 +109,20 @@ pub struct Curve {
     pub optimum_branch: Option<Branch>,
     /// Theorem-1 evaluations used (grid and refinement).
     pub evaluations: usize,
+    /// Set when the surrogate search made the curve: its points are then the adaptive
+    /// samples, not a uniform grid, and `crossings` are not located (empty).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surrogate: Option<SurrogateSummary>,
+}
+
+/// How a search samples the curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SearchStrategy {
+    /// A log grid of [`SearchOptions::grid`] points, every grid minimum and crossing refined.
+    Grid,
+    /// A coarse grid and adaptive samples locate the minima; the competitive ones are
+    /// refined exactly ([`super::surrogate`]). [`SearchOptions::grid`] is not used.
+    Surrogate(SurrogateOptions),
 }
 
 /// What to search.
@@ -100,6 +150,8 @@ pub struct SearchOptions {
     /// Start each Lanczos solve from the optimal inputs at a neighbouring frequency (see the
     /// module documentation); `false` starts every solve afresh (the plain grid search).
     pub continuation: bool,
+    /// How the curve is sampled.
+    pub strategy: SearchStrategy,
 }
 
 /// Default number of log-spaced grid points of a frequency search.
@@ -125,6 +177,7 @@ impl SearchOptions {
             method: Method::Auto,
             cancel: None,
             continuation: true,
+            strategy: SearchStrategy::Grid,
         }
     }
 
@@ -151,6 +204,9 @@ impl SearchOptions {
         }
         if self.branches.is_empty() {
             return Err(GaitError::InvalidArgument("no branch to search".into()));
+        }
+        if let SearchStrategy::Surrogate(o) = &self.strategy {
+            o.validate().map_err(GaitError::InvalidArgument)?;
         }
         self.cost.validate().map_err(GaitError::InvalidArgument)
     }
@@ -243,6 +299,154 @@ fn get(point: &CurvePoint, branch: Branch) -> Option<f64> {
     }
 }
 
+/// Every branch at every frequency of `ws` (ascending), in a fixed number of contiguous runs
+/// evaluated in parallel (not one per thread, so that the values do not depend on the
+/// machine); with continuation each solve starts from the previous frequency's inputs.
+/// `tick(done)` is called as points complete, `done` counting from `done`'s value.
+fn evaluate_runs(
+    sys: &GaitSystem,
+    opts: &SearchOptions,
+    ws: &[f64],
+    done: &std::sync::atomic::AtomicUsize,
+    tick: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<PointSolves>, GaitError> {
+    let run = if opts.continuation { ws.len().div_ceil(CONTINUATION_RUNS) } else { 1 };
+    Ok(ws
+        .par_chunks(run)
+        .map(|ws| -> Result<Vec<PointSolves>, GaitError> {
+            let mut starts: Vec<Start> = Vec::new();
+            let mut out = Vec::with_capacity(ws.len());
+            for &w in ws {
+                opts.check_cancel()?;
+                let r = gammas_from(sys, w, &opts.cost, &opts.branches, opts.method, &starts)?;
+                if opts.continuation {
+                    starts = r.iter().map(|(_, z)| z.clone()).collect();
+                }
+                out.push(r);
+                tick(done.fetch_add(1, Ordering::Relaxed) + 1);
+            }
+            Ok(out)
+        })
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+        .collect())
+}
+
+/// A refined minimum at `omega`, marked when it sits at an end of the range.
+fn minimum(opts: &SearchOptions, branch: Branch, omega: f64, gamma: f64, refined: bool) -> LocalMinimum {
+    let at_boundary =
+        (omega / opts.lo - 1.0).abs() <= 2.0 * opts.rel_tol || (omega / opts.hi - 1.0).abs() <= 2.0 * opts.rel_tol;
+    LocalMinimum { branch, omega, gamma, at_boundary, refined }
+}
+
+/// The index of the frequency of `ws` nearest to `w` in `ln w`.
+fn nearest(ws: &[f64], w: f64) -> usize {
+    ws.iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.ln() - w.ln()).abs().total_cmp(&(b.1.ln() - w.ln()).abs()))
+        .map_or(0, |(i, _)| i)
+}
+
+/// The surrogate search: [`locate`] samples the curve (the coarse grid in continuation runs,
+/// each later sample started from its nearest sample's inputs), then the competitive minima
+/// are refined by Brent's method with exact evaluations, bracketed by their neighbouring samples.
+fn search_surrogate(
+    sys: &GaitSystem,
+    opts: &SearchOptions,
+    o: &SurrogateOptions,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Curve, GaitError> {
+    let (a, b) = (opts.lo.ln(), opts.hi.ln());
+    let mut store: Vec<(f64, PointSolves)> = Vec::new();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let located = {
+        let mut eval = |xs: &[f64]| -> Result<Vec<Vec<f64>>, GaitError> {
+            let ws: Vec<f64> = xs.iter().map(|&x| if x == b { opts.hi } else { x.exp() }).collect();
+            let total = store.len() + ws.len();
+            let tick = |k: usize| {
+                if let Some(p) = progress {
+                    p(k, total)
+                }
+            };
+            let solved = if store.is_empty() || !opts.continuation {
+                evaluate_runs(sys, opts, &ws, &done, &tick)?
+            } else {
+                let known: Vec<f64> = store.iter().map(|s| s.0).collect();
+                ws.par_iter()
+                    .map(|&w| {
+                        opts.check_cancel()?;
+                        let starts: Vec<Start> = store[nearest(&known, w)].1.iter().map(|(_, z)| z.clone()).collect();
+                        let r = gammas_from(sys, w, &opts.cost, &opts.branches, opts.method, &starts)?;
+                        tick(done.fetch_add(1, Ordering::Relaxed) + 1);
+                        Ok(r)
+                    })
+                    .collect::<Result<Vec<_>, GaitError>>()?
+            };
+            let values = solved.iter().map(|r| r.iter().map(|(g, _)| g.unwrap_or(f64::INFINITY)).collect()).collect();
+            store.extend(ws.into_iter().zip(solved));
+            Ok(values)
+        };
+        locate(a, b, opts.branches.len(), o, &mut eval)?
+    };
+    store.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let ws: Vec<f64> = store.iter().map(|s| s.0).collect();
+    let mut points: Vec<CurvePoint> =
+        ws.iter().map(|&omega| CurvePoint { omega, gamma: None, gamma_sym: None, gamma_anti: None }).collect();
+    for (p, (_, solves)) in points.iter_mut().zip(&store) {
+        for (&br, (g, _)) in opts.branches.iter().zip(solves) {
+            put(p, br, *g);
+        }
+    }
+    let mut evaluations = ws.len() * opts.branches.len();
+    let mut minima: Vec<LocalMinimum> = Vec::new();
+    for (k, &br) in opts.branches.iter().enumerate() {
+        let f: Vec<f64> = located.gamma[k].clone();
+        let mine = located.candidates.iter().filter(|c| c.branch == k);
+        let refine: Vec<usize> = mine.clone().filter(|c| c.competitive).map(|c| c.index).collect();
+        for c in mine.filter(|c| !c.competitive) {
+            minima.push(minimum(opts, br, ws[c.index], f[c.index], false));
+        }
+        let objective = |w: f64| -> Result<f64, GaitError> {
+            opts.check_cancel()?;
+            let start = if opts.continuation { vec![store[nearest(&ws, w)].1[k].1.clone()] } else { Vec::new() };
+            let r = gammas_from(sys, w, &opts.cost, &[br], opts.method, &start)?;
+            Ok(r[0].0.unwrap_or(f64::INFINITY))
+        };
+        let (found, used) = refine_minima_at(&ws, &f, &refine, opts.rel_tol, &objective)?;
+        evaluations += used;
+        for (omega, gamma) in found {
+            minima.push(minimum(opts, br, omega, gamma, true));
+        }
+    }
+    minima.sort_by(|p, q| p.gamma.total_cmp(&q.gamma));
+    // crossings are not located: between sparse samples across a cusp an interpolated
+    // crossing can be off by a tenth of its frequency, and refining them would cost more
+    // than the search
+    let crossings = Vec::new();
+    let best = minima.iter().find(|m| m.refined).cloned();
+    let summary = SurrogateSummary {
+        options: *o,
+        samples: ws.len(),
+        rounds: located.rounds,
+        capped: located.capped,
+        refined: minima.iter().filter(|m| m.refined).count(),
+        estimated: minima.iter().filter(|m| !m.refined).count(),
+    };
+    Ok(Curve {
+        lo: opts.lo,
+        hi: opts.hi,
+        points,
+        crossings,
+        optimum_omega: best.as_ref().map(|m| m.omega),
+        optimum_gamma: best.as_ref().map(|m| m.gamma),
+        optimum_branch: best.as_ref().map(|m| m.branch),
+        local_minima: minima,
+        evaluations,
+        surrogate: Some(summary),
+    })
+}
+
 /// Evaluates the curve on the log grid and refines its minima. `progress(done, total)` is
 /// called as grid points complete (from worker threads).
 pub fn search_curve(
@@ -256,47 +460,25 @@ pub fn search_curve(
             sys.require_symmetry()?;
         }
     }
+    if let SearchStrategy::Surrogate(o) = opts.strategy {
+        return search_surrogate(sys, opts, &o, progress);
+    }
     let grid = log_grid(opts.lo, opts.hi, opts.grid);
+    let total = grid.len();
+    let tick = |k: usize| {
+        if let Some(p) = progress {
+            p(k, total)
+        }
+    };
     let done = std::sync::atomic::AtomicUsize::new(0);
-    // a fixed number of contiguous runs of the grid (not one per thread, so that the values
-    // do not depend on the machine); with continuation each solve starts from the previous
-    // frequency's inputs
-    let run = if opts.continuation { grid.len().div_ceil(CONTINUATION_RUNS) } else { 1 };
-    let evaluated: Vec<PointSolves> = grid
-        .par_chunks(run)
-        .map(|ws| -> Result<Vec<PointSolves>, GaitError> {
-            let mut starts: Vec<Start> = Vec::new();
-            let mut out = Vec::with_capacity(ws.len());
-            for &w in ws {
-                opts.check_cancel()?;
-                let r = gammas_from(sys, w, &opts.cost, &opts.branches, opts.method, &starts)?;
-                if opts.continuation {
-                    starts = r.iter().map(|(_, z)| z.clone()).collect();
-                }
-                out.push(r);
-                let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if let Some(p) = progress {
-                    p(k, grid.len());
-                }
-            }
-            Ok(out)
-        })
-        .collect::<Result<Vec<_>, _>>()?
-        .into_iter()
-        .flatten()
-        .collect();
+    let evaluated = evaluate_runs(sys, opts, &grid, &done, &tick)?;
     let values: Vec<Vec<Option<f64>>> = evaluated.iter().map(|r| r.iter().map(|(g, _)| *g).collect()).collect();
     // the grid inputs of branch k nearest to w, the start of a refinement solve there
     let nearest_start = |k: usize, w: f64| -> Vec<Start> {
         if !opts.continuation {
             return Vec::new();
         }
-        let i = grid
-            .iter()
-            .enumerate()
-            .min_by(|a, b| (a.1.ln() - w.ln()).abs().total_cmp(&(b.1.ln() - w.ln()).abs()))
-            .map_or(0, |(i, _)| i);
-        vec![evaluated[i][k].1.clone()]
+        vec![evaluated[nearest(&grid, w)][k].1.clone()]
     };
     let mut points: Vec<CurvePoint> =
         grid.iter().map(|&omega| CurvePoint { omega, gamma: None, gamma_sym: None, gamma_anti: None }).collect();
@@ -319,9 +501,7 @@ pub fn search_curve(
         let (found, used) = refine_grid_minima(&grid, &f, opts.rel_tol, &objective)?;
         evaluations += used;
         for (omega, gamma) in found {
-            let at_boundary = (omega / opts.lo - 1.0).abs() <= 2.0 * opts.rel_tol
-                || (omega / opts.hi - 1.0).abs() <= 2.0 * opts.rel_tol;
-            minima.push(LocalMinimum { branch: b, omega, gamma, at_boundary });
+            minima.push(minimum(opts, b, omega, gamma, true));
         }
     }
     minima.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
@@ -379,6 +559,7 @@ pub fn search_curve(
         optimum_branch: best.as_ref().map(|m| m.branch),
         local_minima: minima,
         evaluations,
+        surrogate: None,
     })
 }
 
@@ -488,13 +669,26 @@ pub fn refine_grid_minima(
     f: &(dyn Fn(f64) -> Result<f64, GaitError> + Sync),
 ) -> Result<(Vec<(f64, f64)>, usize), GaitError> {
     let n = f_grid.len();
-    let tol_ln = rel_tol.ln_1p();
     // a grid minimum: not above either neighbour; of a flat run only its first point
     let brackets: Vec<usize> = (0..n)
         .filter(|&i| {
             f_grid[i].is_finite() && (i == 0 || f_grid[i] < f_grid[i - 1]) && (i + 1 == n || f_grid[i] <= f_grid[i + 1])
         })
         .collect();
+    refine_minima_at(grid, f_grid, &brackets, rel_tol, f)
+}
+
+/// The minima at the grid points `brackets` (each not above its neighbours), bracketed by
+/// their neighbours and refined as in [`refine_grid_minima`].
+pub fn refine_minima_at(
+    grid: &[f64],
+    f_grid: &[f64],
+    brackets: &[usize],
+    rel_tol: f64,
+    f: &(dyn Fn(f64) -> Result<f64, GaitError> + Sync),
+) -> Result<(Vec<(f64, f64)>, usize), GaitError> {
+    let n = f_grid.len();
+    let tol_ln = rel_tol.ln_1p();
     let refined: Vec<Result<(f64, f64, usize), GaitError>> = brackets
         .par_iter()
         .map(|&i| {

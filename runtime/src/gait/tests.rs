@@ -556,3 +556,55 @@ fn sparse_basic_gait_equals_the_dense_one() {
         assert!(sparse.eigen_residual < 1e-9, "{name}: residual {}", sparse.eigen_residual);
     }
 }
+
+/// The surrogate search (a coarse grid and adaptive samples locate the minima; the
+/// competitive ones are refined exactly) reports the optimum of the plain 96-point grid
+/// search, to 1e-9 in gamma, on every paper model and on random ones, with fewer evaluations.
+#[test]
+fn surrogate_search_finds_the_grid_search_optimum() {
+    let mut models: Vec<crate::BilinearModel> =
+        wing_models::names().iter().map(|n| wing_models::bilinear(n).expect("built-in model")).collect();
+    models.push(synthetic(Synth { seed: 31, ..Default::default() }));
+    models.push(synthetic(Synth { two_wings: false, rotation_free: false, seed: 32, ..Default::default() }));
+    for model in &models {
+        let sys = GaitSystem::new(model).expect("system");
+        let grid = SearchOptions::new(&sys, 0.2, 50.0);
+        let fast = SearchOptions { strategy: SearchStrategy::Surrogate(SurrogateOptions::default()), ..grid.clone() };
+        let a = search_curve(&sys, &grid, None).expect("grid search");
+        let b = search_curve(&sys, &fast, None).expect("surrogate search");
+        let name = &model.parts.name;
+        let summary = b.surrogate.as_ref().expect("a surrogate summary");
+        assert!(!summary.capped, "{name}: the sample budget ran out");
+        assert!(a.surrogate.is_none());
+        assert_eq!(a.optimum_branch, b.optimum_branch, "{name}");
+        let (ga, gb) = (a.optimum_gamma.expect("feasible"), b.optimum_gamma.expect("feasible"));
+        assert!((gb / ga - 1.0).abs() <= 1e-9, "{name}: gamma* {gb} vs {ga}");
+        let (wa, wb) = (a.optimum_omega.expect("w*"), b.optimum_omega.expect("w*"));
+        assert!((wb / wa - 1.0).abs() <= 4.0 * grid.rel_tol, "{name}: w* {wb} vs {wa}");
+        assert!(b.evaluations < a.evaluations, "{name}: {} evaluations vs the grid's {}", b.evaluations, a.evaluations);
+        // every refined minimum is one of the grid search's
+        for m in b.local_minima.iter().filter(|m| m.refined) {
+            let same = a.local_minima.iter().any(|n| {
+                n.branch == m.branch
+                    && (n.omega / m.omega - 1.0).abs() <= 4.0 * grid.rel_tol
+                    && (n.gamma / m.gamma - 1.0).abs() <= 1e-9
+            });
+            assert!(same, "{name}: {m:?} is not a grid minimum");
+        }
+        // an estimate is never below the refined minimum it stands for
+        for m in b.local_minima.iter().filter(|m| !m.refined) {
+            let n = a
+                .local_minima
+                .iter()
+                .filter(|n| n.branch == m.branch)
+                .min_by(|p, q| (p.omega.ln() - m.omega.ln()).abs().total_cmp(&(q.omega.ln() - m.omega.ln()).abs()));
+            if let Some(n) = n {
+                assert!(m.gamma >= n.gamma * (1.0 - 1e-12), "{name}: estimate {m:?} below {n:?}");
+            }
+        }
+        eprintln!(
+            "{name}: grid {} evaluations, surrogate {} ({} samples, {} rounds, {} refined, {} estimated)",
+            a.evaluations, b.evaluations, summary.samples, summary.rounds, summary.refined, summary.estimated
+        );
+    }
+}
