@@ -2,7 +2,7 @@
 //! measurements. Every criterion is fixed here, before any number is seen, and stated in the
 //! claim's reason.
 
-use super::{BasicSummary, Calibration, Claim, OptimalSummary, SearchSummary, SimRow};
+use super::{BasicSummary, Calibration, Claim, OptimalSummary, RefinementRow, SearchSummary, SimRow};
 
 /// A mirror-split fraction at or above this counts as "symmetric" (or "antisymmetric").
 const PURE: f64 = 0.99;
@@ -365,14 +365,67 @@ fn judge_amplitudes(optimal: &[OptimalSummary], sims: &[SimRow]) -> Vec<Claim> {
     out
 }
 
+/// Tolerance of "reaches v_y" for a refined gait (issue 12's 0.5 %).
+const REFINED_SPEED_TOL: f64 = 5e-3;
+
+/// What refinement achieves beside claim 7.4b (`--deep` only): not a claim of the paper, a
+/// row that says whether the refined gaits reach v_y on the nonlinear equations.
+pub(super) fn refinement_claim(rows: &[RefinementRow]) -> Claim {
+    let each: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            let ratio = |e: Option<f64>| match (e, r.bilinear_gamma) {
+                (Some(e), Some(g)) if g > 0.0 => format!("{:.3} gamma", e / g),
+                _ => "-".into(),
+            };
+            // the label, with the frequency when it does not say it
+            let where_ =
+                if r.label.starts_with("w =") { r.label.clone() } else { format!("{} (w={})", r.label, num(r.omega)) };
+            match (&r.error, r.reached) {
+                (Some(e), _) => format!("{where_}: failed: {e}"),
+                (None, true) => format!(
+                    "{where_}: refined {} m/s at {} (amplitude-only {}{})",
+                    r.refined_speed.map_or("-".into(), num),
+                    ratio(r.refined_effort),
+                    ratio(r.amplitude_only_effort),
+                    if r.converged { "" } else { "; optimizer stopped short of its KKT tolerance" }
+                ),
+                (None, false) => format!(
+                    "{where_}: v_y not reached, fastest gait {} m/s at {}",
+                    r.refined_speed.map_or("-".into(), num),
+                    ratio(r.refined_effort)
+                ),
+            }
+        })
+        .collect();
+    let reached = |r: &RefinementRow| {
+        r.error.is_none()
+            && r.reached
+            && r.refined_speed.is_some_and(|v| (v / r.target_velocity - 1.0).abs() <= REFINED_SPEED_TOL)
+    };
+    claim(
+        "7.4b, refined",
+        "Not a claim of the paper: what nonlinear refinement (wingc gait refine) achieves for the Theorem-1 gaits.",
+        each.join("; "),
+        (!rows.is_empty()).then(|| rows.iter().all(reached)),
+        format!(
+            "holds when every refined gait swims within {:.1} % of v_y on the nonlinear equations; a frequency where \
+             no gait of the parameter space reaches v_y, or a refinement that fails, makes it differ",
+            REFINED_SPEED_TOL * 100.0
+        ),
+    )
+}
+
 /// Judges every claim of the paper (docs/model.md#paper-targets-and-calibration), in the
-/// order of its sections.
+/// order of its sections; with `--deep`'s refinements a row after claim 7.4b says what they
+/// achieve.
 pub fn judge(
     cal: &Calibration,
     basic: &[BasicSummary],
     optimal: &[OptimalSummary],
     search: &SearchSummary,
     sims: &[SimRow],
+    refinement: Option<&[RefinementRow]>,
 ) -> Vec<Claim> {
     let at = |w: f64| optimal.iter().find(|o| (o.omega - w).abs() < 1e-9);
     let mut out = judge_basic(basic);
@@ -382,5 +435,8 @@ pub fn judge(
     out.extend(judge_search(optimal, search));
     out.extend(judge_stiffness(cal));
     out.extend(judge_amplitudes(optimal, sims));
+    if let Some(rows) = refinement {
+        out.push(refinement_claim(rows));
+    }
     out
 }

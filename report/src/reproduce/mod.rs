@@ -6,13 +6,15 @@
 
 mod claims;
 mod figures;
+mod refinement;
 mod report;
 mod results;
 mod sims;
 mod steps;
 
 pub use results::{
-    AnimationRef, BasicSummary, Calibration, Claim, FigureRef, ModeRow, OptimalSummary, Results, SearchSummary, SimRow,
+    AnimationRef, BasicSummary, Calibration, Claim, FigureRef, ModeRow, OptimalSummary, RefinementRow, Results,
+    SearchSummary, SimRow,
 };
 
 use crate::error::{failed, ReportError};
@@ -43,6 +45,9 @@ const REPORTED_MODES: usize = 12;
 const STEPS: usize = 7;
 /// Levels of the `--deep` mesh convergence study (400 to 25,600 masses of the triangular model).
 const DEEP_LEVELS: usize = 4;
+/// Effort levels of the `--deep` refinements' fastest-gait search (where v_y is out of
+/// reach, as at w = 8, it stops at the first unstable level; docs/refinement.md).
+const DEEP_EFFORT_LEVELS: usize = 8;
 
 /// Progress lines on stdout (a log that reads well in a terminal and in CI).
 struct Progress {
@@ -110,7 +115,7 @@ fn default_k(name: &str) -> Result<f64, ReportError> {
 
 /// Runs the study and writes everything into `out`; `show_bar`: a progress bar for the search.
 pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
-    let mut p = Progress::new(STEPS + usize::from(deep));
+    let mut p = Progress::new(STEPS + 2 * usize::from(deep));
     let mut dir = OutputDir::create(out)?;
     let mut study = steps::Study::default();
 
@@ -127,7 +132,7 @@ pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
     p.done("optimal gaits");
 
     p.begin("gamma(w) over [0.2, 50] rad/s with both branches and the global optimum");
-    let search = steps::search(&mut dir, &mut study, &sys, tri.model_hash, &cal, &optimal, show_bar)?;
+    let (search, found) = steps::search(&mut dir, &mut study, &sys, tri.model_hash, &cal, &optimal, show_bar)?;
     p.done("search");
 
     p.begin("time simulation of the optimal gaits (reduced, bilinear, nonlinear) and the amplitude study");
@@ -145,10 +150,19 @@ pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
         None
     };
 
+    let refinement = if deep {
+        p.begin("nonlinear refinement at w = 4, w = 8 and the global optimum (--deep, about 25 minutes)");
+        let rows = deep_refinement(&mut dir, &mut study, &tri, &sys, &optimal, &found, &cal)?;
+        p.done("nonlinear refinement");
+        Some(rows)
+    } else {
+        None
+    };
+
     p.begin("judging the paper's claims");
     let basic: Vec<BasicSummary> = basics.into_iter().map(|b| b.0).collect();
     let optimal: Vec<OptimalSummary> = optimal.into_iter().map(|o| o.0).collect();
-    let claims = claims::judge(&cal, &basic, &optimal, &search, &sim_rows);
+    let claims = claims::judge(&cal, &basic, &optimal, &search, &sim_rows, refinement.as_deref());
     p.done("claims");
 
     p.begin("writing results.json, report.md and report.html");
@@ -160,6 +174,7 @@ pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
         search,
         simulation: sim_rows,
         convergence,
+        refinement,
         claims,
         figures: study.figures,
         animations: study.animations,
@@ -175,6 +190,48 @@ pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
     println!("wrote {} files to {} in {:.1} s", dir.files().len(), out.display(), p.start.elapsed().as_secs_f64());
     println!("report: {}", dir.path("report.md").display());
     Ok(())
+}
+
+/// The `--deep` refinements: the Theorem-1 gaits at w = 4 and 8 and at the global optimum
+/// refined on the nonlinear equations with the L-stable step (`--scheme sdirk2`, which the
+/// paper model needs for the speed gradient; docs/refinement.md), into `refinement/`.
+fn deep_refinement(
+    dir: &mut OutputDir,
+    study: &mut steps::Study,
+    tri: &BilinearModel,
+    sys: &wing_runtime::gait::GaitSystem,
+    optimal: &[(OptimalSummary, wing_runtime::gait::GaitResult)],
+    found: &wing_runtime::gait::GaitResult,
+    cal: &Calibration,
+) -> Result<Vec<RefinementRow>, ReportError> {
+    use wing_runtime::periodic::PeriodicOptions;
+    use wing_runtime::refine::RefineOptions;
+    use wing_runtime::simulate::Scheme;
+    let opts = RefineOptions {
+        periodic: PeriodicOptions { scheme: Scheme::Sdirk2, ..PeriodicOptions::default() },
+        rings: DEEP_EFFORT_LEVELS,
+        ..RefineOptions::default()
+    };
+    let mut targets: Vec<refinement::Target<'_>> =
+        optimal.iter().map(|(s, g)| refinement::Target { label: format!("w = {}", s.omega), base: g }).collect();
+    targets.push(refinement::Target { label: "global optimum".into(), base: found });
+    let params = tunables_at(TRIANGULAR, Some(cal.value));
+    let rows = refinement::refinements(dir, study, tri, sys, &targets, found.curve.as_ref(), &opts, &params, &|l| {
+        println!("      refining the Theorem-1 gait at {l}")
+    })?;
+    for t in &targets {
+        study.rerun.push((
+            format!("nonlinear refinement at {} (--deep)", t.label),
+            format!(
+                "wingc gait refine {TRIANGULAR} --omega {} --scheme sdirk2 --effort-levels {DEEP_EFFORT_LEVELS} {} --out                  {}/w_{:.4}",
+                t.base.omega,
+                study.kset,
+                refinement::DIR,
+                t.base.omega
+            ),
+        ));
+    }
+    Ok(rows)
 }
 
 /// The `--deep` step: `wingc converge triangular --levels 4` into `convergence/`, its figures

@@ -2,7 +2,7 @@
 //! rendered from one list of blocks so that they say the same thing.
 
 use super::claims::num;
-use super::Results;
+use super::{FigureRef, RefinementRow, Results};
 use crate::error::ReportError;
 use crate::output::OutputDir;
 
@@ -497,6 +497,86 @@ fn convergence_blocks(r: &Results, b: &mut Vec<Block>) {
     }
 }
 
+/// The nonlinear refinements (`--deep`), or how to get them.
+fn refinement_blocks(refinement: Option<&[RefinementRow]>, figures: &[FigureRef], b: &mut Vec<Block>) {
+    use Block::*;
+    b.push(Heading(2, "Gaits that hold in the nonlinear equations (docs/refinement.md)".into()));
+    let Some(rows) = refinement else {
+        b.push(Para(
+            "Not computed in this run: `wingc reproduce --deep` refines the Theorem-1 gaits at w = 4, w = 8 and the \
+             global optimum on the nonlinear equations (6) (`wingc gait refine`, L-stable steps), with the \
+             amplitude-only correction beside them; it takes about 25 minutes."
+                .into(),
+        ));
+        return;
+    };
+    b.push(Para(
+        "Each Theorem-1 gait is refined on the nonlinear equations: the gait of least effort whose periodic state \
+         swims at v_y, over its first harmonic in the span of the Theorem-1 eigenvectors. The amplitude-only \
+         correction scales the Theorem-1 input until the nonlinear speed is v_y. Where no gait of that space reaches \
+         v_y, the row gives the fastest stable gait found instead. Efforts are also given as multiples of gamma."
+            .into(),
+    ));
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), num);
+    let ratio = |e: Option<f64>, g: Option<f64>| match (e, g) {
+        (Some(e), Some(g)) if g > 0.0 => format!("{} ({:.3} gamma)", num(e), e / g),
+        _ => "-".into(),
+    };
+    let header = [
+        "frequency",
+        "w [rad/s]",
+        "bilinear gamma",
+        "Theorem-1 gait, nonlinear speed [m/s]",
+        "amplitude-only scale",
+        "amplitude-only effort",
+        "refined effort",
+        "refined speed [m/s]",
+        "outcome",
+    ]
+    .map(String::from)
+    .to_vec();
+    let body = rows
+        .iter()
+        .map(|x| {
+            let outcome = match (&x.error, x.reached, x.converged) {
+                (Some(e), _, _) => format!("failed: {e}"),
+                (None, true, true) => format!(
+                    "reached v_y; residual {}, Floquet {}, {} iterations, {:.0} s",
+                    cell(x.periodic_residual),
+                    cell(x.floquet_max),
+                    x.iterations,
+                    x.wall_s
+                ),
+                (None, true, false) => format!(
+                    "reached v_y, optimizer stopped short ({}); {:.0} s",
+                    x.stop.as_deref().unwrap_or("-"),
+                    x.wall_s
+                ),
+                (None, false, _) => format!(
+                    "v_y out of reach: fastest stable gait ({}); {:.0} s",
+                    x.stop.as_deref().unwrap_or("-"),
+                    x.wall_s
+                ),
+            };
+            vec![
+                x.label.clone(),
+                num(x.omega),
+                cell(x.bilinear_gamma),
+                cell(x.theorem1_speed),
+                cell(x.amplitude_only_scale),
+                ratio(x.amplitude_only_effort, x.bilinear_gamma),
+                ratio(x.refined_effort, x.bilinear_gamma),
+                cell(x.refined_speed),
+                outcome,
+            ]
+        })
+        .collect();
+    b.push(Table(header, body));
+    for f in figures.iter().filter(|f| f.png.starts_with("refinement/")) {
+        b.push(Figure(f.png.clone(), f.caption.clone()));
+    }
+}
+
 /// The run time of each step.
 fn timing_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
@@ -517,6 +597,7 @@ fn blocks(r: &Results) -> Vec<Block> {
     search_blocks(r, &mut b);
     simulation_blocks(r, &mut b);
     convergence_blocks(r, &mut b);
+    refinement_blocks(r.refinement.as_deref(), &r.figures, &mut b);
     rerun_blocks(r, &mut b);
     timing_blocks(r, &mut b);
     b
@@ -529,6 +610,14 @@ pub fn write(dir: &mut OutputDir, r: &Results) -> Result<(), ReportError> {
     let html = to_html(&blocks, dir)?;
     dir.write_text("report.html", &html)?;
     Ok(())
+}
+
+/// The refinement section of `rows` as Markdown (the tests' view of it).
+#[cfg(test)]
+pub(super) fn refinement_markdown(rows: Option<&[RefinementRow]>, figures: &[FigureRef]) -> String {
+    let mut b = Vec::new();
+    refinement_blocks(rows, figures, &mut b);
+    to_markdown(&b)
 }
 
 #[cfg(test)]

@@ -176,6 +176,9 @@ pub struct Results {
     pub simulation: Vec<SimRow>,
     /// The mesh convergence study of `--deep` (null without it).
     pub convergence: Option<crate::converge::Convergence>,
+    /// The nonlinear refinements of `--deep` at w = 4, w = 8 and the global optimum (null
+    /// without it).
+    pub refinement: Option<Vec<RefinementRow>>,
     /// Claims.
     pub claims: Vec<Claim>,
     /// Figures.
@@ -186,6 +189,50 @@ pub struct Results {
     pub rerun: Vec<(String, String)>,
     /// Seconds per step.
     pub timing: Vec<(String, f64)>,
+}
+
+/// One refinement of the `--deep` study (docs/refinement.md): the Theorem-1 gait at one
+/// frequency refined on the nonlinear equations (6).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct RefinementRow {
+    /// `w = 4`, `w = 8`, `global optimum`.
+    pub label: String,
+    /// Frequency, rad/s.
+    pub omega: f64,
+    /// `gamma(w)` of Theorem 1, N^2 m^2.
+    pub bilinear_gamma: Option<f64>,
+    /// The nonlinear periodic speed of the Theorem-1 gait, m/s.
+    pub theorem1_speed: Option<f64>,
+    /// The scale S of the Theorem-1 input that swims at v_y (None: scaling does not reach it).
+    pub amplitude_only_scale: Option<f64>,
+    /// The effort of that scaled gait, N^2 m^2.
+    pub amplitude_only_effort: Option<f64>,
+    /// The refined gait's effort (the fastest gait's when v_y was not reached), N^2 m^2.
+    pub refined_effort: Option<f64>,
+    /// Its nonlinear periodic speed, m/s.
+    pub refined_speed: Option<f64>,
+    /// v_y, m/s.
+    pub target_velocity: f64,
+    /// Whether the refined gait swims at v_y (else it is the fastest found).
+    pub reached: bool,
+    /// Whether the optimizer reached its KKT tolerance.
+    pub converged: bool,
+    /// The refined periodic state's residual.
+    pub periodic_residual: Option<f64>,
+    /// Its largest Floquet multiplier modulus.
+    pub floquet_max: Option<f64>,
+    /// SQP iterations.
+    pub iterations: usize,
+    /// The input harmonic orders of the refined gait.
+    pub harmonics: Vec<usize>,
+    /// Why the optimizer or the fastest-gait search stopped short, when it did.
+    pub stop: Option<String>,
+    /// Wall time of the refinement, s.
+    pub wall_s: f64,
+    /// The refined gait's directory (relative to the report's).
+    pub dir: Option<String>,
+    /// Why the refinement failed (the other fields are then mostly empty).
+    pub error: Option<String>,
 }
 
 /// One time simulation of the study (docs/simulate.md).

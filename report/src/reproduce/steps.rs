@@ -208,7 +208,8 @@ pub fn optimal_gaits(
     Ok((sys, optimal))
 }
 
-/// The global search over the paper's range, with the cost at each branch crossing.
+/// The global search over the paper's range, with the cost at each branch crossing, and
+/// the optimal gait it found (with its curve).
 pub fn search(
     dir: &mut OutputDir,
     study: &mut Study,
@@ -217,7 +218,7 @@ pub fn search(
     cal: &Calibration,
     optimal: &[(OptimalSummary, GaitResult)],
     show_bar: bool,
-) -> Result<SearchSummary, ReportError> {
+) -> Result<(SearchSummary, GaitResult), ReportError> {
     let opts = SolveOptions { show_bar, ..SolveOptions::effort() };
     let found = solve_optimal(sys, Target::Search(SEARCH), &opts)?
         .with_provenance(model_hash, &tunables_at(TRIANGULAR, Some(cal.value)));
@@ -242,5 +243,5 @@ pub fn search(
     let cmd = format!("wingc gait optimal {TRIANGULAR} --search {}..{} {} --out {sub}", SEARCH.0, SEARCH.1, study.kset);
     study.rerun.push(("global search".into(), cmd));
     study.figures.extend(figures::curve_figure(dir, &curve, &search, optimal)?);
-    Ok(search)
+    Ok((search, found))
 }

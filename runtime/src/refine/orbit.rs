@@ -25,13 +25,18 @@ const FORWARD_STEP: f64 = 1e-7;
 const MIN_SCALE: f64 = 1e-6;
 /// Relative residual of the sensitivity solves.
 const SENSITIVITY_TOL: f64 = 1e-7;
-/// Most recycled Krylov vectors of one gradient.
-const MAX_RECYCLED: usize = 60;
+/// Most recycled Krylov vectors of one gradient. GCR's residual is never above that of the
+/// plain fixed-point iteration `s <- Phi_x s + b` (its iterates lie in the same Krylov
+/// space), which converges at the largest Floquet multiplier per vector after a transient
+/// the non-normal map makes long. On the paper model at w = 39.88 (every lattice mode at
+/// `exp(-a T / 2) = 0.31`, strongly non-normal) 60 vectors ended at a relative residual of
+/// 5.7e-2 and 240 reach the tolerance (docs/refinement.md#why-the-sensitivity-solve-stalls).
+/// The memory is three state vectors per recycled vector.
+const MAX_RECYCLED: usize = 240;
 /// A sensitivity solve that used every vector is accepted down to this relative residual:
-/// on the paper's 400-mass model `I - Phi_x` has many slow, non-normal directions and GCR
-/// stalls near 1e-2 (measured at w = 39.88); such a gradient still gives descent directions
-/// (every accepted step lowers the effort), the optimizer just cannot certify the KKT
-/// tolerance. The residual reached is reported (`refinement.gradient_residual`).
+/// such a gradient still gives descent directions (every accepted step lowers the effort),
+/// the optimizer just cannot certify the KKT tolerance. The residual reached is reported
+/// (`refinement.gradient_residual`).
 const SENSITIVITY_ACCEPT: f64 = 5e-2;
 /// Arnoldi steps of the stability check of an intermediate periodic state.
 const STABILITY_DIM: usize = 6;
@@ -332,5 +337,58 @@ impl Recycled {
         }
         self.worst = self.worst.max(norm(&r) / bn);
         Ok(xd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A slow, non-normal period map in the manner of the paper model's at w = 39.88: most
+    /// modes at one multiplier (0.31, `exp(-a T / 2)`), a few slower ones, and each
+    /// coordinate driving the next (as the stiff joints turn positions into speeds). Its
+    /// Krylov spaces need the full dimension.
+    fn phi(n: usize) -> Vec<Vec<f64>> {
+        let mut p = vec![vec![0.0; n]; n];
+        for (i, row) in p.iter_mut().enumerate() {
+            row[i] = if i < 4 { 0.75 - 0.05 * i as f64 } else { 0.31 };
+            if i + 1 < n {
+                row[i + 1] = 0.6;
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn recycled_gcr_solves_a_slow_non_normal_map_and_reuses_its_basis() {
+        let n = 120;
+        let p = phi(n);
+        let apply =
+            |x: &[f64]| -> Vec<f64> { (0..n).map(|i| x[i] - (0..n).map(|j| p[i][j] * x[j]).sum::<f64>()).collect() };
+        // the displacement read-out: the first three coordinates
+        let mut op = |u: &[f64]| -> Result<(Vec<f64>, [f64; 3]), RefineError> { Ok((apply(u), [u[0], u[1], u[2]])) };
+        let mut basis = Recycled::default();
+        let mut sizes = Vec::new();
+        for seed in 0..3 {
+            let b: Vec<f64> = (0..n).map(|i| ((i * 7 + seed * 13) % 11) as f64 - 5.0).collect();
+            let xd = basis.solve(&b, &mut op).expect("converges within the recycled budget");
+            // the exact solution of (I - Phi) s = b by back substitution (upper triangular)
+            let mut s = vec![0.0; n];
+            for i in (0..n).rev() {
+                let rest: f64 = (i + 1..n).map(|j| p[i][j] * s[j]).sum();
+                s[i] = (b[i] + rest) / (1.0 - p[i][i]);
+            }
+            sizes.push(basis.pairs.len());
+            let scale = s[..3].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for k in 0..3 {
+                assert!((xd[k] - s[k]).abs() <= 1e-5 * scale, "seed {seed}: {} vs {}", xd[k], s[k]);
+            }
+        }
+        assert!(basis.worst <= SENSITIVITY_TOL, "residual {}", basis.worst);
+        // the non-normal transient needs more vectors than the 60 the solver once kept
+        // the first solve needs more vectors than the 60 the solver once kept; the later
+        // right-hand sides are solved in the recycled basis
+        assert!(sizes[0] > 60 && sizes[0] <= MAX_RECYCLED, "{sizes:?}");
+        assert!(sizes[2] - sizes[0] < sizes[0], "the basis was not reused: {sizes:?}");
     }
 }
