@@ -56,6 +56,9 @@ struct Stepper<'a> {
     delta: Vec<f64>,
     theta_m: Vec<f64>,
     x_m: Vec<f64>,
+    /// The increment of the step before the last (midpoint rule): with the last one it
+    /// extrapolates the next step's predictor linearly.
+    before: Option<Vec<f64>>,
     /// Steps since the Newton matrix was prepared.
     age: usize,
     last_iterations: usize,
@@ -77,6 +80,7 @@ impl<'a> Stepper<'a> {
             delta: vec![0.0; nx],
             theta_m: vec![0.0; nt],
             x_m: vec![0.0; nx],
+            before: None,
             age: usize::MAX,
             last_iterations: 0,
             iterations_total: 0,
@@ -209,7 +213,16 @@ impl Stepper<'_> {
             Scheme::Midpoint => {
                 let t_m = t0 + (step as f64 + 0.5) * h;
                 let bu = self.dyn_.input_force(&input(t_m));
+                // predictor: the increments extrapolated linearly (second order in h, where
+                // the last increment alone is first order), which saves Newton iterations
+                let last = self.delta.clone();
+                if let Some(before) = &self.before {
+                    for (d, b) in self.delta.iter_mut().zip(before) {
+                        *d = 2.0 * *d - b;
+                    }
+                }
                 self.solve_step(kind, t_m, &bu)?;
+                self.before = Some(last);
                 sums.add(h, &*self.dyn_, (&self.theta_m, &self.x_m, &bu), (axes, forward));
                 self.advance();
             }
