@@ -59,6 +59,9 @@ struct Stepper<'a> {
     /// The increment of the step before the last (midpoint rule): with the last one it
     /// extrapolates the next step's predictor linearly.
     before: Option<Vec<f64>>,
+    /// The last two increments of each SDIRK stage (most recent last), the same predictor
+    /// per stage.
+    stages: [Vec<Vec<f64>>; 2],
     /// Steps since the Newton matrix was prepared.
     age: usize,
     last_iterations: usize,
@@ -81,6 +84,7 @@ impl<'a> Stepper<'a> {
             theta_m: vec![0.0; nt],
             x_m: vec![0.0; nx],
             before: None,
+            stages: [Vec::new(), Vec::new()],
             age: usize::MAX,
             last_iterations: 0,
             iterations_total: 0,
@@ -162,6 +166,29 @@ impl<'a> Stepper<'a> {
         }
     }
 
+    /// The predictor of SDIRK stage `s`: its last two increments extrapolated linearly, or
+    /// its last one (before that, the previous stage's).
+    fn predict_stage(&mut self, s: usize) {
+        match self.stages[s].as_slice() {
+            [before, last] => {
+                for ((d, b), l) in self.delta.iter_mut().zip(before).zip(last) {
+                    *d = 2.0 * l - b;
+                }
+            }
+            [last] => self.delta.copy_from_slice(last),
+            _ => {}
+        }
+    }
+
+    /// Keeps the converged increment of SDIRK stage `s` for its next predictor.
+    fn remember_stage(&mut self, s: usize) {
+        let history = &mut self.stages[s];
+        if history.len() == 2 {
+            history.remove(0);
+        }
+        history.push(self.delta.clone());
+    }
+
     /// One step of length `h` of the two-stage SDIRK method from `t0` (the stepper's own
     /// `h` is the stage step `2 gamma h`): stage `i` solves
     /// `X_i' = f(Theta_i, X_i)` with `X_i = xb_i + gamma h X_i'`, `Theta_i = thb_i + gamma h X_i`,
@@ -179,7 +206,9 @@ impl<'a> Stepper<'a> {
         let g = SDIRK2_GAMMA;
         let (theta0, x0) = (self.theta.clone(), self.x.clone());
         let bu1 = self.dyn_.input_force(&input(t0 + g * h));
+        self.predict_stage(0);
         self.solve_step(kind, t0 + g * h, &bu1)?;
+        self.remember_stage(0);
         let first = Stage { weight: 1.0 - g, theta: self.theta_m.clone(), x: self.x_m.clone(), bu: bu1 };
         let hs = self.h;
         for ((t, t0i), w) in self.theta.iter_mut().zip(&theta0).zip(&first.x) {
@@ -189,7 +218,9 @@ impl<'a> Stepper<'a> {
             *xi = x0i + (1.0 - g) * h * d / hs;
         }
         let bu2 = self.dyn_.input_force(&input(t0 + h));
+        self.predict_stage(1);
         self.solve_step(kind, t0 + h, &bu2)?;
+        self.remember_stage(1);
         let second = Stage { weight: g, theta: self.theta_m.clone(), x: self.x_m.clone(), bu: bu2 };
         self.theta.copy_from_slice(&second.theta);
         self.x.copy_from_slice(&second.x);
