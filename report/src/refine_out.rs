@@ -198,17 +198,23 @@ pub fn write_search(dir: &Path, rows: &[SearchRow], curve: (&[f64], &[f64])) -> 
         Series { name: "bilinear γ(ω)", x: curve.0, y: curve.1, style: SeriesStyle::Line },
         Series { name: "nonlinear refined effort", x: &w, y: &e, style: SeriesStyle::LinePoints },
     ];
+    let title = "Effort to swim at v_y: bilinear optimum and nonlinear refinement";
+    out.record_all(effort_plot(&out.path("effort_curve"), title, &series)?);
+    Ok(out.files().to_vec())
+}
+
+/// Efforts against frequency on log-log axes (`series`: gamma(w) and nonlinear efforts).
+pub fn effort_plot(stem: &Path, title: &str, series: &[Series<'_>]) -> Result<Vec<PathBuf>, ReportError> {
     let plot = LinePlot {
-        title: "Effort to swim at v_y: bilinear optimum and nonlinear refinement",
+        title,
         x_label: "ω [rad/s]",
         y_label: "mean(uᵀu) [N² m²]",
-        series: &series,
+        series,
         log_x: true,
         log_y: true,
         ..Default::default()
     };
-    out.record_all(line_plot(&out.path("effort_curve"), &plot)?);
-    Ok(out.files().to_vec())
+    Ok(line_plot(stem, &plot)?)
 }
 
 /// The search study as text.

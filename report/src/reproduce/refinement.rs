@@ -11,10 +11,8 @@ use super::steps::Study;
 use crate::error::ReportError;
 use crate::gait_out::figures::GaitView;
 use crate::output::OutputDir;
-use crate::plot::{
-    contour_over_planform, line_plot, ColorMap, ColorScale, ContourPanel, LinePlot, Series, SeriesStyle,
-};
-use crate::refine_out::{refined_gait, write_refined};
+use crate::plot::{contour_over_planform, ColorMap, ColorScale, ContourPanel, Series, SeriesStyle};
+use crate::refine_out::{effort_plot, refined_gait, write_refined};
 use wing_runtime::gait::{Curve, GaitResult, GaitSystem};
 use wing_runtime::refine::{refine, RefineOptions, Refinement, StartGait};
 use wing_runtime::BilinearModel;
@@ -183,16 +181,7 @@ fn effort_figure(
         Series { name: "amplitude-only, nonlinear", x: &w, y: &amp, style: SeriesStyle::Points },
         Series { name: "refined, nonlinear", x: &w, y: &refined, style: SeriesStyle::Points },
     ];
-    let plot = LinePlot {
-        title: "Effort to swim at v_y on the nonlinear equations",
-        x_label: "ω [rad/s]",
-        y_label: "mean(uᵀu) [N² m²]",
-        series: &series,
-        log_x: true,
-        log_y: true,
-        ..Default::default()
-    };
-    Ok(line_plot(stem, &plot)?)
+    effort_plot(stem, "Effort to swim at v_y on the nonlinear equations", &series)
 }
 
 #[cfg(test)]

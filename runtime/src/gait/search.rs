@@ -115,6 +115,33 @@ pub struct Curve {
     pub surrogate: Option<SurrogateSummary>,
 }
 
+impl Curve {
+    /// The curve of a finished search: the optimum is the best refined minimum (`minima`
+    /// sorted best first).
+    fn assemble(
+        opts: &SearchOptions,
+        points: Vec<CurvePoint>,
+        minima: Vec<LocalMinimum>,
+        crossings: Vec<f64>,
+        evaluations: usize,
+        surrogate: Option<SurrogateSummary>,
+    ) -> Curve {
+        let best = minima.iter().find(|m| m.refined).cloned();
+        Curve {
+            lo: opts.lo,
+            hi: opts.hi,
+            points,
+            crossings,
+            optimum_omega: best.as_ref().map(|m| m.omega),
+            optimum_gamma: best.as_ref().map(|m| m.gamma),
+            optimum_branch: best.as_ref().map(|m| m.branch),
+            local_minima: minima,
+            evaluations,
+            surrogate,
+        }
+    }
+}
+
 /// How a search samples the curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SearchStrategy {
@@ -424,7 +451,6 @@ fn search_surrogate(
     // crossing can be off by a tenth of its frequency, and refining them would cost more
     // than the search
     let crossings = Vec::new();
-    let best = minima.iter().find(|m| m.refined).cloned();
     let summary = SurrogateSummary {
         options: *o,
         samples: ws.len(),
@@ -433,18 +459,7 @@ fn search_surrogate(
         refined: minima.iter().filter(|m| m.refined).count(),
         estimated: minima.iter().filter(|m| !m.refined).count(),
     };
-    Ok(Curve {
-        lo: opts.lo,
-        hi: opts.hi,
-        points,
-        crossings,
-        optimum_omega: best.as_ref().map(|m| m.omega),
-        optimum_gamma: best.as_ref().map(|m| m.gamma),
-        optimum_branch: best.as_ref().map(|m| m.branch),
-        local_minima: minima,
-        evaluations,
-        surrogate: Some(summary),
-    })
+    Ok(Curve::assemble(opts, points, minima, crossings, evaluations, Some(summary)))
 }
 
 /// Evaluates the curve on the log grid and refines its minima. `progress(done, total)` is
@@ -548,19 +563,7 @@ pub fn search_curve(
         }
         crossings.sort_by(f64::total_cmp);
     }
-    let best = minima.first().cloned();
-    Ok(Curve {
-        lo: opts.lo,
-        hi: opts.hi,
-        points,
-        crossings,
-        optimum_omega: best.as_ref().map(|m| m.omega),
-        optimum_gamma: best.as_ref().map(|m| m.gamma),
-        optimum_branch: best.as_ref().map(|m| m.branch),
-        local_minima: minima,
-        evaluations,
-        surrogate: None,
-    })
+    Ok(Curve::assemble(opts, points, minima, crossings, evaluations, None))
 }
 
 /// The root of `gamma_sym - gamma_anti` between `ln w = a` and `b` (values `fa`, `fb` of
