@@ -1,6 +1,7 @@
 //! The basic gait (8), paper section 3.2, on the shape coordinates only (docs/model.md#the-basic-gait):
 //! the shape maximizing the thrust-to-curvature ratio, `(j S) th = lambda Y_c th`.
 
+use super::lanczos::{lanczos, Start};
 use super::linalg::{cdot, cnorm, gen_herm_eigen, pseudo_random_vector};
 use super::result::phase_reference;
 use super::system::{DenseMatrices, GaitError, GaitSystem};
@@ -231,64 +232,27 @@ fn top_pair(
 ) -> Result<Option<(f64, Vec<c64>)>, GaitError> {
     let mut m = 60.min(n);
     loop {
-        // Lanczos vectors q (Y_c-orthonormal) and Y_c q
-        let mut q: Vec<Vec<c64>> = Vec::with_capacity(m);
-        let mut yq: Vec<Vec<c64>> = Vec::with_capacity(m);
-        let mut start = pseudo_random_vector(n, 0xba51c);
-        project(&mut start);
-        let ys = forms.yc(&start);
-        let norm = cdot(&start, &ys).re.sqrt();
-        if norm.is_nan() {
-            return Err(singular_curvature());
-        }
-        if norm == 0.0 {
-            return Ok(None);
-        }
-        q.push(start.iter().map(|v| v / norm).collect());
-        yq.push(ys.iter().map(|v| v / norm).collect());
-        let mut h = Mat::<c64>::zeros(m, m);
-        let mut steps = m;
-        for j in 0..m {
-            // r = Y_c^{-1} j S q_j; <q_i, r>_Yc = q_i^H j S q_j
-            let mut r = forms.js(&q[j]);
+        // Y_c^{-1} j S q: <q_i, r>_Yc = q_i^H j S q_j
+        let op = |q: &[c64], _yq: &[c64]| -> Vec<c64> {
+            let mut r = forms.js(q);
             solve(&mut r);
-            project(&mut r);
-            for _ in 0..2 {
-                for i in 0..=j {
-                    let c = cdot(&yq[i], &r);
-                    h[(i, j)] += c;
-                    for (a, b) in r.iter_mut().zip(&q[i]) {
-                        *a -= c * b;
-                    }
-                }
-            }
-            if j + 1 == m {
-                break;
-            }
-            let yr = forms.yc(&r);
-            let beta = cdot(&r, &yr).re.max(0.0).sqrt();
-            if beta.is_nan() || beta <= 1e-13 * h[(j, j)].norm().max(f64::MIN_POSITIVE) {
-                steps = j + 1;
-                break;
-            }
-            h[(j + 1, j)] = c64::new(beta, 0.0);
-            q.push(r.iter().map(|v| v / beta).collect());
-            yq.push(yr.iter().map(|v| v / beta).collect());
-        }
-        let t = Mat::<c64>::from_fn(steps, steps, |i, j| (h[(i, j)] + h[(j, i)].conj()) * 0.5);
+            r
+        };
+        let start = pseudo_random_vector(n, 0xba51c);
+        let krylov = match lanczos(m, start, &op, &|x| forms.yc(x), project) {
+            Ok(k) => k,
+            Err(Start::NotANumber) => return Err(singular_curvature()),
+            Err(Start::Zero) => return Ok(None),
+        };
+        let steps = krylov.steps;
+        let t = Mat::<c64>::from_fn(steps, steps, |i, j| krylov.t[i][j]);
         let eig = t.self_adjoint_eigen(faer::Side::Lower).map_err(|_| GaitError::EigenFailed)?;
         let top = steps - 1;
         let lambda = eig.S()[top].re;
         if lambda.is_nan() || lambda <= 0.0 {
             return Ok(None);
         }
-        let mut x = vec![c64::new(0.0, 0.0); n];
-        for (i, qi) in q.iter().enumerate().take(steps) {
-            let y = eig.U()[(i, top)];
-            for (a, b) in x.iter_mut().zip(qi) {
-                *a += y * b;
-            }
-        }
+        let x = krylov.combine(|i| eig.U()[(i, top)]);
         let (sx, yx) = (forms.js(&x), forms.yc(&x));
         let res: Vec<c64> = sx.iter().zip(&yx).map(|(a, b)| a - b * lambda).collect();
         // a basis that stopped early spans an invariant subspace: the pair is exact

@@ -11,6 +11,7 @@
 
 pub mod basic;
 pub mod cost;
+pub mod lanczos;
 pub mod limits;
 pub mod linalg;
 pub mod optimal;

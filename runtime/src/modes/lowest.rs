@@ -3,6 +3,7 @@
 
 use super::{modes_result, FoundMode, ModeClass, ModeCounts, ModesResult, RIGID_TOL};
 use crate::bilinear::BilinearModel;
+use crate::gait::lanczos::lanczos;
 use crate::gait::linalg::pseudo_random_vector;
 use crate::gait::sparse_op::{Pencil, SparseSystem};
 use crate::gait::system::{GaitError, SparseBasis, Symmetry};
@@ -199,52 +200,19 @@ impl ShiftInvert<'_> {
         }
     }
 
-    /// `m` Lanczos steps in the `J0` inner product with full reorthogonalization (the
-    /// projected matrix is formed from the Gram-Schmidt coefficients, Arnoldi style, and
-    /// symmetrized), then the Ritz pairs and their true residuals.
+    /// `m` Lanczos steps in the `J0` inner product ([`lanczos`]: full reorthogonalization),
+    /// then the Ritz pairs and their true residuals.
     fn run(&self, m: usize, wanted: usize) -> Option<Vec<(f64, Vec<f64>)>> {
-        let n = self.n;
-        let mut q: Vec<Vec<f64>> = Vec::with_capacity(m);
-        let mut jq: Vec<Vec<f64>> = Vec::with_capacity(m);
-        let mut start: Vec<f64> = pseudo_random_vector(n, 0x6d6f646573).iter().map(|z| z.re).collect();
-        (self.project)(&mut start);
-        let js = (self.j0)(&start);
-        let norm = dot(&start, &js).sqrt();
-        if !(norm > 0.0 && norm.is_finite()) {
-            return None;
-        }
-        q.push(start.iter().map(|v| v / norm).collect());
-        jq.push(js.iter().map(|v| v / norm).collect());
-        let mut h = vec![vec![0.0; m]; m];
-        let mut steps = m;
-        for j in 0..m {
-            let mut r = jq[j].clone();
+        let start: Vec<f64> = pseudo_random_vector(self.n, 0x6d6f646573).iter().map(|z| z.re).collect();
+        // (K + s J0)^{-1} J0 q, from the J0 q the run keeps
+        let op = |_q: &[f64], jq: &[f64]| -> Vec<f64> {
+            let mut r = jq.to_vec();
             (self.solve)(&mut r);
-            (self.project)(&mut r);
-            for _ in 0..2 {
-                for i in 0..=j {
-                    let c = dot(&jq[i], &r);
-                    h[i][j] += c;
-                    for (a, b) in r.iter_mut().zip(&q[i]) {
-                        *a -= c * b;
-                    }
-                }
-            }
-            if j + 1 == m {
-                break;
-            }
-            let jr = (self.j0)(&r);
-            let beta = dot(&r, &jr).max(0.0).sqrt();
-            // an invariant subspace: the basis is complete
-            if beta.is_nan() || beta <= 1e-13 * h[j][j].abs().max(f64::MIN_POSITIVE) {
-                steps = j + 1;
-                break;
-            }
-            h[j + 1][j] = beta;
-            q.push(r.iter().map(|v| v / beta).collect());
-            jq.push(jr.iter().map(|v| v / beta).collect());
-        }
-        let t = Mat::from_fn(steps, steps, |i, j| 0.5 * (h[i][j] + h[j][i]));
+            r
+        };
+        let krylov = lanczos(m, start, &op, self.j0, self.project).ok()?;
+        let steps = krylov.steps;
+        let t = Mat::from_fn(steps, steps, |i, j| krylov.t[i][j]);
         let eig = t.self_adjoint_eigen(faer::Side::Lower).ok()?;
         let (vals, vecs) = (eig.S(), eig.U());
         let mut pairs = Vec::with_capacity(wanted);
@@ -254,13 +222,7 @@ impl ShiftInvert<'_> {
             if theta.is_nan() || theta <= 0.0 {
                 return None;
             }
-            let mut x = vec![0.0; n];
-            for (i, qi) in q.iter().enumerate().take(steps) {
-                let y = vecs[(i, c)];
-                for (a, b) in x.iter_mut().zip(qi) {
-                    *a += y * b;
-                }
-            }
+            let x = krylov.combine(|i| vecs[(i, c)]);
             let w2 = 1.0 / theta - self.shift;
             let (kx, jx) = ((self.k)(&x), (self.j0)(&x));
             let res: f64 = kx.iter().zip(&jx).map(|(a, b)| (a - w2 * b).powi(2)).sum::<f64>().sqrt();
