@@ -93,6 +93,9 @@ impl<T: Scalar> Krylov<T> {
     }
 }
 
+/// The operator of a run: `(q, B q) -> B^{-1} A q`.
+pub type Operator<'a, T> = dyn Fn(&[T], &[T]) -> Vec<T> + 'a;
+
 /// `m` steps of Lanczos from `start` (projected by `project`): `op(q, B q)` returns
 /// `B^{-1} A q`, `b(x)` returns `B x`. Every new vector is `B`-orthogonalized twice against
 /// the whole basis; a new vector whose `B` norm falls below `1e-13` of the diagonal entry
@@ -100,7 +103,7 @@ impl<T: Scalar> Krylov<T> {
 pub fn lanczos<T: Scalar>(
     m: usize,
     mut start: Vec<T>,
-    op: &dyn Fn(&[T], &[T]) -> Vec<T>,
+    op: &Operator<'_, T>,
     b: &dyn Fn(&[T]) -> Vec<T>,
     project: &dyn Fn(&mut [T]),
 ) -> Result<Krylov<T>, Start> {
