@@ -44,9 +44,9 @@ pub struct RefineArgs {
     /// Time steps per period of the periodic states.
     #[arg(long, default_value_t = 200)]
     pub steps_per_period: usize,
-    /// The time-stepping rule of the periodic states: `midpoint` or `sdirk2` (L-stable,
-    /// which the paper-size models need for the speed gradient; docs/refinement.md).
-    #[arg(long, default_value = "midpoint", value_name = "midpoint|sdirk2")]
+    /// The time-stepping rule of the periodic states: `sdirk2` (L-stable, which the
+    /// paper-size models need for the speed gradient) or `midpoint` (docs/refinement.md).
+    #[arg(long, default_value = "sdirk2", value_name = "sdirk2|midpoint")]
     pub scheme: wing_runtime::simulate::Scheme,
     /// Most SQP iterations.
     #[arg(long, default_value_t = 12)]

@@ -88,7 +88,9 @@ pub fn refinements(
         study.figures.push(FigureRef {
             png: format!("{stem}.png"),
             caption: "Effort to swim at v_y: the bilinear optimum gamma(w) of Theorem 1, the amplitude-only \
-                      correction and the refined gait on the nonlinear equations, at the refined frequencies."
+                      correction and the refined gait on the nonlinear equations, at the refined frequencies (the two \
+                      differ by about a percent and share a marker at this scale; the table has the numbers), and \
+                      the fastest stable gait where v_y is out of reach."
                 .into(),
         });
     }
@@ -174,12 +176,24 @@ fn effort_figure(
     let w: Vec<f64> = sorted.iter().map(|r| r.omega).collect();
     let amp: Vec<f64> = sorted.iter().map(|r| r.amplitude_only_effort.unwrap_or(f64::NAN)).collect();
     // only gaits that reach v_y have an effort to compare
-    let refined: Vec<f64> =
-        sorted.iter().map(|r| if r.reached { r.refined_effort.unwrap_or(f64::NAN) } else { f64::NAN }).collect();
+    let effort = |reached: bool| -> Vec<f64> {
+        sorted
+            .iter()
+            .map(|r| {
+                if r.reached == reached && r.error.is_none() {
+                    r.refined_effort.unwrap_or(f64::NAN)
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    };
+    let (refined, fastest) = (effort(true), effort(false));
     let series = [
         Series { name: "bilinear γ(ω), Theorem 1", x: &gw, y: &gg, style: SeriesStyle::Line },
         Series { name: "amplitude-only, nonlinear", x: &w, y: &amp, style: SeriesStyle::Points },
         Series { name: "refined, nonlinear", x: &w, y: &refined, style: SeriesStyle::Points },
+        Series { name: "fastest stable gait (v_y out of reach)", x: &w, y: &fastest, style: SeriesStyle::Points },
     ];
     effort_plot(stem, "Effort to swim at v_y on the nonlinear equations", &series)
 }

@@ -210,6 +210,7 @@ fn claims_blocks(r: &Results, b: &mut Vec<Block>) {
         .iter()
         .map(|c| {
             let figs = match c.id.get(..3).unwrap_or("") {
+                _ if c.id.ends_with(", refined") => fig_ref("refinement/"),
                 "7.1" => fig_ref("basic_"),
                 "7.2" if c.id == "7.2g" || c.id == "7.2h" => fig_ref("gamma_curve"),
                 "7.2" => fig_ref("optimal_"),

@@ -93,7 +93,9 @@ impl Default for RefineOptions {
     fn default() -> Self {
         RefineOptions {
             basis: BasisSpec::default(),
-            periodic: PeriodicOptions::default(),
+            // L-stable steps: with the midpoint rule the lattice modes a step does not
+            // resolve stay nearly undamped and stall the sensitivity solves (docs/refinement.md)
+            periodic: PeriodicOptions { scheme: crate::simulate::Scheme::Sdirk2, ..PeriodicOptions::default() },
             sqp: SqpOptions::default(),
             rings: 4,
             ascent_steps: 3,
