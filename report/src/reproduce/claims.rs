@@ -365,7 +365,7 @@ fn judge_amplitudes(optimal: &[OptimalSummary], sims: &[SimRow]) -> Vec<Claim> {
     out
 }
 
-/// Tolerance of "reaches v_y" for a refined gait (issue 12's 0.5 %).
+/// Tolerance of "reaches v_y" for a refined gait (0.5 %, docs/refinement.md).
 const REFINED_SPEED_TOL: f64 = 5e-3;
 
 /// What refinement achieves beside claim 7.4b (`--deep` only): not a claim of the paper, a
