@@ -212,9 +212,19 @@ fn deep_refinement(
         rings: DEEP_EFFORT_LEVELS,
         ..RefineOptions::default()
     };
-    let mut targets: Vec<refinement::Target<'_>> =
-        optimal.iter().map(|(s, g)| refinement::Target { label: format!("w = {}", s.omega), base: g }).collect();
-    targets.push(refinement::Target { label: "global optimum".into(), base: found });
+    let mut targets: Vec<refinement::Target<'_>> = optimal
+        .iter()
+        .map(|(s, g)| refinement::Target {
+            label: format!("w = {}", s.omega),
+            name: format!("w_{:.4}", s.omega),
+            base: g,
+        })
+        .collect();
+    targets.push(refinement::Target {
+        label: "global optimum".into(),
+        name: format!("optimum_w_{:.4}", found.omega),
+        base: found,
+    });
     let params = tunables_at(TRIANGULAR, Some(cal.value));
     let rows = refinement::refinements(dir, study, tri, sys, &targets, found.curve.as_ref(), &opts, &params, &|l| {
         println!("      refining the Theorem-1 gait at {l}")
@@ -223,11 +233,12 @@ fn deep_refinement(
         study.rerun.push((
             format!("nonlinear refinement at {} (--deep)", t.label),
             format!(
-                "wingc gait refine {TRIANGULAR} --omega {} --scheme sdirk2 --effort-levels {DEEP_EFFORT_LEVELS} {} --out                  {}/w_{:.4}",
+                "wingc gait refine {TRIANGULAR} --omega {} --scheme sdirk2 --effort-levels {DEEP_EFFORT_LEVELS} {} \
+                 --out {}/{}",
                 t.base.omega,
                 study.kset,
                 refinement::DIR,
-                t.base.omega
+                t.name
             ),
         ));
     }

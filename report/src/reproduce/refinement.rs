@@ -25,6 +25,8 @@ pub const DIR: &str = "refinement";
 pub struct Target<'a> {
     /// `w = 4`, `global optimum`, ...
     pub label: String,
+    /// The stem of its gait directory and figure, unique among the targets (`w_4.0000`).
+    pub name: String,
     /// The Theorem-1 gait to start from.
     pub base: &'a GaitResult,
 }
@@ -55,12 +57,12 @@ pub fn refinements(
             branch: base.branch,
             bilinear_gamma: base.gamma,
         };
-        let sub = format!("{DIR}/w_{:.4}", base.omega);
+        let sub = format!("{DIR}/{}", t.name);
         match refine(model, sys, &start, opts) {
             Ok(r) => {
                 let gait = refined_gait(sys, base, &r)?;
                 dir.record_all(write_refined(&dir.path(&sub), &gait, sys, params, &r)?);
-                let stem = format!("{DIR}/compare_w{:.4}", base.omega);
+                let stem = format!("{DIR}/compare_{}", t.name);
                 dir.record_all(compare_figure(&dir.path(&stem), &t.label, sys, base, &gait, &r)?);
                 study.figures.push(FigureRef {
                     png: format!("{stem}.png"),
@@ -71,12 +73,13 @@ pub fn refinements(
                         if r.reached { "refined" } else { "fastest" }
                     ),
                 });
-                rows.push(row(&t.label, &r, Some(sub), None));
+                rows.push(row(&t.label, &r, sub));
             }
             Err(e) => rows.push(RefinementRow {
                 label: t.label.clone(),
                 omega: base.omega,
                 bilinear_gamma: base.gamma,
+                target_velocity: sys.v_y,
                 error: Some(e.to_string()),
                 ..RefinementRow::default()
             }),
@@ -98,7 +101,7 @@ pub fn refinements(
 }
 
 /// The table row of a finished refinement.
-fn row(label: &str, r: &Refinement, dir: Option<String>, error: Option<String>) -> RefinementRow {
+fn row(label: &str, r: &Refinement, dir: String) -> RefinementRow {
     RefinementRow {
         label: label.into(),
         omega: r.omega,
@@ -117,8 +120,8 @@ fn row(label: &str, r: &Refinement, dir: Option<String>, error: Option<String>) 
         harmonics: r.harmonics.iter().map(|h| h.order).collect(),
         stop: r.stop.clone(),
         wall_s: r.wall_s,
-        dir,
-        error,
+        dir: Some(dir),
+        error: None,
     }
 }
 
@@ -222,7 +225,7 @@ mod tests {
         let tmp = tempfile::tempdir().expect("temporary directory");
         let mut dir = OutputDir::create(tmp.path()).expect("output directory");
         let mut study = Study::default();
-        let targets = [Target { label: "w = 4".into(), base: &base }];
+        let targets = [Target { label: "w = 4".into(), name: "w_4.0000".into(), base: &base }];
         let said = std::cell::RefCell::new(Vec::new());
         let rows = refinements(
             &mut dir,
@@ -251,7 +254,7 @@ mod tests {
         assert!(r.theorem1_speed.is_some());
         let sub = r.dir.as_deref().expect("a gait directory");
         assert!(dir.path(sub).join("gait.json").exists());
-        for stem in ["refinement/compare_w4.0000", "refinement/effort_curve"] {
+        for stem in ["refinement/compare_w_4.0000", "refinement/effort_curve"] {
             assert!(dir.path(&format!("{stem}.png")).exists(), "{stem}.png");
             assert!(dir.path(&format!("{stem}.svg")).exists(), "{stem}.svg");
             assert!(study.figures.iter().any(|f| f.png == format!("{stem}.png")), "{stem} is not in the report");
@@ -272,7 +275,7 @@ mod tests {
         // the report's section: the table and the figures, or how to get them
         let md = super::super::report::refinement_markdown(Some(&failed), &study.figures);
         assert!(md.contains("reached v_y") && md.contains("failed: stalled"), "{md}");
-        assert!(md.contains("compare_w4.0000.png") && md.contains("effort_curve.png"), "{md}");
+        assert!(md.contains("compare_w_4.0000.png") && md.contains("effort_curve.png"), "{md}");
         let none = super::super::report::refinement_markdown(None, &[]);
         assert!(none.contains("--deep"), "{none}");
     }

@@ -20,6 +20,8 @@ pub trait Scalar:
     fn real(v: f64) -> Self;
     /// The complex conjugate.
     fn conj(self) -> Self;
+    /// `self / s` for a real `s` (component-wise, as the hand-written loops divided).
+    fn div_real(self, s: f64) -> Self;
 }
 
 impl Scalar for f64 {
@@ -37,6 +39,9 @@ impl Scalar for f64 {
     }
     fn conj(self) -> f64 {
         self
+    }
+    fn div_real(self, s: f64) -> f64 {
+        self / s
     }
 }
 
@@ -56,11 +61,14 @@ impl Scalar for c64 {
     fn conj(self) -> c64 {
         c64::new(self.re, -self.im)
     }
+    fn div_real(self, s: f64) -> c64 {
+        self / s
+    }
 }
 
-/// A finished Lanczos run: `B`-orthonormal vectors `q`, their images `B q`, and the
-/// projected matrix `T = Q^H A Q` (Hermitian, `steps x steps`, from the Gram-Schmidt
-/// coefficients and symmetrized).
+/// A finished Lanczos run: the `B`-orthonormal vectors `q` and the projected matrix
+/// `T = Q^H A Q` (Hermitian, `steps x steps`, from the Gram-Schmidt coefficients and
+/// symmetrized).
 pub struct Krylov<T> {
     /// The Lanczos vectors.
     pub q: Vec<Vec<T>>,
@@ -74,7 +82,7 @@ pub struct Krylov<T> {
 pub enum Start {
     /// The start vector has a zero `B` norm (nothing in the subspace).
     Zero,
-    /// The `B` norm is not a number (`B` is not positive definite there).
+    /// The `B` norm is not a finite number (`B` is not positive definite there).
     NotANumber,
 }
 
@@ -110,13 +118,13 @@ pub fn lanczos<T: Scalar>(
     project(&mut start);
     let bs = b(&start);
     let norm = T::dot(&start, &bs).re().sqrt();
-    if norm.is_nan() {
+    if !norm.is_finite() {
         return Err(Start::NotANumber);
     }
-    if !(norm > 0.0 && norm.is_finite()) {
+    if norm <= 0.0 {
         return Err(Start::Zero);
     }
-    let scale = |v: &[T], s: f64| -> Vec<T> { v.iter().map(|x| *x * T::real(1.0 / s)).collect() };
+    let scale = |v: &[T], s: f64| -> Vec<T> { v.iter().map(|x| x.div_real(s)).collect() };
     let mut q = vec![scale(&start, norm)];
     let mut bq = vec![scale(&bs, norm)];
     let mut h = vec![vec![T::real(0.0); m]; m];

@@ -178,9 +178,10 @@ const FINAL_ACCEPT_FACTOR: f64 = 1e3;
 const STAGNANT_VALUE: f64 = 1e-10;
 /// ... and the residual above this fraction of the previous restart's has reached the
 /// operator's rounding floor (the sparse solves of a badly conditioned `A(w)` on a fine
-/// lattice: about 2e-9 at 25,600 masses and low frequency), accepted up to ...
-const STAGNANT_RESIDUAL: f64 = 0.5;
-/// ... this relative residual, which the result reports.
+/// lattice: about 2e-9 at 25,600 masses and low frequency; a slowly converging run still
+/// gains more than a tenth per restart), accepted up to ...
+const STAGNANT_RESIDUAL: f64 = 0.9;
+/// ... this residual relative to the eigenvalue, which the result reports.
 const FLOOR_ACCEPT: f64 = 1e-7;
 
 /// Largest (algebraic) eigenpair of the Hermitian operator `op` on `C^m` by Lanczos
@@ -190,9 +191,9 @@ const FLOOR_ACCEPT: f64 = 1e-7;
 /// relative to the wanted eigenvalue, so that `1/lambda_max` (the gait cost) is accurate
 /// even when the operator has much larger negative eigenvalues. An operator applied with
 /// rounding errors above that (sparse solves of a badly conditioned matrix) has a residual
-/// floor: a restart that changes neither the value (to 1e-10) nor the residual (by half)
-/// has reached it, and is accepted when the relative residual is at most 1e-7; the residual
-/// is returned, and reported by the callers. Returns `None` when it does not converge;
+/// floor: a restart that changes neither the value (to 1e-10) nor the residual (by a
+/// tenth) has reached it, and is accepted when the residual is at most 1e-7 of the
+/// eigenvalue; the residual is returned, and reported by the callers. Returns `None` when it does not converge;
 /// callers then fall back to a dense eigendecomposition.
 pub fn lanczos_max(
     m: usize,
@@ -275,13 +276,14 @@ pub fn lanczos_max(
         // the true residual may exceed the Ritz estimate a little; at an invariant subspace
         // (done) nothing better will come, so a looser bound is accepted there
         let relative = residual / scale;
-        // a restart that changed neither the value nor (much) the residual: the floor
+        // a restart that changed neither the value nor (much) the residual: the floor;
+        // accepted on the residual the callers report (relative to the eigenvalue)
         let stagnant = previous.is_some_and(|(v, r): (f64, f64)| {
             (value - v).abs() <= STAGNANT_VALUE * value.abs() && relative >= STAGNANT_RESIDUAL * r
         });
         if residual <= ACCEPT_FACTOR * tol * scale
             || (done && residual <= FINAL_ACCEPT_FACTOR * tol * scale)
-            || (stagnant && relative <= FLOOR_ACCEPT)
+            || (stagnant && residual <= FLOOR_ACCEPT * value.abs())
         {
             return Some(TopEigen { value, vector: x, residual, norm_estimate: norm_est, matvecs });
         }

@@ -223,7 +223,7 @@ impl SearchOptions {
                 self.lo, self.hi
             )));
         }
-        if self.grid < 3 {
+        if self.grid < 3 && self.strategy == SearchStrategy::Grid {
             return Err(GaitError::InvalidArgument(format!("the grid needs at least 3 points, got {}", self.grid)));
         }
         if !(self.rel_tol > 0.0 && self.rel_tol < 0.1) {
@@ -360,7 +360,8 @@ fn evaluate_runs(
         .collect())
 }
 
-/// A refined minimum at `omega`, marked when it sits at an end of the range.
+/// A local minimum at `omega` (`refined`: by exact evaluations, else a surrogate's best
+/// sample), marked when it sits at an end of the range.
 fn minimum(opts: &SearchOptions, branch: Branch, omega: f64, gamma: f64, refined: bool) -> LocalMinimum {
     let at_boundary =
         (omega / opts.lo - 1.0).abs() <= 2.0 * opts.rel_tol || (omega / opts.hi - 1.0).abs() <= 2.0 * opts.rel_tol;
@@ -389,7 +390,19 @@ fn search_surrogate(
     let done = std::sync::atomic::AtomicUsize::new(0);
     let located = {
         let mut eval = |xs: &[f64]| -> Result<Vec<Vec<f64>>, GaitError> {
-            let ws: Vec<f64> = xs.iter().map(|&x| if x == b { opts.hi } else { x.exp() }).collect();
+            // the range's ends exactly
+            let ws: Vec<f64> = xs
+                .iter()
+                .map(|&x| {
+                    if x == b {
+                        opts.hi
+                    } else if x == a {
+                        opts.lo
+                    } else {
+                        x.exp()
+                    }
+                })
+                .collect();
             let total = store.len() + ws.len();
             let tick = |k: usize| {
                 if let Some(p) = progress {
@@ -428,7 +441,8 @@ fn search_surrogate(
     let mut evaluations = ws.len() * opts.branches.len();
     let mut minima: Vec<LocalMinimum> = Vec::new();
     for (k, &br) in opts.branches.iter().enumerate() {
-        let f: Vec<f64> = located.gamma[k].clone();
+        // the exact values (the locator's are exp(ln gamma), off by an ulp)
+        let f: Vec<f64> = store.iter().map(|(_, solves)| solves[k].0.unwrap_or(f64::INFINITY)).collect();
         let mine = located.candidates.iter().filter(|c| c.branch == k);
         let refine: Vec<usize> = mine.clone().filter(|c| c.competitive).map(|c| c.index).collect();
         for c in mine.filter(|c| !c.competitive) {

@@ -13,8 +13,10 @@
 //! the tolerance and its lower bound (the cubic's minimum less the error) could come within
 //! the margin of the best sampled cost; intervals far above it are never resolved.
 //!
-//! Blind spot, shared with any sampled search: a dip narrower than the sample spacing and
-//! deeper than the variation of its five nearest samples is not seen.
+//! An interval between a feasible and an infeasible sample is split down to a 96-point
+//! grid's spacing, so the edges of infeasible bands are found as finely as the grid search
+//! finds them. Blind spot, shared with any sampled search: a dip narrower than the sample
+//! spacing and deeper than the variation of its five nearest samples is not seen.
 
 use serde::{Deserialize, Serialize};
 
@@ -113,6 +115,10 @@ pub fn locate<E>(
     let mut y: Vec<Vec<f64>> = (0..branches).map(|k| first.iter().map(|v| ln(v[k])).collect()).collect();
     // intervals narrower than this are not split (far below any frequency resolution asked for)
     let min_width = (b - a) * 1e-6;
+    // an interval between a feasible and an infeasible sample is split down to this width (a
+    // 96-point grid's spacing), so that the edges of infeasible bands are resolved as finely
+    // as the grid search resolves them
+    let edge_width = (b - a) / 95.0;
     let threshold_of = |y: &[Vec<f64>]| best(y) + o.margin.ln_1p();
     let mut rounds = 0;
     let mut capped = false;
@@ -129,8 +135,13 @@ pub fn locate<E>(
                 .filter(|&(err, lower)| err > o.tol && lower <= threshold)
                 .map(|(_, lower)| lower)
                 .reduce(f64::min);
+            let edge =
+                x[i + 1] - x[i] > edge_width && (0..branches).any(|k| y[k][i].is_finite() != y[k][i + 1].is_finite());
             if let Some(lower) = worst {
                 split.push((lower, 0.5 * (x[i] + x[i + 1])));
+            } else if edge {
+                // after the resolved intervals when the budget is short
+                split.push((f64::INFINITY, 0.5 * (x[i] + x[i + 1])));
             }
         }
         if split.is_empty() {
@@ -320,6 +331,18 @@ mod tests {
         let best = l.candidates.iter().filter(|c| c.competitive).map(|c| l.x[c.index]).collect::<Vec<_>>();
         assert!(best.iter().any(|&x| (x - 2.0).abs() < 0.2), "{best:?}");
         assert!(l.gamma[0].iter().any(|g| g.is_infinite()));
+        // the band's edges are resolved to a 96-point grid's spacing
+        let spacing = 4.0 / 95.0;
+        for edge in [0.5, 1.0] {
+            let gap =
+                l.x.windows(2)
+                    .zip(l.gamma[0].windows(2))
+                    .filter(|(_, g)| g[0].is_finite() != g[1].is_finite())
+                    .map(|(x, _)| (x[0], x[1]))
+                    .find(|(x0, x1)| *x0 <= edge && edge <= *x1)
+                    .expect("a sample on each side of the edge");
+            assert!(gap.1 - gap.0 <= spacing, "edge {edge}: samples {gap:?}");
+        }
         // a budget equal to the coarse grid stops at once, and says so
         let tight = SurrogateOptions { max_samples: 24, ..SurrogateOptions::default() };
         let (l, count) = run(&|x: f64| (x.sin() * 3.0).exp(), -1.0, 9.0, &tight);

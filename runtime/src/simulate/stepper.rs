@@ -246,14 +246,15 @@ impl Stepper<'_> {
                 let bu = self.dyn_.input_force(&input(t_m));
                 // predictor: the increments extrapolated linearly (second order in h, where
                 // the last increment alone is first order), which saves Newton iterations
-                let last = self.delta.clone();
+                // (before the first solved step `delta` is a zero guess, not an increment)
+                let last = (self.iterations_total > 0).then(|| self.delta.clone());
                 if let Some(before) = &self.before {
                     for (d, b) in self.delta.iter_mut().zip(before) {
                         *d = 2.0 * *d - b;
                     }
                 }
                 self.solve_step(kind, t_m, &bu)?;
-                self.before = Some(last);
+                self.before = last;
                 sums.add(h, &*self.dyn_, (&self.theta_m, &self.x_m, &bu), (axes, forward));
                 self.advance();
             }
