@@ -150,3 +150,24 @@ def test_a_killed_worker_loses_no_point_and_duplicates_none(tmp_path, sweep_file
     assert table.computed == 24 and len(table.points) == 24
     assert sorted(p["index"] for p in table.points) == list(range(24))
     same_results(out, tmp_path / "local")
+
+
+def test_a_surrogate_sweep_gives_the_surrogate_and_the_grid_optimum(tmp_path, models):
+    text = (
+        SWEEP.format(model=models["single"].name)
+        .replace("l_w = [0.12, 0.14, 0.16, 0.18]", "l_w = [0.14]")
+        .replace("l_b = { from = 0.12, to = 0.16, n = 3 }", "l_b = [0.14]")
+        .replace("grid = 12", "surrogate = true")
+    )
+    assert "surrogate = true" in text and "l_b = [0.14]" in text
+    path = tmp_path / "surrogate.toml"
+    path.write_text(text)
+    (tmp_path / models["single"].name).write_text(models["single"].read_text())
+    table = wingc.sweep.run(path, out=tmp_path / "s", jobs=1)
+    assert table.computed == 2 and not table.failed
+    for p in table.points:
+        params = dict(p["params"])
+        m = wingc.load(models["single"], params={"l_w": params["l_w"], "l_b": params["l_b"]}, k=params["k"])
+        gamma = dict(p["record"])["gait.gamma"]
+        assert gamma == m.gait_optimal(search=(1.0, 50.0), surrogate=True).gamma
+        assert abs(gamma / m.gait_optimal(search=(1.0, 50.0)).gamma - 1) <= 1e-9

@@ -125,17 +125,24 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
             out["modes"] = v;
             return Ok(out);
         }
-        Compute::Gait { omega, branch } => (Target::At(*omega), None, branch_of(branch)),
-        Compute::Search { range, grid, branch } => (Target::Search((range[0], range[1])), *grid, branch_of(branch)),
-        Compute::Simulate { omega: Some(w), .. } => (Target::At(*w), None, BranchChoice::Both),
-        Compute::Simulate { range, grid, .. } => {
+        Compute::Gait { omega, branch } => (Target::At(*omega), None, false, branch_of(branch)),
+        Compute::Search { range, grid, surrogate, branch } => {
+            (Target::Search((range[0], range[1])), *grid, *surrogate, branch_of(branch))
+        }
+        Compute::Simulate { omega: Some(w), .. } => (Target::At(*w), None, false, BranchChoice::Both),
+        Compute::Simulate { range, grid, surrogate, .. } => {
             let r = range.unwrap_or([1.0, 2.0]);
-            (Target::Search((r[0], r[1])), *grid, BranchChoice::Both)
+            (Target::Search((r[0], r[1])), *grid, *surrogate, BranchChoice::Both)
         }
     };
-    let (target, grid, choice) = gait_target;
+    let (target, grid, surrogate, choice) = gait_target;
     let sys = GaitSystem::new(bil).map_err(|e| e.to_string())?;
-    let opts = SolveOptions { grid: grid.unwrap_or(gait_out::DEFAULT_SEARCH_GRID), choice, ..SolveOptions::effort() };
+    let opts = SolveOptions {
+        grid: grid.unwrap_or(gait_out::DEFAULT_SEARCH_GRID),
+        choice,
+        surrogate: surrogate.then(wing_runtime::gait::SurrogateOptions::default),
+        ..SolveOptions::effort()
+    };
     let gait = gait_out::solve_optimal(&sys, target, &opts)
         .map_err(|e| e.to_string())?
         .with_provenance(bil.model_hash, &prep.params);

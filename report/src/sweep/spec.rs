@@ -40,6 +40,9 @@ pub enum Compute {
         /// Log-spaced grid points (default 96).
         #[serde(default)]
         grid: Option<usize>,
+        /// Search with the surrogate (`wingc gait optimal --surrogate`) instead of the grid.
+        #[serde(default)]
+        surrogate: bool,
         /// The inputs optimized over.
         #[serde(default)]
         branch: Option<String>,
@@ -55,6 +58,9 @@ pub enum Compute {
         /// Grid points of the search.
         #[serde(default)]
         grid: Option<usize>,
+        /// Search with the surrogate instead of the grid.
+        #[serde(default)]
+        surrogate: bool,
         /// The equations: reduced, bilinear or nonlinear.
         equations: String,
         /// Periods to simulate (default 10).
@@ -283,23 +289,29 @@ fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
             }
             Ok(())
         }
-        Compute::Search { range, grid, branch } => {
+        Compute::Search { range, grid, surrogate, branch } => {
             if !range_ok(range) {
                 return bad(format!("range = {range:?}: needs 0 < lo < hi"));
             }
             if grid.is_some_and(|g| g < crate::gait_out::MIN_SEARCH_GRID) {
                 return bad("grid: at least 3 points".into());
             }
+            if *surrogate && grid.is_some() {
+                return bad("surrogate: the surrogate search has no grid; give grid or surrogate = true".into());
+            }
             if !branch_ok(branch) {
                 return bad("branch: one of both, sym, anti, full".into());
             }
             Ok(())
         }
-        Compute::Simulate { omega, range, equations, .. } => {
+        Compute::Simulate { omega, range, grid, surrogate, equations, .. } => {
             match (omega, range) {
                 (Some(w), None) if positive(*w) => {}
                 (None, Some(r)) if range_ok(r) => {}
                 _ => return bad("simulate needs omega = W (> 0) or range = [LO, HI], one of them".into()),
+            }
+            if *surrogate && grid.is_some() {
+                return bad("surrogate: the surrogate search has no grid; give grid or surrogate = true".into());
             }
             if !["reduced", "bilinear", "nonlinear"].contains(&equations.as_str()) {
                 return bad(format!("equations = \"{equations}\": one of reduced, bilinear, nonlinear"));
@@ -351,6 +363,13 @@ omega = 4.0
             (FILE.replace("model =", "modle ="), "modle"),
             (format!("record = [\"simulation.ratio\"]\n{FILE}"), "simulation.ratio"),
             (FILE.replace("log = true", "log = 1"), "vary.k.log"),
+            (
+                FILE.replace(
+                    "kind = \"gait\"\nomega = 4.0",
+                    "kind = \"search\"\nrange = [1.0, 50.0]\ngrid = 12\nsurrogate = true",
+                ),
+                "surrogate",
+            ),
         ];
         for (text, key) in cases {
             let Err(ReportError::Invalid(m)) = SweepSpec::parse("s.toml", &text) else { panic!("{text}") };
