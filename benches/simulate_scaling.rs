@@ -3,9 +3,10 @@
 //! 25,600 masses, n x 4 per halving), with the exponents of `a n^p` fitted by least squares
 //! on log-log axes: the growth should be at most n log n (p about 1.13 over this range).
 //!
-//! Run with `cargo bench --bench simulate_scaling`. The drive is a small travelling
+//! Run with `cargo bench --bench simulate_scaling [-- reduced|bilinear|nonlinear ...]` (the
+//! models named, or all three; the others print NaN). The drive is a small travelling
 //! wave (linear regime), the same shape at every refinement. The marginal cost
-//! `(T(4 periods) - T(2 periods)) / 2` excludes the one-time setup (the sparse
+//! `(T(6 periods) - T(2 periods)) / 4` (each the faster of two runs) excludes the one-time setup (the sparse
 //! factorizations, which cost more than linear in n on a 2D lattice); the setup is
 //! reported beside it.
 
@@ -33,6 +34,9 @@ fn refined(refine: u32) -> wing_runtime::BilinearModel {
 }
 
 fn main() {
+    let all = [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear];
+    let named: Vec<ModelKind> = all.into_iter().filter(|k| std::env::args().any(|a| a == k.to_string())).collect();
+    let selected = if named.is_empty() { all.to_vec() } else { named };
     println!("seconds per simulated period (200 implicit midpoint steps), triangular model, w = 8 rad/s");
     println!("marginal cost per period, and the one-time setup, per model");
     println!(
@@ -57,15 +61,23 @@ fn main() {
         };
         let mut row = String::new();
         let mut figures = [0.0; 6];
-        for (k, kind) in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear].into_iter().enumerate() {
+        for (k, kind) in all.into_iter().enumerate() {
+            if !selected.contains(&kind) {
+                figures[2 * k] = f64::NAN;
+                figures[2 * k + 1] = f64::NAN;
+                row.push_str(&format!(" {:>10} {:>10}", "-", "-"));
+                continue;
+            }
             let time = |periods: usize| {
                 let opts = SimOptions { periods, ..SimOptions::default() };
                 let t = Instant::now();
                 simulate(kind, &bil, &drive, &opts).expect("simulates");
                 t.elapsed().as_secs_f64()
             };
-            let (t2, t4) = (time(2), time(4));
-            let per_period = (t4 - t2) / 2.0;
+            // the faster of two runs each, against the other jobs of a shared machine
+            let best = |periods: usize| time(periods).min(time(periods));
+            let (t2, t6) = (best(2), best(6));
+            let per_period = (t6 - t2) / 4.0;
             let setup = t2 - 2.0 * per_period;
             figures[2 * k] = per_period;
             figures[2 * k + 1] = setup;
@@ -93,7 +105,7 @@ fn main() {
 /// The exponent p of the least-squares fit `t = a n^p` on log-log axes (NaN when a time is
 /// not positive: a setup below the timer's resolution).
 fn fitted_exponent(n: &[f64], t: &[f64]) -> f64 {
-    if t.iter().any(|&t| t <= 0.0) {
+    if t.iter().any(|&t| t.is_nan() || t <= 0.0) {
         return f64::NAN;
     }
     let x: Vec<f64> = n.iter().map(|n| n.ln()).collect();

@@ -61,10 +61,28 @@ fn bad_requests_exit_2_before_any_solve() {
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(stderr(&o).contains("the language allows"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("level 0:"), "no level may start: {}", stderr(&o));
-    let o = wingc(&["converge", "triangular", "--levels", "3", "--scaling", "continuum"]);
+    let o = wingc(&["converge", "triangular", "--levels", "3", "--scaling", "plate"]);
     assert_eq!(code(&o), 2);
-    assert!(stderr(&o).contains("continuum-consistent"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("expected paper or continuum"), "{}", stderr(&o));
     let o = wingc(&["converge", "triangular", "--levels", "2", "--spacing-param", "nope"]);
     assert_eq!(code(&o), 2);
     assert!(stderr(&o).contains("declares no parameter `nope`"), "{}", stderr(&o));
+}
+
+/// The continuum scaling keeps the coarsest level and softens the finer levels' root joints
+/// (half the stiffness at d/2), so their lowest elastic frequency falls below the paper
+/// scaling's; converge.json names the scaling.
+#[test]
+fn the_continuum_scaling_softens_the_finer_roots() {
+    let run = |scaling: &str| {
+        json(&wingc(&["converge", "triangular", "--levels", "2", "--no-search", "--scaling", scaling, "--json"]))
+    };
+    let (paper, continuum) = (run("paper"), run("continuum"));
+    assert_eq!((paper["scaling"].as_str(), continuum["scaling"].as_str()), (Some("paper"), Some("continuum")));
+    let mode1 = |j: &serde_json::Value, k: usize| num(&j["levels"][k]["modes"][0]);
+    assert_eq!(mode1(&paper, 0), mode1(&continuum, 0));
+    assert!(mode1(&continuum, 1) < mode1(&paper, 1), "{} vs {}", mode1(&continuum, 1), mode1(&paper, 1));
+    let gamma = |j: &serde_json::Value, k: usize| num(&j["levels"][k]["gamma"][0]["gamma"]);
+    assert_eq!(gamma(&paper, 0), gamma(&continuum, 0));
+    assert_ne!(gamma(&paper, 1), gamma(&continuum, 1));
 }

@@ -4,14 +4,16 @@
 //! the basic gait's chordwise wave counts. Per quantity: the observed order from the last
 //! three levels and the Richardson estimate of its limit.
 //!
-//! Only the paper scaling exists: the spacing changes and every coefficient follows the
-//! model file (the paper's root stiffness and `c_t` do not refine consistently,
-//! docs/language.md); models written with continuum-consistent plate properties
-//! (`bending`, `density`, `areal_drag`) converge to a continuum limit under the same
-//! command.
+//! Two scalings ([`Scaling`]): `paper`, where the spacing changes and every coefficient
+//! follows the model file (the paper's root stiffness and `c_t` do not refine consistently,
+//! docs/language.md#continuum-properties), and `continuum`, where the root stiffness and
+//! `c_t` of every wing are those of the coarsest level times `d_k / d_0` and `(d_k / d_0)^2`
+//! (a root spring per length and a drag per area that stay fixed), the rest as the file
+//! defines it. For a wing written with continuum-consistent plate properties (`bending`,
+//! `density`, `areal_drag`) the two agree.
 
 use crate::error::ReportError;
-use crate::load::{compile_text, override_params, prepare};
+use crate::load::{compile_text, compile_text_adjusted, override_params, prepare};
 use crate::output::OutputDir;
 use crate::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use serde::Serialize;
@@ -19,6 +21,7 @@ use std::path::Path;
 use wing_runtime::gait::{basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost};
 use wing_runtime::gait::{GaitSystem, Method, SearchOptions, SearchStrategy, SurrogateOptions};
 use wing_runtime::modes::natural_modes;
+use wing_dsl::model::{ParamExpr, Quantity};
 use wing_runtime::BilinearModel;
 
 /// Elastic natural frequencies reported per level.
@@ -44,6 +47,75 @@ pub struct ConvergeOptions {
     pub search: Option<(f64, f64)>,
     /// Tunable overrides applied at every level.
     pub tunables: Vec<(String, f64)>,
+    /// How the coefficients follow the spacing.
+    pub scaling: Scaling,
+}
+
+/// How a model's coefficients follow the spacing from level to level.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scaling {
+    /// Every coefficient as the model file defines it at each spacing.
+    #[default]
+    Paper,
+    /// The root stiffness and the tangential drag of each wing are the coarsest level's
+    /// times `d_k / d_0` and `(d_k / d_0)^2`: the root spring per length and the tangential
+    /// drag per area of the coarsest lattice, kept as the lattice refines. Everything else
+    /// as the file defines it at each spacing (the paper's masses, `c_n` and interior
+    /// stiffness already refine consistently).
+    Continuum,
+}
+
+impl Scaling {
+    /// The name used on the command line and in converge.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scaling::Paper => "paper",
+            Scaling::Continuum => "continuum",
+        }
+    }
+}
+
+/// The coarsest level's root stiffness and tangential drag of each wing (by name), which
+/// the continuum scaling carries to the finer levels.
+#[derive(Clone, Debug)]
+struct CoarsestCoefficients {
+    d0: f64,
+    wings: Vec<(String, Quantity, Quantity)>,
+}
+
+impl CoarsestCoefficients {
+    fn of(model: &wing_dsl::model::Model, d0: f64) -> Self {
+        let wings = model
+            .wings
+            .iter()
+            .map(|w| (w.name.clone(), w.stiffness_root.clone(), w.drag_tangential.clone()))
+            .collect();
+        CoarsestCoefficients { d0, wings }
+    }
+
+    /// Sets each wing's root stiffness and `c_t` of `model` (at spacing `d`) from the coarsest level's.
+    fn apply(&self, model: &mut wing_dsl::model::Model, d: f64) {
+        let ratio = d / self.d0;
+        for wing in &mut model.wings {
+            if let Some((_, root, c_t)) = self.wings.iter().find(|(name, _, _)| *name == wing.name) {
+                wing.stiffness_root = scaled(root, ratio);
+                wing.drag_tangential = scaled(c_t, ratio * ratio);
+            }
+        }
+    }
+}
+
+/// `factor q` (a field stays a field: the factor multiplies its expression).
+fn scaled(q: &Quantity, factor: f64) -> Quantity {
+    if factor == 1.0 {
+        return q.clone();
+    }
+    let expr = match &q.expr {
+        ParamExpr::Num(v) => ParamExpr::Num(v * factor),
+        e => ParamExpr::Mul(Box::new(e.clone()), Box::new(ParamExpr::Num(factor))),
+    };
+    Quantity { value: q.value * factor, expr }
 }
 
 /// `gamma` at one frequency.
@@ -118,8 +190,8 @@ pub struct Estimate {
 pub struct Convergence {
     /// Model name.
     pub model: String,
-    /// `"paper"`: every coefficient as the model file defines it at each spacing.
-    pub scaling: String,
+    /// How the coefficients follow the spacing: `"paper"` or `"continuum"` ([`Scaling`]).
+    pub scaling: Scaling,
     /// The spacing parameter.
     pub spacing_param: String,
     /// The levels, coarsest first.
@@ -142,11 +214,23 @@ fn common_spacing(model: &BilinearModel) -> Result<f64, ReportError> {
     Ok(d)
 }
 
-/// The model of `text` with the spacing parameter set to `d`, checked to have that spacing.
-fn level_model(file: &str, text: &str, opts: &ConvergeOptions, d: f64) -> Result<BilinearModel, ReportError> {
+/// The model of `text` with the spacing parameter set to `d`, checked to have that spacing
+/// (with the continuum scaling, the coarsest level's coefficients carried to `d`).
+fn level_model(
+    file: &str,
+    text: &str,
+    opts: &ConvergeOptions,
+    coarsest: &CoarsestCoefficients,
+    d: f64,
+) -> Result<BilinearModel, ReportError> {
     let text =
         override_params(text, &[(opts.spacing_param.clone(), d)]).map_err(|e| ReportError::Invalid(e.to_string()))?;
-    let loaded = compile_text(file.to_string(), &text)
+    let adjust = |m: &mut wing_dsl::model::Model| {
+        if opts.scaling == Scaling::Continuum {
+            coarsest.apply(m, d);
+        }
+    };
+    let loaded = compile_text_adjusted(file.to_string(), &text, &adjust)
         .map_err(|diags| ReportError::Invalid(format!("at spacing {d} m: {diags}")))?;
     let model = prepare(loaded, &opts.tunables).map_err(|e| ReportError::Invalid(e.to_string()))?.bilinear;
     let got = common_spacing(&model)?;
@@ -168,8 +252,13 @@ fn available_memory() -> Option<f64> {
 }
 
 /// Checks the request before any solve: the level count, the language's mass limit at the
-/// finest level and the memory it would need. Returns the coarsest model and its spacing.
-fn plan(file: &str, text: &str, opts: &ConvergeOptions) -> Result<(BilinearModel, f64), ReportError> {
+/// finest level and the memory it would need. Returns the coarsest model, its spacing and
+/// the coefficients the continuum scaling carries from it.
+fn plan(
+    file: &str,
+    text: &str,
+    opts: &ConvergeOptions,
+) -> Result<(BilinearModel, f64, CoarsestCoefficients), ReportError> {
     if opts.levels == 0 || opts.levels > MAX_LEVELS {
         return Err(ReportError::Invalid(format!(
             "--levels must be 1 to {MAX_LEVELS} (3 or more give observed orders; each level has 4 times the masses)"
@@ -186,8 +275,10 @@ fn plan(file: &str, text: &str, opts: &ConvergeOptions) -> Result<(BilinearModel
             opts.spacing_param
         )));
     }
+    let dsl0 = loaded.model.clone();
     let model0 = prepare(loaded, &opts.tunables).map_err(|e| ReportError::Invalid(e.to_string()))?.bilinear;
     let d0 = common_spacing(&model0)?;
+    let coarsest = CoarsestCoefficients::of(&dsl0, d0);
     let refine = 4f64.powi(opts.levels as i32 - 1);
     let g = &model0.parts.geometry;
     for (w, wing) in g.wings.iter().enumerate() {
@@ -224,7 +315,7 @@ fn plan(file: &str, text: &str, opts: &ConvergeOptions) -> Result<(BilinearModel
             )));
         }
     }
-    Ok((model0, d0))
+    Ok((model0, d0, coarsest))
 }
 
 /// Solves one level.
@@ -360,11 +451,11 @@ pub fn converge(
     opts: &ConvergeOptions,
     progress: &dyn Fn(usize, f64, usize),
 ) -> Result<Convergence, ReportError> {
-    let (model0, d0) = plan(file, text, opts)?;
+    let (model0, d0, coarsest) = plan(file, text, opts)?;
     let mut levels = Vec::with_capacity(opts.levels);
     for k in 0..opts.levels {
         let d = d0 / 2f64.powi(k as i32);
-        let model = if k == 0 { model0.clone() } else { level_model(file, text, opts, d)? };
+        let model = if k == 0 { model0.clone() } else { level_model(file, text, opts, &coarsest, d)? };
         progress(k, d, model.n_masses());
         levels.push(solve_level(k, d, &model, opts)?);
     }
@@ -372,7 +463,7 @@ pub fn converge(
     let statement = statement(&estimates, &levels);
     Ok(Convergence {
         model: model0.parts.name.clone(),
-        scaling: "paper".into(),
+        scaling: opts.scaling,
         spacing_param: opts.spacing_param.clone(),
         levels,
         estimates,
@@ -384,8 +475,10 @@ pub fn converge(
 pub fn table(c: &Convergence) -> String {
     let mut s = String::new();
     s.push_str(&format!(
-        "mesh convergence of {} (spacing `{}` halved per level, paper scaling)\n",
-        c.model, c.spacing_param
+        "mesh convergence of {} (spacing `{}` halved per level, {} scaling)\n",
+        c.model,
+        c.spacing_param,
+        c.scaling.name()
     ));
     let masses: Vec<String> = c.levels.iter().map(|l| format!("{} masses", l.masses)).collect();
     s.push_str(&format!(
@@ -500,6 +593,7 @@ mod tests {
             omegas: vec![4.0, 8.0],
             search: None,
             tunables: Vec::new(),
+            scaling: Scaling::Paper,
         }
     }
 
@@ -543,5 +637,66 @@ mod tests {
         let files = write(dir.path(), &c).expect("written");
         assert!(files.iter().any(|f| f.ends_with("converge.json")));
         assert!(table(&c).contains("order p"));
+    }
+
+    /// The level model of `text` at spacing `d` under `scaling` (the coarsest level at `d0`).
+    fn level_at(text: &str, scaling: Scaling, d0: f64, d: f64) -> BilinearModel {
+        let opts = ConvergeOptions { scaling, ..options(2) };
+        let (_, got_d0, coarsest) = plan("x.wing", text, &opts).expect("plan");
+        assert_eq!(got_d0, d0);
+        level_model("x.wing", text, &opts, &coarsest, d).expect("level model")
+    }
+
+    /// On the paper's triangular model, the continuum scaling gives the root joints of the
+    /// level at `d0 / 2` half the coarsest stiffness and every mass a quarter of the coarsest
+    /// `c_t`, and leaves the interior joints, the masses and `c_n` as the paper scaling has them.
+    #[test]
+    fn continuum_scaling_carries_the_coarsest_root_stiffness_and_c_t() {
+        let (_, text) = crate::load::read_source("triangular").expect("built-in");
+        let coarse = level_at(&text, Scaling::Paper, 0.01, 0.01);
+        let paper = level_at(&text, Scaling::Paper, 0.01, 0.005);
+        let continuum = level_at(&text, Scaling::Continuum, 0.01, 0.005);
+        let (g0, gp, gc) = (&coarse.parts.geometry, &paper.parts.geometry, &continuum.parts.geometry);
+        let k0 = g0.joints.iter().find(|j| j.kind == wing_runtime::geometry::JointKind::Root).expect("root").stiffness;
+        let c_t0 = g0.masses[0].c_t;
+        assert_eq!(gp.joints.len(), gc.joints.len());
+        for (p, c) in gp.joints.iter().zip(&gc.joints) {
+            let expected = if p.kind == wing_runtime::geometry::JointKind::Root { 0.5 * k0 } else { p.stiffness };
+            assert!((c.stiffness / expected - 1.0).abs() < 1e-12, "{:?}: {} vs {expected}", p.kind, c.stiffness);
+        }
+        for (p, c) in gp.masses.iter().zip(&gc.masses) {
+            assert!((c.c_t / (0.25 * c_t0) - 1.0).abs() < 1e-12, "c_t {} vs {}", c.c_t, 0.25 * c_t0);
+            // the paper's c_t ~ d^1.5
+            assert!((p.c_t / (c_t0 * 0.5f64.powf(1.5)) - 1.0).abs() < 1e-12);
+            assert_eq!((p.mass, p.c_n), (c.mass, c.c_n));
+        }
+        // the root stiffness is also in the matrices: K differs, J0 does not
+        assert_ne!(paper.parts.k, continuum.parts.k);
+        assert_eq!(paper.parts.j0, continuum.parts.j0);
+    }
+
+    /// A wing written as a plate (`bending` with a root spring per length, `areal_drag`)
+    /// already refines like the continuum scaling: the two scalings give the same model.
+    #[test]
+    fn continuum_and_paper_scaling_agree_on_a_plate_written_wing() {
+        let (_, text) = crate::load::read_source("triangular").expect("built-in");
+        let plate = text
+            .replace("mass = rho * d^2 * t_w  # m_i", "density = rho\n  thickness = t_w")
+            .replace("stiffness = (span: k, chord: k)", "bending = (span: k, chord: k, root: 57 [1/m] * k)")
+            .replace(
+                "drag = (\n    normal: 3 * rho * v_o * d^2 / 2,                     # c_n\n    tangential: 2.7 * d * sqrt(rho * mu * d * v_o) / 2,  # c_t\n  )",
+                "areal_drag = (normal: 3 * rho * v_o / 2, tangential: 0.019 [N*s/m^3])",
+            );
+        assert!(plate.contains("areal_drag") && plate.contains("bending") && plate.contains("thickness"), "{plate}");
+        let paper = level_at(&plate, Scaling::Paper, 0.01, 0.0025);
+        let continuum = level_at(&plate, Scaling::Continuum, 0.01, 0.0025);
+        let (gp, gc) = (&paper.parts.geometry, &continuum.parts.geometry);
+        assert_eq!(gp.joints.len(), gc.joints.len());
+        for (p, c) in gp.joints.iter().zip(&gc.joints) {
+            assert!((c.stiffness / p.stiffness - 1.0).abs() < 1e-12, "{:?}", p.kind);
+        }
+        for (p, c) in gp.masses.iter().zip(&gc.masses) {
+            assert!((c.c_t / p.c_t - 1.0).abs() < 1e-12 && p.c_t > 0.0);
+        }
     }
 }

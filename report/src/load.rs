@@ -89,7 +89,19 @@ pub fn source_message(spec: &str, e: &SourceError) -> String {
 
 /// Parses, checks and compiles a model's text; every failure as diagnostics.
 pub fn compile_text(file_name: String, text: &str) -> Result<Loaded, Diagnostics> {
-    let model = wing_dsl::compile_source(&file_name, text)?;
+    compile_text_adjusted(file_name, text, &|_| {})
+}
+
+/// As [`compile_text`], with `adjust` applied to the checked model before the compiler
+/// derives its equations (the convergence study's continuum scaling rewrites coefficients
+/// there; the diagnostics still point into `text`).
+pub fn compile_text_adjusted(
+    file_name: String,
+    text: &str,
+    adjust: &dyn Fn(&mut wing_dsl::model::Model),
+) -> Result<Loaded, Diagnostics> {
+    let mut model = wing_dsl::compile_source(&file_name, text)?;
+    adjust(&mut model);
     match wing_compiler::compile(&model) {
         Ok(symbolic) => Ok(Loaded { file_name, text: text.to_string(), model, symbolic }),
         Err(CompileError::Lattice(items)) => Err(Diagnostics::from_items(&file_name, text, items)),

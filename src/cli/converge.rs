@@ -1,4 +1,4 @@
-//! `wingc converge MODEL --levels L [--scaling paper] [--omega W ...] [--search LO..HI |
+//! `wingc converge MODEL --levels L [--scaling paper|continuum] [--omega W ...] [--search LO..HI |
 //! --no-search] [--spacing-param d] [--out DIR] [--json]`: the model at spacings
 //! `d_0 / 2^k`, `k = 0..L-1`, with observed orders and Richardson estimates
 //! (docs/convergence.md).
@@ -8,7 +8,7 @@ use super::model_args::{prepare, ModelArgs};
 use super::CliError;
 use clap::Args;
 use std::path::PathBuf;
-use wing_report::converge::{converge, table, write, ConvergeOptions};
+use wing_report::converge::{converge, table, write, ConvergeOptions, Scaling};
 
 /// Frequencies of the fixed-frequency `gamma` when neither `--omega` nor the gait block gives one.
 const DEFAULT_OMEGAS: [f64; 2] = [4.0, 8.0];
@@ -22,7 +22,9 @@ pub struct ConvergeArgs {
     /// Number of levels L: spacings d_0, d_0/2, ..., d_0/2^(L-1) (3 or more give observed orders).
     #[arg(long)]
     pub levels: usize,
-    /// How the coefficients follow the spacing: `paper` (as the model file defines them).
+    /// How the coefficients follow the spacing: `paper` (as the model file defines them) or
+    /// `continuum` (each wing's root stiffness and c_t carried from the coarsest level as a
+    /// spring per length and a drag per area).
     #[arg(long, default_value = "paper")]
     pub scaling: String,
     /// A frequency of the fixed-frequency gamma, rad/s (repeatable; default: the gait
@@ -51,18 +53,11 @@ pub struct ConvergeArgs {
 
 /// Runs `wingc converge`.
 pub fn run(args: &ConvergeArgs, color: bool) -> Result<(), CliError> {
-    match args.scaling.as_str() {
-        "paper" => {}
-        "continuum" => {
-            return Err(CliError::Usage(
-                "--scaling continuum is not available: write the wings with continuum-consistent properties \
-                 (`bending = (span: .., chord: .., root: ..)`, `density` and `thickness`, `areal_drag`), which \
-                 refine to a continuum limit under --scaling paper (docs/convergence.md)"
-                    .into(),
-            ))
-        }
-        other => return Err(CliError::Usage(format!("unknown scaling `{other}` (expected paper)"))),
-    }
+    let scaling = match args.scaling.as_str() {
+        "paper" => Scaling::Paper,
+        "continuum" => Scaling::Continuum,
+        other => return Err(CliError::Usage(format!("unknown scaling `{other}` (expected paper or continuum)"))),
+    };
     let prepared = prepare(&args.model, color)?;
     let gait = &prepared.loaded.model.gait;
     let omegas = if !args.omega.is_empty() {
@@ -89,8 +84,14 @@ pub fn run(args: &ConvergeArgs, color: bool) -> Result<(), CliError> {
         })
         .cloned()
         .collect();
-    let opts =
-        ConvergeOptions { levels: args.levels, spacing_param: args.spacing_param.clone(), omegas, search, tunables };
+    let opts = ConvergeOptions {
+        levels: args.levels,
+        spacing_param: args.spacing_param.clone(),
+        omegas,
+        search,
+        tunables,
+        scaling,
+    };
     let quiet = args.quiet || args.json;
     let progress = |k: usize, d: f64, masses: usize| {
         if !quiet {

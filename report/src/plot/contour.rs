@@ -52,7 +52,20 @@ pub fn contour_over_planform(
     planform: &Planform<'_>,
     panels: &[ContourPanel<'_>],
 ) -> Result<Vec<PathBuf>, OutputError> {
-    let fig = ContourFigure::new(title, planform, panels)?;
+    let fig = ContourFigure::new(title, planform, panels, panels.len())?;
+    render(stem, &fig)
+}
+
+/// As [`contour_over_planform`], with the panels in rows of `columns` (the last row may
+/// be shorter): a comparison of two gaits reads best as one row per quantity.
+pub fn contour_grid_over_planform(
+    stem: &Path,
+    title: &str,
+    planform: &Planform<'_>,
+    panels: &[ContourPanel<'_>],
+    columns: usize,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let fig = ContourFigure::new(title, planform, panels, columns)?;
     render(stem, &fig)
 }
 
@@ -67,6 +80,8 @@ struct ContourFigure<'a> {
     title: &'a str,
     planform: &'a Planform<'a>,
     panels: &'a [ContourPanel<'a>],
+    /// Panels per row (at least 1, at most the number of panels).
+    columns: usize,
     /// Data extent drawn: x range, y range.
     xr: (f64, f64),
     yr: (f64, f64),
@@ -76,7 +91,12 @@ struct ContourFigure<'a> {
 }
 
 impl<'a> ContourFigure<'a> {
-    fn new(title: &'a str, planform: &'a Planform<'a>, panels: &'a [ContourPanel<'a>]) -> Result<Self, OutputError> {
+    fn new(
+        title: &'a str,
+        planform: &'a Planform<'a>,
+        panels: &'a [ContourPanel<'a>],
+        columns: usize,
+    ) -> Result<Self, OutputError> {
         let n = planform.x.len();
         let bad = |m: String| Err(OutputError::Data(format!("contour plot '{title}': {m}")));
         if n == 0 {
@@ -91,6 +111,10 @@ impl<'a> ContourFigure<'a> {
         if panels.is_empty() {
             return bad("no panel".into());
         }
+        if columns == 0 {
+            return bad("zero panels per row".into());
+        }
+        let columns = columns.min(panels.len());
         for p in panels {
             if p.values.len() != n {
                 return bad(format!("panel '{}' has {} values for {n} points", p.title, p.values.len()));
@@ -128,7 +152,7 @@ impl<'a> ContourFigure<'a> {
             let grow = (py * plot_w - ex) / 2.0;
             xr = (xr.0 - grow, xr.1 + grow);
         }
-        Ok(Self { title, planform, panels, xr, yr, plot_w: plot_w.round() as u32, plot_h: plot_h.round() as u32 })
+        Ok(Self { title, planform, panels, columns, xr, yr, plot_w: plot_w.round() as u32, plot_h: plot_h.round() as u32 })
     }
 
     fn chart_w(&self) -> u32 {
@@ -137,6 +161,14 @@ impl<'a> ContourFigure<'a> {
 
     fn panel_w(&self) -> u32 {
         self.chart_w() + BAR_W
+    }
+
+    fn panel_h(&self) -> u32 {
+        CAPTION_H + self.plot_h + X_LABEL_AREA + 2 * MARGIN
+    }
+
+    fn rows(&self) -> usize {
+        self.panels.len().div_ceil(self.columns)
     }
 
     fn draw_panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, panel: &ContourPanel<'_>) -> DrawResult {
@@ -186,22 +218,17 @@ impl<'a> ContourFigure<'a> {
 
 impl Figure for ContourFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        let w = self.panel_w() * self.panels.len() as u32;
-        let h = TITLE_H + CAPTION_H + self.plot_h + X_LABEL_AREA + 2 * MARGIN;
+        let w = self.panel_w() * self.columns as u32;
+        let h = TITLE_H + self.panel_h() * self.rows() as u32;
         (w, h)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         let body = titled(root, self.title)?;
-        let mut rest = body;
-        for (i, panel) in self.panels.iter().enumerate() {
-            let (this, next) = if i + 1 < self.panels.len() {
-                rest.split_horizontally(self.panel_w())
-            } else {
-                (rest.clone(), rest.clone())
-            };
-            self.draw_panel(&this, panel)?;
-            rest = next;
+        // every panel has the same size, so an even split is the layout
+        let cells = body.split_evenly((self.rows(), self.columns));
+        for (panel, cell) in self.panels.iter().zip(&cells) {
+            self.draw_panel(cell, panel)?;
         }
         Ok(())
     }
@@ -253,7 +280,7 @@ mod tests {
         ];
         let dir = temp_dir();
         let files = contour_over_planform(&dir.path().join("contour"), "Basic gait, triangle", &pf, &panels).unwrap();
-        let fig = ContourFigure::new("Basic gait, triangle", &pf, &panels).unwrap();
+        let fig = ContourFigure::new("Basic gait, triangle", &pf, &panels, panels.len()).unwrap();
         let rgb = check_figure(&files, fig.size(), 50, &["Basic gait, triangle", "amplitude [m]", "phase [2π]"]);
         // The cyclic map's red and the viridis yellow both show up.
         let has = |c: RGBColor| {
@@ -285,11 +312,54 @@ mod tests {
         }];
         let dir = temp_dir();
         let files = contour_over_planform(&dir.path().join("two"), "Two wings", &pf, &panels).unwrap();
-        let fig = ContourFigure::new("Two wings", &pf, &panels).unwrap();
+        let fig = ContourFigure::new("Two wings", &pf, &panels, 1).unwrap();
         // A wide figure: two wings and the body side by side.
         let (w, h) = fig.size();
         assert!(w > h);
         check_figure(&files, (w, h), 30, &["Two wings"]);
+        keep(&files);
+    }
+
+    /// Four panels in rows of two: the figure is two panels wide and two tall, and each
+    /// panel's colours (its cells and its colour bar) stay in its own quadrant.
+    #[test]
+    fn panels_in_a_grid_of_rows() {
+        let (x, y, poly) = triangle(0.2, 0.01);
+        let ones = vec![1.0; x.len()];
+        let outlines = vec![poly];
+        let pf =
+            Planform { x: &x, y: &y, cell: 0.01, outlines: &outlines, x_label: "span sp [m]", y_label: "chord y [m]" };
+        let (viridis, diverging) =
+            (ColorScale::new(0.0, 1.0, ColorMap::Viridis), ColorScale::new(-1.0, 1.0, ColorMap::Diverging));
+        let panel = |title, scale| ContourPanel { title, label: "value", values: &ones, scale };
+        let panels = [panel("a", viridis), panel("b", diverging), panel("c", diverging), panel("d", viridis)];
+        let dir = temp_dir();
+        let files = contour_grid_over_planform(&dir.path().join("grid"), "Grid", &pf, &panels, 2).unwrap();
+        let fig = ContourFigure::new("Grid", &pf, &panels, 2).unwrap();
+        let one_row = ContourFigure::new("Grid", &pf, &panels, 4).unwrap();
+        let (w, h) = fig.size();
+        assert_eq!(2 * w, one_row.size().0);
+        assert_eq!(h, TITLE_H + 2 * fig.panel_h());
+        let rgb = check_figure(&files, (w, h), 30, &["Grid", "a", "d"]);
+        let (yellow, red) = (ColorMap::Viridis.at(1.0), ColorMap::Diverging.at(1.0));
+        let near = |p: &[u8], c: RGBColor| {
+            (p[0] as i32 - c.0 as i32).abs() + (p[1] as i32 - c.1 as i32).abs() + (p[2] as i32 - c.2 as i32).abs()
+                < 12
+        };
+        let row_split = (TITLE_H + fig.panel_h()) as usize;
+        let (w, h) = (w as usize, h as usize);
+        let quadrant_has = |right: bool, bottom: bool, c: RGBColor| {
+            (0..h).filter(|r| (*r >= row_split) == bottom).any(|r| {
+                (0..w).filter(|q| (*q >= w / 2) == right).any(|q| near(&rgb[3 * (r * w + q)..3 * (r * w + q) + 3], c))
+            })
+        };
+        for (right, bottom) in [(false, false), (true, true)] {
+            assert!(quadrant_has(right, bottom, yellow) && !quadrant_has(right, bottom, red));
+        }
+        for (right, bottom) in [(true, false), (false, true)] {
+            assert!(quadrant_has(right, bottom, red) && !quadrant_has(right, bottom, yellow));
+        }
+        assert!(contour_grid_over_planform(&dir.path().join("none"), "Grid", &pf, &panels, 0).is_err());
         keep(&files);
     }
 

@@ -30,7 +30,7 @@ mod line;
 mod surface;
 
 pub use colormap::{ColorMap, ColorScale};
-pub use contour::{contour_over_planform, ContourPanel, Planform};
+pub use contour::{contour_grid_over_planform, contour_over_planform, ContourPanel, Planform};
 pub use heatmap::{heat_map, HeatMap};
 pub use layout::PlanformLayout;
 pub use line::{line_plot, LinePlot, Marker, Series, SeriesStyle};

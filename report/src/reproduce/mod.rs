@@ -261,6 +261,7 @@ fn deep_convergence(
         search: Some(SEARCH),
         // every tunable at the default each level's model file gives it
         tunables: Vec::new(),
+        scaling: crate::converge::Scaling::Paper,
     };
     let c = converge(&file, &text, &opts, &|k, d, n| println!("      level {k}: d = {d:e} m, {n} masses"))?;
     let files = write(&dir.path("convergence"), &c)?;

@@ -11,7 +11,7 @@ use super::steps::Study;
 use crate::error::ReportError;
 use crate::gait_out::figures::GaitView;
 use crate::output::OutputDir;
-use crate::plot::{contour_over_planform, ColorMap, ColorScale, ContourPanel, Series, SeriesStyle};
+use crate::plot::{contour_grid_over_planform, ColorMap, ColorScale, ContourPanel, Series, SeriesStyle};
 use crate::refine_out::{effort_plot, refined_gait, write_refined};
 use wing_runtime::gait::{Curve, GaitResult, GaitSystem};
 use wing_runtime::refine::{refine, RefineOptions, Refinement, StartGait};
@@ -125,8 +125,8 @@ fn row(label: &str, r: &Refinement, dir: String) -> RefinementRow {
     }
 }
 
-/// Amplitude and phase of the Theorem-1 gait and of the refined one side by side, the
-/// amplitudes on one colour scale.
+/// Amplitude and phase of the Theorem-1 gait and of the refined one side by side (a row
+/// per quantity), the amplitudes on one colour scale.
 fn compare_figure(
     stem: &std::path::Path,
     label: &str,
@@ -146,6 +146,7 @@ fn compare_figure(
     let amp = ColorScale::new(0.0, top.max(f64::MIN_POSITIVE), ColorMap::Viridis);
     let name = if r.reached { "refined" } else { "fastest" };
     let (t_amp, t_phase) = (format!("{name}: amplitude |z|"), format!("{name}: phase arg(z)/2π"));
+    // row-major: the amplitudes above the phases, Theorem 1 on the left
     let panels = [
         ContourPanel { title: "Theorem 1: amplitude |z|", label: "amplitude [m]", values: &a0, scale: amp },
         ContourPanel { title: &t_amp, label: "amplitude [m]", values: &a1, scale: amp },
@@ -163,7 +164,7 @@ fn compare_figure(
         r.start_velocity.unwrap_or(f64::NAN),
         r.nonlinear_mean_velocity
     );
-    Ok(contour_over_planform(stem, &title, &view.layout.planform(), &panels)?)
+    Ok(contour_grid_over_planform(stem, &title, &view.layout.planform(), &panels, 2)?)
 }
 
 /// gamma(w) of the search with the amplitude-only and refined efforts at the refined frequencies.

@@ -25,7 +25,7 @@ pub(crate) struct Bilinear {
     m_t: f64,
     b: Csc,
     axes: Vec<usize>,
-    sys: LowRankSystem,
+    pub(super) sys: LowRankSystem,
     zeta_terms: Vec<(usize, Vec<f64>)>,
 }
 

@@ -18,7 +18,7 @@ pub(crate) struct Full {
     nq: usize,
     k: usize,
     axes: Vec<usize>,
-    sys: LowRankSystem,
+    pub(super) sys: LowRankSystem,
     /// `Pi^T e_j` as vectors over q (fixed columns 0..k).
     pi_cols: Vec<Vec<f64>>,
 }

@@ -9,14 +9,27 @@
 
 use super::SimError;
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Lu;
+use faer::sparse::linalg::solvers::{Llt, Lu};
 use faer::sparse::{SparseColMat, Triplet};
+use faer::Side;
 use nalgebra::DMatrix;
 
-/// A sparse LU factorization of an `n x n` matrix.
+/// A sparse factorization of an `n x n` matrix: Cholesky when the matrix is symmetric
+/// and positive definite (the nonlinear model's step matrix), LU with partial pivoting
+/// otherwise (the advection term `v_y Lambda` of the bilinear and reduced models makes
+/// theirs unsymmetric).
+///
+/// Cholesky orders by AMD on the symmetric pattern, which on the wing's 2D lattice fills
+/// far less than LU's COLAMD ordering for the `A^T A` pattern (docs/scale.md#simulation),
+/// and stores one triangle instead of two.
 pub(crate) struct SparseLu {
-    lu: Lu<usize, f64>,
+    factor: Factor,
     n: usize,
+}
+
+enum Factor {
+    Cholesky(Llt<usize, f64>),
+    Lu(Lu<usize, f64>),
 }
 
 impl SparseLu {
@@ -25,14 +38,29 @@ impl SparseLu {
         let t: Vec<Triplet<usize, usize, f64>> = triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
         let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t)
             .map_err(|e| SimError::Linear(format!("sparse matrix: {e:?}")))?;
+        if is_symmetric(&mat) {
+            // a symmetric matrix that is not positive definite falls through to LU
+            if let Ok(llt) = mat.sp_cholesky(Side::Lower) {
+                return Ok(SparseLu { factor: Factor::Cholesky(llt), n });
+            }
+        }
         let lu = mat.sp_lu().map_err(|e| SimError::Linear(format!("sparse LU: {e:?}")))?;
-        Ok(SparseLu { lu, n })
+        Ok(SparseLu { factor: Factor::Lu(lu), n })
+    }
+
+    /// Whether the factorization is a Cholesky one (the matrix was symmetric positive definite).
+    #[cfg(test)]
+    pub(crate) fn is_cholesky(&self) -> bool {
+        matches!(self.factor, Factor::Cholesky(_))
     }
 
     /// Overwrites `b` with `A^{-1} b`.
     pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
         let m = faer::MatMut::from_column_major_slice_mut(b, self.n, 1);
-        self.lu.solve_in_place(m);
+        match &self.factor {
+            Factor::Cholesky(llt) => llt.solve_in_place(m),
+            Factor::Lu(lu) => lu.solve_in_place(m),
+        }
     }
 
     fn solve(&self, b: &[f64]) -> Vec<f64> {
@@ -40,6 +68,24 @@ impl SparseLu {
         self.solve_in_place(&mut x);
         x
     }
+}
+
+/// Whether a CSC matrix (sorted, duplicates summed) equals its transpose to rounding
+/// (`1e-13` relative per entry: the two triangles of a stencil sum are assembled in
+/// different orders, so they differ in the last bits; Cholesky reads the lower one).
+fn is_symmetric(mat: &SparseColMat<usize, f64>) -> bool {
+    let m = mat.as_ref();
+    let (col_ptr, row_idx, vals) = (m.col_ptr(), m.row_idx(), m.val());
+    let entry = |r: usize, c: usize| -> Option<f64> {
+        let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
+        rows.binary_search(&r).ok().map(|k| vals[col_ptr[c] + k])
+    };
+    (0..m.ncols()).all(|c| {
+        (col_ptr[c]..col_ptr[c + 1]).all(|k| {
+            let r = row_idx[k];
+            r == c || entry(c, r).is_some_and(|v| (v - vals[k]).abs() <= 1e-13 * (v.abs() + vals[k].abs()))
+        })
+    })
 }
 
 /// The `u` of a rank-one term: a fixed column (whose `A^{-1} u` was computed once) or a new one.
@@ -71,6 +117,12 @@ impl LowRankSystem {
     pub(crate) fn new(base: SparseLu, fixed_columns: &[Vec<f64>]) -> Self {
         let fixed = fixed_columns.iter().map(|u| base.solve(u)).collect();
         LowRankSystem { base, fixed, z: Vec::new(), v: Vec::new(), cap: None }
+    }
+
+    /// Whether the sparse part was factored by Cholesky (see [`SparseLu`]).
+    #[cfg(test)]
+    pub(crate) fn is_cholesky(&self) -> bool {
+        self.base.is_cholesky()
     }
 
     /// Sets the rank-one terms `u_k v_k^T` for the following solves.
@@ -191,6 +243,42 @@ pub(crate) fn structured_sum(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A symmetric positive definite matrix (a 2D 5-point Laplacian plus a diagonal) takes the Cholesky path, an unsymmetric or
+    /// an indefinite one the LU path, and each solves to rounding.
+    #[test]
+    fn cholesky_for_symmetric_positive_definite_lu_otherwise() {
+        let side = 6;
+        let n = side * side;
+        let laplacian = |skew: f64, shift: f64| {
+            let mut trip = Vec::new();
+            for i in 0..n {
+                trip.push((i, i, 4.0 + shift + 0.1 * i as f64));
+                for j in [i + 1, i + side] {
+                    if j < n && (j != i + 1 || (i + 1) % side != 0) {
+                        let c = -(1.0 + 0.01 * i as f64) / 3.0;
+                        trip.push((i, j, c));
+                        trip.push((j, i, c + skew));
+                    }
+                }
+            }
+            trip
+        };
+        for (skew, shift, cholesky) in [(0.0, 0.0, true), (0.3, 0.0, false), (0.0, -6.0, false)] {
+            let trip = laplacian(skew, shift);
+            let f = SparseLu::new(n, &trip).expect("factor");
+            assert_eq!(f.is_cholesky(), cholesky, "skew {skew}, shift {shift}");
+            let mut dense = DMatrix::<f64>::zeros(n, n);
+            for &(r, c, v) in &trip {
+                dense[(r, c)] += v;
+            }
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let mut x = b.clone();
+            f.solve_in_place(&mut x);
+            let res = &dense * nalgebra::DVector::from_vec(x) - nalgebra::DVector::from_vec(b);
+            assert!(res.norm() < 1e-12, "residual {}", res.norm());
+        }
+    }
 
     #[test]
     fn low_rank_solve_matches_dense() {

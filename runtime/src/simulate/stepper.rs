@@ -10,8 +10,11 @@ use super::{
 };
 use crate::geometry::Geometry;
 
-/// A reused Newton matrix is refreshed after a step that needed more iterations than this.
-const SLOW_STEP_ITERATIONS: usize = 4;
+/// A reused Newton matrix is refreshed after a step that needed more iterations than this
+/// many beyond the first step solved with it (the simplified Newton converges linearly, so
+/// the count with a fresh matrix depends on the tolerance; an aged matrix shows as extra
+/// iterations).
+const AGED_EXTRA_ITERATIONS: usize = 2;
 /// A correction that shrinks by less than this factor per iteration has stalled.
 const STALL_RATIO: f64 = 0.5;
 /// A stalled iteration counts as converged within this many times the tolerance (the
@@ -65,6 +68,8 @@ struct Stepper<'a> {
     /// Steps since the Newton matrix was prepared.
     age: usize,
     last_iterations: usize,
+    /// Iterations of the first step solved with the current Newton matrix.
+    fresh_iterations: usize,
     iterations_total: usize,
     iterations_max: usize,
 }
@@ -87,6 +92,7 @@ impl<'a> Stepper<'a> {
             stages: [Vec::new(), Vec::new()],
             age: usize::MAX,
             last_iterations: 0,
+            fresh_iterations: 0,
             iterations_total: 0,
             iterations_max: 0,
         }
@@ -130,7 +136,9 @@ impl<'a> Stepper<'a> {
     fn solve_step(&mut self, kind: ModelKind, t_m: f64, bu: &[f64]) -> Result<(), SimError> {
         let start = self.delta.clone();
         midpoint(self.h, self.nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
-        if self.age >= self.opts.jacobian_reuse.max(1) || self.last_iterations > SLOW_STEP_ITERATIONS {
+        if self.age >= self.opts.jacobian_reuse.max(1)
+            || self.last_iterations > self.fresh_iterations + AGED_EXTRA_ITERATIONS
+        {
             self.refresh()?;
         }
         let mut outcome = self.newton(bu);
@@ -149,6 +157,9 @@ impl<'a> Stepper<'a> {
             }
             Newton::Diverged => return Err(SimError::Unstable { model: kind, t: t_m }),
         };
+        if self.age == 0 {
+            self.fresh_iterations = it;
+        }
         self.age += 1;
         self.last_iterations = it;
         self.iterations_total += it;

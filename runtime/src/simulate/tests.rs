@@ -330,3 +330,16 @@ fn sdirk2_damps_the_modes_it_does_not_resolve_and_the_midpoint_rule_does_not() {
     }
     assert!(sdirk.iter().filter(|&&x| x < 1e-6).count() >= 20, "{sdirk:?}");
 }
+
+/// The nonlinear step matrix (inertia diagonal plus stiffness stencils) is symmetric
+/// positive definite, so it is factored by Cholesky; the bilinear one carries the
+/// unsymmetric advection term and is factored by LU.
+#[test]
+fn the_nonlinear_step_matrix_is_factored_by_cholesky() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let full = full::Full::new(NonlinearModel::new(&g), 0.01).expect("factors");
+    assert!(full.sys.is_cholesky());
+    let bil = bilinear::Bilinear::new(&bm, 0.01).expect("factors");
+    assert!(!bil.sys.is_cholesky());
+}
