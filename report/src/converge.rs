@@ -9,8 +9,9 @@
 //! docs/language.md#continuum-properties), and `continuum`, where the root stiffness and
 //! `c_t` of every wing are those of the coarsest level times `d_k / d_0` and `(d_k / d_0)^2`
 //! (a root spring per length and a drag per area that stay fixed), the rest as the file
-//! defines it. For a wing written with continuum-consistent plate properties (`bending`,
-//! `density`, `areal_drag`) the two agree.
+//! defines it. For a wing written with continuum-consistent plate properties (`bending` with
+//! a `root:` per length, `density`, `areal_drag` with a constant tangential coefficient) the
+//! two agree.
 
 use crate::error::ReportError;
 use crate::load::{compile_text, compile_text_adjusted, override_params, prepare};
@@ -98,6 +99,7 @@ impl CoarsestCoefficients {
     fn apply(&self, model: &mut wing_dsl::model::Model, d: f64) {
         let ratio = d / self.d0;
         for wing in &mut model.wings {
+            // every level compiles the same declarations, so every wing has its coarsest self
             if let Some((_, root, c_t)) = self.wings.iter().find(|(name, _, _)| *name == wing.name) {
                 wing.stiffness_root = scaled(root, ratio);
                 wing.drag_tangential = scaled(c_t, ratio * ratio);

@@ -37,7 +37,8 @@ impl std::error::Error for LoadError {}
 pub struct Loaded {
     /// Display name of the source (the path, or `<builtin>/name.wing`).
     pub file_name: String,
-    /// The text that was compiled (after parameter overrides).
+    /// The text that was compiled (after parameter overrides; a model adjusted by
+    /// [`compile_text_adjusted`] differs from this text by the adjustment).
     pub text: String,
     /// The checked model.
     pub model: Model,

@@ -320,8 +320,9 @@ mod tests {
         keep(&files);
     }
 
-    /// Four panels in rows of two: the figure is two panels wide and two tall, and each
-    /// panel's colours (its cells and its colour bar) stay in its own quadrant.
+    /// Four panels in rows of two: the figure is two panels wide and two tall, the panels
+    /// fill it row by row, and each panel's colours (its cells and its colour bar) stay in
+    /// its own quadrant.
     #[test]
     fn panels_in_a_grid_of_rows() {
         let (x, y, poly) = triangle(0.2, 0.01);
@@ -332,7 +333,14 @@ mod tests {
         let (viridis, diverging) =
             (ColorScale::new(0.0, 1.0, ColorMap::Viridis), ColorScale::new(-1.0, 1.0, ColorMap::Diverging));
         let panel = |title, scale| ContourPanel { title, label: "value", values: &ones, scale };
-        let panels = [panel("a", viridis), panel("b", diverging), panel("c", diverging), panel("d", viridis)];
+        // row-major: both viridis panels in the top row (a column-major layout would put
+        // them in the left column)
+        let panels = [
+            panel("top-left-panel", viridis),
+            panel("top-right-panel", viridis),
+            panel("bottom-left-panel", diverging),
+            panel("bottom-right-panel", diverging),
+        ];
         let dir = temp_dir();
         let files = contour_grid_over_planform(&dir.path().join("grid"), "Grid", &pf, &panels, 2).unwrap();
         let fig = ContourFigure::new("Grid", &pf, &panels, 2).unwrap();
@@ -340,7 +348,7 @@ mod tests {
         let (w, h) = fig.size();
         assert_eq!(2 * w, one_row.size().0);
         assert_eq!(h, TITLE_H + 2 * fig.panel_h());
-        let rgb = check_figure(&files, (w, h), 30, &["Grid", "a", "d"]);
+        let rgb = check_figure(&files, (w, h), 30, &["Grid", "top-left-panel", "bottom-right-panel"]);
         let (yellow, red) = (ColorMap::Viridis.at(1.0), ColorMap::Diverging.at(1.0));
         let near = |p: &[u8], c: RGBColor| {
             (p[0] as i32 - c.0 as i32).abs() + (p[1] as i32 - c.1 as i32).abs() + (p[2] as i32 - c.2 as i32).abs()
@@ -353,11 +361,9 @@ mod tests {
                 (0..w).filter(|q| (*q >= w / 2) == right).any(|q| near(&rgb[3 * (r * w + q)..3 * (r * w + q) + 3], c))
             })
         };
-        for (right, bottom) in [(false, false), (true, true)] {
-            assert!(quadrant_has(right, bottom, yellow) && !quadrant_has(right, bottom, red));
-        }
-        for (right, bottom) in [(true, false), (false, true)] {
-            assert!(quadrant_has(right, bottom, red) && !quadrant_has(right, bottom, yellow));
+        for right in [false, true] {
+            assert!(quadrant_has(right, false, yellow) && !quadrant_has(right, false, red));
+            assert!(quadrant_has(right, true, red) && !quadrant_has(right, true, yellow));
         }
         assert!(contour_grid_over_planform(&dir.path().join("none"), "Grid", &pf, &panels, 0).is_err());
         keep(&files);

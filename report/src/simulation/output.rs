@@ -100,6 +100,8 @@ pub struct Summary {
     pub newton_iterations: usize,
     /// Largest Newton iteration count of a step.
     pub max_newton_per_step: usize,
+    /// Newton matrices prepared.
+    pub newton_refreshes: usize,
     /// Theta indices of the masses in the time series.
     pub recorded_masses: Vec<usize>,
     /// The same masses with their timeseries.csv column, wing and station.
@@ -192,6 +194,7 @@ pub fn summarize(
         energy: r.energy.clone(),
         newton_iterations: r.newton_iterations,
         max_newton_per_step: r.max_newton_per_step,
+        newton_refreshes: r.newton_refreshes,
         recorded_masses: r.series.mass_ids.clone(),
         recorded,
         files,

@@ -151,6 +151,8 @@ pub fn simulate_plant(
         energy: EnergyBalance::new(work, diss, stored_initial, plant.stored_energy(&s)),
         newton_iterations: iters,
         max_newton_per_step: iters_max,
+        // the plant assembles and solves a fresh dense matrix at every iteration
+        newton_refreshes: iters,
         series,
     })
 }

@@ -1,6 +1,6 @@
 //! The bilinear model (7) with every free translation velocity a state, in midpoint form.
 
-use super::linsolve::{structured_sum, Column, LowRankSystem, SparseLu};
+use super::linsolve::{structured_sum, Column, LowRankSystem, SparseFactor};
 use super::reduced::transpose;
 use super::{Dynamics, SimError};
 use crate::bilinear::BilinearModel;
@@ -25,11 +25,17 @@ pub(crate) struct Bilinear {
     m_t: f64,
     b: Csc,
     axes: Vec<usize>,
-    pub(super) sys: LowRankSystem,
+    sys: LowRankSystem,
     zeta_terms: Vec<(usize, Vec<f64>)>,
 }
 
 impl Bilinear {
+    /// Whether the step matrix's sparse part was factored by Cholesky.
+    #[cfg(test)]
+    pub(super) fn is_cholesky(&self) -> bool {
+        self.sys.is_cholesky()
+    }
+
     /// Factors `J0 + h/2 D + h^2/4 (K + v_y Lambda)` (plus `I` for the velocity unknowns) once.
     pub(crate) fn new(model: &BilinearModel, h: f64) -> Result<Self, SimError> {
         let p = &model.parts;
@@ -45,7 +51,7 @@ impl Bilinear {
         for c in 0..nr {
             trip.push((nt + c, nt + c, 1.0));
         }
-        let base = SparseLu::new(nx, &trip)?;
+        let base = SparseFactor::new(nx, &trip)?;
         let mut fixed: Vec<Vec<f64>> = zeta.iter().map(|(u, _)| u.clone()).collect();
         let zeta_terms = zeta.into_iter().enumerate().map(|(i, (_, v))| (i, v)).collect();
         for c in 0..nr {

@@ -1,6 +1,6 @@
 //! The full nonlinear equations (6) in midpoint form, O(n) per Newton iteration.
 
-use super::linsolve::{Column, LowRankSystem, SparseLu};
+use super::linsolve::{Column, LowRankSystem, SparseFactor};
 use super::{Dynamics, SimError};
 use crate::nonlinear::NonlinearModel;
 
@@ -18,12 +18,18 @@ pub(crate) struct Full {
     nq: usize,
     k: usize,
     axes: Vec<usize>,
-    pub(super) sys: LowRankSystem,
+    sys: LowRankSystem,
     /// `Pi^T e_j` as vectors over q (fixed columns 0..k).
     pi_cols: Vec<Vec<f64>>,
 }
 
 impl Full {
+    /// Whether the step matrix's sparse part was factored by Cholesky.
+    #[cfg(test)]
+    pub(super) fn is_cholesky(&self) -> bool {
+        self.sys.is_cholesky()
+    }
+
     /// Factors the constant sparse part of the Newton matrix for step `h`.
     pub(crate) fn new(nl: NonlinearModel, h: f64) -> Result<Self, SimError> {
         let n = nl.n_masses();
@@ -46,7 +52,7 @@ impl Full {
                 }
             }
         }
-        let base = SparseLu::new(nq, &trip)?;
+        let base = SparseFactor::new(nq, &trip)?;
         let mut pi_cols = Vec::with_capacity(k);
         let mut p0 = vec![0.0; nq];
         p0[..n].copy_from_slice(nl.mu());

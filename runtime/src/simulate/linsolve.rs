@@ -3,7 +3,8 @@
 //! The Newton matrices of all three integrators are a constant sparse part (inertia
 //! diagonal, damping diagonal, stiffness stencils) plus a few dense rank-one terms
 //! (the centre-of-mass coupling through `zeta = mu^T z`, the orientation, the
-//! translation velocities). The sparse part is LU-factored once per simulation; each
+//! translation velocities). The sparse part is factored once per simulation (Cholesky or
+//! LU, [`SparseFactor`]); each
 //! step then costs one sparse solve per *changing* rank-one column plus a small dense
 //! capacitance solve (Woodbury without inverting anything but the capacitance).
 
@@ -19,10 +20,10 @@ use nalgebra::DMatrix;
 /// otherwise (the advection term `v_y Lambda` of the bilinear and reduced models makes
 /// theirs unsymmetric).
 ///
-/// Cholesky orders by AMD on the symmetric pattern, which on the wing's 2D lattice fills
-/// far less than LU's COLAMD ordering for the `A^T A` pattern (docs/scale.md#simulation),
-/// and stores one triangle instead of two.
-pub(crate) struct SparseLu {
+/// Cholesky (faer's, AMD ordering) stores one triangle and needs no pivoting. Measured on
+/// the nonlinear step matrix of a two-wing rectangle of 25,538 masses: the factorization
+/// takes 0.10 s against LU's 0.29 s, one solve 4.6 ms against 7.4 ms (docs/scale.md#simulation).
+pub(crate) struct SparseFactor {
     factor: Factor,
     n: usize,
 }
@@ -32,7 +33,7 @@ enum Factor {
     Lu(Lu<usize, f64>),
 }
 
-impl SparseLu {
+impl SparseFactor {
     /// Factors the matrix given by `(row, col, value)` triplets (duplicates summed).
     pub(crate) fn new(n: usize, triplets: &[(usize, usize, f64)]) -> Result<Self, SimError> {
         let t: Vec<Triplet<usize, usize, f64>> = triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
@@ -41,11 +42,11 @@ impl SparseLu {
         if is_symmetric(&mat) {
             // a symmetric matrix that is not positive definite falls through to LU
             if let Ok(llt) = mat.sp_cholesky(Side::Lower) {
-                return Ok(SparseLu { factor: Factor::Cholesky(llt), n });
+                return Ok(SparseFactor { factor: Factor::Cholesky(llt), n });
             }
         }
         let lu = mat.sp_lu().map_err(|e| SimError::Linear(format!("sparse LU: {e:?}")))?;
-        Ok(SparseLu { factor: Factor::Lu(lu), n })
+        Ok(SparseFactor { factor: Factor::Lu(lu), n })
     }
 
     /// Whether the factorization is a Cholesky one (the matrix was symmetric positive definite).
@@ -98,7 +99,7 @@ pub(crate) enum Column {
 
 /// `A + sum_k u_k v_k^T` ready to solve (see the module docs).
 pub(crate) struct LowRankSystem {
-    base: SparseLu,
+    base: SparseFactor,
     fixed: Vec<Vec<f64>>,
     /// `A^{-1} u_k` of the current terms.
     z: Vec<Vec<f64>>,
@@ -114,12 +115,12 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 impl LowRankSystem {
     /// Factors the sparse part and precomputes `A^{-1} u` for the fixed columns.
-    pub(crate) fn new(base: SparseLu, fixed_columns: &[Vec<f64>]) -> Self {
+    pub(crate) fn new(base: SparseFactor, fixed_columns: &[Vec<f64>]) -> Self {
         let fixed = fixed_columns.iter().map(|u| base.solve(u)).collect();
         LowRankSystem { base, fixed, z: Vec::new(), v: Vec::new(), cap: None }
     }
 
-    /// Whether the sparse part was factored by Cholesky (see [`SparseLu`]).
+    /// Whether the sparse part was factored by Cholesky (see [`SparseFactor`]).
     #[cfg(test)]
     pub(crate) fn is_cholesky(&self) -> bool {
         self.base.is_cholesky()
@@ -266,7 +267,7 @@ mod tests {
         };
         for (skew, shift, cholesky) in [(0.0, 0.0, true), (0.3, 0.0, false), (0.0, -6.0, false)] {
             let trip = laplacian(skew, shift);
-            let f = SparseLu::new(n, &trip).expect("factor");
+            let f = SparseFactor::new(n, &trip).expect("factor");
             assert_eq!(f.is_cholesky(), cholesky, "skew {skew}, shift {shift}");
             let mut dense = DMatrix::<f64>::zeros(n, n);
             for &(r, c, v) in &trip {
@@ -291,7 +292,7 @@ mod tests {
                 trip.push((i + 1, i, -0.5));
             }
         }
-        let base = SparseLu::new(n, &trip).expect("factor");
+        let base = SparseFactor::new(n, &trip).expect("factor");
         let u1: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
         let u2: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
         let v1: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();

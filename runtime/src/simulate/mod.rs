@@ -293,6 +293,9 @@ pub struct SimResult {
     pub newton_iterations: usize,
     /// Largest Newton iteration count of one step.
     pub max_newton_per_step: usize,
+    /// Newton matrices prepared (a step matrix is reused until it ages, see
+    /// docs/simulate.md#time-stepping).
+    pub newton_refreshes: usize,
     /// The time series.
     pub series: TimeSeries,
 }

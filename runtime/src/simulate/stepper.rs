@@ -11,9 +11,9 @@ use super::{
 use crate::geometry::Geometry;
 
 /// A reused Newton matrix is refreshed after a step that needed more iterations than this
-/// many beyond the first step solved with it (the simplified Newton converges linearly, so
-/// the count with a fresh matrix depends on the tolerance; an aged matrix shows as extra
-/// iterations).
+/// many beyond the fewest any step has needed with it (the simplified Newton converges
+/// linearly, so the count with a fresh matrix depends on the tolerance and the predictor;
+/// an aged matrix shows as extra iterations).
 const AGED_EXTRA_ITERATIONS: usize = 2;
 /// A correction that shrinks by less than this factor per iteration has stalled.
 const STALL_RATIO: f64 = 0.5;
@@ -68,8 +68,10 @@ struct Stepper<'a> {
     /// Steps since the Newton matrix was prepared.
     age: usize,
     last_iterations: usize,
-    /// Iterations of the first step solved with the current Newton matrix.
-    fresh_iterations: usize,
+    /// The fewest iterations of a step solved with the current Newton matrix.
+    fewest_since_refresh: usize,
+    /// Newton matrices prepared.
+    refreshes: usize,
     iterations_total: usize,
     iterations_max: usize,
 }
@@ -92,7 +94,8 @@ impl<'a> Stepper<'a> {
             stages: [Vec::new(), Vec::new()],
             age: usize::MAX,
             last_iterations: 0,
-            fresh_iterations: 0,
+            fewest_since_refresh: usize::MAX,
+            refreshes: 0,
             iterations_total: 0,
             iterations_max: 0,
         }
@@ -128,6 +131,8 @@ impl<'a> Stepper<'a> {
     fn refresh(&mut self) -> Result<(), SimError> {
         self.dyn_.prepare(&self.theta_m, &self.x_m, self.h)?;
         self.age = 0;
+        self.fewest_since_refresh = usize::MAX;
+        self.refreshes += 1;
         Ok(())
     }
 
@@ -137,7 +142,7 @@ impl<'a> Stepper<'a> {
         let start = self.delta.clone();
         midpoint(self.h, self.nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
         if self.age >= self.opts.jacobian_reuse.max(1)
-            || self.last_iterations > self.fresh_iterations + AGED_EXTRA_ITERATIONS
+            || self.last_iterations > self.fewest_since_refresh.saturating_add(AGED_EXTRA_ITERATIONS)
         {
             self.refresh()?;
         }
@@ -151,15 +156,17 @@ impl<'a> Stepper<'a> {
             outcome = self.newton(bu);
         }
         let it = match outcome {
-            Newton::Converged(it) => used + it,
+            Newton::Converged(it) => {
+                // the baseline counts only iterations with the current matrix (not a failed
+                // attempt with the one before)
+                self.fewest_since_refresh = self.fewest_since_refresh.min(it);
+                used + it
+            }
             Newton::Exhausted(it) => {
                 return Err(SimError::NoConvergence { model: kind, t: t_m, iterations: used + it })
             }
             Newton::Diverged => return Err(SimError::Unstable { model: kind, t: t_m }),
         };
-        if self.age == 0 {
-            self.fresh_iterations = it;
-        }
         self.age += 1;
         self.last_iterations = it;
         self.iterations_total += it;
@@ -395,6 +402,7 @@ pub(super) fn run(
         energy: EnergyBalance::new(sums.work, sums.diss, stored_initial, stored_final),
         newton_iterations: st.iterations_total,
         max_newton_per_step: st.iterations_max,
+        newton_refreshes: st.refreshes,
         series: rec.series,
     })
 }

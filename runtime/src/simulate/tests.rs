@@ -339,7 +339,28 @@ fn the_nonlinear_step_matrix_is_factored_by_cholesky() {
     let g = lattice_geometry(&small_spec());
     let bm = fd_bilinear(&g, 0.08);
     let full = full::Full::new(NonlinearModel::new(&g), 0.01).expect("factors");
-    assert!(full.sys.is_cholesky());
+    assert!(full.is_cholesky());
     let bil = bilinear::Bilinear::new(&bm, 0.01).expect("factors");
-    assert!(!bil.sys.is_cholesky());
+    assert!(!bil.is_cholesky());
+}
+
+/// Reusing the Newton matrix changes only the iterations, not the solution: a nonlinear run
+/// with the default reuse ends where one that refreshes at every step does (to the Newton
+/// tolerance), with fewer matrices prepared.
+#[test]
+fn newton_matrix_reuse_changes_the_iterations_not_the_motion() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 4e-3), 1.0);
+    let tight = SimOptions { newton_tol: 1e-13, ..opts(3) };
+    let reused = simulate(ModelKind::Nonlinear, &bm, &drive, &tight).expect("reused");
+    let fresh =
+        simulate(ModelKind::Nonlinear, &bm, &drive, &SimOptions { jacobian_reuse: 1, ..tight.clone() }).expect("fresh");
+    let steps = 3 * tight.steps_per_period;
+    assert_eq!(fresh.newton_refreshes, steps);
+    assert!(reused.newton_refreshes < steps / 2, "{} refreshes in {steps} steps", reused.newton_refreshes);
+    let (a, b) = (final_state(&reused), final_state(&fresh));
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(max_diff(&a, &b) <= 1e-9 * scale, "{} against {scale}", max_diff(&a, &b));
+    assert!((reused.mean_velocity / fresh.mean_velocity - 1.0).abs() < 1e-9);
 }

@@ -1,7 +1,7 @@
 //! The global search of `gamma(w)` over a frequency range: a coarse logarithmic
 //! grid evaluated in parallel (rayon), every local minimum of the grid bracketed and refined
 //! by Brent's method in `ln w` to `1e-6` relative in `w`; the branch crossings of a
-//! mirror-symmetric model located by bisection to the same tolerance.
+//! mirror-symmetric model located by Brent's method to the same tolerance.
 //!
 //! Continuation (the default): the grid is split into a fixed number of contiguous runs, and
 //! along a run each Lanczos solve starts from the optimal inputs of the previous frequency
