@@ -435,6 +435,35 @@ impl NonlinearModel {
         self.generalized_force(&pose, theta, &f, &(a_b * self.m_b), &tau)
     }
 
+    /// `M(theta) delta + h (h(theta, q') + R(theta) q')` in one pass: the velocity-dependent
+    /// part of a time step's residual. Equal to the sum of [`Self::inertia_mul`],
+    /// [`Self::velocity_force`] and [`Self::damping_mul`] (the generalized force is linear
+    /// in the forces, so the three sets of forces are summed first and projected once, with
+    /// one pose for all three).
+    pub fn step_force(&self, theta: &[f64], qdot: &[f64], delta: &[f64], h: f64) -> Vec<f64> {
+        let pose = self.pose(theta);
+        let vd = self.velocities_at(&pose, theta, delta);
+        let v = self.velocities_at(&pose, theta, qdot);
+        let w = v.omega;
+        let wdot0 = if self.rotation_free { euler_rate_bias(&pose.phi, &v.phi_dot) } else { V3::zeros() };
+        let zeta_dot = self.zeta(qdot);
+        let accel = |pt: &V3, zd: f64| wdot0.cross(pt) + w.cross(&w.cross(pt)) + w.cross(&e_z()) * (2.0 * zd);
+        let a_b = -(pose.f * pose.rot * accel(&pose.c, zeta_dot));
+        let rt = pose.rot.transpose();
+        let f: Vec<V3> = (0..self.n)
+            .map(|i| {
+                let inertia = vd.mass[i] * self.mass[i];
+                let velocity = (a_b + pose.rot * accel(&self.body_point(theta, i), qdot[i])) * self.mass[i];
+                let drag = pose.rot * (self.drag_tensor(theta, i) * (rt * v.mass[i]));
+                inertia + (velocity + drag) * h
+            })
+            .collect();
+        let f_b = vd.body * self.m_b + (a_b * self.m_b + pose.rot * self.a_b.component_mul(&(rt * v.body))) * h;
+        let jw = self.j_b.component_mul(&w);
+        let tau = self.j_b.component_mul(&vd.omega) + (self.j_b.component_mul(&wdot0) + w.cross(&jw)) * h;
+        self.generalized_force(&pose, theta, &f, &f_b, &tau)
+    }
+
     fn dense_of(&self, apply: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
         let nq = self.n_q();
         let mut out = vec![0.0; nq * nq];

@@ -338,6 +338,27 @@ fn velocity_force_is_the_lagrange_term() {
     }
 }
 
+/// The fused step force equals the sum of its three parts, on every lattice (rotation
+/// fixed and free, one and two wings).
+#[test]
+fn step_force_is_inertia_plus_velocity_and_drag_forces() {
+    for (s, spec) in specs().iter().enumerate() {
+        let m = NonlinearModel::new(&lattice_geometry(spec));
+        let theta = config(&m, 0.3 + s as f64);
+        let qdot = qdot_of(&m, 3.0 + s as f64);
+        let delta = qdot_of(&m, 11.0 + s as f64);
+        let h = 0.0137;
+        let fused = m.step_force(&theta, &qdot, &delta, h);
+        let (mi, hv, rq) = (m.inertia_mul(&theta, &delta), m.velocity_force(&theta, &qdot), m.damping_mul(&theta, &qdot));
+        let parts: Vec<f64> = (0..m.n_q()).map(|r| mi[r] + h * (hv[r] + rq[r])).collect();
+        let scale = parts.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        assert!(scale > 0.0);
+        for r in 0..m.n_q() {
+            assert!((fused[r] - parts[r]).abs() <= 1e-13 * scale, "spec {s} row {r}: {} vs {}", fused[r], parts[r]);
+        }
+    }
+}
+
 #[test]
 fn structured_form_equals_dense_matrices() {
     for (s, spec) in specs().iter().enumerate() {

@@ -107,13 +107,11 @@ impl Dynamics for Full {
     }
 
     fn residual(&self, theta_m: &[f64], x_m: &[f64], delta: &[f64], bu: &[f64], h: f64) -> Vec<f64> {
-        let mut r = self.nl.inertia_mul(theta_m, delta);
-        let hv = self.nl.velocity_force(theta_m, x_m);
-        let rq = self.nl.damping_mul(theta_m, x_m);
+        // M delta + h (h(theta, x) + R x), then the stiffness and the input
+        let mut r = self.nl.step_force(theta_m, x_m, delta, h);
         let kt = self.nl.stiffness_mul(theta_m);
-        for i in 0..self.nq {
-            let (k_i, b_i) = if i < self.nt { (kt[i], bu[i]) } else { (0.0, 0.0) };
-            r[i] += h * (hv[i] + rq[i] + k_i - b_i);
+        for i in 0..self.nt {
+            r[i] += h * (kt[i] - bu[i]);
         }
         r
     }
