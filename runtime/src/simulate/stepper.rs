@@ -59,10 +59,10 @@ struct Stepper<'a> {
     delta: Vec<f64>,
     theta_m: Vec<f64>,
     x_m: Vec<f64>,
-    /// The increment of the step before the last (midpoint rule): with the last one it
-    /// extrapolates the next step's predictor linearly.
-    before: Option<Vec<f64>>,
-    /// The last two increments of each SDIRK stage (most recent last), the same predictor
+    /// The increments of the two steps before the last (midpoint rule, oldest first): with
+    /// the last one they extrapolate the next step's predictor.
+    before: Vec<Vec<f64>>,
+    /// The last three increments of each SDIRK stage (most recent last), the same predictor
     /// per stage.
     stages: [Vec<Vec<f64>>; 2],
     /// Steps since the Newton matrix was prepared.
@@ -90,7 +90,7 @@ impl<'a> Stepper<'a> {
             delta: vec![0.0; nx],
             theta_m: vec![0.0; nt],
             x_m: vec![0.0; nx],
-            before: None,
+            before: Vec::new(),
             stages: [Vec::new(), Vec::new()],
             age: usize::MAX,
             last_iterations: 0,
@@ -184,24 +184,19 @@ impl<'a> Stepper<'a> {
         }
     }
 
-    /// The predictor of SDIRK stage `s`: its last two increments extrapolated linearly, or
-    /// its last one (before that, the previous stage's).
+    /// The predictor of SDIRK stage `s`: its last three increments extrapolated
+    /// quadratically, or as many as it has (before that, the previous stage's).
     fn predict_stage(&mut self, s: usize) {
-        match self.stages[s].as_slice() {
-            [before, last] => {
-                for ((d, b), l) in self.delta.iter_mut().zip(before).zip(last) {
-                    *d = 2.0 * l - b;
-                }
-            }
-            [last] => self.delta.copy_from_slice(last),
-            _ => {}
+        if let Some((last, before)) = self.stages[s].split_last() {
+            self.delta.copy_from_slice(last);
+            extrapolate(&mut self.delta, before);
         }
     }
 
     /// Keeps the converged increment of SDIRK stage `s` for its next predictor.
     fn remember_stage(&mut self, s: usize) {
         let history = &mut self.stages[s];
-        if history.len() == 2 {
+        if history.len() == 3 {
             history.remove(0);
         }
         history.push(self.delta.clone());
@@ -262,17 +257,19 @@ impl Stepper<'_> {
             Scheme::Midpoint => {
                 let t_m = t0 + (step as f64 + 0.5) * h;
                 let bu = self.dyn_.input_force(&input(t_m));
-                // predictor: the increments extrapolated linearly (second order in h, where
-                // the last increment alone is first order), which saves Newton iterations
-                // (before the first solved step `delta` is a zero guess, not an increment)
+                // predictor: the last three increments extrapolated quadratically (third
+                // order in h; the last increment alone is first order), which saves Newton
+                // iterations (before the first solved step `delta` is a zero guess, not an
+                // increment)
                 let last = (self.iterations_total > 0).then(|| self.delta.clone());
-                if let Some(before) = &self.before {
-                    for (d, b) in self.delta.iter_mut().zip(before) {
-                        *d = 2.0 * *d - b;
-                    }
-                }
+                extrapolate(&mut self.delta, &self.before);
                 self.solve_step(kind, t_m, &bu)?;
-                self.before = last;
+                if let Some(last) = last {
+                    if self.before.len() == 2 {
+                        self.before.remove(0);
+                    }
+                    self.before.push(last);
+                }
                 sums.add(h, &*self.dyn_, (&self.theta_m, &self.x_m, &bu), (axes, forward));
                 self.advance();
             }
@@ -283,6 +280,25 @@ impl Stepper<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// Extrapolates the increment sequence `before..., last` (oldest first, `last` in `delta`)
+/// one step ahead: the polynomial through the last three (quadratic), two (linear) or one
+/// (constant) of them, evaluated at the next step.
+fn extrapolate(delta: &mut [f64], before: &[Vec<f64>]) {
+    match before {
+        [.., b2, b1] => {
+            for ((d, p1), p2) in delta.iter_mut().zip(b1).zip(b2) {
+                *d = 3.0 * *d - 3.0 * p1 + p2;
+            }
+        }
+        [b1] => {
+            for (d, p1) in delta.iter_mut().zip(b1) {
+                *d = 2.0 * *d - p1;
+            }
+        }
+        [] => {}
     }
 }
 
@@ -468,4 +484,28 @@ pub(super) fn one_period(
         dissipated: sums.diss,
         iterations: st.iterations_total,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::extrapolate;
+
+    /// The predictor is exact on sequences of the degree its history allows: quadratic with
+    /// three increments, linear with two, constant with one.
+    #[test]
+    fn the_predictor_continues_polynomial_sequences() {
+        let seq = |k: f64| vec![1.0 + 2.0 * k - 0.5 * k * k, -3.0 + 0.25 * k * k];
+        let mut d = seq(2.0);
+        extrapolate(&mut d, &[seq(0.0), seq(1.0)]);
+        for (a, b) in d.iter().zip(seq(3.0)) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+        let line = |k: f64| vec![4.0 - k, 0.5 * k];
+        let mut d = line(1.0);
+        extrapolate(&mut d, &[line(0.0)]);
+        assert_eq!(d, line(2.0));
+        let mut d = vec![7.0, 8.0];
+        extrapolate(&mut d, &[]);
+        assert_eq!(d, vec![7.0, 8.0]);
+    }
 }
