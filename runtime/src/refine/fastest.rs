@@ -37,6 +37,9 @@ pub struct Fastest<A> {
     pub best: Feasible<A>,
     /// Per sphere, the best speed.
     pub rings: Vec<Ring>,
+    /// Per sphere, its fastest point (the same order as `rings`): where the caller falls
+    /// back when a fuller stability analysis rejects `best`.
+    pub levels: Vec<Feasible<A>>,
     /// Whether `best` reaches the target.
     pub reached: bool,
     /// Why the search stopped.
@@ -108,6 +111,7 @@ pub fn fastest<S: Speed>(
     let mut best = start.clone();
     let mut cur = start;
     let mut out_rings: Vec<Ring> = Vec::new();
+    let mut levels: Vec<Feasible<S::At>> = Vec::new();
     let mut gradients = 0;
     let mut stop = format!("{rings} effort levels searched");
     for ring in 0..rings {
@@ -115,11 +119,19 @@ pub fn fastest<S: Speed>(
         gradients += used;
         let r = dot(&top.p, &top.p).sqrt();
         out_rings.push(Ring { radius: r, effort: 0.5 * g0 * r * r, speed: top.speed });
+        levels.push(top.clone());
         if top.speed > best.speed {
             best = top.clone();
         }
         if top.speed >= target {
-            return Ok(Fastest { best, rings: out_rings, reached: true, stop: "reached the target".into(), gradients });
+            return Ok(Fastest {
+                best,
+                rings: out_rings,
+                levels,
+                reached: true,
+                stop: "reached the target".into(),
+                gradients,
+            });
         }
         if ring + 1 == rings {
             // the search ends by its cap, not by evidence that the target is out of reach
@@ -165,5 +177,5 @@ pub fn fastest<S: Speed>(
             }
         }
     }
-    Ok(Fastest { best, rings: out_rings, reached: false, stop, gradients })
+    Ok(Fastest { best, rings: out_rings, levels, reached: false, stop, gradients })
 }

@@ -294,25 +294,41 @@ pub fn refine(
     let mut eval = Evaluator::new(ModelKind::Nonlinear, model, &space, inner)?;
     let (first, start_velocity) = first_point(&mut eval, &space, &start.theta)?;
     let found = feasible_start(&mut eval, &space, first, target, opts)?;
-    let (point, sqp_out) = match found.feasible {
+    let (candidates, sqp_out) = match found.feasible {
         Some(f) => {
             let w0 = sqp::initial_hessian(space.g0, &space.thrust_per_parameter());
             let out = sqp::minimize(&mut eval, space.g0, f, w0, target, &opts.sqp)?;
-            (out.point.clone(), Some(out))
+            (vec![out.point.clone()], Some(out))
         }
         None => {
             let fz = found.fastest.as_ref().expect("a missed baseline runs the fastest-gait search");
-            (fz.best.clone(), None)
+            // the fastest point, then each level's fastest from the last one down: the
+            // search judged stability with a few Arnoldi steps, the final analysis may not agree
+            let mut c = vec![fz.best.clone()];
+            c.extend(fz.levels.iter().rev().filter(|l| l.p != fz.best.p).cloned());
+            (c, None)
         }
     };
     // the final state at the full tolerance with the Floquet analysis
-    eval.seed(Point { p: point.p.clone(), state: point.at.clone() });
     eval.set_tolerance(opts.periodic.tolerance);
-    let last = eval.point(&point.p, None, true)?;
+    let (last, rejected) = first_stable(&candidates, sqp_out.is_none(), |point| {
+        eval.seed(Point { p: point.p.clone(), state: point.at.clone() });
+        eval.point(&point.p, None, true)
+    })?;
     let reached = sqp_out.is_some() && (last.speed() - target).abs() <= REACHED_TOL * target;
     let stop = match (&sqp_out, &found.fastest) {
         (Some(o), _) => o.stop.clone(),
-        (None, Some(fz)) => Some(fz.stop.clone()),
+        (None, Some(fz)) if rejected.is_empty() => Some(fz.stop.clone()),
+        (None, Some(fz)) => Some(format!(
+            "{}; the full Floquet analysis found the faster points unstable ({}), so the result is the fastest \
+             stable one",
+            fz.stop,
+            rejected
+                .iter()
+                .map(|(v, m)| format!("{v:.4} m/s with multiplier {m:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
         (None, None) => None,
     };
     Ok(Refinement {
@@ -344,6 +360,29 @@ pub fn refine(
     })
 }
 
+/// The final analysis of the first of `candidates` that is stable. With `step_down` an
+/// unstable candidate is recorded as `(speed, multiplier)` and the next one is tried (the
+/// fastest-gait fallback, whose search judged stability with a few Arnoldi steps only);
+/// without it, or when every candidate is unstable, the first instability is the error.
+fn first_stable<A, T>(
+    candidates: &[Feasible<A>],
+    step_down: bool,
+    mut analyse: impl FnMut(&Feasible<A>) -> Result<T, RefineError>,
+) -> Result<(T, Vec<(f64, f64)>), RefineError> {
+    let mut rejected: Vec<(f64, f64)> = Vec::new();
+    for point in candidates {
+        match analyse(point) {
+            Ok(t) => return Ok((t, rejected)),
+            Err(RefineError::Unstable { floquet_max, speed }) if step_down => rejected.push((speed, floquet_max)),
+            Err(e) => return Err(e),
+        }
+    }
+    match rejected.first() {
+        Some(&(speed, floquet_max)) => Err(RefineError::Unstable { floquet_max, speed }),
+        None => Err(RefineError::Invalid("no candidate gait to analyse".into())),
+    }
+}
+
 /// A reached gait's speed is within this of the target (the optimizer holds it to its
 /// feasibility tolerance; this only absorbs the final re-solve at the tighter tolerance).
 pub const REACHED_TOL: f64 = 1e-4;
@@ -359,4 +398,40 @@ fn orders(space: &ParamSpace) -> Vec<(usize, usize)> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn candidate(speed: f64) -> Feasible<()> {
+        Feasible { p: vec![speed], speed, at: () }
+    }
+
+    /// The fastest-gait fallback steps down past candidates the full analysis finds
+    /// unstable and reports them; a refined optimum does not step down; other errors stop.
+    #[test]
+    fn the_final_analysis_steps_down_to_the_fastest_stable_candidate() {
+        let candidates = [candidate(0.39), candidate(0.36), candidate(0.30)];
+        let analyse = |c: &Feasible<()>| -> Result<f64, RefineError> {
+            if c.speed > 0.37 {
+                Err(RefineError::Unstable { floquet_max: 1.3, speed: c.speed })
+            } else {
+                Ok(c.speed)
+            }
+        };
+        let (speed, rejected) = first_stable(&candidates, true, analyse).expect("a stable one");
+        assert_eq!((speed, rejected), (0.36, vec![(0.39, 1.3)]));
+        assert!(matches!(first_stable(&candidates, false, analyse), Err(RefineError::Unstable { .. })));
+        let all_unstable = |c: &Feasible<()>| -> Result<f64, RefineError> {
+            Err(RefineError::Unstable { floquet_max: 2.0, speed: c.speed })
+        };
+        match first_stable(&candidates, true, all_unstable) {
+            Err(RefineError::Unstable { speed, .. }) => assert_eq!(speed, 0.39),
+            other => panic!("{other:?}"),
+        }
+        let failing = |_: &Feasible<()>| -> Result<f64, RefineError> { Err(RefineError::Invalid("no".into())) };
+        assert!(matches!(first_stable(&candidates, true, failing), Err(RefineError::Invalid(_))));
+        assert!(first_stable(&[] as &[Feasible<()>], true, analyse).is_err());
+    }
 }
