@@ -19,10 +19,10 @@ use crate::output::OutputDir;
 use crate::plot::{line_plot, LinePlot, Series, SeriesStyle};
 use serde::Serialize;
 use std::path::Path;
+use wing_dsl::model::{ParamExpr, Quantity};
 use wing_runtime::gait::{basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost};
 use wing_runtime::gait::{GaitSystem, Method, SearchOptions, SearchStrategy, SurrogateOptions};
 use wing_runtime::modes::natural_modes;
-use wing_dsl::model::{ParamExpr, Quantity};
 use wing_runtime::BilinearModel;
 
 /// Elastic natural frequencies reported per level.
@@ -87,11 +87,8 @@ struct CoarsestCoefficients {
 
 impl CoarsestCoefficients {
     fn of(model: &wing_dsl::model::Model, d0: f64) -> Self {
-        let wings = model
-            .wings
-            .iter()
-            .map(|w| (w.name.clone(), w.stiffness_root.clone(), w.drag_tangential.clone()))
-            .collect();
+        let wings =
+            model.wings.iter().map(|w| (w.name.clone(), w.stiffness_root.clone(), w.drag_tangential.clone())).collect();
         CoarsestCoefficients { d0, wings }
     }
 

@@ -152,7 +152,16 @@ impl<'a> ContourFigure<'a> {
             let grow = (py * plot_w - ex) / 2.0;
             xr = (xr.0 - grow, xr.1 + grow);
         }
-        Ok(Self { title, planform, panels, columns, xr, yr, plot_w: plot_w.round() as u32, plot_h: plot_h.round() as u32 })
+        Ok(Self {
+            title,
+            planform,
+            panels,
+            columns,
+            xr,
+            yr,
+            plot_w: plot_w.round() as u32,
+            plot_h: plot_h.round() as u32,
+        })
     }
 
     fn chart_w(&self) -> u32 {
@@ -351,8 +360,7 @@ mod tests {
         let rgb = check_figure(&files, (w, h), 30, &["Grid", "top-left-panel", "bottom-right-panel"]);
         let (yellow, red) = (ColorMap::Viridis.at(1.0), ColorMap::Diverging.at(1.0));
         let near = |p: &[u8], c: RGBColor| {
-            (p[0] as i32 - c.0 as i32).abs() + (p[1] as i32 - c.1 as i32).abs() + (p[2] as i32 - c.2 as i32).abs()
-                < 12
+            (p[0] as i32 - c.0 as i32).abs() + (p[1] as i32 - c.1 as i32).abs() + (p[2] as i32 - c.2 as i32).abs() < 12
         };
         let row_split = (TITLE_H + fig.panel_h()) as usize;
         let (w, h) = (w as usize, h as usize);

@@ -349,7 +349,8 @@ fn step_force_is_inertia_plus_velocity_and_drag_forces() {
         let delta = qdot_of(&m, 11.0 + s as f64);
         let h = 0.0137;
         let fused = m.step_force(&theta, &qdot, &delta, h);
-        let (mi, hv, rq) = (m.inertia_mul(&theta, &delta), m.velocity_force(&theta, &qdot), m.damping_mul(&theta, &qdot));
+        let (mi, hv, rq) =
+            (m.inertia_mul(&theta, &delta), m.velocity_force(&theta, &qdot), m.damping_mul(&theta, &qdot));
         let parts: Vec<f64> = (0..m.n_q()).map(|r| mi[r] + h * (hv[r] + rq[r])).collect();
         let scale = parts.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         assert!(scale > 0.0);

@@ -323,11 +323,7 @@ pub fn refine(
             "{}; the full Floquet analysis found the faster points unstable ({}), so the result is the fastest \
              stable one",
             fz.stop,
-            rejected
-                .iter()
-                .map(|(v, m)| format!("{v:.4} m/s with multiplier {m:.3}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            rejected.iter().map(|(v, m)| format!("{v:.4} m/s with multiplier {m:.3}")).collect::<Vec<_>>().join(", ")
         )),
         (None, None) => None,
     };

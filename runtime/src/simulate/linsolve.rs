@@ -30,7 +30,7 @@ pub(crate) struct SparseFactor {
 
 enum Factor {
     Cholesky(Llt<usize, f64>),
-    Lu(Lu<usize, f64>),
+    Lu(Box<Lu<usize, f64>>),
 }
 
 impl SparseFactor {
@@ -46,7 +46,7 @@ impl SparseFactor {
             }
         }
         let lu = mat.sp_lu().map_err(|e| SimError::Linear(format!("sparse LU: {e:?}")))?;
-        Ok(SparseFactor { factor: Factor::Lu(lu), n })
+        Ok(SparseFactor { factor: Factor::Lu(Box::new(lu)), n })
     }
 
     /// Whether the factorization is a Cholesky one (the matrix was symmetric positive definite).

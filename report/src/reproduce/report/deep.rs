@@ -5,6 +5,7 @@ use super::super::claims::num;
 use super::super::{FigureRef, RefinementRow, Results};
 use super::render::Block;
 
+/// The mesh convergence study (`--deep`), or how to get it.
 pub(super) fn convergence_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
     b.push(Heading(2, "Mesh convergence (docs/convergence.md)".into()));

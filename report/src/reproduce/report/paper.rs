@@ -299,8 +299,6 @@ pub(super) fn rerun_blocks(r: &Results, b: &mut Vec<Block>) {
     b.push(Code(r.rerun.iter().map(|(what, cmd)| format!("# {what}\n{cmd}")).collect::<Vec<_>>().join("\n")));
 }
 
-/// The mesh convergence study (`--deep`), or how to get it.
-
 /// The run time of each step.
 pub(super) fn timing_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
