@@ -99,6 +99,32 @@ pub(crate) struct Pose {
     pub(crate) phi: V3,
 }
 
+/// The accelerations when `q'' = 0` (Coriolis and centrifugal terms) of one velocity state.
+struct Coriolis {
+    /// Body angular velocity `w`, body frame.
+    w: V3,
+    /// The angular acceleration `w0'` when `phi'' = 0`, body frame.
+    wdot0: V3,
+    /// The body centre's acceleration `a_b^0`, inertial frame.
+    body: V3,
+    /// The body torque `J_b w0' + w x J_b w`, body frame.
+    torque: V3,
+}
+
+impl Coriolis {
+    /// The acceleration relative to the body of the body-frame point `pt` moving along
+    /// `e_z` at the rate `zd`, body frame.
+    fn relative(&self, pt: &V3, zd: f64) -> V3 {
+        let w = self.w;
+        self.wdot0.cross(pt) + w.cross(&w.cross(pt)) + w.cross(&e_z()) * (2.0 * zd)
+    }
+
+    /// `a_i^0` of a mass at the body-frame point `pt` with deflection rate `zd`, inertial frame.
+    fn mass_accel(&self, pose: &Pose, pt: &V3, zd: f64) -> V3 {
+        self.body + pose.rot * self.relative(pt, zd)
+    }
+}
+
 /// Velocities of every point of the model for one `(theta, q')`.
 #[derive(Clone, Debug)]
 pub(crate) struct Velocities {
@@ -423,16 +449,20 @@ impl NonlinearModel {
     pub fn velocity_force(&self, theta: &[f64], qdot: &[f64]) -> Vec<f64> {
         let pose = self.pose(theta);
         let v = self.velocities_at(&pose, theta, qdot);
+        let c = self.coriolis(&pose, &v, qdot);
+        let f: Vec<V3> =
+            (0..self.n).map(|i| c.mass_accel(&pose, &self.body_point(theta, i), qdot[i]) * self.mass[i]).collect();
+        self.generalized_force(&pose, theta, &f, &(c.body * self.m_b), &c.torque)
+    }
+
+    /// The accelerations at `q'' = 0` of the velocity state `v` (see [`Self::velocity_force`]).
+    fn coriolis(&self, pose: &Pose, v: &Velocities, qdot: &[f64]) -> Coriolis {
         let w = v.omega;
         let wdot0 = if self.rotation_free { euler_rate_bias(&pose.phi, &v.phi_dot) } else { V3::zeros() };
-        let zeta_dot = self.zeta(qdot);
-        let accel = |pt: &V3, zd: f64| wdot0.cross(pt) + w.cross(&w.cross(pt)) + w.cross(&e_z()) * (2.0 * zd);
-        let a_b = -(pose.f * pose.rot * accel(&pose.c, zeta_dot));
-        let f: Vec<V3> =
-            (0..self.n).map(|i| (a_b + pose.rot * accel(&self.body_point(theta, i), qdot[i])) * self.mass[i]).collect();
-        let jw = self.j_b.component_mul(&w);
-        let tau = self.j_b.component_mul(&wdot0) + w.cross(&jw);
-        self.generalized_force(&pose, theta, &f, &(a_b * self.m_b), &tau)
+        let mut c = Coriolis { w, wdot0, body: V3::zeros(), torque: V3::zeros() };
+        c.body = -(pose.f * pose.rot * c.relative(&pose.c, self.zeta(qdot)));
+        c.torque = self.j_b.component_mul(&wdot0) + w.cross(&self.j_b.component_mul(&w));
+        c
     }
 
     /// `M(theta) delta + h (h(theta, q') + R(theta) q')` in one pass: the velocity-dependent
@@ -444,23 +474,18 @@ impl NonlinearModel {
         let pose = self.pose(theta);
         let vd = self.velocities_at(&pose, theta, delta);
         let v = self.velocities_at(&pose, theta, qdot);
-        let w = v.omega;
-        let wdot0 = if self.rotation_free { euler_rate_bias(&pose.phi, &v.phi_dot) } else { V3::zeros() };
-        let zeta_dot = self.zeta(qdot);
-        let accel = |pt: &V3, zd: f64| wdot0.cross(pt) + w.cross(&w.cross(pt)) + w.cross(&e_z()) * (2.0 * zd);
-        let a_b = -(pose.f * pose.rot * accel(&pose.c, zeta_dot));
+        let c = self.coriolis(&pose, &v, qdot);
         let rt = pose.rot.transpose();
         let f: Vec<V3> = (0..self.n)
             .map(|i| {
                 let inertia = vd.mass[i] * self.mass[i];
-                let velocity = (a_b + pose.rot * accel(&self.body_point(theta, i), qdot[i])) * self.mass[i];
+                let velocity = c.mass_accel(&pose, &self.body_point(theta, i), qdot[i]) * self.mass[i];
                 let drag = pose.rot * (self.drag_tensor(theta, i) * (rt * v.mass[i]));
                 inertia + (velocity + drag) * h
             })
             .collect();
-        let f_b = vd.body * self.m_b + (a_b * self.m_b + pose.rot * self.a_b.component_mul(&(rt * v.body))) * h;
-        let jw = self.j_b.component_mul(&w);
-        let tau = self.j_b.component_mul(&vd.omega) + (self.j_b.component_mul(&wdot0) + w.cross(&jw)) * h;
+        let f_b = vd.body * self.m_b + (c.body * self.m_b + pose.rot * self.a_b.component_mul(&(rt * v.body))) * h;
+        let tau = self.j_b.component_mul(&vd.omega) + c.torque * h;
         self.generalized_force(&pose, theta, &f, &f_b, &tau)
     }
 
