@@ -245,8 +245,9 @@ pub(crate) fn structured_sum(
 mod tests {
     use super::*;
 
-    /// A symmetric positive definite matrix (a 2D 5-point Laplacian plus a diagonal) takes the Cholesky path, an unsymmetric or
-    /// an indefinite one the LU path, and each solves to rounding.
+    /// A symmetric positive definite matrix (a 2D 5-point Laplacian plus a diagonal) takes
+    /// the Cholesky path, an unsymmetric or an indefinite one the LU path, and each solves
+    /// to rounding.
     #[test]
     fn cholesky_for_symmetric_positive_definite_lu_otherwise() {
         let side = 6;

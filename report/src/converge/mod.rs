@@ -13,13 +13,16 @@
 //! a `root:` per length, `density`, `areal_drag` with a constant tangential coefficient) the
 //! two agree.
 
+mod scaling;
+
 use crate::error::ReportError;
 use crate::load::{compile_text, compile_text_adjusted, override_params, prepare};
 use crate::output::OutputDir;
 use crate::plot::{line_plot, LinePlot, Series, SeriesStyle};
+use scaling::CoarsestCoefficients;
+pub use scaling::Scaling;
 use serde::Serialize;
 use std::path::Path;
-use wing_dsl::model::{ParamExpr, Quantity};
 use wing_runtime::gait::{basic_gait, basic_result, optimal_gait, optimal_search, BranchChoice, Cost};
 use wing_runtime::gait::{GaitSystem, Method, SearchOptions, SearchStrategy, SurrogateOptions};
 use wing_runtime::modes::natural_modes;
@@ -50,71 +53,6 @@ pub struct ConvergeOptions {
     pub tunables: Vec<(String, f64)>,
     /// How the coefficients follow the spacing.
     pub scaling: Scaling,
-}
-
-/// How a model's coefficients follow the spacing from level to level.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Scaling {
-    /// Every coefficient as the model file defines it at each spacing.
-    #[default]
-    Paper,
-    /// The root stiffness and the tangential drag of each wing are the coarsest level's
-    /// times `d_k / d_0` and `(d_k / d_0)^2`: the root spring per length and the tangential
-    /// drag per area of the coarsest lattice, kept as the lattice refines. Everything else
-    /// as the file defines it at each spacing (the paper's masses, `c_n` and interior
-    /// stiffness already refine consistently).
-    Continuum,
-}
-
-impl Scaling {
-    /// The name used on the command line and in converge.json.
-    pub fn name(self) -> &'static str {
-        match self {
-            Scaling::Paper => "paper",
-            Scaling::Continuum => "continuum",
-        }
-    }
-}
-
-/// The coarsest level's root stiffness and tangential drag of each wing (by name), which
-/// the continuum scaling carries to the finer levels.
-#[derive(Clone, Debug)]
-struct CoarsestCoefficients {
-    d0: f64,
-    wings: Vec<(String, Quantity, Quantity)>,
-}
-
-impl CoarsestCoefficients {
-    fn of(model: &wing_dsl::model::Model, d0: f64) -> Self {
-        let wings =
-            model.wings.iter().map(|w| (w.name.clone(), w.stiffness_root.clone(), w.drag_tangential.clone())).collect();
-        CoarsestCoefficients { d0, wings }
-    }
-
-    /// Sets each wing's root stiffness and `c_t` of `model` (at spacing `d`) from the coarsest level's.
-    fn apply(&self, model: &mut wing_dsl::model::Model, d: f64) {
-        let ratio = d / self.d0;
-        for wing in &mut model.wings {
-            // every level compiles the same declarations, so every wing has its coarsest self
-            if let Some((_, root, c_t)) = self.wings.iter().find(|(name, _, _)| *name == wing.name) {
-                wing.stiffness_root = scaled(root, ratio);
-                wing.drag_tangential = scaled(c_t, ratio * ratio);
-            }
-        }
-    }
-}
-
-/// `factor q` (a field stays a field: the factor multiplies its expression).
-fn scaled(q: &Quantity, factor: f64) -> Quantity {
-    if factor == 1.0 {
-        return q.clone();
-    }
-    let expr = match &q.expr {
-        ParamExpr::Num(v) => ParamExpr::Num(v * factor),
-        e => ParamExpr::Mul(Box::new(e.clone()), Box::new(ParamExpr::Num(factor))),
-    };
-    Quantity { value: q.value * factor, expr }
 }
 
 /// `gamma` at one frequency.
