@@ -30,7 +30,7 @@ fn speed_gradient_equals_central_differences_of_periodic_solves() {
     let g = optimal_gait(&sys, 4.0, &Cost::effort(), BranchChoice::Both, Method::Auto).unwrap();
     let spec = BasisSpec { first_harmonic: 2, harmonics: 3, per_higher_harmonic: 1 };
     let space = ParamSpace::new(&sys, g.omega, &g.z(), g.branch, &spec).unwrap();
-    let opts = PeriodicOptions { tolerance: 1e-12, max_newton: 20, ..PeriodicOptions::default() };
+    let opts = PeriodicOptions { tolerance: 1e-12, max_newton: 20, ..PeriodicOptions::for_gradients() };
     let mut eval = Evaluator::new(ModelKind::Nonlinear, &model, &space, opts).unwrap();
     // a generic point: every parameter non-zero
     let p: Vec<f64> = (0..space.dim()).map(|k| if k == 0 { 0.8 } else { 0.03 * (k as f64 - 2.5) }).collect();

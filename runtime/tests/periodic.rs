@@ -227,3 +227,21 @@ fn a_plant_periodic_state_refuses_bad_held_rows_and_inputs() {
     let e = periodic_plant_state(&plant, &[], &forcing, &Start::Shape(vec![]), &opts).unwrap_err();
     assert!(matches!(e, PeriodicError::Invalid(_)), "{e}");
 }
+
+/// The threads change where the Floquet analysis runs (beside the last Newton steps), not
+/// what it finds: one thread and two give the same state and multipliers to the bit.
+#[test]
+fn one_thread_and_two_give_the_same_periodic_state() {
+    let model = triangular();
+    let g = gait(&model, 8.0);
+    let forcing = Forcing::from_drive(&Drive::new(g.omega, g.z(), 0.5));
+    let solve = |threads: usize| {
+        let opts = PeriodicOptions { threads, ..PeriodicOptions::default() };
+        periodic_state(ModelKind::Nonlinear, &model, &forcing, &Start::Shape(g.theta.theta()), &opts).unwrap()
+    };
+    let (one, two) = (solve(1), solve(2));
+    assert!(one.residual < RESIDUAL, "residual {}", one.residual);
+    assert_eq!(one.state, two.state);
+    assert_eq!(one.floquet_leading, two.floquet_leading);
+    assert_eq!(one.period_evaluations, two.period_evaluations);
+}

@@ -81,7 +81,7 @@ fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
         periodic: PeriodicOptions {
             steps_per_period: args.steps_per_period,
             scheme: args.scheme,
-            ..PeriodicOptions::default()
+            ..PeriodicOptions::for_gradients()
         },
         sqp: SqpOptions { max_iterations: args.max_iterations, ..SqpOptions::default() },
         rings: args.effort_levels,

@@ -208,7 +208,7 @@ fn deep_refinement(
     use wing_runtime::refine::RefineOptions;
     use wing_runtime::simulate::Scheme;
     let opts = RefineOptions {
-        periodic: PeriodicOptions { scheme: Scheme::Sdirk2, ..PeriodicOptions::default() },
+        periodic: PeriodicOptions { scheme: Scheme::Sdirk2, ..PeriodicOptions::for_gradients() },
         rings: DEEP_EFFORT_LEVELS,
         ..RefineOptions::default()
     };

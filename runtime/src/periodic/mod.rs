@@ -28,7 +28,7 @@
 mod krylov;
 
 use crate::bilinear::BilinearModel;
-use crate::simulate::{Drive, ModelKind, PeriodEnd, PeriodMap, SimError};
+use crate::simulate::{Drive, ModelKind, PeriodEnd, PeriodMap, SimError, Trajectory};
 use krylov::{gmres, norm, ritz_moduli};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
@@ -150,6 +150,10 @@ pub struct PeriodicOptions {
     /// The time-stepping rule of the period map (docs/simulate.md#time-stepping).
     #[serde(default)]
     pub scheme: crate::simulate::Scheme,
+    /// Threads: with two, the Floquet analysis runs beside the last Newton steps. 0 takes
+    /// the machine's cores (at most two). The results do not depend on it.
+    #[serde(default)]
+    pub threads: usize,
 }
 
 impl Default for PeriodicOptions {
@@ -159,11 +163,23 @@ impl Default for PeriodicOptions {
             tolerance: 1e-10,
             max_newton: 10,
             krylov_dim: 40,
-            step_tolerance: 1e-14,
-            difference_step: 1e-7,
+            step_tolerance: 1e-13,
+            difference_step: 1e-6,
             floquet_dim: 10,
             scheme: crate::simulate::Scheme::Midpoint,
+            threads: 0,
         }
+    }
+}
+
+impl PeriodicOptions {
+    /// The defaults with the implicit steps solved to `1e-14`: for the refinement, whose
+    /// one-sided sensitivity differences (a relative step of `1e-7`) must resolve `1e-7`
+    /// residuals. The shooting alone does with `1e-13` and a difference step of `1e-6`: the
+    /// differences then carry about `1e-7` of noise, below the `1e-5` its linear solves
+    /// ever ask for.
+    pub fn for_gradients() -> Self {
+        PeriodicOptions { step_tolerance: 1e-14, ..PeriodicOptions::default() }
     }
 }
 
@@ -310,16 +326,12 @@ pub fn periodic_state(
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(model.n_inputs())?;
     check_options(opts)?;
-    let map = PeriodMap::with_scheme(
-        kind,
-        model,
-        (forcing.period(), opts.steps_per_period),
-        opts.step_tolerance,
-        opts.scheme,
-    )?;
+    let maps = workers(opts.threads, || {
+        PeriodMap::with_scheme(kind, model, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme)
+    })?;
     let held = Held::Coordinates(neutral_coordinates(kind, model));
-    let x = start_state(&map, model.parts.v_y, forcing, start)?;
-    shoot(map, forcing, x, &held, model.n_masses(), opts)
+    let x = start_state(&maps[0], model.parts.v_y, forcing, start)?;
+    shoot(maps, forcing, x, &held, model.n_masses(), opts)
 }
 
 /// The periodic steady state of the reduced equations (10) on a reduced plant's `R`
@@ -337,7 +349,10 @@ pub fn periodic_plant_state(
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(plant.n_inputs)?;
     check_options(opts)?;
-    let map = PeriodMap::for_plant(plant, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme)?;
+    let maps = workers(opts.threads, || {
+        PeriodMap::for_plant(plant, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme)
+    })?;
+    let map = &maps[0];
     if let Some(bad) = held.iter().find(|h| h.len() != plant.r) {
         return Err(PeriodicError::Invalid(format!("a held functional of length {} for R = {}", bad.len(), plant.r)));
     }
@@ -351,9 +366,22 @@ pub fn periodic_plant_state(
         })
         .collect();
     let held = Held::directions(&rows);
-    let x = start_state(&map, plant.v_y, forcing, start)?;
-    shoot(map, forcing, x, &held, plant.r, opts)
+    let x = start_state(map, plant.v_y, forcing, start)?;
+    shoot(maps, forcing, x, &held, plant.r, opts)
 }
+
+/// One period map per thread: `threads` of them (0: the machine's cores), at most
+/// [`MAX_THREADS`].
+fn workers(threads: usize, make: impl Fn() -> Result<PeriodMap, SimError>) -> Result<Vec<PeriodMap>, PeriodicError> {
+    let n = match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        t => t,
+    };
+    (0..n.clamp(1, MAX_THREADS)).map(|_| make().map_err(PeriodicError::from)).collect()
+}
+
+/// Threads the shooting can use: the Newton steps, and the Floquet analysis beside them.
+pub const MAX_THREADS: usize = 2;
 
 fn check_options(opts: &PeriodicOptions) -> Result<(), PeriodicError> {
     if !(opts.tolerance > 0.0 && opts.difference_step > 0.0) || opts.krylov_dim == 0 {
@@ -365,64 +393,130 @@ fn check_options(opts: &PeriodicOptions) -> Result<(), PeriodicError> {
 /// Newton-Krylov shooting on `map` from `x`, with the phase condition `held`; `n_masses`
 /// lattice coordinates lead `theta` (the rest are body angles, weighted in the Floquet start).
 fn shoot(
-    mut map: PeriodMap,
+    mut maps: Vec<PeriodMap>,
     forcing: &Forcing,
     mut x: Vec<f64>,
     held: &Held,
     n_masses: usize,
     opts: &PeriodicOptions,
 ) -> Result<PeriodicState, PeriodicError> {
-    let kind = map.kind();
+    let kind = maps[0].kind();
+    let (n_theta, len) = (maps[0].n_theta(), maps[0].state_len());
     let input = |t: f64| forcing.input(t);
+    let generic = floquet_start(n_masses, n_theta, len);
     let x_start = x.clone();
     let mut evals = 1;
-    let mut end = map.apply(&x, &input)?;
+    let (mut end, mut path) = maps[0].apply_recorded(&x, &input)?;
     let mut res = relative_residual(&end.state, &x);
     let mut iterations = 0;
-    while res > opts.tolerance {
-        if iterations == opts.max_newton {
-            return Err(PeriodicError::NoConvergence {
-                model: kind,
-                iterations,
-                residual: res,
-                tolerance: opts.tolerance,
-            });
+    let mut previous_res = None;
+    let floquet = |map: &mut PeriodMap, at: &Anchor| -> Result<(Vec<f64>, usize), PeriodicError> {
+        let probe = held.apply(&floquet_probe(&x_start, at.x, &generic));
+        let mut jac = Jacobian { map, input: &input, anchor: at, step: opts.difference_step, held, evals: 0 };
+        let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &probe, opts.floquet_dim.max(1))?;
+        Ok((leading, jac.evals))
+    };
+    let leading = std::thread::scope(|scope| -> Result<Vec<f64>, PeriodicError> {
+        // the Floquet analysis runs at the first iterate close to the state (always the same
+        // one, so the multipliers do not depend on the machine), beside the Newton steps
+        // when there is a second worker
+        let mut analysis: Option<Analysis<'_>> = None;
+        while res > opts.tolerance {
+            if iterations == opts.max_newton {
+                return Err(PeriodicError::NoConvergence {
+                    model: kind,
+                    iterations,
+                    residual: res,
+                    tolerance: opts.tolerance,
+                });
+            }
+            if analysis.is_none() && iterations > 0 && res <= FLOQUET_START {
+                analysis = Some(match maps.len() {
+                    1 => Analysis::Done(floquet(&mut maps[0], &Anchor { x: &x, fx: &end.state, near: &path })?),
+                    _ => {
+                        let mut map = maps.pop().ok_or_else(|| PeriodicError::Invalid("no worker map".into()))?;
+                        let (ax, afx, anear) = (x.clone(), end.state.clone(), path.clone());
+                        let floquet = &floquet;
+                        Analysis::Running(
+                            scope.spawn(move || floquet(&mut map, &Anchor { x: &ax, fx: &afx, near: &anear })),
+                        )
+                    }
+                });
+            }
+            iterations += 1;
+            let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
+            let anchor = Anchor { x: &x, fx: &end.state, near: &path };
+            let mut jac = Jacobian {
+                map: &mut maps[0],
+                input: &input,
+                anchor: &anchor,
+                step: opts.difference_step,
+                held,
+                evals: 0,
+            };
+            let eta = forcing_term(res, previous_res, opts.tolerance);
+            previous_res = Some(res);
+            let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
+            evals += step.applications;
+            let dx = held.apply(&step.x);
+            let (trial, used) = line_search(&mut maps[0], &input, &x, &dx, res)?;
+            evals += used;
+            if trial.res.is_nan() || trial.res >= res {
+                return Err(PeriodicError::NoConvergence {
+                    model: kind,
+                    iterations,
+                    residual: res,
+                    tolerance: opts.tolerance,
+                });
+            }
+            (x, end, path, res) = (trial.x, trial.end, trial.path, trial.res);
         }
-        iterations += 1;
-        let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
-        let mut jac = Jacobian {
-            map: &mut map,
-            input: &input,
-            x: &x,
-            fx: &end.state,
-            step: opts.difference_step,
-            held,
-            evals: 0,
+        let (leading, used) = match analysis {
+            Some(Analysis::Done(r)) => r,
+            Some(Analysis::Running(h)) => {
+                h.join().map_err(|_| PeriodicError::Invalid("the Floquet analysis thread panicked".into()))??
+            }
+            None => floquet(&mut maps[0], &Anchor { x: &x, fx: &end.state, near: &path })?,
         };
-        // forcing term: aim the linear solve at the tolerance, within the difference noise
-        let eta = (opts.tolerance / res).clamp(GMRES_FLOOR, GMRES_CEILING);
-        let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
-        evals += step.applications;
-        let dx = held.apply(&step.x);
-        let (nx, nend, nres, used) = line_search(&mut map, &input, &x, &dx, res)?;
         evals += used;
-        if nres.is_nan() || nres >= res {
-            return Err(PeriodicError::NoConvergence {
-                model: kind,
-                iterations,
-                residual: res,
-                tolerance: opts.tolerance,
-            });
-        }
-        (x, end, res) = (nx, nend, nres);
-    }
-    let probe = held.apply(&floquet_probe(&x_start, &x, n_masses, map.n_theta()));
-    let mut jac =
-        Jacobian { map: &mut map, input: &input, x: &x, fx: &end.state, step: opts.difference_step, held, evals: 0 };
-    let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &probe, opts.floquet_dim.max(1))?;
-    evals += jac.evals;
-    Ok(finish(kind, forcing, &map, x, &end, res, leading, (iterations, evals)))
+        Ok(leading)
+    })?;
+    Ok(finish(kind, forcing, &maps[0], x, &end, res, leading, (iterations, evals)))
 }
+
+/// The Floquet analysis runs at the first Newton iterate after the start whose relative
+/// residual is at most this (its multipliers differ from the state's by about as much), or
+/// at the state. Not at the start itself: its Arnoldi steps begin from the way the start
+/// has moved (the transient, rich in the slow directions), which is nothing there.
+const FLOQUET_START: f64 = 1e-4;
+
+/// Where the period map is linearized: a state, its period's end and trajectory.
+struct Anchor<'a> {
+    x: &'a [f64],
+    fx: &'a [f64],
+    near: &'a Trajectory,
+}
+
+/// The Floquet analysis: its result, or the worker computing it.
+enum Analysis<'scope> {
+    Done((Vec<f64>, usize)),
+    Running(std::thread::ScopedJoinHandle<'scope, Result<(Vec<f64>, usize), PeriodicError>>),
+}
+
+/// The relative accuracy asked of the linear solve of a Newton step at the residual `res`
+/// (Eisenstat and Walker's second choice): `0.9 (res / res_before)^2`, the accuracy the
+/// Newton step's own convergence can use (far from the solution the nonlinearity, not the
+/// linear solve, limits the step, and solving tighter only costs periods), but no tighter
+/// than what takes the residual to the tolerance in this step, and within the floor the
+/// directional differences' noise allows and the ceiling.
+fn forcing_term(res: f64, before: Option<f64>, tolerance: f64) -> f64 {
+    let enough = 0.5 * tolerance / res;
+    let newton = before.map_or(GMRES_CEILING, |b| FORCING_GAMMA * (res / b).powi(2));
+    newton.max(enough).clamp(GMRES_FLOOR, GMRES_CEILING)
+}
+
+/// The factor of [`forcing_term`].
+const FORCING_GAMMA: f64 = 0.9;
 
 /// GMRES is never asked for more than this relative accuracy (the directional differences
 /// carry about the step tolerance over the difference step).
@@ -432,31 +526,39 @@ const GMRES_CEILING: f64 = 1e-2;
 /// Step fractions tried along a Newton direction.
 const LINE_SEARCH: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
 
-/// Tries the damped Newton steps `x + lambda dx` until the residual falls; returns the new
-/// state, its period end, its residual and the periods integrated.
+/// A state tried by the line search: its period's end and trajectory, and its residual.
+struct Trial {
+    x: Vec<f64>,
+    end: PeriodEnd,
+    path: Trajectory,
+    res: f64,
+}
+
+/// Tries the damped Newton steps `x + lambda dx` until the residual falls; returns the best
+/// state tried and the periods integrated.
 fn line_search(
     map: &mut PeriodMap,
     input: &dyn Fn(f64) -> Vec<f64>,
     x: &[f64],
     dx: &[f64],
     res: f64,
-) -> Result<(Vec<f64>, PeriodEnd, f64, usize), PeriodicError> {
-    let mut best: Option<(Vec<f64>, PeriodEnd, f64)> = None;
+) -> Result<(Trial, usize), PeriodicError> {
+    let mut best: Option<Trial> = None;
     let mut used = 0;
     for lambda in LINE_SEARCH {
         let xt: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + lambda * b).collect();
         used += 1;
-        let Ok(e) = map.apply(&xt, input) else { continue };
-        let r = relative_residual(&e.state, &xt);
-        if best.as_ref().is_none_or(|b| r < b.2) {
-            best = Some((xt, e, r));
+        let Ok((end, path)) = map.apply_recorded(&xt, input) else { continue };
+        let r = relative_residual(&end.state, &xt);
+        if best.as_ref().is_none_or(|b| r < b.res) {
+            best = Some(Trial { x: xt, end, path, res: r });
         }
         if r < res {
             break;
         }
     }
     match best {
-        Some((xt, e, r)) => Ok((xt, e, r, used)),
+        Some(t) => Ok((t, used)),
         None => Err(PeriodicError::Invalid("every damped Newton step failed to integrate".into())),
     }
 }
@@ -534,13 +636,13 @@ impl Held {
 /// adds no direction.
 const HELD_INDEPENDENCE: f64 = 1e-8;
 
-/// The Jacobian action of the period map at `x` by one-sided directional differences,
-/// restricted to the directions that leave the held ones alone.
+/// The Jacobian action of the period map at the anchor by one-sided directional
+/// differences, restricted to the directions that leave the held ones alone.
 struct Jacobian<'a> {
     map: &'a mut PeriodMap,
-    input: &'a dyn Fn(f64) -> Vec<f64>,
-    x: &'a [f64],
-    fx: &'a [f64],
+    input: &'a (dyn Fn(f64) -> Vec<f64> + Sync),
+    /// The state, its period's end and trajectory (each perturbed period follows it).
+    anchor: &'a Anchor<'a>,
     step: f64,
     held: &'a Held,
     evals: usize,
@@ -554,11 +656,12 @@ impl Jacobian<'_> {
         if dn == 0.0 {
             return Ok(vec![0.0; d.len()]);
         }
-        let eps = self.step * norm(self.x).max(MIN_STATE_NORM) / dn;
-        let xp: Vec<f64> = self.x.iter().zip(&d).map(|(a, b)| a + eps * b).collect();
+        let a = self.anchor;
+        let eps = self.step * norm(a.x).max(MIN_STATE_NORM) / dn;
+        let xp: Vec<f64> = a.x.iter().zip(&d).map(|(x, b)| x + eps * b).collect();
         self.evals += 1;
-        let e = self.map.apply(&xp, self.input)?;
-        Ok(e.state.iter().zip(self.fx).map(|(a, b)| (a - b) / eps).collect())
+        let e = self.map.apply_near(&xp, self.input, a.near)?;
+        Ok(e.state.iter().zip(a.fx).map(|(p, q)| (p - q) / eps).collect())
     }
 
     /// `(I - dPhi_T P) d`.
@@ -573,13 +676,12 @@ const MIN_STATE_NORM: f64 = 1e-6;
 
 /// The start of the Floquet Arnoldi steps: the start's error `x_start - x*` (the transient a
 /// plain simulation from there would see) plus a tenth of a generic vector (every direction).
-fn floquet_probe(x_start: &[f64], x: &[f64], n_masses: usize, n_theta: usize) -> Vec<f64> {
+fn floquet_probe(x_start: &[f64], x: &[f64], generic: &[f64]) -> Vec<f64> {
     let err: Vec<f64> = x_start.iter().zip(x).map(|(a, b)| a - b).collect();
-    let generic = floquet_start(n_masses, n_theta, x.len());
-    let (en, gn) = (norm(&err), norm(&generic));
+    let (en, gn) = (norm(&err), norm(generic));
     let we = if en > 0.0 { 1.0 / en } else { 0.0 };
     let wg = if gn > 0.0 { GENERIC_SHARE / gn } else { 0.0 };
-    err.iter().zip(&generic).map(|(e, g)| we * e + wg * g).collect()
+    err.iter().zip(generic).map(|(e, g)| we * e + wg * g).collect()
 }
 
 /// Weight of the generic part of the Floquet start vector.

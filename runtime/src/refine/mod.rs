@@ -95,7 +95,7 @@ impl Default for RefineOptions {
             basis: BasisSpec::default(),
             // L-stable steps: with the midpoint rule the lattice modes a step does not
             // resolve stay nearly undamped and stall the sensitivity solves (docs/refinement.md)
-            periodic: PeriodicOptions { scheme: crate::simulate::Scheme::Sdirk2, ..PeriodicOptions::default() },
+            periodic: PeriodicOptions { scheme: crate::simulate::Scheme::Sdirk2, ..PeriodicOptions::for_gradients() },
             sqp: SqpOptions::default(),
             rings: 4,
             ascent_steps: 3,

@@ -14,7 +14,7 @@ use super::space::ParamSpace;
 use super::RefineError;
 use crate::bilinear::BilinearModel;
 use crate::periodic::{neutral_coordinates, periodic_state, pin, PeriodicOptions, PeriodicState, Start};
-use crate::simulate::{ModelKind, PeriodMap};
+use crate::simulate::{ModelKind, PeriodEnd, PeriodMap, Trajectory};
 
 /// Relative step of the central directional differences (the input sensitivities).
 const CENTRAL_STEP: f64 = 1e-5;
@@ -169,8 +169,14 @@ impl<'a> Evaluator<'a> {
         Ok(Point { p: p.to_vec(), state: st })
     }
 
-    /// `(dPhi, dD)` along `(d, dp)` at `(x, p)` by central differences.
-    fn action(&mut self, x: &[f64], p: &[f64], d: &[f64], dp: &[f64]) -> Result<(Vec<f64>, [f64; 3]), RefineError> {
+    /// `(dPhi, dD)` along `(d, dp)` at `(x, p)` by central differences (both periods follow
+    /// the trajectory `near` of the period from `(x, p)`).
+    fn action(
+        &mut self,
+        (x, p): (&[f64], &[f64]),
+        (d, dp): (&[f64], &[f64]),
+        near: &Trajectory,
+    ) -> Result<(Vec<f64>, [f64; 3]), RefineError> {
         let d = pin(d, &self.pinned);
         let nd = (norm(&d).powi(2) + norm(dp).powi(2)).sqrt();
         if nd == 0.0 {
@@ -185,19 +191,19 @@ impl<'a> Evaluator<'a> {
             let forcing = self.space.forcing(&ps);
             let input = |t: f64| forcing.input(t);
             self.periods += 1;
-            ends.push(self.map.apply(&xs, &input).map_err(|e| RefineError::Periodic(e.into()))?);
+            ends.push(self.map.apply_near(&xs, &input, near).map_err(|e| RefineError::Periodic(e.into()))?);
         }
         let ds = ends[0].state.iter().zip(&ends[1].state).map(|(a, b)| (a - b) / (2.0 * eps)).collect();
         let dd = [0, 1, 2].map(|i| (ends[0].displacement[i] - ends[1].displacement[i]) / (2.0 * eps));
         Ok((ds, dd))
     }
 
-    /// `(dPhi, dD)` along `(d, 0)` at `(x, p)` by one-sided differences from the end `base`.
+    /// `(dPhi, dD)` along `(d, 0)` at `(x, p)` by one-sided differences from the period
+    /// `base` (its end and trajectory; the perturbed period follows the trajectory).
     fn forward_action(
         &mut self,
-        x: &[f64],
-        p: &[f64],
-        base: &crate::simulate::PeriodEnd,
+        (x, p): (&[f64], &[f64]),
+        base: &(PeriodEnd, Trajectory),
         d: &[f64],
     ) -> Result<(Vec<f64>, [f64; 3]), RefineError> {
         let d = pin(d, &self.pinned);
@@ -210,9 +216,9 @@ impl<'a> Evaluator<'a> {
         let forcing = self.space.forcing(p);
         let input = |t: f64| forcing.input(t);
         self.periods += 1;
-        let end = self.map.apply(&xs, &input).map_err(|e| RefineError::Periodic(e.into()))?;
-        let ds = end.state.iter().zip(&base.state).map(|(a, b)| (a - b) / eps).collect();
-        let dd = [0, 1, 2].map(|i| (end.displacement[i] - base.displacement[i]) / eps);
+        let end = self.map.apply_near(&xs, &input, &base.1).map_err(|e| RefineError::Periodic(e.into()))?;
+        let ds = end.state.iter().zip(&base.0.state).map(|(a, b)| (a - b) / eps).collect();
+        let dd = [0, 1, 2].map(|i| (end.displacement[i] - base.0.displacement[i]) / eps);
         Ok((ds, dd))
     }
 
@@ -234,15 +240,15 @@ impl<'a> Evaluator<'a> {
         let forcing = self.space.forcing(&pt.p);
         let input = |t: f64| forcing.input(t);
         self.periods += 1;
-        let base = self.map.apply(&x, &input).map_err(|e| RefineError::Periodic(e.into()))?;
+        let base = self.map.apply_recorded(&x, &input).map_err(|e| RefineError::Periodic(e.into()))?;
         let mut basis = Recycled { steps: self.map.steps(), scheme: self.map.scheme(), ..Recycled::default() };
         let mut grad = Vec::with_capacity(n);
         for k in 0..n {
             let mut e = vec![0.0; n];
             e[k] = 1.0;
-            let (b, bd) = self.action(&x, &pt.p, &vec![0.0; x.len()], &e)?;
+            let (b, bd) = self.action((&x, &pt.p), (&vec![0.0; x.len()], &e), &base.1)?;
             let xd = basis.solve(&b, &mut |u: &[f64]| {
-                let (ju, jd) = self.forward_action(&x, &pt.p, &base, u)?;
+                let (ju, jd) = self.forward_action((&x, &pt.p), &base, u)?;
                 Ok((u.iter().zip(&ju).map(|(a, b)| a - b).collect(), jd))
             })?;
             let dd: Vec<f64> = (0..3).map(|i| bd[i] + xd[i]).collect();

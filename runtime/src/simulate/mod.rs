@@ -39,7 +39,7 @@ use stepper::run;
 
 pub use error::SimError;
 pub use period::PeriodMap;
-pub use stepper::PeriodEnd;
+pub use stepper::{PeriodEnd, Trajectory};
 
 /// Which equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -154,6 +154,14 @@ impl Scheme {
         match self {
             Scheme::Midpoint => h,
             Scheme::Sdirk2 => 2.0 * SDIRK2_GAMMA * h,
+        }
+    }
+
+    /// Implicit solves per time step: one midpoint solve, or two SDIRK stages.
+    pub fn stages(self) -> usize {
+        match self {
+            Scheme::Midpoint => 1,
+            Scheme::Sdirk2 => 2,
         }
     }
 

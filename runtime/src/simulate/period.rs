@@ -1,7 +1,7 @@
 //! The period map: the simulator's implicit midpoint steps over one period from a given
 //! state, for shooting methods (`crate::periodic`).
 
-use super::stepper::{one_period, PeriodEnd};
+use super::stepper::{one_period, Guide, PeriodEnd, Trajectory};
 use super::{bilinear, full, plant_dyn, reduced, Dynamics, ModelKind, Scheme, SimError, SimOptions, SDIRK2_GAMMA};
 use crate::bilinear::BilinearModel;
 use wing_model::ReducedPlant;
@@ -14,7 +14,7 @@ const MIN_STEPS: usize = super::MIN_STEPS_PER_PERIOD;
 /// depends on them); their change over the period is returned beside the state.
 pub struct PeriodMap {
     kind: ModelKind,
-    dyn_: Box<dyn Dynamics>,
+    dyn_: Box<dyn Dynamics + Send>,
     period: f64,
     steps: usize,
     opts: SimOptions,
@@ -43,7 +43,7 @@ impl PeriodMap {
     ) -> Result<Self, SimError> {
         check(period, steps, newton_tol)?;
         let h = scheme.stage_step(period / steps as f64);
-        let dyn_: Box<dyn Dynamics> = match kind {
+        let dyn_: Box<dyn Dynamics + Send> = match kind {
             ModelKind::Reduced => Box::new(reduced::Reduced::new(model, h)?),
             ModelKind::Bilinear => Box::new(bilinear::Bilinear::new(model, h)?),
             ModelKind::Nonlinear => {
@@ -71,7 +71,7 @@ impl PeriodMap {
     ) -> Result<Self, SimError> {
         check(period, steps, newton_tol)?;
         // the plant's dynamics take the step at each preparation, none is built in
-        let dyn_: Box<dyn Dynamics> = Box::new(plant_dyn::PlantDynamics::new(plant)?);
+        let dyn_: Box<dyn Dynamics + Send> = Box::new(plant_dyn::PlantDynamics::new(plant)?);
         let opts = SimOptions { newton_tol, scheme, ..SimOptions::default() };
         Ok(PeriodMap { kind: ModelKind::Reduced, dyn_, period, steps, opts })
     }
@@ -114,10 +114,50 @@ impl PeriodMap {
 
     /// `Phi_T(state)` for the input `u(t)` (one torque per actuator), from `t = 0`.
     pub fn apply(&mut self, state: &[f64], input: &dyn Fn(f64) -> Vec<f64>) -> Result<PeriodEnd, SimError> {
+        Ok(self.run(state, input, Guide::default())?.0)
+    }
+
+    /// [`PeriodMap::apply`], also returning the period's trajectory (every implicit solve's
+    /// increment) for [`PeriodMap::apply_near`]. A model too large for the trajectory to fit in
+    /// [`MAX_TRAJECTORY_BYTES`] returns an empty one (which guides nothing).
+    pub fn apply_recorded(
+        &mut self,
+        state: &[f64],
+        input: &dyn Fn(f64) -> Vec<f64>,
+    ) -> Result<(PeriodEnd, Trajectory), SimError> {
+        let solves = self.steps * self.opts.scheme.stages();
+        let bytes = solves.saturating_mul(self.state_len()).saturating_mul(std::mem::size_of::<f64>());
+        let (end, recorded) = self.run(state, input, Guide { follow: None, record: bytes <= MAX_TRAJECTORY_BYTES })?;
+        Ok((end, recorded.unwrap_or_default()))
+    }
+
+    /// [`PeriodMap::apply`] from a state near the one `near` was recorded from: each implicit
+    /// solve starts from the recorded increment plus the perturbation of the solve before, so
+    /// the Newton iterations (to the same tolerance) start close and end sooner. The result is
+    /// the same map to the step tolerance: only where the iterations start changes.
+    pub fn apply_near(
+        &mut self,
+        state: &[f64],
+        input: &dyn Fn(f64) -> Vec<f64>,
+        near: &Trajectory,
+    ) -> Result<PeriodEnd, SimError> {
+        Ok(self.run(state, input, Guide { follow: Some(near), record: false })?.0)
+    }
+
+    fn run(
+        &mut self,
+        state: &[f64],
+        input: &dyn Fn(f64) -> Vec<f64>,
+        guide: Guide<'_>,
+    ) -> Result<(PeriodEnd, Option<Trajectory>), SimError> {
         let h = self.period / self.steps as f64;
-        one_period(self.kind, self.dyn_.as_mut(), input, (0.0, h, self.steps), &self.opts, state)
+        one_period(self.kind, self.dyn_.as_mut(), input, (0.0, h, self.steps), &self.opts, state, guide)
     }
 }
+
+/// The largest trajectory [`PeriodMap::apply_recorded`] keeps (a 25,600-mass model's
+/// period of 200 SDIRK steps takes about 82 MB).
+pub const MAX_TRAJECTORY_BYTES: usize = 256 << 20;
 
 /// Relative size of the central differences that linearize the midpoint residual (exact
 /// for the quadratic velocity terms; the rest is linear or smooth at the reference).

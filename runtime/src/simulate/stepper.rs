@@ -22,6 +22,9 @@ const STALL_RATIO: f64 = 0.5;
 const STALL_TOLERANCE_FACTOR: f64 = 300.0;
 /// Iterations before a stall may be declared.
 const STALL_MIN_ITERATIONS: usize = 2;
+/// A contraction rate at least this large is not trusted for the error estimate (the
+/// correction itself must then be below the tolerance).
+const MAX_RATE: f64 = 0.5;
 
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
@@ -45,6 +48,44 @@ enum Newton {
     Exhausted(usize),
     /// The correction stopped being finite.
     Diverged,
+}
+
+/// The increments of every implicit solve of one period, in solve order (one per midpoint
+/// step, two per SDIRK step): recorded on one period, they predict the solves of a nearby
+/// one (a directional difference of the period map starts a relative `1e-7` away), whose
+/// Newton iterations then start far closer than any extrapolation in time gets them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    /// Length of one increment.
+    width: usize,
+    /// The increments, one after another.
+    increments: Vec<f64>,
+}
+
+impl Trajectory {
+    /// Solves recorded.
+    pub fn len(&self) -> usize {
+        self.increments.len().checked_div(self.width).unwrap_or(0)
+    }
+
+    /// Whether nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The increment of solve `i`, when recorded with this width.
+    fn increment(&self, i: usize, width: usize) -> Option<&[f64]> {
+        (width == self.width).then(|| self.increments.get(i * width..(i + 1) * width)).flatten()
+    }
+}
+
+/// How a period's solves are predicted and whether they are kept.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Guide<'g> {
+    /// A nearby period's increments, the predictor of this one's solves.
+    pub follow: Option<&'g Trajectory>,
+    /// Keep this period's increments.
+    pub record: bool,
 }
 
 /// The state of the integration: the current step `(theta, x)`, the increment `delta` of
@@ -74,6 +115,14 @@ struct Stepper<'a> {
     refreshes: usize,
     iterations_total: usize,
     iterations_max: usize,
+    /// The trajectory this run follows, and the one it records.
+    follow: Option<&'a Trajectory>,
+    recorded: Option<Trajectory>,
+    /// Implicit solves so far (the index into the followed trajectory).
+    solves: usize,
+    /// Per stage (one for the midpoint rule, two for SDIRK), the last converged increment
+    /// minus the followed one: the perturbation carried into the next predictor.
+    offsets: [Vec<f64>; 2],
 }
 
 impl<'a> Stepper<'a> {
@@ -98,13 +147,59 @@ impl<'a> Stepper<'a> {
             refreshes: 0,
             iterations_total: 0,
             iterations_max: 0,
+            follow: None,
+            recorded: None,
+            solves: 0,
+            offsets: [vec![0.0; nx], vec![0.0; nx]],
         }
+    }
+
+    /// Follows and records trajectories as `guide` says.
+    fn guided(mut self, guide: Guide<'a>) -> Self {
+        self.follow = guide.follow;
+        self.recorded = guide.record.then(|| Trajectory { width: self.x.len(), increments: Vec::new() });
+        self
+    }
+
+    /// The stage slot of the current solve (SDIRK alternates two stages).
+    fn slot(&self) -> usize {
+        match self.opts.scheme {
+            Scheme::Midpoint => 0,
+            Scheme::Sdirk2 => self.solves % 2,
+        }
+    }
+
+    /// Replaces the predictor by the followed trajectory's increment plus the perturbation
+    /// of the last solve of the same stage, when there is a followed increment.
+    fn follow_predictor(&mut self) {
+        let (i, slot) = (self.solves, self.slot());
+        if let Some(g) = self.follow.and_then(|t| t.increment(i, self.delta.len())) {
+            for ((d, gi), o) in self.delta.iter_mut().zip(g).zip(&self.offsets[slot]) {
+                *d = gi + o;
+            }
+        }
+    }
+
+    /// Records the converged increment and its perturbation from the followed one.
+    fn after_solve(&mut self) {
+        let (i, slot) = (self.solves, self.slot());
+        if let Some(g) = self.follow.and_then(|t| t.increment(i, self.delta.len())) {
+            for ((o, gi), d) in self.offsets[slot].iter_mut().zip(g).zip(&self.delta) {
+                *o = d - gi;
+            }
+        }
+        if let Some(r) = &mut self.recorded {
+            r.increments.extend_from_slice(&self.delta);
+        }
+        self.solves += 1;
     }
 
     /// Simplified Newton on the midpoint equations with the prepared matrix.
     fn newton(&mut self, bu: &[f64]) -> Newton {
         let (h, nt) = (self.h, self.nt);
         let mut prev = f64::INFINITY;
+        // the contraction per iteration, once this step has shown one
+        let mut rate = None;
         for it in 1..=self.opts.max_newton {
             let mut r = self.dyn_.residual(&self.theta_m, &self.x_m, &self.delta, bu, h);
             self.dyn_.solve(&mut r);
@@ -120,7 +215,16 @@ impl<'a> Stepper<'a> {
             let tol = self.opts.newton_tol * scale;
             let stalled =
                 it > STALL_MIN_ITERATIONS && corr > STALL_RATIO * prev && corr <= STALL_TOLERANCE_FACTOR * tol;
-            if corr <= tol || corr == 0.0 || stalled {
+            if prev.is_finite() && prev > 0.0 {
+                rate = Some(corr / prev);
+            }
+            // the iteration converges linearly, so the error left after this correction is
+            // about rate / (1 - rate) times it (Hairer and Wanner's estimate)
+            let left = match rate {
+                Some(q) if q < MAX_RATE => q / (1.0 - q) * corr,
+                _ => corr,
+            };
+            if left <= tol || corr == 0.0 || stalled {
                 return Newton::Converged(it);
             }
             prev = corr;
@@ -139,6 +243,7 @@ impl<'a> Stepper<'a> {
     /// Solves the step whose midpoint is at `t_m` for `delta` (from the previous increment
     /// as predictor); a failure with a reused matrix is retried once with a fresh one.
     fn solve_step(&mut self, kind: ModelKind, t_m: f64, bu: &[f64]) -> Result<(), SimError> {
+        self.follow_predictor();
         let start = self.delta.clone();
         midpoint(self.h, self.nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
         if self.age >= self.opts.jacobian_reuse.max(1)
@@ -167,6 +272,7 @@ impl<'a> Stepper<'a> {
             }
             Newton::Diverged => return Err(SimError::Unstable { model: kind, t: t_m }),
         };
+        self.after_solve();
         self.age += 1;
         self.last_iterations = it;
         self.iterations_total += it;
@@ -454,6 +560,9 @@ pub struct PeriodEnd {
     pub iterations: usize,
 }
 
+/// A period's end and, when asked for, its recorded trajectory.
+pub(super) type RecordedPeriod = (PeriodEnd, Option<Trajectory>);
+
 /// `steps` steps of length `h` (of `opts.scheme`) from `state = (theta, theta', v)` at `t0`
 /// with the input `u(t)`: the same steps as [`run`], started from a given state instead of rest.
 pub(super) fn one_period(
@@ -463,27 +572,30 @@ pub(super) fn one_period(
     (t0, h, steps): (f64, f64, usize),
     opts: &SimOptions,
     state: &[f64],
-) -> Result<PeriodEnd, SimError> {
+    guide: Guide<'_>,
+) -> Result<RecordedPeriod, SimError> {
     let nt = dyn_.n_theta();
     let axes = dyn_.v_axes().to_vec();
     let nx = nt + axes.len();
     if state.len() != nt + nx {
         return Err(SimError::Invalid(format!("a state of length {} for {} unknowns", state.len(), nt + nx)));
     }
-    let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), state[..nt].to_vec(), state[nt..].to_vec());
+    let mut st =
+        Stepper::new(dyn_, opts, opts.scheme.stage_step(h), state[..nt].to_vec(), state[nt..].to_vec()).guided(guide);
     let mut sums = Sums::default();
     for step in 0..steps {
         st.step(kind, (t0, step, h), input, (&axes, None), &mut sums)?;
     }
     let mut end = st.theta;
     end.extend_from_slice(&st.x);
-    Ok(PeriodEnd {
+    let period = PeriodEnd {
         state: end,
         displacement: sums.pos,
         actuator_work: sums.work,
         dissipated: sums.diss,
         iterations: st.iterations_total,
-    })
+    };
+    Ok((period, st.recorded))
 }
 
 #[cfg(test)]

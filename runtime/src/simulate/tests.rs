@@ -364,3 +364,41 @@ fn newton_matrix_reuse_changes_the_iterations_not_the_motion() {
     assert!(max_diff(&a, &b) <= 1e-9 * scale, "{} against {scale}", max_diff(&a, &b));
     assert!((reused.mean_velocity / fresh.mean_velocity - 1.0).abs() < 1e-9);
 }
+
+/// A period that follows a nearby period's recorded trajectory ends where a plain one does
+/// (to the step tolerance) with fewer Newton iterations, for every model and both rules; the
+/// recording holds one increment per implicit solve.
+#[test]
+fn a_period_near_a_recorded_one_ends_where_a_plain_one_does() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 4e-3), 1.0);
+    let input = |t: f64| drive.input(t);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+        for scheme in [Scheme::Midpoint, Scheme::Sdirk2] {
+            let steps = 60;
+            let mut map = PeriodMap::with_scheme(kind, &bm, (drive.period(), steps), 1e-13, scheme).expect("map");
+            // a state on the way to the periodic one: two periods from a moving start
+            let mut x = vec![0.0; map.state_len()];
+            x[map.state_len() - 2] = 0.05;
+            for _ in 0..2 {
+                x = map.apply(&x, &input).expect("period").state;
+            }
+            let (_, path) = map.apply_recorded(&x, &input).expect("recorded period");
+            assert_eq!(path.len(), steps * scheme.stages(), "{kind} {scheme:?}");
+            let xp: Vec<f64> =
+                x.iter().enumerate().map(|(i, v)| v + 1e-7 * (1.0 + (i % 5) as f64) * v.abs().max(1e-3)).collect();
+            let plain = map.apply(&xp, &input).expect("plain");
+            let near = map.apply_near(&xp, &input, &path).expect("near");
+            let scale = plain.state.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let gap = plain.state.iter().zip(&near.state).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(gap <= 1e-10 * scale, "{kind} {scheme:?}: ends differ by {gap:e} of {scale:e}");
+            assert!(
+                near.iterations < plain.iterations,
+                "{kind} {scheme:?}: {} iterations near, {} plain",
+                near.iterations,
+                plain.iterations
+            );
+        }
+    }
+}
