@@ -61,6 +61,7 @@ pub fn refinement_json(r: &Refinement) -> Value {
         "amplitude_only_why": r.amplitude_only.why,
         "periodic_residual": r.periodic_residual,
         "floquet_max": r.floquet_max,
+        "floquet_converged": r.floquet_converged,
         "iterations": r.iterations,
         "kkt_residual": r.kkt,
         "converged": r.converged,
@@ -117,7 +118,10 @@ pub fn summary(r: &Refinement) -> String {
         ("refined nonlinear speed", format!("{:.6} m/s", r.nonlinear_mean_velocity)),
         ("refined effort", format!("{} N^2 m^2", format_f64(r.effort))),
         ("periodic residual", format!("{:.3e}", r.periodic_residual)),
-        ("largest Floquet multiplier", format!("{:.6}", r.floquet_max)),
+        (
+            "largest Floquet multiplier",
+            format!("{:.6}{}", r.floquet_max, if r.floquet_converged { "" } else { " (not converged)" }),
+        ),
         (
             "SQP iterations (KKT residual)",
             format!("{} ({})", r.iterations, r.kkt.map_or("-".into(), |k| format!("{k:.2e}"))),

@@ -142,7 +142,8 @@ fn print_periodic(s: &PeriodicSummary, out: Option<&std::path::Path>) {
         println!("  on R = {} reduced coordinates ({basis} basis; the state is over them)", r.modes);
     }
     println!("  residual |Phi_T(x) - x| / |x|  {:.3e}", s.residual);
-    println!("  largest Floquet multiplier    {:.6}", s.floquet_max);
+    let unconverged = if s.floquet_converged { "" } else { " (not converged: the largest may be larger)" };
+    println!("  largest Floquet multiplier    {:.6}{unconverged}", s.floquet_max);
     let v = s.mean_velocity_vector;
     println!(
         "  mean forward velocity         {:.6e} m/s (x {:.3e}, z {:.3e}; speed {:.6e})",

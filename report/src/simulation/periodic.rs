@@ -49,6 +49,9 @@ pub struct PeriodicSummary {
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
+    /// Whether the largest converged (otherwise `floquet_max` is the estimate after the most
+    /// Arnoldi steps, and the largest may be larger).
+    pub floquet_converged: bool,
     /// Mean forward (world y) velocity over a period, m/s.
     pub mean_velocity: f64,
     /// Mean velocity of the centre of mass (x, y, z), m/s.
@@ -133,6 +136,7 @@ pub fn periodic_summary(
         residual: p.residual,
         floquet_max: p.floquet_max,
         floquet_leading: p.floquet_leading.clone(),
+        floquet_converged: p.floquet_converged,
         mean_velocity: p.forward_velocity(),
         mean_velocity_vector: p.mean_velocity,
         speed: p.speed,

@@ -2,6 +2,7 @@
 //! steps and Arnoldi Ritz values for the Floquet multipliers.
 
 use nalgebra::DMatrix;
+use num_complex::Complex64;
 
 /// A linear operator given by its action, which may fail with `E`.
 pub(crate) type Operator<'a, E> = dyn FnMut(&[f64]) -> Result<Vec<f64>, E> + 'a;
@@ -109,27 +110,82 @@ pub(crate) fn gmres<E>(op: &mut Operator<'_, E>, b: &[f64], max_dim: usize, tol:
     Ok(GmresResult { x, applications: k })
 }
 
-/// The moduli of the Ritz values of `op` from `dim` Arnoldi steps started at `start`,
-/// largest first (approximations of the dominant eigenvalues).
-pub(crate) fn ritz_moduli<E>(op: &mut Operator<'_, E>, start: &[f64], dim: usize) -> Result<Vec<f64>, E> {
-    let Some(mut arn) = Arnoldi::new(start) else { return Ok(Vec::new()) };
-    for _ in 0..dim.max(1) {
-        let beta = arn.extend(op)?;
-        if !(beta > 0.0 && beta.is_finite()) {
-            break;
-        }
-    }
-    let k = arn.h.len();
-    let mut hm = DMatrix::<f64>::zeros(k, k);
-    for (j, col) in arn.h.iter().enumerate() {
-        for (i, &v) in col.iter().enumerate().take(k) {
-            hm[(i, j)] = v;
-        }
-    }
-    let mut m: Vec<f64> = hm.complex_eigenvalues().iter().map(|z| z.norm()).filter(|x| x.is_finite()).collect();
-    m.sort_by(|a, b| b.total_cmp(a));
-    Ok(m)
+/// The Ritz values of an Arnoldi run on the period map's Jacobian.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Ritz {
+    /// Their moduli, largest first (approximations of the dominant eigenvalues').
+    pub moduli: Vec<f64>,
+    /// Whether the dominant Ritz pair converged: its residual `|h_{m+1,m} y_m|` (`y` the
+    /// unit eigenvector of the Hessenberg matrix) fell below the tolerance times its modulus,
+    /// or the Krylov space became invariant.
+    pub converged: bool,
 }
+
+/// The Ritz values of `op` from Arnoldi steps started at `start`: `min_steps` at least,
+/// then until the dominant Ritz pair's residual is at most `tol` times its modulus, and at
+/// most `max_steps`. On the non-normal period maps of a damped lattice a fixed handful of
+/// steps is not enough: the dominant Ritz value climbs for tens of steps before it settles
+/// (docs/simulate.md#periodic-steady-states).
+pub(crate) fn ritz_values<E>(
+    op: &mut Operator<'_, E>,
+    start: &[f64],
+    (min_steps, max_steps): (usize, usize),
+    tol: f64,
+) -> Result<Ritz, E> {
+    let Some(mut arn) = Arnoldi::new(start) else { return Ok(Ritz { moduli: Vec::new(), converged: true }) };
+    let max_steps = max_steps.max(1);
+    loop {
+        let beta = arn.extend(op)?;
+        let k = arn.h.len();
+        let invariant = !(beta > 0.0 && beta.is_finite());
+        if !(invariant || k >= min_steps.min(max_steps)) {
+            continue;
+        }
+        let mut hm = DMatrix::<f64>::zeros(k, k);
+        for (j, col) in arn.h.iter().enumerate() {
+            for (i, &v) in col.iter().enumerate().take(k) {
+                hm[(i, j)] = v;
+            }
+        }
+        let eig = hm.complex_eigenvalues();
+        let mut moduli: Vec<f64> = eig.iter().map(|z| z.norm()).filter(|x| x.is_finite()).collect();
+        moduli.sort_by(|a, b| b.total_cmp(a));
+        let dominant =
+            eig.iter().copied().filter(|z| z.norm().is_finite()).max_by(|a, b| a.norm().total_cmp(&b.norm()));
+        let converged = invariant
+            || dominant
+                .is_some_and(|theta| ritz_residual(&hm, theta, beta) <= tol * theta.norm().max(f64::MIN_POSITIVE));
+        if converged || k >= max_steps {
+            return Ok(Ritz { moduli, converged });
+        }
+    }
+}
+
+/// `|beta y_k|` for the unit eigenvector `y` of `hm` at the eigenvalue `theta` (inverse
+/// iteration with a slightly shifted `theta`): the residual of the Ritz pair.
+fn ritz_residual(hm: &DMatrix<f64>, theta: Complex64, beta: f64) -> f64 {
+    let k = hm.nrows();
+    let shift = theta * (1.0 + RITZ_SHIFT) + Complex64::new(RITZ_SHIFT, 0.0);
+    let a = DMatrix::<Complex64>::from_fn(k, k, |i, j| {
+        Complex64::new(hm[(i, j)], 0.0) - if i == j { shift } else { Complex64::new(0.0, 0.0) }
+    });
+    let lu = a.lu();
+    let mut y = nalgebra::DVector::<Complex64>::from_fn(k, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..INVERSE_ITERATIONS {
+        let Some(z) = lu.solve(&y) else { return 0.0 };
+        let n = z.norm();
+        if !(n.is_finite() && n > 0.0) {
+            return f64::INFINITY;
+        }
+        y = z / Complex64::new(n, 0.0);
+    }
+    beta * y[k - 1].norm()
+}
+
+/// Relative shift of the inverse iteration (so the shifted matrix is not exactly singular).
+const RITZ_SHIFT: f64 = 1e-10;
+/// Inverse iterations for the Ritz vector.
+const INVERSE_ITERATIONS: usize = 3;
 
 #[cfg(test)]
 mod tests {
@@ -152,9 +208,31 @@ mod tests {
     }
 
     #[test]
-    fn ritz_values_find_the_dominant_eigenvalue() {
+    fn ritz_values_find_the_dominant_eigenvalue_and_say_when_they_converged() {
         let d = vec![0.1, -0.7, 0.05, 0.3, 0.01, 0.2];
-        let m = ritz_moduli(&mut diag(d), &[1.0; 6], 6).unwrap();
-        assert!((m[0] - 0.7).abs() < 1e-10, "{m:?}");
+        let r = ritz_values(&mut diag(d), &[1.0; 6], (2, 6), 1e-8).unwrap();
+        assert!((r.moduli[0] - 0.7).abs() < 1e-10, "{r:?}");
+        assert!(r.converged);
+    }
+
+    /// A non-normal map whose dominant eigenvalue a short Arnoldi run gets wrong: the
+    /// iteration goes on until the Ritz residual is small, or reports that it did not get there.
+    #[test]
+    fn ritz_values_go_on_until_the_dominant_pair_converges() {
+        // upper bidiagonal: eigenvalues on the diagonal (0.95 the largest, at the far end,
+        // where the start is weakest), each coordinate driving the one before
+        let n = 60;
+        const COUPLING: f64 = 0.3;
+        let diag_of = |i: usize| if i == n - 1 { 0.95 } else { 0.3 + 0.2 * (i as f64 / n as f64) };
+        let mut op = |x: &[f64]| -> Result<Vec<f64>, ()> {
+            Ok((0..n).map(|i| diag_of(i) * x[i] + if i + 1 < n { COUPLING * x[i + 1] } else { 0.0 }).collect())
+        };
+        let start: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let short = ritz_values(&mut op, &start, (4, 4), 1e-3).unwrap();
+        // four steps are off, and know it
+        assert!(!short.converged && (short.moduli[0] - 0.95).abs() > 0.02, "{short:?}");
+        let long = ritz_values(&mut op, &start, (4, n), 1e-3).unwrap();
+        assert!(long.converged, "{long:?}");
+        assert!((long.moduli[0] - 0.95).abs() < 1e-3, "{long:?}");
     }
 }

@@ -29,7 +29,7 @@ mod krylov;
 
 use crate::bilinear::BilinearModel;
 use crate::simulate::{Drive, ModelKind, PeriodEnd, PeriodMap, SimError, Trajectory};
-use krylov::{gmres, norm, ritz_moduli};
+use krylov::{gmres, norm, ritz_values, Ritz};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use wing_model::ReducedPlant;
@@ -145,8 +145,12 @@ pub struct PeriodicOptions {
     pub step_tolerance: f64,
     /// Relative size of the directional-difference perturbation.
     pub difference_step: f64,
-    /// Arnoldi steps for the Floquet multipliers.
+    /// Most Arnoldi steps for the Floquet multipliers (they stop sooner once the dominant
+    /// one has converged to `floquet_tolerance`).
     pub floquet_dim: usize,
+    /// Relative residual at which the dominant Floquet multiplier counts as converged.
+    #[serde(default = "default_floquet_tolerance")]
+    pub floquet_tolerance: f64,
     /// The time-stepping rule of the period map (docs/simulate.md#time-stepping).
     #[serde(default)]
     pub scheme: crate::simulate::Scheme,
@@ -165,12 +169,20 @@ impl Default for PeriodicOptions {
             krylov_dim: 40,
             step_tolerance: 1e-13,
             difference_step: 1e-6,
-            floquet_dim: 10,
+            floquet_dim: 60,
+            floquet_tolerance: default_floquet_tolerance(),
             scheme: crate::simulate::Scheme::Midpoint,
             threads: 0,
         }
     }
 }
+
+fn default_floquet_tolerance() -> f64 {
+    1e-3
+}
+
+/// Fewest Arnoldi steps of the Floquet analysis.
+const FLOQUET_MIN_STEPS: usize = 6;
 
 impl PeriodicOptions {
     /// The defaults with the implicit steps solved to `1e-14`: for the refinement, whose
@@ -207,6 +219,11 @@ pub struct PeriodicState {
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
+    /// Whether the largest converged (its Arnoldi residual fell below
+    /// [`PeriodicOptions::floquet_tolerance`]); when not, `floquet_max` is the estimate after
+    /// [`PeriodicOptions::floquet_dim`] steps, and the largest may be larger.
+    #[serde(default)]
+    pub floquet_converged: bool,
     /// Mean velocity of the centre of mass `(r_t(T) - r_t(0)) / T` (x, y, z), m/s. A free
     /// body's heading is neutral: a gait that also drives side motion has a family of
     /// periodic states rotated about the vertical, and this vector belongs to the one the
@@ -410,13 +427,14 @@ fn shoot(
     let mut res = relative_residual(&end.state, &x);
     let mut iterations = 0;
     let mut previous_res = None;
-    let floquet = |map: &mut PeriodMap, at: &Anchor| -> Result<(Vec<f64>, usize), PeriodicError> {
+    let floquet = |map: &mut PeriodMap, at: &Anchor| -> Result<(Ritz, usize), PeriodicError> {
         let probe = held.apply(&floquet_probe(&x_start, at.x, &generic));
         let mut jac = Jacobian { map, input: &input, anchor: at, step: opts.difference_step, held, evals: 0 };
-        let leading = ritz_moduli(&mut |d: &[f64]| jac.apply(d), &probe, opts.floquet_dim.max(1))?;
-        Ok((leading, jac.evals))
+        let steps = (FLOQUET_MIN_STEPS, opts.floquet_dim.max(1));
+        let ritz = ritz_values(&mut |d: &[f64]| jac.apply(d), &probe, steps, opts.floquet_tolerance)?;
+        Ok((ritz, jac.evals))
     };
-    let leading = std::thread::scope(|scope| -> Result<Vec<f64>, PeriodicError> {
+    let ritz = std::thread::scope(|scope| -> Result<Ritz, PeriodicError> {
         // the Floquet analysis runs at the first iterate close to the state (always the same
         // one, so the multipliers do not depend on the machine), beside the Newton steps
         // when there is a second worker
@@ -471,7 +489,7 @@ fn shoot(
             }
             (x, end, path, res) = (trial.x, trial.end, trial.path, trial.res);
         }
-        let (leading, used) = match analysis {
+        let (ritz, used) = match analysis {
             Some(Analysis::Done(r)) => r,
             Some(Analysis::Running(h)) => {
                 h.join().map_err(|_| PeriodicError::Invalid("the Floquet analysis thread panicked".into()))??
@@ -479,9 +497,9 @@ fn shoot(
             None => floquet(&mut maps[0], &Anchor { x: &x, fx: &end.state, near: &path })?,
         };
         evals += used;
-        Ok(leading)
+        Ok(ritz)
     })?;
-    Ok(finish(kind, forcing, &maps[0], x, &end, res, leading, (iterations, evals)))
+    Ok(finish(kind, forcing, &maps[0], x, &end, res, ritz, (iterations, evals)))
 }
 
 /// The Floquet analysis runs at the first Newton iterate after the start whose relative
@@ -499,8 +517,8 @@ struct Anchor<'a> {
 
 /// The Floquet analysis: its result, or the worker computing it.
 enum Analysis<'scope> {
-    Done((Vec<f64>, usize)),
-    Running(std::thread::ScopedJoinHandle<'scope, Result<(Vec<f64>, usize), PeriodicError>>),
+    Done((Ritz, usize)),
+    Running(std::thread::ScopedJoinHandle<'scope, Result<(Ritz, usize), PeriodicError>>),
 }
 
 /// The relative accuracy asked of the linear solve of a Newton step at the residual `res`
@@ -724,7 +742,7 @@ fn finish(
     x: Vec<f64>,
     end: &PeriodEnd,
     residual: f64,
-    leading: Vec<f64>,
+    ritz: Ritz,
     (iterations, period_evaluations): (usize, usize),
 ) -> PeriodicState {
     let t = map.period();
@@ -737,8 +755,9 @@ fn finish(
         velocity_axes: map.velocity_axes().to_vec(),
         state: x,
         residual,
-        floquet_max: leading.first().copied().unwrap_or(0.0),
-        floquet_leading: leading.into_iter().take(FLOQUET_REPORTED).collect(),
+        floquet_max: ritz.moduli.first().copied().unwrap_or(0.0),
+        floquet_leading: ritz.moduli.into_iter().take(FLOQUET_REPORTED).collect(),
+        floquet_converged: ritz.converged,
         mean_velocity: end.displacement.map(|d| d / t),
         speed: end.displacement.iter().map(|d| (d / t).powi(2)).sum::<f64>().sqrt(),
         effort: forcing.effort(),

@@ -163,6 +163,8 @@ pub struct Refinement {
     pub periodic_residual: f64,
     /// Its largest Floquet multiplier modulus (non-neutral directions).
     pub floquet_max: f64,
+    /// Whether that multiplier converged ([`crate::periodic::PeriodicState::floquet_converged`]).
+    pub floquet_converged: bool,
     /// SQP iterations (gradient evaluations of the optimizer).
     pub iterations: usize,
     /// The KKT residual reached (None without an optimization).
@@ -342,6 +344,7 @@ pub fn refine(
         effort: space.effort(&last.p),
         periodic_residual: last.state.residual,
         floquet_max: last.state.floquet_max,
+        floquet_converged: last.state.floquet_converged,
         iterations: sqp_out.as_ref().map_or(0, |o| o.iterations),
         kkt: sqp_out.as_ref().map(|o| o.kkt),
         converged: sqp_out.as_ref().is_some_and(|o| o.converged),
