@@ -241,6 +241,13 @@ fn one_thread_and_two_give_the_same_periodic_state() {
     };
     let (one, two) = (solve(1), solve(2));
     assert!(one.residual < RESIDUAL, "residual {}", one.residual);
+    // the analysis ran at an iterate before the state: the case where the threads differ
+    assert!(
+        one.floquet_iterate > 0 && one.floquet_iterate < one.iterations,
+        "{} of {}",
+        one.floquet_iterate,
+        one.iterations
+    );
     assert_eq!(one.state, two.state);
     assert_eq!(one.floquet_leading, two.floquet_leading);
     assert_eq!(one.period_evaluations, two.period_evaluations);

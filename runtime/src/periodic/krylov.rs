@@ -113,17 +113,17 @@ pub(crate) fn gmres<E>(op: &mut Operator<'_, E>, b: &[f64], max_dim: usize, tol:
 /// The Ritz values of an Arnoldi run on the period map's Jacobian.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Ritz {
-    /// Their moduli, largest first (approximations of the dominant eigenvalues').
+    /// Their moduli, largest first (approximations of those of the dominant eigenvalues).
     pub moduli: Vec<f64>,
-    /// Whether the dominant Ritz pair converged: its residual `|h_{m+1,m} y_m|` (`y` the
-    /// unit eigenvector of the Hessenberg matrix) fell below the tolerance times its modulus,
-    /// or the Krylov space became invariant.
+    /// Whether the leading [`RITZ_CONVERGED`] Ritz pairs converged: each residual
+    /// `|h_{m+1,m} y_m|` (`y` the unit eigenvector of the Hessenberg matrix) fell below the
+    /// tolerance times its modulus, or the Krylov space became invariant.
     pub converged: bool,
 }
 
 /// The Ritz values of `op` from Arnoldi steps started at `start`: `min_steps` at least,
-/// then until the dominant Ritz pair's residual is at most `tol` times its modulus, and at
-/// most `max_steps`. On the non-normal period maps of a damped lattice a fixed handful of
+/// then until each of the leading [`RITZ_CONVERGED`] Ritz pairs has a residual of at most
+/// `tol` times its modulus, and at most `max_steps`. On the non-normal period maps of a damped lattice a fixed handful of
 /// steps is not enough: the dominant Ritz value climbs for tens of steps before it settles
 /// (docs/simulate.md#periodic-steady-states).
 pub(crate) fn ritz_values<E>(
@@ -137,8 +137,11 @@ pub(crate) fn ritz_values<E>(
     loop {
         let beta = arn.extend(op)?;
         let k = arn.h.len();
-        let invariant = !(beta > 0.0 && beta.is_finite());
-        if !(invariant || k >= min_steps.min(max_steps)) {
+        // a zero new vector: the space is invariant and its Ritz values are eigenvalues; a
+        // non-finite one ends the run unconverged
+        let invariant = beta == 0.0;
+        let broken = !beta.is_finite();
+        if !(invariant || broken || k >= min_steps.min(max_steps)) {
             continue;
         }
         let mut hm = DMatrix::<f64>::zeros(k, k);
@@ -147,15 +150,20 @@ pub(crate) fn ritz_values<E>(
                 hm[(i, j)] = v;
             }
         }
-        let eig = hm.complex_eigenvalues();
-        let mut moduli: Vec<f64> = eig.iter().map(|z| z.norm()).filter(|x| x.is_finite()).collect();
-        moduli.sort_by(|a, b| b.total_cmp(a));
-        let dominant =
-            eig.iter().copied().filter(|z| z.norm().is_finite()).max_by(|a, b| a.norm().total_cmp(&b.norm()));
-        let converged = invariant
-            || dominant
-                .is_some_and(|theta| ritz_residual(&hm, theta, beta) <= tol * theta.norm().max(f64::MIN_POSITIVE));
-        if converged || k >= max_steps {
+        let mut eig: Vec<Complex64> =
+            hm.complex_eigenvalues().iter().copied().filter(|z| z.norm().is_finite()).collect();
+        eig.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+        let moduli: Vec<f64> = eig.iter().map(|z| z.norm()).collect();
+        // the leading few must all have converged: a dominant Ritz value can settle on an
+        // eigenvalue while a larger one, hardly in the start vector, is still forming
+        let converged = !broken
+            && (invariant
+                || !eig.is_empty()
+                    && eig
+                        .iter()
+                        .take(RITZ_CONVERGED)
+                        .all(|&theta| ritz_residual(&hm, theta, beta) <= tol * theta.norm().max(f64::MIN_POSITIVE)));
+        if converged || broken || k >= max_steps {
             return Ok(Ritz { moduli, converged });
         }
     }
@@ -165,22 +173,25 @@ pub(crate) fn ritz_values<E>(
 /// iteration with a slightly shifted `theta`): the residual of the Ritz pair.
 fn ritz_residual(hm: &DMatrix<f64>, theta: Complex64, beta: f64) -> f64 {
     let k = hm.nrows();
-    let shift = theta * (1.0 + RITZ_SHIFT) + Complex64::new(RITZ_SHIFT, 0.0);
+    let shift = theta + Complex64::new(RITZ_SHIFT * (1.0 + theta.norm()), 0.0);
     let a = DMatrix::<Complex64>::from_fn(k, k, |i, j| {
         Complex64::new(hm[(i, j)], 0.0) - if i == j { shift } else { Complex64::new(0.0, 0.0) }
     });
     let lu = a.lu();
     let mut y = nalgebra::DVector::<Complex64>::from_fn(k, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
     for _ in 0..INVERSE_ITERATIONS {
-        let Some(z) = lu.solve(&y) else { return 0.0 };
+        let Some(z) = lu.solve(&y) else { return f64::INFINITY };
         let n = z.norm();
         if !(n.is_finite() && n > 0.0) {
             return f64::INFINITY;
         }
         y = z / Complex64::new(n, 0.0);
     }
-    beta * y[k - 1].norm()
+    y.iter().next_back().map_or(f64::INFINITY, |last| beta * last.norm())
 }
+
+/// How many leading Ritz values must converge.
+pub(crate) const RITZ_CONVERGED: usize = 4;
 
 /// Relative shift of the inverse iteration (so the shifted matrix is not exactly singular).
 const RITZ_SHIFT: f64 = 1e-10;

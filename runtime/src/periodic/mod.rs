@@ -22,8 +22,8 @@
 //!
 //! The result carries the residual `|Phi_T(x) - x| / |x|` (over every direction), the
 //! largest Floquet multiplier modulus over the non-neutral directions (Ritz values of
-//! `dPhi_T` from a few Arnoldi steps), the mean velocity `(r_t(T) - r_t(0)) / T`, the effort
-//! `mean(u^T u)` and the mean dissipated power.
+//! `dPhi_T` from Arnoldi steps until the leading ones converge), the mean velocity
+//! `(r_t(T) - r_t(0)) / T`, the effort `mean(u^T u)` and the mean dissipated power.
 
 mod krylov;
 
@@ -224,6 +224,9 @@ pub struct PeriodicState {
     /// [`PeriodicOptions::floquet_dim`] steps, and the largest may be larger.
     #[serde(default)]
     pub floquet_converged: bool,
+    /// The Newton iterate the Floquet analysis ran at (`iterations`: the state itself).
+    #[serde(default)]
+    pub floquet_iterate: usize,
     /// Mean velocity of the centre of mass `(r_t(T) - r_t(0)) / T` (x, y, z), m/s. A free
     /// body's heading is neutral: a gait that also drives side motion has a family of
     /// periodic states rotated about the vertical, and this vector belongs to the one the
@@ -343,12 +346,13 @@ pub fn periodic_state(
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(model.n_inputs())?;
     check_options(opts)?;
-    let maps = workers(opts.threads, || {
+    let make = || {
         PeriodMap::with_scheme(kind, model, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme)
-    })?;
+    };
+    let map = make()?;
     let held = Held::Coordinates(neutral_coordinates(kind, model));
-    let x = start_state(&maps[0], model.parts.v_y, forcing, start)?;
-    shoot(maps, forcing, x, &held, model.n_masses(), opts)
+    let x = start_state(&map, model.parts.v_y, forcing, start)?;
+    shoot((map, &make), forcing, x, &held, model.n_masses(), opts)
 }
 
 /// The periodic steady state of the reduced equations (10) on a reduced plant's `R`
@@ -366,10 +370,9 @@ pub fn periodic_plant_state(
 ) -> Result<PeriodicState, PeriodicError> {
     forcing.validate(plant.n_inputs)?;
     check_options(opts)?;
-    let maps = workers(opts.threads, || {
-        PeriodMap::for_plant(plant, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme)
-    })?;
-    let map = &maps[0];
+    let make =
+        || PeriodMap::for_plant(plant, (forcing.period(), opts.steps_per_period), opts.step_tolerance, opts.scheme);
+    let map = make()?;
     if let Some(bad) = held.iter().find(|h| h.len() != plant.r) {
         return Err(PeriodicError::Invalid(format!("a held functional of length {} for R = {}", bad.len(), plant.r)));
     }
@@ -383,50 +386,53 @@ pub fn periodic_plant_state(
         })
         .collect();
     let held = Held::directions(&rows);
-    let x = start_state(map, plant.v_y, forcing, start)?;
-    shoot(maps, forcing, x, &held, plant.r, opts)
+    let x = start_state(&map, plant.v_y, forcing, start)?;
+    shoot((map, &make), forcing, x, &held, plant.r, opts)
 }
 
-/// One period map per thread: `threads` of them (0: the machine's cores), at most
-/// [`MAX_THREADS`].
-fn workers(threads: usize, make: impl Fn() -> Result<PeriodMap, SimError>) -> Result<Vec<PeriodMap>, PeriodicError> {
+/// Threads the shooting uses for `threads` (0: the machine's cores), at most [`MAX_THREADS`].
+fn thread_count(threads: usize) -> usize {
     let n = match threads {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         t => t,
     };
-    (0..n.clamp(1, MAX_THREADS)).map(|_| make().map_err(PeriodicError::from)).collect()
+    n.clamp(1, MAX_THREADS)
 }
 
 /// Threads the shooting can use: the Newton steps, and the Floquet analysis beside them.
 pub const MAX_THREADS: usize = 2;
 
 fn check_options(opts: &PeriodicOptions) -> Result<(), PeriodicError> {
-    if !(opts.tolerance > 0.0 && opts.difference_step > 0.0) || opts.krylov_dim == 0 {
-        return Err(PeriodicError::Invalid("tolerance, difference step and Krylov dimension must be positive".into()));
+    if !(opts.tolerance > 0.0 && opts.difference_step > 0.0 && opts.floquet_tolerance > 0.0) || opts.krylov_dim == 0 {
+        return Err(PeriodicError::Invalid(
+            "tolerance, difference step, Floquet tolerance and Krylov dimension must be positive".into(),
+        ));
     }
     Ok(())
 }
 
 /// Newton-Krylov shooting on `map` from `x`, with the phase condition `held`; `n_masses`
 /// lattice coordinates lead `theta` (the rest are body angles, weighted in the Floquet start).
+/// `make` builds another period map like `map`, for the Floquet analysis's thread.
 fn shoot(
-    mut maps: Vec<PeriodMap>,
+    (mut map, make): (PeriodMap, &dyn Fn() -> Result<PeriodMap, SimError>),
     forcing: &Forcing,
     mut x: Vec<f64>,
     held: &Held,
     n_masses: usize,
     opts: &PeriodicOptions,
 ) -> Result<PeriodicState, PeriodicError> {
-    let kind = maps[0].kind();
-    let (n_theta, len) = (maps[0].n_theta(), maps[0].state_len());
+    let kind = map.kind();
+    let (n_theta, len) = (map.n_theta(), map.state_len());
     let input = |t: f64| forcing.input(t);
     let generic = floquet_start(n_masses, n_theta, len);
     let x_start = x.clone();
     let mut evals = 1;
-    let (mut end, mut path) = maps[0].apply_recorded(&x, &input)?;
+    let (mut end, mut path) = map.apply_recorded(&x, &input)?;
     let mut res = relative_residual(&end.state, &x);
     let mut iterations = 0;
     let mut previous_res = None;
+    let threads = thread_count(opts.threads);
     let floquet = |map: &mut PeriodMap, at: &Anchor| -> Result<(Ritz, usize), PeriodicError> {
         let probe = held.apply(&floquet_probe(&x_start, at.x, &generic));
         let mut jac = Jacobian { map, input: &input, anchor: at, step: opts.difference_step, held, evals: 0 };
@@ -434,72 +440,88 @@ fn shoot(
         let ritz = ritz_values(&mut |d: &[f64]| jac.apply(d), &probe, steps, opts.floquet_tolerance)?;
         Ok((ritz, jac.evals))
     };
-    let ritz = std::thread::scope(|scope| -> Result<Ritz, PeriodicError> {
+    let (ritz, floquet_iterate) = std::thread::scope(|scope| -> Result<((Ritz, usize), usize), PeriodicError> {
         // the Floquet analysis runs at the first iterate close to the state (always the same
-        // one, so the multipliers do not depend on the machine), beside the Newton steps
-        // when there is a second worker
-        let mut analysis: Option<Analysis<'_>> = None;
-        while res > opts.tolerance {
-            if iterations == opts.max_newton {
-                return Err(PeriodicError::NoConvergence {
-                    model: kind,
-                    iterations,
-                    residual: res,
-                    tolerance: opts.tolerance,
-                });
-            }
-            if analysis.is_none() && iterations > 0 && res <= FLOQUET_START {
-                analysis = Some(match maps.len() {
-                    1 => Analysis::Done(floquet(&mut maps[0], &Anchor { x: &x, fx: &end.state, near: &path })?),
-                    _ => {
-                        let mut map = maps.pop().ok_or_else(|| PeriodicError::Invalid("no worker map".into()))?;
+        // one, so the multipliers do not depend on the machine), on a second thread beside
+        // the Newton steps when there is one
+        let mut analysis: Option<(Analysis<'_>, usize)> = None;
+        let mut newton = || -> Result<(), PeriodicError> {
+            while res > opts.tolerance {
+                if iterations == opts.max_newton {
+                    return Err(PeriodicError::NoConvergence {
+                        model: kind,
+                        iterations,
+                        residual: res,
+                        tolerance: opts.tolerance,
+                    });
+                }
+                if analysis.is_none() && iterations > 0 && res <= FLOQUET_START {
+                    let beside = (threads > 1).then(make).and_then(Result::ok).and_then(|mut helper| {
                         let (ax, afx, anear) = (x.clone(), end.state.clone(), path.clone());
                         let floquet = &floquet;
-                        Analysis::Running(
-                            scope.spawn(move || floquet(&mut map, &Anchor { x: &ax, fx: &afx, near: &anear })),
-                        )
-                    }
-                });
+                        std::thread::Builder::new()
+                            .spawn_scoped(scope, move || {
+                                floquet(&mut helper, &Anchor { x: &ax, fx: &afx, near: &anear })
+                            })
+                            .ok()
+                    });
+                    let a = match beside {
+                        Some(handle) => Analysis::Running(handle),
+                        None => Analysis::Done(floquet(&mut map, &Anchor { x: &x, fx: &end.state, near: &path })),
+                    };
+                    analysis = Some((a, iterations));
+                }
+                iterations += 1;
+                let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
+                let anchor = Anchor { x: &x, fx: &end.state, near: &path };
+                let mut jac = Jacobian {
+                    map: &mut map,
+                    input: &input,
+                    anchor: &anchor,
+                    step: opts.difference_step,
+                    held,
+                    evals: 0,
+                };
+                let eta = forcing_term(res, previous_res, opts.tolerance);
+                previous_res = Some(res);
+                let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
+                evals += step.applications;
+                let dx = held.apply(&step.x);
+                let (trial, used) = line_search(&mut map, &input, &x, &dx, res)?;
+                evals += used;
+                if trial.res.is_nan() || trial.res >= res {
+                    return Err(PeriodicError::NoConvergence {
+                        model: kind,
+                        iterations,
+                        residual: res,
+                        tolerance: opts.tolerance,
+                    });
+                }
+                (x, end, path, res) = (trial.x, trial.end, trial.path, trial.res);
             }
-            iterations += 1;
-            let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
-            let anchor = Anchor { x: &x, fx: &end.state, near: &path };
-            let mut jac = Jacobian {
-                map: &mut maps[0],
-                input: &input,
-                anchor: &anchor,
-                step: opts.difference_step,
-                held,
-                evals: 0,
-            };
-            let eta = forcing_term(res, previous_res, opts.tolerance);
-            previous_res = Some(res);
-            let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
-            evals += step.applications;
-            let dx = held.apply(&step.x);
-            let (trial, used) = line_search(&mut maps[0], &input, &x, &dx, res)?;
-            evals += used;
-            if trial.res.is_nan() || trial.res >= res {
-                return Err(PeriodicError::NoConvergence {
-                    model: kind,
-                    iterations,
-                    residual: res,
-                    tolerance: opts.tolerance,
-                });
-            }
-            (x, end, path, res) = (trial.x, trial.end, trial.path, trial.res);
-        }
-        let (ritz, used) = match analysis {
-            Some(Analysis::Done(r)) => r,
-            Some(Analysis::Running(h)) => {
-                h.join().map_err(|_| PeriodicError::Invalid("the Floquet analysis thread panicked".into()))??
-            }
-            None => floquet(&mut maps[0], &Anchor { x: &x, fx: &end.state, near: &path })?,
+            Ok(())
         };
-        evals += used;
-        Ok(ritz)
+        let newton = newton();
+        // settle the analysis the same way whichever thread ran it
+        let settled = analysis.map(|(a, at)| {
+            let r = match a {
+                Analysis::Done(r) => r,
+                Analysis::Running(h) => h
+                    .join()
+                    .unwrap_or_else(|_| Err(PeriodicError::Invalid("the Floquet analysis thread panicked".into()))),
+            };
+            (r, at)
+        });
+        newton?;
+        match settled {
+            Some((Ok(r), at)) => Ok((r, at)),
+            // an analysis that failed at the iterate is made again at the state
+            _ => Ok((floquet(&mut map, &Anchor { x: &x, fx: &end.state, near: &path })?, iterations)),
+        }
     })?;
-    Ok(finish(kind, forcing, &maps[0], x, &end, res, ritz, (iterations, evals)))
+    let (ritz, used) = ritz;
+    evals += used;
+    Ok(finish(kind, forcing, &map, x, &end, res, (ritz, floquet_iterate), (iterations, evals)))
 }
 
 /// The Floquet analysis runs at the first Newton iterate after the start whose relative
@@ -515,9 +537,10 @@ struct Anchor<'a> {
     near: &'a Trajectory,
 }
 
-/// The Floquet analysis: its result, or the worker computing it.
+/// The Floquet analysis (its Ritz values and the periods it integrated): its result, or
+/// the thread computing it.
 enum Analysis<'scope> {
-    Done((Ritz, usize)),
+    Done(Result<(Ritz, usize), PeriodicError>),
     Running(std::thread::ScopedJoinHandle<'scope, Result<(Ritz, usize), PeriodicError>>),
 }
 
@@ -528,9 +551,9 @@ enum Analysis<'scope> {
 /// than what takes the residual to the tolerance in this step, and within the floor the
 /// directional differences' noise allows and the ceiling.
 fn forcing_term(res: f64, before: Option<f64>, tolerance: f64) -> f64 {
-    let enough = 0.5 * tolerance / res;
-    let newton = before.map_or(GMRES_CEILING, |b| FORCING_GAMMA * (res / b).powi(2));
-    newton.max(enough).clamp(GMRES_FLOOR, GMRES_CEILING)
+    let to_tolerance = 0.5 * tolerance / res;
+    let superlinear = before.map_or(GMRES_CEILING, |b| FORCING_GAMMA * (res / b).powi(2));
+    superlinear.max(to_tolerance).clamp(GMRES_FLOOR, GMRES_CEILING)
 }
 
 /// The factor of [`forcing_term`].
@@ -742,7 +765,7 @@ fn finish(
     x: Vec<f64>,
     end: &PeriodEnd,
     residual: f64,
-    ritz: Ritz,
+    (ritz, floquet_iterate): (Ritz, usize),
     (iterations, period_evaluations): (usize, usize),
 ) -> PeriodicState {
     let t = map.period();
@@ -758,6 +781,7 @@ fn finish(
         floquet_max: ritz.moduli.first().copied().unwrap_or(0.0),
         floquet_leading: ritz.moduli.into_iter().take(FLOQUET_REPORTED).collect(),
         floquet_converged: ritz.converged,
+        floquet_iterate,
         mean_velocity: end.displacement.map(|d| d / t),
         speed: end.displacement.iter().map(|d| (d / t).powi(2)).sum::<f64>().sqrt(),
         effort: forcing.effort(),
@@ -770,3 +794,21 @@ fn finish(
 
 /// How many leading Floquet multipliers the result keeps.
 const FLOQUET_REPORTED: usize = 4;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The forcing term: the ceiling for the first step, Eisenstat and Walker's choice after,
+    /// never tighter than the tolerance needs, never below the floor.
+    #[test]
+    fn forcing_terms_follow_the_newton_convergence() {
+        assert_eq!(forcing_term(0.64, None, 1e-10), GMRES_CEILING);
+        let second = forcing_term(0.05, Some(0.64), 1e-10);
+        assert!((second - 0.9 * (0.05f64 / 0.64).powi(2)).abs() < 1e-15, "{second}");
+        // quadratic convergence asks for little; the tolerance sets the need, above the floor
+        assert_eq!(forcing_term(7e-6, Some(3e-3), 1e-10), GMRES_FLOOR);
+        // a step that just reached the tolerance's neighbourhood needs only what is left
+        assert_eq!(forcing_term(1e-9, Some(1e-4), 1e-10), 0.05f64.min(GMRES_CEILING));
+    }
+}

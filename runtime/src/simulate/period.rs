@@ -125,8 +125,10 @@ impl PeriodMap {
         state: &[f64],
         input: &dyn Fn(f64) -> Vec<f64>,
     ) -> Result<(PeriodEnd, Trajectory), SimError> {
+        // one increment per solve, over (theta', v)
         let solves = self.steps * self.opts.scheme.stages();
-        let bytes = solves.saturating_mul(self.state_len()).saturating_mul(std::mem::size_of::<f64>());
+        let width = self.state_len() - self.n_theta();
+        let bytes = solves.saturating_mul(width).saturating_mul(std::mem::size_of::<f64>());
         let (end, recorded) = self.run(state, input, Guide { follow: None, record: bytes <= MAX_TRAJECTORY_BYTES })?;
         Ok((end, recorded.unwrap_or_default()))
     }

@@ -30,6 +30,21 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |a, b| a.max(b.abs()))
 }
 
+/// The error a simplified Newton iteration leaves after its latest correction `corr`: the
+/// iteration converges linearly, so once two ratios of successive corrections (`ratios`,
+/// latest last) show a contraction `q` (the larger of them), the corrections still to come
+/// sum to about `q / (1 - q) corr` (Hairer and Wanner's estimate); before that, or when `q`
+/// is not small, the correction itself.
+fn error_left(corr: f64, ratios: &[f64]) -> f64 {
+    match ratios {
+        [.., a, b] if a.max(*b) < MAX_RATE => {
+            let q = a.max(*b);
+            q / (1.0 - q) * corr
+        }
+        _ => corr,
+    }
+}
+
 /// `theta_m = theta + h/2 theta' + h/4 delta_theta`, `x_m = x + delta/2` (implicit midpoint).
 fn midpoint(h: f64, nt: usize, delta: &[f64], theta: &[f64], x: &[f64], theta_m: &mut [f64], x_m: &mut [f64]) {
     for i in 0..nt {
@@ -52,7 +67,8 @@ enum Newton {
 
 /// The increments of every implicit solve of one period, in solve order (one per midpoint
 /// step, two per SDIRK step): recorded on one period, they predict the solves of a nearby
-/// one (a directional difference of the period map starts a relative `1e-7` away), whose
+/// one (a directional difference of the period map starts only a small relative step away:
+/// `1e-6` in the shooting, `1e-7` and `1e-5` in the refinement's sensitivities), whose
 /// Newton iterations then start far closer than any extrapolation in time gets them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trajectory {
@@ -154,10 +170,12 @@ impl<'a> Stepper<'a> {
         }
     }
 
-    /// Follows and records trajectories as `guide` says.
-    fn guided(mut self, guide: Guide<'a>) -> Self {
+    /// Follows and records trajectories as `guide` says (`solves` of them expected).
+    fn guided(mut self, guide: Guide<'a>, solves: usize) -> Self {
+        let width = self.x.len();
         self.follow = guide.follow;
-        self.recorded = guide.record.then(|| Trajectory { width: self.x.len(), increments: Vec::new() });
+        self.recorded =
+            guide.record.then(|| Trajectory { width, increments: Vec::with_capacity(solves.saturating_mul(width)) });
         self
     }
 
@@ -198,8 +216,8 @@ impl<'a> Stepper<'a> {
     fn newton(&mut self, bu: &[f64]) -> Newton {
         let (h, nt) = (self.h, self.nt);
         let mut prev = f64::INFINITY;
-        // the contraction per iteration, once this step has shown one
-        let mut rate = None;
+        // the ratios of successive corrections: the contraction this step shows
+        let mut ratios: Vec<f64> = Vec::with_capacity(self.opts.max_newton);
         for it in 1..=self.opts.max_newton {
             let mut r = self.dyn_.residual(&self.theta_m, &self.x_m, &self.delta, bu, h);
             self.dyn_.solve(&mut r);
@@ -216,15 +234,9 @@ impl<'a> Stepper<'a> {
             let stalled =
                 it > STALL_MIN_ITERATIONS && corr > STALL_RATIO * prev && corr <= STALL_TOLERANCE_FACTOR * tol;
             if prev.is_finite() && prev > 0.0 {
-                rate = Some(corr / prev);
+                ratios.push(corr / prev);
             }
-            // the iteration converges linearly, so the error left after this correction is
-            // about rate / (1 - rate) times it (Hairer and Wanner's estimate)
-            let left = match rate {
-                Some(q) if q < MAX_RATE => q / (1.0 - q) * corr,
-                _ => corr,
-            };
-            if left <= tol || corr == 0.0 || stalled {
+            if error_left(corr, &ratios) <= tol || corr == 0.0 || stalled {
                 return Newton::Converged(it);
             }
             prev = corr;
@@ -580,8 +592,8 @@ pub(super) fn one_period(
     if state.len() != nt + nx {
         return Err(SimError::Invalid(format!("a state of length {} for {} unknowns", state.len(), nt + nx)));
     }
-    let mut st =
-        Stepper::new(dyn_, opts, opts.scheme.stage_step(h), state[..nt].to_vec(), state[nt..].to_vec()).guided(guide);
+    let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), state[..nt].to_vec(), state[nt..].to_vec())
+        .guided(guide, steps * opts.scheme.stages());
     let mut sums = Sums::default();
     for step in 0..steps {
         st.step(kind, (t0, step, h), input, (&axes, None), &mut sums)?;
@@ -600,7 +612,18 @@ pub(super) fn one_period(
 
 #[cfg(test)]
 mod tests {
-    use super::extrapolate;
+    use super::{error_left, extrapolate};
+
+    /// The error estimate needs two ratios and a clear contraction; then it is the geometric
+    /// tail of the corrections at the larger ratio.
+    #[test]
+    fn the_error_left_is_the_tail_of_the_corrections_once_they_contract() {
+        assert_eq!(error_left(1.0, &[]), 1.0);
+        assert_eq!(error_left(1.0, &[0.1]), 1.0);
+        assert!((error_left(1.0, &[0.05, 0.1]) - 0.1 / 0.9).abs() < 1e-15);
+        assert!((error_left(2.0, &[0.9, 0.1, 0.05]) - 2.0 * 0.1 / 0.9).abs() < 1e-15);
+        assert_eq!(error_left(1.0, &[0.6, 0.1]), 1.0);
+    }
 
     /// The predictor is exact on sequences of the degree its history allows: quadratic with
     /// three increments, linear with two, constant with one.

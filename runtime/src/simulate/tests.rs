@@ -399,6 +399,19 @@ fn a_period_near_a_recorded_one_ends_where_a_plain_one_does() {
                 near.iterations,
                 plain.iterations
             );
+            // from the very state it was recorded from, every solve starts at its own
+            // converged increment, one correction from done (a wrong stage or step index
+            // would start it elsewhere)
+            let same = map.apply_near(&x, &input, &path).expect("same start");
+            let plain_same = map.apply(&x, &input).expect("plain");
+            // measured: 1.2 to 1.7 iterations per solve following, 4 to 7 plain
+            assert!(
+                same.iterations <= 2 * path.len() && 2 * same.iterations <= plain_same.iterations,
+                "{kind} {scheme:?}: {} iterations following, {} plain, {} solves",
+                same.iterations,
+                plain_same.iterations,
+                path.len()
+            );
         }
     }
 }
