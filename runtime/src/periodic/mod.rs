@@ -145,10 +145,10 @@ pub struct PeriodicOptions {
     pub step_tolerance: f64,
     /// Relative size of the directional-difference perturbation.
     pub difference_step: f64,
-    /// Most Arnoldi steps for the Floquet multipliers (they stop sooner once the dominant
-    /// one has converged to `floquet_tolerance`).
+    /// Most Arnoldi steps for the Floquet multipliers (they stop sooner once the leading
+    /// ones have converged to `floquet_tolerance`).
     pub floquet_dim: usize,
-    /// Relative residual at which the dominant Floquet multiplier counts as converged.
+    /// Relative Ritz residual at which a leading Floquet multiplier counts as converged.
     #[serde(default = "default_floquet_tolerance")]
     pub floquet_tolerance: f64,
     /// The time-stepping rule of the period map (docs/simulate.md#time-stepping).
@@ -219,7 +219,7 @@ pub struct PeriodicState {
     pub floquet_max: f64,
     /// The leading Floquet multiplier moduli found, largest first.
     pub floquet_leading: Vec<f64>,
-    /// Whether the largest converged (its Arnoldi residual fell below
+    /// Whether the leading multipliers converged (their Arnoldi residuals fell below
     /// [`PeriodicOptions::floquet_tolerance`]); when not, `floquet_max` is the estimate after
     /// [`PeriodicOptions::floquet_dim`] steps, and the largest may be larger.
     #[serde(default)]

@@ -27,6 +27,7 @@ mod period;
 mod plant_dyn;
 mod reduced;
 mod stepper;
+mod trajectory;
 
 #[cfg(test)]
 mod tests;
@@ -39,7 +40,8 @@ use stepper::run;
 
 pub use error::SimError;
 pub use period::PeriodMap;
-pub use stepper::{PeriodEnd, Trajectory};
+pub use stepper::PeriodEnd;
+pub use trajectory::Trajectory;
 
 /// Which equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -1,7 +1,8 @@
 //! The period map: the simulator's implicit midpoint steps over one period from a given
 //! state, for shooting methods (`crate::periodic`).
 
-use super::stepper::{one_period, Guide, PeriodEnd, Trajectory};
+use super::stepper::{one_period, PeriodEnd};
+use super::trajectory::{Guide, Trajectory};
 use super::{bilinear, full, plant_dyn, reduced, Dynamics, ModelKind, Scheme, SimError, SimOptions, SDIRK2_GAMMA};
 use crate::bilinear::BilinearModel;
 use wing_model::ReducedPlant;

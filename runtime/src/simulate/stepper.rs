@@ -3,6 +3,7 @@
 //! simplified Newton iteration with a reused matrix, the energy bookkeeping and the
 //! recorded series.
 
+use super::trajectory::{Guide, Trajectory};
 use super::TimeSeries;
 use super::{
     default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, Scheme, SimError, SimOptions, SimResult,
@@ -63,45 +64,6 @@ enum Newton {
     Exhausted(usize),
     /// The correction stopped being finite.
     Diverged,
-}
-
-/// The increments of every implicit solve of one period, in solve order (one per midpoint
-/// step, two per SDIRK step): recorded on one period, they predict the solves of a nearby
-/// one (a directional difference of the period map starts only a small relative step away:
-/// `1e-6` in the shooting, `1e-7` and `1e-5` in the refinement's sensitivities), whose
-/// Newton iterations then start far closer than any extrapolation in time gets them.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Trajectory {
-    /// Length of one increment.
-    width: usize,
-    /// The increments, one after another.
-    increments: Vec<f64>,
-}
-
-impl Trajectory {
-    /// Solves recorded.
-    pub fn len(&self) -> usize {
-        self.increments.len().checked_div(self.width).unwrap_or(0)
-    }
-
-    /// Whether nothing was recorded.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The increment of solve `i`, when recorded with this width.
-    fn increment(&self, i: usize, width: usize) -> Option<&[f64]> {
-        (width == self.width).then(|| self.increments.get(i * width..(i + 1) * width)).flatten()
-    }
-}
-
-/// How a period's solves are predicted and whether they are kept.
-#[derive(Clone, Copy, Default)]
-pub(super) struct Guide<'g> {
-    /// A nearby period's increments, the predictor of this one's solves.
-    pub follow: Option<&'g Trajectory>,
-    /// Keep this period's increments.
-    pub record: bool,
 }
 
 /// The state of the integration: the current step `(theta, x)`, the increment `delta` of
@@ -174,8 +136,7 @@ impl<'a> Stepper<'a> {
     fn guided(mut self, guide: Guide<'a>, solves: usize) -> Self {
         let width = self.x.len();
         self.follow = guide.follow;
-        self.recorded =
-            guide.record.then(|| Trajectory { width, increments: Vec::with_capacity(solves.saturating_mul(width)) });
+        self.recorded = guide.record.then(|| Trajectory::with_capacity(width, solves));
         self
     }
 
@@ -207,7 +168,7 @@ impl<'a> Stepper<'a> {
             }
         }
         if let Some(r) = &mut self.recorded {
-            r.increments.extend_from_slice(&self.delta);
+            r.push(&self.delta);
         }
         self.solves += 1;
     }
