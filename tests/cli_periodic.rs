@@ -43,6 +43,8 @@ fn periodic_nonlinear_state_is_printed_and_written() {
     let written: Value = serde_json::from_str(&text).expect("periodic.json parses");
     assert_eq!(printed, written);
     assert_eq!(written["equations"], "nonlinear");
+    // without --scheme the nonlinear periodic state takes the L-stable rule
+    assert_eq!(written["scheme"], "sdirk2");
     for key in ["floquet_max", "target_velocity", "effort", "dissipated_power", "wall_s"] {
         assert!(num(&written, key).is_finite(), "{key}");
     }
@@ -96,6 +98,17 @@ fn periodic_state_on_a_reduced_model() {
     }
     let (p_a, p_d) = (num(&written, "actuator_power"), num(&written, "dissipated_power"));
     assert!((p_a - p_d).abs() < 1e-6 * p_d, "actuator {p_a} W, dissipated {p_d} W");
+    // the reduced equations keep the energy-exact midpoint rule unless told; told, the
+    // reduced coordinates take the rule asked for: another discretization of the same state
+    assert_eq!(written["scheme"], "midpoint");
+    let o = wingc(&[&base[..], &["--modes", "24", "--scheme", "sdirk2"]].concat());
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let sdirk: Value = serde_json::from_slice(&o.stdout).expect("periodic.json on stdout");
+    assert_eq!(sdirk["scheme"], "sdirk2");
+    assert!(num(&sdirk, "residual") < 1e-9, "{}", sdirk["residual"]);
+    assert_ne!(sdirk["state"], written["state"], "the rule was used");
+    let (a, b) = (num(&sdirk, "mean_velocity"), num(&written, "mean_velocity"));
+    assert!((a / b - 1.0).abs() < 1e-3, "sdirk2 {a} m/s, midpoint {b} m/s");
     // the full-coordinate periodic state of the same equations: within the reduction's 1 %
     let full: Value = serde_json::from_slice(&wingc(&base).stdout).expect("full-coordinate periodic.json");
     assert!(full["reduction"].is_null());

@@ -214,7 +214,7 @@ pub fn run_periodic_plant(
     let held: Vec<Vec<f64>> = lift.orientation.map(|[yaw, roll, _]| vec![yaw, roll]).unwrap_or_default();
     let z = gait.z();
     let th_r = Factored::new(&red.system, gait.omega).map_err(|e| failed(e.to_string()))?.response(&red.system, &z);
-    let opts = PeriodicOptions { steps_per_period: s.steps_per_period, ..PeriodicOptions::default() };
+    let opts = PeriodicOptions { steps_per_period: s.steps_per_period, scheme: s.scheme, ..PeriodicOptions::default() };
     let t0 = Instant::now();
     let plant = red.plant(bil, params);
     let p = periodic_plant_state(&plant, &held, &forcing, &Start::Shape(th_r), &opts).map_err(periodic_error)?;

@@ -252,3 +252,34 @@ fn one_thread_and_two_give_the_same_periodic_state() {
     assert_eq!(one.floquet_leading, two.floquet_leading);
     assert_eq!(one.period_evaluations, two.period_evaluations);
 }
+
+/// At the paper's 200 steps per period the midpoint rule's largest Floquet multiplier on the
+/// Theorem-1 gait at w = 4 belongs to the rule (lattice modes it leaves undamped), not to the
+/// equations: twice the steps take it down to what the L-stable rule finds at 200. This is
+/// why the nonlinear periodic state defaults to `sdirk2` (docs/simulate.md#which-rule-for-a-periodic-state).
+#[test]
+fn the_midpoint_rules_largest_multiplier_at_200_steps_is_the_rules() {
+    use wing_runtime::simulate::Scheme;
+    let model = triangular();
+    let g = gait(&model, 4.0);
+    let forcing = Forcing::from_drive(&Drive::new(g.omega, g.z(), 1.0));
+    let solve = |scheme: Scheme, steps_per_period: usize| {
+        let opts = PeriodicOptions { scheme, steps_per_period, ..PeriodicOptions::default() };
+        let p = periodic_state(ModelKind::Nonlinear, &model, &forcing, &Start::Shape(g.theta.theta()), &opts)
+            .unwrap_or_else(|e| panic!("{scheme} {steps_per_period}: {e}"));
+        assert!(p.residual < RESIDUAL && p.floquet_converged, "{scheme} {steps_per_period}: {p:?}");
+        p
+    };
+    let sdirk = solve(Scheme::Sdirk2, 200);
+    let (mid, mid_fine) = (solve(Scheme::Midpoint, 200), solve(Scheme::Midpoint, 400));
+    eprintln!(
+        "largest multipliers: sdirk2 {} midpoint {} (200 steps), {} (400 steps)",
+        sdirk.floquet_max, mid.floquet_max, mid_fine.floquet_max
+    );
+    // measured 0.6580, 0.8241 and 0.6580
+    assert!((mid_fine.floquet_max - sdirk.floquet_max).abs() < 2e-3, "the equations' multiplier");
+    assert!(mid.floquet_max > sdirk.floquet_max + 0.1, "the rule's multiplier");
+    // the states agree to the rules' second-order accuracy
+    let (a, b) = (mid.forward_velocity(), sdirk.forward_velocity());
+    assert!((a / b - 1.0).abs() < 1e-4, "midpoint {a} m/s, sdirk2 {b} m/s");
+}

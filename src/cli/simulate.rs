@@ -63,10 +63,12 @@ pub struct SimulateArgs {
     /// Time steps per period.
     #[arg(long, default_value_t = 200)]
     pub steps_per_period: usize,
-    /// The time-stepping rule: `midpoint` (energy-exact, the default) or `sdirk2` (L-stable:
-    /// damps the lattice modes a step does not resolve; docs/simulate.md#time-stepping).
-    #[arg(long, default_value = "midpoint", value_name = "midpoint|sdirk2")]
-    pub scheme: Scheme,
+    /// The time-stepping rule: `midpoint` (energy-exact for the quadratic energy of the
+    /// reduced and bilinear models) or `sdirk2` (L-stable: damps the lattice modes a step
+    /// does not resolve; docs/simulate.md#time-stepping). Default: `sdirk2` for the periodic
+    /// state of the nonlinear equations, `midpoint` otherwise.
+    #[arg(long, value_name = "midpoint|sdirk2")]
+    pub scheme: Option<Scheme>,
     /// The mean velocity is taken over this many last periods.
     #[arg(long, default_value_t = 2)]
     pub average_periods: usize,
@@ -129,13 +131,14 @@ fn run_modes(
 /// The periodic summary printed by default.
 fn print_periodic(s: &PeriodicSummary, out: Option<&std::path::Path>) {
     println!(
-        "periodic {} state of {} driven by {} (w = {} rad/s, S = {}, {} steps per period)",
+        "periodic {} state of {} driven by {} (w = {} rad/s, S = {}, {} steps per period, {})",
         s.equations,
         s.model,
         s.gait,
         format_f64(s.omega),
         format_f64(s.amplitude_scale),
-        s.steps_per_period
+        s.steps_per_period,
+        s.scheme
     );
     if let Some(r) = &s.reduction {
         let basis = r.basis.map_or_else(|| "given".to_string(), |b| b.to_string());
@@ -195,6 +198,19 @@ fn print_summary(s: &Summary, n_files: usize, out: &std::path::Path) {
     println!("wrote {n_files} files to {}", out.display());
 }
 
+/// The rule when `--scheme` is not given. The periodic state of the nonlinear equations
+/// takes `sdirk2`: the midpoint rule's one virtue there, an exact energy balance, holds only
+/// for the quadratic energy of (7) and (10), while its undamped unresolved lattice modes set
+/// the largest Floquet multiplier of its period map (on the paper's triangular model at
+/// `w = 4`: 0.8241 at 200 steps per period, 0.6580 at 400, which `sdirk2` gives at 100, 200
+/// and 400) and slow the shooting's linear solves (docs/simulate.md#periodic-steady-states).
+fn default_scheme(equations: Equations, periodic: bool) -> Scheme {
+    match (equations, periodic) {
+        (Equations::Nonlinear, true) => Scheme::Sdirk2,
+        _ => Scheme::Midpoint,
+    }
+}
+
 /// Runs `wingc simulate`.
 pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     let settings = Settings {
@@ -204,7 +220,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         amplitude_scale: args.amplitude_scale,
         initial_velocity: args.initial_velocity,
         record_every: 1,
-        scheme: args.scheme,
+        scheme: args.scheme.unwrap_or_else(|| default_scheme(args.equations, args.periodic)),
     };
     // bad settings are usage errors before anything is loaded
     settings.validate()?;

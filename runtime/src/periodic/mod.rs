@@ -525,10 +525,13 @@ fn shoot(
 }
 
 /// The Floquet analysis runs at the first Newton iterate after the start whose relative
-/// residual is at most this (its multipliers differ from the state's by about as much), or
-/// at the state. Not at the start itself: its Arnoldi steps begin from the way the start
-/// has moved (the transient, rich in the slow directions), which is nothing there.
-const FLOQUET_START: f64 = 1e-4;
+/// residual is at most this, or at the state. Early enough for the analysis to end beside
+/// the last Newton steps, close enough that its multipliers stay within the analysis's own
+/// tolerance (`1e-3`) of the state's: on the triangular model they moved by 2e-4 (w = 4)
+/// and 3e-5 (w = 39.88) from those at a `1e-4` iterate. Not at the start itself: its
+/// Arnoldi steps begin from the way the start has moved (the transient, rich in the slow
+/// directions), which is nothing there.
+const FLOQUET_START: f64 = 3e-3;
 
 /// Where the period map is linearized: a state, its period's end and trajectory.
 struct Anchor<'a> {
@@ -563,7 +566,7 @@ const FORCING_GAMMA: f64 = 0.9;
 /// carry about the step tolerance over the difference step).
 const GMRES_FLOOR: f64 = 1e-5;
 /// ... nor for less than this.
-const GMRES_CEILING: f64 = 1e-2;
+const GMRES_CEILING: f64 = 1e-1;
 /// Step fractions tried along a Newton direction.
 const LINE_SEARCH: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
 
@@ -809,6 +812,7 @@ mod tests {
         // quadratic convergence asks for little; the tolerance sets the need, above the floor
         assert_eq!(forcing_term(7e-6, Some(3e-3), 1e-10), GMRES_FLOOR);
         // a step that just reached the tolerance's neighbourhood needs only what is left
-        assert_eq!(forcing_term(1e-9, Some(1e-4), 1e-10), 0.05f64.min(GMRES_CEILING));
+        let last = forcing_term(1e-9, Some(1e-4), 1e-10);
+        assert!((last - 0.05f64.min(GMRES_CEILING)).abs() < 1e-15, "{last}");
     }
 }
