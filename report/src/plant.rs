@@ -195,7 +195,7 @@ pub fn run_plant(
 }
 
 /// The periodic steady state of the reduced equations (10) on the reduced coordinates of
-/// `red` driven by `gait` at the scale and step count of `s` (the plant's period map,
+/// `red` driven by `gait` at the scale, step count and rule of `s` (the plant's period map,
 /// `wing_runtime::periodic::periodic_plant_state`), started from the reduced model's linear
 /// response to the gait's input; yaw and roll (their basis rows) are held at `t = 0` as on
 /// the full coordinates. Returns it with its wall time.

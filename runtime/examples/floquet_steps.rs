@@ -32,8 +32,11 @@ fn main() {
             };
             let mono = map.linearized_monodromy(model.parts.v_y);
             // the body angles' neutral multipliers (1) are left out
-            let moduli: Vec<f64> =
-                mono.complex_eigenvalues().iter().map(|z| z.norm()).filter(|m| (m - 1.0).abs() > 1e-9).collect();
+            let Some(eig) = wing_runtime::periodic::eigenvalues(&mono) else {
+                eprintln!("{scheme} at {n} steps: the eigenvalue iteration did not converge");
+                continue;
+            };
+            let moduli: Vec<f64> = eig.iter().map(|z| z.norm()).filter(|m| (m - 1.0).abs() > 1e-9).collect();
             let above = |t: f64| moduli.iter().filter(|&&m| m > t).count();
             let largest = moduli.iter().copied().filter(|&m| m < 1.0).fold(0.0, f64::max);
             println!("| {scheme} | {n} | {} | {} | {largest:.4} |", above(0.5), above(0.1));

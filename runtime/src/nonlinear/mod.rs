@@ -125,6 +125,24 @@ impl Coriolis {
     }
 }
 
+/// The body's velocities for one `(theta, q')`.
+#[derive(Clone, Copy, Debug)]
+struct FrameVelocities {
+    /// `r_b'`, inertial frame.
+    body: V3,
+    /// Body angular velocity `w`, body frame.
+    omega: V3,
+    /// `phi'` (zero when rotation is fixed).
+    phi_dot: V3,
+}
+
+impl FrameVelocities {
+    /// `r_i'` of the mass at the body-frame point `pt` whose deflection rate is `zd`.
+    fn mass_velocity(&self, pose: &Pose, pt: &V3, zd: f64) -> V3 {
+        self.body + pose.rot * (self.omega.cross(pt) + e_z() * zd)
+    }
+}
+
 /// Velocities of every point of the model for one `(theta, q')`.
 #[derive(Clone, Debug)]
 pub(crate) struct Velocities {
@@ -134,8 +152,6 @@ pub(crate) struct Velocities {
     pub(crate) body: V3,
     /// Body angular velocity `w`, body frame.
     pub(crate) omega: V3,
-    /// `phi'` (zero when rotation is fixed).
-    pub(crate) phi_dot: V3,
 }
 
 impl NonlinearModel {
@@ -332,6 +348,14 @@ impl NonlinearModel {
         cr * (self.side[i] / cr.norm())
     }
 
+    /// `C_i u = c_t u + (c_n - c_t) (n . u) n`: the drag tensor of mass `i` applied to a
+    /// body-frame velocity `u` without forming it (the residual evaluates this per mass
+    /// and Newton iteration).
+    fn drag_mul(&self, theta: &[f64], i: usize, u: &V3) -> V3 {
+        let nv = self.normal_v(theta, i);
+        u * self.c_t[i] + nv * ((self.c_n[i] - self.c_t[i]) * nv.dot(u))
+    }
+
     /// Body-frame drag tensor `C_i = c_n n n^T + c_t (I - n n^T)` of mass `i`.
     fn drag_tensor(&self, theta: &[f64], i: usize) -> M3 {
         let nv = self.normal_v(theta, i);
@@ -373,6 +397,14 @@ impl NonlinearModel {
     }
 
     fn velocities_at(&self, pose: &Pose, theta: &[f64], qdot: &[f64]) -> Velocities {
+        let frame = self.frame_velocities(pose, qdot);
+        let mass = (0..self.n).map(|i| frame.mass_velocity(pose, &self.body_point(theta, i), qdot[i])).collect();
+        Velocities { mass, body: frame.body, omega: frame.omega }
+    }
+
+    /// The body's velocities for `q'` (no mass velocities: [`FrameVelocities::mass_velocity`]
+    /// gives each on its own, for a loop over the masses that allocates nothing).
+    fn frame_velocities(&self, pose: &Pose, qdot: &[f64]) -> FrameVelocities {
         let zeta_dot = self.zeta(qdot);
         let phi_dot =
             if self.rotation_free { V3::new(qdot[self.n], qdot[self.n + 1], qdot[self.n + 2]) } else { V3::zeros() };
@@ -383,10 +415,7 @@ impl NonlinearModel {
         }
         // r_b' = F (r_t' - d/dt(R c)), d/dt(R c) = R (w x c + zeta' e_z)
         let body = pose.f * (rt_dot - pose.rot * (omega.cross(&pose.c) + e_z() * zeta_dot));
-        let mass = (0..self.n)
-            .map(|i| body + pose.rot * (omega.cross(&self.body_point(theta, i)) + e_z() * qdot[i]))
-            .collect();
-        Velocities { mass, body, omega, phi_dot }
+        FrameVelocities { body, omega, phi_dot }
     }
 
     /// Generalized force `sum_i W_i^T f_i + W_b^T f_b + E^T tau` of inertial forces
@@ -435,7 +464,7 @@ impl NonlinearModel {
         let pose = self.pose(theta);
         let v = self.velocities_at(&pose, theta, qdot);
         let rt = pose.rot.transpose();
-        let f: Vec<V3> = (0..self.n).map(|i| pose.rot * (self.drag_tensor(theta, i) * (rt * v.mass[i]))).collect();
+        let f: Vec<V3> = (0..self.n).map(|i| pose.rot * self.drag_mul(theta, i, &(rt * v.mass[i]))).collect();
         let fb = pose.rot * (self.a_b.component_mul(&(rt * v.body)));
         self.generalized_force(&pose, theta, &f, &fb, &V3::zeros())
     }
@@ -448,7 +477,7 @@ impl NonlinearModel {
     /// The equations of motion (6) are then `M q'' + h + K theta + R q' = B u`.
     pub fn velocity_force(&self, theta: &[f64], qdot: &[f64]) -> Vec<f64> {
         let pose = self.pose(theta);
-        let v = self.velocities_at(&pose, theta, qdot);
+        let v = self.frame_velocities(&pose, qdot);
         let c = self.coriolis(&pose, &v, qdot);
         let f: Vec<V3> =
             (0..self.n).map(|i| c.mass_accel(&pose, &self.body_point(theta, i), qdot[i]) * self.mass[i]).collect();
@@ -456,7 +485,7 @@ impl NonlinearModel {
     }
 
     /// The accelerations at `q'' = 0` of the velocity state `v` (see [`Self::velocity_force`]).
-    fn coriolis(&self, pose: &Pose, v: &Velocities, qdot: &[f64]) -> Coriolis {
+    fn coriolis(&self, pose: &Pose, v: &FrameVelocities, qdot: &[f64]) -> Coriolis {
         let w = v.omega;
         let wdot0 = if self.rotation_free { euler_rate_bias(&pose.phi, &v.phi_dot) } else { V3::zeros() };
         let mut c = Coriolis { w, wdot0, body: V3::zeros(), torque: V3::zeros() };
@@ -472,15 +501,16 @@ impl NonlinearModel {
     /// one pose for all three).
     pub fn step_force(&self, theta: &[f64], qdot: &[f64], delta: &[f64], h: f64) -> Vec<f64> {
         let pose = self.pose(theta);
-        let vd = self.velocities_at(&pose, theta, delta);
-        let v = self.velocities_at(&pose, theta, qdot);
+        let vd = self.frame_velocities(&pose, delta);
+        let v = self.frame_velocities(&pose, qdot);
         let c = self.coriolis(&pose, &v, qdot);
         let rt = pose.rot.transpose();
         let f: Vec<V3> = (0..self.n)
             .map(|i| {
-                let inertia = vd.mass[i] * self.mass[i];
-                let velocity = c.mass_accel(&pose, &self.body_point(theta, i), qdot[i]) * self.mass[i];
-                let drag = pose.rot * (self.drag_tensor(theta, i) * (rt * v.mass[i]));
+                let pt = self.body_point(theta, i);
+                let inertia = vd.mass_velocity(&pose, &pt, delta[i]) * self.mass[i];
+                let velocity = c.mass_accel(&pose, &pt, qdot[i]) * self.mass[i];
+                let drag = pose.rot * self.drag_mul(theta, i, &(rt * v.mass_velocity(&pose, &pt, qdot[i])));
                 inertia + (velocity + drag) * h
             })
             .collect();
@@ -564,7 +594,7 @@ impl NonlinearModel {
         let mut p = 0.0;
         for i in 0..self.n {
             let u = rt * v.mass[i];
-            p += u.dot(&(self.drag_tensor(theta, i) * u));
+            p += u.dot(&self.drag_mul(theta, i, &u));
         }
         let ub = rt * v.body;
         p + ub.dot(&self.a_b.component_mul(&ub))

@@ -7,6 +7,24 @@ use num_complex::Complex64;
 /// A linear operator given by its action, which may fail with `E`.
 pub(crate) type Operator<'a, E> = dyn FnMut(&[f64]) -> Result<Vec<f64>, E> + 'a;
 
+/// The eigenvalues of the square matrix `m` by faer's dense eigenvalue solver, which caps its
+/// QR iterations and says when they fail (`None` then, or when `m` is not square or has a
+/// non-finite entry).
+/// nalgebra's `complex_eigenvalues` iterates without a cap: on a stiff monodromy matrix of
+/// the tests it never returned.
+pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex64>> {
+    if m.nrows() != m.ncols() || m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let a = faer::Mat::<f64>::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)]);
+    a.eigenvalues().ok().map(|v| v.into_iter().map(|z| Complex64::new(z.re, z.im)).collect())
+}
+
+/// The eigenvalue iteration of [`eigenvalues`] failed at an Arnoldi run's last step and at
+/// every step before it that was tried.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct EigenvaluesFailed;
+
 /// `sqrt(sum v_i^2)`.
 pub(crate) fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -126,7 +144,7 @@ pub(crate) struct Ritz {
 /// `tol` times its modulus, and at most `max_steps`. On the non-normal period maps of a damped lattice a fixed handful of
 /// steps is not enough: the dominant Ritz value climbs for tens of steps before it settles
 /// (docs/simulate.md#periodic-steady-states).
-pub(crate) fn ritz_values<E>(
+pub(crate) fn ritz_values<E: From<EigenvaluesFailed>>(
     op: &mut Operator<'_, E>,
     start: &[f64],
     (min_steps, max_steps): (usize, usize),
@@ -134,39 +152,68 @@ pub(crate) fn ritz_values<E>(
 ) -> Result<Ritz, E> {
     let Some(mut arn) = Arnoldi::new(start) else { return Ok(Ritz { moduli: Vec::new(), converged: true }) };
     let max_steps = max_steps.max(1);
+    // the moduli of the last step whose eigenvalues were found
+    let mut last: Option<Vec<f64>> = None;
     loop {
         let beta = arn.extend(op)?;
         let k = arn.h.len();
-        // a zero new vector: the space is invariant and its Ritz values are eigenvalues; a
-        // non-finite one ends the run unconverged
+        // a zero new vector: the space is invariant and its Ritz values are eigenvalues
         let invariant = beta == 0.0;
-        let broken = !beta.is_finite();
-        if !(invariant || broken || k >= min_steps.min(max_steps)) {
+        if !beta.is_finite() {
+            // a non-finite new column ends the run, unconverged, with the steps before it
+            let moduli = last.or_else(|| eigenvalues(&hessenberg(&arn.h, k - 1)).map(|e| sorted_moduli(&e)));
+            return Ok(Ritz { moduli: moduli.unwrap_or_default(), converged: false });
+        }
+        let final_step = invariant || k >= max_steps;
+        if !(final_step || k >= min_steps) {
             continue;
         }
-        let mut hm = DMatrix::<f64>::zeros(k, k);
-        for (j, col) in arn.h.iter().enumerate() {
-            for (i, &v) in col.iter().enumerate().take(k) {
-                hm[(i, j)] = v;
+        let hm = hessenberg(&arn.h, k);
+        let Some(eig) = eigenvalues(&hm) else {
+            // the eigenvalue iteration failed on this Hessenberg matrix: the next step's may
+            // do; the last step falls back on the estimate before it
+            if final_step {
+                return match last {
+                    Some(moduli) => Ok(Ritz { moduli, converged: false }),
+                    None => Err(E::from(EigenvaluesFailed)),
+                };
             }
-        }
-        let mut eig: Vec<Complex64> =
-            hm.complex_eigenvalues().iter().copied().filter(|z| z.norm().is_finite()).collect();
+            continue;
+        };
+        let mut eig: Vec<Complex64> = eig.into_iter().filter(|z| z.norm().is_finite()).collect();
         eig.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
         let moduli: Vec<f64> = eig.iter().map(|z| z.norm()).collect();
         // the leading few must all have converged: a dominant Ritz value can settle on an
         // eigenvalue while a larger one, hardly in the start vector, is still forming
-        let converged = !broken
-            && (invariant
-                || !eig.is_empty()
-                    && eig
-                        .iter()
-                        .take(RITZ_CONVERGED)
-                        .all(|&theta| ritz_residual(&hm, theta, beta) <= tol * theta.norm().max(f64::MIN_POSITIVE)));
-        if converged || broken || k >= max_steps {
+        let converged = invariant
+            || !eig.is_empty()
+                && eig
+                    .iter()
+                    .take(RITZ_CONVERGED)
+                    .all(|&theta| ritz_residual(&hm, theta, beta) <= tol * theta.norm().max(f64::MIN_POSITIVE));
+        if converged || final_step {
             return Ok(Ritz { moduli, converged });
         }
+        last = Some(moduli);
     }
+}
+
+/// The leading `k x k` block of the Hessenberg matrix stored by columns in `h`.
+fn hessenberg(h: &[Vec<f64>], k: usize) -> DMatrix<f64> {
+    let mut hm = DMatrix::<f64>::zeros(k, k);
+    for (j, col) in h.iter().enumerate().take(k) {
+        for (i, &v) in col.iter().enumerate().take(k) {
+            hm[(i, j)] = v;
+        }
+    }
+    hm
+}
+
+/// The finite moduli of `eig`, largest first.
+fn sorted_moduli(eig: &[Complex64]) -> Vec<f64> {
+    let mut m: Vec<f64> = eig.iter().map(|z| z.norm()).filter(|m| m.is_finite()).collect();
+    m.sort_by(|a, b| b.total_cmp(a));
+    m
 }
 
 /// `|beta y_k|` for the unit eigenvector `y` of `hm` at the eigenvalue `theta` (inverse
@@ -201,9 +248,10 @@ const INVERSE_ITERATIONS: usize = 3;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::periodic::PeriodicError;
 
     /// A diagonal operator with the given entries.
-    fn diag(d: Vec<f64>) -> impl FnMut(&[f64]) -> Result<Vec<f64>, ()> {
+    fn diag(d: Vec<f64>) -> impl FnMut(&[f64]) -> Result<Vec<f64>, PeriodicError> {
         move |x: &[f64]| Ok(x.iter().zip(&d).map(|(a, b)| a * b).collect())
     }
 
@@ -235,7 +283,7 @@ mod tests {
         let n = 60;
         const COUPLING: f64 = 0.3;
         let diag_of = |i: usize| if i == n - 1 { 0.95 } else { 0.3 + 0.2 * (i as f64 / n as f64) };
-        let mut op = |x: &[f64]| -> Result<Vec<f64>, ()> {
+        let mut op = |x: &[f64]| -> Result<Vec<f64>, PeriodicError> {
             Ok((0..n).map(|i| diag_of(i) * x[i] + if i + 1 < n { COUPLING * x[i + 1] } else { 0.0 }).collect())
         };
         let start: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();

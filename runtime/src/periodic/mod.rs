@@ -5,7 +5,7 @@
 //!
 //! The state is `x = (theta, theta', v)` (the positions `r_t` drift and nothing depends on
 //! them). A periodic steady state is a fixed point `x* = Phi_T(x*)` of the simulator's own
-//! period map ([`crate::simulate::PeriodMap`]: the same implicit midpoint steps), found by
+//! period map ([`crate::simulate::PeriodMap`]: the same implicit steps), found by
 //! shooting: Newton on `Phi_T(x) - x = 0`, each Newton step solved by GMRES with the
 //! Jacobian action `dPhi_T d` from directional differences (Newton-Krylov). The damped
 //! lattice contracts strongly over one period, so `I - dPhi_T` is the identity up to a few
@@ -25,12 +25,20 @@
 //! `dPhi_T` from Arnoldi steps until the leading ones converge), the mean velocity
 //! `(r_t(T) - r_t(0)) / T`, the effort `mean(u^T u)` and the mean dissipated power.
 
+mod floquet;
+mod jacobian;
 mod krylov;
+mod phase;
 
 use crate::bilinear::BilinearModel;
 use crate::simulate::{Drive, ModelKind, PeriodEnd, PeriodMap, SimError, Trajectory};
-use krylov::{gmres, norm, ritz_values, Ritz};
+use floquet::{analyse, floquet_start, Analysis, FLOQUET_REPORTED, FLOQUET_START};
+use jacobian::{Anchor, Jacobian};
+pub use krylov::eigenvalues;
+use krylov::{gmres, norm, Ritz};
 use num_complex::Complex64;
+use phase::Held;
+pub(crate) use phase::{neutral_coordinates, pin};
 use serde::{Deserialize, Serialize};
 use wing_model::ReducedPlant;
 
@@ -151,7 +159,13 @@ pub struct PeriodicOptions {
     /// Relative Ritz residual at which a leading Floquet multiplier counts as converged.
     #[serde(default = "default_floquet_tolerance")]
     pub floquet_tolerance: f64,
-    /// The time-stepping rule of the period map (docs/simulate.md#time-stepping).
+    /// The time-stepping rule of the period map (docs/simulate.md#time-stepping). The
+    /// default is the midpoint rule, whose energy balance is exact for the quadratic energy
+    /// of (7) and (10); for the nonlinear equations take [`Scheme::Sdirk2`] as the CLI does:
+    /// at the paper's step counts the midpoint rule's largest Floquet multipliers belong to
+    /// the lattice modes it leaves undamped (docs/simulate.md#which-rule-for-a-periodic-state).
+    ///
+    /// [`Scheme::Sdirk2`]: crate::simulate::Scheme::Sdirk2
     #[serde(default)]
     pub scheme: crate::simulate::Scheme,
     /// Threads: with two, the Floquet analysis runs beside the last Newton steps. 0 takes
@@ -167,7 +181,7 @@ impl Default for PeriodicOptions {
             tolerance: 1e-10,
             max_newton: 10,
             krylov_dim: 40,
-            step_tolerance: 1e-13,
+            step_tolerance: 1e-12,
             difference_step: 1e-6,
             floquet_dim: 60,
             floquet_tolerance: default_floquet_tolerance(),
@@ -181,14 +195,11 @@ fn default_floquet_tolerance() -> f64 {
     1e-3
 }
 
-/// Fewest Arnoldi steps of the Floquet analysis.
-const FLOQUET_MIN_STEPS: usize = 6;
-
 impl PeriodicOptions {
     /// The defaults with the implicit steps solved to `1e-14`: for the refinement, whose
     /// one-sided sensitivity differences (a relative step of `1e-7`) must resolve `1e-7`
-    /// residuals. The shooting alone does with `1e-13` and a difference step of `1e-6`: the
-    /// differences then carry about `1e-7` of noise, below the `1e-5` its linear solves
+    /// residuals. The shooting alone does with `1e-12` and a difference step of `1e-6`: the
+    /// differences then carry about `1e-6` of noise, below the `1e-5` its linear solves
     /// ever ask for.
     pub fn for_gradients() -> Self {
         PeriodicOptions { step_tolerance: 1e-14, ..PeriodicOptions::default() }
@@ -261,6 +272,10 @@ pub enum PeriodicError {
     Invalid(String),
     /// Integrating one period failed.
     Simulation(SimError),
+    /// A numerical step of the shooting failed on valid input (every damped Newton step
+    /// failed to integrate, the Floquet analysis's eigenvalue iteration did not converge, or
+    /// its thread panicked).
+    Numerical(String),
     /// Newton stopped above the tolerance.
     NoConvergence {
         /// The equations.
@@ -279,6 +294,7 @@ impl std::fmt::Display for PeriodicError {
         match self {
             PeriodicError::Invalid(s) => write!(f, "invalid periodic-state input: {s}"),
             PeriodicError::Simulation(e) => write!(f, "integrating one period failed: {e}"),
+            PeriodicError::Numerical(s) => write!(f, "the periodic-state search failed: {s}"),
             PeriodicError::NoConvergence { model, iterations, residual, tolerance } => write!(
                 f,
                 "no periodic {model} state: the shooting Newton iteration reached the relative residual \
@@ -290,6 +306,14 @@ impl std::fmt::Display for PeriodicError {
 }
 
 impl std::error::Error for PeriodicError {}
+
+impl From<krylov::EigenvaluesFailed> for PeriodicError {
+    fn from(_: krylov::EigenvaluesFailed) -> Self {
+        PeriodicError::Numerical(
+            "the Floquet analysis's eigenvalue iteration did not converge on its Hessenberg matrices".into(),
+        )
+    }
+}
 
 impl From<SimError> for PeriodicError {
     fn from(e: SimError) -> Self {
@@ -433,13 +457,7 @@ fn shoot(
     let mut iterations = 0;
     let mut previous_res = None;
     let threads = thread_count(opts.threads);
-    let floquet = |map: &mut PeriodMap, at: &Anchor| -> Result<(Ritz, usize), PeriodicError> {
-        let probe = held.apply(&floquet_probe(&x_start, at.x, &generic));
-        let mut jac = Jacobian { map, input: &input, anchor: at, step: opts.difference_step, held, evals: 0 };
-        let steps = (FLOQUET_MIN_STEPS, opts.floquet_dim.max(1));
-        let ritz = ritz_values(&mut |d: &[f64]| jac.apply(d), &probe, steps, opts.floquet_tolerance)?;
-        Ok((ritz, jac.evals))
-    };
+    let floquet = |map: &mut PeriodMap, at: &Anchor| analyse(map, &input, at, (&x_start, &generic), held, opts);
     let (ritz, floquet_iterate) = std::thread::scope(|scope| -> Result<((Ritz, usize), usize), PeriodicError> {
         // the Floquet analysis runs at the first iterate close to the state (always the same
         // one, so the multipliers do not depend on the machine), on a second thread beside
@@ -487,7 +505,7 @@ fn shoot(
                 let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
                 evals += step.applications;
                 let dx = held.apply(&step.x);
-                let (trial, used) = line_search(&mut map, &input, &x, &dx, res)?;
+                let (trial, used) = line_search(&mut map, &input, (&x, &path), &dx, res)?;
                 evals += used;
                 if trial.res.is_nan() || trial.res >= res {
                     return Err(PeriodicError::NoConvergence {
@@ -508,7 +526,7 @@ fn shoot(
                 Analysis::Done(r) => r,
                 Analysis::Running(h) => h
                     .join()
-                    .unwrap_or_else(|_| Err(PeriodicError::Invalid("the Floquet analysis thread panicked".into()))),
+                    .unwrap_or_else(|_| Err(PeriodicError::Numerical("the Floquet analysis thread panicked".into()))),
             };
             (r, at)
         });
@@ -522,29 +540,6 @@ fn shoot(
     let (ritz, used) = ritz;
     evals += used;
     Ok(finish(kind, forcing, &map, x, &end, res, (ritz, floquet_iterate), (iterations, evals)))
-}
-
-/// The Floquet analysis runs at the first Newton iterate after the start whose relative
-/// residual is at most this, or at the state. Early enough for the analysis to end beside
-/// the last Newton steps, close enough that its multipliers stay within the analysis's own
-/// tolerance (`1e-3`) of the state's: on the triangular model they moved by 2e-4 (w = 4)
-/// and 3e-5 (w = 39.88) from those at a `1e-4` iterate. Not at the start itself: its
-/// Arnoldi steps begin from the way the start has moved (the transient, rich in the slow
-/// directions), which is nothing there.
-const FLOQUET_START: f64 = 3e-3;
-
-/// Where the period map is linearized: a state, its period's end and trajectory.
-struct Anchor<'a> {
-    x: &'a [f64],
-    fx: &'a [f64],
-    near: &'a Trajectory,
-}
-
-/// The Floquet analysis (its Ritz values and the periods it integrated): its result, or
-/// the thread computing it.
-enum Analysis<'scope> {
-    Done(Result<(Ritz, usize), PeriodicError>),
-    Running(std::thread::ScopedJoinHandle<'scope, Result<(Ritz, usize), PeriodicError>>),
 }
 
 /// The relative accuracy asked of the linear solve of a Newton step at the residual `res`
@@ -567,6 +562,9 @@ const FORCING_GAMMA: f64 = 0.9;
 const GMRES_FLOOR: f64 = 1e-5;
 /// ... nor for less than this.
 const GMRES_CEILING: f64 = 1e-1;
+/// A Newton step at most this long relative to the state starts its trial period's solves
+/// from the iterate's recorded ones (closer than the extrapolation in time).
+const FOLLOWED_TRIAL: f64 = 1e-2;
 /// Step fractions tried along a Newton direction.
 const LINE_SEARCH: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
 
@@ -579,20 +577,21 @@ struct Trial {
 }
 
 /// Tries the damped Newton steps `x + lambda dx` until the residual falls; returns the best
-/// state tried and the periods integrated.
+/// state tried and the periods integrated. A trial close to `x` follows `x`'s trajectory.
 fn line_search(
     map: &mut PeriodMap,
     input: &dyn Fn(f64) -> Vec<f64>,
-    x: &[f64],
+    (x, path): (&[f64], &Trajectory),
     dx: &[f64],
     res: f64,
 ) -> Result<(Trial, usize), PeriodicError> {
     let mut best: Option<Trial> = None;
     let mut used = 0;
+    let close = norm(dx) <= FOLLOWED_TRIAL * norm(x);
     for lambda in LINE_SEARCH {
         let xt: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + lambda * b).collect();
         used += 1;
-        let Ok((end, path)) = map.apply_recorded(&xt, input) else { continue };
+        let Ok((end, path)) = map.apply_recorded_near(&xt, input, close.then_some(path)) else { continue };
         let r = relative_residual(&end.state, &xt);
         if best.as_ref().is_none_or(|b| r < b.res) {
             best = Some(Trial { x: xt, end, path, res: r });
@@ -603,160 +602,8 @@ fn line_search(
     }
     match best {
         Some(t) => Ok((t, used)),
-        None => Err(PeriodicError::Invalid("every damped Newton step failed to integrate".into())),
+        None => Err(PeriodicError::Numerical("every damped Newton step failed to integrate".into())),
     }
-}
-
-/// The coordinates held fixed by the phase condition: the body angles of a free body. A
-/// constant rotation is an exact symmetry of the nonlinear equations (no gravity, drag in
-/// the body frame), so yaw, roll and pitch are held there; in (7) and (10) yaw and roll are
-/// nearly neutral (multiplier about 1.01) and held, pitch is not.
-pub(crate) fn neutral_coordinates(kind: ModelKind, model: &BilinearModel) -> Vec<usize> {
-    let g = &model.parts.geometry;
-    let n = g.n_masses();
-    match (g.rotation_free, kind) {
-        // theta = (masses, yaw, roll, pitch)
-        (false, _) => Vec::new(),
-        (true, ModelKind::Nonlinear) => vec![n, n + 1, n + 2],
-        (true, _) => vec![n, n + 1],
-    }
-}
-
-/// `d` with the pinned coordinates set to zero.
-pub(crate) fn pin(d: &[f64], pinned: &[usize]) -> Vec<f64> {
-    let mut out = d.to_vec();
-    for &i in pinned {
-        if let Some(v) = out.get_mut(i) {
-            *v = 0.0;
-        }
-    }
-    out
-}
-
-/// What the phase condition holds at `t = 0`: whole coordinates (the body angles of the full
-/// coordinates), or directions of the state (the angles' basis rows on reduced coordinates).
-enum Held {
-    /// These state coordinates.
-    Coordinates(Vec<usize>),
-    /// These orthonormal state directions.
-    Directions(Vec<Vec<f64>>),
-}
-
-impl Held {
-    /// Orthonormal directions spanning `rows` (Gram-Schmidt; dependent or zero rows dropped).
-    fn directions(rows: &[Vec<f64>]) -> Held {
-        let mut out: Vec<Vec<f64>> = Vec::new();
-        for row in rows {
-            let mut d = row.clone();
-            for q in &out {
-                let c: f64 = q.iter().zip(&d).map(|(a, b)| a * b).sum();
-                d.iter_mut().zip(q).for_each(|(x, y)| *x -= c * y);
-            }
-            let (n, n0) = (norm(&d), norm(row));
-            if n0 > 0.0 && n > HELD_INDEPENDENCE * n0 {
-                out.push(d.into_iter().map(|x| x / n).collect());
-            }
-        }
-        Held::Directions(out)
-    }
-
-    /// `d` without its held part.
-    fn apply(&self, d: &[f64]) -> Vec<f64> {
-        match self {
-            Held::Coordinates(pinned) => pin(d, pinned),
-            Held::Directions(qs) => {
-                let mut out = d.to_vec();
-                for q in qs {
-                    let c: f64 = q.iter().zip(&out).map(|(a, b)| a * b).sum();
-                    out.iter_mut().zip(q).for_each(|(x, y)| *x -= c * y);
-                }
-                out
-            }
-        }
-    }
-}
-
-/// A held row whose part independent of the earlier ones is below this fraction of its norm
-/// adds no direction.
-const HELD_INDEPENDENCE: f64 = 1e-8;
-
-/// The Jacobian action of the period map at the anchor by one-sided directional
-/// differences, restricted to the directions that leave the held ones alone.
-struct Jacobian<'a> {
-    map: &'a mut PeriodMap,
-    input: &'a (dyn Fn(f64) -> Vec<f64> + Sync),
-    /// The state, its period's end and trajectory (each perturbed period follows it).
-    anchor: &'a Anchor<'a>,
-    step: f64,
-    held: &'a Held,
-    evals: usize,
-}
-
-impl Jacobian<'_> {
-    /// `dPhi_T P d` (`P` removes the held part).
-    fn apply(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
-        let d = self.held.apply(d);
-        let dn = norm(&d);
-        if dn == 0.0 {
-            return Ok(vec![0.0; d.len()]);
-        }
-        let a = self.anchor;
-        let eps = self.step * norm(a.x).max(MIN_STATE_NORM) / dn;
-        let xp: Vec<f64> = a.x.iter().zip(&d).map(|(x, b)| x + eps * b).collect();
-        self.evals += 1;
-        let e = self.map.apply_near(&xp, self.input, a.near)?;
-        Ok(e.state.iter().zip(a.fx).map(|(p, q)| (p - q) / eps).collect())
-    }
-
-    /// `(I - dPhi_T P) d`.
-    fn one_minus(&mut self, d: &[f64]) -> Result<Vec<f64>, PeriodicError> {
-        let a = self.apply(d)?;
-        Ok(d.iter().zip(&a).map(|(di, ai)| di - ai).collect())
-    }
-}
-
-/// The perturbation scale when the state itself is (nearly) zero.
-const MIN_STATE_NORM: f64 = 1e-6;
-
-/// The start of the Floquet Arnoldi steps: the start's error `x_start - x*` (the transient a
-/// plain simulation from there would see) plus a tenth of a generic vector (every direction).
-fn floquet_probe(x_start: &[f64], x: &[f64], generic: &[f64]) -> Vec<f64> {
-    let err: Vec<f64> = x_start.iter().zip(x).map(|(a, b)| a - b).collect();
-    let (en, gn) = (norm(&err), norm(generic));
-    let we = if en > 0.0 { 1.0 / en } else { 0.0 };
-    let wg = if gn > 0.0 { GENERIC_SHARE / gn } else { 0.0 };
-    err.iter().zip(generic).map(|(e, g)| we * e + wg * g).collect()
-}
-
-/// Weight of the generic part of the Floquet start vector.
-const GENERIC_SHARE: f64 = 0.1;
-
-/// A fixed, generic vector: every direction present,
-/// the few global coordinates (body angles and their rates, translation velocities: the
-/// slow directions) weighted as much as all the lattice coordinates together, so that a
-/// few steps find their multipliers.
-fn floquet_start(n_masses: usize, n_theta: usize, len: usize) -> Vec<f64> {
-    // a simple linear congruential sequence: deterministic, no structure shared with the model
-    let mut s: u64 = 0x2545_F491_4F6C_DD1D;
-    let mut v: Vec<f64> = (0..len)
-        .map(|_| {
-            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        })
-        .collect();
-    let global = |i: usize| i >= 2 * n_theta || i % n_theta.max(1) >= n_masses;
-    let norm_of = |v: &[f64], g: bool| {
-        v.iter().enumerate().filter(|(i, _)| global(*i) == g).map(|(_, x)| x * x).sum::<f64>().sqrt()
-    };
-    let (lattice, globals) = (norm_of(&v, false), norm_of(&v, true));
-    if globals > 0.0 && lattice > 0.0 {
-        for (i, x) in v.iter_mut().enumerate() {
-            if global(i) {
-                *x *= lattice / globals;
-            }
-        }
-    }
-    v
 }
 
 /// Assembles the result from the converged state and its period end.
@@ -794,9 +641,6 @@ fn finish(
         period_evaluations,
     }
 }
-
-/// How many leading Floquet multipliers the result keeps.
-const FLOQUET_REPORTED: usize = 4;
 
 #[cfg(test)]
 mod tests {

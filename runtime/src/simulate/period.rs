@@ -1,4 +1,4 @@
-//! The period map: the simulator's implicit midpoint steps over one period from a given
+//! The period map: the simulator's implicit steps (of either rule) over one period from a given
 //! state, for shooting methods (`crate::periodic`).
 
 use super::stepper::{one_period, PeriodEnd};
@@ -126,11 +126,24 @@ impl PeriodMap {
         state: &[f64],
         input: &dyn Fn(f64) -> Vec<f64>,
     ) -> Result<(PeriodEnd, Trajectory), SimError> {
+        self.apply_recorded_near(state, input, None)
+    }
+
+    /// [`PeriodMap::apply_recorded`] whose solves start as [`PeriodMap::apply_near`]'s do
+    /// when `near` is given (a Newton trial close to the last iterate): the same map, its
+    /// own trajectory recorded.
+    pub fn apply_recorded_near(
+        &mut self,
+        state: &[f64],
+        input: &dyn Fn(f64) -> Vec<f64>,
+        near: Option<&Trajectory>,
+    ) -> Result<(PeriodEnd, Trajectory), SimError> {
         // one increment per solve, over (theta', v)
         let solves = self.steps * self.opts.scheme.stages();
         let width = self.state_len() - self.n_theta();
         let bytes = solves.saturating_mul(width).saturating_mul(std::mem::size_of::<f64>());
-        let (end, recorded) = self.run(state, input, Guide { follow: None, record: bytes <= MAX_TRAJECTORY_BYTES })?;
+        let guide = Guide { follow: near.filter(|t| !t.is_empty()), record: bytes <= MAX_TRAJECTORY_BYTES };
+        let (end, recorded) = self.run(state, input, guide)?;
         Ok((end, recorded.unwrap_or_default()))
     }
 

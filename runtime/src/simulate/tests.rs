@@ -311,7 +311,8 @@ fn sdirk2_damps_the_modes_it_does_not_resolve_and_the_midpoint_rule_does_not() {
     let moduli = |scheme: Scheme| -> Vec<f64> {
         let map = PeriodMap::with_scheme(ModelKind::Bilinear, &bm, (period, 16), 1e-14, scheme).expect("map");
         let mono = map.linearized_monodromy(0.0);
-        let mut m: Vec<f64> = mono.complex_eigenvalues().iter().map(|z| z.norm()).collect();
+        let eig = crate::periodic::eigenvalues(&mono).expect("the monodromy matrix's eigenvalues");
+        let mut m: Vec<f64> = eig.iter().map(|z| z.norm()).collect();
         m.sort_by(|a, b| b.total_cmp(a));
         m
     };
