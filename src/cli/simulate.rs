@@ -202,7 +202,7 @@ fn print_summary(s: &Summary, n_files: usize, out: &std::path::Path) {
 /// takes `sdirk2`: the midpoint rule's one virtue there, an exact energy balance, holds only
 /// for the quadratic energy of (7) and (10), while its undamped unresolved lattice modes set
 /// the largest Floquet multiplier of its period map (on the paper's triangular model at
-/// `w = 4`: 0.8241 at 200 steps per period, 0.6580 at 400, which `sdirk2` gives at 100, 200
+/// `w = 4`: 0.8243 at 200 steps per period, 0.6579 at 400, which `sdirk2` gives at 100, 200
 /// and 400) and slow the shooting's linear solves (docs/simulate.md#periodic-steady-states).
 fn default_scheme(equations: Equations, periodic: bool) -> Scheme {
     match (equations, periodic) {

@@ -161,7 +161,9 @@ pub(crate) fn ritz_values<E: From<EigenvaluesFailed>>(
         let invariant = beta == 0.0;
         if !beta.is_finite() {
             // a non-finite new column ends the run, unconverged, with the steps before it
-            let moduli = last.or_else(|| eigenvalues(&hessenberg(&arn.h, k - 1)).map(|e| sorted_moduli(&e)));
+            let moduli = last.or_else(|| {
+                eigenvalues(&hessenberg(&arn.h, k - 1)).map(|e| by_modulus(e).iter().map(|z| z.norm()).collect())
+            });
             return Ok(Ritz { moduli: moduli.unwrap_or_default(), converged: false });
         }
         let final_step = invariant || k >= max_steps;
@@ -180,8 +182,7 @@ pub(crate) fn ritz_values<E: From<EigenvaluesFailed>>(
             }
             continue;
         };
-        let mut eig: Vec<Complex64> = eig.into_iter().filter(|z| z.norm().is_finite()).collect();
-        eig.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+        let eig = by_modulus(eig);
         let moduli: Vec<f64> = eig.iter().map(|z| z.norm()).collect();
         // the leading few must all have converged: a dominant Ritz value can settle on an
         // eigenvalue while a larger one, hardly in the start vector, is still forming
@@ -209,11 +210,11 @@ fn hessenberg(h: &[Vec<f64>], k: usize) -> DMatrix<f64> {
     hm
 }
 
-/// The finite moduli of `eig`, largest first.
-fn sorted_moduli(eig: &[Complex64]) -> Vec<f64> {
-    let mut m: Vec<f64> = eig.iter().map(|z| z.norm()).filter(|m| m.is_finite()).collect();
-    m.sort_by(|a, b| b.total_cmp(a));
-    m
+/// The finite values of `eig`, largest modulus first.
+fn by_modulus(eig: Vec<Complex64>) -> Vec<Complex64> {
+    let mut eig: Vec<Complex64> = eig.into_iter().filter(|z| z.norm().is_finite()).collect();
+    eig.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    eig
 }
 
 /// `|beta y_k|` for the unit eigenvector `y` of `hm` at the eigenvalue `theta` (inverse
