@@ -42,14 +42,53 @@ pub use structured::StructuredMatrix;
 type V3 = Vector3<f64>;
 type M3 = Matrix3<f64>;
 
-/// Neighbour stencil of one mass for its normal (docs/model.md#fluid-and-body-drag).
-#[derive(Clone, Debug)]
+/// One tangent of a mass's normal stencil (docs/model.md#fluid-and-body-drag): the
+/// difference `P_plus - P_minus` of two body-frame points, where a missing point is fixed
+/// (the wing root, or nothing for a constant tangent). Only the deflections move the points,
+/// along `e_z`, so the tangent is a fixed offset plus `e_z (z_plus - z_minus)`: the residual
+/// evaluates every mass's normal per Newton iteration, and this keeps it to a few flops.
+#[derive(Clone, Copy, Debug)]
+struct Tangent {
+    plus: Option<usize>,
+    minus: Option<usize>,
+    /// `p_plus - p_minus` at zero deflection.
+    offset: V3,
+}
+
+impl Tangent {
+    /// The tangent from `plus` to `minus`, a missing `minus` being the fixed point `fixed`.
+    fn between(p: &[V3], plus: usize, minus: Option<usize>, fixed: V3) -> Self {
+        Tangent { plus: Some(plus), minus, offset: p[plus] - minus.map_or(fixed, |m| p[m]) }
+    }
+
+    #[inline]
+    fn at(&self, theta: &[f64]) -> V3 {
+        let z = |m: Option<usize>| m.map_or(0.0, |m| theta[m]);
+        self.offset + e_z() * (z(self.plus) - z(self.minus))
+    }
+}
+
+/// The two tangents whose cross product is a mass's normal: along the span (from the
+/// inner neighbour, or the root, to the outer neighbour or the mass itself) and along the
+/// chord (between the chordwise neighbours, or the mass and its one neighbour; `e_y` on a
+/// single chordwise row).
+#[derive(Clone, Copy, Debug)]
 struct Stencil {
-    span_in: Option<usize>,
-    span_out: Option<usize>,
-    chord_prev: Option<usize>,
-    chord_next: Option<usize>,
-    root: V3,
+    span: Tangent,
+    chord: Tangent,
+}
+
+impl Stencil {
+    fn new(p: &[V3], i: usize, m: &wing_model::geometry::MassInfo) -> Self {
+        let span = Tangent::between(p, m.span_out.unwrap_or(i), m.span_in, V3::from(m.root_point));
+        let chord = match (m.chord_prev, m.chord_next) {
+            (Some(a), Some(b)) => Tangent::between(p, b, Some(a), V3::zeros()),
+            (None, Some(b)) => Tangent::between(p, b, Some(i), V3::zeros()),
+            (Some(a), None) => Tangent::between(p, i, Some(a), V3::zeros()),
+            (None, None) => Tangent { plus: None, minus: None, offset: V3::new(0.0, 1.0, 0.0) },
+        };
+        Stencil { span, chord }
+    }
 }
 
 /// One joint: `a = sum coeff z`, stiffness, actuated.
@@ -166,17 +205,7 @@ impl NonlinearModel {
         for (pi, mi) in p.iter().zip(&mass) {
             c0 += pi * (*mi / m_t);
         }
-        let stencil = geometry
-            .masses
-            .iter()
-            .map(|m| Stencil {
-                span_in: m.span_in,
-                span_out: m.span_out,
-                chord_prev: m.chord_prev,
-                chord_next: m.chord_next,
-                root: V3::from(m.root_point),
-            })
-            .collect();
+        let stencil = geometry.masses.iter().enumerate().map(|(i, m)| Stencil::new(&p, i, m)).collect();
         let joints: Vec<Joint> = geometry
             .joints
             .iter()
@@ -328,32 +357,27 @@ impl NonlinearModel {
     }
 
     fn normal_v(&self, theta: &[f64], i: usize) -> V3 {
-        let s = &self.stencil[i];
-        let here = self.body_point(theta, i);
-        let inner = match s.span_in {
-            Some(j) => self.body_point(theta, j),
-            None => s.root,
-        };
-        let t_s = match s.span_out {
-            Some(j) => self.body_point(theta, j) - inner,
-            None => here - inner,
-        };
-        let t_c = match (s.chord_prev, s.chord_next) {
-            (Some(a), Some(b)) => self.body_point(theta, b) - self.body_point(theta, a),
-            (None, Some(b)) => self.body_point(theta, b) - here,
-            (Some(a), None) => here - self.body_point(theta, a),
-            (None, None) => V3::new(0.0, 1.0, 0.0),
-        };
-        let cr = t_s.cross(&t_c);
+        let cr = self.normal_direction(theta, i);
         cr * (self.side[i] / cr.norm())
+    }
+
+    /// The normal of mass `i` before its length and side are fixed: the cross product of
+    /// its stencil's tangents.
+    #[inline]
+    fn normal_direction(&self, theta: &[f64], i: usize) -> V3 {
+        let s = &self.stencil[i];
+        s.span.at(theta).cross(&s.chord.at(theta))
     }
 
     /// `C_i u = c_t u + (c_n - c_t) (n . u) n`: the drag tensor of mass `i` applied to a
     /// body-frame velocity `u` without forming it (the residual evaluates this per mass
     /// and Newton iteration).
+    #[inline]
     fn drag_mul(&self, theta: &[f64], i: usize, u: &V3) -> V3 {
-        let nv = self.normal_v(theta, i);
-        u * self.c_t[i] + nv * ((self.c_n[i] - self.c_t[i]) * nv.dot(u))
+        // (n . u) n with n = c / |c| is (c . u) c / (c . c): the side and the square root
+        // drop out (the root's latency was a tenth of a nonlinear residual)
+        let c = self.normal_direction(theta, i);
+        u * self.c_t[i] + c * ((self.c_n[i] - self.c_t[i]) * c.dot(u) / c.norm_squared())
     }
 
     /// Body-frame drag tensor `C_i = c_n n n^T + c_t (I - n n^T)` of mass `i`.
@@ -421,15 +445,24 @@ impl NonlinearModel {
     /// Generalized force `sum_i W_i^T f_i + W_b^T f_b + E^T tau` of inertial forces
     /// `f_i` on the masses, `f_b` on the body centre and a body-frame torque `tau`.
     fn generalized_force(&self, pose: &Pose, theta: &[f64], f: &[V3], f_b: &V3, tau: &V3) -> Vec<f64> {
+        let rt = pose.rot.transpose();
+        let body_frame: Vec<V3> = f.iter().map(|fi| rt * fi).collect();
+        self.generalized_force_body(pose, theta, &body_frame, f_b, tau)
+    }
+
+    /// [`Self::generalized_force`] of mass forces given in the body frame (`R^T f_i`; `f_b`
+    /// stays inertial): a mass's deflection force is then its `z` component and its moment
+    /// `P_i x f_i`, with no rotation per mass.
+    fn generalized_force_body(&self, pose: &Pose, theta: &[f64], f: &[V3], f_b: &V3, tau: &V3) -> Vec<f64> {
         let mut out = vec![0.0; self.n_q()];
-        let a = pose.rot * e_z();
-        let mut total = *f_b;
+        let mut sum = V3::zeros();
         let mut moment = *tau;
         for i in 0..self.n {
-            out[i] = a.dot(&f[i]);
-            total += f[i];
-            moment += self.body_point(theta, i).cross(&(pose.rot.transpose() * f[i]));
+            out[i] = f[i].z;
+            sum += f[i];
+            moment += self.body_point(theta, i).cross(&f[i]);
         }
+        let total = f_b + pose.rot * sum;
         // every force contributes G_b^T f through the body position (zeta, phi, r_t)
         let gb = self.g_body(pose);
         let gsum = gb.transpose() * nalgebra::DVector::from_column_slice(total.as_slice());
@@ -462,11 +495,13 @@ impl NonlinearModel {
     /// `R(theta) q'` in O(n): minus the generalized fluid and body-drag force (docs/model.md#fluid-and-body-drag).
     pub fn damping_mul(&self, theta: &[f64], qdot: &[f64]) -> Vec<f64> {
         let pose = self.pose(theta);
-        let v = self.velocities_at(&pose, theta, qdot);
-        let rt = pose.rot.transpose();
-        let f: Vec<V3> = (0..self.n).map(|i| pose.rot * self.drag_mul(theta, i, &(rt * v.mass[i]))).collect();
-        let fb = pose.rot * (self.a_b.component_mul(&(rt * v.body)));
-        self.generalized_force(&pose, theta, &f, &fb, &V3::zeros())
+        let v = self.frame_velocities(&pose, qdot);
+        let ub = pose.rot.transpose() * v.body;
+        let f: Vec<V3> = (0..self.n)
+            .map(|i| self.drag_mul(theta, i, &(ub + v.omega.cross(&self.body_point(theta, i)) + e_z() * qdot[i])))
+            .collect();
+        let fb = pose.rot * self.a_b.component_mul(&ub);
+        self.generalized_force_body(&pose, theta, &f, &fb, &V3::zeros())
     }
 
     /// The velocity-product term `h(theta, q') = d/dt(M q') - dT/dq` of Lagrange's
@@ -505,18 +540,30 @@ impl NonlinearModel {
         let v = self.frame_velocities(&pose, qdot);
         let c = self.coriolis(&pose, &v, qdot);
         let rt = pose.rot.transpose();
+        // every mass force in the body frame (no rotation per mass): the momentum change
+        // m_i (r_i'(delta) + h a_i^0) and the drag h C_i R^T r_i'(q'), with
+        // R^T r_i'(x) = R^T r_b'(x) + w(x) x P_i + e_z x_i and
+        // R^T a_i^0 = R^T a_b^0 + w0' x P_i + w x (w x P_i) + 2 q_i' w x e_z
+        let translation = rt * (vd.body + c.body * h);
+        let spin = vd.omega + c.wdot0 * h;
+        let w = c.w;
+        let deflection_coriolis = w.cross(&e_z()) * (2.0 * h);
+        let drift = rt * v.body;
         let f: Vec<V3> = (0..self.n)
             .map(|i| {
                 let pt = self.body_point(theta, i);
-                let inertia = vd.mass_velocity(&pose, &pt, delta[i]) * self.mass[i];
-                let velocity = c.mass_accel(&pose, &pt, qdot[i]) * self.mass[i];
-                let drag = pose.rot * self.drag_mul(theta, i, &(rt * v.mass_velocity(&pose, &pt, qdot[i])));
-                inertia + (velocity + drag) * h
+                let momentum = translation
+                    + spin.cross(&pt)
+                    + w.cross(&w.cross(&pt)) * h
+                    + e_z() * delta[i]
+                    + deflection_coriolis * qdot[i];
+                let u = drift + v.omega.cross(&pt) + e_z() * qdot[i];
+                momentum * self.mass[i] + self.drag_mul(theta, i, &u) * h
             })
             .collect();
-        let f_b = vd.body * self.m_b + (c.body * self.m_b + pose.rot * self.a_b.component_mul(&(rt * v.body))) * h;
+        let f_b = vd.body * self.m_b + (c.body * self.m_b + pose.rot * self.a_b.component_mul(&drift)) * h;
         let tau = self.j_b.component_mul(&vd.omega) + c.torque * h;
-        self.generalized_force(&pose, theta, &f, &f_b, &tau)
+        self.generalized_force_body(&pose, theta, &f, &f_b, &tau)
     }
 
     fn dense_of(&self, apply: impl Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
@@ -589,14 +636,14 @@ impl NonlinearModel {
     /// Dissipation rate `q'^T R(theta) q'`: minus the power of the fluid and body-drag forces.
     pub fn dissipation_rate(&self, theta: &[f64], qdot: &[f64]) -> f64 {
         let pose = self.pose(theta);
-        let v = self.velocities_at(&pose, theta, qdot);
-        let rt = pose.rot.transpose();
+        let v = self.frame_velocities(&pose, qdot);
+        let ub = pose.rot.transpose() * v.body;
         let mut p = 0.0;
         for i in 0..self.n {
-            let u = rt * v.mass[i];
+            // the mass velocity in the body frame, R^T r_i'
+            let u = ub + v.omega.cross(&self.body_point(theta, i)) + e_z() * qdot[i];
             p += u.dot(&self.drag_mul(theta, i, &u));
         }
-        let ub = rt * v.body;
         p + ub.dot(&self.a_b.component_mul(&ub))
     }
 
