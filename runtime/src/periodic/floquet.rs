@@ -84,7 +84,15 @@ pub(super) fn analyse(
     opts: &PeriodicOptions,
 ) -> Result<(Ritz, usize), PeriodicError> {
     let probe = held.apply(&floquet_probe(x_start, at.x, generic));
-    let mut jac = Jacobian { map, input, anchor: at, step: opts.difference_step, held, evals: 0 };
+    let mut jac = Jacobian {
+        map,
+        input,
+        anchor: at,
+        step: opts.difference_step,
+        held,
+        step_tolerance: opts.step_tolerance,
+        evals: 0,
+    };
     let steps = (FLOQUET_MIN_STEPS, opts.floquet_dim.max(1));
     let ritz = ritz_values(&mut |d: &[f64]| jac.apply(d), &probe, steps, opts.floquet_tolerance)?;
     Ok((ritz, jac.evals))

@@ -29,6 +29,8 @@ pub(super) struct Jacobian<'a> {
     pub step: f64,
     /// The phase condition: the held part of each direction is removed.
     pub held: &'a Held,
+    /// The relative tolerance of the perturbed periods' implicit steps.
+    pub step_tolerance: f64,
     /// Periods integrated so far.
     pub evals: usize,
 }
@@ -45,7 +47,7 @@ impl Jacobian<'_> {
         let eps = self.step * norm(a.x).max(MIN_STATE_NORM) / dn;
         let xp: Vec<f64> = a.x.iter().zip(&d).map(|(x, b)| x + eps * b).collect();
         self.evals += 1;
-        let e = self.map.apply_near(&xp, self.input, a.near)?;
+        let e = self.map.apply_near_to(&xp, self.input, a.near, self.step_tolerance)?;
         Ok(e.state.iter().zip(a.fx).map(|(p, q)| (p - q) / eps).collect())
     }
 

@@ -492,15 +492,17 @@ fn shoot(
                 iterations += 1;
                 let f: Vec<f64> = end.state.iter().zip(&x).map(|(a, b)| a - b).collect();
                 let anchor = Anchor { x: &x, fx: &end.state, near: &path };
+                let eta = forcing_term(res, previous_res, opts.tolerance);
+                let step_tolerance = difference_tolerance(eta, opts);
                 let mut jac = Jacobian {
                     map: &mut map,
                     input: &input,
                     anchor: &anchor,
                     step: opts.difference_step,
                     held,
+                    step_tolerance,
                     evals: 0,
                 };
-                let eta = forcing_term(res, previous_res, opts.tolerance);
                 previous_res = Some(res);
                 let step = gmres(&mut |d: &[f64]| jac.one_minus(d), &f, opts.krylov_dim, eta)?;
                 evals += step.applications;
@@ -553,6 +555,25 @@ fn forcing_term(res: f64, before: Option<f64>, tolerance: f64) -> f64 {
     let superlinear = before.map_or(GMRES_CEILING, |b| FORCING_GAMMA * (res / b).powi(2));
     superlinear.max(to_tolerance).clamp(GMRES_FLOOR, GMRES_CEILING)
 }
+
+/// The tolerance of the implicit steps in the directional differences of a Newton step
+/// whose linear solve is asked for the relative accuracy `eta`: a difference of relative
+/// step `opts.difference_step` carries about the step tolerance over that step as error, so
+/// a tenth of `eta` times the difference step keeps the error a tenth of what GMRES must
+/// resolve; never tighter than the map's own tolerance, nor looser than [`LOOSEST_DIFFERENCE`].
+/// The residuals themselves always take the map's tolerance, so the state and its residual
+/// do not depend on this (only the path there). The first Newton steps ask for little and
+/// save about a third of their implicit-step iterations.
+fn difference_tolerance(eta: f64, opts: &PeriodicOptions) -> f64 {
+    let wanted = DIFFERENCE_ACCURACY * eta * opts.difference_step;
+    wanted.min(LOOSEST_DIFFERENCE).max(opts.step_tolerance)
+}
+
+/// The share of a linear solve's accuracy the directional differences' error may take.
+const DIFFERENCE_ACCURACY: f64 = 0.1;
+/// The loosest implicit-step tolerance of a directional difference (a plain simulation
+/// solves to `1e-10`).
+const LOOSEST_DIFFERENCE: f64 = 1e-9;
 
 /// The factor of [`forcing_term`].
 const FORCING_GAMMA: f64 = 0.9;
@@ -648,6 +669,22 @@ mod tests {
 
     /// The forcing term: the ceiling for the first step, Eisenstat and Walker's choice after,
     /// never tighter than the tolerance needs, never below the floor.
+    #[test]
+    fn directional_differences_are_as_accurate_as_the_linear_solve_needs() {
+        let opts = PeriodicOptions::default();
+        // the first step asks for 1e-1: 1e-8 wanted, 1e-9 at most
+        assert_eq!(difference_tolerance(GMRES_CEILING, &opts), LOOSEST_DIFFERENCE);
+        let mid = difference_tolerance(5e-3, &opts);
+        assert!((mid - 0.1 * 5e-3 * opts.difference_step).abs() < 1e-24, "{mid}");
+        // the last steps come down to the map's own tolerance, and never below it
+        assert!((difference_tolerance(GMRES_FLOOR, &opts) / opts.step_tolerance - 1.0).abs() < 1e-12);
+        assert_eq!(difference_tolerance(1e-9, &opts), opts.step_tolerance);
+        // a map solved tighter for gradients: its Newton steps' differences need no more
+        let tight = PeriodicOptions::for_gradients();
+        assert!(difference_tolerance(GMRES_FLOOR, &tight) > tight.step_tolerance);
+        assert_eq!(difference_tolerance(1e-9, &tight), tight.step_tolerance);
+    }
+
     #[test]
     fn forcing_terms_follow_the_newton_convergence() {
         assert_eq!(forcing_term(0.64, None, 1e-10), GMRES_CEILING);

@@ -160,6 +160,22 @@ impl PeriodMap {
         Ok(self.run(state, input, Guide { follow: Some(near), record: false })?.0)
     }
 
+    /// [`PeriodMap::apply_near`] with the implicit steps solved to `tolerance` instead of the
+    /// map's own (a directional difference for a linear solve that asks for little accuracy
+    /// needs little: the difference's error is about the tolerance over its step).
+    pub fn apply_near_to(
+        &mut self,
+        state: &[f64],
+        input: &dyn Fn(f64) -> Vec<f64>,
+        near: &Trajectory,
+        tolerance: f64,
+    ) -> Result<PeriodEnd, SimError> {
+        let own = std::mem::replace(&mut self.opts.newton_tol, tolerance);
+        let end = self.apply_near(state, input, near);
+        self.opts.newton_tol = own;
+        end
+    }
+
     fn run(
         &mut self,
         state: &[f64],
