@@ -90,7 +90,8 @@ pub(super) fn analyse(
         anchor: at,
         step: opts.difference_step,
         held,
-        step_tolerance: opts.step_tolerance,
+        // the Ritz values are wanted to the Floquet tolerance, no closer
+        step_tolerance: super::difference_tolerance(opts.floquet_tolerance, opts),
         evals: 0,
     };
     let steps = (FLOQUET_MIN_STEPS, opts.floquet_dim.max(1));
