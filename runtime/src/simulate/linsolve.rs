@@ -9,15 +9,9 @@
 //! capacitance solve (Woodbury without inverting anything but the capacitance).
 
 use super::SimError;
-use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
-};
-use faer::sparse::linalg::solvers::Lu;
-use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::solvers::{Llt, Lu};
 use faer::sparse::{SparseColMat, Triplet};
-use faer::Par;
 use faer::Side;
 use nalgebra::DMatrix;
 
@@ -29,64 +23,14 @@ use nalgebra::DMatrix;
 /// Cholesky (faer's, AMD ordering) stores one triangle and needs no pivoting. Measured on
 /// the nonlinear step matrix of a two-wing rectangle of 25,538 masses: the factorization
 /// takes 0.10 s against LU's 0.29 s, one solve 4.6 ms against 7.4 ms (docs/scale.md#simulation).
-/// It is factored once and solved hundreds of times a period with one right-hand side, so
-/// it is kept simplicial (column by column; faer's supernodal form spends a single-vector
-/// solve on dispatching small dense blocks) and runs on the calling thread (faer's default
-/// spreads over a thread pool that, for one vector, only adds overhead, and the periodic
-/// shooting already runs its Floquet analysis on the second core). Measured with
-/// `cargo bench --bench simulate_scaling -- nonlinear` at 25,600 masses: 3.2 s a period
-/// against 4.5 s with faer's defaults, and 0.57 s against 0.67 s at 6,400.
 pub(crate) struct SparseFactor {
     factor: Factor,
     n: usize,
 }
 
 enum Factor {
-    Cholesky(Box<Cholesky>),
+    Cholesky(Llt<usize, f64>),
     Lu(Box<Lu<usize, f64>>),
-}
-
-/// A simplicial Cholesky factor `P A P^T = L L^T` (faer's AMD ordering `P`).
-struct Cholesky {
-    symbolic: SymbolicCholesky<usize>,
-    values: Vec<f64>,
-}
-
-impl Cholesky {
-    /// The factor of the lower triangle of `mat`, or `None` when it is not positive definite.
-    fn new(mat: &SparseColMat<usize, f64>) -> Result<Option<Self>, SimError> {
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
-            ..Default::default()
-        };
-        let symbolic = factorize_symbolic_cholesky(mat.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
-            .map_err(|e| SimError::Linear(format!("sparse Cholesky (symbolic): {e:?}")))?;
-        let mut values = vec![0.0; symbolic.len_val()];
-        let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        let mut buffer =
-            MemBuffer::try_new(scratch).map_err(|e| SimError::Linear(format!("sparse Cholesky: {e:?}")))?;
-        let factored = symbolic.factorize_numeric_llt(
-            &mut values,
-            mat.as_ref(),
-            Side::Lower,
-            Default::default(),
-            Par::Seq,
-            MemStack::new(&mut buffer),
-            Default::default(),
-        );
-        Ok(factored.is_ok().then_some(Cholesky { symbolic, values }))
-    }
-
-    fn solve_in_place(&self, b: faer::MatMut<'_, f64>) {
-        let scratch = self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq);
-        let mut buffer = MemBuffer::new(scratch);
-        LltRef::<usize, f64>::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-            faer::Conj::No,
-            b,
-            Par::Seq,
-            MemStack::new(&mut buffer),
-        );
-    }
 }
 
 impl SparseFactor {
@@ -97,8 +41,8 @@ impl SparseFactor {
             .map_err(|e| SimError::Linear(format!("sparse matrix: {e:?}")))?;
         if is_symmetric(&mat) {
             // a symmetric matrix that is not positive definite falls through to LU
-            if let Some(llt) = Cholesky::new(&mat)? {
-                return Ok(SparseFactor { factor: Factor::Cholesky(Box::new(llt)), n });
+            if let Ok(llt) = mat.sp_cholesky(Side::Lower) {
+                return Ok(SparseFactor { factor: Factor::Cholesky(llt), n });
             }
         }
         let lu = mat.sp_lu().map_err(|e| SimError::Linear(format!("sparse LU: {e:?}")))?;
