@@ -639,9 +639,9 @@ impl NonlinearModel {
         let v = self.frame_velocities(&pose, qdot);
         let ub = pose.rot.transpose() * v.body;
         let mut p = 0.0;
-        for i in 0..self.n {
+        for (i, zd) in qdot.iter().enumerate().take(self.n) {
             // the mass velocity in the body frame, R^T r_i'
-            let u = ub + v.omega.cross(&self.body_point(theta, i)) + e_z() * qdot[i];
+            let u = ub + v.omega.cross(&self.body_point(theta, i)) + e_z() * *zd;
             p += u.dot(&self.drag_mul(theta, i, &u));
         }
         p + ub.dot(&self.a_b.component_mul(&ub))
