@@ -56,11 +56,13 @@ struct Tangent {
 }
 
 impl Tangent {
-    /// The tangent from `plus` to `minus`, a missing `minus` being the fixed point `fixed`.
+    /// The tangent `P_plus - P_minus` (from `minus` to `plus`), a missing `minus` being the
+    /// fixed point `fixed`.
     fn between(p: &[V3], plus: usize, minus: Option<usize>, fixed: V3) -> Self {
         Tangent { plus: Some(plus), minus, offset: p[plus] - minus.map_or(fixed, |m| p[m]) }
     }
 
+    /// The tangent at the deflections `theta`.
     #[inline]
     fn at(&self, theta: &[f64]) -> V3 {
         let z = |m: Option<usize>| m.map_or(0.0, |m| theta[m]);
@@ -79,6 +81,7 @@ struct Stencil {
 }
 
 impl Stencil {
+    /// The stencil of mass `i` from its neighbours in `m`, over the rest positions `p`.
     fn new(p: &[V3], i: usize, m: &wing_model::geometry::MassInfo) -> Self {
         let span = Tangent::between(p, m.span_out.unwrap_or(i), m.span_in, V3::from(m.root_point));
         let chord = match (m.chord_prev, m.chord_next) {

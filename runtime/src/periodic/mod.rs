@@ -148,8 +148,10 @@ pub struct PeriodicOptions {
     pub max_newton: usize,
     /// Maximum GMRES vectors (period integrations) per Newton step.
     pub krylov_dim: usize,
-    /// Relative tolerance of the implicit steps (tighter than a plain simulation's, so
-    /// that directional differences of the period map are accurate).
+    /// Relative tolerance of the implicit steps of the residual periods (tighter than a
+    /// plain simulation's), and the tightest the directional differences are solved to (a
+    /// Newton step's differences are solved only as far as its linear solve needs, see
+    /// docs/simulate.md#periodic-steady-states).
     pub step_tolerance: f64,
     /// Relative size of the directional-difference perturbation.
     pub difference_step: f64,
@@ -196,11 +198,12 @@ fn default_floquet_tolerance() -> f64 {
 }
 
 impl PeriodicOptions {
-    /// The defaults with the implicit steps solved to `1e-14`: for the refinement, whose
-    /// one-sided sensitivity differences (a relative step of `1e-7`) must resolve `1e-7`
-    /// residuals. The shooting alone does with `1e-12` and a difference step of `1e-6`: the
-    /// differences then carry about `1e-6` of noise, below the `1e-5` its linear solves
-    /// ever ask for.
+    /// The defaults with the residual periods solved to `1e-14`: for the refinement, whose
+    /// one-sided sensitivity differences (a relative step of `1e-7`, on the refinement's own
+    /// periods at this tolerance) must resolve `1e-7` residuals. The shooting alone does
+    /// with `1e-12`. Its Newton steps' differences (a relative step of `1e-6`) are solved to
+    /// between `1e-12` and `1e-9` whichever the map's tolerance, and the Floquet analysis's
+    /// to `1e-10` (see `difference_tolerance`).
     pub fn for_gradients() -> Self {
         PeriodicOptions { step_tolerance: 1e-14, ..PeriodicOptions::default() }
     }
@@ -558,12 +561,14 @@ fn forcing_term(res: f64, before: Option<f64>, tolerance: f64) -> f64 {
 
 /// The tolerance of the implicit steps in the directional differences of a Newton step
 /// whose linear solve is asked for the relative accuracy `eta`: a difference of relative
-/// step `opts.difference_step` carries about the step tolerance over that step as error, so
-/// a tenth of `eta` times the difference step keeps the error a tenth of what GMRES must
-/// resolve; never tighter than the map's own tolerance, nor looser than [`LOOSEST_DIFFERENCE`].
-/// The residuals themselves always take the map's tolerance, so the state and its residual
-/// do not depend on this (only the path there). The first Newton steps ask for little and
-/// save about a third of their implicit-step iterations.
+/// step `opts.difference_step` carries about the step tolerance over that step as error
+/// (relative to the direction), so a tenth of `eta` times the difference step keeps that
+/// error a tenth of what GMRES must resolve. This is a rule of thumb, not a bound: the
+/// error in the Newton step also grows with `1 / (1 - |mu|)` for multipliers `mu` near 1.
+/// It is never looser than [`LOOSEST_DIFFERENCE`] unless the map's own tolerance is, and
+/// never tighter than the map's. The residuals always take the map's tolerance, so the
+/// state and its residual are the map's (only the path there changes, and Newton checks
+/// every step on a residual).
 fn difference_tolerance(eta: f64, opts: &PeriodicOptions) -> f64 {
     let wanted = DIFFERENCE_ACCURACY * eta * opts.difference_step;
     wanted.min(LOOSEST_DIFFERENCE).max(opts.step_tolerance)
@@ -667,8 +672,8 @@ fn finish(
 mod tests {
     use super::*;
 
-    /// The forcing term: the ceiling for the first step, Eisenstat and Walker's choice after,
-    /// never tighter than the tolerance needs, never below the floor.
+    /// The differences' tolerance: the loosest for the first step, a tenth of `eta` times
+    /// the difference step after, down to the map's own tolerance and never below it.
     #[test]
     fn directional_differences_are_as_accurate_as_the_linear_solve_needs() {
         let opts = PeriodicOptions::default();
@@ -685,6 +690,8 @@ mod tests {
         assert_eq!(difference_tolerance(1e-9, &tight), tight.step_tolerance);
     }
 
+    /// The forcing term: the ceiling for the first step, Eisenstat and Walker's choice after,
+    /// never tighter than the tolerance needs, never below the floor.
     #[test]
     fn forcing_terms_follow_the_newton_convergence() {
         assert_eq!(forcing_term(0.64, None, 1e-10), GMRES_CEILING);

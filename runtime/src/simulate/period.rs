@@ -170,6 +170,9 @@ impl PeriodMap {
         near: &Trajectory,
         tolerance: f64,
     ) -> Result<PeriodEnd, SimError> {
+        if !(tolerance.is_finite() && tolerance > 0.0) {
+            return Err(SimError::Invalid(format!("the step tolerance must be positive, got {tolerance}")));
+        }
         let own = std::mem::replace(&mut self.opts.newton_tol, tolerance);
         let end = self.apply_near(state, input, near);
         self.opts.newton_tol = own;
