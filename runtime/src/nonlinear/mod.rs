@@ -183,6 +183,12 @@ impl FrameVelocities {
     fn mass_velocity(&self, pose: &Pose, pt: &V3, zd: f64) -> V3 {
         self.body + pose.rot * (self.omega.cross(pt) + e_z() * zd)
     }
+
+    /// The same in the body frame, `R^T r_i'`, given `body_drift = R^T r_b'` (computed once
+    /// for all masses).
+    fn mass_velocity_body(&self, body_drift: &V3, pt: &V3, zd: f64) -> V3 {
+        body_drift + self.omega.cross(pt) + e_z() * zd
+    }
 }
 
 /// Velocities of every point of the model for one `(theta, q')`.
@@ -501,7 +507,7 @@ impl NonlinearModel {
         let v = self.frame_velocities(&pose, qdot);
         let ub = pose.rot.transpose() * v.body;
         let f: Vec<V3> = (0..self.n)
-            .map(|i| self.drag_mul(theta, i, &(ub + v.omega.cross(&self.body_point(theta, i)) + e_z() * qdot[i])))
+            .map(|i| self.drag_mul(theta, i, &v.mass_velocity_body(&ub, &self.body_point(theta, i), qdot[i])))
             .collect();
         let fb = pose.rot * self.a_b.component_mul(&ub);
         self.generalized_force_body(&pose, theta, &f, &fb, &V3::zeros())
@@ -544,23 +550,15 @@ impl NonlinearModel {
         let c = self.coriolis(&pose, &v, qdot);
         let rt = pose.rot.transpose();
         // every mass force in the body frame (no rotation per mass): the momentum change
-        // m_i (r_i'(delta) + h a_i^0) and the drag h C_i R^T r_i'(q'), with
-        // R^T r_i'(x) = R^T r_b'(x) + w(x) x P_i + e_z x_i and
-        // R^T a_i^0 = R^T a_b^0 + w0' x P_i + w x (w x P_i) + 2 q_i' w x e_z
+        // m_i R^T (r_i'(delta) + h a_i^0) and the drag h C_i R^T r_i'(q'), with
+        // R^T a_i^0 = R^T a_b^0 + the acceleration relative to the body
         let translation = rt * (vd.body + c.body * h);
-        let spin = vd.omega + c.wdot0 * h;
-        let w = c.w;
-        let deflection_coriolis = w.cross(&e_z()) * (2.0 * h);
         let drift = rt * v.body;
         let f: Vec<V3> = (0..self.n)
             .map(|i| {
                 let pt = self.body_point(theta, i);
-                let momentum = translation
-                    + spin.cross(&pt)
-                    + w.cross(&w.cross(&pt)) * h
-                    + e_z() * delta[i]
-                    + deflection_coriolis * qdot[i];
-                let u = drift + v.omega.cross(&pt) + e_z() * qdot[i];
+                let momentum = translation + vd.omega.cross(&pt) + e_z() * delta[i] + c.relative(&pt, qdot[i]) * h;
+                let u = v.mass_velocity_body(&drift, &pt, qdot[i]);
                 momentum * self.mass[i] + self.drag_mul(theta, i, &u) * h
             })
             .collect();
@@ -643,8 +641,7 @@ impl NonlinearModel {
         let ub = pose.rot.transpose() * v.body;
         let mut p = 0.0;
         for (i, zd) in qdot.iter().enumerate().take(self.n) {
-            // the mass velocity in the body frame, R^T r_i'
-            let u = ub + v.omega.cross(&self.body_point(theta, i)) + e_z() * *zd;
+            let u = v.mass_velocity_body(&ub, &self.body_point(theta, i), *zd);
             p += u.dot(&self.drag_mul(theta, i, &u));
         }
         p + ub.dot(&self.a_b.component_mul(&ub))
