@@ -32,17 +32,23 @@ fn max_abs(v: &[f64]) -> f64 {
 }
 
 /// The error a simplified Newton iteration leaves after its latest correction `corr`: the
-/// iteration converges linearly, so once two ratios of successive corrections (`ratios`,
-/// latest last) show a contraction `q` (the larger of them), the corrections still to come
-/// sum to about `q / (1 - q) corr` (Hairer and Wanner's estimate); before that, or when `q`
-/// is not small, the correction itself.
-fn error_left(corr: f64, ratios: &[f64]) -> f64 {
-    match ratios {
-        [.., a, b] if a.max(*b) < MAX_RATE => {
-            let q = a.max(*b);
-            q / (1.0 - q) * corr
-        }
-        _ => corr,
+/// iteration converges linearly, so once the ratios of successive corrections (`ratios`,
+/// latest last) show a contraction `q`, the corrections still to come sum to about
+/// `q / (1 - q) corr` (Hairer and Wanner's estimate). `q` is the larger of the last two
+/// ratios, or, after one ratio, the larger of it and the contraction the previous step
+/// showed (`prior`): a reused matrix contracts alike from step to step, which saves the
+/// iteration that would only measure a second ratio. Before that,
+/// or when `q` is not small, the correction itself.
+fn error_left(corr: f64, ratios: &[f64], prior: Option<f64>) -> f64 {
+    let q = match (ratios, prior) {
+        ([.., a, b], _) => a.max(*b),
+        ([a], Some(p)) => a.max(p),
+        _ => return corr,
+    };
+    if q < MAX_RATE {
+        q / (1.0 - q) * corr
+    } else {
+        corr
     }
 }
 
@@ -91,6 +97,9 @@ struct Stepper<'a> {
     fewest_since_refresh: usize,
     /// Newton matrices prepared.
     refreshes: usize,
+    /// The largest contraction ratio of the last step solved. It is kept across a refresh:
+    /// an aged matrix contracts no faster than a fresh one, so it is the cautious guess.
+    prior_rate: Option<f64>,
     iterations_total: usize,
     iterations_max: usize,
     /// The trajectory this run follows, and the one it records.
@@ -123,6 +132,7 @@ impl<'a> Stepper<'a> {
             last_iterations: 0,
             fewest_since_refresh: usize::MAX,
             refreshes: 0,
+            prior_rate: None,
             iterations_total: 0,
             iterations_max: 0,
             follow: None,
@@ -197,7 +207,8 @@ impl<'a> Stepper<'a> {
             if prev.is_finite() && prev > 0.0 {
                 ratios.push(corr / prev);
             }
-            if error_left(corr, &ratios) <= tol || corr == 0.0 || stalled {
+            if error_left(corr, &ratios, self.prior_rate) <= tol || corr == 0.0 || stalled {
+                self.prior_rate = ratios.iter().copied().reduce(f64::max).or(self.prior_rate);
                 return Newton::Converged(it);
             }
             prev = corr;
@@ -575,15 +586,20 @@ pub(super) fn one_period(
 mod tests {
     use super::{error_left, extrapolate};
 
-    /// The error estimate needs two ratios and a clear contraction; then it is the geometric
-    /// tail of the corrections at the larger ratio.
+    /// The error estimate needs two ratios, or one and the previous step's, and a clear
+    /// contraction; then it is the geometric tail of the corrections at the larger ratio.
     #[test]
     fn the_error_left_is_the_tail_of_the_corrections_once_they_contract() {
-        assert_eq!(error_left(1.0, &[]), 1.0);
-        assert_eq!(error_left(1.0, &[0.1]), 1.0);
-        assert!((error_left(1.0, &[0.05, 0.1]) - 0.1 / 0.9).abs() < 1e-15);
-        assert!((error_left(2.0, &[0.9, 0.1, 0.05]) - 2.0 * 0.1 / 0.9).abs() < 1e-15);
-        assert_eq!(error_left(1.0, &[0.6, 0.1]), 1.0);
+        assert_eq!(error_left(1.0, &[], None), 1.0);
+        assert_eq!(error_left(1.0, &[], Some(0.01)), 1.0);
+        assert_eq!(error_left(1.0, &[0.1], None), 1.0);
+        assert!((error_left(1.0, &[0.1], Some(0.01)) - 0.1 / 0.9).abs() < 1e-15);
+        assert!((error_left(1.0, &[0.01], Some(0.1)) - 0.1 / 0.9).abs() < 1e-15);
+        assert_eq!(error_left(1.0, &[0.01], Some(0.7)), 1.0);
+        assert!((error_left(1.0, &[0.05, 0.1], None) - 0.1 / 0.9).abs() < 1e-15);
+        assert!((error_left(1.0, &[0.05, 0.1], Some(0.4)) - 0.1 / 0.9).abs() < 1e-15);
+        assert!((error_left(2.0, &[0.9, 0.1, 0.05], None) - 2.0 * 0.1 / 0.9).abs() < 1e-15);
+        assert_eq!(error_left(1.0, &[0.6, 0.1], None), 1.0);
     }
 
     /// The predictor is exact on sequences of the degree its history allows: quadratic with
