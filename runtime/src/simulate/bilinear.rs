@@ -37,17 +37,18 @@ impl Bilinear {
         self.sys.is_cholesky()
     }
 
-    /// Factors `J0 + h/2 D + h^2/4 (K + v_y Lambda)` (plus `I` for the velocity unknowns) once.
+    /// Factors `J0 + h/2 D + h^2/4 K` (plus `I` for the velocity unknowns) once. The
+    /// advection `sum_c v_c l1_c` of `L(theta) v` is left to the iteration, as the nonlinear
+    /// model leaves its own: with it the matrix would be unsymmetric and need an LU, which
+    /// made a period at 25,600 masses 1.4 to 1.6 times as long, for no fewer iterations
+    /// (docs/simulate.md#time-stepping).
     pub(crate) fn new(model: &BilinearModel, h: f64) -> Result<Self, SimError> {
         let p = &model.parts;
         let nt = model.n_theta();
         let axes = p.geometry.free_axis_list();
         let nr = axes.len();
         let nx = nt + nr;
-        let mut parts = vec![(1.0, &p.j0), (0.5 * h, &p.d), (0.25 * h * h, &p.k)];
-        if p.geometry.y_index().is_some() {
-            parts.push((0.25 * h * h * p.v_y, &model.lambda));
-        }
+        let parts = [(1.0, &p.j0), (0.5 * h, &p.d), (0.25 * h * h, &p.k)];
         let (mut trip, zeta) = structured_sum(&parts, &p.mu, p.geometry.n_masses(), nx);
         for c in 0..nr {
             trip.push((nt + c, nt + c, 1.0));

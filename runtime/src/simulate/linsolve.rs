@@ -15,9 +15,9 @@ use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::DMatrix;
 
 /// A sparse factorization of an `n x n` matrix: Cholesky when the matrix is symmetric
-/// and positive definite (the nonlinear model's step matrix), LU with partial pivoting
-/// otherwise (the advection term `v_y Lambda` of the bilinear and reduced models makes
-/// theirs unsymmetric).
+/// and positive definite (the step matrices of all three models, which leave the
+/// unsymmetric advection terms to the Newton iteration), LU with partial pivoting
+/// otherwise.
 ///
 /// Cholesky (faer's) stores one triangle and needs no pivoting. Measured on
 /// the nonlinear step matrix of a two-wing rectangle of 25,538 masses: the factorization

@@ -31,7 +31,8 @@ pub(crate) fn transpose(m: &ComMatrix) -> ComMatrix {
 }
 
 impl Reduced {
-    /// Factors `J0 + h/2 D + h^2/4 (K + v_y Lambda)` (plus 1 for the `v` unknown) once.
+    /// Factors `J0 + h/2 D + h^2/4 K` (plus 1 for the `v` unknown) once. The advection
+    /// `v Lambda` is left to the iteration (see [`super::bilinear::Bilinear::new`]).
     pub(crate) fn new(model: &BilinearModel, h: f64) -> Result<Self, SimError> {
         let p = &model.parts;
         if p.geometry.y_index().is_none() {
@@ -39,7 +40,7 @@ impl Reduced {
         }
         let nt = model.n_theta();
         let nx = nt + 1;
-        let parts = [(1.0, &p.j0), (0.5 * h, &p.d), (0.25 * h * h, &p.k), (0.25 * h * h * p.v_y, &model.lambda)];
+        let parts = [(1.0, &p.j0), (0.5 * h, &p.d), (0.25 * h * h, &p.k)];
         let (mut trip, zeta) = structured_sum(&parts, &p.mu, p.geometry.n_masses(), nx);
         trip.push((nt, nt, 1.0));
         let base = SparseFactor::new(nx, &trip, &mass_points(&p.geometry))?;

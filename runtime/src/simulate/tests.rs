@@ -332,17 +332,18 @@ fn sdirk2_damps_the_modes_it_does_not_resolve_and_the_midpoint_rule_does_not() {
     assert!(sdirk.iter().filter(|&&x| x < 1e-6).count() >= 20, "{sdirk:?}");
 }
 
-/// The nonlinear step matrix (inertia diagonal plus stiffness stencils) is symmetric
-/// positive definite, so it is factored by Cholesky; the bilinear one carries the
-/// unsymmetric advection term and is factored by LU.
+/// The step matrices (inertia, damping and stiffness, without the advection terms) are
+/// symmetric positive definite, so they are factored by Cholesky, also for a model that
+/// swims forward (`v_y` non-zero, whose advection the iteration handles).
 #[test]
-fn the_nonlinear_step_matrix_is_factored_by_cholesky() {
+fn the_step_matrices_are_factored_by_cholesky() {
     let g = lattice_geometry(&small_spec());
     let bm = fd_bilinear(&g, 0.08);
+    assert!(bm.parts.v_y != 0.0 && bm.parts.geometry.y_index().is_some());
     let full = full::Full::new(NonlinearModel::new(&g), 0.01).expect("factors");
     assert!(full.is_cholesky());
     let bil = bilinear::Bilinear::new(&bm, 0.01).expect("factors");
-    assert!(!bil.is_cholesky());
+    assert!(bil.is_cholesky());
 }
 
 /// Reusing the Newton matrix changes only the iterations, not the solution: a nonlinear run
