@@ -1,8 +1,7 @@
 //! A sparse LU with partial pivoting whose column ordering is chosen here, not by faer.
 //!
 //! faer's high-level sparse LU always orders the columns by COLAMD. For a matrix with a
-//! zero-free diagonal (the bordered `A(w)` and the step matrices store their whole
-//! diagonal), whatever the row pivots, `L` and `U` of `A Q` have at most the entries of the
+//! zero-free diagonal (the bordered `A(w)` stores its whole diagonal), whatever the row pivots, `L` and `U` of `A Q` have at most the entries of the
 //! Cholesky factor `R` of `Q^T A^T A Q` (George and Ng). So an ordering is judged by the
 //! column counts of `R`, which faer computes without factoring anything. Two candidates
 //! are counted, COLAMD and the nested dissection of [`crate::factor::dissection`] on the

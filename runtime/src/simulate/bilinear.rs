@@ -40,7 +40,7 @@ impl Bilinear {
     /// Factors `J0 + h/2 D + h^2/4 K` (plus `I` for the velocity unknowns) once. The
     /// advection `sum_c v_c l1_c` of `L(theta) v` is left to the iteration, as the nonlinear
     /// model leaves its own: with it the matrix would be unsymmetric and need an LU, which
-    /// made a period at 25,600 masses 1.4 to 1.6 times as long, for no fewer iterations
+    /// made a period at 25,600 masses 1.4 to 1.6 times as long, for about the same iterations
     /// (docs/simulate.md#time-stepping).
     pub(crate) fn new(model: &BilinearModel, h: f64) -> Result<Self, SimError> {
         let p = &model.parts;

@@ -17,7 +17,7 @@ use nalgebra::DMatrix;
 /// A sparse factorization of an `n x n` matrix: Cholesky when the matrix is symmetric
 /// and positive definite (the step matrices of all three models, which leave the
 /// unsymmetric advection terms to the Newton iteration), LU with partial pivoting
-/// otherwise.
+/// otherwise (a fallback no model's step matrix takes today).
 ///
 /// Cholesky (faer's) stores one triangle and needs no pivoting. Measured on
 /// the nonlinear step matrix of a two-wing rectangle of 25,538 masses: the factorization

@@ -31,6 +31,12 @@ pub(crate) fn transpose(m: &ComMatrix) -> ComMatrix {
 }
 
 impl Reduced {
+    /// Whether the step matrix's sparse part was factored by Cholesky.
+    #[cfg(test)]
+    pub(super) fn is_cholesky(&self) -> bool {
+        self.sys.is_cholesky()
+    }
+
     /// Factors `J0 + h/2 D + h^2/4 K` (plus 1 for the `v` unknown) once. The advection
     /// `v Lambda` is left to the iteration (see [`super::bilinear::Bilinear::new`]).
     pub(crate) fn new(model: &BilinearModel, h: f64) -> Result<Self, SimError> {

@@ -35,14 +35,17 @@ fn max_abs(v: &[f64]) -> f64 {
 /// iteration converges linearly, so once the ratios of successive corrections (`ratios`,
 /// latest last) show a contraction `q`, the corrections still to come sum to about
 /// `q / (1 - q) corr` (Hairer and Wanner's estimate). `q` is the larger of the last two
-/// ratios, or, after one ratio, the larger of it and the contraction the previous step
-/// showed (`prior`): a reused matrix contracts alike from step to step, which saves the
-/// iteration that would only measure a second ratio. Before that,
+/// ratios, or, after one ratio, the larger of it and `prior^0.8`, the contraction the last
+/// steps showed: a reused matrix contracts alike from step to step, which saves the
+/// iteration that would only measure a second ratio. The power inflates a rate this step
+/// has not measured, as Radau5 does with its previous step's rate; a first ratio alone
+/// understates the rate (without the power, the nonlinear model's steps left up to 1.8
+/// times the tolerance in `each_accepted_step_leaves_an_error_within_the_tolerance`). Before that,
 /// or when `q` is not small, the correction itself.
 fn error_left(corr: f64, ratios: &[f64], prior: Option<f64>) -> f64 {
     let q = match (ratios, prior) {
         ([.., a, b], _) => a.max(*b),
-        ([a], Some(p)) => a.max(p),
+        ([a], Some(p)) => a.max(p.powf(0.8)),
         _ => return corr,
     };
     if q < MAX_RATE {
@@ -97,8 +100,11 @@ struct Stepper<'a> {
     fewest_since_refresh: usize,
     /// Newton matrices prepared.
     refreshes: usize,
-    /// The largest contraction ratio of the last step solved. It is kept across a refresh:
-    /// an aged matrix contracts no faster than a fresh one, so it is the cautious guess.
+    /// The contraction rate the last steps showed: set by a step that measured two ratios
+    /// or more, only raised by one that measured one (a first ratio may understate the
+    /// rate). It is kept across a refresh for age (an aged matrix contracts no faster than
+    /// a fresh one, so it is the cautious guess) and dropped when a step failed with the
+    /// old matrix. SDIRK's two stages share it: they solve with the same matrix and step.
     prior_rate: Option<f64>,
     iterations_total: usize,
     iterations_max: usize,
@@ -208,12 +214,38 @@ impl<'a> Stepper<'a> {
                 ratios.push(corr / prev);
             }
             if error_left(corr, &ratios, self.prior_rate) <= tol || corr == 0.0 || stalled {
-                self.prior_rate = ratios.iter().copied().reduce(f64::max).or(self.prior_rate);
+                self.remember_rate(&ratios);
                 return Newton::Converged(it);
             }
             prev = corr;
         }
         Newton::Exhausted(self.opts.max_newton)
+    }
+
+    /// When [`audit::WORST`] is on, measures the error an accepted step left by one more
+    /// correction (which the state does not take), relative to the tolerance, and keeps the
+    /// largest.
+    #[cfg(test)]
+    fn audit_error_left(&mut self, bu: &[f64]) {
+        if audit::WORST.with(|w| w.get()).is_none() {
+            return;
+        }
+        let mut r = self.dyn_.residual(&self.theta_m, &self.x_m, &self.delta, bu, self.h);
+        self.dyn_.solve(&mut r);
+        let scale = self.x.iter().zip(&self.delta).map(|(a, b)| (a + b).abs()).fold(0.0f64, f64::max);
+        let left = max_abs(&r) / (self.opts.newton_tol * scale);
+        audit::WORST.with(|w| w.set(w.get().map(|m| m.max(left))));
+    }
+
+    /// Updates the prior rate from a converged step's ratios (zero ratios, from an exact
+    /// correction, say nothing about the rate).
+    fn remember_rate(&mut self, ratios: &[f64]) {
+        let measured: Vec<f64> = ratios.iter().copied().filter(|r| *r > 0.0).collect();
+        self.prior_rate = match measured.as_slice() {
+            [] => self.prior_rate,
+            [a] => Some(self.prior_rate.map_or(*a, |p| p.max(*a))),
+            more => more.iter().copied().reduce(f64::max),
+        };
     }
 
     fn refresh(&mut self) -> Result<(), SimError> {
@@ -242,7 +274,13 @@ impl<'a> Stepper<'a> {
             self.delta.copy_from_slice(&start);
             midpoint(self.h, self.nt, &self.delta, &self.theta, &self.x, &mut self.theta_m, &mut self.x_m);
             self.refresh()?;
+            // the old matrix's rate says nothing about the state that made it fail
+            self.prior_rate = None;
             outcome = self.newton(bu);
+        }
+        #[cfg(test)]
+        if matches!(outcome, Newton::Converged(_)) {
+            self.audit_error_left(bu);
         }
         let it = match outcome {
             Newton::Converged(it) => {
@@ -582,6 +620,19 @@ pub(super) fn one_period(
     Ok((period, st.recorded))
 }
 
+/// A check for tests: the error each accepted step leaves, measured independently of the
+/// stopping rule.
+#[cfg(test)]
+pub(super) mod audit {
+    use std::cell::Cell;
+
+    thread_local! {
+        /// `Some(worst)` turns the check on: every accepted step is followed by one more
+        /// Newton correction, and the largest, over `newton_tol x scale`, is kept.
+        pub(in crate::simulate) static WORST: Cell<Option<f64>> = const { Cell::new(None) };
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{error_left, extrapolate};
@@ -593,8 +644,9 @@ mod tests {
         assert_eq!(error_left(1.0, &[], None), 1.0);
         assert_eq!(error_left(1.0, &[], Some(0.01)), 1.0);
         assert_eq!(error_left(1.0, &[0.1], None), 1.0);
+        let q: f64 = 0.01f64.powf(0.8);
+        assert!((error_left(1.0, &[0.001], Some(0.01)) - q / (1.0 - q)).abs() < 1e-15);
         assert!((error_left(1.0, &[0.1], Some(0.01)) - 0.1 / 0.9).abs() < 1e-15);
-        assert!((error_left(1.0, &[0.01], Some(0.1)) - 0.1 / 0.9).abs() < 1e-15);
         assert_eq!(error_left(1.0, &[0.01], Some(0.7)), 1.0);
         assert!((error_left(1.0, &[0.05, 0.1], None) - 0.1 / 0.9).abs() < 1e-15);
         assert!((error_left(1.0, &[0.05, 0.1], Some(0.4)) - 0.1 / 0.9).abs() < 1e-15);

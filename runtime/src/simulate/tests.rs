@@ -344,6 +344,31 @@ fn the_step_matrices_are_factored_by_cholesky() {
     assert!(full.is_cholesky());
     let bil = bilinear::Bilinear::new(&bm, 0.01).expect("factors");
     assert!(bil.is_cholesky());
+    let red = reduced::Reduced::new(&bm, 0.01).expect("factors");
+    assert!(red.is_cholesky());
+}
+
+/// The stopping rule leaves each step's error within the tolerance: after every accepted
+/// step one more Newton correction (which the run does not take) measures the error left,
+/// and it is at most the tolerance, for every model and both rules, at the default
+/// tolerance and at a tight one.
+#[test]
+fn each_accepted_step_leaves_an_error_within_the_tolerance() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 4e-3), 1.0);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+        for scheme in [Scheme::Midpoint, Scheme::Sdirk2] {
+            for newton_tol in [1e-8, 1e-9, 1e-10] {
+                let o = SimOptions { scheme, newton_tol, ..opts(3) };
+                stepper::audit::WORST.with(|w| w.set(Some(0.0)));
+                let run = simulate(kind, &bm, &drive, &o);
+                let worst = stepper::audit::WORST.with(|w| w.replace(None)).expect("audited");
+                run.expect("simulates");
+                assert!(worst <= 1.0, "{kind} {scheme:?} at {newton_tol:e}: an accepted step left {worst} x the tolerance");
+            }
+        }
+    }
 }
 
 /// Reusing the Newton matrix changes only the iterations, not the solution: a nonlinear run
