@@ -40,8 +40,8 @@ fn max_abs(v: &[f64]) -> f64 {
 /// iteration that would only measure a second ratio. The power inflates a rate this step
 /// has not measured, as Radau5 does with its previous step's rate; a first ratio alone
 /// understates the rate (without the power, the nonlinear model's steps left up to 1.8
-/// times the tolerance in `each_accepted_step_leaves_an_error_within_the_tolerance`). Before that,
-/// or when `q` is not small, the correction itself.
+/// times the tolerance in the test `each_accepted_step_leaves_an_error_within_the_tolerance`).
+/// Before that, or when `q` is not small, the correction itself.
 fn error_left(corr: f64, ratios: &[f64], prior: Option<f64>) -> f64 {
     let q = match (ratios, prior) {
         ([.., a, b], _) => a.max(*b),

@@ -365,7 +365,10 @@ fn each_accepted_step_leaves_an_error_within_the_tolerance() {
                 let run = simulate(kind, &bm, &drive, &o);
                 let worst = stepper::audit::WORST.with(|w| w.replace(None)).expect("audited");
                 run.expect("simulates");
-                assert!(worst <= 1.0, "{kind} {scheme:?} at {newton_tol:e}: an accepted step left {worst} x the tolerance");
+                assert!(
+                    worst <= 1.0,
+                    "{kind} {scheme:?} at {newton_tol:e}: an accepted step left {worst} x the tolerance"
+                );
             }
         }
     }
