@@ -1,18 +1,23 @@
 //! Cost per simulated period of the reduced (10), bilinear (7) and nonlinear (6)
 //! models on the compiled triangular model, at d = 0.01, 0.005, 0.0025, 0.00125 m (400 to
-//! 25,600 masses, n x 4 per halving), with the exponents of `a n^p` fitted by least squares
-//! on log-log axes: the growth should be at most n log n (p about 1.13 over this range).
+//! 25,600 masses, n x 4 per halving), and of their one-time setup (building and factoring
+//! the step matrices), with the exponents of `a n^p` fitted by least squares on log-log
+//! axes: the growth should be at most n log n (p about 1.13 over this range).
 //!
 //! Run with `cargo bench --bench simulate_scaling [-- reduced|bilinear|nonlinear ...]` (the
 //! models named, or all three; the others print NaN). The drive is a small travelling
-//! wave (linear regime), the same shape at every refinement. The marginal cost
-//! `(T(6 periods) - T(2 periods)) / 4` (each the faster of two runs) excludes the one-time setup (the sparse
-//! factorizations, which cost more than linear in n on a 2D lattice); the setup is
-//! reported beside it.
+//! wave (linear regime), the same shape at every refinement. Each run of `PERIODS` periods
+//! is timed by the simulator's own progress reports: the setup is the time to its "set up"
+//! report, the cost per period the mean over the periods after the first (the first holds
+//! the ramp and the first Newton matrix). Each figure is the smaller of two runs', against
+//! the other jobs of a shared machine.
 
 use num_complex::Complex64;
 use std::time::Instant;
-use wing_runtime::simulate::{simulate, Drive, ModelKind, SimOptions};
+use wing_runtime::simulate::{simulate_observed, Drive, ModelKind, SimOptions, SimProgress};
+
+/// Periods per timed run (the first is not counted in the cost per period).
+const PERIODS: usize = 4;
 
 const SOURCE: &str = include_str!("../models/triangular.wing");
 
@@ -38,7 +43,7 @@ fn main() {
     let named: Vec<ModelKind> = all.into_iter().filter(|k| std::env::args().any(|a| a == k.to_string())).collect();
     let selected = if named.is_empty() { all.to_vec() } else { named };
     println!("seconds per simulated period (200 implicit midpoint steps), triangular model, w = 8 rad/s");
-    println!("marginal cost per period, and the one-time setup, per model");
+    println!("per model: the mean cost of a period after the first, and the one-time setup (build and factor)");
     println!(
         "{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "masses", "reduced", "(setup)", "bilinear", "(setup)", "nonlinear", "(setup)"
@@ -68,17 +73,22 @@ fn main() {
                 row.push_str(&format!(" {:>10} {:>10}", "-", "-"));
                 continue;
             }
-            let time = |periods: usize| {
-                let opts = SimOptions { periods, ..SimOptions::default() };
-                let t = Instant::now();
-                simulate(kind, &bil, &drive, &opts).expect("simulates");
-                t.elapsed().as_secs_f64()
+            // (setup, seconds per period after the first) of one run
+            let time = || {
+                let opts = SimOptions { periods: PERIODS, ..SimOptions::default() };
+                let start = Instant::now();
+                let (mut set_up, mut first) = (f64::NAN, f64::NAN);
+                let mut observe = |p: SimProgress| match p {
+                    SimProgress::SetUp => set_up = start.elapsed().as_secs_f64(),
+                    SimProgress::Period { done: 1, .. } => first = start.elapsed().as_secs_f64(),
+                    SimProgress::Period { .. } => {}
+                };
+                simulate_observed(kind, &bil, &drive, &opts, &mut observe).expect("simulates");
+                let end = start.elapsed().as_secs_f64();
+                (set_up, (end - first) / (PERIODS - 1) as f64)
             };
-            // the faster of two runs each, against the other jobs of a shared machine
-            let best = |periods: usize| time(periods).min(time(periods));
-            let (t2, t6) = (best(2), best(6));
-            let per_period = (t6 - t2) / 4.0;
-            let setup = t2 - 2.0 * per_period;
+            let ((s1, p1), (s2, p2)) = (time(), time());
+            let (setup, per_period) = (s1.min(s2), p1.min(p2));
             figures[2 * k] = per_period;
             figures[2 * k + 1] = setup;
             row.push_str(&format!(" {:>10.4} {:>10.4}", per_period, setup));
@@ -103,7 +113,7 @@ fn main() {
 }
 
 /// The exponent p of the least-squares fit `t = a n^p` on log-log axes (NaN when a time is
-/// not positive: a setup below the timer's resolution).
+/// not positive).
 fn fitted_exponent(n: &[f64], t: &[f64]) -> f64 {
     if t.iter().any(|&t| t.is_nan() || t <= 0.0) {
         return f64::NAN;

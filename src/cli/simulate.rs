@@ -13,12 +13,12 @@ use std::path::PathBuf;
 use wing_report::output::format_f64;
 use wing_report::plant::{run_periodic_plant, run_plant};
 use wing_report::simulation::{
-    check_gait_provenance, periodic_summary, read_gait, run_one, run_periodic, write_periodic, write_run,
+    check_gait_provenance, periodic_summary, read_gait, run_one_observed, run_periodic, write_periodic, write_run,
     PeriodicSummary, Settings, Summary,
 };
 use wing_runtime::gait::GaitSystem;
 use wing_runtime::reduce::ReducedModel;
-use wing_runtime::simulate::{ModelKind, Scheme, SimResult};
+use wing_runtime::simulate::{ModelKind, Scheme, SimProgress, SimResult};
 
 /// The equations to integrate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -275,7 +275,17 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     };
     let r = match args.modes {
         Some(r) => run_modes(r, args, &prep, &gait, &settings)?,
-        None => run_one(args.equations.into(), &prep.bilinear, &gait, &settings)?,
+        None => {
+            // the spinner says which period runs, so a long run shows how far it has got
+            let mut observe = |p: SimProgress| match p {
+                SimProgress::SetUp => step.say(&format!("{what}: period 1 of {}", args.periods)),
+                SimProgress::Period { done, of } if done < of => {
+                    step.say(&format!("{what}: period {} of {of}", done + 1))
+                }
+                SimProgress::Period { .. } => step.say(&format!("{what}: writing the results")),
+            };
+            run_one_observed(args.equations.into(), &prep.bilinear, &gait, &settings, &mut observe)?
+        }
     };
     drop(step);
     let geometry = &prep.bilinear.parts.geometry;

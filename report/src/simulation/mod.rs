@@ -13,7 +13,7 @@ pub use periodic::{periodic_summary, run_periodic, write_periodic, PeriodicSumma
 use crate::error::ReportError;
 use std::path::Path;
 use wing_runtime::gait::GaitResult;
-use wing_runtime::simulate::{simulate, Drive, ModelKind, Scheme, SimOptions, SimResult};
+use wing_runtime::simulate::{simulate_observed, Drive, ModelKind, Scheme, SimOptions, SimProgress, SimResult};
 use wing_runtime::BilinearModel;
 
 /// The fewest time steps per period the implicit midpoint rule is run with.
@@ -143,9 +143,21 @@ pub fn run_one(
     gait: &GaitResult,
     s: &Settings,
 ) -> Result<SimResult, ReportError> {
+    run_one_observed(kind, bil, gait, s, &mut |_| {})
+}
+
+/// [`run_one`], telling `observe` when the setup is done and after every period (for a
+/// progress display; the result is the same).
+pub fn run_one_observed(
+    kind: ModelKind,
+    bil: &BilinearModel,
+    gait: &GaitResult,
+    s: &Settings,
+    observe: &mut dyn FnMut(SimProgress),
+) -> Result<SimResult, ReportError> {
     s.validate()?;
     let (drive, opts) = drive_and_options(gait, s);
-    simulate(kind, bil, &drive, &opts).map_err(|e| ReportError::Failed(e.to_string()))
+    simulate_observed(kind, bil, &drive, &opts, observe).map_err(|e| ReportError::Failed(e.to_string()))
 }
 
 #[cfg(test)]

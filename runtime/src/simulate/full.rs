@@ -52,6 +52,27 @@ impl Full {
     }
 }
 
+/// The constant sparse part of the nonlinear simulator's Newton matrix, the matrix it
+/// factors once (docs/scale.md#simulation); the reduced and bilinear step matrices have the
+/// same pattern. Exposed for measurements of its solves (`examples/solve_cost.rs`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepMatrix {
+    /// Unknowns: the generalized coordinates `q` (the masses' `theta`, then the body's).
+    pub size: usize,
+    /// `(row, column, value)`, both triangles; repeated positions add up.
+    pub triplets: Vec<(usize, usize, f64)>,
+    /// The masses' nominal `(x, y)`, one per mass unknown (the body's unknowns have none):
+    /// what the fill-reducing orderings place them by.
+    pub points: Vec<[f64; 2]>,
+}
+
+/// The [`StepMatrix`] of the model with this geometry for a time step `h` (the midpoint
+/// rule's step; for `sdirk2`, [`super::Scheme::stage_step`] of it).
+pub fn step_matrix(geometry: &crate::Geometry, h: f64) -> StepMatrix {
+    let nl = NonlinearModel::new(geometry);
+    StepMatrix { size: nl.n_q(), triplets: step_triplets(&nl, h), points: nl.plane_points() }
+}
+
 /// The constant sparse part of the Newton matrix for step `h` (see [`Full`]) as triplets
 /// over `q`.
 pub(crate) fn step_triplets(nl: &NonlinearModel, h: f64) -> Vec<(usize, usize, f64)> {

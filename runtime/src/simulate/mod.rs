@@ -41,6 +41,7 @@ use serde::{Deserialize, Serialize};
 use stepper::run;
 
 pub use error::SimError;
+pub use full::{step_matrix, StepMatrix};
 pub use period::PeriodMap;
 pub use stepper::PeriodEnd;
 pub use trajectory::Trajectory;
@@ -399,22 +400,34 @@ pub(crate) fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_mass
     Ok(())
 }
 
+/// How far a simulation has got, reported to the observer of [`simulate_observed`] (for
+/// progress displays, and for benchmarks that time the setup apart from the stepping).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SimProgress {
+    /// The step matrices are built and factored; the first step comes next.
+    SetUp,
+    /// `done` of `of` periods are integrated.
+    Period {
+        /// Periods integrated so far.
+        done: usize,
+        /// Periods asked for.
+        of: usize,
+    },
+}
+
+/// An observer that ignores every report.
+fn unobserved(_: SimProgress) {}
+
 /// Simulates the reduced model (10): `J0 theta'' + D theta' + (K + v_y Lambda) theta = B u`,
 /// `m_t v_y' + (a_y + theta^T Q_y theta) v_y + theta^T Lambda^T theta' = 0`, with `v_y` a state.
 pub fn simulate_reduced(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
-    validate(drive, opts, model.n_inputs(), model.n_masses())?;
-    let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
-    let mut d = reduced::Reduced::new(model, h)?;
-    run(ModelKind::Reduced, &mut d, &model.parts.geometry, drive, opts, Some(model.parts.v_y))
+    simulate_observed(ModelKind::Reduced, model, drive, opts, &mut unobserved)
 }
 
 /// Simulates the bilinear model (7) with every free translation velocity a state:
 /// `J0 theta'' + K theta + D theta' + L(theta) v = B u`, `m_t v' + L(theta)^T theta' + Q(theta) v = 0`.
 pub fn simulate_bilinear(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
-    validate(drive, opts, model.n_inputs(), model.n_masses())?;
-    let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
-    let mut d = bilinear::Bilinear::new(model, h)?;
-    run(ModelKind::Bilinear, &mut d, &model.parts.geometry, drive, opts, Some(model.parts.v_y))
+    simulate_observed(ModelKind::Bilinear, model, drive, opts, &mut unobserved)
 }
 
 /// Simulates the full nonlinear equations (6) of the model with this geometry:
@@ -422,11 +435,20 @@ pub fn simulate_bilinear(model: &BilinearModel, drive: &Drive, opts: &SimOptions
 /// [`crate::nonlinear::NonlinearModel::velocity_force`] for `h`). O(n) per Newton iteration
 /// apart from the sparse solves with the constant factored part.
 pub fn simulate_nonlinear(geometry: &Geometry, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
+    nonlinear_observed(geometry, drive, opts, &mut unobserved)
+}
+
+fn nonlinear_observed(
+    geometry: &Geometry,
+    drive: &Drive,
+    opts: &SimOptions,
+    observe: &mut dyn FnMut(SimProgress),
+) -> Result<SimResult, SimError> {
     let nl = crate::nonlinear::NonlinearModel::new(geometry);
     validate(drive, opts, nl.n_inputs(), geometry.n_masses())?;
     let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
     let mut d = full::Full::new(nl, h)?;
-    run(ModelKind::Nonlinear, &mut d, geometry, drive, opts, None)
+    run(ModelKind::Nonlinear, &mut d, geometry, drive, opts, None, observe)
 }
 
 /// Simulates `kind` for a bilinear model (the nonlinear model is rebuilt from its geometry;
@@ -437,12 +459,35 @@ pub fn simulate(
     drive: &Drive,
     opts: &SimOptions,
 ) -> Result<SimResult, SimError> {
+    simulate_observed(kind, model, drive, opts, &mut unobserved)
+}
+
+/// [`simulate`], telling `observe` when the setup is done and after every period. The
+/// result is the same as [`simulate`]'s, bit for bit.
+pub fn simulate_observed(
+    kind: ModelKind,
+    model: &BilinearModel,
+    drive: &Drive,
+    opts: &SimOptions,
+    observe: &mut dyn FnMut(SimProgress),
+) -> Result<SimResult, SimError> {
+    let h = || opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
+    let geometry = &model.parts.geometry;
+    let target = Some(model.parts.v_y);
     match kind {
-        ModelKind::Reduced => simulate_reduced(model, drive, opts),
-        ModelKind::Bilinear => simulate_bilinear(model, drive, opts),
+        ModelKind::Reduced => {
+            validate(drive, opts, model.n_inputs(), model.n_masses())?;
+            let mut d = reduced::Reduced::new(model, h())?;
+            run(kind, &mut d, geometry, drive, opts, target, observe)
+        }
+        ModelKind::Bilinear => {
+            validate(drive, opts, model.n_inputs(), model.n_masses())?;
+            let mut d = bilinear::Bilinear::new(model, h())?;
+            run(kind, &mut d, geometry, drive, opts, target, observe)
+        }
         ModelKind::Nonlinear => {
-            let mut r = simulate_nonlinear(&model.parts.geometry, drive, opts)?;
-            r.target_velocity = opts.target_velocity.or(Some(model.parts.v_y));
+            let mut r = nonlinear_observed(geometry, drive, opts, observe)?;
+            r.target_velocity = opts.target_velocity.or(target);
             Ok(r)
         }
     }

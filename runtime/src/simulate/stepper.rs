@@ -6,8 +6,8 @@
 use super::trajectory::{Guide, Trajectory};
 use super::TimeSeries;
 use super::{
-    default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, Scheme, SimError, SimOptions, SimResult,
-    SDIRK2_GAMMA,
+    default_recorded_masses, Drive, Dynamics, EnergyBalance, ModelKind, Scheme, SimError, SimOptions, SimProgress,
+    SimResult, SDIRK2_GAMMA,
 };
 use crate::geometry::Geometry;
 
@@ -505,6 +505,7 @@ pub(super) fn run(
     drive: &Drive,
     opts: &SimOptions,
     target: Option<f64>,
+    observe: &mut dyn FnMut(SimProgress),
 ) -> Result<SimResult, SimError> {
     let nt = dyn_.n_theta();
     let axes = dyn_.v_axes().to_vec();
@@ -526,11 +527,15 @@ pub(super) fn run(
     let stored_initial = dyn_.stored_energy(&theta, &x);
     let mut st = Stepper::new(dyn_, opts, opts.scheme.stage_step(h), theta, x);
     let mut sums = Sums::default();
+    observe(SimProgress::SetUp);
     for step in 0..total {
         let averaged = forward.filter(|_| step >= avg_from);
         st.step(kind, (0.0, step, h), &input, (&axes, averaged), &mut sums)?;
         if (step + 1) % opts.record_every == 0 || step + 1 == total {
             rec.record((step + 1) as f64 * h, &st.theta, &st.x, &sums.pos);
+        }
+        if (step + 1) % opts.steps_per_period == 0 {
+            observe(SimProgress::Period { done: (step + 1) / opts.steps_per_period, of: opts.periods });
         }
     }
     let stored_final = st.dyn_.stored_energy(&st.theta, &st.x);

@@ -131,6 +131,33 @@ fn zero_input_stays_at_rest() {
 }
 
 #[test]
+fn the_observer_hears_the_setup_then_every_period_and_changes_nothing() {
+    let g = lattice_geometry(&small_spec());
+    let bm = fd_bilinear(&g, 0.08);
+    let drive = Drive::new(20.0, wave_input(&g, 2e-3), 1.0);
+    for kind in [ModelKind::Reduced, ModelKind::Bilinear, ModelKind::Nonlinear] {
+        for scheme in [Scheme::Midpoint, Scheme::Sdirk2] {
+            let o = SimOptions { scheme, record_every: 7, ..opts(3) };
+            let mut heard = Vec::new();
+            let observed = simulate_observed(kind, &bm, &drive, &o, &mut |p| heard.push(p)).expect("simulates");
+            let expected = vec![
+                SimProgress::SetUp,
+                SimProgress::Period { done: 1, of: 3 },
+                SimProgress::Period { done: 2, of: 3 },
+                SimProgress::Period { done: 3, of: 3 },
+            ];
+            assert_eq!(heard, expected, "{kind} {scheme:?}");
+            assert_eq!(observed, simulate(kind, &bm, &drive, &o).expect("simulates"), "{kind} {scheme:?}");
+        }
+    }
+    // a run refused before its setup reports nothing
+    let mut heard = Vec::new();
+    let bad = SimOptions { periods: 0, ..opts(3) };
+    assert!(simulate_observed(ModelKind::Bilinear, &bm, &drive, &bad, &mut |p| heard.push(p)).is_err());
+    assert!(heard.is_empty());
+}
+
+#[test]
 fn energy_balance_closes() {
     let g = lattice_geometry(&small_spec());
     let bm = fd_bilinear(&g, 0.08);
@@ -346,6 +373,44 @@ fn the_step_matrices_are_factored_by_cholesky() {
     assert!(bil.is_cholesky());
     let red = reduced::Reduced::new(&bm, 0.01).expect("factors");
     assert!(red.is_cholesky());
+}
+
+/// The public step matrix: symmetric, one point per mass, and its `h^2` part is the joints'
+/// stiffness, checked against central differences of the nonlinear joint forces at rest.
+#[test]
+fn the_step_matrix_is_the_mass_drag_and_stiffness_part_of_the_newton_matrix() {
+    let g = lattice_geometry(&small_spec());
+    let nl = NonlinearModel::new(&g);
+    let (n, nt, nq) = (nl.n_masses(), nl.n_theta(), nl.n_q());
+    let dense = |h: f64| {
+        let m = step_matrix(&g, h);
+        assert_eq!((m.size, m.points.len()), (nq, n));
+        let mut a = vec![0.0; nq * nq];
+        for (r, c, v) in m.triplets {
+            a[r * nq + c] += v;
+        }
+        a
+    };
+    let h = 0.01;
+    let (s0, s1, s2) = (dense(0.0), dense(h), dense(2.0 * h));
+    let eps = 1e-7;
+    let (mut worst, mut largest) = (0.0f64, 0.0f64);
+    for b in 0..nt {
+        let mut plus = vec![0.0; nt];
+        plus[b] = eps;
+        let minus: Vec<f64> = plus.iter().map(|v| -v).collect();
+        let (fp, fm) = (nl.stiffness_mul(&plus), nl.stiffness_mul(&minus));
+        for a in 0..nq {
+            assert_eq!(s1[a * nq + b], s1[b * nq + a], "symmetric");
+            // S(h) = M + (h/2) D + (h^2/4) K, so S(2h) - 2 S(h) + S(0) = (h^2/2) K
+            let k = (s2[a * nq + b] - 2.0 * s1[a * nq + b] + s0[a * nq + b]) / (0.5 * h * h);
+            let fd = if a < nt { (fp[a] - fm[a]) / (2.0 * eps) } else { 0.0 };
+            worst = worst.max((k - fd).abs());
+            largest = largest.max(fd.abs());
+        }
+    }
+    assert!(largest > 0.0 && worst <= 1e-6 * largest, "K off by {worst} of {largest}");
+    assert!((0..nq).all(|i| s0[i * nq + i] > 0.0), "the mass part is positive");
 }
 
 /// The stopping rule leaves each step's error within the tolerance: after every accepted
