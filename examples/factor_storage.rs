@@ -5,9 +5,10 @@
 //!
 //! `cargo run --release --example factor_storage [D,D,...]` (default 0.01,0.005,0.0025,0.00125)
 
+mod common;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use wing_report::load::{compile_text, override_params, prepare, read_source};
 use wing_runtime::gait::sparse_op::SparseSystem;
 
 /// The system allocator, counting the bytes currently allocated.
@@ -52,10 +53,7 @@ struct Storage {
 
 /// [`Storage`] of `A(4)` of the triangular model at spacing `d`.
 fn factor_bytes(d: f64) -> Storage {
-    let (_, text) = read_source("triangular").expect("built-in model");
-    let text = override_params(&text, &[("d".into(), d)]).expect("override");
-    let loaded = compile_text("triangular.wing".into(), &text).unwrap_or_else(|_| panic!("compiles at d = {d}"));
-    let model = prepare(loaded, &[]).expect("evaluates").bilinear;
+    let model = common::triangular_at(d).expect("the triangular model");
     let before = LIVE.load(Ordering::Relaxed);
     let system = SparseSystem::new(&model).expect("symbolic analysis");
     let analysis = LIVE.load(Ordering::Relaxed).saturating_sub(before);
@@ -76,10 +74,7 @@ fn factor_bytes(d: f64) -> Storage {
 fn main() {
     // a first factorization allocates what lives for the whole process (thread pools, caches)
     factor_bytes(0.01);
-    let spacings: Vec<f64> = match std::env::args().nth(1) {
-        Some(v) => v.split(',').filter_map(|x| x.parse().ok()).collect(),
-        None => vec![0.01, 0.005, 0.0025, 0.00125],
-    };
+    let spacings = common::spacings(&[0.01, 0.005, 0.0025, 0.00125]);
     println!(
         "| d (m) | masses | entries | ordering | A^T A factor | / (n log2 n) | analysis (bytes) | factors (bytes) | growth exponent of the bytes |"
     );

@@ -7,8 +7,9 @@
 //! `cargo run --release --example gait_scale [D,D,...] [--search | --surrogate]` (default
 //! 0.01,0.005,0.0025)
 
+mod common;
+
 use std::time::Instant;
-use wing_report::load::{compile_text, override_params, prepare, read_source};
 use wing_runtime::gait::theorem1::solve_factored;
 use wing_runtime::gait::{
     optimal_search, Branch, Cost, Factored, GaitSystem, Method, SearchOptions, SearchStrategy, SurrogateOptions,
@@ -18,22 +19,18 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let search = args.iter().any(|a| a == "--search");
     let surrogate_only = args.iter().any(|a| a == "--surrogate");
-    let spacings: Vec<f64> = args
-        .iter()
-        .find(|a| !a.starts_with("--"))
-        .map(|v| v.split(',').filter_map(|x| x.parse().ok()).collect())
-        .unwrap_or_else(|| vec![0.01, 0.005, 0.0025]);
+    let spacings = common::spacings(&[0.01, 0.005, 0.0025]);
     println!("| d (m) | masses | compile | gait system | factor A(4) | Lanczos sym | Lanczos anti | search 0.2..50 |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     for d in spacings {
         let t = Instant::now();
-        let (_, text) = read_source("triangular").expect("built-in model");
-        let text = override_params(&text, &[("d".into(), d)]).expect("override");
-        let Ok(loaded) = compile_text("triangular.wing".into(), &text) else {
-            eprintln!("d = {d}: does not compile");
-            continue;
+        let model = match common::triangular_at(d) {
+            Ok(model) => model,
+            Err(why) => {
+                eprintln!("d = {d}: {why}");
+                continue;
+            }
         };
-        let model = prepare(loaded, &[]).expect("evaluates").bilinear;
         let t_compile = t.elapsed().as_secs_f64();
         let t = Instant::now();
         let sys = GaitSystem::new(&model).expect("gait system");

@@ -12,9 +12,10 @@
 //!
 //! `cargo run --release --example solve_cost [D,D,...]` (default 0.01,0.005,0.0025,0.00125)
 
+mod common;
+
 use faer::sparse::{SparseColMat, Triplet};
 use std::time::Instant;
-use wing_report::load::{compile_text, override_params, prepare, read_source};
 use wing_runtime::factor::cholesky::OrderedCholesky;
 use wing_runtime::simulate::{step_matrix, Scheme};
 
@@ -103,10 +104,7 @@ fn cg_iterations(a: &SparseColMat<usize, f64>, b: &[f64], jacobi: bool) -> Optio
 
 /// [`Cost`] of the triangular model's step matrix at spacing `d`.
 fn cost(d: f64) -> Cost {
-    let (_, text) = read_source("triangular").expect("built-in model");
-    let text = override_params(&text, &[("d".into(), d)]).expect("override");
-    let loaded = compile_text("triangular.wing".into(), &text).unwrap_or_else(|_| panic!("compiles at d = {d}"));
-    let model = prepare(loaded, &[]).expect("evaluates").bilinear;
+    let model = common::triangular_at(d).expect("the triangular model");
     let h = Scheme::Midpoint.stage_step(2.0 * std::f64::consts::PI / 8.0 / 200.0);
     let step = step_matrix(&model.parts.geometry, h);
     let triplets: Vec<_> = step.triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
@@ -143,10 +141,7 @@ fn cost(d: f64) -> Cost {
 }
 
 fn main() {
-    let spacings: Vec<f64> = match std::env::args().nth(1) {
-        Some(v) => v.split(',').filter_map(|x| x.parse().ok()).collect(),
-        None => vec![0.01, 0.005, 0.0025, 0.00125],
-    };
+    let spacings = common::spacings(&[0.01, 0.005, 0.0025, 0.00125]);
     println!(
         "| masses | unknowns | stored / row | factor entries / row | solve (ms) | product (ms) | solve / product | CG iterations | Jacobi-CG iterations | Jacobi-CG products, in solves |"
     );
