@@ -5,7 +5,9 @@
 //!
 //! The matrix is the nonlinear simulator's step matrix of the triangular model at the
 //! bench's step (`w = 8`, 200 steps a period; `simulate::step_matrix`), factored as the
-//! simulators factor it (`factor::cholesky::OrderedCholesky`). The product is a plain
+//! simulators factor it (`factor::cholesky::OrderedCholesky`, its values stored column by
+//! column, `CholeskyUse::RepeatedSolves`), and beside it as faer would store it by itself
+//! (`CholeskyUse::General`: supernodes on the larger lattices). The product is a plain
 //! compressed-column loop over the stored entries. CG runs from zero on a fixed
 //! pseudo-random right-hand side to a relative residual of 1e-10, unpreconditioned and with
 //! the diagonal (Jacobi) as preconditioner. Times are the best of several repetitions.
@@ -16,7 +18,7 @@ mod common;
 
 use faer::sparse::{SparseColMat, Triplet};
 use std::time::Instant;
-use wing_runtime::factor::cholesky::OrderedCholesky;
+use wing_runtime::factor::cholesky::{CholeskyUse, OrderedCholesky};
 use wing_runtime::simulate::{step_matrix, Scheme};
 
 /// CG stops at this relative residual.
@@ -30,7 +32,11 @@ struct Cost {
     unknowns: usize,
     stored: usize,
     factor_entries: usize,
+    /// Factorization and solve times, simulators' storage (simplicial) then faer's own choice.
+    factor: f64,
     solve: f64,
+    general_factor: f64,
+    general_solve: f64,
     product: f64,
     cg: Option<usize>,
     jacobi_cg: Option<usize>,
@@ -109,7 +115,6 @@ fn cost(d: f64) -> Cost {
     let step = step_matrix(&model.parts.geometry, h);
     let triplets: Vec<_> = step.triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
     let a = SparseColMat::<usize, f64>::try_new_from_triplets(step.size, step.size, &triplets).expect("pattern");
-    let factor = OrderedCholesky::new(&a, &step.points).expect("analysis").expect("positive definite");
     // a fixed pseudo-random right-hand side (a linear congruential sequence)
     let mut seed = 0x2545_f491_4f6c_dd1d_u64;
     let b: Vec<f64> = (0..step.size)
@@ -119,13 +124,22 @@ fn cost(d: f64) -> Cost {
         })
         .collect();
     let reps = (2_000_000 / step.size).clamp(5, 200);
-    let mut x = faer::Mat::<f64>::zeros(step.size, 1);
-    let solve = best_of(reps, || {
-        for (i, bi) in b.iter().enumerate() {
-            x[(i, 0)] = *bi;
-        }
-        factor.solve_in_place(x.as_mut());
-    });
+    // factors as `storage` says; the factorization's and the best solve's seconds
+    let timed = |storage: CholeskyUse| {
+        let start = Instant::now();
+        let factor = OrderedCholesky::for_use(&a, &step.points, storage).expect("analysis").expect("positive definite");
+        let factor_time = start.elapsed().as_secs_f64();
+        let mut x = faer::Mat::<f64>::zeros(step.size, 1);
+        let solve = best_of(reps, || {
+            for (i, bi) in b.iter().enumerate() {
+                x[(i, 0)] = *bi;
+            }
+            factor.solve_in_place(x.as_mut());
+        });
+        (factor, factor_time, solve)
+    };
+    let (factor, factor_time, solve) = timed(CholeskyUse::RepeatedSolves);
+    let (_, general_factor, general_solve) = timed(CholeskyUse::General);
     let mut y = vec![0.0; step.size];
     let product_time = best_of(10 * reps, || product(&a, &b, &mut y));
     Cost {
@@ -133,7 +147,10 @@ fn cost(d: f64) -> Cost {
         unknowns: step.size,
         stored: a.val().len(),
         factor_entries: factor.entries(),
+        factor: factor_time,
         solve,
+        general_factor,
+        general_solve,
         product: product_time,
         cg: cg_iterations(&a, &b, false),
         jacobi_cg: cg_iterations(&a, &b, true),
@@ -143,21 +160,24 @@ fn cost(d: f64) -> Cost {
 fn main() {
     let spacings = common::spacings(&[0.01, 0.005, 0.0025, 0.00125]);
     println!(
-        "| masses | unknowns | stored / row | factor entries / row | solve (ms) | product (ms) | solve / product | CG iterations | Jacobi-CG iterations | Jacobi-CG products, in solves |"
+        "| masses | unknowns | stored / row | factor entries / row | factor (ms) | solve (ms) | faer's storage: factor (ms) | solve (ms) | product (ms) | solve / product | CG iterations | Jacobi-CG iterations | Jacobi-CG products, in solves |"
     );
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let count = |c: Option<usize>| c.map_or(format!("> {CG_MAX_ITERATIONS}"), |c| c.to_string());
     for d in spacings {
         let c = cost(d);
         let ratio = c.solve / c.product;
         let jacobi_over_solve = c.jacobi_cg.map_or("-".to_string(), |k| format!("{:.1}", k as f64 / ratio));
         println!(
-            "| {} | {} | {:.1} | {:.1} | {:.3} | {:.4} | {ratio:.1} | {} | {} | {jacobi_over_solve} |",
+            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {:.1} | {:.3} | {:.4} | {ratio:.1} | {} | {} | {jacobi_over_solve} |",
             c.masses,
             c.unknowns,
             c.stored as f64 / c.unknowns as f64,
             c.factor_entries as f64 / c.unknowns as f64,
+            1e3 * c.factor,
             1e3 * c.solve,
+            1e3 * c.general_factor,
+            1e3 * c.general_solve,
             1e3 * c.product,
             count(c.cg),
             count(c.jacobi_cg),

@@ -1,13 +1,15 @@
 //! A sparse Cholesky factorization whose ordering is chosen here: faer's AMD, or the nested
 //! dissection of [`crate::factor::dissection`] when AMD would fill more than twice as much
-//! (docs/scale.md#storage). The simulators' step matrices and the basic gait's curvature
-//! matrix use it.
+//! (docs/scale.md#storage). The simulators' step matrices (stored column by column,
+//! [`CholeskyUse::RepeatedSolves`]) and the basic gait's curvature matrix (faer's choice of
+//! storage) use it.
 
 use crate::factor::dissection::{dissection_order, pick_candidate, usable};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::Perm;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::SparseColMat;
@@ -20,6 +22,30 @@ pub enum CholeskyOrdering {
     Amd,
     /// A nested dissection over the unknowns' points (see [`crate::factor`]).
     Dissection,
+}
+
+/// What a Cholesky factor is used for, which decides how its values are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CholeskyUse {
+    /// Any use: faer stores the values by supernodes or column by column (simplicial),
+    /// whichever its estimate of the factorization's work favours (supernodes, for the
+    /// larger lattices).
+    General,
+    /// Factored once and solved thousands of times with one right-hand side at a time, as
+    /// the simulators' step matrices are: always simplicial. Its solve streams each column
+    /// once, without the supernodes' dense blocks, padding and gathers, and was faster on
+    /// the step matrices of 6,400 and 25,600 masses (docs/scale.md#simulation); its
+    /// factorization is slower, once.
+    RepeatedSolves,
+}
+
+impl CholeskyUse {
+    fn threshold(self) -> SupernodalThreshold {
+        match self {
+            CholeskyUse::General => SupernodalThreshold::AUTO,
+            CholeskyUse::RepeatedSolves => SupernodalThreshold::FORCE_SIMPLICIAL,
+        }
+    }
 }
 
 /// A sparse Cholesky factor `P A P^T = L L^T`: AMD's `P`, unless AMD would fill more than
@@ -107,23 +133,34 @@ impl OrderedCholesky {
     /// The factor of the lower triangle of `mat`, whose first `points.len()` unknowns sit at
     /// `points` (none: AMD), or `None` when it is not positive definite.
     pub fn new(mat: &SparseColMat<usize, f64>, points: &[[f64; 2]]) -> Result<Option<Self>, String> {
-        Self::choosing(mat, points, None)
+        Self::choosing(mat, points, None, CholeskyUse::General)
     }
 
-    /// [`OrderedCholesky::new`] with the ordering forced (tests of both paths).
+    /// [`OrderedCholesky::new`] for the given use (the storage of the values).
+    pub fn for_use(
+        mat: &SparseColMat<usize, f64>,
+        points: &[[f64; 2]],
+        storage: CholeskyUse,
+    ) -> Result<Option<Self>, String> {
+        Self::choosing(mat, points, None, storage)
+    }
+
+    /// [`OrderedCholesky::for_use`] with the ordering forced (tests of both paths).
     #[cfg(test)]
     pub(crate) fn with_ordering(
         mat: &SparseColMat<usize, f64>,
         points: &[[f64; 2]],
         ordering: CholeskyOrdering,
+        storage: CholeskyUse,
     ) -> Result<Option<Self>, String> {
-        Self::choosing(mat, points, Some(ordering))
+        Self::choosing(mat, points, Some(ordering), storage)
     }
 
     fn choosing(
         mat: &SparseColMat<usize, f64>,
         points: &[[f64; 2]],
         forced: Option<CholeskyOrdering>,
+        storage: CholeskyUse,
     ) -> Result<Option<Self>, String> {
         let mut candidates = cholesky_candidates(mat, points)?;
         let counted: Vec<_> = candidates.iter().map(|c| (c.ordering, c.entries)).collect();
@@ -134,7 +171,7 @@ impl OrderedCholesky {
             mat.symbolic(),
             Side::Lower,
             SymmetricOrdering::Custom(best.perm.as_ref()),
-            CholeskySymbolicParams::default(),
+            CholeskySymbolicParams { supernodal_flop_ratio_threshold: storage.threshold(), ..Default::default() },
         )
         .map_err(|e| format!("sparse Cholesky (symbolic): {e:?}"))?;
         let mut values = vec![0.0; symbolic.len_val()];
@@ -156,6 +193,11 @@ impl OrderedCholesky {
     /// The ordering kept.
     pub fn ordering(&self) -> CholeskyOrdering {
         self.ordering
+    }
+
+    /// Whether the values are stored column by column (simplicial) rather than by supernodes.
+    pub fn is_simplicial(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Simplicial(_))
     }
 
     /// Entries of `L` (diagonal included) under the ordering kept: the exact count of its
@@ -202,18 +244,25 @@ mod tests {
     /// kept by default is the rule's.
     #[test]
     fn both_orderings_solve_and_the_rule_picks() {
-        for side in [6, 40] {
+        for side in [6, 40, 100] {
             let (a, points) = grid_matrix(side);
             let n = a.nrows();
-            let dense = a.to_dense();
             let b = Mat::<f64>::from_fn(n, 2, |i, j| ((i + 3 * j) as f64 * 0.37).sin());
             for ordering in [CholeskyOrdering::Amd, CholeskyOrdering::Dissection] {
-                let llt = OrderedCholesky::with_ordering(&a, &points, ordering).expect("analysis").expect("definite");
-                assert_eq!(llt.ordering(), ordering);
-                let mut x = b.clone();
-                llt.solve_in_place(x.as_mut());
-                let err = (&dense * &x - &b).norm_l2() / b.norm_l2();
-                assert!(err < 1e-12, "{side} x {side}, {ordering:?}: residual {err}");
+                for storage in [CholeskyUse::General, CholeskyUse::RepeatedSolves] {
+                    let llt = OrderedCholesky::with_ordering(&a, &points, ordering, storage)
+                        .expect("analysis")
+                        .expect("definite");
+                    assert_eq!(llt.ordering(), ordering);
+                    // the 100 x 100 grid is large enough for faer to choose supernodes, so
+                    // both storages are solved here
+                    let simplicial = storage == CholeskyUse::RepeatedSolves || side < 100;
+                    assert_eq!(llt.is_simplicial(), simplicial, "{side} x {side}, {storage:?}");
+                    let mut x = b.clone();
+                    llt.solve_in_place(x.as_mut());
+                    let err = (&a * &x - &b).norm_l2() / b.norm_l2();
+                    assert!(err < 1e-12, "{side} x {side}, {ordering:?}, {storage:?}: residual {err}");
+                }
             }
             let candidates = cholesky_candidates(&a, &points).expect("counts");
             let expected = if keep_minimum_degree(candidates[0].entries, candidates[1].entries) {

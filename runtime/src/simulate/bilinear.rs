@@ -31,10 +31,10 @@ pub(crate) struct Bilinear {
 }
 
 impl Bilinear {
-    /// Whether the step matrix's sparse part was factored by Cholesky.
+    /// Whether the step matrix's sparse part was factored by Cholesky, stored column by column.
     #[cfg(test)]
-    pub(super) fn is_cholesky(&self) -> bool {
-        self.sys.is_cholesky()
+    pub(super) fn is_simplicial_cholesky(&self) -> bool {
+        self.sys.is_simplicial_cholesky()
     }
 
     /// Factors `J0 + h/2 D + h^2/4 K` (plus `I` for the velocity unknowns) once. The

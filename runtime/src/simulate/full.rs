@@ -24,10 +24,10 @@ pub(crate) struct Full {
 }
 
 impl Full {
-    /// Whether the step matrix's sparse part was factored by Cholesky.
+    /// Whether the step matrix's sparse part was factored by Cholesky, stored column by column.
     #[cfg(test)]
-    pub(super) fn is_cholesky(&self) -> bool {
-        self.sys.is_cholesky()
+    pub(super) fn is_simplicial_cholesky(&self) -> bool {
+        self.sys.is_simplicial_cholesky()
     }
 
     /// Factors the constant sparse part of the Newton matrix for step `h`.

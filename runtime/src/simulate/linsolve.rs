@@ -9,7 +9,7 @@
 //! capacitance solve (Woodbury without inverting anything but the capacitance).
 
 use super::SimError;
-use crate::factor::cholesky::OrderedCholesky;
+use crate::factor::cholesky::{CholeskyUse, OrderedCholesky};
 use crate::factor::lu::{OrderedLu, OrderedSymbolicLu};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::DMatrix;
@@ -22,6 +22,9 @@ use nalgebra::DMatrix;
 /// Cholesky (faer's) stores one triangle and needs no pivoting. Measured on
 /// the nonlinear step matrix of a two-wing rectangle of 25,538 masses: the factorization
 /// takes 0.10 s against LU's 0.29 s, one solve 4.6 ms against 7.4 ms (docs/scale.md#simulation).
+/// The Cholesky values are stored column by column ([`CholeskyUse::RepeatedSolves`]): a
+/// step matrix is factored once and solved at every correction, one right-hand side at a
+/// time, and that storage solves fastest on the larger lattices.
 /// Both take their ordering from [`crate::factor`]: AMD or COLAMD, unless that would fill
 /// more than twice a nested dissection over the unknowns' points, whose fill is certified
 /// `O(n log n)` on a lattice (docs/scale.md#storage).
@@ -45,7 +48,10 @@ impl SparseFactor {
             .map_err(|e| SimError::Linear(format!("sparse matrix: {e:?}")))?;
         if is_symmetric(&mat) {
             // a symmetric matrix that is not positive definite falls through to LU
-            if let Some(llt) = OrderedCholesky::new(&mat, points).map_err(SimError::Linear)? {
+            // factored once, solved at every Newton correction: the storage that solves fastest
+            if let Some(llt) =
+                OrderedCholesky::for_use(&mat, points, CholeskyUse::RepeatedSolves).map_err(SimError::Linear)?
+            {
                 return Ok(SparseFactor { factor: Factor::Cholesky(Box::new(llt)), n });
             }
         }
@@ -54,10 +60,11 @@ impl SparseFactor {
         Ok(SparseFactor { factor: Factor::Lu(Box::new((symbolic, lu))), n })
     }
 
-    /// Whether the factorization is a Cholesky one (the matrix was symmetric positive definite).
+    /// Whether the factorization is a Cholesky one (the matrix was symmetric positive
+    /// definite) with its values stored column by column, as the rule for step matrices says.
     #[cfg(test)]
-    pub(crate) fn is_cholesky(&self) -> bool {
-        matches!(self.factor, Factor::Cholesky(_))
+    pub(crate) fn is_simplicial_cholesky(&self) -> bool {
+        matches!(&self.factor, Factor::Cholesky(llt) if llt.is_simplicial())
     }
 
     /// Overwrites `b` with `A^{-1} b`.
@@ -125,10 +132,11 @@ impl LowRankSystem {
         LowRankSystem { base, fixed, z: Vec::new(), v: Vec::new(), cap: None }
     }
 
-    /// Whether the sparse part was factored by Cholesky (see [`SparseFactor`]).
+    /// Whether the sparse part was factored by Cholesky, stored column by column (see
+    /// [`SparseFactor`]).
     #[cfg(test)]
-    pub(crate) fn is_cholesky(&self) -> bool {
-        self.base.is_cholesky()
+    pub(crate) fn is_simplicial_cholesky(&self) -> bool {
+        self.base.is_simplicial_cholesky()
     }
 
     /// Sets the rank-one terms `u_k v_k^T` for the following solves.
@@ -274,7 +282,7 @@ mod tests {
         for (skew, shift, cholesky) in [(0.0, 0.0, true), (0.3, 0.0, false), (0.0, -6.0, false)] {
             let trip = laplacian(skew, shift);
             let f = SparseFactor::new(n, &trip, &[]).expect("factor");
-            assert_eq!(f.is_cholesky(), cholesky, "skew {skew}, shift {shift}");
+            assert_eq!(f.is_simplicial_cholesky(), cholesky, "skew {skew}, shift {shift}");
             let mut dense = DMatrix::<f64>::zeros(n, n);
             for &(r, c, v) in &trip {
                 dense[(r, c)] += v;

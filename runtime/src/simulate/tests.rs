@@ -368,11 +368,11 @@ fn the_step_matrices_are_factored_by_cholesky() {
     let bm = fd_bilinear(&g, 0.08);
     assert!(bm.parts.v_y != 0.0 && bm.parts.geometry.y_index().is_some());
     let full = full::Full::new(NonlinearModel::new(&g), 0.01).expect("factors");
-    assert!(full.is_cholesky());
+    assert!(full.is_simplicial_cholesky());
     let bil = bilinear::Bilinear::new(&bm, 0.01).expect("factors");
-    assert!(bil.is_cholesky());
+    assert!(bil.is_simplicial_cholesky());
     let red = reduced::Reduced::new(&bm, 0.01).expect("factors");
-    assert!(red.is_cholesky());
+    assert!(red.is_simplicial_cholesky());
 }
 
 /// The public step matrix: symmetric, one point per mass, and its `h^2` part is the joints'
