@@ -278,10 +278,8 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         None => {
             // the spinner says which period runs, so a long run shows how far it has got
             let mut observe = |p: SimProgress| match p {
-                SimProgress::SetUp => step.say(&format!("{what}: period 1 of {}", args.periods)),
-                SimProgress::Period { done, of } if done < of => {
-                    step.say(&format!("{what}: period {} of {of}", done + 1))
-                }
+                SimProgress::SetUp => step.say(&format!("{what}: period 1")),
+                SimProgress::Period { done, of } if done < of => step.say(&format!("{what}: period {}", done + 1)),
                 SimProgress::Period { .. } => step.say(&format!("{what}: writing the results")),
             };
             run_one_observed(args.equations.into(), &prep.bilinear, &gait, &settings, &mut observe)?

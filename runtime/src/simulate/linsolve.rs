@@ -295,6 +295,35 @@ mod tests {
         }
     }
 
+    /// The step matrices' rule holds where it matters: on a grid large enough that faer
+    /// would store the Cholesky values by supernodes, the simulators' factor stores them
+    /// column by column, and solves.
+    #[test]
+    fn step_matrices_are_stored_column_by_column_where_faer_would_use_supernodes() {
+        let (couplings, points) = crate::factor::test_grid(100);
+        let n = points.len();
+        let mut trip: Vec<(usize, usize, f64)> = (0..n).map(|i| (i, i, 9.0)).collect();
+        for &(v, u) in &couplings {
+            trip.push((v, u, -1.0));
+            trip.push((u, v, -1.0));
+        }
+        let t: Vec<Triplet<usize, usize, f64>> = trip.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
+        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t).expect("matrix");
+        let general = OrderedCholesky::new(&mat, &points).expect("analysis").expect("definite");
+        assert!(!general.is_simplicial(), "faer's own choice is supernodal at this size");
+        let f = SparseFactor::new(n, &trip, &points).expect("factor");
+        assert!(f.is_simplicial_cholesky());
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut x = b.clone();
+        f.solve_in_place(&mut x);
+        let mut residual = b.clone();
+        for &(r, c, v) in &trip {
+            residual[r] -= v * x[c];
+        }
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!(norm(&residual) < 1e-12 * norm(&b), "residual {}", norm(&residual));
+    }
+
     #[test]
     fn low_rank_solve_matches_dense() {
         let n = 7;

@@ -38,7 +38,9 @@ fn step_matrix_factor_entries_are_certified_n_log_n() {
         let masses = nl.n_masses();
 
         // 1. the kept factor (the first candidate unless it fills more than twice the
-        //    dissection) fills at most twice the dissection
+        //    dissection) fills at most twice the dissection; its ordering and entries do
+        //    not depend on the storage, so faer's own choice of storage stands in for the
+        //    simulators' column-by-column one here
         let by_dissection = candidates.iter().find(|c| c.ordering == CholeskyOrdering::Dissection).expect("candidate");
         let kept = OrderedCholesky::new(&mat, &points).expect("analysis").expect("definite");
         let expected = if keep_minimum_degree(candidates[0].entries, by_dissection.entries) {
