@@ -418,6 +418,11 @@ pub enum SimProgress {
 /// An observer that ignores every report.
 fn unobserved(_: SimProgress) {}
 
+/// The step of one midpoint solve: the period over the steps, or its SDIRK stage's share.
+fn stage_step(drive: &Drive, opts: &SimOptions) -> f64 {
+    opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64)
+}
+
 /// Simulates the reduced model (10): `J0 theta'' + D theta' + (K + v_y Lambda) theta = B u`,
 /// `m_t v_y' + (a_y + theta^T Q_y theta) v_y + theta^T Lambda^T theta' = 0`, with `v_y` a state.
 pub fn simulate_reduced(model: &BilinearModel, drive: &Drive, opts: &SimOptions) -> Result<SimResult, SimError> {
@@ -446,8 +451,7 @@ fn nonlinear_observed(
 ) -> Result<SimResult, SimError> {
     let nl = crate::nonlinear::NonlinearModel::new(geometry);
     validate(drive, opts, nl.n_inputs(), geometry.n_masses())?;
-    let h = opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
-    let mut d = full::Full::new(nl, h)?;
+    let mut d = full::Full::new(nl, stage_step(drive, opts))?;
     run(ModelKind::Nonlinear, &mut d, geometry, drive, opts, None, observe)
 }
 
@@ -471,18 +475,17 @@ pub fn simulate_observed(
     opts: &SimOptions,
     observe: &mut dyn FnMut(SimProgress),
 ) -> Result<SimResult, SimError> {
-    let h = || opts.scheme.stage_step(drive.period() / opts.steps_per_period as f64);
     let geometry = &model.parts.geometry;
     let target = Some(model.parts.v_y);
     match kind {
         ModelKind::Reduced => {
             validate(drive, opts, model.n_inputs(), model.n_masses())?;
-            let mut d = reduced::Reduced::new(model, h())?;
+            let mut d = reduced::Reduced::new(model, stage_step(drive, opts))?;
             run(kind, &mut d, geometry, drive, opts, target, observe)
         }
         ModelKind::Bilinear => {
             validate(drive, opts, model.n_inputs(), model.n_masses())?;
-            let mut d = bilinear::Bilinear::new(model, h())?;
+            let mut d = bilinear::Bilinear::new(model, stage_step(drive, opts))?;
             run(kind, &mut d, geometry, drive, opts, target, observe)
         }
         ModelKind::Nonlinear => {
