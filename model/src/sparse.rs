@@ -98,8 +98,10 @@ impl Csc {
             if xc == 0.0 {
                 continue;
             }
-            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                y[self.row_idx[k]] += self.values[k] * xc;
+            let entries = self.col_ptr[c]..self.col_ptr[c + 1];
+            // zipped slices: one bounds check per column instead of two per entry
+            for (&r, &v) in self.row_idx[entries.clone()].iter().zip(&self.values[entries]) {
+                y[r] += v * xc;
             }
         }
     }
@@ -108,8 +110,9 @@ impl Csc {
     pub fn mul_t_vec_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         for (c, yc) in y.iter_mut().enumerate().take(self.ncols) {
             let mut s = 0.0;
-            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                s += self.values[k] * x[self.row_idx[k]];
+            let entries = self.col_ptr[c]..self.col_ptr[c + 1];
+            for (&r, &v) in self.row_idx[entries.clone()].iter().zip(&self.values[entries]) {
+                s += v * x[r];
             }
             *yc += alpha * s;
         }

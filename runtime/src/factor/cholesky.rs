@@ -12,7 +12,7 @@ use faer::sparse::linalg::cholesky::{
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::SparseColMat;
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::Side;
 
 /// Which ordering a Cholesky factor uses.
@@ -50,8 +50,12 @@ impl CholeskyUse {
 
 /// A sparse Cholesky factor `P A P^T = L L^T`: AMD's `P`, unless AMD would fill more than
 /// twice the nested dissection over the unknowns' points.
+///
+/// The factor's indices are 32-bit: a solve streams every entry of `L` with its row index,
+/// and 4-byte indices instead of 8 cut that traffic by a quarter (a matrix whose factor
+/// would not fit is refused with an error, not truncated).
 pub struct OrderedCholesky {
-    symbolic: SymbolicCholesky<usize>,
+    symbolic: SymbolicCholesky<u32>,
     values: Vec<f64>,
     ordering: CholeskyOrdering,
     entries: usize,
@@ -102,6 +106,31 @@ pub(crate) fn cholesky_candidates(
         out.push(Candidate { ordering: CholeskyOrdering::Dissection, perm, entries });
     }
     Ok(out)
+}
+
+/// An index as `u32`, or the error that says the matrix is too large for 32-bit indices.
+fn narrow(i: usize) -> Result<u32, String> {
+    u32::try_from(i).map_err(|_| format!("sparse Cholesky: index {i} does not fit the factor's 32-bit indices"))
+}
+
+/// `mat` with 32-bit indices.
+fn narrow_matrix(mat: &SparseColMat<usize, f64>) -> Result<SparseColMat<u32, f64>, String> {
+    let m = mat.as_ref();
+    let col_ptr = m.col_ptr().iter().map(|&p| narrow(p)).collect::<Result<Vec<_>, _>>()?;
+    let row_idx = m.row_idx().iter().map(|&r| narrow(r)).collect::<Result<Vec<_>, _>>()?;
+    let col_nnz = match m.col_nnz() {
+        Some(c) => Some(c.iter().map(|&k| narrow(k)).collect::<Result<Vec<_>, _>>()?),
+        None => None,
+    };
+    let pattern = SymbolicSparseColMat::new_checked(m.nrows(), m.ncols(), col_ptr, col_nnz, row_idx);
+    Ok(SparseColMat::new(pattern, m.val().to_vec()))
+}
+
+/// `perm` with 32-bit indices.
+fn narrow_perm(perm: &Perm<usize>) -> Result<Perm<u32>, String> {
+    let (fwd, inv) = perm.arrays();
+    let narrow_all = |v: &[usize]| v.iter().map(|&i| narrow(i)).collect::<Result<Box<[u32]>, _>>();
+    Ok(Perm::new_checked(narrow_all(fwd)?, narrow_all(inv)?, fwd.len()))
 }
 
 fn identity(n: usize) -> Perm<usize> {
@@ -167,13 +196,14 @@ impl OrderedCholesky {
         let pick = pick_candidate(&counted, forced)?;
         let best = candidates.swap_remove(pick);
         let (ordering, entries) = (best.ordering, best.entries);
+        let (mat, perm) = (narrow_matrix(mat)?, narrow_perm(&best.perm)?);
         let symbolic = factorize_symbolic_cholesky(
             mat.symbolic(),
             Side::Lower,
-            SymmetricOrdering::Custom(best.perm.as_ref()),
+            SymmetricOrdering::Custom(perm.as_ref()),
             CholeskySymbolicParams { supernodal_flop_ratio_threshold: storage.threshold(), ..Default::default() },
         )
-        .map_err(|e| format!("sparse Cholesky (symbolic): {e:?}"))?;
+        .map_err(|e| format!("sparse Cholesky (symbolic, 32-bit indices): {e:?}"))?;
         let mut values = vec![0.0; symbolic.len_val()];
         let par = faer::get_global_parallelism();
         let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
@@ -211,7 +241,7 @@ impl OrderedCholesky {
         let par = faer::get_global_parallelism();
         let scratch = self.symbolic.solve_in_place_scratch::<f64>(b.ncols(), par);
         let mut buffer = MemBuffer::new(scratch);
-        LltRef::<usize, f64>::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+        LltRef::<u32, f64>::new(&self.symbolic, &self.values).solve_in_place_with_conj(
             faer::Conj::No,
             b,
             par,
@@ -226,6 +256,25 @@ mod tests {
     use crate::factor::dissection::keep_minimum_degree;
     use faer::sparse::Triplet;
     use faer::Mat;
+
+    /// An index past 32 bits is refused with a message naming it, not wrapped; the
+    /// permutation and the matrix keep every index and value when narrowed.
+    #[test]
+    fn narrowing_to_32_bit_indices_refuses_what_does_not_fit_and_keeps_the_rest() {
+        let too_big = u32::MAX as usize + 1;
+        let message = narrow(too_big).expect_err("does not fit");
+        assert!(message.contains(&too_big.to_string()) && message.contains("32-bit"), "{message}");
+        assert_eq!(narrow(u32::MAX as usize), Ok(u32::MAX));
+        let (mat, _) = grid_matrix(5);
+        let narrowed = narrow_matrix(&mat).expect("fits");
+        let (a, b) = (mat.as_ref(), narrowed.as_ref());
+        assert_eq!(a.col_ptr().iter().map(|&p| p as u32).collect::<Vec<_>>(), b.col_ptr());
+        assert_eq!(a.row_idx().iter().map(|&r| r as u32).collect::<Vec<_>>(), b.row_idx());
+        assert_eq!(a.val(), b.val());
+        let reversed: Box<[usize]> = (0..25).rev().collect();
+        let perm = narrow_perm(&Perm::new_checked(reversed.clone(), reversed, 25)).expect("fits");
+        assert_eq!(perm.arrays().0.iter().map(|&i| i as usize).collect::<Vec<_>>(), (0..25).rev().collect::<Vec<_>>());
+    }
 
     /// A symmetric positive definite matrix on [`crate::factor::test_grid`], with its points.
     fn grid_matrix(side: usize) -> (SparseColMat<usize, f64>, Vec<[f64; 2]>) {
