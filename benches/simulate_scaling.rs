@@ -8,9 +8,11 @@
 //! models named, or all three; the others print NaN). The drive is a small travelling
 //! wave (linear regime), the same shape at every refinement. Each run of `PERIODS` periods
 //! is timed by the simulator's own progress reports: the setup is the time to its "set up"
-//! report, the cost per period the mean over the periods after the first (the first holds
-//! the ramp and the first Newton matrix). Each figure is the smaller of two runs', against
-//! the other jobs of a shared machine.
+//! report, and every period after the first (the first holds the ramp and the first Newton
+//! matrix) is one sample of the cost per period. Those periods do the same work (the bench
+//! prints it: Newton iterations a step, steps per Newton matrix), so each figure is the
+//! smallest sample, against the other jobs of a shared machine, over at least two runs and
+//! more while they take under a second (at most `MAX_RUNS`).
 
 use num_complex::Complex64;
 use std::time::Instant;
@@ -18,6 +20,8 @@ use wing_runtime::simulate::{simulate_observed, Drive, ModelKind, SimOptions, Si
 
 /// Periods per timed run (the first is not counted in the cost per period).
 const PERIODS: usize = 4;
+/// Runs per model and size at most (two at least; more while they take under a second).
+const MAX_RUNS: usize = 10;
 
 const SOURCE: &str = include_str!("../models/triangular.wing");
 
@@ -49,6 +53,8 @@ fn main() {
         "masses", "reduced", "(setup)", "bilinear", "(setup)", "nonlinear", "(setup)"
     );
     let mut rows: Vec<(f64, [f64; 6])> = Vec::new();
+    // the work behind the times, which no other job on the machine changes
+    let mut works: Vec<String> = Vec::new();
     for refine in [1, 2, 4, 8] {
         let bil = refined(refine);
         let g = &bil.parts.geometry;
@@ -65,6 +71,7 @@ fn main() {
             higher_harmonics: Vec::new(),
         };
         let mut row = String::new();
+        let mut work = String::new();
         let mut figures = [0.0; 6];
         for (k, kind) in all.into_iter().enumerate() {
             if !selected.contains(&kind) {
@@ -73,27 +80,39 @@ fn main() {
                 row.push_str(&format!(" {:>10} {:>10}", "-", "-"));
                 continue;
             }
-            // (setup, seconds per period after the first) of one run
+            // (setup, each period's seconds after the first, Newton iterations and refreshes) of one run
             let time = || {
                 let opts = SimOptions { periods: PERIODS, ..SimOptions::default() };
                 let start = Instant::now();
-                let (mut set_up, mut first) = (f64::NAN, f64::NAN);
+                let mut set_up = f64::NAN;
+                let mut ends: Vec<f64> = Vec::with_capacity(PERIODS);
                 let mut observe = |p: SimProgress| match p {
                     SimProgress::SetUp => set_up = start.elapsed().as_secs_f64(),
-                    SimProgress::Period { done: 1, .. } => first = start.elapsed().as_secs_f64(),
-                    SimProgress::Period { .. } => {}
+                    SimProgress::Period { .. } => ends.push(start.elapsed().as_secs_f64()),
                 };
-                simulate_observed(kind, &bil, &drive, &opts, &mut observe).expect("simulates");
-                let end = start.elapsed().as_secs_f64();
-                (set_up, (end - first) / (PERIODS - 1) as f64)
+                let result = simulate_observed(kind, &bil, &drive, &opts, &mut observe).expect("simulates");
+                let periods: Vec<f64> = ends.windows(2).map(|w| w[1] - w[0]).collect();
+                (set_up, periods, result.newton_iterations, result.newton_refreshes)
             };
-            let ((s1, p1), (s2, p2)) = (time(), time());
-            let (setup, per_period) = (s1.min(s2), p1.min(p2));
+            // at least two runs, more while they take under a second in all (the small
+            // lattices, where one interruption is a large part of a period)
+            let (mut setup, mut per_period, spent) = (f64::INFINITY, f64::INFINITY, Instant::now());
+            let (mut iterations, mut refreshes, mut runs) = (0, 0, 0);
+            while runs < 2 || (runs < MAX_RUNS && spent.elapsed().as_secs_f64() < 1.0) {
+                let (s, periods, it, re) = time();
+                setup = setup.min(s);
+                per_period = periods.into_iter().fold(per_period, f64::min);
+                (iterations, refreshes) = (it, re);
+                runs += 1;
+            }
             figures[2 * k] = per_period;
             figures[2 * k + 1] = setup;
             row.push_str(&format!(" {:>10.4} {:>10.4}", per_period, setup));
+            let steps = (PERIODS * opts_steps()) as f64;
+            work.push_str(&format!(" {:>10.2} {:>10.1}", iterations as f64 / steps, steps / refreshes.max(1) as f64));
         }
         println!("{:>8}{row}", bil.n_masses());
+        works.push(format!("{:>8}{work}", bil.n_masses()));
         rows.push((bil.n_masses() as f64, figures));
     }
     let n: Vec<f64> = rows.iter().map(|r| r.0).collect();
@@ -110,6 +129,19 @@ fn main() {
         exponent(5)
     );
     println!("(n log n over the same range: exponent {:.2})", fitted_exponent(&n, &nlogn));
+    println!("the work behind the times: Newton iterations a step, and steps per Newton matrix (refresh)");
+    println!(
+        "{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "masses", "reduced", "(refresh)", "bilinear", "(refresh)", "nonlinear", "(refresh)"
+    );
+    for w in works {
+        println!("{w}");
+    }
+}
+
+/// Steps a period under the default options the bench runs.
+fn opts_steps() -> usize {
+    SimOptions::default().steps_per_period
 }
 
 /// The exponent p of the least-squares fit `t = a n^p` on log-log axes (NaN when a time is

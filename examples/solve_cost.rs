@@ -23,6 +23,9 @@ use wing_runtime::simulate::{step_matrix, Scheme};
 
 /// CG stops at this relative residual.
 const CG_TOLERANCE: f64 = 1e-10;
+/// Right-hand sides solved in one call: the nonlinear simulator's new columns at a refresh
+/// of its Newton matrix (one per body coordinate of the triangular model).
+const BATCH: usize = 7;
 /// CG gives up after this many iterations.
 const CG_MAX_ITERATIONS: usize = 20_000;
 
@@ -35,6 +38,8 @@ struct Cost {
     /// Factorization and solve times, simulators' storage (simplicial) then faer's own choice.
     factor: f64,
     solve: f64,
+    /// One call solving [`BATCH`] right-hand sides.
+    batch: f64,
     general_factor: f64,
     general_solve: f64,
     product: f64,
@@ -139,6 +144,17 @@ fn cost(d: f64) -> Cost {
         (factor, factor_time, solve)
     };
     let (factor, factor_time, solve) = timed(CholeskyUse::RepeatedSolves);
+    // the nonlinear simulator's new columns at a refresh, one per body coordinate, solved
+    // in one call (faer's sweeps carry four columns at a time)
+    let mut block = faer::Mat::<f64>::zeros(step.size, BATCH);
+    let batch = best_of(reps, || {
+        for c in 0..BATCH {
+            for (i, bi) in b.iter().enumerate() {
+                block[(i, c)] = bi * (1.0 + c as f64);
+            }
+        }
+        factor.solve_in_place(block.as_mut());
+    });
     let (_, general_factor, general_solve) = timed(CholeskyUse::General);
     let mut y = vec![0.0; step.size];
     let product_time = best_of(10 * reps, || product(&a, &b, &mut y));
@@ -149,6 +165,7 @@ fn cost(d: f64) -> Cost {
         factor_entries: factor.entries(),
         factor: factor_time,
         solve,
+        batch,
         general_factor,
         general_solve,
         product: product_time,
@@ -160,22 +177,23 @@ fn cost(d: f64) -> Cost {
 fn main() {
     let spacings = common::spacings(&[0.01, 0.005, 0.0025, 0.00125]);
     println!(
-        "| masses | unknowns | stored / row | factor entries / row | factor (ms) | solve (ms) | faer's storage: factor (ms) | solve (ms) | product (ms) | solve / product | CG iterations | Jacobi-CG iterations | Jacobi-CG products, in solves |"
+        "| masses | unknowns | stored / row | factor entries / row | factor (ms) | solve (ms) | {BATCH} at once, in solves | faer's storage: factor (ms) | solve (ms) | product (ms) | solve / product | CG iterations | Jacobi-CG iterations | Jacobi-CG products, in solves |"
     );
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let count = |c: Option<usize>| c.map_or(format!("> {CG_MAX_ITERATIONS}"), |c| c.to_string());
     for d in spacings {
         let c = cost(d);
         let ratio = c.solve / c.product;
         let jacobi_over_solve = c.jacobi_cg.map_or("-".to_string(), |k| format!("{:.1}", k as f64 / ratio));
         println!(
-            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {:.1} | {:.3} | {:.4} | {ratio:.1} | {} | {} | {jacobi_over_solve} |",
+            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {:.2} | {:.1} | {:.3} | {:.4} | {ratio:.1} | {} | {} | {jacobi_over_solve} |",
             c.masses,
             c.unknowns,
             c.stored as f64 / c.unknowns as f64,
             c.factor_entries as f64 / c.unknowns as f64,
             1e3 * c.factor,
             1e3 * c.solve,
+            c.batch / c.solve,
             1e3 * c.general_factor,
             1e3 * c.general_solve,
             1e3 * c.product,

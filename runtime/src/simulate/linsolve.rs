@@ -67,19 +67,18 @@ impl SparseFactor {
         matches!(&self.factor, Factor::Cholesky(llt) if llt.is_simplicial())
     }
 
-    /// Overwrites `b` with `A^{-1} b`.
+    /// Overwrites `b` with `A^{-1} b`; `b` holds one right-hand side or several, column
+    /// after column (its length a multiple of `n`). Several are solved in one sweep over
+    /// the factor (faer's sweeps carry up to four columns at a time), which reads the
+    /// factor once for them all.
     pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
-        let m = faer::MatMut::from_column_major_slice_mut(b, self.n, 1);
+        debug_assert!(b.len().is_multiple_of(self.n.max(1)), "whole columns");
+        let columns = b.len() / self.n.max(1);
+        let m = faer::MatMut::from_column_major_slice_mut(b, self.n, columns);
         match &self.factor {
             Factor::Cholesky(llt) => llt.solve_in_place(m),
             Factor::Lu(lu) => lu.1.solve_in_place(&lu.0, m, false),
         }
-    }
-
-    fn solve(&self, b: &[f64]) -> Vec<f64> {
-        let mut x = b.to_vec();
-        self.solve_in_place(&mut x);
-        x
     }
 }
 
@@ -128,7 +127,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 impl LowRankSystem {
     /// Factors the sparse part and precomputes `A^{-1} u` for the fixed columns.
     pub(crate) fn new(base: SparseFactor, fixed_columns: &[Vec<f64>]) -> Self {
-        let fixed = fixed_columns.iter().map(|u| base.solve(u)).collect();
+        let mut block: Vec<f64> = fixed_columns.concat();
+        base.solve_in_place(&mut block);
+        let fixed = block.chunks_exact(base.n.max(1)).map(<[f64]>::to_vec).collect();
         LowRankSystem { base, fixed, z: Vec::new(), v: Vec::new(), cap: None }
     }
 
@@ -143,10 +144,22 @@ impl LowRankSystem {
     pub(crate) fn set_terms(&mut self, terms: Vec<(Column, Vec<f64>)>) -> Result<(), SimError> {
         self.z.clear();
         self.v.clear();
+        // the new columns are solved together: one sweep over the factor for up to four
+        // of them (the nonlinear model has one per body coordinate, at every refresh)
+        let n = self.base.n;
+        let mut block = Vec::new();
+        for (u, _) in &terms {
+            if let Column::Dynamic(u) = u {
+                debug_assert_eq!(u.len(), n, "a column of the system's size");
+                block.extend_from_slice(u);
+            }
+        }
+        self.base.solve_in_place(&mut block);
+        let mut solved = block.chunks_exact(n.max(1));
         for (u, v) in terms {
             let z = match u {
                 Column::Fixed(i) => self.fixed[i].clone(),
-                Column::Dynamic(u) => self.base.solve(&u),
+                Column::Dynamic(_) => solved.next().map(<[f64]>::to_vec).unwrap_or_default(),
             };
             self.z.push(z);
             self.v.push(v);
@@ -324,6 +337,9 @@ mod tests {
         assert!(norm(&residual) < 1e-12 * norm(&b), "residual {}", norm(&residual));
     }
 
+    /// A fixed column and five new ones (more than one of faer's four-column sweeps, so the
+    /// batched solve of the new columns covers a full sweep and a partial one) against the
+    /// dense matrix.
     #[test]
     fn low_rank_solve_matches_dense() {
         let n = 7;
@@ -336,19 +352,25 @@ mod tests {
             }
         }
         let base = SparseFactor::new(n, &trip, &[]).expect("factor");
-        let u1: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
-        let u2: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
-        let v1: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();
-        let v2: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
-        let mut sys = LowRankSystem::new(base, std::slice::from_ref(&u1));
-        sys.set_terms(vec![(Column::Fixed(0), v1.clone()), (Column::Dynamic(u2.clone()), v2.clone())]).expect("terms");
+        let column = |k: usize| -> Vec<f64> {
+            (0..n).map(|i| (0.1 * (k * k) as f64 + (i * (k + 1)) as f64 * 0.7).sin()).collect()
+        };
+        let row =
+            |k: usize| -> Vec<f64> { (0..n).map(|i| 0.05 * (k + 1) as f64 / (1.0 + i as f64 + k as f64)).collect() };
+        let mut sys = LowRankSystem::new(base, &[column(0)]);
+        let mut terms = vec![(Column::Fixed(0), row(0))];
+        terms.extend((1..6).map(|k| (Column::Dynamic(column(k)), row(k))));
+        sys.set_terms(terms).expect("terms");
         let mut dense = DMatrix::<f64>::zeros(n, n);
         for &(r, c, v) in &trip {
             dense[(r, c)] += v;
         }
-        for r in 0..n {
-            for c in 0..n {
-                dense[(r, c)] += u1[r] * v1[c] + u2[r] * v2[c];
+        for k in 0..6 {
+            let (u, v) = (column(k), row(k));
+            for r in 0..n {
+                for c in 0..n {
+                    dense[(r, c)] += u[r] * v[c];
+                }
             }
         }
         let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
