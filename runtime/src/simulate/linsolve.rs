@@ -127,6 +127,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 impl LowRankSystem {
     /// Factors the sparse part and precomputes `A^{-1} u` for the fixed columns.
     pub(crate) fn new(base: SparseFactor, fixed_columns: &[Vec<f64>]) -> Self {
+        debug_assert!(fixed_columns.iter().all(|u| u.len() == base.n), "columns of the system's size");
         let mut block: Vec<f64> = fixed_columns.concat();
         base.solve_in_place(&mut block);
         let fixed = block.chunks_exact(base.n.max(1)).map(<[f64]>::to_vec).collect();
