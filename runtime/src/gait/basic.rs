@@ -123,6 +123,21 @@ struct SparseForms<'a> {
 }
 
 impl SparseForms<'_> {
+    /// `|| |Y_c| |z| ||`: the size of the terms `Y_c z` sums (a squared second difference
+    /// cancels most of them on a smooth shape), which bounds the rounding error of
+    /// evaluating it.
+    fn yc_abs_norm(&self, z: &[c64]) -> f64 {
+        let a = self.y_c.as_ref();
+        let mut out = vec![0.0f64; z.len()];
+        for (j, zj) in z.iter().enumerate() {
+            let (rows, vals) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
+            for (&i, &v) in rows.iter().zip(vals) {
+                out[i] += v.abs() * zj.norm();
+            }
+        }
+        out.iter().map(|x| x * x).sum::<f64>().sqrt()
+    }
+
     /// The masses rows of `H(w) [z; 0]` at speed `v` (`w = 1, v = 0`: `j S`; `w = 0, v = -1`: `Q_y`).
     fn thrust(&self, w: f64, v: f64, z: &[c64]) -> Vec<c64> {
         let n_theta = self.sys.n_theta;
@@ -172,11 +187,22 @@ fn curvature_sparse(sys: &GaitSystem) -> Result<SparseColMat<usize, f64>, GaitEr
         .map_err(|e| GaitError::InvalidArgument(format!("the curvature matrix: {e:?}")))
 }
 
-/// A Ritz pair of the sparse basic gait is accepted at this relative residual. The residual
+/// A Ritz pair of the sparse basic gait is accepted at this relative residual, or at
+/// [`ROUNDING_FLOOR_FACTOR`] times its rounding floor where that is larger. The residual
 /// has a rounding floor that grows with the refinement, because `Y_c` is a squared
 /// second-difference operator (about `5e-10` at 6,400 masses, while the eigenvalue has
 /// converged to 15 digits); the residual reached is reported as `eigen_residual`.
 const SPARSE_BASIC_TOL: f64 = 1e-8;
+/// A Ritz pair is also accepted at this many times the residual's rounding floor,
+/// `eps || |Y_c| |x| || / || Y_c x ||`: evaluating `Y_c x` sums terms that cancel (a squared
+/// second difference on a smooth shape) and leaves an error of about `eps |Y_c| |x|`, so no
+/// basis can show a smaller residual. That floor grows about 14 times per halving of the
+/// spacing: measured on the triangular model, 5.6e-10 at 6,400 masses (residual reached
+/// 5.4e-10) and 6.3e-9 at 25,600 (residual 7.3e-9), where the fixed tolerance alone was
+/// met by a margin of rounding and a factor stored otherwise missed it (1.1e-8), restarting
+/// the basis up to its limit and failing. A larger basis only accumulates rounding (the
+/// residual rose from 1.1e-8 to 1.9e-8 between 60 and 800 vectors).
+const ROUNDING_FLOOR_FACTOR: f64 = 10.0;
 /// Largest Lanczos basis of the sparse basic gait.
 const SPARSE_BASIC_MAX_BASIS: usize = 800;
 
@@ -257,8 +283,12 @@ fn top_pair(
         let x = krylov.combine(|i| eig.U()[(i, top)]);
         let (sx, yx) = (forms.js(&x), forms.yc(&x));
         let res: Vec<c64> = sx.iter().zip(&yx).map(|(a, b)| a - b * lambda).collect();
-        // a basis that stopped early spans an invariant subspace: the pair is exact
-        if cnorm(&res) <= SPARSE_BASIC_TOL * lambda * cnorm(&yx) || steps < m {
+        // accepted at the tolerance, or where rounding leaves the residual (see
+        // `ROUNDING_FLOOR_FACTOR`); a basis that stopped early spans an invariant subspace:
+        // the pair is exact
+        let floor = f64::EPSILON * forms.yc_abs_norm(&x) / cnorm(&yx);
+        let tolerance = SPARSE_BASIC_TOL.max(ROUNDING_FLOOR_FACTOR * floor);
+        if cnorm(&res) <= tolerance * lambda * cnorm(&yx) || steps < m {
             return Ok(Some((lambda, x)));
         }
         if m >= n.min(SPARSE_BASIC_MAX_BASIS) {
