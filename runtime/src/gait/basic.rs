@@ -331,3 +331,30 @@ impl BasicGait {
         BasicGait { lambda_o, shape, curvature_form, drag_form, min_omega, eigen_residual }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rounding floor's `|| |Y_c| |z| ||` equals the dense curvature matrix's absolute
+    /// values applied to `|z|`; on the paper model's basic gait the floor is far below the
+    /// tolerance, so there the tolerance alone decides, as before the floor existed (the
+    /// refined lattices where the floor decides are too large for a test: docs/scale.md).
+    #[test]
+    fn the_rounding_floor_sums_the_curvature_terms_magnitudes() {
+        for name in ["triangular", "high_aspect_pair"] {
+            let model = wing_models::bilinear(name).expect("built-in model");
+            let sys = GaitSystem::new(&model).expect("system");
+            let forms = SparseForms { sys: &sys, y_c: curvature_sparse(&sys).expect("curvature") };
+            let y_c = &sys.dense.as_ref().expect("dense matrices").y_c;
+            let n = sys.n_masses;
+            let z = pseudo_random_vector(n, 7);
+            let terms: Vec<f64> = (0..n).map(|i| (0..n).map(|j| y_c[(i, j)].abs() * z[j].norm()).sum()).collect();
+            let dense = terms.iter().map(|t| t * t).sum::<f64>().sqrt();
+            assert!((forms.yc_abs_norm(&z) / dense - 1.0).abs() < 1e-12, "{name}");
+            let shape = basic_gait(&sys).expect("basic gait").shape;
+            let floor = f64::EPSILON * forms.yc_abs_norm(&shape) / cnorm(&forms.yc(&shape));
+            assert!(ROUNDING_FLOOR_FACTOR * floor < 1e-2 * SPARSE_BASIC_TOL, "{name}: floor {floor:e}");
+        }
+    }
+}
