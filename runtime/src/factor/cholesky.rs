@@ -109,8 +109,13 @@ pub(crate) fn cholesky_candidates(
 }
 
 /// An index as `u32`, or the error that says the matrix is too large for 32-bit indices.
+/// faer's 32-bit structures hold indices up to `i32::MAX` (it asserts that bound), so that
+/// is the limit here, refused as an error before faer would panic.
 fn narrow(i: usize) -> Result<u32, String> {
-    u32::try_from(i).map_err(|_| format!("sparse Cholesky: index {i} does not fit the factor's 32-bit indices"))
+    u32::try_from(i)
+        .ok()
+        .filter(|&k| k <= i32::MAX as u32)
+        .ok_or_else(|| format!("sparse Cholesky: index {i} does not fit the factor's 32-bit indices"))
 }
 
 /// `mat` with 32-bit indices.
@@ -122,7 +127,8 @@ fn narrow_matrix(mat: &SparseColMat<usize, f64>) -> Result<SparseColMat<u32, f64
         Some(c) => Some(c.iter().map(|&k| narrow(k)).collect::<Result<Vec<_>, _>>()?),
         None => None,
     };
-    let pattern = SymbolicSparseColMat::new_checked(m.nrows(), m.ncols(), col_ptr, col_nnz, row_idx);
+    // the rows keep their order, sorted or not; the unsorted check accepts both
+    let pattern = SymbolicSparseColMat::new_unsorted_checked(m.nrows(), m.ncols(), col_ptr, col_nnz, row_idx);
     Ok(SparseColMat::new(pattern, m.val().to_vec()))
 }
 
@@ -261,19 +267,24 @@ mod tests {
     /// permutation and the matrix keep every index and value when narrowed.
     #[test]
     fn narrowing_to_32_bit_indices_refuses_what_does_not_fit_and_keeps_the_rest() {
-        let too_big = u32::MAX as usize + 1;
-        let message = narrow(too_big).expect_err("does not fit");
-        assert!(message.contains(&too_big.to_string()) && message.contains("32-bit"), "{message}");
-        assert_eq!(narrow(u32::MAX as usize), Ok(u32::MAX));
+        for too_big in [i32::MAX as usize + 1, u32::MAX as usize + 1] {
+            let message = narrow(too_big).expect_err("does not fit");
+            assert!(message.contains(&too_big.to_string()) && message.contains("32-bit"), "{message}");
+        }
+        assert_eq!(narrow(i32::MAX as usize), Ok(i32::MAX as u32));
         let (mat, _) = grid_matrix(5);
         let narrowed = narrow_matrix(&mat).expect("fits");
         let (a, b) = (mat.as_ref(), narrowed.as_ref());
         assert_eq!(a.col_ptr().iter().map(|&p| p as u32).collect::<Vec<_>>(), b.col_ptr());
         assert_eq!(a.row_idx().iter().map(|&r| r as u32).collect::<Vec<_>>(), b.row_idx());
         assert_eq!(a.val(), b.val());
-        let reversed: Box<[usize]> = (0..25).rev().collect();
-        let perm = narrow_perm(&Perm::new_checked(reversed.clone(), reversed, 25)).expect("fits");
-        assert_eq!(perm.arrays().0.iter().map(|&i| i as usize).collect::<Vec<_>>(), (0..25).rev().collect::<Vec<_>>());
+        // a rotation, which is not its own inverse: the forward and inverse arrays differ
+        let forward: Box<[usize]> = (0..25).map(|i| (i + 3) % 25).collect();
+        let inverse: Box<[usize]> = (0..25).map(|i| (i + 22) % 25).collect();
+        let perm = narrow_perm(&Perm::new_checked(forward.clone(), inverse.clone(), 25)).expect("fits");
+        let widen = |a: &[u32]| a.iter().map(|&i| i as usize).collect::<Box<[usize]>>();
+        assert_eq!(widen(perm.arrays().0), forward);
+        assert_eq!(widen(perm.arrays().1), inverse);
     }
 
     /// A symmetric positive definite matrix on [`crate::factor::test_grid`], with its points.

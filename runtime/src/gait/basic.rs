@@ -196,13 +196,16 @@ const SPARSE_BASIC_TOL: f64 = 1e-8;
 /// A Ritz pair is also accepted at this many times the residual's rounding floor,
 /// `eps || |Y_c| |x| || / || Y_c x ||`: evaluating `Y_c x` sums terms that cancel (a squared
 /// second difference on a smooth shape) and leaves an error of about `eps |Y_c| |x|`, so no
-/// basis can show a smaller residual. That floor grows about 14 times per halving of the
-/// spacing: measured on the triangular model, 5.6e-10 at 6,400 masses (residual reached
-/// 5.4e-10) and 6.3e-9 at 25,600 (residual 7.3e-9), where the fixed tolerance alone was
-/// met by a margin of rounding and a factor stored otherwise missed it (1.1e-8), restarting
-/// the basis up to its limit and failing. A larger basis only accumulates rounding (the
-/// residual rose from 1.1e-8 to 1.9e-8 between 60 and 800 vectors).
-const ROUNDING_FLOOR_FACTOR: f64 = 10.0;
+/// basis can show a smaller residual. Measured on the triangular model, the floor grows
+/// about 11 times per halving of the spacing: 5.6e-10 at 6,400 masses (residual reached
+/// 5.4e-10), 6.3e-9 at 25,600 (residual 7.3e-9) and 7.1e-8 to 7.6e-8 at 102,400 (residuals
+/// 1.0e-7 and 1.2e-7, the two mirror classes). So from 25,600 masses on the fixed tolerance
+/// alone is met by a margin of rounding or not at all: at 25,600 a factor stored otherwise
+/// left 1.1e-8 (1.7 times the floor), restarted the basis up to its limit and failed, and a
+/// larger basis only accumulates rounding (the residual rose from 1.1e-8 to 1.9e-8 between
+/// 60 and 800 vectors). The residuals reached were 1.0 to 1.7 times the floor; 4 leaves a
+/// margin over that without accepting a pair far from what the arithmetic can show.
+const ROUNDING_FLOOR_FACTOR: f64 = 4.0;
 /// Largest Lanczos basis of the sparse basic gait.
 const SPARSE_BASIC_MAX_BASIS: usize = 800;
 

@@ -130,7 +130,8 @@ impl LowRankSystem {
         debug_assert!(fixed_columns.iter().all(|u| u.len() == base.n), "columns of the system's size");
         let mut block: Vec<f64> = fixed_columns.concat();
         base.solve_in_place(&mut block);
-        let fixed = block.chunks_exact(base.n.max(1)).map(<[f64]>::to_vec).collect();
+        let n = base.n;
+        let fixed = (0..fixed_columns.len()).map(|k| block[k * n..(k + 1) * n].to_vec()).collect();
         LowRankSystem { base, fixed, z: Vec::new(), v: Vec::new(), cap: None }
     }
 
@@ -156,11 +157,15 @@ impl LowRankSystem {
             }
         }
         self.base.solve_in_place(&mut block);
-        let mut solved = block.chunks_exact(n.max(1));
+        // the solved columns come back in the order they went in
+        let mut solved = 0;
         for (u, v) in terms {
             let z = match u {
                 Column::Fixed(i) => self.fixed[i].clone(),
-                Column::Dynamic(_) => solved.next().map(<[f64]>::to_vec).unwrap_or_default(),
+                Column::Dynamic(_) => {
+                    solved += 1;
+                    block[(solved - 1) * n..solved * n].to_vec()
+                }
             };
             self.z.push(z);
             self.v.push(v);
@@ -184,8 +189,9 @@ impl LowRankSystem {
         Ok(())
     }
 
-    /// Overwrites `b` with `(A + U V^T)^{-1} b`.
+    /// Overwrites `b` with `(A + U V^T)^{-1} b` (one right-hand side).
     pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
+        debug_assert_eq!(b.len(), self.base.n, "one right-hand side");
         self.base.solve_in_place(b);
         if let Some(cap) = &self.cap {
             let t = nalgebra::DVector::from_iterator(self.v.len(), self.v.iter().map(|v| dot(v, b)));
@@ -340,19 +346,27 @@ mod tests {
 
     /// A fixed column and five new ones (more than one of faer's four-column sweeps, so the
     /// batched solve of the new columns covers a full sweep and a partial one) against the
-    /// dense matrix.
+    /// dense matrix, with a symmetric sparse part (the Cholesky path every simulator takes)
+    /// and an unsymmetric one (LU).
     #[test]
     fn low_rank_solve_matches_dense() {
+        for (lower, cholesky) in [(-1.0, true), (-0.5, false)] {
+            low_rank_solve_matches_dense_with(lower, cholesky);
+        }
+    }
+
+    fn low_rank_solve_matches_dense_with(lower: f64, cholesky: bool) {
         let n = 7;
         let mut trip = Vec::new();
         for i in 0..n {
             trip.push((i, i, 3.0 + i as f64));
             if i + 1 < n {
                 trip.push((i, i + 1, -1.0));
-                trip.push((i + 1, i, -0.5));
+                trip.push((i + 1, i, lower));
             }
         }
         let base = SparseFactor::new(n, &trip, &[]).expect("factor");
+        assert_eq!(base.is_simplicial_cholesky(), cholesky);
         let column = |k: usize| -> Vec<f64> {
             (0..n).map(|i| (0.1 * (k * k) as f64 + (i * (k + 1)) as f64 * 0.7).sin()).collect()
         };
@@ -378,6 +392,6 @@ mod tests {
         let mut x = b.clone();
         sys.solve_in_place(&mut x);
         let res = &dense * nalgebra::DVector::from_vec(x) - nalgebra::DVector::from_vec(b);
-        assert!(res.norm() < 1e-12, "residual {}", res.norm());
+        assert!(res.norm() < 1e-12, "residual {} (Cholesky: {cholesky})", res.norm());
     }
 }
