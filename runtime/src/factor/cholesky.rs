@@ -118,24 +118,29 @@ fn narrow(i: usize) -> Result<u32, String> {
         .ok_or_else(|| format!("sparse Cholesky: index {i} does not fit the factor's 32-bit indices"))
 }
 
+/// Every index of `v` as `u32` (see [`narrow`]).
+fn narrow_all<C: FromIterator<u32>>(v: &[usize]) -> Result<C, String> {
+    v.iter().map(|&i| narrow(i)).collect()
+}
+
 /// `mat` with 32-bit indices.
 fn narrow_matrix(mat: &SparseColMat<usize, f64>) -> Result<SparseColMat<u32, f64>, String> {
     let m = mat.as_ref();
-    let col_ptr = m.col_ptr().iter().map(|&p| narrow(p)).collect::<Result<Vec<_>, _>>()?;
-    let row_idx = m.row_idx().iter().map(|&r| narrow(r)).collect::<Result<Vec<_>, _>>()?;
-    let col_nnz = match m.col_nnz() {
-        Some(c) => Some(c.iter().map(|&k| narrow(k)).collect::<Result<Vec<_>, _>>()?),
-        None => None,
-    };
+    let col_nnz = m.col_nnz().map(narrow_all).transpose()?;
     // the rows keep their order, sorted or not; the unsorted check accepts both
-    let pattern = SymbolicSparseColMat::new_unsorted_checked(m.nrows(), m.ncols(), col_ptr, col_nnz, row_idx);
+    let pattern = SymbolicSparseColMat::new_unsorted_checked(
+        m.nrows(),
+        m.ncols(),
+        narrow_all(m.col_ptr())?,
+        col_nnz,
+        narrow_all(m.row_idx())?,
+    );
     Ok(SparseColMat::new(pattern, m.val().to_vec()))
 }
 
 /// `perm` with 32-bit indices.
 fn narrow_perm(perm: &Perm<usize>) -> Result<Perm<u32>, String> {
     let (fwd, inv) = perm.arrays();
-    let narrow_all = |v: &[usize]| v.iter().map(|&i| narrow(i)).collect::<Result<Box<[u32]>, _>>();
     Ok(Perm::new_checked(narrow_all(fwd)?, narrow_all(inv)?, fwd.len()))
 }
 

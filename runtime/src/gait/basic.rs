@@ -138,6 +138,12 @@ impl SparseForms<'_> {
         out.iter().map(|x| x * x).sum::<f64>().sqrt()
     }
 
+    /// The rounding floor of the relative residual of the pair with shape `x` and
+    /// `yx = Y_c x` (see [`ROUNDING_FLOOR_FACTOR`]).
+    fn rounding_floor(&self, x: &[c64], yx: &[c64]) -> f64 {
+        f64::EPSILON * self.yc_abs_norm(x) / cnorm(yx)
+    }
+
     /// The masses rows of `H(w) [z; 0]` at speed `v` (`w = 1, v = 0`: `j S`; `w = 0, v = -1`: `Q_y`).
     fn thrust(&self, w: f64, v: f64, z: &[c64]) -> Vec<c64> {
         let n_theta = self.sys.n_theta;
@@ -289,8 +295,7 @@ fn top_pair(
         // accepted at the tolerance, or where rounding leaves the residual (see
         // `ROUNDING_FLOOR_FACTOR`); a basis that stopped early spans an invariant subspace:
         // the pair is exact
-        let floor = f64::EPSILON * forms.yc_abs_norm(&x) / cnorm(&yx);
-        let tolerance = SPARSE_BASIC_TOL.max(ROUNDING_FLOOR_FACTOR * floor);
+        let tolerance = SPARSE_BASIC_TOL.max(ROUNDING_FLOOR_FACTOR * forms.rounding_floor(&x, &yx));
         if cnorm(&res) <= tolerance * lambda * cnorm(&yx) || steps < m {
             return Ok(Some((lambda, x)));
         }
@@ -356,7 +361,7 @@ mod tests {
             let dense = terms.iter().map(|t| t * t).sum::<f64>().sqrt();
             assert!((forms.yc_abs_norm(&z) / dense - 1.0).abs() < 1e-12, "{name}");
             let shape = basic_gait(&sys).expect("basic gait").shape;
-            let floor = f64::EPSILON * forms.yc_abs_norm(&shape) / cnorm(&forms.yc(&shape));
+            let floor = forms.rounding_floor(&shape, &forms.yc(&shape));
             assert!(ROUNDING_FLOOR_FACTOR * floor < 1e-2 * SPARSE_BASIC_TOL, "{name}: floor {floor:e}");
         }
     }
