@@ -16,6 +16,7 @@
 
 mod common;
 
+use common::{dot, product, pseudo_random};
 use faer::sparse::{SparseColMat, Triplet};
 use std::time::Instant;
 use wing_runtime::factor::cholesky::{CholeskyUse, OrderedCholesky};
@@ -56,21 +57,6 @@ fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
             t.elapsed().as_secs_f64()
         })
         .fold(f64::INFINITY, f64::min)
-}
-
-/// `y = A x` over the stored entries of `a`.
-fn product(a: &SparseColMat<usize, f64>, x: &[f64], y: &mut [f64]) {
-    y.fill(0.0);
-    let (cols, rows, vals) = (a.col_ptr(), a.row_idx(), a.val());
-    for (j, xj) in x.iter().enumerate() {
-        for k in cols[j]..cols[j + 1] {
-            y[rows[k]] += vals[k] * xj;
-        }
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// Iterations of (preconditioned) CG on `A x = b` from zero to [`CG_TOLERANCE`], with the
@@ -120,14 +106,7 @@ fn cost(d: f64) -> Cost {
     let step = step_matrix(&model.parts.geometry, h);
     let triplets: Vec<_> = step.triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
     let a = SparseColMat::<usize, f64>::try_new_from_triplets(step.size, step.size, &triplets).expect("pattern");
-    // a fixed pseudo-random right-hand side (a linear congruential sequence)
-    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-    let b: Vec<f64> = (0..step.size)
-        .map(|_| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        })
-        .collect();
+    let b = pseudo_random(step.size);
     let reps = (2_000_000 / step.size).clamp(5, 200);
     // factors as `storage` says; the factorization's and the best solve's seconds
     let timed = |storage: CholeskyUse| {

@@ -1,0 +1,366 @@
+//! A trial of geometric multigrid as the preconditioner of conjugate gradients (CG) on the
+//! simulators' step matrix: whether its iterations stay bounded as the lattice is refined,
+//! which is what an `O(n)` solve would need (docs/scale.md#a-multigrid-trial).
+//!
+//! The matrix is the one `solve_cost` times (the nonlinear simulator's step matrix at the
+//! bench's step, `simulate::step_matrix`). The hierarchy:
+//! - **Coarse points**: the masses whose lattice coordinates are both even, counted from
+//!   each wing's root column (the masses nearest the body), so that the root rows, whose
+//!   inner neighbour is the fixed root point, stay on every level. The body's unknowns stay
+//!   on every level too.
+//! - **Interpolation**: each other mass takes the coarse masses around it, with linear
+//!   weights (1/2, 1/4), or cubic ones (`-1/16, 9/16, 9/16, -1/16` along each direction,
+//!   `--interpolation=cubic`) where all of them exist; a mass with only some of them takes
+//!   equal weights summing to one.
+//! - **Coarse matrices**: Galerkin's `P^T A P`, down to at most `--coarsest=N` unknowns
+//!   (500 by default), which are factored (faer's Cholesky).
+//! - **Smoother**: Chebyshev polynomials of the Jacobi-scaled matrix, degree 2 (`--degree=N`), over
+//!   `[lambda / 20, lambda]`, `lambda` 1.1 times a 20-step power estimate of the largest
+//!   eigenvalue; the same before and after the coarse correction, so the V-cycle is
+//!   symmetric and CG may use it.
+//!
+//! CG runs from zero on a fixed pseudo-random right-hand side to relative residuals 1e-6 and
+//! 1e-10. Each figure is the best of five runs; the table gives it also in factored solves
+//! (the simulators' factor, timed in the same run).
+//!
+//! `cargo run --release --example multigrid_cost [D,D,...] [--interpolation=linear|cubic]
+//! [--coarsest=N] [--degree=N] [--model=NAME]` (defaults 0.01,0.005,0.0025,0.00125, linear, 500,
+//! 2, triangular)
+
+mod common;
+
+use common::{dot, product, pseudo_random};
+use faer::sparse::{SparseColMat, Triplet};
+use std::collections::HashMap;
+use std::time::Instant;
+use wing_runtime::factor::cholesky::{CholeskyUse, OrderedCholesky};
+use wing_runtime::simulate::{step_matrix, Scheme};
+
+type Csc = SparseColMat<usize, f64>;
+
+/// Degree of the Chebyshev smoother (products with the level's matrix per smoothing)
+/// unless `--degree=N` says otherwise.
+const DEGREE: usize = 2;
+/// The smoother damps the eigenvalues of the Jacobi-scaled matrix above `lambda / RATIO`.
+const RATIO: f64 = 20.0;
+/// Power iterations for `lambda`, and the margin it is raised by.
+const POWER_ITERATIONS: usize = 20;
+const SAFETY: f64 = 1.1;
+/// CG gives up after this many iterations.
+const MAX_ITERATIONS: usize = 1000;
+/// The offset that keeps the mirrored wing's lattice coordinates apart from the other's
+/// (a power of two, so halving keeps their parities).
+const WING_OFFSET: i64 = 1 << 40;
+
+/// Mass `i` of a fine level is `sum_k w_k` times coarse unknowns `c_k`: `rows[i]`.
+type Interpolation = Vec<Vec<(usize, f64)>>;
+
+/// One level above the coarsest.
+struct Level {
+    a: Csc,
+    inv_diag: Vec<f64>,
+    lambda: f64,
+    p: Interpolation,
+    n_coarse: usize,
+}
+
+struct Multigrid {
+    levels: Vec<Level>,
+    coarsest: OrderedCholesky,
+    coarsest_n: usize,
+    degree: usize,
+}
+
+fn diagonal(a: &Csc) -> Vec<f64> {
+    let (cols, rows, vals) = (a.col_ptr(), a.row_idx(), a.val());
+    (0..a.ncols()).map(|j| (cols[j]..cols[j + 1]).filter(|&k| rows[k] == j).map(|k| vals[k]).sum()).collect()
+}
+
+/// A power estimate of the largest eigenvalue of `D^-1 A`.
+fn largest_eigenvalue(a: &Csc, inv_diag: &[f64]) -> f64 {
+    let n = a.nrows();
+    let mut x: Vec<f64> = pseudo_random(n).iter().map(|v| v + 1.0).collect();
+    let (mut y, mut lambda) = (vec![0.0; n], 0.0);
+    for _ in 0..POWER_ITERATIONS {
+        let norm = dot(&x, &x).sqrt();
+        x.iter_mut().for_each(|v| *v /= norm);
+        product(a, &x, &mut y);
+        y.iter_mut().zip(inv_diag).for_each(|(v, d)| *v *= d);
+        lambda = dot(&x, &y);
+        std::mem::swap(&mut x, &mut y);
+    }
+    lambda
+}
+
+/// 1D interpolation stencils at lattice coordinate `v`, best first.
+fn stencils(v: i64, cubic: bool) -> Vec<Vec<(i64, f64)>> {
+    let linear = vec![(v - 1, 0.5), (v + 1, 0.5)];
+    match (v % 2 == 0, cubic) {
+        (true, _) => vec![vec![(v, 1.0)]],
+        (false, false) => vec![linear],
+        (false, true) => {
+            let cubic = vec![(v - 3, -1.0 / 16.0), (v - 1, 9.0 / 16.0), (v + 1, 9.0 / 16.0), (v + 3, -1.0 / 16.0)];
+            vec![cubic, linear]
+        }
+    }
+}
+
+/// A coarse level: the interpolation to the fine one, the coarse points' lattice
+/// coordinates and the coarse size.
+struct Coarsened {
+    p: Interpolation,
+    coords: Vec<(i64, i64)>,
+    n: usize,
+}
+
+/// The coarse level of the unknowns whose first ones sit at `coords` (the `n -
+/// coords.len()` others are carried over).
+fn coarsen(coords: &[(i64, i64)], n: usize, cubic: bool) -> Result<Coarsened, String> {
+    let mut coarse_of: HashMap<(i64, i64), usize> = HashMap::new();
+    let mut coarse_coords = Vec::new();
+    for &(x, y) in coords {
+        if x % 2 == 0 && y % 2 == 0 {
+            coarse_of.insert((x, y), coarse_coords.len());
+            coarse_coords.push((x / 2, y / 2));
+        }
+    }
+    let mut p = vec![Vec::new(); n];
+    for (i, &(x, y)) in coords.iter().enumerate() {
+        // the first tensor product of stencils whose coarse points all exist
+        let full = stencils(x, cubic).into_iter().find_map(|sx| {
+            stencils(y, cubic).into_iter().find_map(|sy| {
+                let mut row = Vec::new();
+                for &(cx, wx) in &sx {
+                    for &(cy, wy) in &sy {
+                        row.push((*coarse_of.get(&(cx, cy))?, wx * wy));
+                    }
+                }
+                Some(row)
+            })
+        });
+        p[i] = match full {
+            Some(row) => row,
+            None => {
+                let near: Vec<usize> = [x - 1, x, x + 1]
+                    .iter()
+                    .flat_map(|&cx| [y - 1, y, y + 1].map(|cy| (cx, cy)))
+                    .filter_map(|c| coarse_of.get(&c).copied())
+                    .collect();
+                if near.is_empty() {
+                    return Err(format!("the mass at lattice point ({x}, {y}) has no coarse neighbour"));
+                }
+                let w = 1.0 / near.len() as f64;
+                near.into_iter().map(|c| (c, w)).collect()
+            }
+        };
+    }
+    let points = coarse_coords.len();
+    for (k, row) in p.iter_mut().enumerate().skip(coords.len()) {
+        row.push((points + k - coords.len(), 1.0));
+    }
+    Ok(Coarsened { p, coords: coarse_coords, n: points + n - coords.len() })
+}
+
+/// `P^T A P`.
+fn galerkin(a: &Csc, p: &Interpolation, n_coarse: usize) -> Result<Csc, String> {
+    let (cols, rows, vals) = (a.col_ptr(), a.row_idx(), a.val());
+    let mut triplets = Vec::new();
+    for j in 0..a.ncols() {
+        for k in cols[j]..cols[j + 1] {
+            for &(ca, wa) in &p[rows[k]] {
+                for &(cb, wb) in &p[j] {
+                    triplets.push(Triplet::new(ca, cb, wa * vals[k] * wb));
+                }
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n_coarse, n_coarse, &triplets).map_err(|e| format!("coarse matrix: {e:?}"))
+}
+
+impl Multigrid {
+    fn new(
+        a: &Csc,
+        points: &[[f64; 2]],
+        d: f64,
+        cubic: bool,
+        coarsest_size: usize,
+        degree: usize,
+    ) -> Result<Self, String> {
+        let root = points.iter().map(|p| p[0].abs()).fold(f64::INFINITY, f64::min);
+        let front = points.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        let mut coords: Vec<(i64, i64)> = points
+            .iter()
+            .map(|p| {
+                let (x, y) = (((p[0].abs() - root) / d).round() as i64, ((p[1] - front) / d).round() as i64);
+                (x, if p[0] < 0.0 { y + WING_OFFSET } else { y })
+            })
+            .collect();
+        let (mut a, mut levels) = (a.clone(), Vec::new());
+        while a.nrows() > coarsest_size {
+            let Coarsened { p, coords: coarse_coords, n: n_coarse } = coarsen(&coords, a.nrows(), cubic)?;
+            let coarse = galerkin(&a, &p, n_coarse)?;
+            let inv_diag: Vec<f64> = diagonal(&a).iter().map(|d| 1.0 / d).collect();
+            let lambda = SAFETY * largest_eigenvalue(&a, &inv_diag);
+            levels.push(Level { a, inv_diag, lambda, p, n_coarse });
+            (a, coords) = (coarse, coarse_coords);
+        }
+        let coarsest =
+            OrderedCholesky::for_use(&a, &[], CholeskyUse::General)?.ok_or("coarsest matrix not definite")?;
+        Ok(Multigrid { levels, coarsest, coarsest_n: a.nrows(), degree })
+    }
+
+    /// `x <- x + p(D^-1 A) D^-1 (b - A x)`, Chebyshev's polynomial of the hierarchy's degree.
+    fn smooth(&self, level: &Level, b: &[f64], x: &mut [f64]) {
+        let n = b.len();
+        let (upper, lower) = (level.lambda, level.lambda / RATIO);
+        let (theta, delta) = (0.5 * (upper + lower), 0.5 * (upper - lower));
+        let sigma = theta / delta;
+        let mut rho = 1.0 / sigma;
+        let (mut r, mut d, mut ad) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        product(&level.a, x, &mut ad);
+        for i in 0..n {
+            r[i] = b[i] - ad[i];
+            d[i] = level.inv_diag[i] * r[i] / theta;
+        }
+        for k in 0..self.degree {
+            x.iter_mut().zip(&d).for_each(|(x, d)| *x += d);
+            if k + 1 == self.degree {
+                break;
+            }
+            product(&level.a, &d, &mut ad);
+            let next = 1.0 / (2.0 * sigma - rho);
+            for i in 0..n {
+                r[i] -= ad[i];
+                d[i] = next * rho * d[i] + 2.0 * next / delta * level.inv_diag[i] * r[i];
+            }
+            rho = next;
+        }
+    }
+
+    /// `x <-` one V-cycle from zero on `A_k x = b`.
+    fn v_cycle(&self, k: usize, b: &[f64], x: &mut [f64]) {
+        let Some(level) = self.levels.get(k) else {
+            x.copy_from_slice(b);
+            self.coarsest.solve_in_place(faer::MatMut::from_column_major_slice_mut(x, self.coarsest_n, 1));
+            return;
+        };
+        let n = b.len();
+        x.fill(0.0);
+        self.smooth(level, b, x);
+        let mut ax = vec![0.0; n];
+        product(&level.a, x, &mut ax);
+        let mut coarse_b = vec![0.0; level.n_coarse];
+        for i in 0..n {
+            for &(c, w) in &level.p[i] {
+                coarse_b[c] += w * (b[i] - ax[i]);
+            }
+        }
+        let mut coarse_x = vec![0.0; level.n_coarse];
+        self.v_cycle(k + 1, &coarse_b, &mut coarse_x);
+        for (xi, row) in x.iter_mut().zip(&level.p) {
+            *xi += row.iter().map(|&(c, w)| w * coarse_x[c]).sum::<f64>();
+        }
+        self.smooth(level, b, x);
+    }
+
+    /// CG on `A x = b` from zero, preconditioned by one V-cycle, to a relative residual of
+    /// `tolerance`: its iterations, or `None` when it did not get there.
+    fn solve(&self, a: &Csc, b: &[f64], tolerance: f64, x: &mut [f64]) -> Option<usize> {
+        let n = b.len();
+        x.fill(0.0);
+        let (mut r, mut z, mut ap) = (b.to_vec(), vec![0.0; n], vec![0.0; n]);
+        self.v_cycle(0, &r, &mut z);
+        let mut p = z.clone();
+        let mut rz = dot(&r, &z);
+        let b_norm = dot(b, b).sqrt();
+        for it in 1..=MAX_ITERATIONS {
+            product(a, &p, &mut ap);
+            let alpha = rz / dot(&p, &ap);
+            for i in 0..n {
+                x[i] += alpha * p[i];
+                r[i] -= alpha * ap[i];
+            }
+            if dot(&r, &r).sqrt() <= tolerance * b_norm {
+                return Some(it);
+            }
+            self.v_cycle(0, &r, &mut z);
+            let next = dot(&r, &z);
+            let beta = next / rz;
+            rz = next;
+            p.iter_mut().zip(&z).for_each(|(p, z)| *p = z + beta * *p);
+        }
+        None
+    }
+}
+
+/// The smallest time of five runs of `f`, in seconds, and its last result.
+fn best_of_five<T>(mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = (f64::INFINITY, None);
+    for _ in 0..5 {
+        let start = Instant::now();
+        let out = f();
+        best = (best.0.min(start.elapsed().as_secs_f64()), Some(out));
+    }
+    (best.0, best.1.expect("five runs"))
+}
+
+fn row(name: &str, d: f64, cubic: bool, coarsest: usize, degree: usize) -> Result<String, String> {
+    let model = common::model_at(name, d)?;
+    let h = Scheme::Midpoint.stage_step(2.0 * std::f64::consts::PI / 8.0 / 200.0);
+    let step = step_matrix(&model.parts.geometry, h);
+    let triplets: Vec<_> = step.triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
+    let a = Csc::try_new_from_triplets(step.size, step.size, &triplets).map_err(|e| format!("{e:?}"))?;
+    let b = pseudo_random(step.size);
+    let start = Instant::now();
+    let factor = OrderedCholesky::for_use(&a, &step.points, CholeskyUse::RepeatedSolves)?.ok_or("not definite")?;
+    let factor_time = start.elapsed().as_secs_f64();
+    let mut direct = faer::Mat::<f64>::zeros(step.size, 1);
+    let (solve, ()) = best_of_five(|| {
+        direct.col_mut(0).iter_mut().zip(&b).for_each(|(x, b)| *x = *b);
+        factor.solve_in_place(direct.as_mut());
+    });
+    let start = Instant::now();
+    let mg = Multigrid::new(&a, &step.points, d, cubic, coarsest, degree)?;
+    let setup = start.elapsed().as_secs_f64();
+    let mut out = format!(
+        "| {} | {} | {} | {:.1} | {:.1} | {:.3} |",
+        model.n_masses(),
+        mg.levels.len() + 1,
+        mg.coarsest_n,
+        1e3 * factor_time,
+        1e3 * setup,
+        1e3 * solve
+    );
+    let mut x = vec![0.0; step.size];
+    for tolerance in [1e-6, 1e-10] {
+        let (time, iterations) = best_of_five(|| mg.solve(&a, &b, tolerance, &mut x));
+        let error = (x.iter().zip(direct.col(0).iter()).map(|(x, y)| (x - y).powi(2)).sum::<f64>()
+            / direct.col(0).iter().map(|y| y * y).sum::<f64>())
+        .sqrt();
+        let iterations = iterations.map_or(format!("> {MAX_ITERATIONS}"), |k| k.to_string());
+        out.push_str(&format!(" {iterations} | {:.3} | {:.1} | {error:.1e} |", 1e3 * time, time / solve));
+    }
+    Ok(out)
+}
+
+fn main() {
+    let spacings = common::spacings(&[0.01, 0.005, 0.0025, 0.00125]);
+    let cubic = common::flag("interpolation").is_some_and(|v| v == "cubic");
+    let coarsest = common::flag("coarsest").and_then(|v| v.parse().ok()).unwrap_or(500);
+    let name = common::flag("model").unwrap_or_else(|| "triangular".into());
+    let degree = common::flag("degree").and_then(|v| v.parse().ok()).filter(|&k| k > 0).unwrap_or(DEGREE);
+    let interpolation = if cubic { "cubic" } else { "linear" };
+    println!(
+        "{name}, {interpolation} interpolation, coarsest level at most {coarsest} unknowns, smoother degree {degree}"
+    );
+    println!(
+        "| masses | levels | coarsest | factor (ms) | multigrid setup (ms) | solve (ms) | to 1e-6: iterations | ms | in solves | error | to 1e-10: iterations | ms | in solves | error |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for d in spacings {
+        match row(&name, d, cubic, coarsest, degree) {
+            Ok(line) => println!("{line}"),
+            Err(e) => println!("d = {d}: {e}"),
+        }
+    }
+}
