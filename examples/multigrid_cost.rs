@@ -12,6 +12,8 @@
 //!   weights (1/2, 1/4), or cubic ones (`-1/16, 9/16, 9/16, -1/16` along each direction,
 //!   `--interpolation=cubic`) where all of them exist; a mass with only some of them takes
 //!   equal weights summing to one.
+//! - `--smooth-interpolation` applies one damped-Jacobi step to every interpolated column
+//!   (smoothed aggregation's prolongator smoothing); its coarse matrices fill in.
 //! - **Coarse matrices**: Galerkin's `P^T A P`, down to at most `--coarsest=N` unknowns
 //!   (500 by default), which are factored (faer's Cholesky).
 //! - **Smoother**: Chebyshev polynomials of the Jacobi-scaled matrix, degree 2 (`--degree=N`), over
@@ -24,7 +26,7 @@
 //! (the simulators' factor, timed in the same run).
 //!
 //! `cargo run --release --example multigrid_cost [D,D,...] [--interpolation=linear|cubic]
-//! [--coarsest=N] [--degree=N] [--model=NAME]` (defaults 0.01,0.005,0.0025,0.00125, linear, 500,
+//! [--smooth-interpolation] [--coarsest=N] [--degree=N] [--model=NAME]` (defaults 0.01,0.005,0.0025,0.00125, linear, 500,
 //! 2, triangular)
 
 mod common;
@@ -51,6 +53,15 @@ const MAX_ITERATIONS: usize = 1000;
 /// The offset that keeps the mirrored wing's lattice coordinates apart from the other's
 /// (a power of two, so halving keeps their parities).
 const WING_OFFSET: i64 = 1 << 40;
+
+/// The hierarchy's choices, from the command line.
+#[derive(Clone, Copy)]
+struct Options {
+    cubic: bool,
+    smooth_interpolation: bool,
+    coarsest: usize,
+    degree: usize,
+}
 
 /// Mass `i` of a fine level is `sum_k w_k` times coarse unknowns `c_k`: `rows[i]`.
 type Interpolation = Vec<Vec<(usize, f64)>>;
@@ -161,6 +172,29 @@ fn coarsen(coords: &[(i64, i64)], n: usize, cubic: bool) -> Result<Coarsened, St
     Ok(Coarsened { p, coords: coarse_coords, n: points + n - coords.len() })
 }
 
+/// `(I - omega D^-1 A) P` with `omega = 4 / (3 lambda)`, `lambda` the (raised) estimate of
+/// the largest eigenvalue of `D^-1 A`: one damped-Jacobi step on every interpolated
+/// column, which takes the kinks out of its coarse basis functions (smoothed
+/// aggregation's prolongator smoothing).
+fn smoothed(a: &Csc, inv_diag: &[f64], lambda: f64, p: &Interpolation) -> Interpolation {
+    let omega = 4.0 / (3.0 * lambda);
+    let (cols, rows, vals) = (a.col_ptr(), a.row_idx(), a.val());
+    // A is symmetric, so its column i is its row i
+    (0..a.ncols())
+        .map(|i| {
+            let mut row: HashMap<usize, f64> = p[i].iter().copied().collect();
+            for k in cols[i]..cols[i + 1] {
+                for &(c, w) in &p[rows[k]] {
+                    *row.entry(c).or_insert(0.0) -= omega * inv_diag[i] * vals[k] * w;
+                }
+            }
+            let mut row: Vec<(usize, f64)> = row.into_iter().collect();
+            row.sort_unstable_by_key(|e| e.0);
+            row
+        })
+        .collect()
+}
+
 /// `P^T A P`.
 fn galerkin(a: &Csc, p: &Interpolation, n_coarse: usize) -> Result<Csc, String> {
     let (cols, rows, vals) = (a.col_ptr(), a.row_idx(), a.val());
@@ -178,14 +212,7 @@ fn galerkin(a: &Csc, p: &Interpolation, n_coarse: usize) -> Result<Csc, String> 
 }
 
 impl Multigrid {
-    fn new(
-        a: &Csc,
-        points: &[[f64; 2]],
-        d: f64,
-        cubic: bool,
-        coarsest_size: usize,
-        degree: usize,
-    ) -> Result<Self, String> {
+    fn new(a: &Csc, points: &[[f64; 2]], d: f64, options: Options) -> Result<Self, String> {
         let root = points.iter().map(|p| p[0].abs()).fold(f64::INFINITY, f64::min);
         let front = points.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         let mut coords: Vec<(i64, i64)> = points
@@ -196,17 +223,18 @@ impl Multigrid {
             })
             .collect();
         let (mut a, mut levels) = (a.clone(), Vec::new());
-        while a.nrows() > coarsest_size {
-            let Coarsened { p, coords: coarse_coords, n: n_coarse } = coarsen(&coords, a.nrows(), cubic)?;
-            let coarse = galerkin(&a, &p, n_coarse)?;
+        while a.nrows() > options.coarsest {
+            let Coarsened { p, coords: coarse_coords, n: n_coarse } = coarsen(&coords, a.nrows(), options.cubic)?;
             let inv_diag: Vec<f64> = diagonal(&a).iter().map(|d| 1.0 / d).collect();
             let lambda = SAFETY * largest_eigenvalue(&a, &inv_diag);
+            let p = if options.smooth_interpolation { smoothed(&a, &inv_diag, lambda, &p) } else { p };
+            let coarse = galerkin(&a, &p, n_coarse)?;
             levels.push(Level { a, inv_diag, lambda, p, n_coarse });
             (a, coords) = (coarse, coarse_coords);
         }
         let coarsest =
             OrderedCholesky::for_use(&a, &[], CholeskyUse::General)?.ok_or("coarsest matrix not definite")?;
-        Ok(Multigrid { levels, coarsest, coarsest_n: a.nrows(), degree })
+        Ok(Multigrid { levels, coarsest, coarsest_n: a.nrows(), degree: options.degree })
     }
 
     /// `x <- x + p(D^-1 A) D^-1 (b - A x)`, Chebyshev's polynomial of the hierarchy's degree.
@@ -304,7 +332,7 @@ fn best_of_five<T>(mut f: impl FnMut() -> T) -> (f64, T) {
     (best.0, best.1.expect("five runs"))
 }
 
-fn row(name: &str, d: f64, cubic: bool, coarsest: usize, degree: usize) -> Result<String, String> {
+fn row(name: &str, d: f64, options: Options) -> Result<String, String> {
     let model = common::model_at(name, d)?;
     let h = Scheme::Midpoint.stage_step(2.0 * std::f64::consts::PI / 8.0 / 200.0);
     let step = step_matrix(&model.parts.geometry, h);
@@ -320,7 +348,7 @@ fn row(name: &str, d: f64, cubic: bool, coarsest: usize, degree: usize) -> Resul
         factor.solve_in_place(direct.as_mut());
     });
     let start = Instant::now();
-    let mg = Multigrid::new(&a, &step.points, d, cubic, coarsest, degree)?;
+    let mg = Multigrid::new(&a, &step.points, d, options)?;
     let setup = start.elapsed().as_secs_f64();
     let mut out = format!(
         "| {} | {} | {} | {:.1} | {:.1} | {:.3} |",
@@ -349,7 +377,14 @@ fn main() {
     let coarsest = common::flag("coarsest").and_then(|v| v.parse().ok()).unwrap_or(500);
     let name = common::flag("model").unwrap_or_else(|| "triangular".into());
     let degree = common::flag("degree").and_then(|v| v.parse().ok()).filter(|&k| k > 0).unwrap_or(DEGREE);
-    let interpolation = if cubic { "cubic" } else { "linear" };
+    let smooth_interpolation = std::env::args().any(|a| a == "--smooth-interpolation");
+    let options = Options { cubic, smooth_interpolation, coarsest, degree };
+    let interpolation = match (cubic, smooth_interpolation) {
+        (false, false) => "linear",
+        (true, false) => "cubic",
+        (false, true) => "smoothed linear",
+        (true, true) => "smoothed cubic",
+    };
     println!(
         "{name}, {interpolation} interpolation, coarsest level at most {coarsest} unknowns, smoother degree {degree}"
     );
@@ -358,7 +393,7 @@ fn main() {
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for d in spacings {
-        match row(&name, d, cubic, coarsest, degree) {
+        match row(&name, d, options) {
             Ok(line) => println!("{line}"),
             Err(e) => println!("d = {d}: {e}"),
         }
