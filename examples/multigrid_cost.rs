@@ -14,7 +14,7 @@
 //!   equal weights summing to one.
 //! - `--smooth-interpolation` applies one damped-Jacobi step to every interpolated column
 //!   (smoothed aggregation's prolongator smoothing); its coarse matrices fill in.
-//! - **Coarse matrices**: Galerkin's `P^T A P`, down to at most `--coarsest=N` unknowns
+//! - **Coarse matrices**: Galerkin's `P^T A P` (faer's sparse products), down to at most `--coarsest=N` unknowns
 //!   (500 by default), which are factored (faer's Cholesky).
 //! - **Smoother**: Chebyshev polynomials of the Jacobi-scaled matrix, degree 2 (`--degree=N`), over
 //!   `[lambda / 20, lambda]`, `lambda` 1.1 times a 20-step power estimate of the largest
@@ -32,7 +32,9 @@
 mod common;
 
 use common::{dot, product, pseudo_random};
+use faer::sparse::linalg::matmul::sparse_sparse_matmul;
 use faer::sparse::{SparseColMat, Triplet};
+use faer::Par;
 use std::collections::HashMap;
 use std::time::Instant;
 use wing_runtime::factor::cholesky::{CholeskyUse, OrderedCholesky};
@@ -195,20 +197,16 @@ fn smoothed(a: &Csc, inv_diag: &[f64], lambda: f64, p: &Interpolation) -> Interp
         .collect()
 }
 
-/// `P^T A P`.
+/// `P^T A P`, by faer's sparse products (sorted: `A` is symmetric, so the transpose of
+/// the product, which faer stores sorted, is the product).
 fn galerkin(a: &Csc, p: &Interpolation, n_coarse: usize) -> Result<Csc, String> {
-    let (cols, rows, vals) = (a.col_ptr(), a.row_idx(), a.val());
-    let mut triplets = Vec::new();
-    for j in 0..a.ncols() {
-        for k in cols[j]..cols[j + 1] {
-            for &(ca, wa) in &p[rows[k]] {
-                for &(cb, wb) in &p[j] {
-                    triplets.push(Triplet::new(ca, cb, wa * vals[k] * wb));
-                }
-            }
-        }
-    }
-    SparseColMat::try_new_from_triplets(n_coarse, n_coarse, &triplets).map_err(|e| format!("coarse matrix: {e:?}"))
+    let triplets: Vec<_> =
+        p.iter().enumerate().flat_map(|(i, row)| row.iter().map(move |&(c, w)| Triplet::new(i, c, w))).collect();
+    let p = SparseColMat::try_new_from_triplets(a.nrows(), n_coarse, &triplets).map_err(|e| format!("{e:?}"))?;
+    let pt = p.as_ref().transpose().to_col_major().map_err(|e| format!("{e:?}"))?;
+    let ap = sparse_sparse_matmul(a.as_ref(), p.as_ref(), 1.0, Par::Seq).map_err(|e| format!("{e:?}"))?;
+    let coarse = sparse_sparse_matmul(pt.as_ref(), ap.as_ref(), 1.0, Par::Seq).map_err(|e| format!("{e:?}"))?;
+    coarse.as_ref().transpose().to_col_major().map_err(|e| format!("coarse matrix: {e:?}"))
 }
 
 impl Multigrid {
