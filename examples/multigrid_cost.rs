@@ -10,24 +10,29 @@
 //!   on every level too.
 //! - **Interpolation**: each other mass takes the coarse masses around it, with linear
 //!   weights (1/2, 1/4), or cubic ones (`-1/16, 9/16, 9/16, -1/16` along each direction,
-//!   `--interpolation=cubic`) where all of them exist; a mass with only some of them takes
-//!   equal weights summing to one.
+//!   `--interpolation=cubic`) where all of them exist. Past the last coarse mass of a row or
+//!   column it extrapolates linearly from the last two (`--constant-edges`: copies the last
+//!   one's value).
 //! - `--smooth-interpolation` applies one damped-Jacobi step to every interpolated column
 //!   (smoothed aggregation's prolongator smoothing); its coarse matrices fill in.
-//! - **Coarse matrices**: Galerkin's `P^T A P` (faer's sparse products), down to at most `--coarsest=N` unknowns
-//!   (500 by default), which are factored (faer's Cholesky).
-//! - **Smoother**: Chebyshev polynomials of the Jacobi-scaled matrix, degree 2 (`--degree=N`), over
-//!   `[lambda / 20, lambda]`, `lambda` 1.1 times a 20-step power estimate of the largest
-//!   eigenvalue; the same before and after the coarse correction, so the V-cycle is
-//!   symmetric and CG may use it.
+//! - **Coarse matrices**: Galerkin's `P^T A P` (faer's sparse products), down to at most
+//!   `--coarsest=N` unknowns (500 by default), which are factored (faer's Cholesky).
+//! - **Smoother**: Chebyshev polynomials of the Jacobi-scaled matrix, degree 2
+//!   (`--degree=N`), over `[lambda / 20, lambda]`, `lambda` 1.1 times a 20-step power
+//!   estimate of the largest eigenvalue; the same before and after the coarse correction,
+//!   so the cycle is symmetric and CG may use it.
+//! - **Cycle**: a V-cycle, or a W-cycle with `--cycle=w` (two coarse cycles a level).
+//! - `--step-scale=F` multiplies the time step by `F` (at 100 the bending stiffness
+//!   dominates the mass on every lattice).
 //!
 //! CG runs from zero on a fixed pseudo-random right-hand side to relative residuals 1e-6 and
 //! 1e-10. Each figure is the best of five runs; the table gives it also in factored solves
 //! (the simulators' factor, timed in the same run).
 //!
-//! `cargo run --release --example multigrid_cost [D,D,...] [--interpolation=linear|cubic]
-//! [--smooth-interpolation] [--coarsest=N] [--degree=N] [--model=NAME]` (defaults 0.01,0.005,0.0025,0.00125, linear, 500,
-//! 2, triangular)
+//! `cargo run --release --example multigrid_cost [D,D,...] [FLAGS]` (defaults
+//! 0.01,0.005,0.0025,0.00125; linear interpolation, V-cycle, coarsest at most 500
+//! unknowns, `--coarsest=N`, smoother degree 2, `--degree=N`, the triangular model,
+//! `--model=NAME`).
 
 mod common;
 
@@ -60,7 +65,12 @@ const WING_OFFSET: i64 = 1 << 40;
 #[derive(Clone, Copy)]
 struct Options {
     cubic: bool,
+    /// Interpolate past the last coarse point of a row or column by a constant (the
+    /// neighbour's value) rather than linearly (`--constant-edges`).
+    constant_edges: bool,
     smooth_interpolation: bool,
+    /// Coarse cycles per level (`--cycle=v`, 1, or `--cycle=w`, 2).
+    cycles: usize,
     coarsest: usize,
     degree: usize,
 }
@@ -82,6 +92,8 @@ struct Multigrid {
     coarsest: OrderedCholesky,
     coarsest_n: usize,
     degree: usize,
+    /// Coarse cycles per level: 1 a V-cycle, 2 a W-cycle.
+    cycles: usize,
 }
 
 fn diagonal(a: &Csc) -> Vec<f64> {
@@ -105,17 +117,27 @@ fn largest_eigenvalue(a: &Csc, inv_diag: &[f64]) -> f64 {
     lambda
 }
 
-/// 1D interpolation stencils at lattice coordinate `v`, best first.
-fn stencils(v: i64, cubic: bool) -> Vec<Vec<(i64, f64)>> {
-    let linear = vec![(v - 1, 0.5), (v + 1, 0.5)];
-    match (v % 2 == 0, cubic) {
-        (true, _) => vec![vec![(v, 1.0)]],
-        (false, false) => vec![linear],
-        (false, true) => {
-            let cubic = vec![(v - 3, -1.0 / 16.0), (v - 1, 9.0 / 16.0), (v + 1, 9.0 / 16.0), (v + 3, -1.0 / 16.0)];
-            vec![cubic, linear]
-        }
+/// 1D interpolation stencils at lattice coordinate `v`, best first: an even `v` is a coarse
+/// point; an odd one interpolates between its two neighbours (cubically from four when
+/// `cubic`) or, past the last coarse point of a row or column, extrapolates linearly from
+/// the last two. A constant extrapolation would put a kink at every free edge, whose
+/// bending energy grows like `1 / d` against that of a smooth displacement.
+fn stencils(v: i64, cubic: bool, extrapolate: bool) -> Vec<Vec<(i64, f64)>> {
+    if v % 2 == 0 {
+        return vec![vec![(v, 1.0)]];
     }
+    let mut out = Vec::new();
+    if cubic {
+        out.push(vec![(v - 3, -1.0 / 16.0), (v - 1, 9.0 / 16.0), (v + 1, 9.0 / 16.0), (v + 3, -1.0 / 16.0)]);
+    }
+    out.push(vec![(v - 1, 0.5), (v + 1, 0.5)]);
+    if extrapolate {
+        out.push(vec![(v - 1, 1.5), (v - 3, -0.5)]);
+        out.push(vec![(v + 1, 1.5), (v + 3, -0.5)]);
+    }
+    out.push(vec![(v - 1, 1.0)]);
+    out.push(vec![(v + 1, 1.0)]);
+    out
 }
 
 /// A coarse level: the interpolation to the fine one, the coarse points' lattice
@@ -128,7 +150,7 @@ struct Coarsened {
 
 /// The coarse level of the unknowns whose first ones sit at `coords` (the `n -
 /// coords.len()` others are carried over).
-fn coarsen(coords: &[(i64, i64)], n: usize, cubic: bool) -> Result<Coarsened, String> {
+fn coarsen(coords: &[(i64, i64)], n: usize, options: Options) -> Result<Coarsened, String> {
     let mut coarse_of: HashMap<(i64, i64), usize> = HashMap::new();
     let mut coarse_coords = Vec::new();
     for &(x, y) in coords {
@@ -140,8 +162,9 @@ fn coarsen(coords: &[(i64, i64)], n: usize, cubic: bool) -> Result<Coarsened, St
     let mut p = vec![Vec::new(); n];
     for (i, &(x, y)) in coords.iter().enumerate() {
         // the first tensor product of stencils whose coarse points all exist
-        let full = stencils(x, cubic).into_iter().find_map(|sx| {
-            stencils(y, cubic).into_iter().find_map(|sy| {
+        let (cubic, extrapolate) = (options.cubic, !options.constant_edges);
+        let full = stencils(x, cubic, extrapolate).into_iter().find_map(|sx| {
+            stencils(y, cubic, extrapolate).into_iter().find_map(|sy| {
                 let mut row = Vec::new();
                 for &(cx, wx) in &sx {
                     for &(cy, wy) in &sy {
@@ -222,7 +245,7 @@ impl Multigrid {
             .collect();
         let (mut a, mut levels) = (a.clone(), Vec::new());
         while a.nrows() > options.coarsest {
-            let Coarsened { p, coords: coarse_coords, n: n_coarse } = coarsen(&coords, a.nrows(), options.cubic)?;
+            let Coarsened { p, coords: coarse_coords, n: n_coarse } = coarsen(&coords, a.nrows(), options)?;
             let inv_diag: Vec<f64> = diagonal(&a).iter().map(|d| 1.0 / d).collect();
             let lambda = SAFETY * largest_eigenvalue(&a, &inv_diag);
             let p = if options.smooth_interpolation { smoothed(&a, &inv_diag, lambda, &p) } else { p };
@@ -232,7 +255,7 @@ impl Multigrid {
         }
         let coarsest =
             OrderedCholesky::for_use(&a, &[], CholeskyUse::General)?.ok_or("coarsest matrix not definite")?;
-        Ok(Multigrid { levels, coarsest, coarsest_n: a.nrows(), degree: options.degree })
+        Ok(Multigrid { levels, coarsest, coarsest_n: a.nrows(), degree: options.degree, cycles: options.cycles })
     }
 
     /// `x <- x + p(D^-1 A) D^-1 (b - A x)`, Chebyshev's polynomial of the hierarchy's degree.
@@ -283,6 +306,17 @@ impl Multigrid {
         }
         let mut coarse_x = vec![0.0; level.n_coarse];
         self.v_cycle(k + 1, &coarse_b, &mut coarse_x);
+        // a W-cycle corrects the coarse solution with further cycles on its residual (the
+        // coarsest level, solved exactly, needs none)
+        if let Some(coarse) = self.levels.get(k + 1) {
+            let (mut residual, mut correction) = (vec![0.0; level.n_coarse], vec![0.0; level.n_coarse]);
+            for _ in 1..self.cycles {
+                product(&coarse.a, &coarse_x, &mut residual);
+                residual.iter_mut().zip(&coarse_b).for_each(|(r, b)| *r = b - *r);
+                self.v_cycle(k + 1, &residual, &mut correction);
+                coarse_x.iter_mut().zip(&correction).for_each(|(x, c)| *x += c);
+            }
+        }
         for (xi, row) in x.iter_mut().zip(&level.p) {
             *xi += row.iter().map(|&(c, w)| w * coarse_x[c]).sum::<f64>();
         }
@@ -332,7 +366,8 @@ fn best_of_five<T>(mut f: impl FnMut() -> T) -> (f64, T) {
 
 fn row(name: &str, d: f64, options: Options) -> Result<String, String> {
     let model = common::model_at(name, d)?;
-    let h = Scheme::Midpoint.stage_step(2.0 * std::f64::consts::PI / 8.0 / 200.0);
+    let scale = common::flag("step-scale").and_then(|v| v.parse().ok()).unwrap_or(1.0);
+    let h = scale * Scheme::Midpoint.stage_step(2.0 * std::f64::consts::PI / 8.0 / 200.0);
     let step = step_matrix(&model.parts.geometry, h);
     let triplets: Vec<_> = step.triplets.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
     let a = Csc::try_new_from_triplets(step.size, step.size, &triplets).map_err(|e| format!("{e:?}"))?;
@@ -376,7 +411,9 @@ fn main() {
     let name = common::flag("model").unwrap_or_else(|| "triangular".into());
     let degree = common::flag("degree").and_then(|v| v.parse().ok()).filter(|&k| k > 0).unwrap_or(DEGREE);
     let smooth_interpolation = std::env::args().any(|a| a == "--smooth-interpolation");
-    let options = Options { cubic, smooth_interpolation, coarsest, degree };
+    let constant_edges = std::env::args().any(|a| a == "--constant-edges");
+    let cycles = if common::flag("cycle").is_some_and(|c| c == "w") { 2 } else { 1 };
+    let options = Options { cubic, constant_edges, smooth_interpolation, cycles, coarsest, degree };
     let interpolation = match (cubic, smooth_interpolation) {
         (false, false) => "linear",
         (true, false) => "cubic",
