@@ -112,6 +112,8 @@ fn refine_refuses_a_gait_of_other_tunables() {
     assert_eq!(code(&o), 1);
     let e = stderr(&o);
     assert!(e.contains("foreign") && e.contains("k=0.006"), "{e}");
+    // the way out named is refine's own, not simulate's flag
+    assert!(e.contains("leave out --from") && !e.contains("--allow-foreign-gait"), "{e}");
     assert!(!tmp.path().join("r").exists(), "nothing is written for a foreign gait");
 }
 

@@ -96,4 +96,9 @@ fn what_needs_the_dense_matrices_says_so() {
     needs_dense(e, "the dense Theorem-1 solve");
     let Err(e) = sys.clone().dense_only() else { panic!("dense-only was not refused") };
     needs_dense(e, "dense-only");
+    // the export's NPY arrays are dense: refused with the limit and the size, not allocated
+    let Err(e) = wing_report::export::export_arrays(&model) else { panic!("the export was not refused") };
+    let text = e.to_string();
+    assert!(matches!(e, wing_report::ReportError::Failed(_)), "{e:?}");
+    assert!(text.contains("dense arrays") && text.contains("4096") && text.contains("6403"), "{text}");
 }

@@ -261,7 +261,12 @@ impl NativeModel {
             let bil = &inner.prep.bilinear;
             let gait = simulation::parse_gait(&gait_json, "the gait", bil)?;
             if !allow_foreign_gait {
-                simulation::check_gait_provenance(&gait, bil, &inner.prep.params)?;
+                simulation::check_gait_provenance(
+                    &gait,
+                    bil,
+                    &inner.prep.params,
+                    "pass allow_foreign_gait=True to simulate it anyway",
+                )?;
             }
             let run = simulation::run_one(kind, bil, &gait, &settings)?;
             let recorded = simulation::recorded_masses(&bil.parts.geometry, &run.series.mass_ids);

@@ -103,6 +103,8 @@ def test_simulations_equal_the_cli(tmp_path, models):
 def test_a_gait_for_other_tunables_is_refused(models):
     g = wingc.load(models["pair"]).gait_optimal(omega=4.0)
     other = wingc.load(models["pair"], k=7e-3)
-    with pytest.raises(wingc.SolveError, match="tunable"):
+    with pytest.raises(wingc.SolveError, match="tunable") as refused:
         other.simulate(g, model="bilinear", periods=2, steps_per_period=60, average_periods=1)
+    # the way out named is the Python keyword, not the command line's flag
+    assert "allow_foreign_gait=True" in str(refused.value), str(refused.value)
     other.simulate(g, model="bilinear", periods=2, steps_per_period=60, average_periods=1, allow_foreign_gait=True)

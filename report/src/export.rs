@@ -171,9 +171,21 @@ pub fn export_json(loaded: &Loaded, bil: &BilinearModel) -> ExportJson {
     }
 }
 
-/// The NPY files `J0.npy` .. `B.npy`: dense float64, row-major.
+/// The NPY files `J0.npy` .. `B.npy`: dense float64, row-major. Refused, before anything
+/// is allocated, for models of more than
+/// [`MAX_DENSE_THETA`](wing_runtime::gait::system::MAX_DENSE_THETA) coordinates: each
+/// array holds `n_theta^2` numbers (5 GB at 25,600 masses), and six are made at once.
 pub fn export_arrays(bil: &BilinearModel) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let n = bil.n_theta();
+    let limit = wing_runtime::gait::system::MAX_DENSE_THETA;
+    if n > limit {
+        let gigabytes = (n * n * 8) as f64 / 1e9;
+        return Err(ReportError::Failed(format!(
+            "the export writes the model matrices as dense arrays, which is done for models of at \
+             most {limit} coordinates; this model has {n} ({gigabytes:.1} GB an array); use a \
+             coarser lattice spacing"
+        )));
+    }
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     for (name, m) in
         [("J0", &bil.parts.j0), ("K", &bil.parts.k), ("D", &bil.parts.d), ("Lambda", &bil.lambda), ("Q_y", &bil.q_y)]

@@ -100,8 +100,9 @@ pub fn write_schedule_dir(dir: &Path, f: &ScheduleFile, model_hash: u64) -> Resu
     // everything is computed before the directory is touched
     let header = header_text(f, model_hash)?;
     let mut out = OutputDir::create(dir)?;
-    out.write_json("schedule.json", f)?;
+    // the manifest last, so a failed write leaves none beside a missing header
     out.write_text(&f.header, &header)?;
+    out.write_json("schedule.json", f)?;
     Ok(out.files().to_vec())
 }
 

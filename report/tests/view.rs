@@ -250,6 +250,18 @@ fn at_rest_there_is_no_animation_and_bad_options_are_refused() {
     let gait = optimal(&other, 4.0);
     let err = ViewScene::build(g, &bil.parts.name, &Motion::Gait { gait: &gait, higher: &[] }, &ViewOptions::default());
     assert!(err.is_err());
+    // a gait.json edited by hand: a mass index out of range, or one mass twice, is an error
+    let own = optimal(&bil, 4.0);
+    let n = own.theta.masses.len();
+    for (k, index) in [(0, n), (1, 0)] {
+        let mut edited = own.clone();
+        edited.theta.masses[k].index = index;
+        let motion = Motion::Gait { gait: &edited, higher: &[] };
+        let Err(e) = ViewScene::build(g, &bil.parts.name, &motion, &ViewOptions::default()) else {
+            panic!("mass {k} given index {index} was accepted")
+        };
+        assert!(e.to_string().contains("out of range or repeated"), "{e}");
+    }
 }
 
 #[test]

@@ -148,8 +148,9 @@ pub enum Command {
         /// Output directory.
         #[arg(long, short, default_value = "out/paper")]
         out: PathBuf,
-        /// Add the mesh convergence of the triangular model (400 to 25,600 masses, several
-        /// minutes; docs/convergence.md).
+        /// Add the mesh convergence of the triangular model (400 to 25,600 masses) and the
+        /// nonlinear refinement of three of its gaits: about 7 minutes in all
+        /// (docs/reproduce.md).
         #[arg(long)]
         deep: bool,
     },

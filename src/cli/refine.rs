@@ -116,7 +116,12 @@ fn start_gait(args: &RefineArgs, sys: &GaitSystem, prep: &Prepared) -> Result<(S
         return Ok((start_of(&base, base.gamma), base));
     };
     let from = read_gait(path, &prep.bilinear)?;
-    check_gait_provenance(&from, &prep.bilinear, &prep.params)?;
+    check_gait_provenance(
+        &from,
+        &prep.bilinear,
+        &prep.params,
+        "solve the gait again for this model, or leave out --from",
+    )?;
     if let Some(w) = args.omega.filter(|w| (w - from.omega).abs() > 1e-12 * from.omega) {
         return Err(CliError::Usage(format!(
             "--omega {w} differs from the frequency {} of {}; leave --omega out to refine at the gait's",

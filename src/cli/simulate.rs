@@ -230,7 +230,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;
     if !args.allow_foreign_gait {
-        check_gait_provenance(&gait, &prep.bilinear, &prep.params)?;
+        check_gait_provenance(&gait, &prep.bilinear, &prep.params, "pass --allow-foreign-gait to simulate it anyway")?;
     }
     let gait_name = args.gait.display().to_string();
     let what = format!(

@@ -111,7 +111,9 @@ pub fn write_data(
 }
 
 /// [`write_data`] with gait_table.h in precision `real` and `extra` added to gait.json
-/// (see [`annotated_json`]) and the torque limits (see [`with_limits`]).
+/// (see [`annotated_json`]) and the torque limits (see [`with_limits`]). The manifest,
+/// gait.json, goes last, and the files an earlier result left that this one does not
+/// write are removed (see [`begin`], [`finish`]).
 pub fn write_data_annotated(
     out: &mut OutputDir,
     r: &GaitResult,
@@ -120,12 +122,81 @@ pub fn write_data_annotated(
     real: Real,
     extra: &Annotations,
 ) -> Result<(), ReportError> {
+    begin(out)?;
+    write_arrays(out, r, sys, params, real)?;
+    finish(out, r, sys, extra)
+}
+
+/// The manifest of a gait directory.
+const MANIFEST: &str = "gait.json";
+
+/// Every other file a gait directory may hold: the data files and the figures (each
+/// written as `.svg` and `.png`).
+const OWNED_FILES: [&str; 21] = [
+    "theta.csv",
+    "theta.npy",
+    "theta_amplitude.npy",
+    "theta_phase.npy",
+    "angles.csv",
+    "snapshots.npy",
+    "inputs.csv",
+    "inputs.npy",
+    "z_amplitude.npy",
+    "z_phase.npy",
+    "gait_table.h",
+    "curve.csv",
+    "curve.npy",
+    "contours.svg",
+    "contours.png",
+    "snapshots.svg",
+    "snapshots.png",
+    "body_angles.svg",
+    "body_angles.png",
+    "gamma_curve.svg",
+    "gamma_curve.png",
+];
+
+/// Starts a gait directory: removes an earlier gait.json first, so that a run that fails
+/// half-way leaves no manifest describing files of two different results.
+pub fn begin(out: &OutputDir) -> Result<(), ReportError> {
+    remove_if_present(&out.path(MANIFEST))
+}
+
+/// Ends a gait directory: removes the gait files an earlier result left that this one did
+/// not write (a basic gait written over a search has no curve), then writes gait.json.
+pub fn finish(out: &mut OutputDir, r: &GaitResult, sys: &GaitSystem, extra: &Annotations) -> Result<(), ReportError> {
+    for name in OWNED_FILES {
+        let path = out.path(name);
+        if !out.files().contains(&path) {
+            remove_if_present(&path)?;
+        }
+    }
     let extra = &with_limits(r, sys, extra)?;
     if extra.is_empty() {
-        out.write_json("gait.json", r)?;
+        out.write_json(MANIFEST, r)?;
     } else {
-        out.write_json("gait.json", &annotated_json(r, extra)?)?;
+        out.write_json(MANIFEST, &annotated_json(r, extra)?)?;
     }
+    Ok(())
+}
+
+fn remove_if_present(path: &std::path::Path) -> Result<(), ReportError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(ReportError::Failed(format!("cannot remove the earlier result's {}: {e}", path.display())))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The data files of `r` other than gait.json (see the module docs).
+pub fn write_arrays(
+    out: &mut OutputDir,
+    r: &GaitResult,
+    sys: &GaitSystem,
+    params: &[(String, f64)],
+    real: Real,
+) -> Result<(), ReportError> {
     write_table(out, "theta", &theta_table(r))?;
     out.write_npy("theta_amplitude.npy", &[r.theta_amplitudes().len()], &r.theta_amplitudes())?;
     out.write_npy("theta_phase.npy", &[r.theta_phases().len()], &r.theta_phases())?;
@@ -164,4 +235,49 @@ pub fn write_outputs(
     let mut out = OutputDir::create(dir)?;
     write_data(&mut out, r, sys, params)?;
     Ok(out.files().to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::gait_out::{solve_optimal, write_gait_dir, SolveOptions, Target, MIN_SEARCH_GRID};
+    use wing_compiler::emit::Real;
+    use wing_runtime::gait::GaitSystem;
+
+    /// A result written over another's directory leaves none of the other's files, and a
+    /// run that fails leaves no gait.json.
+    #[test]
+    fn a_gait_directory_holds_one_result_and_its_manifest_comes_last() {
+        let name = "high_aspect_single";
+        let values = wing_models::default_params(name).expect("compiled-in model");
+        let model = wing_models::bilinear_at(name, &values).expect("parameters").expect("model");
+        let names = wing_models::tunable_names(name).expect("compiled-in model");
+        let params: Vec<(String, f64)> = names.iter().map(|n| n.to_string()).zip(values).collect();
+        let sys = GaitSystem::new(&model).expect("gait system");
+        let solve = |target| {
+            let opts = SolveOptions { grid: MIN_SEARCH_GRID, ..SolveOptions::effort() };
+            solve_optimal(&sys, target, &opts).expect("solved").with_provenance(model.model_hash, &params)
+        };
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path().join("gait");
+        let search = solve(Target::Search((3.0, 6.0)));
+        write_gait_dir(&dir, &search, &sys, &params, Real::Double).expect("search written");
+        for file in ["gait.json", "curve.csv", "curve.npy", "gamma_curve.svg", "gamma_curve.png", "gait_table.h"] {
+            assert!(dir.join(file).exists(), "{file}");
+        }
+        let at = solve(Target::At(4.0));
+        let written = write_gait_dir(&dir, &at, &sys, &params, Real::Double).expect("gait written");
+        assert_eq!(written.last(), Some(&dir.join("gait.json")), "the manifest is written last");
+        for file in ["curve.csv", "curve.npy", "gamma_curve.svg", "gamma_curve.png"] {
+            assert!(!dir.join(file).exists(), "{file} of the search is left");
+        }
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("gait.json")).expect("read")).expect("JSON");
+        assert_eq!(json["omega"].as_f64(), Some(4.0));
+        assert!(json.get("curve").is_none_or(|c| c.is_null()), "{:?}", json.get("curve"));
+        // other tunable values than the gait's: gait_table.h is refused, and no manifest is left
+        let other: Vec<(String, f64)> = params.iter().map(|(n, v)| (n.clone(), 2.0 * v)).collect();
+        let failed = write_gait_dir(&dir, &at, &sys, &other, Real::Double);
+        assert!(failed.is_err(), "mismatched tunables were written");
+        assert!(!dir.join("gait.json").exists(), "a failed run left a gait.json");
+    }
 }

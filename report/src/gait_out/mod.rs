@@ -50,7 +50,10 @@ pub fn write_gait_dir_annotated(
     extra: &Annotations,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = OutputDir::create(dir)?;
-    files::write_data_annotated(&mut out, r, sys, params, real, extra)?;
+    // the manifest last: a run that fails before it leaves no gait.json
+    files::begin(&out)?;
+    files::write_arrays(&mut out, r, sys, params, real)?;
     figures::write_figures(&mut out, r, sys)?;
+    files::finish(&mut out, r, sys, extra)?;
     Ok(out.files().to_vec())
 }

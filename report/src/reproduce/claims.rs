@@ -301,20 +301,22 @@ fn judge_stiffness(cal: &Calibration) -> Vec<Claim> {
 fn judge_amplitudes(optimal: &[OptimalSummary], sims: &[SimRow]) -> Vec<Claim> {
     let mut out = Vec::new();
     // 7.4 amplitudes and the time simulation
-    let span = 0.2;
+    // the span the gaits' own small-amplitude check measured on the model
+    let span = optimal.iter().map(|o| o.span).fold(f64::NAN, f64::max);
     let big = optimal.iter().map(|o| o.max_amplitude).fold(0.0, f64::max);
     out.push(claim(
         "7.4a",
         "The paper's speed, 2 body lengths per second, asks for large amplitudes.",
         format!(
-            "largest |z_i| of the optimal gait: {} (span of the triangular wing: {span} m)",
+            "largest |z_i| of the optimal gait: {} (span of the triangular wing: {} m)",
             optimal
                 .iter()
                 .map(|o| format!("{} m at w = {}", num(o.max_amplitude), o.omega))
                 .collect::<Vec<_>>()
-                .join(", ")
+                .join(", "),
+            num(span)
         ),
-        Some(big >= 0.25 * span),
+        span.is_finite().then_some(big >= 0.25 * span),
         "holds when the largest displacement is at least a quarter of the span, far outside small-amplitude theory"
             .into(),
     ));

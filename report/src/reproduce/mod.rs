@@ -151,7 +151,7 @@ pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
     };
 
     let refinement = if deep {
-        p.begin("nonlinear refinement at w = 4, w = 8 and the global optimum (--deep, about 25 minutes)");
+        p.begin("nonlinear refinement at w = 4, w = 8 and the global optimum (--deep, about 6 minutes)");
         let rows = deep_refinement(&mut dir, &mut study, &tri, &sys, &optimal, &found, &cal)?;
         p.done("nonlinear refinement");
         Some(rows)

@@ -90,6 +90,9 @@ pub struct OptimalSummary {
     pub yaw: f64,
     /// Largest |z_i|, m.
     pub max_amplitude: f64,
+    /// The model's largest wing span, m (from the gait's small-amplitude check; NaN when
+    /// the gait has none).
+    pub span: f64,
     /// Chordwise waves at the root station of the right wing.
     pub waves_root: f64,
     /// Chordwise waves at mid-span of the right wing.

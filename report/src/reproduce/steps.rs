@@ -175,6 +175,7 @@ fn optimal_summary(w: f64, r: &GaitResult, dir: String) -> OptimalSummary {
         pitch: t.pitch.unwrap_or(f64::NAN),
         yaw: t.yaw.unwrap_or(f64::NAN),
         max_amplitude: max_amplitude(r),
+        span: r.validity.as_ref().map_or(f64::NAN, |v| v.span),
         waves_root: wave(&t.wave_counts, 0, Station::Root),
         waves_mid: wave(&t.wave_counts, 0, Station::Mid),
         warnings: warnings(r),

@@ -64,6 +64,13 @@ impl Settings {
                 s.periods, s.average_periods, s.steps_per_period
             )));
         }
+        let limit = wing_runtime::simulate::MAX_STEPS;
+        if s.periods.checked_mul(s.steps_per_period).is_none_or(|n| n > limit) {
+            return Err(ReportError::Invalid(format!(
+                "--periods x --steps-per-period is more than the {limit} steps a run may take (got {} x {})",
+                s.periods, s.steps_per_period
+            )));
+        }
         Ok(())
     }
 }
@@ -103,18 +110,18 @@ pub fn parse_gait(text: &str, name: &str, bil: &BilinearModel) -> Result<GaitRes
 }
 
 /// Refuses a gait solved for another model (its recorded model hash differs from the
-/// model's) or at other tunable values than `params`, naming both; gaits that recorded
-/// neither (files written before the fields existed) pass. `wingc simulate
-/// --allow-foreign-gait` skips this check.
+/// model's) or at other tunable values than `params`, naming both and ending with
+/// `remedy`, what the caller can do about it (`wingc simulate --allow-foreign-gait` skips
+/// this check; other callers have other ways out). Gaits that recorded neither (files
+/// written before the fields existed) pass.
 pub fn check_gait_provenance(
     gait: &GaitResult,
     bil: &BilinearModel,
     params: &[(String, f64)],
+    remedy: &str,
 ) -> Result<(), ReportError> {
     match gait.provenance_mismatch(bil.model_hash, params) {
-        Some(problem) => {
-            Err(ReportError::Failed(format!("{problem} (pass --allow-foreign-gait to simulate it anyway)")))
-        }
+        Some(problem) => Err(ReportError::Failed(format!("{problem} ({remedy})"))),
         None => Ok(()),
     }
 }

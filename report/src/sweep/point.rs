@@ -1,7 +1,7 @@
 //! One point of a sweep: load the model at the point's values, compute, pick the recorded
 //! values out of the result, and the point's hash.
 
-use super::spec::{Compute, SweepSpec};
+use super::spec::{self, Compute, SweepSpec};
 use super::Sweep;
 use crate::error::ReportError;
 use crate::gait_out::{self, Annotations, SolveOptions, Target};
@@ -155,9 +155,9 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
             _ => ModelKind::Nonlinear,
         };
         let settings = Settings {
-            periods: periods.unwrap_or(10),
-            steps_per_period: steps_per_period.unwrap_or(200),
-            average_periods: average_periods.unwrap_or(2),
+            periods: periods.unwrap_or(spec::DEFAULT_PERIODS),
+            steps_per_period: steps_per_period.unwrap_or(spec::DEFAULT_STEPS_PER_PERIOD),
+            average_periods: average_periods.unwrap_or(spec::DEFAULT_AVERAGE_PERIODS),
             amplitude_scale: 1.0,
             initial_velocity: None,
             record_every: 1,

@@ -63,17 +63,24 @@ pub enum Compute {
         surrogate: bool,
         /// The equations: reduced, bilinear or nonlinear.
         equations: String,
-        /// Periods to simulate (default 10).
+        /// Periods to simulate ([`DEFAULT_PERIODS`] when not given).
         #[serde(default)]
         periods: Option<usize>,
-        /// Steps per period (default 200).
+        /// Steps per period ([`DEFAULT_STEPS_PER_PERIOD`] when not given).
         #[serde(default)]
         steps_per_period: Option<usize>,
-        /// Periods the mean speed is taken over (default 2).
+        /// Periods the mean speed is taken over ([`DEFAULT_AVERAGE_PERIODS`] when not given).
         #[serde(default)]
         average_periods: Option<usize>,
     },
 }
+
+/// Periods a sweep's simulation runs, when the file does not say.
+pub const DEFAULT_PERIODS: usize = 10;
+/// Steps per period of a sweep's simulation, when the file does not say.
+pub const DEFAULT_STEPS_PER_PERIOD: usize = 200;
+/// Periods a sweep's simulation averages the speed over, when the file does not say.
+pub const DEFAULT_AVERAGE_PERIODS: usize = 2;
 
 impl Compute {
     /// What a point's result holds: the sections a record path may start with.
@@ -304,17 +311,39 @@ fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
             }
             Ok(())
         }
-        Compute::Simulate { omega, range, grid, surrogate, equations, .. } => {
+        Compute::Simulate { omega, range, grid, surrogate, equations, periods, steps_per_period, average_periods } => {
             match (omega, range) {
                 (Some(w), None) if positive(*w) => {}
                 (None, Some(r)) if range_ok(r) => {}
                 _ => return bad("simulate needs omega = W (> 0) or range = [LO, HI], one of them".into()),
+            }
+            if omega.is_some() && (grid.is_some() || *surrogate) {
+                return bad("grid, surrogate: they choose how range is searched; a fixed omega is not searched".into());
+            }
+            if grid.is_some_and(|g| g < crate::gait_out::MIN_SEARCH_GRID) {
+                return bad("grid: at least 3 points".into());
             }
             if *surrogate && grid.is_some() {
                 return bad("surrogate: the surrogate search has no grid; give grid or surrogate = true".into());
             }
             if !["reduced", "bilinear", "nonlinear"].contains(&equations.as_str()) {
                 return bad(format!("equations = \"{equations}\": one of reduced, bilinear, nonlinear"));
+            }
+            let periods = periods.unwrap_or(DEFAULT_PERIODS);
+            let steps = steps_per_period.unwrap_or(DEFAULT_STEPS_PER_PERIOD);
+            let averaged = average_periods.unwrap_or(DEFAULT_AVERAGE_PERIODS);
+            if periods == 0 {
+                return bad("periods: at least 1".into());
+            }
+            if steps < crate::simulation::MIN_STEPS_PER_PERIOD {
+                return bad(format!("steps_per_period: at least {}", crate::simulation::MIN_STEPS_PER_PERIOD));
+            }
+            if averaged == 0 || averaged > periods {
+                return bad(format!("average_periods = {averaged}: between 1 and periods ({periods})"));
+            }
+            let limit = wing_runtime::simulate::MAX_STEPS;
+            if periods.checked_mul(steps).is_none_or(|n| n > limit) {
+                return bad(format!("periods x steps_per_period: at most {limit} steps"));
             }
             Ok(())
         }
@@ -371,7 +400,26 @@ omega = 4.0
                 "surrogate",
             ),
         ];
-        for (text, key) in cases {
+        // a simulation's settings are checked before any point is computed
+        let simulate = |settings: &str| {
+            FILE.replace(
+                "kind = \"gait\"\nomega = 4.0",
+                &format!("kind = \"simulate\"\nequations = \"bilinear\"\n{settings}"),
+            )
+        };
+        let simulations = [
+            (simulate("range = [1.0, 8.0]\ngrid = 2"), "grid"),
+            (simulate("omega = 4.0\nsurrogate = true"), "surrogate"),
+            (simulate("omega = 4.0\nperiods = 0"), "periods"),
+            (simulate("omega = 4.0\nsteps_per_period = 3"), "steps_per_period"),
+            (simulate("omega = 4.0\nperiods = 1"), "average_periods"),
+            (
+                simulate("omega = 4.0\nperiods = 2000000\nsteps_per_period = 200\naverage_periods = 1"),
+                "x steps_per_period",
+            ),
+        ];
+        assert!(SweepSpec::parse("s.toml", &simulate("omega = 4.0")).is_ok(), "{}", simulate("omega = 4.0"));
+        for (text, key) in cases.into_iter().chain(simulations) {
             let Err(ReportError::Invalid(m)) = SweepSpec::parse("s.toml", &text) else { panic!("{text}") };
             assert!(m.contains(key), "{key}: {m}");
         }

@@ -155,14 +155,26 @@ impl Basis {
                         g.theta.masses.len() + g.theta.angles.len()
                     )));
                 }
+                // a hand-edited or foreign gait.json may name any index: each mass once
+                let n = g.theta.masses.len();
+                let mut seen = vec![false; n];
                 for m in &g.theta.masses {
+                    if m.index >= n || std::mem::replace(&mut seen[m.index], true) {
+                        return Err(ReportError::Failed(format!(
+                            "the gait's mass index {} is out of range or repeated (the gait has {n} masses)",
+                            m.index
+                        )));
+                    }
                     th[m.index] = c64::new(m.value.re, m.value.im);
                 }
-                let n = g.theta.masses.len();
+                let mut seen_angles = [false; 3];
                 for a in &g.theta.angles {
                     // theta orders the angles yaw, roll, pitch after the masses
-                    let k = n + wing_runtime::geometry::Angle::ALL.iter().position(|x| *x == a.name).unwrap_or(0);
-                    th[k] = c64::new(a.value.re, a.value.im);
+                    let position = wing_runtime::geometry::Angle::ALL.iter().position(|x| *x == a.name);
+                    let Some(k) = position.filter(|&k| !std::mem::replace(&mut seen_angles[k], true)) else {
+                        return Err(ReportError::Failed(format!("the gait names its body angle `{:?}` twice", a.name)));
+                    };
+                    th[n + k] = c64::new(a.value.re, a.value.im);
                 }
                 let [re, minus_im] = re_minus_im(&th);
                 let mut vectors = vec![re, minus_im];

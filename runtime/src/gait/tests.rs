@@ -340,8 +340,11 @@ fn search_refines_the_global_minimum() {
     assert!((checks.speed - sys.v_y).abs() < 1e-9);
     let bv = res.branches.as_ref().expect("mirror model reports branches");
     assert!((bv.gamma_full.expect("feasible") - g).abs() < 1e-8 * g);
-    let json = serde_json::to_string(&res).expect("serializes");
-    assert!(!json.contains("NaN") && !json.contains("null,\"gamma_sym\":null,\"gamma_anti\":null}x"));
+    // serde_json writes a non-finite number as null: every cost reported must be finite,
+    // and gait.json's gamma must read back as the value solved
+    assert!(g.is_finite() && [bv.gamma_sym, bv.gamma_anti, bv.gamma_full].iter().flatten().all(|v| v.is_finite()));
+    let json: serde_json::Value = serde_json::to_value(&res).expect("serializes");
+    assert_eq!(json["gamma"].as_f64(), res.gamma, "{}", json["gamma"]);
 }
 
 #[test]
@@ -355,8 +358,17 @@ fn infeasible_frequencies_are_reported_not_nan() {
     let curve = search_curve(&sys, &opts, None).expect("search");
     let infeasible = curve.points.iter().filter(|p| p.gamma.is_none()).count();
     assert!(infeasible > 0, "expected some infeasible frequencies");
-    let json = serde_json::to_string(&curve).expect("serializes");
-    assert!(!json.contains("NaN"));
+    // an infeasible point is null in the JSON, a feasible one a finite number (serde_json
+    // would also write a NaN as null, so the values are checked before serializing)
+    let json: serde_json::Value = serde_json::to_value(&curve).expect("serializes");
+    let points = json["points"].as_array().expect("points");
+    assert_eq!(points.len(), curve.points.len());
+    for (p, v) in curve.points.iter().zip(points) {
+        match p.gamma {
+            Some(gamma) => assert!(gamma.is_finite() && v["gamma"].as_f64() == Some(gamma), "{v}"),
+            None => assert!(v["gamma"].is_null(), "{v}"),
+        }
+    }
     for p in curve.points.iter().filter(|p| p.gamma.is_none()) {
         let pt = solve_at(&sys, p.omega, &Cost::effort(), Branch::Full, Method::Dense).expect("solves");
         assert!(pt.gamma.is_none() && pt.lambda_max <= 0.0 + 1e-9 * pt.lambda_max.abs().max(1.0));

@@ -357,6 +357,10 @@ pub fn default_recorded_masses(geometry: &Geometry) -> Vec<usize> {
 /// quarter periods at least).
 const MIN_STEPS_PER_PERIOD: usize = 4;
 
+/// The most time steps one run may take (periods times steps per period): about an hour at
+/// 400 masses, far more at larger lattices; a bound that keeps the count from wrapping.
+pub const MAX_STEPS: usize = 100_000_000;
+
 pub(crate) fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_masses: usize) -> Result<(), SimError> {
     if !(drive.omega.is_finite() && drive.omega > 0.0) {
         return Err(SimError::Invalid(format!("omega must be positive, got {}", drive.omega)));
@@ -381,6 +385,14 @@ pub(crate) fn validate(drive: &Drive, opts: &SimOptions, n_inputs: usize, n_mass
     {
         return Err(SimError::Invalid(format!(
             "need periods >= 1, steps_per_period >= {MIN_STEPS_PER_PERIOD}, record_every >= 1, max_newton >= 1"
+        )));
+    }
+    // the step count is a product of two user-given numbers: bounded before it can wrap
+    let steps = opts.periods.checked_mul(opts.steps_per_period).filter(|&s| s <= MAX_STEPS);
+    if steps.is_none() {
+        return Err(SimError::Invalid(format!(
+            "{} periods of {} steps is more than the {MAX_STEPS} steps a run may take",
+            opts.periods, opts.steps_per_period
         )));
     }
     if opts.average_periods == 0 || opts.average_periods > opts.periods {

@@ -260,6 +260,14 @@ fn bad_inputs_are_errors() {
     let ok = Drive::new(20.0, wave_input(&g, 1e-3), 1.0);
     let bad = SimOptions { average_periods: 5, ..opts(2) };
     assert!(matches!(simulate(ModelKind::Reduced, &bm, &ok, &bad), Err(SimError::Invalid(_))));
+    // a step count that would wrap, or one past the bound, is refused before any work
+    for (periods, steps_per_period) in [(usize::MAX / 2, 4), (2, MAX_STEPS / 2 + 1)] {
+        let huge = SimOptions { periods, steps_per_period, average_periods: 1, ..opts(2) };
+        let Err(SimError::Invalid(msg)) = simulate(ModelKind::Bilinear, &bm, &ok, &huge) else {
+            panic!("{periods} x {steps_per_period} steps were accepted")
+        };
+        assert!(msg.contains("steps a run may take"), "{msg}");
+    }
 }
 
 #[test]

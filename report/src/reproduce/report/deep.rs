@@ -13,7 +13,7 @@ pub(super) fn convergence_blocks(r: &Results, b: &mut Vec<Block>) {
         b.push(Para(
             "Not computed in this run: `wingc reproduce --deep` adds the triangular model at 400, 1,600, 6,400 and \
              25,600 masses (`wingc converge triangular --levels 4`), with observed orders and Richardson estimates; \
-             it takes several minutes."
+             it takes about 1.5 minutes."
                 .into(),
         ));
         return;
@@ -49,7 +49,7 @@ pub(super) fn refinement_blocks(refinement: Option<&[RefinementRow]>, figures: &
         b.push(Para(
             "Not computed in this run: `wingc reproduce --deep` refines the Theorem-1 gaits at w = 4, w = 8 and the \
              global optimum on the nonlinear equations (6) (`wingc gait refine`, L-stable steps), with the \
-             amplitude-only correction beside them; it takes about 25 minutes."
+             amplitude-only correction beside them; it takes about 6 minutes."
                 .into(),
         ));
         return;
