@@ -4,6 +4,8 @@ import subprocess
 import sys
 import textwrap
 
+from conftest import default_ctrl_c
+
 CHILD = textwrap.dedent(
     """
     import os, signal, sys, threading
@@ -37,6 +39,8 @@ CHILD = textwrap.dedent(
 def test_ctrl_c_interrupts_a_long_search():
     # the bound is a safety net for a broken interrupt (the search would run for hours),
     # not a measurement
-    r = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-c", CHILD], capture_output=True, text=True, timeout=300, preexec_fn=default_ctrl_c
+    )
     assert r.returncode == 0, (r.stdout, r.stderr)
     assert r.stdout.splitlines() == ["ticks 20", "interrupted"], r.stdout

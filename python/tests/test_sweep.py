@@ -14,7 +14,7 @@ import pytest
 
 import wingc
 import wingc.sweep
-from conftest import run_cli, wingc_bin
+from conftest import default_ctrl_c, run_cli, wingc_bin
 
 # 4 x 3 x 2 = 24 points of a coarse single wing: span, root chord and the stiffness
 SWEEP = """
@@ -90,7 +90,9 @@ def test_an_interrupted_run_resumes_with_identical_results_and_a_changed_file_is
     full = tmp_path / "full"
     run_cli("sweep", sweep_file, "--out", full, "--jobs", "1")
     part = tmp_path / "part"
-    proc = subprocess.Popen([wingc_bin(), "sweep", str(sweep_file), "--out", str(part), "--jobs", "1", "-q"])
+    proc = subprocess.Popen(
+        [wingc_bin(), "sweep", str(sweep_file), "--out", str(part), "--jobs", "1", "-q"], preexec_fn=default_ctrl_c
+    )
     while len(list((part / "points").glob("*.json"))) < 4 and proc.poll() is None:
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
