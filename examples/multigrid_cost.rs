@@ -5,9 +5,11 @@
 //! The matrix is the one `solve_cost` times (the nonlinear simulator's step matrix at the
 //! bench's step, `simulate::step_matrix`). The hierarchy:
 //! - **Coarse points**: the masses whose lattice coordinates are both even, counted from
-//!   each wing's root column (the masses nearest the body), so that the root rows, whose
-//!   inner neighbour is the fixed root point, stay on every level. The body's unknowns stay
-//!   on every level too.
+//!   the innermost column (the masses nearest the body, `|x|` least; a mirrored wing's
+//!   coordinates are kept apart by an offset), so that the root rows, whose inner neighbour
+//!   is the fixed root point, stay on every level. The body's unknowns stay on every level
+//!   too. Models whose wings share lattice points this way (two wings on one side) are
+//!   refused.
 //! - **Interpolation**: each other mass takes the coarse masses around it, with linear
 //!   weights (1/2, 1/4), or cubic ones (`-1/16, 9/16, 9/16, -1/16` along each direction,
 //!   `--interpolation=cubic`) where all of them exist. Past the last coarse mass of a row or
@@ -26,8 +28,9 @@
 //!   dominates the mass on every lattice).
 //!
 //! CG runs from zero on a fixed pseudo-random right-hand side to relative residuals 1e-6 and
-//! 1e-10. Each figure is the best of five runs; the table gives it also in factored solves
-//! (the simulators' factor, timed in the same run).
+//! 1e-10. The solve times (the factored one and CG's) are the best of five runs, and CG's
+//! are given also in factored solves (the simulators' factor, timed in the same run); the
+//! factorization and the hierarchy's setup are timed once.
 //!
 //! `cargo run --release --example multigrid_cost [D,D,...] [FLAGS]` (defaults
 //! 0.01,0.005,0.0025,0.00125; linear interpolation, V-cycle, coarsest at most 500
@@ -243,9 +246,21 @@ impl Multigrid {
                 (x, if p[0] < 0.0 { y + WING_OFFSET } else { y })
             })
             .collect();
+        let mut distinct = coords.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        if distinct.len() != coords.len() {
+            return Err("two masses share a lattice point: the trial coarsens one wing a side".into());
+        }
         let (mut a, mut levels) = (a.clone(), Vec::new());
         while a.nrows() > options.coarsest {
             let Coarsened { p, coords: coarse_coords, n: n_coarse } = coarsen(&coords, a.nrows(), options)?;
+            if n_coarse == a.nrows() {
+                return Err(format!(
+                    "--coarsest={} is below what coarsening reaches ({n_coarse} unknowns)",
+                    options.coarsest
+                ));
+            }
             let inv_diag: Vec<f64> = diagonal(&a).iter().map(|d| 1.0 / d).collect();
             let lambda = SAFETY * largest_eigenvalue(&a, &inv_diag);
             let p = if options.smooth_interpolation { smoothed(&a, &inv_diag, lambda, &p) } else { p };
@@ -420,8 +435,11 @@ fn main() {
         (false, true) => "smoothed linear",
         (true, true) => "smoothed cubic",
     };
+    let cycle = if cycles == 2 { "W" } else { "V" };
+    let edges = if constant_edges { "constant" } else { "linear" };
+    let step_scale = common::flag("step-scale").unwrap_or_else(|| "1".into());
     println!(
-        "{name}, {interpolation} interpolation, coarsest level at most {coarsest} unknowns, smoother degree {degree}"
+        "{name}, {cycle}-cycle, {interpolation} interpolation, {edges} extrapolation at edges, coarsest level at most {coarsest} unknowns, smoother degree {degree}, step x {step_scale}"
     );
     println!(
         "| masses | levels | coarsest | factor (ms) | multigrid setup (ms) | solve (ms) | to 1e-6: iterations | ms | in solves | error | to 1e-10: iterations | ms | in solves | error |"

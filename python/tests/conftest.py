@@ -15,8 +15,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def default_ctrl_c() -> None:
     """Gives a child process the default SIGINT action, as a terminal would.
 
-    A process started in the background of a shell without job control inherits SIGINT
-    ignored (as `nohup` asks for), and keeps it ignored: wingc then runs on through a
+    A process started with `&` by a shell without job control inherits SIGINT (and
+    SIGQUIT) ignored, and keeps it ignored: wingc then runs on through a
     Ctrl-C, and Python installs no KeyboardInterrupt handler. The tests of Ctrl-C pass this
     as `preexec_fn` so that they test what a user's terminal does, whatever started them.
     """

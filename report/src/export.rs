@@ -174,7 +174,8 @@ pub fn export_json(loaded: &Loaded, bil: &BilinearModel) -> ExportJson {
 /// The NPY files `J0.npy` .. `B.npy`: dense float64, row-major. Refused, before anything
 /// is allocated, for models of more than
 /// [`MAX_DENSE_THETA`](wing_runtime::gait::system::MAX_DENSE_THETA) coordinates: each
-/// array holds `n_theta^2` numbers (5 GB at 25,600 masses), and six are made at once.
+/// array but `B` holds `n_theta^2` numbers (5 GB at 25,600 masses), and all six are made
+/// at once.
 pub fn export_arrays(bil: &BilinearModel) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
     let n = bil.n_theta();
     let limit = wing_runtime::gait::system::MAX_DENSE_THETA;

@@ -262,6 +262,19 @@ fn at_rest_there_is_no_animation_and_bad_options_are_refused() {
         };
         assert!(e.to_string().contains("out of range or repeated"), "{e}");
     }
+    // the right total with one body angle traded for a mass (index n) is refused too: the
+    // angles would land past the end of theta (the triangle's rotation is free)
+    assert!(!gait.theta.angles.is_empty(), "the case needs a model with free rotation");
+    let mut traded = gait.clone();
+    let mut extra = traded.theta.masses[0].clone();
+    extra.index = traded.theta.masses.len();
+    traded.theta.masses.push(extra);
+    traded.theta.angles.pop();
+    let motion = Motion::Gait { gait: &traded, higher: &[] };
+    let Err(e) = ViewScene::build(&other.parts.geometry, &other.parts.name, &motion, &ViewOptions::default()) else {
+        panic!("a gait with a body angle traded for a mass was accepted")
+    };
+    assert!(e.to_string().contains("masses and"), "{e}");
 }
 
 #[test]

@@ -88,8 +88,8 @@ pub fn parse_gait(text: &str, name: &str, bil: &BilinearModel) -> Result<GaitRes
         serde_json::from_str(text).map_err(|e| ReportError::Failed(format!("`{name}` is not a gait.json: {e}")))?;
     if gait.inputs.is_empty() {
         return Err(ReportError::Failed(format!(
-            "`{}` holds a {} gait without actuator inputs; simulate needs the inputs z of an optimal gait \
-             (wingc gait optimal ... --out DIR)",
+            "`{}` holds a {} gait without actuator inputs; simulate needs the inputs z of an optimal gait, \
+             or of a basic gait of a model with inputs (wingc gait optimal ... --out DIR)",
             name,
             crate::gait_out::kind_label(&gait)
         )));
@@ -189,8 +189,13 @@ mod tests {
             Settings { steps_per_period: 3, ..ok },
             Settings { amplitude_scale: -1.0, ..ok },
             Settings { initial_velocity: Some(f64::NAN), ..ok },
+            // more steps than a run may take, and a product that would wrap
+            Settings { periods: 2, steps_per_period: wing_runtime::simulate::MAX_STEPS / 2 + 1, ..ok },
+            Settings { periods: usize::MAX / 2, steps_per_period: 4, ..ok },
         ] {
             assert!(matches!(bad.validate(), Err(ReportError::Invalid(_))), "{bad:?}");
         }
+        let most = Settings { periods: 2, steps_per_period: wing_runtime::simulate::MAX_STEPS / 2, ..ok };
+        assert!(most.validate().is_ok(), "exactly the limit is allowed");
     }
 }

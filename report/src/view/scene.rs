@@ -138,7 +138,9 @@ fn re_minus_im(th: &[c64]) -> [Vec<f64>; 2] {
 }
 
 impl Basis {
-    fn of(motion: &Motion, n_theta: usize, model: &str) -> Result<Basis, ReportError> {
+    /// `n_masses` of the model's `n_theta` coordinates are masses; the rest are its free
+    /// body angles.
+    fn of(motion: &Motion, n_masses: usize, n_theta: usize, model: &str) -> Result<Basis, ReportError> {
         match motion {
             Motion::Rest => Ok(Basis {
                 vectors: Vec::new(),
@@ -149,14 +151,17 @@ impl Basis {
             }),
             Motion::Gait { gait: g, higher } => {
                 let mut th = vec![c64::new(0.0, 0.0); n_theta];
-                if g.theta.masses.len() + g.theta.angles.len() != n_theta {
+                // a hand-edited or foreign gait.json may hold any counts: the model's, exactly
+                if g.theta.masses.len() != n_masses || g.theta.angles.len() != n_theta - n_masses {
                     return Err(ReportError::Failed(format!(
-                        "the gait has {} shape coordinates, the model `{model}` has {n_theta}",
-                        g.theta.masses.len() + g.theta.angles.len()
+                        "the gait has {} masses and {} body angles, the model `{model}` has {n_masses} and {}",
+                        g.theta.masses.len(),
+                        g.theta.angles.len(),
+                        n_theta - n_masses
                     )));
                 }
-                // a hand-edited or foreign gait.json may name any index: each mass once
-                let n = g.theta.masses.len();
+                // and may name any index: each mass once
+                let n = n_masses;
                 let mut seen = vec![false; n];
                 for m in &g.theta.masses {
                     if m.index >= n || std::mem::replace(&mut seen[m.index], true) {
@@ -360,7 +365,7 @@ impl ViewScene {
                 opts.keys
             )));
         }
-        let basis = Basis::of(motion, g.n_theta(), model)?;
+        let basis = Basis::of(motion, g.n_masses(), g.n_theta(), model)?;
         let at_rest = basis.vectors.is_empty();
         let has_period = basis.period.is_finite() && basis.period > 0.0;
         if !at_rest && !has_period {
