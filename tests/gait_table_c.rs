@@ -157,3 +157,28 @@ fn an_inconsistent_table_refuses_to_compile() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("2 amplitudes but 1 phases"));
 }
+
+#[test]
+fn one_table_twice_compiles_and_two_different_tables_do_not() {
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found");
+        return;
+    }
+    let model = triangular(("", ""));
+    let header = wing_compiler::emit::c::emit(&model);
+    let t = table(Real::Double, Some(model.model_hash()));
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut other = t.clone();
+    other.omega *= 2.0;
+    std::fs::write(dir.path().join("cruise.h"), gait_table(&other)).expect("write the second table");
+    let twice =
+        PROGRAM.replace("#include \"gait_table.h\"\n", "#include \"gait_table.h\"\n#include \"gait_table.h\"\n");
+    assert_ne!(twice, PROGRAM, "the program includes the table");
+    let ok = compile(dir.path(), &t, &header, &twice, false);
+    assert!(ok.status.success(), "the same table twice:\n{}", String::from_utf8_lossy(&ok.stderr));
+    let two = PROGRAM.replace("#include \"gait_table.h\"\n", "#include \"gait_table.h\"\n#include \"cruise.h\"\n");
+    let bad = compile(dir.path(), &t, &header, &two, false);
+    assert!(!bad.status.success(), "two different tables in one file must not compile");
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("a second, different gait table"), "{err}");
+}

@@ -42,8 +42,12 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1);
     let candidates: Vec<&'a str> = candidates.into_iter().take(10_000).filter(|&c| c != name).collect();
+    // (of the names as edit_distance reads them, cut at 64 characters)
+    let length = name.chars().count().min(64);
     let by_distance = candidates
         .iter()
+        // the distance is at least the difference in length: most candidates need no table
+        .filter(|c| c.chars().count().min(64).abs_diff(length) <= limit)
         .map(|&c| (edit_distance(name, c), c))
         .filter(|&(d, _)| d <= limit)
         .min_by_key(|&(d, _)| d)
@@ -149,7 +153,10 @@ pub fn resolve<'a>(file: &'a File, broken: &[String], diags: &mut Vec<Diagnostic
                     diags.push(crate::eval::position_misuse(c, sp, "a parameter"));
                 } else if !broken.iter().any(|b| b == n) {
                     let mut d = Diagnostic::new(format!("unknown parameter `{n}`"), sp, "not declared");
-                    if let Some(h) = hint(n, names.iter().copied()) {
+                    // only the first diagnostics are shown: hints past them would cost
+                    // minutes on a file of many thousand unknown names, for nothing
+                    let shown = diags.len() < crate::diagnostics::Diagnostics::MAX_ITEMS;
+                    if let Some(h) = shown.then(|| hint(n, names.iter().copied())).flatten() {
                         d = d.with_note(h);
                     }
                     diags.push(d);

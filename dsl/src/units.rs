@@ -184,24 +184,28 @@ pub fn atom(name: &str) -> Option<(f64, Dim)> {
 /// Writes `name` as a product of known atoms when it is several atoms run
 /// together (`Nm` is `N*m`, `kgm` is `kg*m`), using as few atoms as possible.
 pub fn split_atoms(name: &str) -> Option<Vec<&'static str>> {
-    // best[i]: the shortest split of name[..i] into atoms.
-    let mut best: Vec<Option<Vec<&'static str>>> = vec![None; name.len() + 1];
-    best[0] = Some(Vec::new());
+    // best[i]: the fewest atoms that spell name[..i], and the last of them (memory linear
+    // in the name's length, however long a name is written)
+    let mut best: Vec<Option<(usize, &'static str)>> = vec![None; name.len() + 1];
+    best[0] = Some((0, ""));
     for i in 0..name.len() {
-        let Some(prefix) = best[i].clone() else { continue };
+        let Some((count, _)) = best[i] else { continue };
         for &(atom, _, _) in ATOMS {
             let j = i + atom.len();
-            if name.get(i..j) != Some(atom) {
-                continue;
-            }
-            if best[j].as_ref().map(Vec::len).unwrap_or(usize::MAX) > prefix.len() + 1 {
-                let mut parts = prefix.clone();
-                parts.push(atom);
-                best[j] = Some(parts);
+            if name.get(i..j) == Some(atom) && best[j].is_none_or(|(c, _)| c > count + 1) {
+                best[j] = Some((count + 1, atom));
             }
         }
     }
-    best.pop().flatten().filter(|parts| parts.len() > 1)
+    let mut parts = Vec::new();
+    let mut end = name.len();
+    while end > 0 {
+        let (_, atom) = best[end]?;
+        parts.push(atom);
+        end -= atom.len();
+    }
+    parts.reverse();
+    (parts.len() > 1).then_some(parts)
 }
 
 /// A "did you mean" note for an unknown unit atom: atoms run together
@@ -317,6 +321,14 @@ mod tests {
         assert_eq!(split_atoms("Pas"), Some(vec!["Pa", "s"]));
         assert_eq!(split_atoms("mm"), None, "an atom alone is not a split");
         assert_eq!(split_atoms("kgs2"), None);
+        assert_eq!(split_atoms(""), None);
+        // a name of a hundred thousand letters is split in linear memory (the split kept
+        // whole for every prefix needed about 40 GB)
+        let long = "m".repeat(100_000);
+        let parts = split_atoms(&long).expect("a split");
+        assert_eq!((parts.concat(), parts.len()), (long.clone(), 50_000), "as few atoms as possible: `mm`s");
+        // one dimension repeated is taken for a typo: no hint spells out the split
+        assert!(unit_hint(&long).is_none_or(|h| h.len() < 200), "{:?}", unit_hint(&long).map(|h| h.len()));
         assert!(unit_hint("Nm").is_some_and(|h| h.contains("`N*m`")));
         assert!(unit_hint("kgg").is_some_and(|h| h.contains("`kg`")), "a typo, not a product of masses");
         assert!(unit_hint("Hzz").is_some_and(|h| h.contains("`Hz`")), "{:?}", unit_hint("Hzz"));

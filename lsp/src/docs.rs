@@ -38,7 +38,7 @@ pub const WORDS: &[(&str, &[&str])] = &[
     ("rotation", &["free", "fixed"]),
     ("translation", &["x", "y", "z", "none"]),
     ("side", &["right", "left"]),
-    ("actuate", &["spanwise", "root", "none"]),
+    ("actuate", &["spanwise", "root", "chordwise", "none"]),
     ("cost", &["effort", "curvature", "power"]),
 ];
 

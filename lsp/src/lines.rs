@@ -24,6 +24,8 @@ impl LineIndex {
             offset -= 1;
         }
         let line = self.starts.partition_point(|&s| s <= offset) - 1;
+        // an offset at a CRLF's `\r` or `\n` is the end of its line
+        let offset = offset.min(self.line_end(text, line));
         let col: usize = text[self.starts[line]..offset].chars().map(char::len_utf16).sum();
         Position { line: line as u32, character: col as u32 }
     }
@@ -31,7 +33,7 @@ impl LineIndex {
     /// The byte offset of a position (clamped to its line, and to the text).
     pub fn offset(&self, text: &str, pos: Position) -> usize {
         let Some(&start) = self.starts.get(pos.line as usize) else { return text.len() };
-        let end = self.starts.get(pos.line as usize + 1).map_or(text.len(), |&e| e.saturating_sub(1));
+        let end = self.line_end(text, pos.line as usize);
         let mut units = 0usize;
         for (i, c) in text[start..end].char_indices() {
             if units >= pos.character as usize {
@@ -40,6 +42,19 @@ impl LineIndex {
             units += c.len_utf16();
         }
         end
+    }
+
+    /// Where line `line` (which exists) ends: before its `\n`, and before the `\r` of a
+    /// CRLF, which the protocol counts as the line break, not as a character of the line.
+    fn line_end(&self, text: &str, line: usize) -> usize {
+        let end = self.starts.get(line + 1).map_or(text.len(), |&e| e.saturating_sub(1));
+        let bytes = text.as_bytes();
+        let crlf = end > self.starts[line] && bytes.get(end) == Some(&b'\n') && bytes[end - 1] == b'\r';
+        if crlf {
+            end - 1
+        } else {
+            end
+        }
     }
 
     /// The range of a span.
@@ -64,5 +79,23 @@ mod tests {
         assert_eq!(x, Position { line: 1, character: 5 }, "é is one unit, 😀 two");
         assert_eq!(idx.offset(text, Position { line: 9, character: 0 }), text.len());
         assert_eq!(idx.offset(text, Position { line: 0, character: 99 }), 2);
+    }
+
+    #[test]
+    fn a_crlf_line_ends_before_its_carriage_return() {
+        let text = "ab\r\ncd\r\n";
+        let idx = LineIndex::new(text);
+        // past the end of a line is its end, before the `\r`: an insert there keeps the CRLF
+        assert_eq!(idx.offset(text, Position { line: 0, character: 99 }), 2);
+        assert_eq!(idx.offset(text, Position { line: 1, character: 2 }), 6);
+        // a span ending at the `\r` or at the `\n` ends at the line's last character
+        for off in [2, 3] {
+            assert_eq!(idx.position(text, off), Position { line: 0, character: 2 }, "{off}");
+        }
+        assert_eq!(idx.position(text, 4), Position { line: 1, character: 0 });
+        assert_eq!(idx.position(text, text.len()), Position { line: 2, character: 0 });
+        // a lone `\r` inside a line is a character
+        let lone = "a\rb\n";
+        assert_eq!(LineIndex::new(lone).position(lone, 3), Position { line: 0, character: 3 });
     }
 }

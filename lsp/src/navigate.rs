@@ -69,13 +69,15 @@ pub fn rename(a: &Analysis, offset: usize, new_name: &str) -> Result<Vec<(Span, 
     Ok(a.occurrences(&name).into_iter().map(|s| (s, new_name.to_string())).collect())
 }
 
-/// A name the grammar accepts as a parameter name.
+/// A name the grammar accepts as a parameter name, and that is not one of the wing's
+/// coordinates (`sp`, `y`, `r`, ...), which a field's expression would read instead.
 fn valid_name(n: &str) -> bool {
     const KEYWORDS: [&str; 7] = ["model", "param", "tunable", "body", "wing", "gait", "mirror"];
     let mut chars = n.chars();
     chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
         && !KEYWORDS.contains(&n)
+        && wing_dsl::model::Coord::from_name(n).is_none()
 }
 
 /// LSP text edits of span edits.

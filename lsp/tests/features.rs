@@ -105,6 +105,12 @@ fn definition_references_and_rename_of_a_parameter() {
         json!({ "textDocument": { "uri": support::uri("t.wing") }, "position": { "line": l, "character": ch }, "newName": "rho" }),
     );
     assert!(taken.error.is_some(), "renaming onto an existing parameter is refused");
+    // a coordinate's name would be read as the coordinate inside a field's expression
+    for coordinate in ["sp", "y", "r"] {
+        let params = json!({ "textDocument": { "uri": support::uri("t.wing") },
+                             "position": { "line": l, "character": ch }, "newName": coordinate });
+        assert!(c.response("textDocument/rename", params).error.is_some(), "renaming to `{coordinate}` is refused");
+    }
     c.shutdown();
 }
 

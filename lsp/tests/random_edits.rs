@@ -1,5 +1,6 @@
 //! Random edit sequences (seeded) never crash or hang the server: every request is
-//! answered (within the client's bound) and the server shuts down cleanly at the end.
+//! answered (within the client's bound), no check of a text fails inside the server, and
+//! the server shuts down cleanly at the end.
 
 mod support;
 
@@ -99,5 +100,13 @@ fn random_edits_never_break_the_server() {
             assert!(resp.error.is_none(), "step {step}: {method} failed: {:?}", resp.error);
         }
     }
+    // a panic while checking a text is caught and published as an "internal error"
+    // diagnostic: the server lives on, but it is a bug all the same
+    let published = c.notifications.iter().filter(|n| n.method == "textDocument/publishDiagnostics");
+    let diagnostics: Vec<_> =
+        published.flat_map(|n| n.params["diagnostics"].as_array().cloned().unwrap_or_default()).collect();
+    assert!(diagnostics.len() > 10, "diagnostics were published ({})", diagnostics.len());
+    let internal = diagnostics.iter().find(|d| d["message"].as_str().is_some_and(|m| m.contains("internal error")));
+    assert!(internal.is_none(), "{internal:?}");
     c.shutdown();
 }

@@ -166,13 +166,16 @@ int main(int argc, char **argv)
         return 2;
     }
     status = dump(0, &p, buffer);
-    /* changed tunables: every one moved off its default */
-    M(_params_to_array)(&p, values);
-    for (k = 0; k < count_tunables(); ++k) {
-        values[k] = values[k] * (real_t)1.5 + (real_t)0.01;
+    /* changed tunables: every one moved off its default (unless dump refused their count:
+       values[] holds no more) */
+    if (count_tunables() <= 64) {
+        M(_params_to_array)(&p, values);
+        for (k = 0; k < count_tunables(); ++k) {
+            values[k] = values[k] * (real_t)1.5 + (real_t)0.01;
+        }
+        M(_params_from_array)(&p, values);
+        status |= dump(1, &p, buffer);
     }
-    M(_params_from_array)(&p, values);
-    status |= dump(1, &p, buffer);
     free(buffer);
 #if defined(WING_DATA)
     free(bytes);

@@ -59,6 +59,12 @@ pub enum BuildError {
         /// Why.
         why: String,
     },
+    /// Two outputs of one build would be one file: two model names that differ only in
+    /// case, or a model named like another's plant header. Nothing is written.
+    OutputClash {
+        /// The file both would be.
+        file: PathBuf,
+    },
 }
 
 impl fmt::Display for BuildError {
@@ -79,6 +85,12 @@ impl fmt::Display for BuildError {
                 write!(f, "error: model `{name}` is declared in both {} and {}", files[0].display(), files[1].display())
             }
             BuildError::Plant { path, why } => write!(f, "error: reduced plant {}: {why}", path.display()),
+            BuildError::OutputClash { file } => write!(
+                f,
+                "error: two outputs of this build would both be {} (model names that differ only in \
+                 case, or a model named like another's plant header `<model>_plant`): rename one model",
+                file.display()
+            ),
         }
     }
 }
@@ -371,14 +383,14 @@ impl Config {
         let plants =
             self.plants.iter().map(|p| plant::plant_output(p, &emitted, self.c_real)).collect::<Result<Vec<_>, _>>()?;
         std::fs::create_dir_all(&out_dir).map_err(|error| BuildError::Io { path: out_dir.clone(), error })?;
-        let mut written = Vec::new();
+        // every output first, so that two that would be one file are refused before any
+        // is written
+        let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
         if self.registry {
-            let path = out_dir.join(REGISTRY_FILE);
-            write_if_changed(&path, registry::registry(&emitted, &out_dir).as_bytes())?;
-            written.push(path);
+            outputs.push((out_dir.join(REGISTRY_FILE), registry::registry(&emitted, &out_dir).into_bytes()));
         }
         for e in emitted {
-            let mut outputs = vec![(out_dir.join(format!("{}.rs", e.name)), e.rust.into_bytes())];
+            outputs.push((out_dir.join(format!("{}.rs", e.name)), e.rust.into_bytes()));
             if let Some((name, bytes)) = e.rust_data {
                 outputs.push((out_dir.join(name), bytes));
             }
@@ -389,14 +401,19 @@ impl Config {
             if let Some(c) = e.c {
                 outputs.push((out_dir.join(format!("{}.h", e.name)), c.into_bytes()));
             }
-            for (path, bytes) in outputs {
-                write_if_changed(&path, &bytes)?;
-                written.push(path);
-            }
         }
-        for (name, text) in plants {
-            let path = out_dir.join(name);
-            write_if_changed(&path, text.as_bytes())?;
+        outputs.extend(plants.into_iter().map(|(name, text)| (out_dir.join(name), text.into_bytes())));
+        // case-insensitively: on such a file system they are one file, and the C macros,
+        // upper-cased names, would clash anyway
+        let mut names: Vec<String> =
+            outputs.iter().map(|(p, _)| p.file_name().unwrap_or_default().to_string_lossy().to_lowercase()).collect();
+        names.sort_unstable();
+        if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+            return Err(BuildError::OutputClash { file: out_dir.join(&w[0]) });
+        }
+        let mut written = Vec::new();
+        for (path, bytes) in outputs {
+            write_if_changed(&path, &bytes)?;
             written.push(path);
         }
         Ok(written)
@@ -453,6 +470,16 @@ mod tests {
         assert_eq!(before, after, "an unchanged output is not rewritten");
         let dup = Config::new().out_dir(&dir).quiet(true).file(&good).file(&good).compile().expect_err("duplicate");
         assert!(matches!(dup, BuildError::DuplicateModel { .. }));
+        // a name that differs only in case would be the same file on some file systems,
+        // and its C macros are the same: refused, and nothing of it written
+        let source = std::fs::read_to_string(&good).expect("source");
+        assert!(source.contains("model triangular\n"), "the source's model line");
+        let upper = dir.join("upper.wing");
+        std::fs::write(&upper, source.replace("model triangular\n", "model Triangular\n")).expect("write");
+        let clash = Config::new().out_dir(&dir).quiet(true).file(&good).file(&upper).compile().expect_err("clash");
+        assert!(matches!(clash, BuildError::OutputClash { .. }), "{clash}");
+        assert!(clash.to_string().contains("differ only in case"), "{clash}");
+        assert!(!dir.join("Triangular.rs").exists(), "nothing written");
         let missing = Config::new().out_dir(&dir).quiet(true).file(dir.join("nope.wing")).compile().expect_err("io");
         assert!(missing.to_string().contains("nope.wing"));
         let _ = std::fs::remove_dir_all(&dir);

@@ -40,6 +40,22 @@ fn long_lists_break_and_short_ones_join() {
 }
 
 #[test]
+fn a_call_broken_over_lines_formats_and_keeps_its_meaning() {
+    // a comment breaks the call's arguments one a line, with the trailing comma every
+    // broken list gets (calls accept one)
+    let src = "model m\nparam t = max(1 [m],  # floor\n  2 [m])\n";
+    let out = fmt(src);
+    assert!(out.contains("max(\n"), "{out}");
+    assert_eq!(fmt(&out), out);
+    // and a call too wide for a line
+    let arg = vec!["1"; 20].join(" + ");
+    let wide = format!("model m\nparam t = max({arg}, {arg}) [m]\n");
+    let out = fmt(&wide);
+    assert!(out.lines().all(|l| l.chars().count() <= super::MAX_WIDTH), "{out}");
+    assert_eq!(fmt(&out), out);
+}
+
+#[test]
 fn a_comment_inside_an_expression_breaks_the_line() {
     let src = "model m\nparam a = 1 + # why\n  2 [m]\n";
     let out = fmt(src);

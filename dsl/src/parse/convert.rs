@@ -10,6 +10,10 @@ use pest::iterators::Pair;
 pub(super) struct Converter<'d> {
     pub(super) offset: usize,
     pub(super) diags: &'d mut Vec<Diagnostic>,
+    /// Binary operations built so far in the current expression. A chain stops growing
+    /// past the limit, so that a too-long expression is never built whole: its
+    /// left-leaning tree, one level a term, would overflow the stack when dropped.
+    pub(super) operations: usize,
 }
 
 impl Converter<'_> {
@@ -119,6 +123,7 @@ impl Converter<'_> {
     fn expr_unit(&mut self, p: Pair<'_, Rule>) -> ExprUnit {
         let sp = span(&p, self.offset);
         let mut it = p.into_inner();
+        self.operations = 0;
         let expr = match it.next() {
             Some(e) => self.expr(e),
             None => Expr { kind: ExprKind::Invalid, span: sp },
@@ -128,7 +133,7 @@ impl Converter<'_> {
         count_nodes(&expr, &mut count);
         if count > MAX_EXPR_NODES {
             self.diags.push(Diagnostic::new(
-                format!("expression too long: {count} terms (the limit is {MAX_EXPR_NODES})"),
+                format!("expression too long: more than {MAX_EXPR_NODES} terms"),
                 expr.span,
                 "this expression",
             ));
@@ -212,7 +217,9 @@ impl Converter<'_> {
                 let mut it = p.into_inner();
                 let Some(first) = it.next() else { return Expr { kind: ExprKind::Invalid, span: sp } };
                 let mut acc = self.expr(first);
-                while let (Some(op), Some(rhs)) = (it.next(), it.next()) {
+                // past the limit the rest is not built (expr_unit reports it)
+                while let (true, Some(op), Some(rhs)) = (self.operations <= MAX_EXPR_NODES, it.next(), it.next()) {
+                    self.operations += 1;
                     let op = match op.as_str() {
                         "+" => BinOp::Add,
                         "-" => BinOp::Sub,

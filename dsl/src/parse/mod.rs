@@ -287,7 +287,7 @@ pub fn parse(src: &str, diags: &mut Vec<Diagnostic>) -> Parsed {
             Ok(mut pairs) => {
                 let Some(item) = pairs.next() else { break };
                 let end = pos + item.as_span().end();
-                let mut conv = Converter { offset: pos, diags: &mut *diags };
+                let mut conv = Converter { offset: pos, diags: &mut *diags, operations: 0 };
                 if let Some(decl) = conv.item(item) {
                     out.file.decls.push(decl);
                 }

@@ -125,6 +125,18 @@ fn long_expressions_are_bounded() {
     let src = format!("param a = 1{}", " + 1".repeat(MAX_EXPR_NODES));
     let d = parse_err(&src);
     assert!(d[0].message.contains("expression too long"), "{}", d[0].message);
+    // just under the size limit: a chain a whole tree of which would be about 500,000
+    // levels deep, and would overflow the stack when dropped; sums and products alike
+    for op in ["+", "*"] {
+        let src = format!("param a = 1{}", format!("{op}1").repeat((MAX_SOURCE_BYTES - 64) / 2));
+        assert!(src.len() < MAX_SOURCE_BYTES);
+        let d = parse_err(&src);
+        assert!(d[0].message.contains("expression too long"), "{}", d[0].message);
+    }
+    // nested chains: the limit holds over the whole expression, not one chain
+    let chain = "1+".repeat(MAX_EXPR_NODES / 2);
+    let src = format!("param a = {chain}({chain}({chain}1))");
+    assert!(parse_err(&src)[0].message.contains("expression too long"));
 }
 
 #[test]

@@ -62,6 +62,7 @@ struct GaitHeader {
     header: String,
     hash: Option<String>,
     real: &'static str,
+    id: String,
 }
 
 /// Text that can sit inside a C comment or string literal: no comment end, quote or backslash.
@@ -102,6 +103,14 @@ pub fn gait_table(t: &GaitTable) -> String {
         v.chunks(PER_LINE).map(|c| c.iter().map(|&x| element(x, t.real)).collect::<Vec<_>>().join(", ")).collect()
     };
     let prefix = keywords::escape(t.model);
+    // what tells one table from another: every number and name it carries
+    let id = {
+        let numbers = [t.omega, t.v_y, t.gamma.unwrap_or(f64::NAN)].into_iter().chain(t.amplitudes.iter().copied());
+        let mut bytes: Vec<u8> = numbers.chain(t.phases.iter().copied()).flat_map(f64::to_le_bytes).collect();
+        bytes.extend(t.model.bytes().chain(t.model_hash.unwrap_or(0).to_le_bytes()));
+        bytes.push(u8::from(t.real == Real::Float));
+        hash::hex(wing_model::data::fnv1a(&bytes))
+    };
     let arrays = if n == 0 {
         Vec::new()
     } else {
@@ -126,6 +135,7 @@ pub fn gait_table(t: &GaitTable) -> String {
         header: format!("{prefix}.h"),
         hash: t.model_hash.map(hash::hex),
         real: t.real.c_type(),
+        id,
     };
     match header.render() {
         // the template engine drops the final newline
@@ -163,8 +173,15 @@ mod tests {
 /* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the
    order of the model's actuated joints. Include the model header triangular.h first: the
    table checks at compile time that it was made for that model. */
-#ifndef GAIT_TABLE_H
+#ifdef GAIT_TABLE_H
+/* The table's names carry no model prefix, so a translation unit holds one table: the
+   same one included again is skipped, a different one is an error. */
+#if GAIT_TABLE_ID != 0x82770b539cb6f7f6ULL
+#error \"a second, different gait table in one translation unit (each file may include one; for several gaits use a speed schedule, wingc gait schedule)\"
+#endif
+#else
 #define GAIT_TABLE_H
+#define GAIT_TABLE_ID 0x82770b539cb6f7f6ULL /* FNV-1a 64 of the table's contents */
 
 #ifndef TRIANGULAR_MODEL_HASH
 #error \"gait table of model triangular: include the model header triangular.h before this table\"
@@ -199,6 +216,15 @@ static const gait_real gait_phase[GAIT_N] = {
 #endif /* GAIT_TABLE_H */
 ";
         assert_eq!(gait_table(&table()), expected);
+        // the identity follows the contents, and only them
+        let id =
+            |t: &GaitTable| gait_table(t).lines().find(|l| l.starts_with("#define GAIT_TABLE_ID")).map(String::from);
+        let mut other = table();
+        other.phases[4] = 0.2;
+        assert_ne!(id(&table()), id(&other));
+        other = table();
+        other.description = "described otherwise".into();
+        assert_eq!(id(&table()), id(&other));
     }
 
     #[test]

@@ -102,6 +102,9 @@ fn problems(t: &ScheduleTable) -> Vec<String> {
     let nj = t.joint_re.first().map_or(0, Vec::len);
     if nu == 0 || nj == 0 {
         out.push("speed schedule: no inputs or no joint references".to_string());
+    } else if nu != t.n_model_inputs {
+        // the evaluator writes a row into the caller's array of the model's inputs
+        out.push(format!("speed schedule: {nu} inputs a row, but the model has {}", t.n_model_inputs));
     }
     let rows_ok = |m: &[Vec<f64>], w: usize| m.len() == n && m.iter().all(|r| r.len() == w);
     if t.omegas.len() != n
@@ -228,5 +231,10 @@ mod tests {
         assert!(text.contains("do not all have 3 rows"), "{text}");
         t.speeds = vec![0.1];
         assert!(schedule_header(&t).contains("1 grid speeds (at least 2 are needed)"));
+        // rows as wide as another model's inputs, with this model's input count recorded
+        let mut wide = table(Real::Double);
+        wide.u_re.iter_mut().chain(&mut wide.u_im).for_each(|r| r.push(0.0));
+        let text = schedule_header(&wide);
+        assert!(text.contains("#error \"speed schedule: 3 inputs a row, but the model has 2\""), "{text}");
     }
 }
