@@ -131,7 +131,7 @@ fn bad_sizes_sample_times_and_equations_fail_before_writing() {
         "--out",
         s(&out),
     ]);
-    assert_eq!(code(&o), 1);
+    assert_eq!(code(&o), 2, "a combination of flags that cannot go together");
     assert!(stderr(&o).contains("needs --model reduced"), "{}", stderr(&o));
     for r in ["0", "404"] {
         let o = wingc(&[

@@ -115,6 +115,11 @@ fn refine_refuses_a_gait_of_other_tunables() {
     // the way out named is refine's own, not simulate's flag
     assert!(e.contains("leave out --from") && !e.contains("--allow-foreign-gait"), "{e}");
     assert!(!tmp.path().join("r").exists(), "nothing is written for a foreign gait");
+    // a --between that would overflow (or run for ever) is a usage error before any work
+    let o = refine(&model, &tmp.path().join("b"), &["--search", "1..10", "--between", "18446744073709551615"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--between may be at most 1000"), "{}", stderr(&o));
+    assert!(!tmp.path().join("b").exists());
 }
 
 #[test]

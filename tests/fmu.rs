@@ -390,3 +390,69 @@ fn wingc_fmu_refuses_what_it_cannot_export() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(out.exists());
 }
+
+#[test]
+fn a_schedule_s_own_names_are_not_trusted() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let s = dir.path().join("s");
+    let r = wingc(
+        &[
+            "gait",
+            "schedule",
+            "triangular",
+            "--speeds",
+            "0.1..0.4",
+            "--n",
+            "4",
+            "--omega",
+            "4",
+            "--out",
+            s.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let path = s.join("schedule.json");
+    let original: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("read")).expect("json");
+    let out = dir.path().join("a.fmu");
+    let o = out.to_str().expect("utf-8");
+    let fmu = |file: &serde_json::Value| {
+        std::fs::write(&path, file.to_string()).expect("write");
+        wingc(
+            &[
+                "fmu",
+                "triangular",
+                "--modes",
+                "8",
+                "--schedule",
+                path.to_str().expect("utf-8"),
+                "--source-only",
+                "--out",
+                o,
+            ],
+            None,
+        )
+    };
+    // the header's file name is the model's, whatever the file says: an absolute path
+    // would have been written outside the FMU's scratch directory
+    let target = dir.path().join("elsewhere.h");
+    let mut edited = original.clone();
+    edited["header"] = serde_json::json!(target.to_str().expect("utf-8"));
+    let r = fmu(&edited);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(!target.exists(), "nothing written where the file's `header` pointed");
+    let archive = zip::ZipArchive::new(std::fs::File::open(&out).expect("fmu")).expect("zip");
+    let names: Vec<String> = archive.file_names().filter_map(Result::ok).map(|n| n.into_owned()).collect();
+    assert!(names.iter().any(|n| n == "sources/triangular_schedule.h"), "{names:?}");
+    // another model's name or input count is refused, with the way out
+    for (field, value) in [("model", serde_json::json!("other")), ("n_inputs", serde_json::json!(3))] {
+        let mut edited = original.clone();
+        edited[field] = value;
+        let r = fmu(&edited);
+        // refused as the schedule's model hash is (the file does not fit the request)
+        assert_eq!(r.status.code(), Some(2), "{field}");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(err.contains("make the schedule again"), "{field}: {err}");
+    }
+}

@@ -3,8 +3,15 @@
 /* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the
    order of the model's actuated joints. Include the model header triangular.h first: the
    table checks at compile time that it was made for that model. */
-#ifndef GAIT_TABLE_H
+#ifdef GAIT_TABLE_H
+/* The table's names carry no model prefix, so a translation unit holds one table: the
+   same one included again is skipped, a different one is an error. */
+#if GAIT_TABLE_ID != 0xe5b88f3fb835476dULL
+#error "a second, different gait table in one translation unit (each file may include one; for several gaits use a speed schedule, wingc gait schedule)"
+#endif
+#else
 #define GAIT_TABLE_H
+#define GAIT_TABLE_ID 0xe5b88f3fb835476dULL /* FNV-1a 64 of the table's contents */
 
 #ifndef TRIANGULAR_MODEL_HASH
 #error "gait table of model triangular: include the model header triangular.h before this table"

@@ -17,7 +17,8 @@ pub struct NativeSweep {
 /// Reads and checks the sweep file at `path` (its model relative to its folder).
 #[pyfunction]
 pub fn sweep_from_file(py: Python<'_>, path: PathBuf) -> PyResult<NativeSweep> {
-    let sweep = Sweep::from_file(&path).map_err(|e| report_error(py, e))?;
+    // compiling the model takes a while: off the GIL (a cluster worker keeps its heartbeat)
+    let sweep = interrupt::run(py, None, move || Sweep::from_file(&path))?.map_err(|e| report_error(py, e))?;
     Ok(NativeSweep { sweep })
 }
 
@@ -30,7 +31,9 @@ pub fn sweep_from_parts(
     model_name: &str,
     model_text: &str,
 ) -> PyResult<NativeSweep> {
-    let sweep = Sweep::from_parts(file_name, text, model_name, model_text).map_err(|e| report_error(py, e))?;
+    let parts = (file_name.to_string(), text.to_string(), model_name.to_string(), model_text.to_string());
+    let sweep = interrupt::run(py, None, move || Sweep::from_parts(&parts.0, &parts.1, &parts.2, &parts.3))?
+        .map_err(|e| report_error(py, e))?;
     Ok(NativeSweep { sweep })
 }
 
@@ -77,7 +80,9 @@ impl NativeSweep {
 
     /// The points with no current result under `out`, ascending.
     fn pending(&self, py: Python<'_>, out: PathBuf) -> PyResult<Vec<usize>> {
-        sweep::pending(&self.sweep, &out).map_err(|e| report_error(py, e))
+        // it reads and hashes every point file: off the GIL
+        let sweep = self.sweep.clone();
+        interrupt::run(py, None, move || sweep::pending(&sweep, &out))?.map_err(|e| report_error(py, e))
     }
 
     /// Writes a point's result (JSON text from `run_point`) atomically under `out`, after
@@ -108,7 +113,11 @@ impl NativeSweep {
     /// `(computed, reused, failed)`.
     fn run_local(&self, py: Python<'_>, out: PathBuf, jobs: usize) -> PyResult<(usize, usize, usize)> {
         let sweep = self.sweep.clone();
-        let r = interrupt::run(py, None, move || sweep::run_local(&sweep, &out, jobs, &|_, _| {}))?;
+        // Ctrl-C sets the flag: no further point starts, the worker pool winds down
+        let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = cancel.clone();
+        let r =
+            interrupt::run(py, Some(cancel), move || sweep::run_local(&sweep, &out, jobs, &|_, _| {}, Some(&flag)))?;
         let (run, _) = r.map_err(|e| report_error(py, e))?;
         Ok((run.computed, run.reused, run.failed))
     }

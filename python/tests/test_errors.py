@@ -33,6 +33,19 @@ def test_every_invalid_file_raises_model_error_with_the_cli_diagnostic(path):
         assert err.spans
 
 
+def test_a_model_error_survives_pickling(models):
+    # a process pool sends a worker's exception back pickled
+    import pickle
+
+    with pytest.raises(wingc.ModelError) as info:
+        wingc.load(CORPUS[0])
+    back = pickle.loads(pickle.dumps(info.value))
+    assert type(back) is wingc.ModelError
+    for field in ("message", "rendered", "diagnostics", "spans", "source_name"):
+        assert getattr(back, field) == getattr(info.value, field), field
+    assert str(back) == str(info.value)
+
+
 def test_other_bad_requests_are_python_exceptions(models):
     with pytest.raises(wingc.ModelError, match="no such file or built-in model"):
         wingc.load("no/such/model.wing")

@@ -48,6 +48,10 @@ def test_the_structured_operators_multiply_without_densifying(models):
         assert np.abs(op.matvec(x) - dense @ x).max() <= 1e-13 * scale
         assert np.abs(op.rmatvec(x) - dense.T @ x).max() <= 1e-13 * scale
         assert np.abs(op @ X - dense @ X).max() <= 1e-13 * np.abs(dense).max() * np.abs(X).sum()
+        # complex vectors (a gait's amplitudes) keep their imaginary parts
+        z = x + 1j * rng.standard_normal(m.n_theta)
+        assert np.iscomplexobj(op @ z)
+        assert np.abs(op @ z - dense @ z).max() <= 1e-13 * np.abs(dense).max() * np.abs(z).sum()
     # J0's core is O(n); the matrix it stands for is dense through the centre of mass
     assert m.J0.nnz < 10 * m.n_theta < np.count_nonzero(m.J0.to_dense())
     # scipy's solvers take the operators as they are: the lowest eigenvalues of J0 (SPD)

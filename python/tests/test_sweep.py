@@ -6,6 +6,7 @@ import os
 import pathlib
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -114,7 +115,9 @@ def test_an_interrupted_run_resumes_with_identical_results_and_a_changed_file_is
 
 @pytest.fixture
 def cluster():
-    distributed = pytest.importorskip("distributed")
+    # imported, not skipped when missing: CI installs it, and a skip would pass silently
+    import distributed
+
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as c, distributed.Client(c) as client:
         yield client
@@ -173,3 +176,45 @@ def test_a_surrogate_sweep_gives_the_surrogate_and_the_grid_optimum(tmp_path, mo
         gamma = dict(p["record"])["gait.gamma"]
         assert gamma == m.gait_optimal(search=(1.0, 50.0), surrogate=True).gamma
         assert abs(gamma / m.gait_optimal(search=(1.0, 50.0)).gamma - 1) <= 1e-9
+
+
+INTERRUPTED_CHILD = """
+import os, pathlib, signal, sys, threading, time
+import wingc.sweep
+path, out = sys.argv[1], pathlib.Path(sys.argv[2])
+points = lambda: len(list((out / "points").glob("*.json")))
+def interrupt():
+    while points() < 4:
+        time.sleep(0.01)
+    os.kill(os.getpid(), signal.SIGINT)
+threading.Thread(target=interrupt, daemon=True).start()
+try:
+    wingc.sweep.run(path, out=out, jobs=1)
+    print("finished", flush=True)
+    sys.exit(3)
+except KeyboardInterrupt:
+    # the point in flight may still land; after it, nothing more
+    time.sleep(1.0)
+    at = points()
+    time.sleep(2.0)
+    print(at, points(), (out / "sweep.json").exists(), flush=True)
+"""
+
+
+def test_ctrl_c_stops_a_local_sweep_and_it_resumes(tmp_path, models):
+    # 200 quick points: without the stop the pool would write dozens more in two seconds
+    path = tmp_path / "many.toml"
+    path.write_text(SWEEP.format(model=models["single"].name)
+                    .replace("l_b = { from = 0.12, to = 0.16, n = 3 }", "l_b = { from = 0.12, to = 0.16, n = 10 }")
+                    .replace("k = [5e-3, 6e-3]", "k = [4e-3, 5e-3, 6e-3, 7e-3, 8e-3]"))
+    (tmp_path / models["single"].name).write_text(models["single"].read_text())
+    assert wingc.sweep.load(path).n_points == 200
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-c", INTERRUPTED_CHILD, str(path), str(out)], capture_output=True,
+                       text=True, timeout=600, preexec_fn=default_ctrl_c)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+    at, later, table = r.stdout.split()
+    assert int(at) == int(later) < 200 and table == "False", r.stdout
+    # and the run resumes from the points that stayed
+    t = wingc.sweep.run(path, out=out, jobs=1)
+    assert (t.computed, t.reused) == (200 - int(at), int(at))

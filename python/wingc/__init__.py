@@ -45,6 +45,9 @@ def _convert(value: Any) -> Any:
     if isinstance(value, dict):
         return Record(value)
     if isinstance(value, list):
+        if value and all(isinstance(v, int) and not isinstance(v, bool) for v in value):
+            # indices and counts (JSON writes every float with a point): usable as indices
+            return np.asarray(value, dtype=np.int64)
         if value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
             return np.asarray(value, dtype=np.float64)
         if value and all(isinstance(v, list) for v in value):

@@ -24,6 +24,12 @@ class ModelError(Exception):
         self.spans: List[Tuple[int, int]] = [tuple(s) for s in spans]
         self.source_name: str = source_name
 
+    def __reduce__(self):
+        # pickled whole (a process pool sends errors back so): the default would call
+        # ModelError(text) alone
+        args = (self.message, self.rendered, json.dumps(self.diagnostics), self.spans, self.source_name)
+        return (type(self), args)
+
 
 class SolveError(RuntimeError):
     """A computation has no answer (an infeasible gait, a diverged simulation, ...)."""

@@ -22,6 +22,13 @@ def _embedding(mu: np.ndarray) -> sp.csc_array:
     return sp.vstack([sp.identity(n, format="csc"), sp.csc_array(mu.reshape(1, n))], format="csc")
 
 
+def _real_or_complex(x) -> np.ndarray:
+    """`x` as float64, or as complex128 when it is complex (a gait's amplitudes are): a
+    cast to float would drop the imaginary parts with only a warning."""
+    x = np.asarray(x)
+    return x.astype(np.complex128 if np.iscomplexobj(x) else np.float64, copy=False)
+
+
 class ComOperator(LinearOperator):
     """A matrix over theta kept as ``E^T C E`` with ``E = [I; mu^T]`` and a sparse core ``C``.
 
@@ -52,16 +59,15 @@ class ComOperator(LinearOperator):
         return y[:n] + (self.mu[:, None] * tail if y.ndim == 2 else self.mu * tail)
 
     def _matvec(self, x):
-        x = np.asarray(x, dtype=np.float64).reshape(-1)
+        x = _real_or_complex(x).reshape(-1)
         return self._restrict(self.core @ self._extend(x))
 
     def _rmatvec(self, x):
-        x = np.asarray(x, dtype=np.float64).reshape(-1)
+        x = _real_or_complex(x).reshape(-1)
         return self._restrict(self._core_t @ self._extend(x))
 
     def _matmat(self, x):
-        x = np.asarray(x, dtype=np.float64)
-        return self._restrict(self.core @ self._extend(x))
+        return self._restrict(self.core @ self._extend(_real_or_complex(x)))
 
     def _adjoint(self):
         return ComOperator(self.name + "^T", self._core_t, self.mu)

@@ -60,6 +60,7 @@ class NativeModel:
         amplitude_scale: float,
         initial_velocity: Optional[float],
         allow_foreign_gait: bool,
+        scheme: str,
     ) -> Tuple[str, List[str], List[List[float]]]:
         """(summary.json text, timeseries column names, columns)."""
 

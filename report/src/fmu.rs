@@ -216,6 +216,21 @@ pub fn read_schedule(
             }
         }
     }
+    // the hash matched, but the other fields are the file's word: a hand-edited name
+    // would reach C identifiers, and `header` file paths (an absolute one would be written
+    // outside the FMU's scratch directory), so both come from the model instead
+    if file.schedule.model != bil.parts.name || file.n_inputs != bil.n_inputs() {
+        return Err(ReportError::Invalid(format!(
+            "{}: the schedule names model `{}` with {} inputs, this model is `{}` with {}: make the \
+             schedule again with `wingc gait schedule`",
+            path.display(),
+            file.schedule.model,
+            file.n_inputs,
+            bil.parts.name,
+            bil.n_inputs()
+        )));
+    }
+    file.header = wing_compiler::emit::c::schedule_file_name(&bil.parts.name);
     file.real = "double".into();
     let header = crate::schedule::header_text(&file, bil.model_hash)?;
     Ok((file, header))

@@ -194,7 +194,6 @@ pub fn write_search(dir: &Path, rows: &[SearchRow], curve: (&[f64], &[f64])) -> 
     let mut out = OutputDir::create(dir)?;
     let doc =
         json!({"rows": rows, "verdict": search_verdict(rows), "gamma_curve": {"omega": curve.0, "gamma": curve.1}});
-    out.write_json("search.json", &doc)?;
     out.write_csv("search.csv", &search_table(rows))?;
     let w: Vec<f64> = rows.iter().map(|r| r.omega).collect();
     let e: Vec<f64> = rows.iter().map(|r| r.nonlinear_effort.unwrap_or(f64::NAN)).collect();
@@ -204,6 +203,8 @@ pub fn write_search(dir: &Path, rows: &[SearchRow], curve: (&[f64], &[f64])) -> 
     ];
     let title = "Effort to swim at v_y: bilinear optimum and nonlinear refinement";
     out.record_all(effort_plot(&out.path("effort_curve"), title, &series)?);
+    // the manifest last: a run cut short leaves no search.json beside stale files
+    out.write_json("search.json", &doc)?;
     Ok(out.files().to_vec())
 }
 

@@ -3,7 +3,7 @@
 //! gait, for `M = 1..count` (docs/placement.md).
 
 use super::gait::parse_range;
-use super::load::{bilinear_of, compile_text, read_source, Loaded, SourceError};
+use super::load::{bilinear_of, compile_text, Loaded};
 use super::model_args::{prepare, ModelArgs};
 use super::CliError;
 use clap::{ArgGroup, Args};
@@ -79,7 +79,7 @@ pub fn run(args: &PlaceArgs, color: bool) -> Result<(), CliError> {
     };
     let joints = match &args.candidates {
         None => geometry.actuated_joints(),
-        Some(sel) => candidate_joints(&args.model.model, &prepared.loaded, geometry, sel, color)?,
+        Some(sel) => candidate_joints(&prepared.loaded, geometry, sel, color)?,
     };
     let candidates =
         Candidates::new(geometry, joints, args.symmetric).map_err(|e| CliError::Failed(format!("candidates: {e}")))?;
@@ -123,7 +123,6 @@ pub fn run(args: &PlaceArgs, color: bool) -> Result<(), CliError> {
 /// replaced by `selection` (a mirror wing mirrors it), compiled; its actuated joints index
 /// the same lattice, which is checked.
 fn candidate_joints(
-    spec: &str,
     loaded: &Loaded,
     geometry: &Geometry,
     selection: &str,
@@ -139,10 +138,9 @@ fn candidate_joints(
     if selection.contains(['{', '}', '\n']) {
         return Err(CliError::Failed(format!("--candidates: `{selection}` is not an actuator selection")));
     }
-    let (file_name, text) = read_source(spec).map_err(|e| match e {
-        SourceError::Unreadable(e) => CliError::Failed(format!("cannot read `{spec}`: {e}")),
-        SourceError::Unknown => CliError::Failed(format!("no such file or built-in model: `{spec}`")),
-    })?;
+    // the text the spans index (with any --set applied), not the file read again: it may
+    // have changed since (under `wingc watch`), and the candidates need the same values
+    let (file_name, text) = (&loaded.file_name, &loaded.text);
     let mut edits: Vec<(usize, usize, String)> = Vec::new();
     for w in loaded.model.wings.iter().filter(|w| w.mirror_of.is_none()) {
         let span = w.spans.actuate;

@@ -55,7 +55,7 @@ pub struct RefineArgs {
     /// does not reach v_y.
     #[arg(long, default_value_t = 4, value_name = "N")]
     pub effort_levels: usize,
-    /// Grid points between consecutive bilinear minima of a --search.
+    /// Grid points between consecutive bilinear minima of a --search (at most 1000).
     #[arg(long, default_value_t = 1)]
     pub between: usize,
     /// Write gait.json (with `harmonics` and `refinement`), its arrays and figures, or with
@@ -71,6 +71,11 @@ pub struct RefineArgs {
 fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
     if args.harmonics == 0 || args.max_iterations == 0 || args.effort_levels == 0 {
         return Err(CliError::Usage("--harmonics, --max-iterations and --effort-levels must be at least 1".into()));
+    }
+    // each point is a whole nonlinear refinement: a thousand between two minima is already
+    // days of work, and far larger counts would overflow
+    if args.between > MAX_BETWEEN {
+        return Err(CliError::Usage(format!("--between may be at most {MAX_BETWEEN}, got {}", args.between)));
     }
     Ok(RefineOptions {
         basis: BasisSpec {
@@ -202,6 +207,9 @@ fn verdict(r: &Refinement, wrote: bool) -> Result<(), CliError> {
     }
     Ok(())
 }
+
+/// The most `--between` points a search refines between two minima.
+const MAX_BETWEEN: usize = 1000;
 
 /// The frequencies of a search: the bilinear local minima and `between` log-spaced points
 /// between consecutive ones, ascending, each with whether it is a minimum.

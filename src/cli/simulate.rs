@@ -225,7 +225,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     // bad settings are usage errors before anything is loaded
     settings.validate()?;
     if args.modes.is_some() && args.equations != Equations::Reduced {
-        return Err(CliError::Failed(MODES_NEED_REDUCED.into()));
+        return Err(CliError::Usage(MODES_NEED_REDUCED.into()));
     }
     let prep = prepare(&args.model, color)?;
     let gait = read_gait(&args.gait, &prep.bilinear)?;

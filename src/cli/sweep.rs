@@ -27,7 +27,7 @@ pub fn run(file: &Path, out: &Path, jobs: usize, quiet: bool) -> Result<(), CliE
         bar.set_position(done as u64);
     };
     let started = std::time::Instant::now();
-    let result = run_local(&sweep, out, jobs, &tick);
+    let result = run_local(&sweep, out, jobs, &tick, None);
     bar.finish_and_clear();
     let (run, _table) = result?;
     if !quiet {

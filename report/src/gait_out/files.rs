@@ -159,16 +159,15 @@ const OWNED_FILES: [&str; 21] = [
 /// Starts a gait directory: removes an earlier gait.json first, so that a run that fails
 /// half-way leaves no manifest describing files of two different results.
 pub fn begin(out: &OutputDir) -> Result<(), ReportError> {
-    remove_if_present(&out.path(MANIFEST))
+    Ok(out.remove_earlier(MANIFEST)?)
 }
 
 /// Ends a gait directory: removes the gait files an earlier result left that this one did
 /// not write (a basic gait written over a search has no curve), then writes gait.json.
 pub fn finish(out: &mut OutputDir, r: &GaitResult, sys: &GaitSystem, extra: &Annotations) -> Result<(), ReportError> {
     for name in OWNED_FILES {
-        let path = out.path(name);
-        if !out.files().contains(&path) {
-            remove_if_present(&path)?;
+        if !out.files().contains(&out.path(name)) {
+            out.remove_earlier(name)?;
         }
     }
     let extra = &with_limits(r, sys, extra)?;
@@ -178,15 +177,6 @@ pub fn finish(out: &mut OutputDir, r: &GaitResult, sys: &GaitSystem, extra: &Ann
         out.write_json(MANIFEST, &annotated_json(r, extra)?)?;
     }
     Ok(())
-}
-
-fn remove_if_present(path: &std::path::Path) -> Result<(), ReportError> {
-    match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            Err(ReportError::Failed(format!("cannot remove the earlier result's {}: {e}", path.display())))
-        }
-        _ => Ok(()),
-    }
 }
 
 /// The data files of `r` other than gait.json (see the module docs).

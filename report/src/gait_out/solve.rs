@@ -19,6 +19,9 @@ pub const DEFAULT_SEARCH_GRID: usize = wing_runtime::gait::search::DEFAULT_GRID;
 
 /// The fewest grid points a search accepts (a local minimum needs two neighbours).
 pub const MIN_SEARCH_GRID: usize = 3;
+/// The most grid points a search accepts: each is a Theorem-1 evaluation, so a million is
+/// already hours on the paper's model; far larger counts would not fit in memory.
+pub const MAX_SEARCH_GRID: usize = 1_000_000;
 
 /// Where to solve Theorem 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,8 +86,13 @@ pub fn solve_optimal_cancellable(
     opts: &SolveOptions,
     cancel: Option<Arc<AtomicBool>>,
 ) -> Result<GaitResult, ReportError> {
-    if opts.grid < MIN_SEARCH_GRID {
-        return Err(ReportError::Invalid(format!("--grid needs at least {MIN_SEARCH_GRID} points, got {}", opts.grid)));
+    // only a search uses the grid: at one frequency it is not looked at
+    let searching = matches!(target, Target::Search(_));
+    if searching && !(MIN_SEARCH_GRID..=MAX_SEARCH_GRID).contains(&opts.grid) {
+        return Err(ReportError::Invalid(format!(
+            "--grid needs {MIN_SEARCH_GRID} to {MAX_SEARCH_GRID} points, got {}",
+            opts.grid
+        )));
     }
     let result = match target {
         Target::At(w) => optimal_gait(sys, w, &opts.cost, opts.choice, Method::Auto)?,

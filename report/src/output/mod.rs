@@ -76,8 +76,14 @@ static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
 /// Writes `bytes` to `path` atomically: to a temporary file in the same
 /// directory, then renamed over `path`. Creates missing parent directories.
-/// On failure the temporary file is removed and `path` is left as it was.
+/// On failure the temporary file is removed and `path` is left as it was. A symbolic
+/// link is followed, and a replaced file keeps its permissions.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    // a symbolic link is followed (the file it names is replaced, the link kept), and the
+    // replaced file's permissions are kept
+    let resolved = fs::canonicalize(path).ok().filter(|_| fs::symlink_metadata(path).is_ok_and(|m| m.is_symlink()));
+    let path = resolved.as_deref().unwrap_or(path);
+    let permissions = fs::metadata(path).ok().map(|m| m.permissions());
     let file_name = path
         .file_name()
         .ok_or_else(|| OutputError::Data(format!("{}: not a file name", path.display())))?
@@ -97,6 +103,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         f.write_all(bytes).map_err(io_err(&tmp))?;
         f.flush().map_err(io_err(&tmp))?;
         drop(f);
+        if let Some(p) = &permissions {
+            fs::set_permissions(&tmp, p.clone()).map_err(io_err(&tmp))?;
+        }
         fs::rename(&tmp, path).map_err(io_err(path))
     })();
     if result.is_err() {
@@ -397,6 +406,17 @@ impl OutputDir {
     /// [`OutputDir::record`] the files the figure returns.
     pub fn path(&self, name: &str) -> PathBuf {
         self.root.join(name)
+    }
+
+    /// Removes `name` if an earlier run left it (nothing when it is absent). A run that
+    /// rewrites a directory removes its manifest first and writes it last, so a run cut
+    /// short leaves no manifest beside a mix of old and new files.
+    pub fn remove_earlier(&self, name: &str) -> Result<(), OutputError> {
+        let path = self.path(name);
+        match fs::remove_file(&path) {
+            Err(e) if e.kind() != io::ErrorKind::NotFound => Err(OutputError::Io { path, source: e }),
+            _ => Ok(()),
+        }
     }
 
     /// Records a file written by other means (a figure), once.

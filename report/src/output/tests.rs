@@ -146,6 +146,22 @@ fn output_dir_writes_atomically_and_records() {
     assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
 }
 
+#[cfg(unix)]
+#[test]
+fn an_atomic_write_follows_a_link_and_keeps_the_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let tmp = tempfile::tempdir().unwrap();
+    let real = tmp.path().join("model.wing");
+    fs::write(&real, "old").unwrap();
+    fs::set_permissions(&real, fs::Permissions::from_mode(0o640)).unwrap();
+    let link = tmp.path().join("link.wing");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    write_atomic(&link, b"new").unwrap();
+    assert!(fs::symlink_metadata(&link).unwrap().is_symlink(), "the link is kept");
+    assert_eq!(fs::read_to_string(&real).unwrap(), "new", "the file it names is replaced");
+    assert_eq!(fs::metadata(&real).unwrap().permissions().mode() & 0o777, 0o640);
+}
+
 #[test]
 fn failed_write_leaves_old_file_intact() {
     let tmp = tempfile::tempdir().unwrap();

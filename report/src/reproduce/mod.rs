@@ -117,6 +117,11 @@ fn default_k(name: &str) -> Result<f64, ReportError> {
 pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
     let mut p = Progress::new(STEPS + 2 * usize::from(deep));
     let mut dir = OutputDir::create(out)?;
+    // an earlier study's report goes first and this one's comes last, so a run cut short
+    // leaves no report beside a mix of old and new figures
+    for name in ["results.json", "report.md", "report.html"] {
+        dir.remove_earlier(name)?;
+    }
     let mut study = steps::Study::default();
 
     p.begin("calibrating the stiffness of the triangular model and its natural modes");
@@ -184,8 +189,8 @@ pub fn run(out: &Path, show_bar: bool, deep: bool) -> Result<(), ReportError> {
     // the report's own time is not in its table
     results.timing = p.timing.clone();
     results.timing.push(("total".into(), p.start.elapsed().as_secs_f64()));
-    dir.write_json("results.json", &results)?;
     report::write(&mut dir, &results)?;
+    dir.write_json("results.json", &results)?;
     p.done("report");
     println!("wrote {} files to {} in {:.1} s", dir.files().len(), out.display(), p.start.elapsed().as_secs_f64());
     println!("report: {}", dir.path("report.md").display());

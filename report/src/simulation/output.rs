@@ -212,6 +212,8 @@ pub fn write_run(
     geometry: &Geometry,
 ) -> Result<(Summary, Vec<PathBuf>), ReportError> {
     let mut out = OutputDir::create(dir)?;
+    // summary.json is the manifest: an earlier run's goes first, this run's comes last
+    out.remove_earlier("summary.json")?;
     let recorded = recorded_masses(geometry, &r.series.mass_ids);
     let table = series_table(r, &recorded);
     out.write_csv("timeseries.csv", &table)?;

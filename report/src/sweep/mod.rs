@@ -111,13 +111,17 @@ pub struct LocalRun {
 
 /// Runs every pending point of `sweep` on `jobs` threads (0: all cores), writing each
 /// point's result as it finishes, then the table and figures. `progress(done, total)` is
-/// called as points finish.
+/// called as points finish. Once `cancel` is set (from another thread: the Python
+/// package's Ctrl-C) no further point starts, the finished ones stay, and the run ends
+/// with an error instead of the table.
 pub fn run_local(
     sweep: &Sweep,
     out: &Path,
     jobs: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
+    cancel: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<(LocalRun, SweepTable), ReportError> {
+    let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
     let todo = pending(sweep, out)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -127,6 +131,9 @@ pub fn run_local(
     let results: Vec<Result<(), ReportError>> = pool.install(|| {
         todo.par_iter()
             .map(|&i| {
+                if cancelled() {
+                    return Ok(());
+                }
                 let r = run_point(sweep, i);
                 write_point(out, &r)?;
                 progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, todo.len());
@@ -135,6 +142,9 @@ pub fn run_local(
             .collect()
     });
     results.into_iter().collect::<Result<Vec<()>, _>>()?;
+    if cancelled() {
+        return Err(ReportError::Failed("the sweep was interrupted; run it again to resume".into()));
+    }
     let table = finish(sweep, out)?;
     let n_points = sweep.spec.n_points();
     let failed = table.points.iter().filter(|p| p.status != "ok").count();

@@ -79,6 +79,12 @@ pub fn harmonic_shapes(
     let sys = wing_runtime::gait::GaitSystem::new(bil).map_err(|e| ReportError::Failed(e.to_string()))?;
     let mut out = Vec::with_capacity(higher.len());
     for (h, z) in higher {
+        if h > scene::MAX_VIEW_HARMONIC {
+            return Err(ReportError::Failed(format!(
+                "the gait has a harmonic of order {h}; a view samples at most order {}",
+                scene::MAX_VIEW_HARMONIC
+            )));
+        }
         if h == 0 || z.len() != sys.n_inputs {
             return Err(ReportError::Failed(format!(
                 "the gait's harmonic of order {h} has {} inputs; the model `{}` has {} actuators and \

@@ -18,6 +18,9 @@ pub const DEFAULT_KEYS: usize = 64;
 
 /// Keyed intervals per period of the highest harmonic of a gait, at least.
 pub const KEYS_PER_HARMONIC_PERIOD: usize = 16;
+/// The highest harmonic order a view samples: its keys grow with the order (1,024 a
+/// period at this one), so a hand-edited order of a million is refused, not allocated.
+pub const MAX_VIEW_HARMONIC: usize = 64;
 
 /// With the automatic exaggeration, the largest displacement over the period is this
 /// fraction of the longest wing span.
@@ -375,6 +378,12 @@ impl ViewScene {
             )));
         }
         let highest = basis.orders.iter().copied().max().unwrap_or(1);
+        if highest > MAX_VIEW_HARMONIC {
+            return Err(ReportError::Invalid(format!(
+                "{} has a harmonic of order {highest}; a view samples at most order {MAX_VIEW_HARMONIC}",
+                basis.title
+            )));
+        }
         let keys = opts.keys * (KEYS_PER_HARMONIC_PERIOD * highest).div_ceil(opts.keys).max(1);
         let n_keys = if at_rest { 0 } else { keys + 1 };
         let times: Vec<f64> = (0..n_keys).map(|j| basis.period * j as f64 / keys as f64).collect();
