@@ -390,6 +390,26 @@ fn simulate_writes_series_summary_and_plot() {
         assert!(std::fs::metadata(sdir.join(f)).map(|m| m.len() > 1000).unwrap_or(false), "{f}");
     }
     assert_figure(&sdir, "velocity");
+    // --record-every thins the series, not the summary's means (the stepper's own sums)
+    let run = |every: &str, periods: &str, steps: &str, out: &Path| {
+        let g = gait.to_str().expect("utf-8");
+        let common = ["simulate", "triangular", "--gait", g, "--model", "reduced", "--amplitude-scale", "0.5"];
+        let rest =
+            ["--periods", periods, "--steps-per-period", steps, "--average-periods", "1", "--record-every", every];
+        let mut args: Vec<&str> = common.iter().chain(&rest).copied().collect();
+        args.extend(["--out", out.to_str().expect("utf-8"), "--json"]);
+        wingc(&args)
+    };
+    let thin = tmp.path().join("thin");
+    let thinned = json(&run("5", "3", "60", &thin));
+    assert_eq!(thinned["mean_velocity"], summary["mean_velocity"]);
+    assert_eq!(csv(&thin.join("timeseries.csv")).1.len(), 3 * 60 / 5 + 1);
+    // a series past the row limit is refused before any work, naming the N that fits
+    let long = tmp.path().join("long");
+    let o = run("1", "100", "20000", &long);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--record-every 3"), "{}", stderr(&o));
+    assert!(!long.exists());
     // the recorded masses are named by wing and station, and summary.json says which they are
     assert_eq!(h[10..], ["z_right_root", "z_right_tip", "z_left_root", "z_left_tip"]);
     let recorded = summary["recorded"].as_array().expect("recorded");

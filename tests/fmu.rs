@@ -160,7 +160,10 @@ fn the_glue_compiles_with_strict_flags() {
         assert!(out.status.success(), "{version:?}:\n{}", String::from_utf8_lossy(&out.stderr));
         // every function of the standard is exported
         let nm = Command::new("nm").args(["-D", "--defined-only"]).arg(dir.path().join("fmu.so")).output();
-        if let Some(nm) = nm.ok().filter(|o| o.status.success()) {
+        let nm = nm.ok().filter(|o| o.status.success());
+        // CI sets WINGC_REQUIRE_GCC: there binutils' nm must run, not be skipped
+        assert!(nm.is_some() || std::env::var_os("WINGC_REQUIRE_GCC").is_none(), "nm -D did not run");
+        if let Some(nm) = nm {
             let syms = String::from_utf8_lossy(&nm.stdout).into_owned();
             let header = match version {
                 FmiVersion::Fmi3 => include_str!("../compiler/src/emit/fmi/headers/fmi3Functions.h"),

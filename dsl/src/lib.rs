@@ -84,6 +84,20 @@ fn model_name(ev: &mut eval::Evaluator<'_, '_>, parsed: &parse::Parsed, source: 
             } else {
                 name = Some(id.name.clone());
             }
+            if let Some(suffix) = reserved_suffix(&id.name) {
+                let base = &id.name[..id.name.len() - suffix.len()];
+                ev.report(
+                    Diagnostic::new(
+                        format!("the model name `{}` ends in `{suffix}`", id.name),
+                        id.span,
+                        "reserved ending",
+                    )
+                    .with_note(format!(
+                        "help: the generated C names model `{base}`'s own files and identifiers so \
+                             (`{base}{suffix}.h`, `{base}{suffix}_...`), and the two would clash: choose another name"
+                    )),
+                );
+            }
         }
     }
     if name.is_none() && !parsed.broken_keywords.iter().any(|b| b == "model") {
@@ -93,6 +107,15 @@ fn model_name(ev: &mut eval::Evaluator<'_, '_>, parsed: &parse::Parsed, source: 
         );
     }
     name
+}
+
+/// The endings the generated code gives another model's files and identifiers (its plant,
+/// state-space model, speed schedule and data file), which a model's own name may not have.
+pub const RESERVED_MODEL_SUFFIXES: [&str; 4] = ["_plant", "_ss", "_schedule", "_data"];
+
+/// The reserved ending `name` has after a non-empty base, if any.
+fn reserved_suffix(name: &str) -> Option<&'static str> {
+    RESERVED_MODEL_SUFFIXES.into_iter().find(|s| name.len() > s.len() && name.ends_with(s))
 }
 
 /// A wing as declared: its name, its evaluated block (`None` when it failed or is a mirror), and the mirrored wing.

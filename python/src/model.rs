@@ -222,7 +222,7 @@ impl NativeModel {
     /// `bilinear` or `nonlinear`): `(summary_json, columns, values)` with `summary.json`'s
     /// object and the time series column by column (timeseries.csv's columns). `scheme` is
     /// the time step, `midpoint` or `sdirk2` (docs/simulate.md#time-stepping).
-    #[pyo3(signature = (gait_json, equations, periods, steps_per_period, average_periods, amplitude_scale, initial_velocity, allow_foreign_gait, scheme))]
+    #[pyo3(signature = (gait_json, equations, periods, steps_per_period, average_periods, amplitude_scale, initial_velocity, allow_foreign_gait, scheme, record_every))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of `wingc simulate`
     fn simulate(
         &self,
@@ -236,6 +236,7 @@ impl NativeModel {
         initial_velocity: Option<f64>,
         allow_foreign_gait: bool,
         scheme: &str,
+        record_every: usize,
     ) -> PyResult<(String, Vec<String>, Vec<Vec<f64>>)> {
         let scheme: wing_runtime::simulate::Scheme = scheme.parse().map_err(PyValueError::new_err)?;
         let kind = match equations {
@@ -252,7 +253,7 @@ impl NativeModel {
             average_periods,
             amplitude_scale,
             initial_velocity,
-            record_every: 1,
+            record_every,
             scheme,
         };
         settings.validate().map_err(|e| report_error(py, e))?;

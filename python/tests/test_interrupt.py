@@ -29,6 +29,14 @@ CHILD = textwrap.dedent(
         m.gait_optimal(search=(0.5, 200.0), grid=200000)
     except KeyboardInterrupt:
         print("interrupted", flush=True)
+        # the search itself stopped (its cancel flag), not only the wait for it: over the
+        # next second this process burns (almost) no CPU; a search still running in the
+        # background would burn a whole core
+        import time
+        time.sleep(0.2)
+        before = time.process_time()
+        time.sleep(1.0)
+        print("idle", time.process_time() - before < 0.5, flush=True)
         sys.exit(0)
     print("finished", flush=True)
     sys.exit(3)
@@ -43,4 +51,4 @@ def test_ctrl_c_interrupts_a_long_search():
         [sys.executable, "-c", CHILD], capture_output=True, text=True, timeout=300, preexec_fn=default_ctrl_c
     )
     assert r.returncode == 0, (r.stdout, r.stderr)
-    assert r.stdout.splitlines() == ["ticks 20", "interrupted"], r.stdout
+    assert r.stdout.splitlines() == ["ticks 20", "interrupted", "idle True"], r.stdout

@@ -99,10 +99,13 @@ def test_an_interrupted_run_resumes_with_identical_results_and_a_changed_file_is
     proc.send_signal(signal.SIGINT)
     proc.wait()
     done = len(list((part / "points").glob("*.json")))
-    assert proc.returncode != 0 and 4 <= done < 24, (proc.returncode, done)
-    # nothing half-written: every point file present is complete
+    # 130: wingc's own Ctrl-C handler ran (it removes the temporaries of the writes in
+    # progress), not the default action
+    assert proc.returncode == 130 and 4 <= done < 24, (proc.returncode, done)
+    # nothing half-written: every point file present is complete, and no temporary stays
     for text in point_files(part).values():
         json.loads(text)
+    assert not [p.name for p in part.rglob("*") if p.name.endswith(".tmp")]
     out = run_cli("sweep", sweep_file, "--out", part, "--jobs", "2").stdout
     assert f"{24 - done} computed, {done} already finished" in out
     assert point_files(part) == point_files(full)

@@ -363,10 +363,11 @@ class Model:
     def simulate(self, gait: Union[Gait, str, os.PathLike], model: str = "nonlinear", *, periods: int = 10,
                  steps_per_period: int = 200, average_periods: int = 2, amplitude_scale: float = 1.0,
                  initial_velocity: Optional[float] = None, allow_foreign_gait: bool = False,
-                 scheme: str = "midpoint") -> Simulation:
+                 scheme: str = "midpoint", record_every: int = 1) -> Simulation:
         """Drives the ``reduced``, ``bilinear`` or ``nonlinear`` equations with a gait (a
         :class:`Gait` or a gait.json path) for ``periods`` periods (``wingc simulate``).
-        ``scheme`` is the time step, ``"midpoint"`` or the L-stable ``"sdirk2"``
+        ``record_every`` keeps every N-th step in the series (``--record-every``; a series
+        holds at most a million rows). ``scheme`` is the time step, ``"midpoint"`` or the L-stable ``"sdirk2"``
         (``--scheme``). A gait solved for another model or other tunables is refused unless
         ``allow_foreign_gait``."""
         if isinstance(gait, Gait):
@@ -376,7 +377,7 @@ class Model:
                 text = f.read()
         summary, names, columns = self._native.simulate(
             text, model, periods, steps_per_period, average_periods, amplitude_scale, initial_velocity,
-            allow_foreign_gait, scheme)
+            allow_foreign_gait, scheme, record_every)
         series = {n: np.asarray(c, dtype=np.float64) for n, c in zip(names, columns)}
         return Simulation(json.loads(summary), series)
 

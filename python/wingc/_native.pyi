@@ -61,6 +61,7 @@ class NativeModel:
         initial_velocity: Optional[float],
         allow_foreign_gait: bool,
         scheme: str,
+        record_every: int,
     ) -> Tuple[str, List[str], List[List[float]]]:
         """(summary.json text, timeseries column names, columns)."""
 

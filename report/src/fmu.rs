@@ -72,9 +72,22 @@ pub fn c_compiler() -> String {
 /// A scratch directory removed on drop.
 struct Scratch(PathBuf);
 
+impl Scratch {
+    /// The directory `dir`, created, and removed when dropped or when the process is
+    /// interrupted ([`crate::output::remove_temporaries`]).
+    fn new(dir: PathBuf) -> Result<Scratch, ReportError> {
+        crate::output::register_temporary(&dir);
+        let scratch = Scratch(dir);
+        std::fs::create_dir_all(&scratch.0)
+            .map_err(|e| ReportError::Failed(format!("{}: {e}", scratch.0.display())))?;
+        Ok(scratch)
+    }
+}
+
 impl Drop for Scratch {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
+        crate::output::forget_temporary(&self.0);
     }
 }
 
@@ -86,8 +99,7 @@ pub fn compile_binary(files: &[FmuFile], version: FmiVersion, cc: &str) -> Resul
         std::process::id(),
         std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos())
     ));
-    std::fs::create_dir_all(&dir).map_err(|e| ReportError::Failed(format!("{}: {e}", dir.display())))?;
-    let scratch = Scratch(dir);
+    let scratch = Scratch::new(dir)?;
     for f in files.iter().filter(|f| f.path.starts_with("sources/")) {
         let path = scratch.0.join(&f.path["sources/".len()..]);
         std::fs::write(&path, &f.bytes).map_err(|e| ReportError::Failed(format!("{}: {e}", path.display())))?;

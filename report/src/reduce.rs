@@ -126,12 +126,17 @@ pub fn write_reduce_dir(
     let mut arrays = vec![red.basis.array()];
     arrays.extend(red.matrices.arrays());
     let mut out = OutputDir::create(dir)?;
-    out.write_json("accuracy.json", rep)?;
+    // the JSON files describe the arrays: an earlier run's go first, this run's come after
+    // the arrays
+    for name in ["accuracy.json", "reduced.json"] {
+        out.remove_earlier(name)?;
+    }
     out.write_csv("accuracy.csv", &accuracy_table(&rep.accuracy))?;
     let names: Vec<String> = arrays.iter().map(|a| format!("{}.npy", a.name)).collect();
     for (a, name) in arrays.iter().zip(&names) {
         out.write_npy(name, &a.shape, &a.data)?;
     }
+    out.write_json("accuracy.json", rep)?;
     out.write_json("reduced.json", &ReducedJson { model: &rep.model, reduction: &rep.reduction, arrays: names })?;
     plant.write(&mut out)?;
     Ok(out.files().to_vec())

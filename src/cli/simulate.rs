@@ -63,6 +63,10 @@ pub struct SimulateArgs {
     /// Time steps per period.
     #[arg(long, default_value_t = 200)]
     pub steps_per_period: usize,
+    /// Keep every N-th step in the time series (1: every step); a long run needs it, since
+    /// the series is held in memory (at most a million rows).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub record_every: usize,
     /// The time-stepping rule: `midpoint` (energy-exact for the quadratic energy of the
     /// reduced and bilinear models) or `sdirk2` (L-stable: damps the lattice modes a step
     /// does not resolve; docs/simulate.md#time-stepping). Default: `sdirk2` for the periodic
@@ -219,7 +223,7 @@ pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
         average_periods: args.average_periods,
         amplitude_scale: args.amplitude_scale,
         initial_velocity: args.initial_velocity,
-        record_every: 1,
+        record_every: args.record_every,
         scheme: args.scheme.unwrap_or_else(|| default_scheme(args.equations, args.periodic)),
     };
     // bad settings are usage errors before anything is loaded

@@ -446,6 +446,8 @@ pub fn table(c: &Convergence) -> String {
 /// value against `d`; the relative error to the estimate on log-log axes) into `dir`.
 pub fn write(dir: &Path, c: &Convergence) -> Result<Vec<std::path::PathBuf>, ReportError> {
     let mut out = OutputDir::create(dir)?;
+    // converge.json is the manifest: an earlier one goes first, this one comes last
+    out.remove_earlier("converge.json")?;
     let d: Vec<f64> = c.levels.iter().map(|l| l.d).collect();
     let mut table = crate::output::Table::new().column("d", d.clone());
     for e in &c.estimates {

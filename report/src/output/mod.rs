@@ -21,6 +21,7 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 /// Why writing (or reading back) a result file failed.
 #[derive(Debug)]
@@ -74,6 +75,38 @@ fn io_err(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
 /// Distinguishes temporary files of concurrent writers in one process.
 static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
+/// The temporary files and directories in use now, for [`remove_temporaries`].
+static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Records a temporary file or directory in use (until [`forget_temporary`]), so that an
+/// interrupted process can remove it.
+pub fn register_temporary(path: &Path) {
+    TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner()).push(path.to_path_buf());
+}
+
+/// The temporary `path` is renamed into place or removed: no longer [`remove_temporaries`]'.
+pub fn forget_temporary(path: &Path) {
+    let mut t = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(i) = t.iter().position(|p| p == path) {
+        t.swap_remove(i);
+    }
+}
+
+/// Removes every temporary file and directory in use. The command line calls it from its
+/// Ctrl-C handler just before it exits, so an interrupted run leaves no temporaries behind
+/// (result files are written to a temporary name and renamed, so none is half-written).
+pub fn remove_temporaries() {
+    let paths = std::mem::take(&mut *TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner()));
+    for p in paths {
+        // best effort: the process is ending, and a path already renamed is gone anyway
+        if p.is_dir() {
+            let _ = fs::remove_dir_all(&p);
+        } else {
+            let _ = fs::remove_file(&p);
+        }
+    }
+}
+
 /// Writes `bytes` to `path` atomically: to a temporary file in the same
 /// directory, then renamed over `path`. Creates missing parent directories.
 /// On failure the temporary file is removed and `path` is left as it was. A symbolic
@@ -98,6 +131,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     // (a rename across file systems is a copy, not atomic).
     let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
     let tmp = dir.join(format!(".{file_name}.{}.{n}.tmp", std::process::id()));
+    register_temporary(&tmp);
     let result = (|| {
         let mut f = fs::File::create(&tmp).map_err(io_err(&tmp))?;
         f.write_all(bytes).map_err(io_err(&tmp))?;
@@ -112,6 +146,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         // Best effort: the error that matters is the one being returned.
         let _ = fs::remove_file(&tmp);
     }
+    forget_temporary(&tmp);
     result
 }
 

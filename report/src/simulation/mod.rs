@@ -18,6 +18,9 @@ use wing_runtime::BilinearModel;
 
 /// The fewest time steps per period the implicit midpoint rule is run with.
 pub const MIN_STEPS_PER_PERIOD: usize = 4;
+/// The most rows a time series may keep: it is held in memory, and written as CSV and
+/// NPY (a million rows of the default columns is a few hundred MB).
+pub const MAX_RECORDED_ROWS: usize = 1_000_000;
 
 /// Simulation settings of a run.
 #[derive(Clone, Copy, Debug)]
@@ -65,10 +68,21 @@ impl Settings {
             )));
         }
         let limit = wing_runtime::simulate::MAX_STEPS;
-        if s.periods.checked_mul(s.steps_per_period).is_none_or(|n| n > limit) {
+        let Some(steps) = s.periods.checked_mul(s.steps_per_period).filter(|&n| n <= limit) else {
             return Err(ReportError::Invalid(format!(
                 "--periods x --steps-per-period is more than the {limit} steps a run may take (got {} x {})",
                 s.periods, s.steps_per_period
+            )));
+        };
+        if s.record_every == 0 {
+            return Err(ReportError::Invalid("--record-every must be at least 1".into()));
+        }
+        let rows = steps / s.record_every + 1;
+        if rows > MAX_RECORDED_ROWS {
+            let every = steps / MAX_RECORDED_ROWS + 1;
+            return Err(ReportError::Invalid(format!(
+                "the time series would keep {rows} rows, more than {MAX_RECORDED_ROWS}: keep every {every}-th \
+                 step with --record-every {every}"
             )));
         }
         Ok(())
@@ -190,12 +204,25 @@ mod tests {
             Settings { amplitude_scale: -1.0, ..ok },
             Settings { initial_velocity: Some(f64::NAN), ..ok },
             // more steps than a run may take, and a product that would wrap
-            Settings { periods: 2, steps_per_period: wing_runtime::simulate::MAX_STEPS / 2 + 1, ..ok },
+            Settings {
+                periods: 2,
+                steps_per_period: wing_runtime::simulate::MAX_STEPS / 2 + 1,
+                record_every: 1000,
+                ..ok
+            },
             Settings { periods: usize::MAX / 2, steps_per_period: 4, ..ok },
+            // a series longer than memory should hold, and no series at all
+            Settings { periods: 2, steps_per_period: MAX_RECORDED_ROWS / 2, ..ok },
+            Settings { record_every: 0, ..ok },
         ] {
             assert!(matches!(bad.validate(), Err(ReportError::Invalid(_))), "{bad:?}");
         }
-        let most = Settings { periods: 2, steps_per_period: wing_runtime::simulate::MAX_STEPS / 2, ..ok };
-        assert!(most.validate().is_ok(), "exactly the limit is allowed");
+        let most =
+            Settings { periods: 2, steps_per_period: wing_runtime::simulate::MAX_STEPS / 2, record_every: 1000, ..ok };
+        assert!(most.validate().is_ok(), "exactly the step limit is allowed");
+        let longest = Settings { periods: 2, steps_per_period: (MAX_RECORDED_ROWS - 1) / 2, ..ok };
+        assert!(longest.validate().is_ok(), "exactly the row limit is allowed");
+        let hint = Settings { periods: 2, steps_per_period: MAX_RECORDED_ROWS, ..ok }.validate();
+        assert!(hint.is_err_and(|e| e.to_string().contains("--record-every 3")));
     }
 }

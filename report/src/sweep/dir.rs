@@ -24,7 +24,10 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
 fn finished(sweep: &Sweep, out: &Path, index: usize) -> Option<PointResult> {
     let text = std::fs::read_to_string(point_path(out, index)).ok()?;
     let r: PointResult = serde_json::from_str(&text).ok()?;
-    (r.index == index && r.point_hash == point_hash(sweep, index)).then_some(r)
+    // the hash names the point; the lengths are checked too, since the table indexes them
+    // (a hand-edited file with the right hash is then computed again, not trusted)
+    let shaped = r.params.len() == sweep.spec.axes.len() && r.record.len() == sweep.spec.record.len();
+    (r.index == index && r.point_hash == point_hash(sweep, index) && shaped).then_some(r)
 }
 
 /// The points of `sweep` with no current result under `out` (missing, unreadable, or
@@ -111,6 +114,8 @@ pub fn finish(sweep: &Sweep, out: &Path) -> Result<SweepTable, ReportError> {
             missing[0]
         )));
     }
+    // sweep.json is the manifest: an earlier one goes before the table is rewritten
+    remove_if_present(&out.join("sweep.json"))?;
     let mut columns = vec!["index".to_string()];
     columns.extend(spec.axes.iter().map(|a| a.name.clone()));
     columns.push("ok".into());
@@ -161,6 +166,10 @@ fn heat_maps(sweep: &Sweep, out: &Path, points: &[PointResult]) -> Result<(), Re
     for (k, name) in spec.record.iter().enumerate() {
         let values: Vec<f64> = points.iter().map(|p| number(&p.record[k].1)).collect();
         if !values.iter().any(|v| v.is_finite()) {
+            // no map for this record: not an earlier sweep's either
+            for ext in ["svg", "png"] {
+                remove_if_present(&out.join(format!("heatmap-{name}.{ext}")))?;
+            }
             continue;
         }
         let model = Path::new(&sweep.model_name).file_stem().map(|s| s.to_string_lossy().into_owned());
@@ -177,4 +186,12 @@ fn heat_maps(sweep: &Sweep, out: &Path, points: &[PointResult]) -> Result<(), Re
         heat_map(&out.join(format!("heatmap-{name}")), &h)?;
     }
     Ok(())
+}
+
+/// Removes `path` if an earlier run left it.
+fn remove_if_present(path: &Path) -> Result<(), ReportError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io(path)(e)),
+        _ => Ok(()),
+    }
 }

@@ -154,13 +154,17 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
             "bilinear" => ModelKind::Bilinear,
             _ => ModelKind::Nonlinear,
         };
+        let (periods, steps_per_period) =
+            (periods.unwrap_or(spec::DEFAULT_PERIODS), steps_per_period.unwrap_or(spec::DEFAULT_STEPS_PER_PERIOD));
         let settings = Settings {
-            periods: periods.unwrap_or(spec::DEFAULT_PERIODS),
-            steps_per_period: steps_per_period.unwrap_or(spec::DEFAULT_STEPS_PER_PERIOD),
+            periods,
+            steps_per_period,
             average_periods: average_periods.unwrap_or(spec::DEFAULT_AVERAGE_PERIODS),
             amplitude_scale: 1.0,
             initial_velocity: None,
-            record_every: 1,
+            // a point keeps only the summary (its means come from the stepper's own sums):
+            // the series is thinned only where it would pass the row limit
+            record_every: periods.saturating_mul(steps_per_period) / crate::simulation::MAX_RECORDED_ROWS + 1,
             scheme: wing_runtime::simulate::Scheme::Midpoint,
         };
         let run = simulation::run_one(kind, bil, &gait, &settings).map_err(|e| e.to_string())?;
