@@ -11,20 +11,7 @@ fn a_schedule_writes_json_and_header_with_provenance() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("s");
     let o = out.to_str().expect("utf-8");
-    let printed = json(&wingc(&[
-        "gait",
-        "schedule",
-        "triangular",
-        "--speeds",
-        "0.1..0.4",
-        "--n",
-        "4",
-        "--omega",
-        "4",
-        "--out",
-        o,
-        "--json",
-    ]));
+    let printed = json(&wingc(&[&common::SMALL_SCHEDULE[..], &[o, "--json"]].concat()));
     let file = read_json(&out.join("schedule.json"));
     assert_eq!(printed, file, "--json prints schedule.json");
     assert_eq!(file["model"], "triangular");

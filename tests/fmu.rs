@@ -4,6 +4,8 @@
 //! cannot export, and a missing C compiler leaves no file. (FMPy's validation and the
 //! comparisons with `wingc simulate` are the pytest suite `tests/fmi`, run by `.ci/run`.)
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
@@ -398,22 +400,7 @@ fn wingc_fmu_refuses_what_it_cannot_export() {
 fn a_schedule_s_own_names_are_not_trusted() {
     let dir = tempfile::tempdir().expect("tempdir");
     let s = dir.path().join("s");
-    let r = wingc(
-        &[
-            "gait",
-            "schedule",
-            "triangular",
-            "--speeds",
-            "0.1..0.4",
-            "--n",
-            "4",
-            "--omega",
-            "4",
-            "--out",
-            s.to_str().expect("utf-8"),
-        ],
-        None,
-    );
+    let r = wingc(&[&common::SMALL_SCHEDULE[..], &[s.to_str().expect("utf-8")]].concat(), None);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let path = s.join("schedule.json");
     let original: serde_json::Value =

@@ -35,3 +35,8 @@ pub fn num(v: &Value) -> f64 {
 pub fn read_json(p: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(p).expect("file")).expect("JSON")
 }
+
+/// `wingc gait schedule` of the triangular model over a small grid (4 speeds at one
+/// frequency), up to its `--out` flag: the schedule the schedule and FMU tests share.
+pub const SMALL_SCHEDULE: [&str; 10] =
+    ["gait", "schedule", "triangular", "--speeds", "0.1..0.4", "--n", "4", "--omega", "4", "--out"];
