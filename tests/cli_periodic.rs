@@ -115,12 +115,13 @@ fn periodic_state_on_a_reduced_model() {
     let (v24, v) = (num(&written, "mean_velocity"), num(&full, "mean_velocity"));
     assert!((v24 / v - 1.0).abs() < 0.01, "R = 24: {v24} m/s, full coordinates {v} m/s");
     assert_eq!(num(&written, "effort"), num(&full, "effort"), "the same input");
-    // bad sizes and equations: exit 1, nothing written
+    // bad sizes (exit 1: checked against the model) and flags that do not go together
+    // (exit 2): nothing written
     let never = tmp.path().join("never");
-    for (r, eq) in [("0", "reduced"), ("404", "reduced"), ("24", "bilinear")] {
+    for (r, eq, want) in [("0", "reduced", 1), ("404", "reduced", 1), ("24", "bilinear", 2)] {
         let args = ["simulate", "triangular", "--gait", &g, "--model", eq, "--periodic", "--modes", r];
         let o = wingc(&[&args[..], &["--out", never.to_str().expect("utf-8")]].concat());
-        assert_eq!(code(&o), 1, "--modes {r} --model {eq}: {}", stderr(&o));
+        assert_eq!(code(&o), want, "--modes {r} --model {eq}: {}", stderr(&o));
         assert!(!never.exists(), "nothing written");
     }
 }
