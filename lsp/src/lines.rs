@@ -1,4 +1,7 @@
 //! Byte offsets <-> LSP positions (0-based line, UTF-16 code units, the protocol's default).
+//!
+//! The protocol breaks lines at `\n`, `\r\n` and a lone `\r`; none of them is a
+//! character of the line it ends.
 
 use lsp_types::{Position, Range};
 use wing_dsl::model::Span;
@@ -12,8 +15,15 @@ pub struct LineIndex {
 impl LineIndex {
     /// The index of `text`.
     pub fn new(text: &str) -> Self {
+        let bytes = text.as_bytes();
         let mut starts = vec![0];
-        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        for (i, &b) in bytes.iter().enumerate() {
+            // a `\r` before a `\n` is half of a CRLF: the `\n` ends that line
+            let breaks = b == b'\n' || (b == b'\r' && bytes.get(i + 1) != Some(&b'\n'));
+            if breaks {
+                starts.push(i + 1);
+            }
+        }
         LineIndex { starts }
     }
 
@@ -24,7 +34,7 @@ impl LineIndex {
             offset -= 1;
         }
         let line = self.starts.partition_point(|&s| s <= offset) - 1;
-        // an offset at a CRLF's `\r` or `\n` is the end of its line
+        // an offset at a line break (either byte of a CRLF) is the end of its line
         let offset = offset.min(self.line_end(text, line));
         let col: usize = text[self.starts[line]..offset].chars().map(char::len_utf16).sum();
         Position { line: line as u32, character: col as u32 }
@@ -44,12 +54,14 @@ impl LineIndex {
         end
     }
 
-    /// Where line `line` (which exists) ends: before its `\n`, and before the `\r` of a
-    /// CRLF, which the protocol counts as the line break, not as a character of the line.
+    /// Where line `line` (which exists) ends: before its line break (`\n`, `\r\n` or
+    /// `\r`), which the protocol does not count as a character of the line.
     fn line_end(&self, text: &str, line: usize) -> usize {
-        let end = self.starts.get(line + 1).map_or(text.len(), |&e| e.saturating_sub(1));
+        let Some(&next) = self.starts.get(line + 1) else { return text.len() };
         let bytes = text.as_bytes();
-        let crlf = end > self.starts[line] && bytes.get(end) == Some(&b'\n') && bytes[end - 1] == b'\r';
+        // `next` follows a break byte; a `\n` may have a `\r` before it on the same line
+        let end = next - 1;
+        let crlf = bytes[end] == b'\n' && end > self.starts[line] && bytes[end - 1] == b'\r';
         if crlf {
             end - 1
         } else {
@@ -94,8 +106,16 @@ mod tests {
         }
         assert_eq!(idx.position(text, 4), Position { line: 1, character: 0 });
         assert_eq!(idx.position(text, text.len()), Position { line: 2, character: 0 });
-        // a lone `\r` inside a line is a character
-        let lone = "a\rb\n";
-        assert_eq!(LineIndex::new(lone).position(lone, 3), Position { line: 0, character: 3 });
+        // a lone `\r` breaks the line too
+        let lone = "a\rb\n\r\rc";
+        let idx = LineIndex::new(lone);
+        assert_eq!(idx.position(lone, 1), Position { line: 0, character: 1 });
+        assert_eq!(idx.position(lone, 2), Position { line: 1, character: 0 });
+        assert_eq!(idx.position(lone, 3), Position { line: 1, character: 1 });
+        assert_eq!(idx.position(lone, 5), Position { line: 3, character: 0 });
+        assert_eq!(idx.position(lone, 6), Position { line: 4, character: 0 });
+        assert_eq!(idx.offset(lone, Position { line: 0, character: 9 }), 1);
+        assert_eq!(idx.offset(lone, Position { line: 2, character: 9 }), 4);
+        assert_eq!(idx.offset(lone, Position { line: 4, character: 1 }), 7);
     }
 }

@@ -67,3 +67,15 @@ fn a_comment_inside_an_expression_breaks_the_line() {
 fn syntax_errors_are_returned() {
     assert!(matches!(format_source("t.wing", "model m\nparam = 3\n"), Err(super::FormatError::Syntax(_))));
 }
+
+#[test]
+fn a_byte_order_mark_is_dropped_and_a_lone_labelled_tuple_keeps_its_comma_rule() {
+    assert_eq!(fmt("\u{feff}# head\nmodel m\n"), "# head\nmodel m\n");
+    assert_eq!(fmt("\u{feff}model m\n"), "model m\n");
+    // a one-element labelled tuple broken by a comment gets the trailing comma every
+    // broken list gets, and that parses
+    let out = fmt("model m\nwing w {\n  stiffness = (span: 1  # c\n  )\n}\n");
+    assert_eq!(fmt(&out), out);
+    let joined = fmt("model m\nwing w { stiffness = (span: 1,) }\n");
+    assert!(joined.contains("stiffness = (span: 1)\n"), "{joined}");
+}

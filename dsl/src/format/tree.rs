@@ -110,8 +110,9 @@ pub(crate) fn build(src: &str) -> Result<Node, NoTree> {
     }
     let mut b = Builder { src, last_end: 0, any_token: false };
     let mut root = Vec::new();
-    let mut cursor = 0;
-    let mut pos = skip_trivia(src, 0);
+    // a byte-order mark is not kept: the canonical layout starts with the model's text
+    let mut cursor = crate::parse::text_start(src);
+    let mut pos = skip_trivia(src, cursor);
     while pos < src.len() {
         // The same slicing as the front end, which just accepted this file.
         let end_guess = next_decl_line(src, pos, pos);

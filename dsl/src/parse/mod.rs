@@ -63,6 +63,27 @@ fn span(p: &Pair<'_, Rule>, offset: usize) -> Span {
     Span { start: start + offset, end: start + text.len() + offset }
 }
 
+/// Where the text after a leading UTF-8 byte-order mark starts (0 without one).
+///
+/// Some Windows editors begin a UTF-8 file with U+FEFF; it is not part of the model.
+pub fn text_start(src: &str) -> usize {
+    if src.starts_with('\u{feff}') {
+        '\u{feff}'.len_utf8()
+    } else {
+        0
+    }
+}
+
+/// The first carriage return that does not start a CRLF, if any.
+///
+/// Lines end with `\n` or `\r\n`. A lone `\r` (classic Mac OS line ends) would end a
+/// line for some editors and the language protocol but not for comments or error
+/// positions here, so it is refused rather than read two ways.
+fn lone_carriage_return(src: &str) -> Option<usize> {
+    let bytes = src.as_bytes();
+    bytes.iter().enumerate().position(|(i, &b)| b == b'\r' && bytes.get(i + 1) != Some(&b'\n'))
+}
+
 /// Skips whitespace and comments from `pos`; returns the first other byte's position.
 pub fn skip_trivia(src: &str, mut pos: usize) -> usize {
     let bytes = src.as_bytes();
@@ -272,9 +293,19 @@ pub fn parse(src: &str, diags: &mut Vec<Diagnostic>) -> Parsed {
         out.broken_keywords = KEYWORDS.iter().map(|k| k.to_string()).collect();
         return out;
     }
+    if let Some(at) = lone_carriage_return(src) {
+        diags.push(
+            Diagnostic::new(
+                "a carriage return that does not end a CRLF line",
+                Span { start: at, end: at + 1 },
+                "lone `\\r`",
+            )
+            .with_note("help: lines end with `\\n` or `\\r\\n`; save the file with LF or CRLF line ends"),
+        );
+    }
     // Detailed parse attempts give the literal tokens for "expected ..." messages.
     pest::set_error_detail(true);
-    let mut pos = skip_trivia(src, 0);
+    let mut pos = skip_trivia(src, text_start(src));
     while pos < src.len() {
         // A declaration ends before the next line that starts with a keyword, so pest
         // only sees that slice (it indexes the lines of its whole input on every call).

@@ -145,3 +145,32 @@ fn power_does_not_chain() {
     parse_ok("param a = 2^(2^2)");
     parse_ok("param a = 2^-1");
 }
+
+#[test]
+fn a_byte_order_mark_is_skipped_and_spans_stay_in_the_text() {
+    let src = "\u{feff}model m\nparam a = 1\n";
+    let f = parse_ok(src);
+    assert_eq!(f.decls.len(), 2);
+    // spans are offsets into the text as given, the mark's three bytes included
+    assert_eq!(&src[f.decls[1].span.start..f.decls[1].span.start + 5], "param");
+    // a mark anywhere else is not whitespace
+    parse_err("model m\n\u{feff}param a = 1\n");
+}
+
+#[test]
+fn a_lone_carriage_return_is_refused_with_a_hint_and_crlf_is_not() {
+    parse_ok("model m\r\nparam a = 1\r\n# note\r\n");
+    let d = parse_err("model m\rparam a = 1\n");
+    assert!(d[0].message.contains("carriage return"), "{}", d[0].message);
+    assert_eq!(d[0].labels[0].0, Span { start: 7, end: 8 });
+    assert!(d[0].notes.iter().any(|n| n.contains("LF or CRLF")), "{:?}", d[0].notes);
+    // at the end of the text too
+    parse_err("model m\r");
+}
+
+#[test]
+fn a_labelled_tuple_may_end_with_a_comma() {
+    parse_ok("wing w { stiffness = (span: 1, chord: 2,) }");
+    parse_ok("wing w { stiffness = (span: 1,) }");
+    parse_err("wing w { stiffness = (span: 1,,) }");
+}
