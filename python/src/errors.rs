@@ -36,16 +36,52 @@ pub fn load_error(py: Python<'_>, e: LoadError) -> PyErr {
             "ModelError",
             (m.clone(), m, "[]".to_string(), Vec::<(usize, usize)>::new(), String::new()),
         ),
-        LoadError::Invalid(m) => PyValueError::new_err(m),
-        LoadError::Failed(m) => package_error(py, "SolveError", (m,)),
+        LoadError::Invalid(m) => PyValueError::new_err(keyword_names(&m)),
+        LoadError::Failed(m) => package_error(py, "SolveError", (keyword_names(&m),)),
     }
+}
+
+/// `message` with the command line's flags named as this package's keyword arguments:
+/// `--steps-per-period` becomes `steps_per_period`, `--record-every 3` becomes
+/// `record_every=3`. The solvers' checks are shared with the command line, whose flags
+/// have the same names as the keywords. A flag inside a quoted `wingc` command (up to the
+/// next `)` or backtick) stays a flag.
+fn keyword_names(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(at) = rest.find("--") {
+        let after = &rest[at + 2..];
+        let len = after.find(|c: char| !(c.is_ascii_lowercase() || c == '-')).unwrap_or(after.len());
+        let flag = after[..len].trim_end_matches('-');
+        // `--` not starting a flag (inside a word, or not before a letter) stays as it is
+        let starts_flag = rest[..at].chars().next_back().is_none_or(|c| !c.is_alphanumeric());
+        let done = &message[..message.len() - rest.len() + at];
+        let in_command = done.rfind("wingc ").is_some_and(|w| !done[w..].contains([')', '`']));
+        if flag.is_empty() || !starts_flag || in_command || !flag.starts_with(|c: char| c.is_ascii_lowercase()) {
+            out.push_str(&rest[..at + 2]);
+            rest = after;
+            continue;
+        }
+        out.push_str(&rest[..at]);
+        out.push_str(&flag.replace('-', "_"));
+        rest = &after[flag.len()..];
+        // a flag followed by its number is a keyword argument with its value
+        if let Some(value) = rest.strip_prefix(' ') {
+            if value.starts_with(|c: char| c.is_ascii_digit()) {
+                out.push('=');
+                rest = value;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// `ValueError` for a bad request, `wingc.SolveError` for a failed computation.
 pub fn report_error(py: Python<'_>, e: ReportError) -> PyErr {
     match e {
-        ReportError::Invalid(m) => PyValueError::new_err(m),
-        ReportError::Failed(m) => package_error(py, "SolveError", (m,)),
+        ReportError::Invalid(m) => PyValueError::new_err(keyword_names(&m)),
+        ReportError::Failed(m) => package_error(py, "SolveError", (keyword_names(&m),)),
         ReportError::Output(o) => PyOSError::new_err(o.to_string()),
     }
 }

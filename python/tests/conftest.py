@@ -33,8 +33,10 @@ def wingc_bin() -> str:
 
 
 def run_cli(*args, check=True):
-    """Runs `wingc ARGS...` without colour; returns the CompletedProcess."""
-    r = subprocess.run([wingc_bin(), "--no-color", *map(str, args)], capture_output=True, text=True)
+    """Runs `wingc ARGS...` without colour; returns the CompletedProcess, its output as text
+    exactly as written (no newline translation: a diagnostic may quote a lone `\\r`)."""
+    r = subprocess.run([wingc_bin(), "--no-color", *map(str, args)], capture_output=True)
+    r.stdout, r.stderr = r.stdout.decode("utf-8"), r.stderr.decode("utf-8")
     if check and r.returncode != 0:
         raise AssertionError(f"wingc {' '.join(map(str, args))} failed ({r.returncode}):\n{r.stderr}")
     return r

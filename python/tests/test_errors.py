@@ -66,7 +66,17 @@ def test_other_bad_requests_are_python_exceptions(models):
         m.gait_optimal(omega=4.0, cost="speed")
     with pytest.raises(KeyError):
         m.matrix("M")
-    with pytest.raises(ValueError, match="periods"):
+    with pytest.raises(ValueError, match="periods") as info:
         m.simulate(m.gait_optimal(omega=4.0), periods=0)
-    with pytest.raises(wingc.SolveError, match="without actuator inputs"):
+    # the checks the command line shares name this package's keywords, not its flags
+    assert "--" not in str(info.value) and "steps_per_period" in str(info.value), str(info.value)
+    with pytest.raises(ValueError, match=r"record_every=\d") as info:
+        m.simulate(m.gait_optimal(omega=4.0), periods=2, steps_per_period=600_000)
+    assert "--" not in str(info.value), str(info.value)
+    with pytest.raises(ValueError, match="grid needs") as info:
+        m.gait_optimal(search=(1.0, 5.0), grid=2)
+    assert "--" not in str(info.value), str(info.value)
+    with pytest.raises(wingc.SolveError, match="without actuator inputs") as info:
         m.simulate(m.gait_basic(omega=20.0), model="bilinear", periods=2, average_periods=1)
+    # a quoted command keeps its flags
+    assert "--out DIR" in str(info.value), str(info.value)
