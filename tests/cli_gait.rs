@@ -318,6 +318,12 @@ fn usage_and_model_errors_have_their_exit_codes() {
         assert_eq!(code(&o), want, "{args:?}: {}", stderr(&o));
         assert!(!stderr(&o).trim().is_empty(), "{args:?} says nothing");
     }
+    // a tunable set where the model has no physical meaning is refused before any solve
+    // (the compiler checks the defaults only); zero stiffness is a model, negative is not
+    let o = wingc(&["gait", "optimal", "triangular", "--omega", "4", "--set", "k=-5e-3"]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let says = stderr(&o);
+    assert!(says.contains("stiffness") && says.contains("zero or positive") && says.contains("k = -0.005"), "{says}");
 }
 
 #[test]

@@ -82,8 +82,17 @@ fn periodic_state_on_a_reduced_model() {
     let g = gait(&tmp.path().join("g"));
     let base = ["simulate", "triangular", "--gait", g.as_str(), "--model", "reduced", "--periodic", "--json"];
     let out = tmp.path().join("p24");
+    // a time run in the same directory first: the periodic run replaces its result
+    let time_run = ["simulate", "triangular", "--gait", g.as_str(), "--model", "reduced", "--periods", "2"];
+    let time_run = [&time_run[..], &["--average-periods", "1", "--out", out.to_str().expect("utf-8")]].concat();
+    let o = wingc(&time_run);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(out.join("summary.json").exists() && out.join("timeseries.csv").exists());
     let o = wingc(&[&base[..], &["--modes", "24", "--out", out.to_str().expect("utf-8")]].concat());
     assert_eq!(code(&o), 0, "{}", stderr(&o));
+    for name in ["summary.json", "timeseries.csv", "timeseries.npy", "velocity.svg", "velocity.png"] {
+        assert!(!out.join(name).exists(), "{name}: the earlier time run's file is left");
+    }
     let printed: Value = serde_json::from_slice(&o.stdout).expect("periodic.json on stdout");
     let text = std::fs::read_to_string(out.join("periodic.json")).expect("periodic.json written");
     let written: Value = serde_json::from_str(&text).expect("periodic.json parses");
@@ -115,6 +124,10 @@ fn periodic_state_on_a_reduced_model() {
     let (v24, v) = (num(&written, "mean_velocity"), num(&full, "mean_velocity"));
     assert!((v24 / v - 1.0).abs() < 0.01, "R = 24: {v24} m/s, full coordinates {v} m/s");
     assert_eq!(num(&written, "effort"), num(&full, "effort"), "the same input");
+    // and a time run after it replaces the periodic state
+    let o = wingc(&time_run);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(out.join("summary.json").exists() && !out.join("periodic.json").exists());
     // bad sizes (exit 1: checked against the model) and flags that do not go together
     // (exit 2): nothing written
     let never = tmp.path().join("never");

@@ -78,6 +78,9 @@ pub enum ModelError {
     ForwardAxisFixed,
     /// The constant-data file a generated module embeds does not belong to it.
     Data(String),
+    /// A value of the geometry has no physical meaning (a mass that is not positive, a
+    /// negative stiffness or drag), usually from a tunable set out of its range.
+    Unphysical(String),
 }
 
 impl std::fmt::Display for ModelError {
@@ -86,7 +89,7 @@ impl std::fmt::Display for ModelError {
             ModelError::ForwardAxisFixed => {
                 write!(f, "the forward axis y is fixed (`translation` must include y to swim)")
             }
-            ModelError::Data(why) => f.write_str(why),
+            ModelError::Data(why) | ModelError::Unphysical(why) => f.write_str(why),
         }
     }
 }
@@ -96,6 +99,9 @@ impl std::error::Error for ModelError {}
 impl BilinearModel {
     /// Picks the paper's named quantities out of the derived parts.
     pub fn new(parts: BilinearParts) -> Result<Self, ModelError> {
+        if let Some(why) = parts.geometry.unphysical() {
+            return Err(ModelError::Unphysical(why));
+        }
         let n_r = parts.geometry.free_axis_list().len();
         let iy = parts.geometry.y_index().ok_or(ModelError::ForwardAxisFixed)?;
         let lambda = parts.l1[iy].clone();

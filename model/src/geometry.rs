@@ -144,6 +144,53 @@ impl std::fmt::Display for Angle {
 }
 
 impl Geometry {
+    /// The first value that has no physical meaning: a mass or body mass that is not
+    /// positive, a drag coefficient or stiffness that is negative, or any of them not a
+    /// finite number. The compiler checks these at the tunables' defaults; a model evaluated
+    /// at other values (`--set`, Python, a sweep) is checked here.
+    pub fn unphysical(&self) -> Option<String> {
+        let bad = |x: f64, positive: bool| !x.is_finite() || if positive { x <= 0.0 } else { x < 0.0 };
+        let wing = |w: usize| self.wings.get(w).map_or("?", |w| w.name.as_str());
+        for (i, m) in self.masses.iter().enumerate() {
+            for (what, x, positive) in
+                [("point mass", m.mass, true), ("normal drag c_n", m.c_n, false), ("tangential drag c_t", m.c_t, false)]
+            {
+                if bad(x, positive) {
+                    let need = if positive { "positive" } else { "zero or positive" };
+                    return Some(format!(
+                        "the {what} of wing `{}` is {x} at mass {i} (span index {}, row {}); it must be {need}",
+                        wing(m.wing),
+                        m.span_index,
+                        m.row
+                    ));
+                }
+            }
+        }
+        for (j, joint) in self.joints.iter().enumerate() {
+            if bad(joint.stiffness, false) {
+                return Some(format!(
+                    "the stiffness of joint {j} of wing `{}` (at mass {}) is {}; it must be zero or positive",
+                    wing(joint.wing),
+                    joint.mass,
+                    joint.stiffness
+                ));
+            }
+        }
+        if bad(self.body.mass, true) {
+            return Some(format!("the body mass is {}; it must be positive", self.body.mass));
+        }
+        for (axis, (&j, &a)) in ["x", "y", "z"].iter().zip(self.body.inertia.iter().zip(&self.body.drag)) {
+            // the inertia only enters with a free rotation
+            if self.rotation_free && bad(j, true) {
+                return Some(format!("the body's inertia about {axis} is {j}; it must be positive"));
+            }
+            if bad(a, false) {
+                return Some(format!("the body's drag along {axis} is {a}; it must be zero or positive"));
+            }
+        }
+        None
+    }
+
     /// Number of masses `n`.
     pub fn n_masses(&self) -> usize {
         self.masses.len()

@@ -361,7 +361,7 @@ class Model:
                                                          grid, _cost_weights(cost), branch, surrogate)))
 
     def simulate(self, gait: Union[Gait, str, os.PathLike], model: str = "nonlinear", *, periods: int = 10,
-                 steps_per_period: int = 200, average_periods: int = 2, amplitude_scale: float = 1.0,
+                 steps_per_period: int = 200, average_periods: Optional[int] = None, amplitude_scale: float = 1.0,
                  initial_velocity: Optional[float] = None, allow_foreign_gait: bool = False,
                  scheme: str = "midpoint", record_every: int = 1) -> Simulation:
         """Drives the ``reduced``, ``bilinear`` or ``nonlinear`` equations with a gait (a
@@ -369,7 +369,10 @@ class Model:
         ``record_every`` keeps every N-th step in the series (``--record-every``; a series
         holds at most a million rows). ``scheme`` is the time step, ``"midpoint"`` or the L-stable ``"sdirk2"``
         (``--scheme``). A gait solved for another model or other tunables is refused unless
-        ``allow_foreign_gait``."""
+        ``allow_foreign_gait``. The mean velocity is taken over the last ``average_periods``
+        periods (default: 2, or 1 for a run of one period)."""
+        if average_periods is None:
+            average_periods = min(2, periods)
         if isinstance(gait, Gait):
             text = json.dumps(gait.data)
         else:

@@ -187,6 +187,19 @@ pub fn not_a_tunable(name: &str, loaded: &Loaded) -> LoadError {
     ))
 }
 
+/// The error of evaluating a model with the tunables `set`: a value without physical
+/// meaning (a tunable set out of its range) is a bad request naming the values set.
+pub fn evaluation_error(e: wing_model::bilinear::ModelError, set: &[(String, f64)]) -> LoadError {
+    match e {
+        wing_model::bilinear::ModelError::Unphysical(why) => {
+            let set: Vec<String> = set.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+            let with = if set.is_empty() { "the defaults".to_string() } else { set.join(", ") };
+            LoadError::Invalid(format!("{why} (with {with})"))
+        }
+        e => LoadError::Failed(e.to_string()),
+    }
+}
+
 /// Evaluates `loaded` with the tunable values of `tunables` (the others at their defaults).
 pub fn prepare(loaded: Loaded, tunables: &[(String, f64)]) -> Result<Prepared, LoadError> {
     let sym = &loaded.symbolic;
@@ -198,7 +211,7 @@ pub fn prepare(loaded: Loaded, tunables: &[(String, f64)]) -> Result<Prepared, L
         let i = sym.tunables.iter().position(|t| &t.name == name).ok_or_else(|| not_a_tunable(name, &loaded))?;
         values[i] = *v;
     }
-    let bilinear = sym.evaluate(&values).map_err(|e| LoadError::Failed(e.to_string()))?;
+    let bilinear = sym.evaluate(&values).map_err(|e| evaluation_error(e, tunables))?;
     let params = sym.tunables.iter().map(|t| t.name.clone()).zip(values).collect();
     Ok(Prepared { loaded, bilinear, params })
 }

@@ -206,7 +206,7 @@ pub fn run_periodic_plant(
     gait: &GaitResult,
     s: &Settings,
 ) -> Result<(PeriodicState, f64), ReportError> {
-    s.validate()?;
+    s.validate_periodic()?;
     let failed = |e: String| ReportError::Failed(e);
     let forcing = forcing_of(gait, s);
     let lift = red.plant_lift(bil, Some(&[])).map_err(|e| failed(e.to_string()))?;

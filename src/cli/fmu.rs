@@ -101,6 +101,7 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         return Err(CliError::Usage(format!("--omega must be positive frequencies in rad/s, got {w}")));
     }
     let prep = prepare(&args.model, color)?;
+    check_model_name(&prep.loaded.model.name)?;
     let r = check_modes(modes, &prep.bilinear)?;
     let schedule = args.schedule.as_ref().map(|path| embedded_schedule(path, &prep)).transpose()?;
     let show = std::io::stderr().is_terminal();
@@ -121,6 +122,18 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
     let files = write_fmu(&spec, version, args.source_only, &args.out)?;
     let what = format!("reduced plant, R = {r} {} basis", plant.basis);
     report(args, version, (&plant.model, &what), spec.schedule.is_some(), (spec.variables(version).len(), files.len()));
+    Ok(())
+}
+
+/// Refuses a model whose C names would be the FMU glue's own: the glue names its macros
+/// and functions `WF_*` and `wf_*`, and the model header those of model `wf` the same.
+fn check_model_name(name: &str) -> Result<(), CliError> {
+    if name.eq_ignore_ascii_case("wf") || name.to_ascii_lowercase().starts_with("wf_") {
+        return Err(CliError::Failed(format!(
+            "model `{name}`: an FMU's C sources name their own code wf_* and WF_*, which a model named \
+             `wf` or `wf_...` would redefine; rename the model (its `model` line) to make an FMU"
+        )));
+    }
     Ok(())
 }
 
@@ -145,6 +158,7 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
         )));
     }
     let prep = prepare(&args.model, color)?;
+    check_model_name(&prep.loaded.model.name)?;
     let bil = &prep.bilinear;
     let geometry = &bil.parts.geometry;
     let n_theta = bil.n_theta();
@@ -158,13 +172,7 @@ fn run_lattice(args: &FmuArgs, color: bool) -> Result<(), CliError> {
             8e-6 * ((n_theta + 3) as f64).powi(2)
         )));
     }
-    if let Some(j) = geometry.joints.iter().position(|j| j.stiffness < 0.0 || j.stiffness.is_nan()) {
-        return Err(CliError::Failed(format!(
-            "joint {j} of {} has the stiffness {} at these tunables: a negative stiffness has no rest state \
-             (check the --set values)",
-            prep.loaded.model.name, geometry.joints[j].stiffness
-        )));
-    }
+    // negative stiffnesses, masses and drags at the --set values were refused by prepare
     let options = wing_compiler::emit::Options::for_source(std::path::Path::new(&prep.loaded.file_name));
     let header = wing_compiler::emit::c::emit_with(&prep.loaded.symbolic, &options);
     let plant = if args.plant == PlantArg::Bilinear { LatticePlant::Bilinear } else { LatticePlant::Nonlinear };

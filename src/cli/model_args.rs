@@ -43,6 +43,7 @@ pub fn prepare(args: &ModelArgs, color: bool) -> Result<Prepared, CliError> {
     let loaded = load(&args.model, color)?;
     let sym = &loaded.symbolic;
     let mut values = sym.default_params();
+    let mut set = Vec::new();
     for item in &args.set {
         let Some((name, value)) = item.split_once('=') else {
             return Err(CliError::Usage(format!("--set expects NAME=VALUE, got `{item}`")));
@@ -55,8 +56,11 @@ pub fn prepare(args: &ModelArgs, color: bool) -> Result<Prepared, CliError> {
             .ok_or_else(|| CliError::Usage(format!("--set {name}: `{value}` is not a finite number")))?;
         let i = sym.tunables.iter().position(|t| t.name == name).ok_or_else(|| not_a_tunable(name, &loaded))?;
         values[i] = v;
+        set.push((name.to_string(), v));
     }
-    let bilinear = sym.evaluate(&values).map_err(|e| CliError::Failed(e.to_string()))?;
+    let bilinear = sym
+        .evaluate(&values)
+        .map_err(|e| CliError::Failed(wing_report::load::evaluation_error(e, &set).to_string()))?;
     let params = sym.tunables.iter().map(|t| t.name.clone()).zip(values).collect();
     Ok(Prepared { loaded, bilinear, params })
 }

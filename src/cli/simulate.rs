@@ -73,9 +73,10 @@ pub struct SimulateArgs {
     /// state of the nonlinear equations, `midpoint` otherwise.
     #[arg(long, value_name = "midpoint|sdirk2")]
     pub scheme: Option<Scheme>,
-    /// The mean velocity is taken over this many last periods.
-    #[arg(long, default_value_t = 2)]
-    pub average_periods: usize,
+    /// The mean velocity is taken over this many last periods (default: 2, or 1 for a run
+    /// of one period).
+    #[arg(long, value_name = "N")]
+    pub average_periods: Option<usize>,
     /// Initial forward velocity, m/s (default: the predicted S^2 v_y, so that the short run
     /// measures the periodic state rather than the slow speed-up from rest).
     #[arg(long)]
@@ -215,19 +216,27 @@ fn default_scheme(equations: Equations, periodic: bool) -> Scheme {
     }
 }
 
+/// The periods the mean velocity is taken over, unless told (fewer in a shorter run).
+const DEFAULT_AVERAGE_PERIODS: usize = 2;
+
 /// Runs `wingc simulate`.
 pub fn run(args: &SimulateArgs, color: bool) -> Result<(), CliError> {
     let settings = Settings {
         periods: args.periods,
         steps_per_period: args.steps_per_period,
-        average_periods: args.average_periods,
+        average_periods: args.average_periods.unwrap_or(DEFAULT_AVERAGE_PERIODS.min(args.periods)),
         amplitude_scale: args.amplitude_scale,
         initial_velocity: args.initial_velocity,
         record_every: args.record_every,
         scheme: args.scheme.unwrap_or_else(|| default_scheme(args.equations, args.periodic)),
     };
-    // bad settings are usage errors before anything is loaded
-    settings.validate()?;
+    // bad settings are usage errors before anything is loaded; a periodic state is not
+    // checked against the settings it does not use
+    if args.periodic {
+        settings.validate_periodic()?;
+    } else {
+        settings.validate()?;
+    }
     if args.modes.is_some() && args.equations != Equations::Reduced {
         return Err(CliError::Usage(MODES_NEED_REDUCED.into()));
     }

@@ -119,11 +119,13 @@ def test_steps_the_integrator_cannot_take(kind, request):
 @pytest.mark.parametrize("kind", ["bil3", "bil2", "nl3", "nl2"])
 def test_a_negative_tunable_stiffness_is_refused_at_initialization(kind, request):
     """The lattice FMUs evaluate their coefficients at the tunables when initialization
-    ends: a negative joint stiffness there is an error with the reason, not a plant."""
+    ends: a negative joint stiffness there is an error with the reason, not a plant (the
+    triangular model's joints share one tunable stiffness per wing)."""
     log = Log()
     with pytest.raises(Exception):
         run(request.getfixturevalue(kind), log, start_values={"tunable_k": -0.001})
     assert log.has("a negative stiffness has no rest state"), log.messages
+    assert log.has("the spanwise stiffness of wing 0 is -0.001"), log.messages
     log = Log()
     with pytest.raises(Exception):
         run(request.getfixturevalue(kind), log, start_values={"tunable_k": float("nan")})

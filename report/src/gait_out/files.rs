@@ -165,11 +165,7 @@ pub fn begin(out: &OutputDir) -> Result<(), ReportError> {
 /// Ends a gait directory: removes the gait files an earlier result left that this one did
 /// not write (a basic gait written over a search has no curve), then writes gait.json.
 pub fn finish(out: &mut OutputDir, r: &GaitResult, sys: &GaitSystem, extra: &Annotations) -> Result<(), ReportError> {
-    for name in OWNED_FILES {
-        if !out.files().contains(&out.path(name)) {
-            out.remove_earlier(name)?;
-        }
-    }
+    out.remove_unwritten(&OWNED_FILES)?;
     let extra = &with_limits(r, sys, extra)?;
     if extra.is_empty() {
         out.write_json(MANIFEST, r)?;

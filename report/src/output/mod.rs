@@ -454,6 +454,18 @@ impl OutputDir {
         }
     }
 
+    /// Removes each of `owned` (names a run of this kind may write) that this run has not
+    /// written or recorded, so a file an earlier run left (a figure this run does not draw)
+    /// is not taken for part of this result. Call it just before the manifest.
+    pub fn remove_unwritten(&self, owned: &[&str]) -> Result<(), OutputError> {
+        for name in owned {
+            if !self.written.contains(&self.path(name)) {
+                self.remove_earlier(name)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Records a file written by other means (a figure), once.
     pub fn record(&mut self, path: impl Into<PathBuf>) {
         let path = path.into();

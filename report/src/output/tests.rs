@@ -146,6 +146,25 @@ fn output_dir_writes_atomically_and_records() {
     assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
 }
 
+#[test]
+fn files_an_earlier_run_left_and_this_one_did_not_write_are_removed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut earlier = OutputDir::create(tmp.path()).unwrap();
+    for name in ["a.csv", "b.svg", "c.png", "mine.txt"] {
+        earlier.write_text(name, "old\n").unwrap();
+    }
+    let mut out = OutputDir::create(tmp.path()).unwrap();
+    out.write_text("a.csv", "new\n").unwrap();
+    out.record(out.path("c.png"));
+    out.remove_unwritten(&["a.csv", "b.svg", "c.png", "never.npy"]).unwrap();
+    let mut names: Vec<String> =
+        fs::read_dir(out.root()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    // b.svg was the earlier run's only; mine.txt is not a file this kind of run writes
+    assert_eq!(names, ["a.csv", "c.png", "mine.txt"]);
+    assert_eq!(fs::read_to_string(out.path("a.csv")).unwrap(), "new\n");
+}
+
 #[cfg(unix)]
 #[test]
 fn an_atomic_write_follows_a_link_and_keeps_the_permissions() {

@@ -47,7 +47,24 @@ impl Settings {
         self.amplitude_scale * self.amplitude_scale * gait.v_y
     }
 
-    /// Checks the settings; an inconsistent set is [`ReportError::Invalid`].
+    /// Checks what a periodic-state search uses: the scale and the steps of one period (the
+    /// periods, their average, the start speed and the recording do not apply to it).
+    pub fn validate_periodic(&self) -> Result<(), ReportError> {
+        let s = self;
+        if !(s.amplitude_scale.is_finite() && s.amplitude_scale >= 0.0) {
+            return Err(ReportError::Invalid(format!("--amplitude-scale must be >= 0, got {}", s.amplitude_scale)));
+        }
+        let limit = wing_runtime::simulate::MAX_STEPS;
+        if !(MIN_STEPS_PER_PERIOD..=limit).contains(&s.steps_per_period) {
+            return Err(ReportError::Invalid(format!(
+                "need {MIN_STEPS_PER_PERIOD} <= --steps-per-period <= {limit} (got {})",
+                s.steps_per_period
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks the settings of a run from rest; an inconsistent set is [`ReportError::Invalid`].
     pub fn validate(&self) -> Result<(), ReportError> {
         let s = self;
         if !(s.amplitude_scale.is_finite() && s.amplitude_scale >= 0.0) {

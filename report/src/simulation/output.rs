@@ -201,6 +201,15 @@ pub fn summarize(
     }
 }
 
+/// The manifest of a time run.
+pub(crate) const TIME_MANIFEST: &str = "summary.json";
+
+/// The manifest of a periodic run (see [`crate::simulation::write_periodic`]).
+pub(crate) const PERIODIC_MANIFEST: &str = "periodic.json";
+
+/// The files of a time run besides its manifest.
+pub(crate) const TIME_FILES: [&str; 4] = ["timeseries.csv", "timeseries.npy", "velocity.svg", "velocity.png"];
+
 /// Writes the time series (CSV, NPY), the velocity figure and summary.json into `dir`; the
 /// recorded masses are named from `geometry`. Returns the summary and the files written.
 pub fn write_run(
@@ -213,7 +222,7 @@ pub fn write_run(
 ) -> Result<(Summary, Vec<PathBuf>), ReportError> {
     let mut out = OutputDir::create(dir)?;
     // summary.json is the manifest: an earlier run's goes first, this run's comes last
-    out.remove_earlier("summary.json")?;
+    out.remove_earlier(TIME_MANIFEST)?;
     let recorded = recorded_masses(geometry, &r.series.mass_ids);
     let table = series_table(r, &recorded);
     out.write_csv("timeseries.csv", &table)?;
@@ -221,10 +230,12 @@ pub fn write_run(
     let flat: Vec<f64> = (0..table.n_rows()).flat_map(|i| cols.iter().map(move |c| c.1[i])).collect();
     out.write_npy("timeseries.npy", &[table.n_rows(), cols.len()], &flat)?;
     velocity_figure(&mut out, r, gait, s)?;
+    // one result a directory: a periodic state an earlier run found here is not this run's
+    out.remove_unwritten(&[PERIODIC_MANIFEST])?;
     let mut files: Vec<String> = out.relative_files().iter().map(|p| p.display().to_string()).collect();
-    files.push("summary.json".to_string());
+    files.push(TIME_MANIFEST.to_string());
     let summary = summarize(r, gait, gait_name, s, recorded, files);
-    out.write_json("summary.json", &summary)?;
+    out.write_json(TIME_MANIFEST, &summary)?;
     Ok((summary, out.files().to_vec()))
 }
 

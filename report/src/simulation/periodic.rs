@@ -89,7 +89,7 @@ pub fn run_periodic(
     gait: &GaitResult,
     s: &Settings,
 ) -> Result<(PeriodicState, f64), ReportError> {
-    s.validate()?;
+    s.validate_periodic()?;
     let forcing = forcing_of(gait, s);
     let th = gait.theta.theta();
     let start = if th.len() == bil.n_theta() { Start::Shape(th) } else { Start::Rest };
@@ -158,8 +158,12 @@ pub fn periodic_summary(
     }
 }
 
-/// Writes `periodic.json` into `dir`; returns its path.
+/// Writes `periodic.json` into `dir`; returns its path. A time run's files an earlier run
+/// left in `dir` are removed first (a directory holds one result).
 pub fn write_periodic(dir: &Path, summary: &PeriodicSummary) -> Result<PathBuf, ReportError> {
+    use super::output::{PERIODIC_MANIFEST, TIME_FILES, TIME_MANIFEST};
     let mut out = OutputDir::create(dir)?;
-    Ok(out.write_json("periodic.json", summary)?)
+    out.remove_earlier(TIME_MANIFEST)?;
+    out.remove_unwritten(&TIME_FILES)?;
+    Ok(out.write_json(PERIODIC_MANIFEST, summary)?)
 }

@@ -37,13 +37,22 @@ pub fn refine_minima_at(
     let refined: Vec<Result<(f64, f64, usize), GaitError>> = brackets
         .par_iter()
         .map(|&i| {
-            let a = grid[i.saturating_sub(1)].ln();
-            let c = grid[(i + 1).min(n - 1)].ln();
+            let (w_a, w_b, w_c) = (grid[i.saturating_sub(1)], grid[i], grid[(i + 1).min(n - 1)]);
+            let (a, b, c) = (w_a.ln(), w_b.ln(), w_c.ln());
+            // `exp(ln w)` can miss w by an ulp: the bracket's own points map back to their
+            // grid values exactly, every other point is clamped into the bracket, so an
+            // optimum never lies past the search range and its value is the one at it
+            let to_w = |x: f64| match x {
+                _ if x == a => w_a,
+                _ if x == b => w_b,
+                _ if x == c => w_c,
+                _ => x.exp().clamp(w_a, w_c),
+            };
             let mut count = 0usize;
             let mut err = None;
             let mut obj = |x: f64| -> f64 {
                 count += 1;
-                match f(x.exp()) {
+                match f(to_w(x)) {
                     Ok(v) => v,
                     Err(e) => {
                         err = Some(e);
@@ -51,10 +60,10 @@ pub fn refine_minima_at(
                     }
                 }
             };
-            let (x, fx) = brent_min(&mut obj, a, grid[i].ln(), f_grid[i], c, tol_ln);
+            let (x, fx) = brent_min(&mut obj, a, b, f_grid[i], c, tol_ln);
             match err {
                 Some(e) => Err(e),
-                None => Ok((x.exp(), fx, count)),
+                None => Ok((to_w(x), fx, count)),
             }
         })
         .collect();
@@ -142,4 +151,29 @@ pub fn brent_min(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, fb: f64, c: f64,
         }
     }
     (x, fx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_minimum_at_the_end_of_the_range_stays_inside_it() {
+        // exp(ln 0.01) is 0.010000000000000004: without the clamp the refined optimum of a
+        // curve falling to the range's end lay past it
+        let grid: Vec<f64> = (0..8).map(|k| 1e-3 * 10f64.powf(k as f64 / 7.0)).collect();
+        let (lo, hi) = (grid[0], grid[7]);
+        for sign in [-1.0, 1.0] {
+            let f = move |w: f64| -> Result<f64, GaitError> { Ok(sign * w) };
+            let values: Vec<f64> = grid.iter().map(|&w| sign * w).collect();
+            let (minima, used) = refine_grid_minima(&grid, &values, 1e-12, &f).expect("refined");
+            assert_eq!(minima.len(), 1);
+            let (w, v) = minima[0];
+            assert!((lo..=hi).contains(&w), "{w} outside [{lo}, {hi}]");
+            assert_eq!(v, sign * w, "the value returned is the value at the point returned");
+            let end = if sign < 0.0 { hi } else { lo };
+            assert!((w / end - 1.0).abs() < 1e-11, "{w} against {end}");
+            assert!(used > 0);
+        }
+    }
 }

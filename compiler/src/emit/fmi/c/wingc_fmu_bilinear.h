@@ -147,6 +147,9 @@ static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
     char name[32];
     memset(eq, 0, sizeof *eq);
     wf_params_from_array(&p, tun);
+    if (wf_check_physical(&p, why, n) != 0) {
+        return -1;
+    }
     eq->rg = (double *)calloc((size_t)WF_NQ_LEN * WF_NT, sizeof(double));
     eq->l0d = (double *)calloc((size_t)WF_NR_LEN * WF_NT, sizeof(double));
     eq->j0lu = (double *)calloc((size_t)WF_NT * WF_NT, sizeof(double));

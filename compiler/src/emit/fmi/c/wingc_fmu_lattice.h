@@ -181,6 +181,83 @@ static int wf_eval(const char *name, const wf_params *p, int nrows, int ncols, i
     return 0;
 }
 
+/* Refuses tunables where the model has no physical meaning: a body or point mass or body
+   inertia that is not positive, a drag coefficient or joint stiffness below zero (the
+   compiler checks these at the defaults only). Per wing for a uniform model, per mass and
+   joint for one with fields. */
+static int wf_check_physical(const wf_params *p, char *why, size_t n)
+{
+    double *body = NULL, *coef = NULL, *jst = NULL;
+    const char *what[3] = {"point mass", "normal drag c_n", "tangential drag c_t"};
+    int i, k, bad = 0;
+    if (wf_eval("body_coefficients", p, 7, 1, 0, NULL, &body, why, n) != 0) {
+        return -1;
+    }
+    if (!(body[0] > 0.0)) {
+        snprintf(why, n, "the body mass is %g kg at the tunables given: it must be positive", body[0]);
+        bad = 1;
+    }
+    for (k = 0; k < 3 && !bad; ++k) {
+        if (WF_ROT && !(body[1 + k] > 0.0)) {
+            snprintf(why, n, "the body inertia about axis %d is %g at the tunables given: it must be positive", k,
+                     body[1 + k]);
+            bad = 1;
+        } else if (!(body[4 + k] >= 0.0)) {
+            snprintf(why, n, "the body drag along axis %d is %g at the tunables given: it must be zero or positive",
+                     k, body[4 + k]);
+            bad = 1;
+        }
+    }
+    free(body);
+    if (bad) {
+        return -1;
+    }
+    if (wf_find("mass_coefficients") != NULL) {
+        if (wf_eval("mass_coefficients", p, 3 * WF_NM, 1, 0, NULL, &coef, why, n) != 0 ||
+            wf_eval("joint_stiffness", p, WF_N_JOINTS, 1, 0, NULL, &jst, why, n) != 0) {
+            free(coef);
+            return -1;
+        }
+        for (i = 0; i < WF_NM && !bad; ++i) {
+            for (k = 0; k < 3 && !bad; ++k) {
+                const double x = coef[3 * i + k];
+                if (k == 0 ? !(x > 0.0) : !(x >= 0.0)) {
+                    snprintf(why, n, "the %s of mass %d is %g at the tunables given: it must be %s", what[k], i, x,
+                             k == 0 ? "positive" : "zero or positive");
+                    bad = 1;
+                }
+            }
+        }
+        for (i = 0; i < WF_N_JOINTS && !bad; ++i) {
+            if (!(jst[i] >= 0.0)) {
+                snprintf(why, n, "joint %d has the stiffness %g at the tunables given: a negative stiffness has no rest state", i,
+                         jst[i]);
+                bad = 1;
+            }
+        }
+    } else {
+        /* per wing: m_i, c_n, c_t, spanwise and chordwise stiffness */
+        if (wf_eval("wing_coefficients", p, 5 * WF_N_WINGS, 1, 0, NULL, &coef, why, n) != 0) {
+            return -1;
+        }
+        for (i = 0; i < WF_N_WINGS && !bad; ++i) {
+            for (k = 0; k < 5 && !bad; ++k) {
+                const double x = coef[5 * i + k];
+                if (k == 0 ? !(x > 0.0) : !(x >= 0.0)) {
+                    snprintf(why, n, "the %s of wing %d is %g at the tunables given: %s",
+                             k < 3 ? what[k] : (k == 3 ? "spanwise stiffness" : "chordwise stiffness"), i, x,
+                             k == 0 ? "it must be positive"
+                                    : (k < 3 ? "it must be zero or positive" : "a negative stiffness has no rest state"));
+                    bad = 1;
+                }
+            }
+        }
+    }
+    free(coef);
+    free(jst);
+    return bad ? -1 : 0;
+}
+
 #include "wingc_fmu_equations.h"
 
 /* One instance. */

@@ -78,6 +78,9 @@ static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
     int i, k;
     memset(eq, 0, sizeof *eq);
     wf_params_from_array(&p, tun);
+    if (wf_check_physical(&p, why, n) != 0) {
+        return -1;
+    }
     eq->mass = (double *)malloc(sizeof(double) * WF_NM);
     eq->cn = (double *)malloc(sizeof(double) * WF_NM);
     eq->ct = (double *)malloc(sizeof(double) * WF_NM);
@@ -157,18 +160,7 @@ static int wf_eq_build(wf_equations *eq, const double *tun, char *why, size_t n)
         snprintf(why, n, "the total mass is %g kg at the tunables given: it must be positive", eq->m_t);
         return -1;
     }
-    for (i = 0; i < WF_N_JOINTS; ++i) {
-        if (!(eq->jk[i] >= 0.0)) {
-            snprintf(why, n, "joint %d has the stiffness %g: a negative stiffness has no rest state", i, eq->jk[i]);
-            return -1;
-        }
-    }
-    for (i = 0; i < WF_NM; ++i) {
-        if (!(eq->mass[i] > 0.0)) {
-            snprintf(why, n, "mass %d is %g kg: every point mass must be positive", i, eq->mass[i]);
-            return -1;
-        }
-    }
+    /* masses, drags and stiffnesses were checked by wf_check_physical */
     for (k = 0; k < 3; ++k) {
         eq->c0[k] = 0.0;
         for (i = 0; i < WF_NM; ++i) {
