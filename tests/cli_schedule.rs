@@ -71,7 +71,9 @@ fn bad_requests_fail_and_write_nothing() {
         (vec!["--speeds", "0.4..0.1", "--omega", "4"], "0 < LO < HI"),
         (vec!["--speeds", "0.2..0.2", "--omega", "4"], "0 < LO < HI"),
         (vec!["--speeds", "fast", "--omega", "4"], "LO..HI"),
-        (vec!["--speeds", "0.1..0.4", "--n", "1", "--omega", "4"], "at least 2 grid speeds"),
+        (vec!["--speeds", "0.1..0.4", "--n", "1", "--omega", "4"], "2 to 10000 grid speeds"),
+        // a grid of a trillion speeds would allocate hundreds of terabytes: refused first
+        (vec!["--speeds", "0.1..0.4", "--n", "1000000000000", "--omega", "4"], "2 to 10000 grid speeds"),
         (vec!["--speeds", "0.1..0.4", "--omega=-1"], "positive frequency"),
         (vec!["--speeds", "0.1..0.4", "--search", "5..1"], "--search"),
         (vec!["--speeds", "0.1..0.4", "--omega", "4", "--modes", "0"], "--modes"),

@@ -222,6 +222,16 @@ impl SymbolicBilinear {
         self.tunables.iter().map(|t| t.default).collect()
     }
 
+    /// The values of the expressions `ids` (of this model's arena) at the given tunable
+    /// values; for checks of parts [`SymbolicBilinear::evaluate`] does not return, such as
+    /// [`SymbolicBilinear::kinetic_cross`].
+    pub fn evaluate_exprs(&self, ids: &[ExprId], params: &[f64]) -> Vec<f64> {
+        let tape = Tape::compile(&self.arena, ids);
+        let (mut scratch, mut out) = (Vec::new(), Vec::new());
+        tape.eval_f64(params, &mut scratch, &mut out);
+        out
+    }
+
     /// The numeric geometry tables at the given tunable values.
     pub fn geometry(&self, params: &[f64]) -> Geometry {
         let ev = |e: ExprId| self.arena.eval(e, params);

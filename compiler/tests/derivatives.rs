@@ -44,6 +44,40 @@ const H: f64 = 1e-6;
 
 fn check_all(spec: &ModelSpec) {
     check_model(&model(spec), spec.spacing);
+    check_block_diagonal_inertia(&model(spec));
+}
+
+/// The bilinear and reduced models take the mass matrix at rest to be `diag(J0, m_t I)`:
+/// the compiler's own theta-r block must vanish and its r-r block be `m_t I`.
+fn check_block_diagonal_inertia(m: &wing_dsl::Model) {
+    let sym = wing_compiler::compile(m).expect("compiles");
+    let params = sym.default_params();
+    let bil = sym.evaluate(&params).expect("evaluates");
+    let j_scale = max_abs(&bil.dense(&bil.parts.j0));
+    let m_t = bil.parts.m_t;
+    // the block is stored as a core over (theta, zeta), zeta = mu^T theta: expand it
+    let (core, mu, nt) = (&sym.kinetic_cross, &bil.parts.mu, bil.n_theta());
+    let values = sym.evaluate_exprs(&core.values, &params);
+    let mut cross = vec![0.0; nt * core.ncols];
+    for c in 0..core.ncols {
+        for e in core.col_ptr[c]..core.col_ptr[c + 1] {
+            match core.row_idx[e] {
+                r if r < nt => cross[r * core.ncols + c] += values[e],
+                _ => (0..nt).for_each(|a| cross[a * core.ncols + c] += mu[a] * values[e]),
+            }
+        }
+    }
+    // its entries are m_i - mu_i m_t: zero to rounding of the masses
+    assert!(cross.iter().all(|v| v.abs() <= 1e-12 * j_scale.max(m_t)), "theta-r block of M(0): {cross:?}");
+    let rr = sym.evaluate_exprs(&sym.kinetic_rr, &params);
+    let n_r = (rr.len() as f64).sqrt() as usize;
+    assert_eq!(n_r * n_r, rr.len());
+    for a in 0..n_r {
+        for b in 0..n_r {
+            let want = if a == b { m_t } else { 0.0 };
+            assert!((rr[a * n_r + b] - want).abs() <= 1e-12 * m_t, "r-r block of M(0) at ({a}, {b}): {rr:?}");
+        }
+    }
 }
 
 /// Every derived matrix of `m` (lattice spacing `spacing`) against the oracle.

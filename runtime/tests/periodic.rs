@@ -131,11 +131,14 @@ fn too_few_iterations_say_what_was_reached() {
     let forcing = Forcing::from_drive(&Drive::new(g.omega, g.z(), 1.0));
     let opts = PeriodicOptions { max_newton: 0, ..PeriodicOptions::default() };
     let err = periodic_state(ModelKind::Reduced, &model, &forcing, &Start::Rest, &opts).unwrap_err();
-    let PeriodicError::NoConvergence { iterations, residual, .. } = &err else { panic!("{err}") };
+    let PeriodicError::NoConvergence { iterations, residual, stalled, .. } = &err else { panic!("{err}") };
     assert_eq!(*iterations, 0);
+    assert!(!stalled, "stopped at the limit");
     assert!(*residual > RESIDUAL);
     let msg = err.to_string();
     assert!(msg.contains("after 0 iterations") && msg.contains("residual"), "{msg}");
+    // no advice the caller cannot follow (the iteration limit is no option of the command)
+    assert!(msg.contains("its limit") && !msg.contains("more iterations"), "{msg}");
     let bad = Forcing { omega: -1.0, ..forcing };
     assert!(matches!(
         periodic_state(ModelKind::Reduced, &model, &bad, &Start::Rest, &PeriodicOptions::default()),

@@ -14,6 +14,9 @@ pub fn run(spec: &str, out: &Path, color: bool) -> Result<(), CliError> {
     let files = export_arrays(&bil)?;
     let json_text = wing_report::output::json_string(&export_json(&loaded, &bil))?;
     let mut dir = OutputDir::create(out)?;
+    // model.json names the model the arrays belong to: an earlier one goes first and this
+    // one comes last, so a run that fails half-way leaves no manifest beside mixed arrays
+    dir.remove_earlier("model.json")?;
     for (name, bytes) in &files {
         dir.write_bytes(name, bytes)?;
     }

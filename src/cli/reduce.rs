@@ -124,6 +124,13 @@ pub fn build_reduced(
     show: bool,
 ) -> Result<ReducedModel, CliError> {
     let family = basis.family();
+    if matches!(family, BasisFamily::Modal) && basis.extra.is_some() {
+        return Err(CliError::Usage(
+            "--extra applies to the gait, static and krylov bases: a modal basis is R natural modes \
+             (leave out --extra, or choose another --basis)"
+                .into(),
+        ));
+    }
     let kind = family.kind(r, basis.extra, omegas);
     let _step = Step::start(&format!("building the {family} basis of R = {r}"), show);
     ReducedModel::new(model, sys, r, &kind).map_err(|e| CliError::Failed(e.to_string()))

@@ -132,6 +132,16 @@ def test_a_negative_tunable_stiffness_is_refused_at_initialization(kind, request
     assert log.has("tunable_k = nan"), log.messages
 
 
+def test_a_scheduled_lattice_fmu_keeps_the_tunables_its_schedule_was_solved_at(nl3_schedule):
+    """The schedule's gaits belong to the model at its recorded tunables: another value of
+    a tunable, or of stiffness_scale, would drive another plant with them."""
+    for changed in ({"tunable_k": 0.02}, {"stiffness_scale": 1.5}):
+        log = Log()
+        with pytest.raises(Exception):
+            run(nl3_schedule, log, start_values={"v0": 0.1, **changed})
+        assert log.has("the speed schedule was solved"), (changed, log.messages)
+
+
 @pytest.mark.parametrize("kind", KINDS)
 def test_no_step_after_terminate(kind, request):
     """After Terminate only Reset and FreeInstance make sense: a step is an error that says

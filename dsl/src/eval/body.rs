@@ -70,6 +70,13 @@ impl Evaluator<'_, '_> {
                 self.positive(v.value, d, "density", true)?;
                 let Ok([w, l, h]) = *size else { return Err(Reported) };
                 let volume = w * l * h;
+                if !(v.value * volume).is_finite() {
+                    return Err(self.err(Diagnostic::new(
+                        format!("the body mass, density x volume = {} x {volume:e}, is not a finite number", v.value),
+                        d.span,
+                        "with the body's `size`, this density",
+                    )));
+                }
                 let vol = Val::num(volume, Dim::new(0, 3, 0));
                 self.combine(&v, &vol, v.value * volume, U_KG.dim, d.span, ParamExpr::Mul)
             }),
@@ -92,6 +99,13 @@ impl Evaluator<'_, '_> {
     /// (docs/model.md#frames-body-and-lattice); symbolic when the mass is.
     fn box_inertia(&mut self, m: &Val, [w, l, h]: [f64; 3], span: Span) -> R<[Quantity; 3]> {
         let k = [(l * l + h * h) / 12.0, (w * w + h * h) / 12.0, (w * w + l * l) / 12.0];
+        if let Some(j) = k.iter().map(|k| m.value * k).find(|j| !j.is_finite()) {
+            return Err(self.err(Diagnostic::new(
+                format!("the body's inertia, {j} kg m^2, is not a finite number"),
+                span,
+                "from the body's mass and `size`",
+            )));
+        }
         let js = collect(
             k.iter()
                 .map(|&k| {

@@ -289,6 +289,9 @@ pub enum PeriodicError {
         residual: f64,
         /// The target.
         tolerance: f64,
+        /// Whether it stopped because no step along the Newton direction lowered the
+        /// residual (rather than at the iteration limit).
+        stalled: bool,
     },
 }
 
@@ -298,11 +301,16 @@ impl std::fmt::Display for PeriodicError {
             PeriodicError::Invalid(s) => write!(f, "invalid periodic-state input: {s}"),
             PeriodicError::Simulation(e) => write!(f, "integrating one period failed: {e}"),
             PeriodicError::Numerical(s) => write!(f, "the periodic-state search failed: {s}"),
-            PeriodicError::NoConvergence { model, iterations, residual, tolerance } => write!(
+            PeriodicError::NoConvergence { model, iterations, residual, tolerance, stalled } => write!(
                 f,
                 "no periodic {model} state: the shooting Newton iteration reached the relative residual \
-                 |Phi_T(x) - x| / |x| = {residual:.3e} after {iterations} iterations (target {tolerance:.1e}); \
-                 try a smaller amplitude, more steps per period or more iterations"
+                 |Phi_T(x) - x| / |x| = {residual:.3e} after {iterations} iterations (target {tolerance:.1e}), \
+                 {}; try a smaller amplitude or more steps per period",
+                if *stalled {
+                    "where no step along its direction lowered the residual"
+                } else {
+                    "its limit"
+                }
             ),
         }
     }
@@ -474,6 +482,7 @@ fn shoot(
                         iterations,
                         residual: res,
                         tolerance: opts.tolerance,
+                        stalled: false,
                     });
                 }
                 if analysis.is_none() && iterations > 0 && res <= FLOQUET_START {
@@ -518,6 +527,7 @@ fn shoot(
                         iterations,
                         residual: res,
                         tolerance: opts.tolerance,
+                        stalled: true,
                     });
                 }
                 (x, end, path, res) = (trial.x, trial.end, trial.path, trial.res);

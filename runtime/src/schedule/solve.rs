@@ -33,8 +33,13 @@ pub const SPEED_CHECK_TOL: f64 = 1e-6;
 
 /// The fewest grid speeds (an interpolation needs two).
 pub const MIN_GRID: usize = 2;
+/// The most grid speeds: each is a Theorem-1 solve (a search, with a frequency range), and
+/// the table is held in memory and in the controller's flash.
+pub const MAX_GRID: usize = 10_000;
 /// The fewest grid points of a frequency search (a local minimum needs two neighbours).
 pub const MIN_SEARCH_GRID: usize = 3;
+/// The most grid points of a frequency search (as `wingc gait optimal --grid`).
+pub const MAX_SEARCH_GRID: usize = 1_000_000;
 
 impl ScheduleOptions {
     /// Checks the options before anything is solved.
@@ -43,8 +48,8 @@ impl ScheduleOptions {
         if !(self.lo > 0.0 && self.hi > self.lo && self.hi.is_finite()) {
             return bad(format!("the speed range must satisfy 0 < LO < HI, got {}..{}", self.lo, self.hi));
         }
-        if self.n < MIN_GRID {
-            return bad(format!("a schedule needs at least {MIN_GRID} grid speeds, got {}", self.n));
+        if !(MIN_GRID..=MAX_GRID).contains(&self.n) {
+            return bad(format!("a schedule needs {MIN_GRID} to {MAX_GRID} grid speeds, got {}", self.n));
         }
         match self.frequency {
             FrequencyMode::Fixed(w) if !(w.is_finite() && w > 0.0) => {
@@ -53,8 +58,8 @@ impl ScheduleOptions {
             FrequencyMode::Search { lo, hi, .. } if !(lo > 0.0 && hi > lo && hi.is_finite()) => {
                 bad(format!("the frequency range must satisfy 0 < LO < HI, got {lo}..{hi} rad/s"))
             }
-            FrequencyMode::Search { grid, .. } if grid < MIN_SEARCH_GRID => {
-                bad(format!("a frequency search needs at least {MIN_SEARCH_GRID} grid points, got {grid}"))
+            FrequencyMode::Search { grid, .. } if !(MIN_SEARCH_GRID..=MAX_SEARCH_GRID).contains(&grid) => {
+                bad(format!("a frequency search needs {MIN_SEARCH_GRID} to {MAX_SEARCH_GRID} grid points, got {grid}"))
             }
             _ => Ok(()),
         }

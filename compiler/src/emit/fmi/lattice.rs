@@ -242,10 +242,15 @@ impl LatticeFmuSpec<'_> {
                 l.vr_tun + i as u32,
                 None,
                 format!(
-                    "the model's tunable {name} (its .wing file's units); the {} are evaluated at it when initialization ends",
+                    "the model's tunable {name} (its .wing file's units); the {} are evaluated at it when initialization ends{}",
                     match self.plant {
                         LatticePlant::Bilinear => "matrices",
                         LatticePlant::Nonlinear => "masses, drag and stiffness coefficients",
+                    },
+                    if self.schedule.is_some() {
+                        "; fixed at this value, at which the speed schedule was solved"
+                    } else {
+                        ""
                     }
                 ),
                 *value,
@@ -372,14 +377,19 @@ impl LatticeFmuSpec<'_> {
             identifier: xml(&self.model_identifier()),
             token: self.token(),
             description: xml(&format!(
-                "{} of model {} over all {} coordinates, driven by actuator torques; tunables {} {} (model hash {})",
+                "{} of model {} over all {} coordinates, driven by {}; tunables {} {} (model hash {})",
                 match self.plant {
                     LatticePlant::Bilinear => "Bilinear plant (7)",
                     LatticePlant::Nonlinear => "Nonlinear plant (6)",
                 },
                 self.model,
                 self.n_theta,
-                "(start values)",
+                if self.schedule.is_some() {
+                    "the speed schedule's gait at the commanded speed v_cmd"
+                } else {
+                    "actuator torques"
+                },
+                if self.schedule.is_some() { "(fixed: the schedule was solved at them)" } else { "(start values)" },
                 if tunables.is_empty() { "none".into() } else { tunables.join(", ") },
                 self.model_hash
             )),

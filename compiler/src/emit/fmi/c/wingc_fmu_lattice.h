@@ -370,6 +370,23 @@ static int wf_check_parameters(wf_instance *in)
             return -1;
         }
     }
+#if WF_HAS_SCHEDULE
+    /* the schedule's gaits were solved for this model at these values: another plant would
+       be driven by gaits that are not its own */
+    for (i = 0; i < WF_N_TUNABLES; ++i) {
+        if (in->tun[i] != wf_tunables[i]) {
+            wf_logf(in, 1, "tunable_%s = %g: the speed schedule was solved at %g, and a scheduled FMU keeps it "
+                    "(make the schedule and the FMU again with --set %s=...)", wf_tunable_names[i], in->tun[i],
+                    wf_tunables[i], wf_tunable_names[i]);
+            return -1;
+        }
+    }
+    if (in->k_scale != 1.0) {
+        wf_logf(in, 1, "stiffness_scale = %g: the speed schedule was solved for the model's stiffness, and a "
+                "scheduled FMU keeps stiffness_scale = 1", in->k_scale);
+        return -1;
+    }
+#endif
     return 0;
 }
 
