@@ -222,4 +222,8 @@ fn basis_flags_without_modes_are_usage_errors() {
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     let o = wingc(&["reduce", "triangular", "--modes", "24", "--basis", "gait", "--extra", "24", "--omega", "4"]);
     assert_eq!(code(&o), 1, "no room for modes: {}", stderr(&o));
+    // a modal basis has no enrichment vectors: --extra is refused, not ignored
+    let o = wingc(&["reduce", "triangular", "--modes", "4", "--basis", "modal", "--extra", "3", "--omega", "4"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--extra applies to"), "{}", stderr(&o));
 }

@@ -179,6 +179,10 @@ fn bad_requests_fail_clearly_and_write_nothing() {
     let model = root().join("models/triangular.wing").display().to_string();
     fails(&["place", &model, "--count", "100000", "--omega", "4", "--out", &d], &dir, "above the number of candidate");
     fails(&["place", &model, "--count", "2", "--omega", "4", "--candidates", "", "--out", &d], &dir, "empty");
+    for unbalanced in ["(", "(root, chordwise", "root)"] {
+        let args = ["place", &model, "--count", "2", "--omega", "4", "--candidates", unbalanced, "--out", &d];
+        fails(&args, &dir, "unbalanced parentheses");
+    }
     fails(
         &["place", &model, "--count", "2", "--omega", "4", "--candidates", "spanwise(sp <= -1 [m])", "--out", &d],
         &dir,

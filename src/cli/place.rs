@@ -135,8 +135,27 @@ fn candidate_joints(
                 .into(),
         ));
     }
-    if selection.contains(['{', '}', '\n']) {
+    if selection.contains(['{', '}', '\n', '#']) {
         return Err(CliError::Failed(format!("--candidates: `{selection}` is not an actuator selection")));
+    }
+    // an unclosed parenthesis would run on into the model's next lines, and its error would
+    // point there, not at the selection
+    let mut depth = 0i64;
+    for c in selection.chars() {
+        depth += match c {
+            '(' => 1,
+            ')' => -1,
+            _ => 0,
+        };
+        if depth < 0 {
+            break;
+        }
+    }
+    if depth != 0 {
+        return Err(CliError::Failed(format!(
+            "--candidates: `{selection}` has unbalanced parentheses\n  hint: close every `(` of the selection, \
+             e.g. `(root, chordwise(sp <= 0.05 [m]))`"
+        )));
     }
     // the text the spans index (with any --set applied), not the file read again: it may
     // have changed since (under `wingc watch`), and the candidates need the same values

@@ -8,6 +8,7 @@
 
 mod actuators;
 mod fields;
+mod row_scan;
 
 use std::collections::HashMap;
 use wing_dsl::model::{Model, ParamExpr, Wing};
@@ -257,28 +258,42 @@ fn scan_rows(wing: &Wing, y0: f64) -> Result<Vec<Row>, Diagnostic> {
     }
     // rows: (k, list of i present)
     let mut rows: Vec<(i64, Vec<usize>)> = Vec::new();
-    for k in k_lo..=k_hi {
-        let y = y0 + (k as f64 + 0.5) * d;
-        let present: Vec<usize> =
-            (1..=i_max.max(0) as usize).filter(|&i| point_in_polygon([i as f64 * d, y], poly, tol)).collect();
-        if !present.is_empty() {
+    row_scan::scan(
+        poly,
+        (y0, d, tol),
+        (k_lo, k_hi, i_max.max(0) as usize),
+        |k, y, present| {
             // connectivity: i must be 1, 2, 3, ... without gaps
             for (expected, &i) in (1..).zip(&present) {
                 if i != expected {
                     return Err(here(
-                        format!(
-                            "mass (i = {i}, y = {y:.6}) of wing `{}` is not connected to the root: mass (i = {}) of its row is missing",
-                            wing.name,
-                            i - 1
-                        ),
-                        "this planform",
-                    )
-                    .with_note("help: every mass needs its inner spanwise neighbour; the planform must be convex along each row from sp = 0"));
+                    format!(
+                        "mass (i = {i}, y = {y:.6}) of wing `{}` is not connected to the root: mass (i = {}) of its row is missing",
+                        wing.name,
+                        i - 1
+                    ),
+                    "this planform",
+                )
+                .with_note("help: every mass needs its inner spanwise neighbour; the planform must be convex along each row from sp = 0"));
                 }
             }
             rows.push((k, present));
-        }
-    }
+            Ok(())
+        },
+        || {
+            here(
+                format!(
+                    "the planform of wing `{}` is too complex for this spacing: its {} edges cross the lattice's \
+                     rows too often (more than {} tests)",
+                    wing.name,
+                    poly.len(),
+                    row_scan::MAX_SCAN_WORK
+                ),
+                "this planform",
+            )
+            .with_note("help: give the planform fewer vertices, or increase the spacing")
+        },
+    )?;
     if rows.is_empty() {
         return Err(here(format!("wing `{}` has no masses: no lattice point lies in its planform", wing.name), "this planform")
             .with_note(format!("help: the lattice points sit at sp = i*d (i >= 1) with d = {d}; make the planform larger or the spacing smaller")));

@@ -306,11 +306,7 @@ impl std::fmt::Display for PeriodicError {
                 "no periodic {model} state: the shooting Newton iteration reached the relative residual \
                  |Phi_T(x) - x| / |x| = {residual:.3e} after {iterations} iterations (target {tolerance:.1e}), \
                  {}; try a smaller amplitude or more steps per period",
-                if *stalled {
-                    "where no step along its direction lowered the residual"
-                } else {
-                    "its limit"
-                }
+                if *stalled { "where no step along its direction lowered the residual" } else { "its limit" }
             ),
         }
     }

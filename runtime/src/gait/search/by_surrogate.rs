@@ -39,7 +39,8 @@ pub(super) fn search_surrogate(
                 }
             };
             let solved = if store.is_empty() || !opts.continuation {
-                evaluate_runs(sys, opts, &ws, &done, &tick)?
+                // later samples start from the nearest stored one, whichever it is
+                evaluate_runs(sys, opts, &ws, (&done, &tick), true)?
             } else {
                 let known: Vec<f64> = store.iter().map(|s| s.0).collect();
                 ws.par_iter()

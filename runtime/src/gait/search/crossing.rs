@@ -5,7 +5,8 @@ use super::*;
 /// The root of `gamma_sym - gamma_anti` between `ln w = a` and `b` (values `fa`, `fb` of
 /// opposite signs) by Brent's method (bisection, secant and inverse quadratic steps) to `tol`
 /// in `ln w`, or until the branches agree to [`BRANCHES_AGREE`] relative. Returns the crossing frequency
-/// and the number of branch evaluations used.
+/// (`None` when a branch becomes infeasible inside the bracket or the iteration does not
+/// converge: there is no clean crossing to report) and the number of branch evaluations used.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn crossing(
     sys: &GaitSystem,
@@ -16,7 +17,7 @@ pub(super) fn crossing(
     fb: f64,
     tol: f64,
     starts: &[Start],
-) -> Result<(f64, usize), GaitError> {
+) -> Result<(Option<f64>, usize), GaitError> {
     let mut used = 0;
     let mut f = |x: f64| -> Result<Option<(f64, f64)>, GaitError> {
         used += 2;
@@ -33,6 +34,7 @@ pub(super) fn crossing(
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
+    let mut converged = false;
     for _ in 0..100 {
         if (fb > 0.0) == (fc > 0.0) {
             c = a;
@@ -51,6 +53,7 @@ pub(super) fn crossing(
         let tol1 = 0.5 * tol;
         let xm = 0.5 * (c - b);
         if xm.abs() <= tol1 {
+            converged = true;
             break;
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
@@ -87,6 +90,7 @@ pub(super) fn crossing(
             Some((v, scale)) => {
                 fb = v;
                 if v.abs() <= BRANCHES_AGREE * scale {
+                    converged = true;
                     break;
                 }
             }
@@ -94,5 +98,5 @@ pub(super) fn crossing(
             None => break,
         }
     }
-    Ok((b.exp(), used))
+    Ok((converged.then(|| b.exp()), used))
 }

@@ -339,27 +339,40 @@ fn get(point: &CurvePoint, branch: Branch) -> Option<f64> {
 /// Every branch at every frequency of `ws` (ascending), in a fixed number of contiguous runs
 /// evaluated in parallel (not one per thread, so that the values do not depend on the
 /// machine); with continuation each solve starts from the previous frequency's inputs.
-/// `tick(done)` is called as points complete, `done` counting from `done`'s value.
+/// `tick(done)` is called as points complete, `done` counting from `done`'s value. A point
+/// keeps its inputs (the start of a later solve) only where a later solve may start
+/// (see [`start_needed`]), unless `keep_all_starts`.
 fn evaluate_runs(
     sys: &GaitSystem,
     opts: &SearchOptions,
     ws: &[f64],
-    done: &std::sync::atomic::AtomicUsize,
-    tick: &(dyn Fn(usize) + Sync),
+    (done, tick): (&std::sync::atomic::AtomicUsize, &(dyn Fn(usize) + Sync)),
+    keep_all_starts: bool,
 ) -> Result<Vec<PointSolves>, GaitError> {
     let run = if opts.continuation { ws.len().div_ceil(CONTINUATION_RUNS) } else { 1 };
     Ok(ws
         .par_chunks(run)
         .map(|ws| -> Result<Vec<PointSolves>, GaitError> {
             let mut starts: Vec<Start> = Vec::new();
-            let mut out = Vec::with_capacity(ws.len());
+            let mut out: Vec<PointSolves> = Vec::with_capacity(ws.len());
             for &w in ws {
                 opts.check_cancel()?;
-                let r = gammas_from(sys, w, &opts.cost, &opts.branches, opts.method, &starts)?;
+                let mut r = gammas_from(sys, w, &opts.cost, &opts.branches, opts.method, &starts)?;
                 if opts.continuation {
                     starts = r.iter().map(|(_, z)| z.clone()).collect();
+                } else {
+                    // nothing starts from a grid point's inputs: keep only gamma
+                    r.iter_mut().for_each(|(_, z)| *z = Vec::new());
                 }
                 out.push(r);
+                // the inputs of a point two back are dropped unless a refinement or a
+                // crossing may start there (a grid of 10^6 points would hold gigabytes)
+                if opts.continuation && !keep_all_starts && out.len() >= 5 {
+                    let j = out.len() - 3;
+                    if !start_needed(&out, j, &opts.branches) {
+                        out[j].iter_mut().for_each(|(_, z)| *z = Vec::new());
+                    }
+                }
                 tick(done.fetch_add(1, Ordering::Relaxed) + 1);
             }
             Ok(out)
@@ -368,6 +381,28 @@ fn evaluate_runs(
         .into_iter()
         .flatten()
         .collect())
+}
+
+/// Whether the inputs of point `j` of a run (with two evaluated points on each side) may
+/// start a later solve: a refinement of a grid minimum at `j - 1`, `j` or `j + 1` (its
+/// nearest grid point is one of the three), or a crossing bracketed by `j` and `j + 1`. The
+/// minimum test is [`refine_grid_minima`]'s; points at a run's ends keep their inputs.
+fn start_needed(run: &[PointSolves], j: usize, branches: &[Branch]) -> bool {
+    let f = |i: usize, k: usize| run[i][k].0.unwrap_or(f64::INFINITY);
+    let is_min = |i: usize, k: usize| f(i, k).is_finite() && f(i, k) < f(i - 1, k) && f(i, k) <= f(i + 1, k);
+    let minimum_near = (0..branches.len()).any(|k| is_min(j - 1, k) || is_min(j, k) || is_min(j + 1, k));
+    let (sym, anti) = (
+        branches.iter().position(|b| *b == Branch::Symmetric),
+        branches.iter().position(|b| *b == Branch::Antisymmetric),
+    );
+    let crossing = match (sym, anti) {
+        (Some(s), Some(a)) => match (run[j][s].0, run[j][a].0, run[j + 1][s].0, run[j + 1][a].0) {
+            (Some(s0), Some(a0), Some(s1), Some(a1)) => (s0 - a0) * (s1 - a1) < 0.0,
+            _ => false,
+        },
+        _ => false,
+    };
+    minimum_near || crossing
 }
 
 /// A local minimum at `omega` (`refined`: by exact evaluations, else a surrogate's best
@@ -410,7 +445,7 @@ pub fn search_curve(
         }
     };
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let evaluated = evaluate_runs(sys, opts, &grid, &done, &tick)?;
+    let evaluated = evaluate_runs(sys, opts, &grid, (&done, &tick), false)?;
     let values: Vec<Vec<Option<f64>>> = evaluated.iter().map(|r| r.iter().map(|(g, _)| *g).collect()).collect();
     // the grid inputs of branch k nearest to w, the start of a refinement solve there
     let nearest_start = |k: usize, w: f64| -> Vec<Start> {
@@ -462,7 +497,7 @@ pub fn search_curve(
                 }
             }
         }
-        let found: Vec<Result<(f64, usize), GaitError>> = brackets
+        let found: Vec<Result<(Option<f64>, usize), GaitError>> = brackets
             .par_iter()
             .map(|&(k, a, da, b, db)| {
                 // the inputs of both branches at the bracket's left grid point
@@ -480,10 +515,14 @@ pub fn search_curve(
                 crossing(sys, opts, a, da, b, db, tol_ln, &starts)
             })
             .collect();
+        // a zero difference at the last grid point (the loop above tests the others)
+        if points.last().and_then(d) == Some(0.0) {
+            crossings.push(points[points.len() - 1].omega);
+        }
         for r in found {
             let (c, used) = r?;
             evaluations += used;
-            crossings.push(c);
+            crossings.extend(c);
         }
         crossings.sort_by(f64::total_cmp);
     }
