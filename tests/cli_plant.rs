@@ -81,6 +81,7 @@ fn reduce_writes_the_plant_and_the_state_space_and_compile_reads_the_plant_back(
     let o = wingc(&["compile", "triangular", "--set", &other, "--plant", s(&dir.join("plant.json")), "--c", s(&out)]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert!(stderr(&o).contains("made with tunables") && stderr(&o).contains(&other), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("error: error:"), "one prefix: {}", stderr(&o));
     assert!(!out.exists(), "nothing written");
     let same = format!("k={k}");
     let o = wingc(&["compile", "triangular", "--set", &same, "--plant", s(&dir.join("plant.json")), "--c", s(&out)]);

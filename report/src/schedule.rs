@@ -171,7 +171,15 @@ pub fn summary_table(f: &ScheduleFile) -> String {
         );
     }
     let (e, v) = s.worst_errors();
-    let _ = writeln!(out, "  worst |effort err| {}   worst |speed err| {}   ({:.2} s)", pct(e), pct(v), f.wall_s);
+    // magnitudes: no sign, which the rows above carry
+    let magnitude = |x: f64| format!("{:.3} %", 100.0 * x);
+    let _ = writeln!(
+        out,
+        "  worst |effort err| {}   worst |speed err| {}   ({:.2} s)",
+        magnitude(e),
+        magnitude(v),
+        f.wall_s
+    );
     if let (Some(a), Some(b)) = (s.points.first(), s.points.last()) {
         let (lo, hi) = (format_f64(a.speed), format_f64(b.speed));
         let _ = writeln!(out, "  outside [{lo}, {hi}] m/s the end gaits are used (clamped)");

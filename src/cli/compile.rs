@@ -102,7 +102,12 @@ fn queue(
 
 /// The reduced plant's header: from `--plant` (checked against the model) or built with `--modes`.
 fn plant_text(args: &CompileArgs, color: bool) -> Result<String, CliError> {
-    let failed = |e: wing_compiler::build::BuildError| CliError::Failed(e.to_string());
+    // a build error's text starts with `error: ` (cargo shows it as it is); the command line
+    // adds its own
+    let failed = |e: wing_compiler::build::BuildError| {
+        let text = e.to_string();
+        CliError::Failed(text.strip_prefix("error: ").map_or(text.clone(), str::to_string))
+    };
     let version = env!("CARGO_PKG_VERSION");
     if let Some(path) = &args.plant {
         // the values --set asks for (else the defaults): the plant must have been made at them

@@ -84,7 +84,8 @@ pub struct ReduceArgs {
     /// range, else 0.2..50; or the model's own gait frequency).
     #[arg(long, value_name = "W", num_args = 1.., value_delimiter = ',')]
     pub omega: Vec<f64>,
-    /// Write accuracy.json/.csv, reduced.json, basis.npy and the projected matrices here.
+    /// Write accuracy.json/.csv, reduced.json, basis.npy and the projected matrices here, with
+    /// plant.json and `<model>_plant.h` (and the state-space files with --state-space).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
     /// Print the accuracy as JSON instead of a table.

@@ -117,8 +117,8 @@ fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
         }
     });
     let gait_target = match &spec.compute {
-        Compute::Check => return Ok(out),
-        Compute::Modes => {
+        Compute::Check {} => return Ok(out),
+        Compute::Modes {} => {
             let modes = wing_runtime::modes::natural_modes(bil).map_err(|e| e.to_string())?;
             let mut v = json_of(&modes).map_err(|e| e.to_string())?;
             v["first_elastic_omega"] = json!(modes.first_elastic_omega());

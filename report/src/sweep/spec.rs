@@ -21,10 +21,11 @@ struct SweepToml {
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum Compute {
-    /// Compile the model only (sizes, masses).
-    Check,
+    /// Compile the model only (sizes, masses). (Empty braces, not a unit variant: serde
+    /// refuses unknown keys only of a variant with fields, which a unit variant has none of.)
+    Check {},
     /// The natural modes.
-    Modes,
+    Modes {},
     /// The optimal gait at one frequency.
     Gait {
         /// The frequency, rad/s.
@@ -86,8 +87,8 @@ impl Compute {
     /// What a point's result holds: the sections a record path may start with.
     pub fn sections(&self) -> &'static [&'static str] {
         match self {
-            Compute::Check => &["check"],
-            Compute::Modes => &["check", "modes"],
+            Compute::Check {} => &["check"],
+            Compute::Modes {} => &["check", "modes"],
             Compute::Gait { .. } | Compute::Search { .. } => &["check", "gait"],
             Compute::Simulate { .. } => &["check", "gait", "simulation"],
         }
@@ -96,8 +97,8 @@ impl Compute {
     /// What is recorded when the file does not say.
     pub fn default_record(&self) -> Vec<String> {
         let r: &[&str] = match self {
-            Compute::Check => &["check.n_masses", "check.n_theta", "check.n_inputs"],
-            Compute::Modes => &["check.n_theta", "modes.first_elastic_omega"],
+            Compute::Check {} => &["check.n_masses", "check.n_theta", "check.n_inputs"],
+            Compute::Modes {} => &["check.n_theta", "modes.first_elastic_omega"],
             Compute::Gait { .. } | Compute::Search { .. } => &["gait.gamma", "gait.omega", "gait.branch"],
             Compute::Simulate { .. } => &["gait.gamma", "gait.omega", "simulation.mean_velocity", "simulation.ratio"],
         };
@@ -286,7 +287,7 @@ fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
         b.as_deref().is_none_or(|b| ["both", "sym", "anti", "full", "symmetric", "antisymmetric"].contains(&b))
     };
     match c {
-        Compute::Check | Compute::Modes => Ok(()),
+        Compute::Check {} | Compute::Modes {} => Ok(()),
         Compute::Gait { omega, branch } => {
             if !positive(*omega) {
                 return bad(format!("omega = {omega}: a positive frequency in rad/s"));
@@ -399,6 +400,9 @@ omega = 4.0
                 ),
                 "surrogate",
             ),
+            // unknown keys of the computations without keys are refused as well
+            (FILE.replace("kind = \"gait\"\nomega = 4.0", "kind = \"modes\"\nomega = 5.0"), "omega"),
+            (FILE.replace("kind = \"gait\"\nomega = 4.0", "kind = \"check\"\nfoo = 5"), "foo"),
         ];
         // a simulation's settings are checked before any point is computed
         let simulate = |settings: &str| {
