@@ -169,7 +169,8 @@ impl Geometry {
         for (j, joint) in self.joints.iter().enumerate() {
             if bad(joint.stiffness, false) {
                 return Some(format!(
-                    "the stiffness of joint {j} of wing `{}` (at mass {}) is {}; it must be zero or positive",
+                    "the stiffness of joint {j} of wing `{}` (at mass {}) is {}; it must be zero or positive \
+                     (a negative stiffness has no rest state)",
                     wing(joint.wing),
                     joint.mass,
                     joint.stiffness

@@ -56,7 +56,7 @@ def test_other_bad_requests_are_python_exceptions(models):
     with pytest.raises(ValueError, match="not a parameter"):
         wingc.load(models["pair"], params={"span": 0.1})
     # a tunable where the model has no physical meaning (the compiler checks the defaults)
-    with pytest.raises(ValueError, match=r"stiffness .* must be zero or positive \(with k = -0\.005\)"):
+    with pytest.raises(ValueError, match=r"stiffness .* must be zero or positive .*\(with k = -0\.005\)"):
         wingc.load("triangular", k=-5e-3)
     m = wingc.load(models["pair"])
     with pytest.raises(ValueError, match="positive frequency"):

@@ -43,7 +43,7 @@ def test_search_basic_gait_and_tunables_equal_the_cli(tmp_path, models):
     assert b.gamma is None
     # a grid that could not be allocated is refused up front; at one frequency it is unused
     for grid in (2, 2**61):
-        with pytest.raises(ValueError, match="--grid needs 3 to 1000000 points"):
+        with pytest.raises(ValueError, match="^grid needs 3 to 1000000 points"):
             m.gait_optimal(search=(1.0, 100.0), grid=grid)
     assert m.gait_optimal(omega=4.0, grid=2).omega == 4.0
 
