@@ -4,6 +4,7 @@
 
 use crate::errors::{load_error, report_error};
 use crate::interrupt;
+use numpy::{IntoPyArray, PyArray1, ToPyArray};
 use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use std::sync::atomic::AtomicBool;
@@ -35,10 +36,12 @@ pub struct NativeModel {
 }
 
 /// A sparse matrix as `(nrows, ncols, col_ptr, row_idx, values)`: compressed columns.
-type CscParts = (usize, usize, Vec<usize>, Vec<usize>, Vec<f64>);
+type CscParts<'py> = (usize, usize, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<f64>>);
 
-fn csc_parts(c: &Csc) -> CscParts {
-    (c.nrows, c.ncols, c.col_ptr.clone(), c.row_idx.clone(), c.values.clone())
+/// The compressed columns of `c` as numpy arrays (indices int64, as scipy takes them).
+fn csc_parts<'py>(py: Python<'py>, c: &Csc) -> CscParts<'py> {
+    let index = |v: &[usize]| v.iter().map(|&i| i as i64).collect::<Vec<i64>>().into_pyarray(py);
+    (c.nrows, c.ncols, index(&c.col_ptr), index(&c.row_idx), c.values.to_pyarray(py))
 }
 
 fn json_text<T: serde::Serialize>(value: &T) -> PyResult<String> {
@@ -108,14 +111,14 @@ impl NativeModel {
     }
 
     /// `mu = m / m_t` on the masses, 0 on the angles: the centre-of-mass row.
-    fn mu(&self) -> Vec<f64> {
-        self.inner.prep.bilinear.parts.mu.clone()
+    fn mu<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.prep.bilinear.parts.mu.to_pyarray(py)
     }
 
     /// A matrix by its export name: `(structured, parts)`, where `parts` are compressed
     /// columns of the `(n+1) x (n+1)` core `C` of `E^T C E` when `structured`, of the matrix
     /// itself otherwise (`B`).
-    fn matrix(&self, name: &str) -> PyResult<(bool, CscParts)> {
+    fn matrix<'py>(&self, py: Python<'py>, name: &str) -> PyResult<(bool, CscParts<'py>)> {
         let bil = &self.inner.prep.bilinear;
         let core = match name {
             "J0" => &bil.parts.j0,
@@ -123,7 +126,7 @@ impl NativeModel {
             "D" => &bil.parts.d,
             "Lambda" => &bil.lambda,
             "Q_y" => &bil.q_y,
-            "B" => return Ok((false, csc_parts(&bil.parts.b))),
+            "B" => return Ok((false, csc_parts(py, &bil.parts.b))),
             other => {
                 return Err(PyKeyError::new_err(format!(
                     "no matrix `{other}` (matrices: {})",
@@ -131,7 +134,7 @@ impl NativeModel {
                 )))
             }
         };
-        Ok((true, csc_parts(&core.core)))
+        Ok((true, csc_parts(py, &core.core)))
     }
 
     /// The natural modes as the JSON of `wingc modes --json`.
@@ -224,9 +227,9 @@ impl NativeModel {
     /// the time step, `midpoint` or `sdirk2` (docs/simulate.md#time-stepping).
     #[pyo3(signature = (gait_json, equations, periods, steps_per_period, average_periods, amplitude_scale, initial_velocity, allow_foreign_gait, scheme, record_every))]
     #[allow(clippy::too_many_arguments)] // one keyword per option of `wingc simulate`
-    fn simulate(
+    fn simulate<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         gait_json: String,
         equations: &str,
         periods: usize,
@@ -237,7 +240,7 @@ impl NativeModel {
         allow_foreign_gait: bool,
         scheme: &str,
         record_every: usize,
-    ) -> PyResult<(String, Vec<String>, Vec<Vec<f64>>)> {
+    ) -> PyResult<(String, Vec<String>, Vec<Bound<'py, PyArray1<f64>>>)> {
         let scheme: wing_runtime::simulate::Scheme = scheme.parse().map_err(PyValueError::new_err)?;
         let kind = match equations {
             "reduced" => ModelKind::Reduced,
@@ -278,7 +281,9 @@ impl NativeModel {
                 table.columns().iter().map(|(n, c)| (n.clone(), c.clone())).unzip();
             Ok::<_, wing_report::ReportError>((text, names, columns))
         })?;
-        r.map_err(|e| report_error(py, e))
+        let (text, names, columns) = r.map_err(|e| report_error(py, e))?;
+        // each column moves into a numpy array: no element becomes a Python float
+        Ok((text, names, columns.into_iter().map(|c| c.into_pyarray(py)).collect()))
     }
 }
 

@@ -3,6 +3,7 @@
 
 use crate::errors::report_error;
 use crate::interrupt;
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -102,11 +103,11 @@ impl NativeSweep {
 
     /// Writes the table and figures from the point files under `out`: `(columns, values)`
     /// with the values row by row.
-    fn finish(&self, py: Python<'_>, out: PathBuf) -> PyResult<(Vec<String>, Vec<f64>)> {
+    fn finish<'py>(&self, py: Python<'py>, out: PathBuf) -> PyResult<(Vec<String>, Bound<'py, PyArray1<f64>>)> {
         let sweep = self.sweep.clone();
         let r = interrupt::run(py, None, move || sweep::finish(&sweep, &out))?;
         let t = r.map_err(|e| report_error(py, e))?;
-        Ok((t.columns, t.values))
+        Ok((t.columns, t.values.into_pyarray(py)))
     }
 
     /// Runs every pending point on `jobs` threads (0: all cores), then `finish`:

@@ -1,13 +1,14 @@
 """Type stubs of the compiled module `wingc._native` (docs/python.md). Users call the
 wrappers in `wingc` and `wingc.sweep`; these are the functions they call."""
 
+import numpy as np
 from os import PathLike
 from typing import List, Optional, Sequence, Tuple, Union
 
 __version__: str
 
 #: (nrows, ncols, col_ptr, row_idx, values): compressed sparse columns
-CscParts = Tuple[int, int, List[int], List[int], List[float]]
+CscParts = Tuple[int, int, "np.ndarray", "np.ndarray", "np.ndarray"]  # int64, int64, float64
 
 def builtin_names() -> List[str]:
     """The names of the models compiled into wingc."""
@@ -32,7 +33,7 @@ class NativeModel:
     def tunables(self) -> List[Tuple[str, float]]: ...
     def export_json(self) -> str:
         """`wingc export`'s model.json."""
-    def mu(self) -> List[float]:
+    def mu(self) -> "np.ndarray":
         """m / m_t on the masses, 0 on the angles."""
     def matrix(self, name: str) -> Tuple[bool, CscParts]:
         """(structured, parts): the core of E^T C E when structured, else the matrix."""
@@ -62,7 +63,7 @@ class NativeModel:
         allow_foreign_gait: bool,
         scheme: str,
         record_every: int,
-    ) -> Tuple[str, List[str], List[List[float]]]:
+    ) -> Tuple[str, List[str], List["np.ndarray"]]:
         """(summary.json text, timeseries column names, columns)."""
 
 def sweep_from_file(path: Union[str, PathLike]) -> NativeSweep:
@@ -86,6 +87,6 @@ class NativeSweep:
         """One point's result file (JSON text)."""
     def pending(self, out: Union[str, PathLike]) -> List[int]: ...
     def write_point(self, out: Union[str, PathLike], result_json: str) -> None: ...
-    def finish(self, out: Union[str, PathLike]) -> Tuple[List[str], List[float]]: ...
+    def finish(self, out: Union[str, PathLike]) -> Tuple[List[str], "np.ndarray"]: ...
     def run_local(self, out: Union[str, PathLike], jobs: int) -> Tuple[int, int, int]:
         """(computed, reused, failed)."""

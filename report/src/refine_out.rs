@@ -28,7 +28,7 @@ pub fn refined_gait(sys: &GaitSystem, base: &GaitResult, r: &Refinement) -> Resu
         .iter()
         .map(|h| InputHarmonic { order: h.order, inputs: h.z.iter().map(|z| ReIm { re: z.re, im: z.im }).collect() })
         .collect();
-    Ok(GaitResult {
+    let mut gait = GaitResult {
         kind: GaitKind::Refined,
         inputs: GaitResult::input_entries(sys, &z1),
         theta: ShapeReport::new(sys, &th, Some(r.omega)),
@@ -36,7 +36,10 @@ pub fn refined_gait(sys: &GaitSystem, base: &GaitResult, r: &Refinement) -> Resu
         curve: None,
         harmonics: Some(harmonics),
         ..base.clone()
-    })
+    };
+    // the validity of this gait's own shape, not of the gait it started from
+    gait.refresh_validity(&sys.geometry);
+    Ok(gait)
 }
 
 /// The `refinement` object of gait.json.
@@ -183,7 +186,13 @@ pub fn search_verdict(rows: &[SearchRow]) -> Value {
     let nl = best(&|r| r.nonlinear_effort);
     json!({
         "bilinear_optimum": bil.map(|b| json!({"omega": b.0, "gamma": b.1})),
-        "nonlinear_optimum": nl.map(|b| json!({"omega": b.0, "effort": b.1})),
+        // certified: its optimizer met the KKT tolerance on accurate gradients (otherwise the
+        // effort is that of a gait reaching the speed, an upper bound of the optimum)
+        "nonlinear_optimum": nl.map(|b| {
+            let refinement = rows.iter().find(|r| r.omega == b.0).and_then(|r| r.refinement.as_ref());
+            let certified = refinement.and_then(|v| v["converged"].as_bool()).unwrap_or(false);
+            json!({"omega": b.0, "effort": b.1, "certified": certified})
+        }),
         "same_frequency": match (bil, nl) { (Some(a), Some(b)) => Some(a.0 == b.0), _ => None },
     })
 }

@@ -68,6 +68,9 @@ pub struct RefineArgs {
     pub json: bool,
 }
 
+/// The fewest time steps per period of the highest harmonic refined.
+const STEPS_PER_HARMONIC_PERIOD: usize = 8;
+
 fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
     if args.harmonics == 0 || args.max_iterations == 0 || args.effort_levels == 0 {
         return Err(CliError::Usage("--harmonics, --max-iterations and --effort-levels must be at least 1".into()));
@@ -76,6 +79,25 @@ fn options(args: &RefineArgs) -> Result<RefineOptions, CliError> {
     // days of work, and far larger counts would overflow
     if args.between > MAX_BETWEEN {
         return Err(CliError::Usage(format!("--between may be at most {MAX_BETWEEN}, got {}", args.between)));
+    }
+    let min_steps = wing_report::simulation::MIN_STEPS_PER_PERIOD;
+    if args.steps_per_period < min_steps {
+        return Err(CliError::Usage(format!(
+            "--steps-per-period must be at least {min_steps}, got {}",
+            args.steps_per_period
+        )));
+    }
+    // the highest harmonic needs steps to resolve it (8 a period of it, a loose floor), and a
+    // view shows harmonics up to its own limit
+    let most = (args.steps_per_period / STEPS_PER_HARMONIC_PERIOD).min(wing_report::view::scene::MAX_VIEW_HARMONIC);
+    if args.harmonics > most {
+        return Err(CliError::Usage(format!(
+            "--harmonics {} is more than {most}: at most --steps-per-period / {STEPS_PER_HARMONIC_PERIOD} \
+             ({}) and at most {} (what a view draws)",
+            args.harmonics,
+            args.steps_per_period / STEPS_PER_HARMONIC_PERIOD,
+            wing_report::view::scene::MAX_VIEW_HARMONIC
+        )));
     }
     Ok(RefineOptions {
         basis: BasisSpec {
@@ -244,8 +266,13 @@ fn run_search(
         return Err(CliError::Failed(format!("gamma(w) has no feasible local minimum in {lo}..{hi} rad/s")));
     }
     let mut rows = Vec::new();
+    let mut names = std::collections::HashSet::new();
     for (w, is_min) in search_frequencies(&minima, args.between) {
-        rows.push(search_row(args, sys, prep, opts, w, is_min)?);
+        // four decimals name a frequency's directory, more where two would share a name
+        let short = format!("w_{w:.4}");
+        let name = if names.contains(&short) { format!("w_{w}") } else { short };
+        names.insert(name.clone());
+        rows.push(search_row(args, sys, prep, opts, (w, &name), is_min)?);
         if !args.json {
             eprintln!("refined at w = {w:.4} rad/s");
         }
@@ -261,6 +288,13 @@ fn run_search(
     } else {
         print!("{}", refine_out::search_summary(&rows));
     }
+    if rows.iter().all(|r| r.nonlinear_effort.is_none()) {
+        return Err(CliError::Failed(
+            "no frequency of the search was refined to a gait that reaches the target speed (the rows above \
+             say why)"
+                .into(),
+        ));
+    }
     Ok(())
 }
 
@@ -271,7 +305,7 @@ fn search_row(
     sys: &GaitSystem,
     prep: &Prepared,
     opts: &RefineOptions,
-    w: f64,
+    (w, name): (f64, &str),
     bilinear_minimum: bool,
 ) -> Result<SearchRow, CliError> {
     let base = match theorem1(sys, w, prep) {
@@ -301,7 +335,7 @@ fn search_row(
         Ok(r) => {
             if let Some(dir) = &args.out {
                 let gait = refine_out::refined_gait(sys, &base, &r)?;
-                refine_out::write_refined(&dir.join(format!("w_{w:.4}")), &gait, sys, &prep.params, &r)?;
+                refine_out::write_refined(&dir.join(name), &gait, sys, &prep.params, &r)?;
             }
             row.nonlinear_effort = r.reached.then_some(r.effort);
             row.refinement = Some(refine_out::refinement_json(&r));

@@ -287,10 +287,12 @@ fn body_mesh(g: &Geometry) -> ViewMesh {
         let z = if c & 4 == 0 { -0.5 * hb } else { 0.5 * hb };
         positions.push(f32x3(to_gltf([x, y, z])));
     }
-    // faces as corner quads (bit 0: x, bit 1: y, bit 2: z), counter-clockwise seen from
-    // outside in the body frame; the axis map is a proper rotation, so they stay so
+    // faces as corner quads (bit 0: x, bit 1: y, bit 2: z), clockwise seen from outside in
+    // the body frame, so each is split into two triangles taken in the reverse order, which
+    // are counter-clockwise seen from outside (glTF's front faces; the axis map is a proper
+    // rotation and keeps them so)
     let quads = [[0, 2, 6, 4], [1, 5, 7, 3], [0, 4, 5, 1], [2, 3, 7, 6], [0, 1, 3, 2], [4, 6, 7, 5]];
-    let triangles = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+    let triangles = quads.iter().flat_map(|q| [[q[0], q[2], q[1]], [q[0], q[3], q[2]]]).collect();
     ViewMesh { name: "body".into(), positions, triangles, targets: Vec::new() }
 }
 
@@ -398,11 +400,25 @@ impl ViewScene {
         let mut wings = Vec::with_capacity(g.wings.len());
         for (wi, w) in g.wings.iter().enumerate() {
             let (pos, theta, triangles) = wing_lattice(g, wi);
-            let targets = basis
+            if triangles.is_empty() {
+                // glTF has no empty primitives: a wing must span two rows to be drawn
+                return Err(ReportError::Invalid(format!(
+                    "wing `{}` has a single chordwise row of masses, so it has no surface to draw \
+                     (a view draws each wing as the surface through its masses and root points)",
+                    w.name
+                )));
+            }
+            let targets: Vec<Vec<[f32; 3]>> = basis
                 .vectors
                 .iter()
                 .map(|v| theta.iter().map(|t| [0.0, t.map_or(0.0, |i| (exaggeration * v[i]) as f32), 0.0]).collect())
                 .collect();
+            if targets.iter().flatten().any(|p| !p[1].is_finite()) {
+                return Err(ReportError::Invalid(format!(
+                    "--exaggerate {exaggeration} makes displacements too large to store (beyond single \
+                     precision); the peak displacement is {peak:e} m"
+                )));
+            }
             wings.push(ViewMesh {
                 name: w.name.clone(),
                 positions: pos.into_iter().map(|p| f32x3(to_gltf(p))).collect(),
@@ -491,6 +507,26 @@ mod tests {
 
     fn matmul(a: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
         [0, 1, 2].map(|r| a[r][0] * v[0] + a[r][1] * v[1] + a[r][2] * v[2])
+    }
+
+    #[test]
+    fn the_body_box_faces_outward() {
+        // the signed volume of a closed mesh is positive exactly when its triangles are
+        // counter-clockwise seen from outside (glTF's front faces), and equals the box's
+        let g = wing_models::bilinear("triangular").expect("built-in").parts.geometry;
+        let mesh = body_mesh(&g);
+        let p = |i: u32| mesh.positions[i as usize].map(f64::from);
+        let volume: f64 = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
+                let cross = [b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2], b[0] * c[1] - b[1] * c[0]];
+                (a[0] * cross[0] + a[1] * cross[1] + a[2] * cross[2]) / 6.0
+            })
+            .sum();
+        let [w, l, h] = g.body.size;
+        assert!((volume / (w * l * h) - 1.0).abs() < 1e-5, "signed volume {volume}, box {}", w * l * h);
     }
 
     #[test]

@@ -304,10 +304,13 @@ pub fn refine(
         }
         None => {
             let fz = found.fastest.as_ref().expect("a missed baseline runs the fastest-gait search");
-            // the fastest point, then each level's fastest from the last one down: the
-            // search judged stability with a few Arnoldi steps, the final analysis may not agree
+            // the fastest point, then the levels' fastest points from the fastest down: the
+            // search judged stability with a few Arnoldi steps, the final analysis may not
+            // agree (past a turnover the last level is slower than the one before `best`)
             let mut c = vec![fz.best.clone()];
-            c.extend(fz.levels.iter().rev().filter(|l| l.p != fz.best.p).cloned());
+            let mut rest: Vec<_> = fz.levels.iter().filter(|l| l.p != fz.best.p).cloned().collect();
+            rest.sort_by(|a, b| b.speed.total_cmp(&a.speed));
+            c.extend(rest);
             (c, None)
         }
     };
@@ -318,8 +321,21 @@ pub fn refine(
         eval.point(&point.p, None, true)
     })?;
     let reached = sqp_out.is_some() && (last.speed() - target).abs() <= REACHED_TOL * target;
+    // the KKT test is a certificate only on gradients solved to their tolerance; a stalled
+    // sensitivity solve is accepted (it still gives descent directions) but certifies nothing
+    let gradient_residual = eval.worst_sensitivity_residual();
+    let certified = gradient_residual <= orbit::SENSITIVITY_TOL;
+    let uncertified = |o: &sqp::SqpOutcome<_>| {
+        (o.converged && !certified).then(|| {
+            format!(
+                "the KKT tolerance was met on gradients solved only to a relative residual of \
+                 {gradient_residual:.1e} (their tolerance is {:.0e}), so the optimum is not certified",
+                orbit::SENSITIVITY_TOL
+            )
+        })
+    };
     let stop = match (&sqp_out, &found.fastest) {
-        (Some(o), _) => o.stop.clone(),
+        (Some(o), _) => o.stop.clone().or_else(|| uncertified(o)),
         (None, Some(fz)) if rejected.is_empty() => Some(fz.stop.clone()),
         (None, Some(fz)) => Some(format!(
             "{}; the full Floquet analysis found the faster points unstable ({}), so the result is the fastest \
@@ -347,11 +363,11 @@ pub fn refine(
         floquet_converged: last.state.floquet_converged,
         iterations: sqp_out.as_ref().map_or(0, |o| o.iterations),
         kkt: sqp_out.as_ref().map(|o| o.kkt),
-        converged: sqp_out.as_ref().is_some_and(|o| o.converged),
+        converged: certified && sqp_out.as_ref().is_some_and(|o| o.converged),
         stop,
         history: sqp_out.map(|o| o.history).unwrap_or_default(),
         fastest_rings: found.fastest.map(|f| f.rings).unwrap_or_default(),
-        gradient_residual: eval.worst_sensitivity_residual(),
+        gradient_residual,
         periodic_solves: eval.solves,
         periods_integrated: eval.periods,
         wall_s: t0.elapsed().as_secs_f64(),

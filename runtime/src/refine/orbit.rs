@@ -24,7 +24,7 @@ const FORWARD_STEP: f64 = 1e-7;
 /// The perturbation scale when the state is (nearly) zero.
 const MIN_SCALE: f64 = 1e-6;
 /// Relative residual of the sensitivity solves.
-const SENSITIVITY_TOL: f64 = 1e-7;
+pub(crate) const SENSITIVITY_TOL: f64 = 1e-7;
 /// Most recycled Krylov vectors of one gradient. GCR's residual is never above that of the
 /// plain fixed-point iteration `s <- Phi_x s + b` (its iterates lie in the same Krylov
 /// space), which converges at the largest Floquet multiplier per vector after a transient
