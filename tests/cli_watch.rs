@@ -77,3 +77,34 @@ fn a_bad_edit_shows_the_error_and_a_good_one_checks_again() {
     wait_for(&rx, &["model triangular", "== watching"], &mut seen);
     assert!(seen.iter().any(|l| l.contains("watched.wing:")), "the error names the file and place");
 }
+
+#[cfg(unix)]
+#[test]
+fn a_save_that_renames_a_new_file_over_a_symbolic_link_is_seen() {
+    // the link and its target in different folders: an editor saving by rename replaces
+    // the link itself, an event only the link's folder reports
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let (real, links) = (tmp.path().join("real"), tmp.path().join("links"));
+    std::fs::create_dir_all(&real).expect("dir");
+    std::fs::create_dir_all(&links).expect("dir");
+    let good = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/triangular.wing")).expect("model");
+    std::fs::write(real.join("m.wing"), &good).expect("write");
+    let link = links.join("m.wing");
+    std::os::unix::fs::symlink(real.join("m.wing"), &link).expect("symlink");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wingc"))
+        .args(["--no-color", "watch", link.to_str().expect("path")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("wingc watch starts");
+    let (tx, rx) = mpsc::channel();
+    forward(child.stdout.take().expect("stdout"), tx.clone());
+    forward(child.stderr.take().expect("stderr"), tx);
+    let _watcher = Watcher(child);
+    let mut seen = Vec::new();
+    wait_for(&rx, &["model triangular", "== watching"], &mut seen);
+    let new = links.join(".m.wing.swp");
+    std::fs::write(&new, good.replace("[kg/m^3]", "[kg/m^2]")).expect("bad edit");
+    std::fs::rename(&new, &link).expect("rename over the link");
+    wait_for(&rx, &["unit mismatch", "== watching"], &mut seen);
+}

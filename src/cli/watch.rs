@@ -14,25 +14,39 @@ const DEBOUNCE: Duration = Duration::from_millis(200);
 
 /// Watches `model` and reacts to each save; returns only when watching itself fails.
 pub fn run(model: &Path, command: &[String], color: bool) -> Result<(), CliError> {
-    let file =
-        model.canonicalize().map_err(|e| CliError::Failed(format!("cannot watch `{}`: {e}", model.display())))?;
+    let cannot = |e: std::io::Error| CliError::Failed(format!("cannot watch `{}`: {e}", model.display()));
+    let file = model.canonicalize().map_err(cannot)?;
+    // The path as given, its folder resolved but not the file: when it is a symbolic link,
+    // an editor that saves by renaming a new file over it replaces the link, which only a
+    // watch on the link's own folder sees.
+    let given_dir = match model.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(p) => p.canonicalize().map_err(cannot)?,
+        None => PathBuf::from(".").canonicalize().map_err(cannot)?,
+    };
+    let given = model.file_name().map_or_else(|| file.clone(), |n| given_dir.join(n));
     // Editors often save by writing a new file and renaming it over the old one, which
-    // ends a watch on the file itself; the folder's watch sees every save.
-    let dir = file.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    // ends a watch on the file itself; the folders' watches see every save.
+    let mut dirs = vec![given_dir];
+    if let Some(d) = file.parent().filter(|d| !dirs.iter().any(|x| x == d)) {
+        dirs.push(d.to_path_buf());
+    }
     let (tx, rx) = mpsc::channel::<DebounceEventResult>();
     let mut debouncer = new_debouncer(DEBOUNCE, tx).map_err(|e| CliError::Failed(format!("cannot watch: {e}")))?;
-    debouncer
-        .watcher()
-        .watch(&dir, RecursiveMode::NonRecursive)
-        .map_err(|e| CliError::Failed(format!("cannot watch `{}`: {e}", dir.display())))?;
+    for dir in &dirs {
+        debouncer
+            .watcher()
+            .watch(dir, RecursiveMode::NonRecursive)
+            .map_err(|e| CliError::Failed(format!("cannot watch `{}`: {e}", dir.display())))?;
+    }
     let name = model.display().to_string();
     // Reading the file is an event too (ours and the command's); only new contents count.
-    let mut last = std::fs::read(&file).ok();
+    // It is read through the path given, which follows the link if it still is one.
+    let mut last = std::fs::read(model).ok();
     react(&name, command, color, "start");
     for result in rx {
         match result {
-            Ok(events) if events.iter().any(|e| e.path == file) => {
-                let now = std::fs::read(&file).ok();
+            Ok(events) if events.iter().any(|e| e.path == file || e.path == given) => {
+                let now = std::fs::read(model).ok();
                 if now != last {
                     last = now;
                     react(&name, command, color, "change");

@@ -151,6 +151,10 @@ pub fn restore<S: Speed>(
             }
         }
     }
+    // the loop's last solve is tested here (the loop tests each solve on its next pass)
+    if (v - target).abs() <= tol * target {
+        return Ok(Restored::Reached(Feasible { p: scaled(s), speed: v, at }));
+    }
     Ok(Restored::NotReached { tried, best: Some(best), why: format!("{MAX_RESTORE} scales did not reach it") })
 }
 
