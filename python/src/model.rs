@@ -38,6 +38,9 @@ pub struct NativeModel {
 /// A sparse matrix as `(nrows, ncols, col_ptr, row_idx, values)`: compressed columns.
 type CscParts<'py> = (usize, usize, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<f64>>);
 
+/// A simulation for Python: summary.json's text, the series' column names and columns.
+type SimulationParts<'py> = (String, Vec<String>, Vec<Bound<'py, PyArray1<f64>>>);
+
 /// The compressed columns of `c` as numpy arrays (indices int64, as scipy takes them).
 fn csc_parts<'py>(py: Python<'py>, c: &Csc) -> CscParts<'py> {
     let index = |v: &[usize]| v.iter().map(|&i| i as i64).collect::<Vec<i64>>().into_pyarray(py);
@@ -240,7 +243,7 @@ impl NativeModel {
         allow_foreign_gait: bool,
         scheme: &str,
         record_every: usize,
-    ) -> PyResult<(String, Vec<String>, Vec<Bound<'py, PyArray1<f64>>>)> {
+    ) -> PyResult<SimulationParts<'py>> {
         let scheme: wing_runtime::simulate::Scheme = scheme.parse().map_err(PyValueError::new_err)?;
         let kind = match equations {
             "reduced" => ModelKind::Reduced,
