@@ -53,14 +53,10 @@ fn wait_for(rx: &mpsc::Receiver<String>, needles: &[&str], seen: &mut Vec<String
     panic!("no line with {missing:?} within {REACTION_BOUND:?}; output:\n{}", seen.join("\n"));
 }
 
-#[test]
-fn a_bad_edit_shows_the_error_and_a_good_one_checks_again() {
-    let tmp = tempfile::tempdir().expect("tempdir");
-    let file = tmp.path().join("watched.wing");
-    let good = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/triangular.wing")).expect("model");
-    std::fs::write(&file, &good).expect("write");
+/// Starts `wingc watch path`; its stdout and stderr lines arrive on the channel.
+fn watch(path: &std::path::Path) -> (Watcher, mpsc::Receiver<String>) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_wingc"))
-        .args(["--no-color", "watch", file.to_str().expect("path")])
+        .args(["--no-color", "watch", path.to_str().expect("path")])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -68,7 +64,16 @@ fn a_bad_edit_shows_the_error_and_a_good_one_checks_again() {
     let (tx, rx) = mpsc::channel();
     forward(child.stdout.take().expect("stdout"), tx.clone());
     forward(child.stderr.take().expect("stderr"), tx);
-    let _watcher = Watcher(child);
+    (Watcher(child), rx)
+}
+
+#[test]
+fn a_bad_edit_shows_the_error_and_a_good_one_checks_again() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let file = tmp.path().join("watched.wing");
+    let good = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/triangular.wing")).expect("model");
+    std::fs::write(&file, &good).expect("write");
+    let (_watcher, rx) = watch(&file);
     let mut seen = Vec::new();
     wait_for(&rx, &["model triangular", "== watching"], &mut seen);
     std::fs::write(&file, good.replace("[kg/m^3]", "[kg/m^2]")).expect("bad edit");
@@ -91,16 +96,7 @@ fn a_save_that_renames_a_new_file_over_a_symbolic_link_is_seen() {
     std::fs::write(real.join("m.wing"), &good).expect("write");
     let link = links.join("m.wing");
     std::os::unix::fs::symlink(real.join("m.wing"), &link).expect("symlink");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wingc"))
-        .args(["--no-color", "watch", link.to_str().expect("path")])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("wingc watch starts");
-    let (tx, rx) = mpsc::channel();
-    forward(child.stdout.take().expect("stdout"), tx.clone());
-    forward(child.stderr.take().expect("stderr"), tx);
-    let _watcher = Watcher(child);
+    let (_watcher, rx) = watch(&link);
     let mut seen = Vec::new();
     wait_for(&rx, &["model triangular", "== watching"], &mut seen);
     let new = links.join(".m.wing.swp");
