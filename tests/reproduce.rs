@@ -128,8 +128,14 @@ fn reproduce_writes_a_complete_consistent_report() {
     let modes = wingc(&["modes", "triangular", "--json"]);
     assert!(modes.status.success());
     let modes: Value = serde_json::from_slice(&modes.stdout).expect("modes JSON");
-    // the modes command runs at the model file's k: frequencies scale with sqrt(k)
+    // the modes command runs at the model file's k, as the study's table does
     let k_file = num(&results["calibration"]["default_value"]);
+    // the shipped files hold the calibrated k, so the study runs at their value: its gaits
+    // are the built-in models' and its rerun commands (simulate included) need no --set
+    let k_used = num(&results["calibration"]["used_value"]);
+    assert!(close(k, k_file, 1e-9) && k_used == k_file, "calibrated {k}, file {k_file}, used {k_used}");
+    let rerun_commands = results["rerun"].as_array().expect("rerun");
+    assert!(rerun_commands.iter().all(|e| !e[1].as_str().unwrap_or("").contains("--set")), "{rerun_commands:?}");
     let elastic: Vec<f64> = modes["modes"]
         .as_array()
         .expect("modes")
@@ -138,7 +144,7 @@ fn reproduce_writes_a_complete_consistent_report() {
         .map(|m| num(&m["omega"]))
         .collect();
     for (row, w) in results["calibration"]["modes"].as_array().expect("mode rows").iter().zip(&elastic) {
-        assert!(close(num(&row["omega"]), w * (k / k_file).sqrt(), 1e-8), "mode {row} vs {w}");
+        assert!(close(num(&row["omega"]), *w, 1e-12), "mode {row} vs {w}");
         assert!(
             md.contains(&format!("| {} | {} |", row["order"], fmt(num(&row["omega"])))),
             "mode row {row} not in report"

@@ -40,7 +40,8 @@ pub struct Calibrated {
     pub model: BilinearModel,
 }
 
-fn first_elastic(model: &BilinearModel, what: &str) -> Result<(f64, ModesResult), ReportError> {
+/// The lowest elastic frequency of `model` and its modes; `what` names the evaluation in errors.
+pub(crate) fn first_elastic(model: &BilinearModel, what: &str) -> Result<(f64, ModesResult), ReportError> {
     let modes = natural_modes(model).map_err(failed("natural modes"))?;
     match modes.first_elastic_omega() {
         Some(w) if w > 0.0 => Ok((w, modes)),

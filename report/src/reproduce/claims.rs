@@ -282,10 +282,12 @@ fn judge_stiffness(cal: &Calibration) -> Vec<Claim> {
         "One joint stiffness k for spanwise and chordwise joints, chosen so that the lowest non-rigid undamped \
          natural frequency of the triangular free-body model is 4 rad/s; report the next ones.",
         format!(
-            "k = {:.6e} N m/rad (model file: {:.6e}, giving {} rad/s); w1 = {} rad/s after skipping {} rigid modes; next: {}",
+            "k = {:.6e} N m/rad (model file: {:.6e}, giving {} rad/s; the study uses {}); w1 = {} rad/s after skipping {} \
+             rigid modes; next: {}",
             cal.value,
             cal.default_value,
             num(cal.default_first_omega),
+            if cal.used_value == cal.default_value { "the file's value" } else { "the calibrated value" },
             num(cal.first_omega),
             cal.rigid,
             cal.modes.iter().skip(1).take(5).map(|m| format!("{} ({})", num(m.omega), m.class)).collect::<Vec<_>>().join(", ")

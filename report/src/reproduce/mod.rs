@@ -32,6 +32,11 @@ const LOW: &str = "low_aspect_single";
 const STIFFNESS: &str = "k";
 /// The calibration target: the lowest elastic mode of the triangular model, rad/s.
 const TARGET_FIRST_MODE: f64 = 4.0;
+/// The study runs at the model file's stiffness where the calibration reproduces it to this
+/// relative difference. The files hold it to ten digits (a rounding of at most 5e-11), and
+/// the frequencies go with its square root, so the first mode stays at 4 rad/s to 5e-10,
+/// far inside the calibration's own tolerance of 1e-6.
+pub(crate) const FILE_AGREEMENT: f64 = 1e-9;
 /// The frequencies of the paper's optimal-gait figures, rad/s.
 const OPTIMAL_OMEGAS: [f64; 2] = [4.0, 8.0];
 /// The paper's search range, rad/s.
@@ -230,7 +235,7 @@ fn deep_refinement(
         name: format!("optimum_w_{:.4}", found.omega),
         base: found,
     });
-    let params = tunables_at(TRIANGULAR, Some(cal.value));
+    let params = tunables_at(TRIANGULAR, Some(cal.used_value));
     let rows = refinement::refinements(dir, study, tri, sys, &targets, found.curve.as_ref(), &opts, &params, &|l| {
         println!("      refining the Theorem-1 gait at {l}")
     })?;
@@ -238,7 +243,7 @@ fn deep_refinement(
         study.rerun.push((
             format!("nonlinear refinement at {} (--deep)", t.label),
             format!(
-                "wingc gait refine {TRIANGULAR} --omega {} --scheme sdirk2 --effort-levels {DEEP_EFFORT_LEVELS} {} \
+                "wingc gait refine {TRIANGULAR} --omega {} --scheme sdirk2 --effort-levels {DEEP_EFFORT_LEVELS}{} \
                  --out {}/{}",
                 t.base.omega,
                 study.kset,

@@ -28,9 +28,14 @@ pub struct Calibration {
     pub value: f64,
     /// The lowest elastic frequency at the calibrated value (the target is 4 rad/s).
     pub first_omega: f64,
+    /// The value every other result of the study uses: the model file's own where the
+    /// calibration reproduces it to [`super::FILE_AGREEMENT`] relative, so that the study's
+    /// gaits are those of the model files as shipped (no `--set` needed to reuse them), else
+    /// the calibrated value (then passed as `--set` in the rerun commands).
+    pub used_value: f64,
     /// Rigid modes skipped (by count).
     pub rigid: usize,
-    /// The lowest elastic modes at the calibrated value.
+    /// The lowest elastic modes at the value used.
     pub modes: Vec<ModeRow>,
 }
 

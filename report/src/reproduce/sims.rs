@@ -266,7 +266,7 @@ pub fn simulations(
             format!("{kind} simulation of the optimal gait at w = {}", o.omega),
             format!(
                 "wingc simulate triangular --gait {gait_file} --model {kind} --periods {PERIODS} \
-                 --steps-per-period {STEPS} --average-periods {AVERAGE} {kset} --out {sub}"
+                 --steps-per-period {STEPS} --average-periods {AVERAGE}{kset} --out {sub}"
             ),
         ));
         kept.push((gi, kind, res));

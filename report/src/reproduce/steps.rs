@@ -4,12 +4,12 @@
 use super::figures;
 use super::{
     default_k, model_at, tunables_at, AnimationRef, BasicSummary, Calibration, FigureRef, ModeRow, OptimalSummary,
-    SearchSummary, BASIC_OMEGA, HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS, TARGET_FIRST_MODE,
-    TRIANGULAR,
+    SearchSummary, BASIC_OMEGA, FILE_AGREEMENT, HIGH, LOW, OPTIMAL_OMEGAS, REPORTED_MODES, SEARCH, STIFFNESS,
+    TARGET_FIRST_MODE, TRIANGULAR,
 };
 use crate::error::{failed, ReportError};
 use crate::gait_out::{solve_optimal, write_outputs, SolveOptions, Target};
-use crate::modes::{calibrate, mode_class_name};
+use crate::modes::{calibrate, first_elastic, mode_class_name};
 use crate::output::OutputDir;
 use wing_runtime::gait::result::WaveCount;
 use wing_runtime::gait::Station;
@@ -25,16 +25,24 @@ pub struct Study {
     pub animations: Vec<AnimationRef>,
     /// `(what, command)` that recomputes each part.
     pub rerun: Vec<(String, String)>,
-    /// The `--set` flag that gives the calibrated stiffness to a command.
+    /// The ` --set k=...` flag (with its leading space) that gives the study's stiffness to a
+    /// command, empty where the study runs at the model file's value.
     pub kset: String,
 }
 
-/// The stiffness calibration and the natural modes at the calibrated value.
+/// The stiffness calibration, the value the study uses (the file's where the calibration
+/// reproduces it, [`FILE_AGREEMENT`]) and the natural modes there.
 pub fn calibration(study: &mut Study) -> Result<(Calibration, BilinearModel), ReportError> {
     let k0 = default_k(TRIANGULAR)?;
     let c = calibrate(STIFFNESS, k0, TARGET_FIRST_MODE, |k| model_at(TRIANGULAR, Some(k)))?;
-    let rows = c
-        .modes
+    let (used_value, modes, model) = if ((c.value - k0) / k0).abs() <= FILE_AGREEMENT {
+        let model = model_at(TRIANGULAR, None)?;
+        let (_, modes) = first_elastic(&model, &format!("{STIFFNESS} = {k0:e}"))?;
+        (k0, modes, model)
+    } else {
+        (c.value, c.modes, c.model)
+    };
+    let rows = modes
         .elastic()
         .take(REPORTED_MODES)
         .enumerate()
@@ -51,19 +59,25 @@ pub fn calibration(study: &mut Study) -> Result<(Calibration, BilinearModel), Re
         default_first_omega: c.default_first_omega,
         value: c.value,
         first_omega: c.first_omega,
-        rigid: c.modes.rigid_expected,
+        used_value,
+        rigid: modes.rigid_expected,
         modes: rows,
     };
-    study.kset = format!("--set {STIFFNESS}={:e}", cal.value);
+    // with a leading space, so that a command without it reads as typed
+    study.kset = if used_value == k0 { String::new() } else { format!(" --set {STIFFNESS}={used_value:e}") };
     study.rerun.push((
         "calibrated stiffness".into(),
         format!("wingc calibrate {TRIANGULAR} --param {STIFFNESS} --omega {TARGET_FIRST_MODE}"),
     ));
     study.rerun.push((
-        "natural modes (at the model file's k; the frequencies scale with sqrt(k))".into(),
+        if used_value == k0 {
+            "natural modes".into()
+        } else {
+            "natural modes (at the model file's k; the frequencies scale with sqrt(k))".into()
+        },
         format!("wingc modes {TRIANGULAR}"),
     ));
-    Ok((cal, c.model))
+    Ok((cal, model))
 }
 
 fn wave(w: &[WaveCount], wing: usize, station: Station) -> f64 {
@@ -123,7 +137,7 @@ pub fn basic_gaits(
     let mut systems = Vec::new();
     let mut hashes = Vec::new();
     for name in [HIGH, LOW] {
-        let m = model_at(name, Some(cal.value))?;
+        let m = model_at(name, Some(cal.used_value))?;
         let sys = GaitSystem::new(&m).map_err(failed(name))?;
         let b = basic_gait(&sys).map_err(failed(name))?;
         systems.push((sys, b));
@@ -133,9 +147,9 @@ pub fn basic_gaits(
     let w_basic = if BASIC_OMEGA > max_min { BASIC_OMEGA } else { 2.0 * max_min };
     let mut basics = Vec::new();
     for (((sys, b), name), hash) in systems.iter().zip([HIGH, LOW]).zip(hashes) {
-        let r = basic_result(sys, b, Some(w_basic)).with_provenance(hash, &tunables_at(name, Some(cal.value)));
+        let r = basic_result(sys, b, Some(w_basic)).with_provenance(hash, &tunables_at(name, Some(cal.used_value)));
         let sub = format!("basic_{name}");
-        dir.record_all(write_outputs(&dir.path(&sub), &r, sys, &tunables_at(name, Some(cal.value)))?);
+        dir.record_all(write_outputs(&dir.path(&sub), &r, sys, &tunables_at(name, Some(cal.used_value)))?);
         let (outward_growth, corr_span, corr_radial) = growth(sys, &r);
         let summary = BasicSummary {
             model: name.into(),
@@ -153,7 +167,7 @@ pub fn basic_gaits(
             dir: sub.clone(),
         };
         basics.push((summary, r));
-        let cmd = format!("wingc gait basic {name} --omega {w_basic} {} --out {sub}", study.kset);
+        let cmd = format!("wingc gait basic {name} --omega {w_basic}{} --out {sub}", study.kset);
         study.rerun.push((format!("basic gait of {name}"), cmd));
     }
     let figs = figures::basic_figures(dir, &systems, &basics)?;
@@ -192,7 +206,7 @@ pub fn optimal_gaits(
     cal: &Calibration,
 ) -> Result<(GaitSystem, Vec<(OptimalSummary, GaitResult)>), ReportError> {
     let sys = GaitSystem::new(tri).map_err(failed(TRIANGULAR))?;
-    let provenance = tunables_at(TRIANGULAR, Some(cal.value));
+    let provenance = tunables_at(TRIANGULAR, Some(cal.used_value));
     let mut optimal = Vec::new();
     for w in OPTIMAL_OMEGAS {
         let r =
@@ -200,7 +214,7 @@ pub fn optimal_gaits(
         let sub = format!("optimal_w{w}");
         dir.record_all(write_outputs(&dir.path(&sub), &r, &sys, &provenance)?);
         optimal.push((optimal_summary(w, &r, sub.clone()), r));
-        let cmd = format!("wingc gait optimal {TRIANGULAR} --omega {w} {} --out {sub}", study.kset);
+        let cmd = format!("wingc gait optimal {TRIANGULAR} --omega {w}{} --out {sub}", study.kset);
         study.rerun.push((format!("optimal gait at w = {w}"), cmd));
     }
     let figs = figures::optimal_figures(dir, &sys, &optimal)?;
@@ -222,10 +236,10 @@ pub fn search(
 ) -> Result<(SearchSummary, GaitResult), ReportError> {
     let opts = SolveOptions { show_bar, ..SolveOptions::effort() };
     let found = solve_optimal(sys, Target::Search(SEARCH), &opts)?
-        .with_provenance(model_hash, &tunables_at(TRIANGULAR, Some(cal.value)));
+        .with_provenance(model_hash, &tunables_at(TRIANGULAR, Some(cal.used_value)));
     let curve = found.curve.clone().ok_or_else(|| ReportError::Failed("the search returned no curve".into()))?;
     let sub = "search".to_string();
-    dir.record_all(write_outputs(&dir.path(&sub), &found, sys, &tunables_at(TRIANGULAR, Some(cal.value)))?);
+    dir.record_all(write_outputs(&dir.path(&sub), &found, sys, &tunables_at(TRIANGULAR, Some(cal.used_value)))?);
     let mut crossings = Vec::new();
     for &wc in &curve.crossings {
         let g = gammas_at(sys, wc, &opts.cost, &[Branch::Symmetric], Method::Auto).map_err(failed("crossing"))?;
@@ -241,7 +255,7 @@ pub fn search(
         local_minima: curve.local_minima.iter().map(|m| (m.branch.to_string(), m.omega, m.gamma)).collect(),
         dir: sub.clone(),
     };
-    let cmd = format!("wingc gait optimal {TRIANGULAR} --search {}..{} {} --out {sub}", SEARCH.0, SEARCH.1, study.kset);
+    let cmd = format!("wingc gait optimal {TRIANGULAR} --search {}..{}{} --out {sub}", SEARCH.0, SEARCH.1, study.kset);
     study.rerun.push(("global search".into(), cmd));
     study.figures.extend(figures::curve_figure(dir, &curve, &search, optimal)?);
     Ok((search, found))

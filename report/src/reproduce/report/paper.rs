@@ -74,7 +74,7 @@ pub(super) fn calibration_blocks(r: &Results, b: &mut Vec<Block>) {
         "The model file gives {} = {:.6e} N m/rad, whose lowest elastic mode of the triangular free-body model is at {} rad/s. \
          Every joint stiffness is proportional to {}, and `J0` does not depend on it, so w^2 scales with it: \
          {} = {:.6e} N m/rad puts the lowest elastic mode of `(K - w^2 J0) x = 0` at {} rad/s ({} rigid rotation modes \
-         skipped by count). All results below use this value, in every model.",
+         skipped by count). {}",
         c.param,
         c.default_value,
         num(c.default_first_omega),
@@ -82,7 +82,22 @@ pub(super) fn calibration_blocks(r: &Results, b: &mut Vec<Block>) {
         c.param,
         c.value,
         num(c.first_omega),
-        c.rigid
+        c.rigid,
+        if c.used_value == c.default_value {
+            format!(
+                "The file's value differs from it by {:.1e} relative (the file holds ten digits), so every result \
+                 below uses the file's value, in every model: the study's gaits are those of the model files as \
+                 shipped, and `wingc simulate` and `wingc view` take them without `--set`. The modes below are at \
+                 that value.",
+                ((c.value - c.default_value) / c.default_value).abs()
+            )
+        } else {
+            format!(
+                "The file's value is not calibrated, so every result below uses {} = {:e}, in every model (the \
+                 rerun commands pass it as `--set`).",
+                c.param, c.used_value
+            )
+        }
     )));
     b.push(Table(
         ["elastic mode", "w [rad/s]", "f [Hz]", "class"].map(String::from).to_vec(),
@@ -290,12 +305,15 @@ pub(super) fn simulation_blocks(r: &Results, b: &mut Vec<Block>) {
 pub(super) fn rerun_blocks(r: &Results, b: &mut Vec<Block>) {
     use Block::*;
     b.push(Heading(2, "How to rerun each part".into()));
-    b.push(Para(
-        "Each part is one `wingc` subcommand (`cargo run --release -- <subcommand>` from a checkout); the `--set` flag \
-         gives the calibrated stiffness to the models, whose files carry the uncalibrated value. Output directories \
-         are relative to the report's."
-            .into(),
-    ));
+    b.push(Para(format!(
+        "Each part is one `wingc` subcommand (`cargo run --release -- <subcommand>` from a checkout){}. Output \
+             directories are relative to the report's.",
+        if r.calibration.used_value == r.calibration.default_value {
+            ", run on the model files as they are"
+        } else {
+            "; the `--set` flag gives the calibrated stiffness to the models, whose files carry another value"
+        }
+    )));
     b.push(Code(r.rerun.iter().map(|(what, cmd)| format!("# {what}\n{cmd}")).collect::<Vec<_>>().join("\n")));
 }
 
