@@ -97,6 +97,18 @@ fn every_row_is_the_command_line_result_of_its_point() {
     std::fs::write(&file, SWEEP.replace("omega = 4.0", "omega = 5.0")).expect("write");
     let again = run_ok(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(again.contains("6 computed, 0 already finished"), "{again}");
+    // a smaller sweep of one parameter into the same directory: the earlier sweep's heat
+    // maps and its points past the new last one go
+    let one_axis = SWEEP.replace("l_w = [0.10, 0.16]\n", "").replace("n = 3,", "n = 2,");
+    std::fs::write(&file, one_axis).expect("write");
+    let again = run_ok(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(again.contains("2 points"), "{again}");
+    let mut left: Vec<String> =
+        std::fs::read_dir(&out).expect("out").map(|e| e.expect("entry").file_name().into_string().unwrap()).collect();
+    left.sort();
+    assert_eq!(left, ["points", "sweep.json", "table.csv", "table.npy"]);
+    let points = std::fs::read_dir(out.join("points")).expect("points").count();
+    assert_eq!(points, 2);
 }
 
 #[test]

@@ -35,7 +35,17 @@ where
         rx = back;
         match got {
             Ok(Ok(value)) => return Ok(value),
-            Ok(Err(_)) => return Err(PyRuntimeError::new_err("wingc: internal error (a panic in the native module)")),
+            Ok(Err(payload)) => {
+                // the panic's own message says where: keep it for the bug report
+                let what = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "no message".into());
+                return Err(PyRuntimeError::new_err(format!(
+                    "wingc: internal error (a panic in the native module: {what}); please report it"
+                )));
+            }
             Err(mpsc::RecvTimeoutError::Disconnected) => {
                 return Err(PyRuntimeError::new_err("wingc: the worker thread ended without a result"))
             }

@@ -21,6 +21,7 @@ fn builtin_names() -> Vec<&'static str> {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::NativeModel>()?;
     m.add_function(wrap_pyfunction!(model::load, m)?)?;
+    m.add_function(wrap_pyfunction!(model::load_text, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
     m.add_class::<sweep::NativeSweep>()?;
     m.add_function(wrap_pyfunction!(sweep::sweep_from_file, m)?)?;

@@ -76,6 +76,24 @@ pub fn load(
     Ok(NativeModel { inner: Arc::new(Inner { prep, sys: OnceLock::new() }) })
 }
 
+/// Compiles the model text `source` (read from `file_name`) with `tunables` set: what a
+/// pickled `Model` is rebuilt from, so that it needs no file.
+#[pyfunction]
+pub fn load_text(
+    py: Python<'_>,
+    file_name: String,
+    source: String,
+    tunables: Vec<(String, f64)>,
+) -> PyResult<NativeModel> {
+    let prep = interrupt::run(py, None, move || {
+        let loaded = wing_report::load::compile_text(file_name, &source)
+            .map_err(|d| wing_report::load::LoadError::Model(Box::new(d)))?;
+        wing_report::load::prepare(loaded, &tunables)
+    })?
+    .map_err(|e| load_error(py, e))?;
+    Ok(NativeModel { inner: Arc::new(Inner { prep, sys: OnceLock::new() }) })
+}
+
 #[pymethods]
 impl NativeModel {
     /// The model's name (its `model` declaration).

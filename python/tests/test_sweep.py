@@ -186,9 +186,11 @@ import os, pathlib, signal, sys, threading, time
 import wingc.sweep
 path, out = sys.argv[1], pathlib.Path(sys.argv[2])
 points = lambda: len(list((out / "points").glob("*.json")))
+threads = []
 def interrupt():
     while points() < 4:
         time.sleep(0.01)
+    threads.append(len(os.listdir("/proc/self/task")))
     os.kill(os.getpid(), signal.SIGINT)
 threading.Thread(target=interrupt, daemon=True).start()
 try:
@@ -200,8 +202,27 @@ except KeyboardInterrupt:
     time.sleep(1.0)
     at = points()
     time.sleep(2.0)
-    print(at, points(), (out / "sweep.json").exists(), flush=True)
+    print(at, points(), (out / "sweep.json").exists(), threads[0], flush=True)
 """
+
+
+def test_sweeps_and_models_pickle(tmp_path, sweep_file, models):
+    import pickle
+    s = wingc.sweep.load(sweep_file)
+    t = pickle.loads(pickle.dumps(s))
+    assert (t.hash, t.parts, t.n_points) == (s.hash, s.parts, s.n_points)
+    m = wingc.load(models["single"], params={"l_w": 0.14}, k=6e-3)
+    c = pickle.loads(pickle.dumps(m))
+    assert (c.model_hash, c.tunables, c.params) == (m.model_hash, m.tunables, m.params)
+    assert c.gait_optimal(omega=4.0).gamma == m.gait_optimal(omega=4.0).gamma
+
+
+def test_the_sweep_hash_covers_every_point(tmp_path, sweep_file):
+    other = tmp_path / "other.toml"
+    other.write_text(sweep_file.read_text().replace("k = [5e-3, 6e-3]", "k = [5e-3, 7e-3]"))
+    assert wingc.sweep.load(other).hash != wingc.sweep.load(sweep_file).hash
+    with pytest.raises(FileNotFoundError):
+        wingc.sweep.load(tmp_path / "missing.toml")
 
 
 def test_ctrl_c_stops_a_local_sweep_and_it_resumes(tmp_path, models):
@@ -216,8 +237,11 @@ def test_ctrl_c_stops_a_local_sweep_and_it_resumes(tmp_path, models):
     r = subprocess.run([sys.executable, "-c", INTERRUPTED_CHILD, str(path), str(out)], capture_output=True,
                        text=True, timeout=600, preexec_fn=default_ctrl_c)
     assert r.returncode == 0, (r.stdout, r.stderr)
-    at, later, table = r.stdout.split()
+    at, later, table, threads = r.stdout.split()
     assert int(at) == int(later) < 200 and table == "False", r.stdout
+    # one point at a time (jobs=1): a handful of threads, not one per started point (a
+    # rayon pool waiting on a point's own pool used to start others meanwhile: 83 threads)
+    assert int(threads) <= 12, r.stdout
     # and the run resumes from the points that stayed
     t = wingc.sweep.run(path, out=out, jobs=1)
     assert (t.computed, t.reused) == (200 - int(at), int(at))

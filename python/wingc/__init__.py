@@ -219,6 +219,11 @@ class Model:
         self.info: Record = Record(json.loads(native.export_json()))
         self._matrices: Dict[str, Any] = {}
 
+    def __reduce__(self):
+        # pickled as the text that was compiled and the tunables used (for Dask and
+        # multiprocessing): the copy is compiled again and has the same model hash
+        return (_model_from_text, (self.file_name, self.source, self.tunables))
+
     # sizes and provenance -------------------------------------------------------------
     @property
     def name(self) -> str:
@@ -279,7 +284,7 @@ class Model:
     @property
     def masses(self) -> np.ndarray:
         """One row per mass: index, wing, row, span_index, x, y, z (body frame, m), mass (kg)."""
-        dt = [("index", "i8"), ("wing", "U32"), ("row", "i8"), ("span_index", "i8"),
+        dt = [("index", "i8"), ("wing", "O"), ("row", "i8"), ("span_index", "i8"),
               ("x", "f8"), ("y", "f8"), ("z", "f8"), ("mass", "f8")]
         return _structured(((m["index"], m["wing"], m["row"], m["span_index"], *m["position"], m["mass"])
                             for m in self.info["masses"]), dt)
@@ -288,7 +293,7 @@ class Model:
     def joints(self) -> np.ndarray:
         """One row per joint: index, kind (root/span/chord), wing, stiffness, actuated,
         input (-1 when not actuated). The stencils are in ``info["joints"]``."""
-        dt = [("index", "i8"), ("kind", "U5"), ("wing", "U32"), ("stiffness", "f8"),
+        dt = [("index", "i8"), ("kind", "U5"), ("wing", "O"), ("stiffness", "f8"),
               ("actuated", "?"), ("input", "i8")]
         return _structured(((j["index"], j["kind"], j["wing"], j["stiffness"], j["actuated"],
                              -1 if j["input"] is None else j["input"]) for j in self.info["joints"]), dt)
@@ -296,7 +301,7 @@ class Model:
     @property
     def actuators(self) -> np.ndarray:
         """One row per input of u: input, joint, kind, wing, stiffness."""
-        dt = [("input", "i8"), ("joint", "i8"), ("kind", "U5"), ("wing", "U32"), ("stiffness", "f8")]
+        dt = [("input", "i8"), ("joint", "i8"), ("kind", "U5"), ("wing", "O"), ("stiffness", "f8")]
         rows = sorted(((j["input"], j["index"], j["kind"], j["wing"], j["stiffness"])
                        for j in self.info["joints"] if j["input"] is not None))
         return _structured(rows, dt)
@@ -397,6 +402,11 @@ def _cost_weights(cost) -> Optional[Tuple[float, float, float]]:
     if unknown:
         raise ValueError(f"unknown cost criterion {sorted(unknown)} (expected effort, curvature or power)")
     return (float(cost.get("effort", 0.0)), float(cost.get("curvature", 0.0)), float(cost.get("power", 0.0)))
+
+
+def _model_from_text(file_name: str, source: str, tunables: Mapping[str, float]) -> Model:
+    """A pickled :class:`Model` again (see ``Model.__reduce__``)."""
+    return Model(_native.load_text(file_name, source, [(str(k), float(v)) for k, v in tunables.items()]))
 
 
 def load(path_or_name: Union[str, os.PathLike], *, params: Optional[Mapping[str, float]] = None,

@@ -18,6 +18,10 @@ def load(spec: str, params: Sequence[Tuple[str, float]], tunables: Sequence[Tupl
 
     Raises wingc.ModelError (diagnostics), ValueError (unknown names)."""
 
+def load_text(file_name: str, source: str, tunables: Sequence[Tuple[str, float]]) -> NativeModel:
+    """Compiles the model text `source` (read from `file_name`) with tunables set: what a
+    pickled wingc.Model is rebuilt from."""
+
 class NativeModel:
     """A compiled model at one set of parameter values."""
 

@@ -58,6 +58,10 @@ class Sweep:
     def __init__(self, native: "_native.NativeSweep") -> None:
         self._native = native
 
+    def __reduce__(self):
+        # pickled as its parts, from which a worker rebuilds it (see run_point)
+        return (_sweep_from_parts, (self.parts,))
+
     @property
     def n_points(self) -> int:
         """The number of points."""
@@ -82,9 +86,18 @@ class Sweep:
         return list(self._native.pending(os.fspath(out)))
 
 
+def _sweep_from_parts(parts: Tuple[str, str, str, str]) -> Sweep:
+    """A pickled :class:`Sweep` again (see ``Sweep.__reduce__``)."""
+    return Sweep(_native.sweep_from_parts(*parts))
+
+
 def load(path: Union[str, os.PathLike]) -> Sweep:
-    """Reads and checks a sweep file (``ValueError`` names the key at fault)."""
-    return Sweep(_native.sweep_from_file(os.fspath(path)))
+    """Reads and checks a sweep file (``ValueError`` names the key at fault;
+    ``FileNotFoundError`` when there is no such file)."""
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"no such sweep file: {path!r}")
+    return Sweep(_native.sweep_from_file(path))
 
 
 def run_point(parts: Tuple[str, str, str, str], index: int) -> str:
@@ -107,8 +120,9 @@ def run(path: Union[str, os.PathLike], *, out: Union[str, os.PathLike, None] = N
 
     ``out``: the result directory (default: the file's name without ``.toml``, beside it).
     ``client``: a ``dask.distributed.Client`` to run one task per pending point on its
-    cluster (``retries`` times again if a worker dies); without one, ``jobs`` threads on
-    this machine (0: one per core). Points already finished under ``out`` for this same
+    cluster (a task that raises is tried ``retries`` times again; one whose worker dies is
+    rescheduled by Dask itself, up to its ``distributed.scheduler.allowed-failures``);
+    without one, at most ``jobs`` points at a time on this machine (0: one per core). Points already finished under ``out`` for this same
     file and model are kept.
     """
     path = os.fspath(path)

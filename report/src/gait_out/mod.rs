@@ -12,7 +12,7 @@ pub mod summary;
 pub use files::{annotated_json, with_limits, write_outputs, Annotations};
 pub use solve::{
     scaled_basic, solve_basic, solve_optimal, solve_optimal_cancellable, SolveOptions, Target, DEFAULT_SEARCH_GRID,
-    MIN_SEARCH_GRID,
+    MAX_SEARCH_GRID, MIN_SEARCH_GRID,
 };
 pub use summary::summary_table;
 

@@ -114,8 +114,12 @@ pub fn finish(sweep: &Sweep, out: &Path) -> Result<SweepTable, ReportError> {
             missing[0]
         )));
     }
-    // sweep.json is the manifest: an earlier one goes before the table is rewritten
+    // sweep.json is the manifest: an earlier one goes before the table is rewritten, and
+    // with it what an earlier sweep of other records or more points left (heat maps of
+    // other records, point files past this sweep's last), so that the directory holds one
+    // sweep's results
     remove_if_present(&out.join("sweep.json"))?;
+    remove_other_sweeps_files(out, n)?;
     let mut columns = vec!["index".to_string()];
     columns.extend(spec.axes.iter().map(|a| a.name.clone()));
     columns.push("ok".into());
@@ -166,10 +170,6 @@ fn heat_maps(sweep: &Sweep, out: &Path, points: &[PointResult]) -> Result<(), Re
     for (k, name) in spec.record.iter().enumerate() {
         let values: Vec<f64> = points.iter().map(|p| number(&p.record[k].1)).collect();
         if !values.iter().any(|v| v.is_finite()) {
-            // no map for this record: not an earlier sweep's either
-            for ext in ["svg", "png"] {
-                remove_if_present(&out.join(format!("heatmap-{name}.{ext}")))?;
-            }
             continue;
         }
         let model = Path::new(&sweep.model_name).file_stem().map(|s| s.to_string_lossy().into_owned());
@@ -184,6 +184,28 @@ fn heat_maps(sweep: &Sweep, out: &Path, points: &[PointResult]) -> Result<(), Re
             value_label: name,
         };
         heat_map(&out.join(format!("heatmap-{name}")), &h)?;
+    }
+    Ok(())
+}
+
+/// Removes every heat map under `out` (this run writes its own afterwards) and every point
+/// file whose index is `n` or more.
+fn remove_other_sweeps_files(out: &Path, n: usize) -> Result<(), ReportError> {
+    let names = |dir: &Path| -> Result<Vec<String>, ReportError> {
+        let entries = std::fs::read_dir(dir).map_err(io(dir))?;
+        Ok(entries.filter_map(|e| e.ok()).filter_map(|e| e.file_name().into_string().ok()).collect())
+    };
+    for name in names(out)? {
+        if name.starts_with("heatmap-") && (name.ends_with(".svg") || name.ends_with(".png")) {
+            remove_if_present(&out.join(&name))?;
+        }
+    }
+    let points = out.join("points");
+    for name in names(&points)? {
+        let index = name.strip_suffix(".json").filter(|s| s.len() == 6).and_then(|s| s.parse::<usize>().ok());
+        if index.is_some_and(|i| i >= n) {
+            remove_if_present(&points.join(&name))?;
+        }
     }
     Ok(())
 }

@@ -21,8 +21,8 @@ pub use spec::{Axis, Compute, SweepSpec};
 
 use crate::error::ReportError;
 use crate::load::{compile_text, read_source, source_message};
-use rayon::prelude::*;
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A sweep ready to run: the parsed file, the model's text and which parameters are tunable.
 #[derive(Clone, Debug)]
@@ -50,8 +50,12 @@ impl Sweep {
             .map_err(|e| ReportError::Invalid(format!("cannot read the sweep file `{}`: {e}", path.display())))?;
         let file_name = path.display().to_string();
         let spec = SweepSpec::parse(&file_name, &text)?;
+        // a path is taken relative to the sweep file's folder only, never to the current
+        // one (the same file must run the same model wherever it is started from); a bare
+        // name that is no file there is a built-in model
         let relative = path.parent().unwrap_or(Path::new(".")).join(&spec.model);
-        let model_spec = if Path::new(&spec.model).is_absolute() || !relative.exists() {
+        let builtin = wing_models::source(&spec.model).is_some() && !relative.exists();
+        let model_spec = if Path::new(&spec.model).is_absolute() || builtin {
             spec.model.clone()
         } else {
             relative.display().to_string()
@@ -89,10 +93,18 @@ impl Sweep {
         })
     }
 
-    /// The sweep's hash: that of its first point with the point count (a changed file
-    /// changes it).
+    /// The sweep's hash: that of its first point (the version, the model's text, the fixed
+    /// parameters, the computation and the records) with every value of every axis, so that
+    /// any change of the file but its comments and layout changes it.
     pub fn hash(&self) -> String {
-        point::fnv1a(format!("{}:{}", point_hash(self, 0), self.spec.n_points()).as_bytes())
+        let mut s = point_hash(self, 0);
+        for a in &self.spec.axes {
+            s.push_str(&format!("\0{}:", a.name));
+            for v in &a.values {
+                s.push_str(&format!("{:016x};", v.to_bits()));
+            }
+        }
+        point::fnv1a(s.as_bytes())
     }
 }
 
@@ -121,27 +133,48 @@ pub fn run_local(
     progress: &(dyn Fn(usize, usize) + Sync),
     cancel: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<(LocalRun, SweepTable), ReportError> {
-    let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+    let cancelled = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
     let todo = pending(sweep, out)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| ReportError::Failed(format!("cannot start {jobs} worker threads: {e}")))?;
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let results: Vec<Result<(), ReportError>> = pool.install(|| {
-        todo.par_iter()
-            .map(|&i| {
-                if cancelled() {
-                    return Ok(());
+    let workers = match jobs {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+    .min(todo.len().max(1));
+    // Plain threads, not a rayon pool: each point runs in a one-thread pool of its own
+    // (`run_point`), and a rayon worker that waits on another pool takes further points
+    // from its own meanwhile, so points would nest without bound (231 threads at
+    // `--jobs 2`) and all start before a Ctrl-C could stop any.
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let failure: std::sync::Mutex<Option<ReportError>> = std::sync::Mutex::new(None);
+    let failed_already = || failure.lock().map_or(true, |f| f.is_some());
+    let work = || loop {
+        if cancelled() || failed_already() {
+            return;
+        }
+        let Some(&i) = todo.get(next.fetch_add(1, Ordering::Relaxed)) else { return };
+        let r = run_point(sweep, i);
+        match write_point(out, &r) {
+            Ok(()) => progress(done.fetch_add(1, Ordering::Relaxed) + 1, todo.len()),
+            Err(e) => {
+                if let Ok(mut f) = failure.lock() {
+                    f.get_or_insert(e);
                 }
-                let r = run_point(sweep, i);
-                write_point(out, &r)?;
-                progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, todo.len());
-                Ok(())
-            })
-            .collect()
+                return;
+            }
+        }
+    };
+    let started = std::thread::scope(|scope| {
+        (0..workers)
+            .filter(|k| std::thread::Builder::new().name(format!("sweep-{k}")).spawn_scoped(scope, work).is_ok())
+            .count()
     });
-    results.into_iter().collect::<Result<Vec<()>, _>>()?;
+    if started == 0 && !todo.is_empty() {
+        return Err(ReportError::Failed(format!("cannot start {workers} worker threads")));
+    }
+    if let Some(e) = failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
     if cancelled() {
         return Err(ReportError::Failed("the sweep was interrupted; run it again to resume".into()));
     }

@@ -92,7 +92,7 @@ fn json_of<T: Serialize>(x: &T) -> Result<Value, ReportError> {
 
 /// Computes point `index`'s result object: `check`, then `modes`, `gait`, `simulation` as
 /// the computation asks. A failure is an error message (the point is recorded as failed).
-fn compute(sweep: &Sweep, index: usize) -> Result<Value, String> {
+fn compute_point(sweep: &Sweep, index: usize) -> Result<Value, String> {
     let spec: &SweepSpec = &sweep.spec;
     let mut values = spec.set.clone();
     values.extend(spec.point(index));
@@ -185,7 +185,7 @@ pub fn run_point(sweep: &Sweep, index: usize) -> PointResult {
     // laptop and on a cluster worker (the points themselves run in parallel)
     let serial = rayon::ThreadPoolBuilder::new().num_threads(1).build();
     let result = match serial {
-        Ok(pool) => pool.install(|| compute(sweep, index)),
+        Ok(pool) => pool.install(|| compute_point(sweep, index)),
         Err(e) => Err(format!("cannot start a worker thread: {e}")),
     };
     match result {
@@ -205,5 +205,39 @@ pub fn run_point(sweep: &Sweep, index: usize) -> PointResult {
             error: Some(e),
             record: sweep.spec.record.iter().map(|r| (r.clone(), Value::Null)).collect(),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::spec::Compute;
+
+    /// The keys a record may name under each section are those computed points have.
+    #[test]
+    fn record_keys_are_those_of_computed_points() {
+        let model = wing_models::source("high_aspect_single").expect("built in").replacen(
+            "param d = 0.01 [m]",
+            "param d = 0.04 [m]",
+            1,
+        );
+        let kinds = [
+            ("kind = \"modes\"", vec!["check", "modes"]),
+            (
+                "kind = \"simulate\"\nomega = 4.0\nequations = \"reduced\"\nperiods = 2\nsteps_per_period = 8",
+                vec!["check", "gait", "simulation"],
+            ),
+        ];
+        for (compute, sections) in kinds {
+            let file = format!("model = \"m.wing\"\n[vary]\nl_w = [0.1]\n[compute]\n{compute}\n");
+            let sweep = Sweep::from_parts("s.toml", &file, "m.wing", &model).expect("sweep");
+            let result = compute_point(&sweep, 0).expect("the point computes");
+            for section in sections {
+                let mut keys: Vec<&str> =
+                    result[section].as_object().expect(section).keys().map(String::as_str).collect();
+                keys.sort_unstable();
+                assert_eq!(keys, Compute::section_keys(section), "{section}");
+            }
+        }
     }
 }

@@ -84,6 +84,69 @@ pub const DEFAULT_STEPS_PER_PERIOD: usize = 200;
 pub const DEFAULT_AVERAGE_PERIODS: usize = 2;
 
 impl Compute {
+    /// The keys of a result's section (a record path's second part); the test
+    /// `record_keys_are_those_of_computed_points` compares them with computed points.
+    pub fn section_keys(section: &str) -> &'static [&'static str] {
+        match section {
+            "check" => &["a_y", "m_t", "model_hash", "n_inputs", "n_masses", "n_theta", "v_y"],
+            "modes" => &[
+                "first_elastic_omega",
+                "lowest_only",
+                "mirror_symmetric",
+                "model",
+                "modes",
+                "n_theta",
+                "rigid_detected",
+                "rigid_expected",
+                "split_check",
+            ],
+            "gait" => &[
+                "basic",
+                "branch",
+                "branches",
+                "checks",
+                "cost_criterion",
+                "curve",
+                "gamma",
+                "inputs",
+                "kind",
+                "model",
+                "model_hash",
+                "omega",
+                "period",
+                "theta",
+                "tunables",
+                "v_y",
+                "validity",
+            ],
+            "simulation" => &[
+                "amplitude_scale",
+                "average_periods",
+                "energy",
+                "equations",
+                "files",
+                "gait",
+                "initial_velocity",
+                "max_newton_per_step",
+                "mean_velocity",
+                "model",
+                "newton_iterations",
+                "newton_refreshes",
+                "omega",
+                "periods",
+                "predicted_velocity",
+                "ratio",
+                "recorded",
+                "recorded_masses",
+                "scheme",
+                "step",
+                "steps_per_period",
+                "target_velocity",
+            ],
+            _ => &[],
+        }
+    }
+
     /// What a point's result holds: the sections a record path may start with.
     pub fn sections(&self) -> &'static [&'static str] {
         match self {
@@ -257,6 +320,16 @@ impl SweepSpec {
                     compute.default_record()[0]
                 )));
             }
+            // the key under the section is checked too (deeper parts are the result's own
+            // structure: an array index or a nested object, null where absent)
+            let key = r.split('.').nth(1).unwrap_or_default();
+            let keys = Compute::section_keys(head);
+            if !keys.contains(&key) {
+                return Err(ReportError::Invalid(format!(
+                    "{name}: record `{r}`: `{head}` has no key `{key}` (its keys: {})",
+                    keys.join(", ")
+                )));
+            }
         }
         Ok(SweepSpec { model: raw.model, set, axes, compute, record })
     }
@@ -280,6 +353,7 @@ impl SweepSpec {
 }
 
 fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
+    use crate::gait_out::{MAX_SEARCH_GRID, MIN_SEARCH_GRID};
     let bad = |m: String| Err(ReportError::Invalid(format!("{name}: [compute] {m}")));
     let positive = |w: f64| w.is_finite() && w > 0.0;
     let range_ok = |r: &[f64; 2]| r[0] > 0.0 && r[1] > r[0] && r[1].is_finite();
@@ -301,8 +375,8 @@ fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
             if !range_ok(range) {
                 return bad(format!("range = {range:?}: needs 0 < lo < hi"));
             }
-            if grid.is_some_and(|g| g < crate::gait_out::MIN_SEARCH_GRID) {
-                return bad("grid: at least 3 points".into());
+            if grid.is_some_and(|g| !(MIN_SEARCH_GRID..=MAX_SEARCH_GRID).contains(&g)) {
+                return bad(format!("grid: {MIN_SEARCH_GRID} to {MAX_SEARCH_GRID} points"));
             }
             if *surrogate && grid.is_some() {
                 return bad("surrogate: the surrogate search has no grid; give grid or surrogate = true".into());
@@ -321,8 +395,8 @@ fn check_compute(name: &str, c: &Compute) -> Result<(), ReportError> {
             if omega.is_some() && (grid.is_some() || *surrogate) {
                 return bad("grid, surrogate: they choose how range is searched; a fixed omega is not searched".into());
             }
-            if grid.is_some_and(|g| g < crate::gait_out::MIN_SEARCH_GRID) {
-                return bad("grid: at least 3 points".into());
+            if grid.is_some_and(|g| !(MIN_SEARCH_GRID..=MAX_SEARCH_GRID).contains(&g)) {
+                return bad(format!("grid: {MIN_SEARCH_GRID} to {MAX_SEARCH_GRID} points"));
             }
             if *surrogate && grid.is_some() {
                 return bad("surrogate: the surrogate search has no grid; give grid or surrogate = true".into());
@@ -392,6 +466,8 @@ omega = 4.0
             (FILE.replace("kind = \"gait\"", "kind = \"dance\""), "dance"),
             (FILE.replace("model =", "modle ="), "modle"),
             (format!("record = [\"simulation.ratio\"]\n{FILE}"), "simulation.ratio"),
+            (format!("record = [\"gait.gama\"]\n{FILE}"), "gama"),
+            (format!("record = [\"check.n_mases\"]\n{FILE}"), "n_mases"),
             (FILE.replace("log = true", "log = 1"), "vary.k.log"),
             (
                 FILE.replace(
