@@ -171,3 +171,36 @@ fn unit_errors_show_the_declaration_in_the_terminal() {
     assert!(stderr.contains("3 │ param c_n = 0.4 [m/s]"), "{stderr}");
     assert!(stderr.contains("----- `c_n` is declared here as [m/s]"), "{stderr}");
 }
+
+/// Files that are no model text: a byte that is not UTF-8 is located like any error, a
+/// device that never ends is refused at the size limit (not read into memory), and a
+/// name longer than the formatter's widths does not panic the summary.
+#[test]
+fn files_that_are_no_model_text_are_refused_with_their_place() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let bad = dir.path().join("bad.wing");
+    std::fs::write(&bad, b"model m\nparam a = 1\xff\n").expect("write");
+    for cmd in ["check", "fmt"] {
+        let out = wingc().arg(cmd).arg(&bad).output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{cmd}: {err}");
+        assert!(err.contains("bad.wing:2:12") && err.contains("not valid UTF-8"), "{cmd}: {err}");
+    }
+    if Path::new("/dev/zero").exists() {
+        let out = wingc().args(["check", "/dev/zero"]).output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("more than 1048576 bytes"), "{err}");
+    }
+    let name = "a".repeat(70_000);
+    let long = dir.path().join("long.wing");
+    let text = format!(
+        "model m\nparam {name} = 1\nbody {{ size = (0.06, 0.2, 0.06); density = 1000 }}\nwing w {{ side = right; \
+         spacing = 0.05; planform = rectangle(0.1, 0.2); mass = 0.001; stiffness = 0.05; drag = (normal: 0.015, \
+         tangential: 0.0004) }}\n"
+    );
+    std::fs::write(&long, text).expect("write");
+    let out = wingc().arg("check").arg(&long).output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains(&format!("param   {name} = 1")));
+}

@@ -52,6 +52,36 @@ impl Diagnostics {
         }
     }
 
+    /// A diagnostic for a file that could not be taken: one that is not UTF-8 points at
+    /// its first bad byte (in the text with the bad bytes replaced).
+    pub fn read_error(file_name: &str, err: crate::source_file::ReadError) -> Self {
+        use crate::source_file::ReadError;
+        match err {
+            ReadError::NotUtf8 { text, at } => {
+                let end = text[at..].chars().next().map_or(at, |c| at + c.len_utf8());
+                Diagnostics {
+                    file_name: file_name.to_string(),
+                    source: text,
+                    items: vec![Diagnostic::new(
+                        format!("`{file_name}` is not UTF-8 text"),
+                        Span { start: at, end },
+                        "this byte is not valid UTF-8",
+                    )
+                    .with_note("help: save the file as UTF-8")],
+                }
+            }
+            other => Diagnostics {
+                file_name: file_name.to_string(),
+                source: String::new(),
+                items: vec![Diagnostic {
+                    message: format!("cannot read `{file_name}`: {other}"),
+                    labels: vec![],
+                    notes: vec![],
+                }],
+            },
+        }
+    }
+
     /// Most diagnostics kept from one run; the rest are summarized in one line.
     pub const MAX_ITEMS: usize = 50;
 

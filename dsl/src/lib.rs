@@ -19,6 +19,7 @@ pub mod format;
 pub mod model;
 pub mod parse;
 pub mod resolve;
+pub mod source_file;
 pub mod units;
 
 pub use diagnostics::{Diagnostic, Diagnostics};
@@ -255,8 +256,13 @@ fn broken_kw_before(source: &str, pos: usize) -> bool {
 /// Reads and compiles a `.wing` file; an unreadable file is a diagnostic too.
 pub fn compile_file(path: &std::path::Path) -> Result<Model, Diagnostics> {
     let name = path.display().to_string();
-    match std::fs::read_to_string(path) {
+    match read_model_file(path) {
         Ok(text) => compile_source(&name, &text),
-        Err(err) => Err(Diagnostics::io_error(&name, &err)),
+        Err(err) => Err(Diagnostics::read_error(&name, err)),
     }
+}
+
+/// The text of a `.wing` file, at most [`parse::MAX_SOURCE_BYTES`] of it.
+pub fn read_model_file(path: &std::path::Path) -> Result<String, source_file::ReadError> {
+    source_file::read_text(path, parse::MAX_SOURCE_BYTES)
 }

@@ -204,7 +204,8 @@ pub fn read_schedule(
     params: &[(String, f64)],
 ) -> Result<(crate::schedule::ScheduleFile, String), ReportError> {
     use wing_runtime::gait::result::model_hash_text;
-    let text = std::fs::read_to_string(path).map_err(|e| ReportError::Invalid(format!("{}: {e}", path.display())))?;
+    let text = wing_dsl::source_file::read_text(path, wing_dsl::source_file::MAX_RESULT_BYTES)
+        .map_err(|e| ReportError::Invalid(format!("{}: {e}", path.display())))?;
     let mut file: crate::schedule::ScheduleFile = serde_json::from_str(&text)
         .map_err(|e| ReportError::Invalid(format!("{}: not a schedule.json of wingc: {e}", path.display())))?;
     let want = model_hash_text(bil.model_hash);

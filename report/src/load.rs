@@ -54,8 +54,8 @@ pub fn builtin_names() -> Vec<&'static str> {
 /// Why the text of a model could not be had.
 #[derive(Debug)]
 pub enum SourceError {
-    /// The path exists but cannot be read.
-    Unreadable(std::io::Error),
+    /// The path exists but cannot be read, or holds no model text (too large, not UTF-8).
+    Unreadable(wing_dsl::source_file::ReadError),
     /// Neither a file nor a compiled-in model of that name.
     Unknown,
 }
@@ -64,7 +64,7 @@ pub enum SourceError {
 pub fn read_source(spec: &str) -> Result<(String, String), SourceError> {
     let path = Path::new(spec);
     if path.exists() {
-        std::fs::read_to_string(path).map(|t| (spec.to_string(), t)).map_err(SourceError::Unreadable)
+        wing_dsl::read_model_file(path).map(|t| (spec.to_string(), t)).map_err(SourceError::Unreadable)
     } else if let Some(src) = wing_models::source(spec) {
         Ok((format!("<builtin>/{spec}.wing"), src.to_string()))
     } else {
@@ -162,7 +162,13 @@ pub fn override_params(text: &str, values: &[(String, f64)]) -> Result<String, L
 /// Reads `spec`, replaces the parameters of `overrides` (see [`override_params`]), then
 /// parses, checks and compiles it.
 pub fn load(spec: &str, overrides: &[(String, f64)]) -> Result<Loaded, LoadError> {
-    let (file_name, text) = read_source(spec).map_err(|e| LoadError::Source(source_message(spec, &e)))?;
+    let (file_name, text) = read_source(spec).map_err(|e| match e {
+        // a bad byte is a diagnostic with its place, as any other error of the text
+        SourceError::Unreadable(e @ wing_dsl::source_file::ReadError::NotUtf8 { .. }) => {
+            LoadError::Model(Box::new(Diagnostics::read_error(spec, e)))
+        }
+        e => LoadError::Source(source_message(spec, &e)),
+    })?;
     let text = override_params(&text, overrides)?;
     compile_text(file_name, &text).map_err(|d| LoadError::Model(Box::new(d)))
 }

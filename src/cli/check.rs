@@ -101,7 +101,9 @@ pub fn summary(loaded: &Loaded) -> String {
         let unit = if p.unit.is_empty() { String::new() } else { format!(" [{}]", p.unit) };
         let si =
             if p.value_in_unit != p.value { format!(" = {} [{}]", fmt(p.value), p.si_unit) } else { String::new() };
-        let _ = writeln!(out, "  {kind:<7} {:<width$} = {}{unit}{si}", p.name, fmt(p.value_in_unit));
+        // padded by hand: a `{:<width$}` width past u16::MAX panics in std's formatter
+        let pad = " ".repeat(width - p.name.len());
+        let _ = writeln!(out, "  {kind:<7} {}{pad} = {}{unit}{si}", p.name, fmt(p.value_in_unit));
     }
     out
 }
@@ -125,7 +127,7 @@ fn run_json(spec: &str) -> Result<(), CliError> {
 /// model is one diagnostic without a place).
 fn load_structured(spec: &str) -> Result<Loaded, Diagnostics> {
     let (file_name, text) = read_source(spec).map_err(|e| match e {
-        SourceError::Unreadable(e) => Diagnostics::io_error(spec, &e),
+        SourceError::Unreadable(e) => Diagnostics::read_error(spec, e),
         SourceError::Unknown => Diagnostics::io_error(
             spec,
             &std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or built-in model"),

@@ -39,7 +39,12 @@ pub fn run(files: &[PathBuf], check: bool, color: bool) -> Result<(), CliError> 
 /// Formats one file; `Ok(true)` when its layout differed.
 fn one(path: &Path, check: bool, color: bool) -> Result<bool, String> {
     let name = path.display().to_string();
-    let src = std::fs::read_to_string(path).map_err(|e| format!("error: cannot read `{name}`: {e}\n"))?;
+    let src = wing_dsl::read_model_file(path).map_err(|e| match e {
+        e @ wing_dsl::source_file::ReadError::NotUtf8 { .. } => {
+            wing_dsl::Diagnostics::read_error(&name, e).render(color)
+        }
+        e => format!("error: cannot read `{name}`: {e}\n"),
+    })?;
     let out = format_source(&name, &src).map_err(|e| match e {
         FormatError::Syntax(d) => d.render(color),
         FormatError::Unsafe(m) => format!("error: {m}\n"),

@@ -142,8 +142,13 @@ pub fn emit_file_with(path: &Path, with_c: bool, real: Real) -> Result<Emitted, 
 
 /// [`emit_file_with`] with the Rust module's constants placed as `data` says.
 pub fn emit_file_layout(path: &Path, with_c: bool, real: Real, data: DataLayout) -> Result<Emitted, BuildError> {
-    let text = std::fs::read_to_string(path).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })?;
     let display = path.display().to_string();
+    let text = wing_dsl::read_model_file(path).map_err(|e| match e {
+        e @ wing_dsl::source_file::ReadError::NotUtf8 { .. } => {
+            BuildError::Model(vec![wing_dsl::Diagnostics::read_error(&display, e)])
+        }
+        e => BuildError::Io { path: path.to_path_buf(), error: e.into() },
+    })?;
     let model = wing_dsl::compile_source(&display, &text).map_err(|d| BuildError::Model(vec![d]))?;
     let symbolic = crate::compile(&model).map_err(|e| {
         let items = match e {

@@ -13,7 +13,8 @@ use wing_model::ReducedPlant;
 /// Reads a plant file (JSON) and checks it.
 pub fn read_plant(path: &Path) -> Result<ReducedPlant, BuildError> {
     let bad = |why: String| BuildError::Plant { path: path.to_path_buf(), why };
-    let text = std::fs::read_to_string(path).map_err(|error| BuildError::Io { path: path.to_path_buf(), error })?;
+    let text = wing_dsl::source_file::read_text(path, wing_dsl::source_file::MAX_RESULT_BYTES)
+        .map_err(|e| BuildError::Io { path: path.to_path_buf(), error: e.into() })?;
     let plant: ReducedPlant =
         serde_json::from_str(&text).map_err(|e| bad(format!("not a plant file written by `wingc reduce`: {e}")))?;
     plant.check().map_err(bad)?;

@@ -108,7 +108,7 @@ impl Settings {
 
 /// Reads a gait.json and checks that it can drive `bil`.
 pub fn read_gait(path: &Path, bil: &BilinearModel) -> Result<GaitResult, ReportError> {
-    let text = std::fs::read_to_string(path)
+    let text = wing_dsl::source_file::read_text(path, wing_dsl::source_file::MAX_RESULT_BYTES)
         .map_err(|e| ReportError::Failed(format!("cannot read the gait `{}`: {e}", path.display())))?;
     parse_gait(&text, &path.display().to_string(), bil)
 }

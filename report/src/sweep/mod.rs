@@ -46,7 +46,7 @@ impl Sweep {
     /// Reads and checks the sweep file at `path`; its `model` is a path relative to the
     /// file's folder, or a built-in model's name.
     pub fn from_file(path: &Path) -> Result<Sweep, ReportError> {
-        let text = std::fs::read_to_string(path)
+        let text = wing_dsl::source_file::read_text(path, wing_dsl::parse::MAX_SOURCE_BYTES)
             .map_err(|e| ReportError::Invalid(format!("cannot read the sweep file `{}`: {e}", path.display())))?;
         let file_name = path.display().to_string();
         let spec = SweepSpec::parse(&file_name, &text)?;

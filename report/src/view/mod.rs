@@ -39,7 +39,7 @@ pub fn read_view_gait(
     bil: &wing_runtime::BilinearModel,
     params: &[(String, f64)],
 ) -> Result<wing_runtime::gait::GaitResult, ReportError> {
-    let text = std::fs::read_to_string(path)
+    let text = wing_dsl::source_file::read_text(path, wing_dsl::source_file::MAX_RESULT_BYTES)
         .map_err(|e| ReportError::Failed(format!("cannot read the gait `{}`: {e}", path.display())))?;
     let gait: wing_runtime::gait::GaitResult = serde_json::from_str(&text)
         .map_err(|e| ReportError::Failed(format!("`{}` is not a gait.json: {e}", path.display())))?;
