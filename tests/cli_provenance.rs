@@ -85,6 +85,16 @@ fn simulate_refuses_a_foreign_gait_unless_allowed() {
     std::fs::write(&old_path, serde_json::to_string(&old).expect("json")).expect("write");
     let o = simulate(&old_path, &tmp.path().join("s5"), &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // ... but one with only one of the two was edited: refused
+    for (kept, cut) in [("model_hash", "tunables"), ("tunables", "model_hash")] {
+        let mut edited: Value = serde_json::from_str(&text).expect("json");
+        edited.as_object_mut().expect("an object").remove(cut);
+        let path = tmp.path().join(format!("only_{kept}.json"));
+        std::fs::write(&path, serde_json::to_string(&edited).expect("json")).expect("write");
+        let o = simulate(&path, &tmp.path().join(format!("s_{kept}")), &[]);
+        assert_eq!(o.status.code(), Some(1), "{kept}: {}", stderr(&o));
+        assert!(stderr(&o).contains("foreign"), "{}", stderr(&o));
+    }
 }
 
 #[test]

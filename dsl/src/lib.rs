@@ -110,6 +110,10 @@ fn model_name(ev: &mut eval::Evaluator<'_, '_>, parsed: &parse::Parsed, source: 
     name
 }
 
+/// Most wings a model may declare (mirrors included): far more than any body carries, and
+/// the compiler's work grows with the count (6,000 wings took minutes).
+pub const MAX_WINGS: usize = 64;
+
 /// The endings the generated code gives another model's files and identifiers (its plant,
 /// state-space model, speed schedule and data file), which a model's own name may not have.
 pub const RESERVED_MODEL_SUFFIXES: [&str; 4] = ["_plant", "_ss", "_schedule", "_data"];
@@ -153,6 +157,20 @@ fn blocks<'f>(ev: &mut eval::Evaluator<'_, '_>, parsed: &'f parse::Parsed) -> Bl
                 }
                 gait_seen = Some(decl.span);
                 out.gait = ev.gait(block).ok();
+            }
+            DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. } if out.wings.len() >= MAX_WINGS => {
+                // reported once, at the first wing past the limit
+                if out.wings.len() == MAX_WINGS {
+                    ev.report(
+                        Diagnostic::new(
+                            format!("more than {MAX_WINGS} wings (the limit)"),
+                            name.span,
+                            "this wing is one too many",
+                        )
+                        .with_note("help: a body carries a few wings; model repeated fins as one wing's planform"),
+                    );
+                    out.wings.push((name, None, None));
+                }
             }
             DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. }
                 if out.wings.iter().any(|w| w.0.name == name.name) =>

@@ -47,6 +47,22 @@ impl Settings {
         self.amplitude_scale * self.amplitude_scale * gait.v_y
     }
 
+    /// Checks the scale against `gait`: the inputs `S z` and the speed `S^2 v_y` the run
+    /// starts from must be finite numbers (a scale of 1e200 overflows them).
+    pub fn validate_scale_for(&self, gait: &GaitResult) -> Result<(), ReportError> {
+        let largest = gait.input_amplitudes().into_iter().fold(0.0, f64::max);
+        let v = self.predicted_velocity(gait);
+        if v.is_finite() && (self.amplitude_scale * largest).is_finite() {
+            return Ok(());
+        }
+        Err(ReportError::Invalid(format!(
+            "--amplitude-scale {:e}: the scaled inputs (largest {:e}) or the predicted speed S^2 v_y = {v:e} m/s \
+             are not finite numbers; choose a smaller scale",
+            self.amplitude_scale,
+            self.amplitude_scale * largest
+        )))
+    }
+
     /// Checks what a periodic-state search uses: the scale and the steps of one period (the
     /// periods, their average, the start speed and the recording do not apply to it).
     pub fn validate_periodic(&self) -> Result<(), ReportError> {
@@ -194,6 +210,7 @@ pub fn run_one_observed(
     observe: &mut dyn FnMut(SimProgress),
 ) -> Result<SimResult, ReportError> {
     s.validate()?;
+    s.validate_scale_for(gait)?;
     let (drive, opts) = drive_and_options(gait, s);
     simulate_observed(kind, bil, &drive, &opts, observe).map_err(|e| ReportError::Failed(e.to_string()))
 }

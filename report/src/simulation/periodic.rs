@@ -90,6 +90,7 @@ pub fn run_periodic(
     s: &Settings,
 ) -> Result<(PeriodicState, f64), ReportError> {
     s.validate_periodic()?;
+    s.validate_scale_for(gait)?;
     let forcing = forcing_of(gait, s);
     let th = gait.theta.theta();
     let start = if th.len() == bil.n_theta() { Start::Shape(th) } else { Start::Rest };

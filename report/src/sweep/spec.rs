@@ -257,15 +257,20 @@ fn axis_values(name: &str, v: &toml::Value) -> Result<Vec<f64>, ReportError> {
             if n == 1 {
                 return Ok(vec![a]);
             }
+            // the ends exactly as written (`exp(ln a)` is not always `a`); between them
+            // `a (1 - s) + b s`, which stays finite for any finite ends (`b - a` may not)
             let f = |i: usize| {
+                if i == 0 {
+                    return a;
+                }
                 if i + 1 == n {
                     return b;
                 }
                 let s = i as f64 / (n - 1) as f64;
                 if log {
-                    (a.ln() + (b.ln() - a.ln()) * s).exp()
+                    (a.ln() * (1.0 - s) + b.ln() * s).exp()
                 } else {
-                    a + (b - a) * s
+                    a * (1.0 - s) + b * s
                 }
             };
             Ok((0..n).map(f).collect())
@@ -450,6 +455,11 @@ omega = 4.0
         assert_eq!(names, ["l_w", "l_b", "k"]);
         assert_eq!(s.axes[1].values, vec![0.1, 0.15000000000000002, 0.2]);
         assert!((s.axes[2].values[1] - 1e-2).abs() < 1e-15);
+        // the ends as written, and finite values between ends whose difference overflows
+        assert_eq!((s.axes[2].values[0], s.axes[2].values[2]), (1e-3, 1e-1));
+        let wide = SweepSpec::parse("s.toml", &FILE.replace("from = 0.1, to = 0.2", "from = -1e308, to = 1e308"))
+            .expect("parses");
+        assert_eq!(wide.axes[1].values, vec![-1e308, 0.0, 1e308]);
         let p = s.point(5);
         assert_eq!(p[0].1, 0.1);
         assert_eq!(p[1].1, s.axes[1].values[1]);

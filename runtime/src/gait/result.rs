@@ -533,8 +533,9 @@ impl GaitResult {
     }
 
     /// Why this gait does not belong to the model with hash `model_hash` at the tunable
-    /// values `tunables`, naming both sides; `None` when it does. A gait that recorded no
-    /// hash or no tunables (written before they existed) is not checked on that point.
+    /// values `tunables`, naming both sides; `None` when it does. A gait that recorded
+    /// neither (written before they existed) is not checked; one that recorded only one of
+    /// them has been edited and is refused.
     pub fn provenance_mismatch(&self, model_hash: u64, tunables: &[(String, f64)]) -> Option<String> {
         let mut problems = Vec::new();
         let ours = model_hash_text(model_hash);
@@ -543,6 +544,13 @@ impl GaitResult {
         }
         if let Some(problem) = self.tunables.as_ref().and_then(|r| tunables_mismatch(r, tunables)) {
             problems.push(problem);
+        }
+        // the two are written together (`with_provenance`); a file without either predates
+        // them, a file with one only has been edited and proves nothing
+        match (&self.model_hash, &self.tunables) {
+            (Some(_), None) => problems.push("it records a model hash but not the tunables it was solved at".into()),
+            (None, Some(_)) => problems.push("it records its tunables but not the model hash".into()),
+            _ => {}
         }
         (!problems.is_empty())
             .then(|| format!("the gait of model `{}` is foreign: {}", self.model, problems.join("; ")))

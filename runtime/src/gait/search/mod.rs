@@ -314,10 +314,16 @@ pub fn gammas_from(
         .collect()
 }
 
-/// `n` log-spaced frequencies from `lo` to `hi` (both ends included, `hi` exactly).
+/// `n` log-spaced frequencies from `lo` to `hi`, both ends exactly as given (`exp(ln lo)`
+/// can miss `lo` by an ulp, which put a search's first point below its range).
 pub fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let (a, b) = (lo.ln(), hi.ln());
-    (0..n).map(|i| if i + 1 == n { hi } else { (a + (b - a) * i as f64 / (n - 1) as f64).exp() }).collect()
+    let at = |i: usize| match i {
+        0 => lo,
+        _ if i + 1 == n => hi,
+        _ => (a + (b - a) * i as f64 / (n - 1) as f64).exp(),
+    };
+    (0..n).map(at).collect()
 }
 
 fn put(point: &mut CurvePoint, branch: Branch, g: Option<f64>) {

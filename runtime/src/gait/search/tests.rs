@@ -51,3 +51,13 @@ fn brent_finds_known_minima() {
     let (x, _) = brent_min(&mut h, 0.0, 0.2, h0, 1.0, 1e-9);
     assert!((x - 0.5).abs() < 1e-6, "{x}");
 }
+
+/// A grid's ends are the range's ends exactly (`exp(ln 39)` is 38.99999999999999).
+#[test]
+fn a_log_grid_starts_and_ends_at_the_range() {
+    for (lo, hi) in [(39.0, 41.0), (0.2, 50.0), (1e-3, 1e3)] {
+        let g = log_grid(lo, hi, 96);
+        assert_eq!((g[0], g[95]), (lo, hi));
+        assert!(g.windows(2).all(|p| p[0] < p[1]), "{lo}..{hi}");
+    }
+}
