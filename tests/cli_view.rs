@@ -77,7 +77,15 @@ fn refusals_write_nothing() {
     assert_eq!(code(&o), 2);
     let o = wingc(&["view", "triangular", "--mode", "1", "--exaggerate", "-3", "--out", &t("f")]);
     assert_eq!(code(&o), 2);
-    for d in ["a", "b", "c", "d", "e", "f"] {
+    // a period single precision cannot key (all times 0): refused, not an invalid glTF
+    let mut fast: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gait).expect("gait.json")).expect("json");
+    fast["omega"] = serde_json::json!(1e50);
+    std::fs::write(t("fast.json"), fast.to_string()).expect("write");
+    let o = wingc(&["view", "triangular", "--gait", &t("fast.json"), "--out", &t("g")]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("single-precision key times"), "{}", stderr(&o));
+    for d in ["a", "b", "c", "d", "e", "f", "g"] {
         assert!(!tmp.path().join(d).join("view.glb").exists(), "{d}: a file was written");
     }
 }

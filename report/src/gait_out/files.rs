@@ -156,10 +156,16 @@ const OWNED_FILES: [&str; 21] = [
     "gamma_curve.png",
 ];
 
-/// Starts a gait directory: removes an earlier gait.json first, so that a run that fails
-/// half-way leaves no manifest describing files of two different results.
+/// Starts a gait directory: removes an earlier gait.json first, then every other file an
+/// earlier result left, so that a run that fails half-way (a full disk) leaves neither a
+/// manifest describing files of two different results nor a mix of the two (a C build
+/// reads gait_table.h without gait.json).
 pub fn begin(out: &OutputDir) -> Result<(), ReportError> {
-    Ok(out.remove_earlier(MANIFEST)?)
+    out.remove_earlier(MANIFEST)?;
+    for name in OWNED_FILES {
+        out.remove_earlier(name)?;
+    }
+    Ok(())
 }
 
 /// Ends a gait directory: removes the gait files an earlier result left that this one did
@@ -265,5 +271,8 @@ mod tests {
         let failed = write_gait_dir(&dir, &at, &sys, &other, Real::Double);
         assert!(failed.is_err(), "mismatched tunables were written");
         assert!(!dir.join("gait.json").exists(), "a failed run left a gait.json");
+        // ... nor any other file, of this run or of the one before
+        let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").map(|e| e.expect("entry").file_name()).collect();
+        assert!(left.is_empty(), "a failed run left {left:?}");
     }
 }

@@ -50,10 +50,17 @@ pub fn write_gait_dir_annotated(
     extra: &Annotations,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = OutputDir::create(dir)?;
-    // the manifest last: a run that fails before it leaves no gait.json
+    // the manifest last: a run that fails before it leaves no gait.json, and what it wrote
+    // goes too, so the directory holds one whole result or none
     files::begin(&out)?;
-    files::write_arrays(&mut out, r, sys, params, real)?;
-    figures::write_figures(&mut out, r, sys)?;
-    files::finish(&mut out, r, sys, extra)?;
+    let written = (|| {
+        files::write_arrays(&mut out, r, sys, params, real)?;
+        figures::write_figures(&mut out, r, sys)?;
+        files::finish(&mut out, r, sys, extra)
+    })();
+    if let Err(e) = written {
+        out.remove_written();
+        return Err(e);
+    }
     Ok(out.files().to_vec())
 }

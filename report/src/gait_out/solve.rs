@@ -168,7 +168,28 @@ pub fn scaled_basic(sys: &GaitSystem, basic: &BasicGait, omega: Option<f64>) -> 
             basic.min_omega
         )));
     }
-    Ok(basic_result(sys, basic, omega))
+    let result = basic_result(sys, basic, omega);
+    // the solver's own checks, as for the optimal gait: a shape whose eigen-residual is not
+    // a number, or a scaled gait that does not swim at v_y, comes from numbers past what
+    // double precision resolves (a frequency of 1e308, a drag of 1e290)
+    if let Some(c) = result.basic.as_ref() {
+        let speed = c.speed.unwrap_or(f64::NAN);
+        let off = omega.is_some() && !((speed / sys.v_y - 1.0).abs() <= SPEED_CHECK_TOL);
+        if off || !c.eigen_residual.is_finite() {
+            return Err(ReportError::Failed(format!(
+                "no usable basic gait of {}{}: {}; the model's numbers or the frequency are past what double \
+                 precision resolves",
+                sys.name,
+                omega.map(|w| format!(" at w = {} rad/s", format_f64(w))).unwrap_or_default(),
+                if off {
+                    format!("the scaled gait swims at {speed:.6e} m/s, not at v_y = {} m/s", format_f64(sys.v_y))
+                } else {
+                    format!("the shape's eigen-residual is {}", c.eigen_residual)
+                }
+            )));
+        }
+    }
+    Ok(result)
 }
 
 #[cfg(test)]
@@ -180,6 +201,15 @@ mod tests {
         let params = wing_models::default_params(name).expect("compiled-in model");
         let model = wing_models::bilinear_at(name, &params).expect("parameters").expect("model");
         GaitSystem::new(&model).expect("gait system")
+    }
+
+    #[test]
+    fn a_basic_gait_that_fails_its_own_speed_check_is_refused() {
+        let sys = system();
+        assert!(solve_basic(&sys, Some(20.0)).is_ok());
+        // S(w) overflows: the scale comes out 0 and the speed NaN, which used to pass
+        let r = solve_basic(&sys, Some(1e308));
+        assert!(matches!(&r, Err(ReportError::Failed(m)) if m.contains("not at v_y")), "{r:?}");
     }
 
     #[test]

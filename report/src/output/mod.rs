@@ -427,6 +427,13 @@ impl OutputDir {
     /// Creates the directory `root` (and its parents) if missing.
     pub fn create(root: impl Into<PathBuf>) -> Result<Self, OutputError> {
         let root = root.into();
+        // the common mistake, named: an output directory given as an existing file
+        if root.exists() && !root.is_dir() {
+            return Err(OutputError::Data(format!(
+                "`{}` is a file, not a directory: an output is a directory of files (choose another path)",
+                root.display()
+            )));
+        }
         fs::create_dir_all(&root).map_err(io_err(&root))?;
         Ok(Self { root, written: Vec::new() })
     }
@@ -464,6 +471,14 @@ impl OutputDir {
             }
         }
         Ok(())
+    }
+
+    /// Removes every file this run has written or recorded (after a failure, so that no
+    /// part of an unfinished result stays); a file already gone is no error.
+    pub fn remove_written(&mut self) {
+        for path in self.written.drain(..) {
+            let _ = fs::remove_file(path);
+        }
     }
 
     /// Records a file written by other means (a figure), once.

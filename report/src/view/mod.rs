@@ -27,8 +27,19 @@ pub fn write_view(
 ) -> Result<Vec<PathBuf>, ReportError> {
     let glb = glb::glb_bytes(scene, provenance)?;
     let page = html::player_html(&scene.title, &scene.exaggeration_note(), &glb);
-    let glb_path = dir.write_bytes(&format!("{stem}.glb"), &glb)?;
-    let html_path = dir.write_text(&format!("{stem}.html"), &page)?;
+    // the pair belongs together: an earlier pair goes first, and a binary written beside a
+    // player that failed (a full disk) goes too, so no view is half of one and half of another
+    let (glb_name, html_name) = (format!("{stem}.glb"), format!("{stem}.html"));
+    dir.remove_earlier(&html_name)?;
+    dir.remove_earlier(&glb_name)?;
+    let glb_path = dir.write_bytes(&glb_name, &glb)?;
+    let html_path = match dir.write_text(&html_name, &page) {
+        Ok(p) => p,
+        Err(e) => {
+            let _ = std::fs::remove_file(&glb_path);
+            return Err(e.into());
+        }
+    };
     Ok(vec![glb_path, html_path])
 }
 

@@ -389,6 +389,16 @@ impl ViewScene {
         let keys = opts.keys * (KEYS_PER_HARMONIC_PERIOD * highest).div_ceil(opts.keys).max(1);
         let n_keys = if at_rest { 0 } else { keys + 1 };
         let times: Vec<f64> = (0..n_keys).map(|j| basis.period * j as f64 / keys as f64).collect();
+        // glTF's key times are single precision and must increase: a period of 1e-49 s
+        // rounds every key to 0, one of 1e300 s to infinity
+        let increasing = times.windows(2).all(|p| (p[0] as f32) < (p[1] as f32) && (p[1] as f32).is_finite());
+        if !increasing {
+            return Err(ReportError::Invalid(format!(
+                "{} has a period of {:e} s, which glTF's single-precision key times cannot hold as {} increasing \
+                 keys (a view needs a period from about 1e-30 s to 1e30 s)",
+                basis.title, basis.period, n_keys
+            )));
+        }
         let shapes: Vec<Vec<f64>> = times.iter().map(|&t| basis.at(t)).collect();
         let peak = peak_displacement(g, &shapes);
         let exaggeration = match opts.exaggeration {
