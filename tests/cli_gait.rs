@@ -102,9 +102,9 @@ fn optimal_gait_at_a_fixed_frequency_writes_every_file() {
 
     // the gait table: the format examples/c-controller reads, same numbers as gait.json
     let h = std::fs::read_to_string(dir.join("gait_table.h")).expect("gait_table.h");
-    assert!(h.contains("#define GAIT_MODEL \"triangular\""));
-    assert!(h.contains("#define GAIT_OMEGA 4.0"));
-    assert!(h.contains("#define GAIT_N 400"));
+    assert!(h.contains("#define TRIANGULAR_GAIT_MODEL \"triangular\""));
+    assert!(h.contains("#define TRIANGULAR_GAIT_OMEGA 4.0"));
+    assert!(h.contains("#define TRIANGULAR_GAIT_N 400"));
     let first_amp = num(&g["inputs"][0]["amplitude"]);
     assert!(h.contains(&format!("{first_amp:.17e}")), "gait_table.h lacks the first amplitude");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

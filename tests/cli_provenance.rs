@@ -49,7 +49,10 @@ fn simulate_refuses_a_foreign_gait_unless_allowed() {
         assert_eq!(g["tunables"][*name].as_f64(), Some(*value), "tunable {name}");
     }
     let table = std::fs::read_to_string(gdir.join("gait_table.h")).expect("gait_table.h");
-    assert!(table.contains(&format!("#define GAIT_MODEL_HASH {hash}ULL")), "the table checks the model hash");
+    assert!(
+        table.contains(&format!("#define TRIANGULAR_GAIT_MODEL_HASH {hash}ULL")),
+        "the table checks the model hash"
+    );
 
     // the same model at the same values: accepted
     let o = simulate(&gait, &tmp.path().join("s0"), &[]);
@@ -139,7 +142,10 @@ fn a_float_gait_table_compiles_with_the_float_model_header() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let table = std::fs::read_to_string(gdir.join("gait_table.h")).expect("gait_table.h");
-    assert!(table.contains("typedef float gait_real;") && table.contains("#define GAIT_OMEGA 4.0f"), "{table}");
+    assert!(
+        table.contains("typedef float triangular_gait_real;") && table.contains("#define TRIANGULAR_GAIT_OMEGA 4.0f"),
+        "{table}"
+    );
     let header = tmp.path().join("triangular.h");
     let o = wingc(&["compile", "triangular", "--c", header.to_str().expect("utf-8"), "--real", "float"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -152,7 +158,7 @@ fn a_float_gait_table_compiles_with_the_float_model_header() {
     std::fs::write(
         &main,
         "#include \"triangular.h\"\n#include \"gait_table.h\"\n\
-         int main(void) { return gait_amplitude[0] >= 0.0f ? 0 : 1; }\n",
+         int main(void) { return triangular_gait_amplitude[0] >= 0.0f ? 0 : 1; }\n",
     )
     .expect("write main.c");
     let o = Command::new("gcc")

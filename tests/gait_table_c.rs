@@ -25,12 +25,12 @@ const PROGRAM: &str = r#"#include <stdio.h>
 #include "gait_table.h"
 int main(void) {
     int j;
-    printf("%s %.17g %.17g %d\n", GAIT_MODEL, (double)GAIT_OMEGA, (double)GAIT_V_Y, GAIT_N);
-#ifdef GAIT_GAMMA
-    printf("%.17g\n", (double)GAIT_GAMMA);
+    printf("%s %.17g %.17g %d\n", TRIANGULAR_GAIT_MODEL, (double)TRIANGULAR_GAIT_OMEGA, (double)TRIANGULAR_GAIT_V_Y, TRIANGULAR_GAIT_N);
+#ifdef TRIANGULAR_GAIT_GAMMA
+    printf("%.17g\n", (double)TRIANGULAR_GAIT_GAMMA);
 #endif
-    for (j = 0; j < GAIT_N; j++) {
-        printf("%.17g %.17g\n", (double)gait_amplitude[j], (double)gait_phase[j]);
+    for (j = 0; j < TRIANGULAR_GAIT_N; j++) {
+        printf("%.17g %.17g\n", (double)triangular_gait_amplitude[j], (double)triangular_gait_phase[j]);
     }
     return 0;
 }
@@ -130,7 +130,7 @@ fn a_table_for_another_model_refuses_to_compile() {
     let bad = compile(dir.path(), &t, &wing_compiler::emit::c::emit(&other), PROGRAM, false);
     assert!(!bad.status.success(), "a table for another model must not compile");
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(err.contains("gait_table_is_for_this_model") && err.contains("negative"), "{err}");
+    assert!(err.contains("triangular_gait_is_for_this_model") && err.contains("negative"), "{err}");
     // without any model header first: a clear #error
     let alone = PROGRAM.replace("#include \"triangular.h\"\n", "");
     let missing = compile(dir.path(), &t, "", &alone, false);
@@ -181,4 +181,40 @@ fn one_table_twice_compiles_and_two_different_tables_do_not() {
     assert!(!bad.status.success(), "two different tables in one file must not compile");
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("a second, different gait table"), "{err}");
+}
+
+/// Tables of two models share a translation unit: every name carries its model's prefix.
+#[test]
+fn tables_of_two_models_share_a_file() {
+    if !gcc_available() {
+        eprintln!("SKIPPED: gcc not found");
+        return;
+    }
+    let tri = triangular(("", ""));
+    let fin = {
+        let model = wing_dsl::compile_source("fin.wing", wing_models::source("high_aspect_single").expect("source"))
+            .expect("compiles");
+        wing_compiler::compile(&model).expect("compiles")
+    };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let fin_header = wing_compiler::emit::c::emit(&fin);
+    std::fs::write(dir.path().join("high_aspect_single.h"), fin_header).expect("write");
+    let mut fin_table = table(Real::Double, Some(fin.model_hash()));
+    fin_table.model = "high_aspect_single";
+    fin_table.n_model_inputs = wing_models::high_aspect_single::N_INPUTS;
+    std::fs::write(dir.path().join("fin_gait.h"), gait_table(&fin_table)).expect("write");
+    let program = PROGRAM
+        .replacen(
+            "#include \"gait_table.h\"\n",
+            "#include \"gait_table.h\"\n#include \"high_aspect_single.h\"\n#include \"fin_gait.h\"\n",
+            1,
+        )
+        .replace("    return 0;", "    printf(\"%d\\n\", HIGH_ASPECT_SINGLE_GAIT_N);\n    return 0;");
+    let t = table(Real::Double, Some(tri.model_hash()));
+    let out = compile(dir.path(), &t, &wing_compiler::emit::c::emit(&tri), &program, true);
+    assert!(out.status.success(), "two models' tables:\n{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(dir.path().join("main")).output().expect("the program runs");
+    assert!(run.status.success());
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(text.lines().last(), Some("7"), "{text}");
 }

@@ -115,8 +115,9 @@ fn model_name(ev: &mut eval::Evaluator<'_, '_>, parsed: &parse::Parsed, source: 
 pub const MAX_WINGS: usize = 64;
 
 /// The endings the generated code gives another model's files and identifiers (its plant,
-/// state-space model, speed schedule and data file), which a model's own name may not have.
-pub const RESERVED_MODEL_SUFFIXES: [&str; 4] = ["_plant", "_ss", "_schedule", "_data"];
+/// state-space model, speed schedule, data file and gait table), which a model's own name
+/// may not have.
+pub const RESERVED_MODEL_SUFFIXES: [&str; 5] = ["_plant", "_ss", "_schedule", "_data", "_gait"];
 
 /// The reserved ending `name` has after a non-empty base, if any.
 fn reserved_suffix(name: &str) -> Option<&'static str> {

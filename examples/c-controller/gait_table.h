@@ -1,38 +1,38 @@
 /* Gait table of model `triangular` written by wingc 0.1.0. Do not edit. */
 /* optimal gait, cost effort, inputs sym, v_y = 0.4 m/s, parameters v_y=0.4 k=0.005692090731. */
-/* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the
-   order of the model's actuated joints. Include the model header triangular.h first: the
-   table checks at compile time that it was made for that model. */
-#ifdef GAIT_TABLE_H
-/* The table's names carry no model prefix, so a translation unit holds one table: the
-   same one included again is skipped, a different one is an error. */
-#if GAIT_TABLE_ID != 0xe5b88f3fb835476dULL
-#error "a second, different gait table in one translation unit (each file may include one; for several gaits use a speed schedule, wingc gait schedule)"
+/* u_j(t) = triangular_gait_amplitude[j] * cos(TRIANGULAR_GAIT_OMEGA * t + 2 pi triangular_gait_phase[j]), N m;
+   j in the order of the model's actuated joints. Include the model header triangular.h
+   first: the table checks at compile time that it was made for that model. */
+#ifdef WINGC_TRIANGULAR_GAIT_H
+/* One gait table of a model per translation unit (tables of other models may sit beside
+   it): the same one included again is skipped, a different one is an error. */
+#if TRIANGULAR_GAIT_ID != 0xe5b88f3fb835476dULL
+#error "a second, different gait table of model triangular in one translation unit (each file may include one per model; for several gaits use a speed schedule, wingc gait schedule)"
 #endif
 #else
-#define GAIT_TABLE_H
-#define GAIT_TABLE_ID 0xe5b88f3fb835476dULL /* FNV-1a 64 of the table's contents */
+#define WINGC_TRIANGULAR_GAIT_H
+#define TRIANGULAR_GAIT_ID 0xe5b88f3fb835476dULL /* FNV-1a 64 of the table's contents */
 
 #ifndef TRIANGULAR_MODEL_HASH
 #error "gait table of model triangular: include the model header triangular.h before this table"
 #endif
 /* A compile error here (negative array size) means the gait was made for another model, or
    for other parameter defaults, than the included triangular.h: solve the gait again. */
-#define GAIT_MODEL_HASH 0x928a5493ffc76433ULL /* TRIANGULAR_MODEL_HASH of the model solved for */
-typedef char gait_table_is_for_this_model[(TRIANGULAR_MODEL_HASH == GAIT_MODEL_HASH) ? 1 : -1];
-typedef char gait_table_has_the_model_inputs[(TRIANGULAR_N_INPUTS == 400) ? 1 : -1];
+#define TRIANGULAR_GAIT_MODEL_HASH 0x928a5493ffc76433ULL /* TRIANGULAR_MODEL_HASH of the model solved for */
+typedef char triangular_gait_is_for_this_model[(TRIANGULAR_MODEL_HASH == TRIANGULAR_GAIT_MODEL_HASH) ? 1 : -1];
+typedef char triangular_gait_has_the_model_inputs[(TRIANGULAR_N_INPUTS == 400) ? 1 : -1];
 
 /* The floating-point type of the table's numbers. */
-typedef double gait_real;
+typedef double triangular_gait_real;
 
-#define GAIT_MODEL "triangular"
-#define GAIT_OMEGA 4.0 /* rad/s */
-#define GAIT_N 400 /* actuators (model: 400) */
-#define GAIT_V_Y 0.4 /* target forward speed, m/s */
-#define GAIT_GAMMA 5.2108898361328676e-5 /* mean cost of the gait */
+#define TRIANGULAR_GAIT_MODEL "triangular"
+#define TRIANGULAR_GAIT_OMEGA 4.0 /* rad/s */
+#define TRIANGULAR_GAIT_N 400 /* actuators (model: 400) */
+#define TRIANGULAR_GAIT_V_Y 0.4 /* target forward speed, m/s */
+#define TRIANGULAR_GAIT_GAMMA 5.2108898361328676e-5 /* mean cost of the gait */
 
 /* N m */
-static const gait_real gait_amplitude[GAIT_N] = {
+static const triangular_gait_real triangular_gait_amplitude[TRIANGULAR_GAIT_N] = {
     3.22466789481820181e-4, 4.51490304141201945e-4, 4.97792749566648165e-4, 2.05318755132551366e-4,
     4.38932302303070114e-4, 3.60528253637875989e-4, 3.33690909156406990e-4, 3.16923682883254326e-4,
     1.29940233190162105e-4, 4.02277398472105881e-4, 3.50952571183334161e-4, 3.26969750501164504e-4,
@@ -136,7 +136,7 @@ static const gait_real gait_amplitude[GAIT_N] = {
 };
 
 /* units of 2 pi, in [0, 1) */
-static const gait_real gait_phase[GAIT_N] = {
+static const triangular_gait_real triangular_gait_phase[TRIANGULAR_GAIT_N] = {
     4.19626411127859075e-2, 5.73645993111671082e-2, 3.92186490650505565e-2, 2.16469029665770744e-2,
     8.06045056942049781e-2, 7.41512382915525542e-2, 6.25769210659335440e-2, 4.33756618214199210e-2,
     2.80020599813092588e-2, 1.14003057040399425e-1, 1.09621801945837968e-1, 9.68079835512392906e-2,
@@ -239,4 +239,4 @@ static const gait_real gait_phase[GAIT_N] = {
     2.38657575014515427e-1, 2.42514179732722629e-1, 2.55575507742639096e-1, 1.63550493814669795e-1,
 };
 
-#endif /* GAIT_TABLE_H */
+#endif /* WINGC_TRIANGULAR_GAIT_H */

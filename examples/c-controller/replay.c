@@ -3,7 +3,7 @@
  * plays a periodic gait on the actuators of the `triangular` model.
  *
  * At a fixed control rate it prints, per tick, the time and every actuator torque
- *   u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j])   (N m)
+ *   u_j(t) = triangular_gait_amplitude[j] * cos(TRIANGULAR_GAIT_OMEGA * t + 2 pi triangular_gait_phase[j])   (N m)
  * as one CSV line. The model header gives the sizes and the actuator table (which
  * joint, which mass each input drives); the gait table gives the frequency, the
  * amplitudes and the phases.
@@ -17,7 +17,7 @@
 #include "gait_table.h"
 
 /* The gait must be made for this model: a compile-time size check. */
-typedef char gait_matches_model[(GAIT_N == TRIANGULAR_N_INPUTS) ? 1 : -1];
+typedef char gait_matches_model[(TRIANGULAR_GAIT_N == TRIANGULAR_N_INPUTS) ? 1 : -1];
 
 #define CONTROL_RATE_HZ 200.0
 #define TWO_PI 6.283185307179586
@@ -25,7 +25,7 @@ typedef char gait_matches_model[(GAIT_N == TRIANGULAR_N_INPUTS) ? 1 : -1];
 int main(int argc, char **argv)
 {
     const double dt = 1.0 / CONTROL_RATE_HZ;
-    long ticks = (long)(TWO_PI / GAIT_OMEGA / dt + 0.5);
+    long ticks = (long)(TWO_PI / TRIANGULAR_GAIT_OMEGA / dt + 0.5);
     long k;
     int j;
     if (argc > 1) {
@@ -47,7 +47,7 @@ int main(int argc, char **argv)
         const double t = (double)k * dt;
         printf("%.4f", t);
         for (j = 0; j < TRIANGULAR_N_INPUTS; ++j) {
-            const double u = gait_amplitude[j] * cos(GAIT_OMEGA * t + TWO_PI * gait_phase[j]);
+            const double u = triangular_gait_amplitude[j] * cos(TRIANGULAR_GAIT_OMEGA * t + TWO_PI * triangular_gait_phase[j]);
             printf(",%.6e", u);
         }
         printf("\n");

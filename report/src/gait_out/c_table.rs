@@ -23,7 +23,7 @@ pub fn gait_table_header(r: &GaitResult, sys: &GaitSystem, params: &[(String, f6
 }
 
 /// `gait_table.h`: one entry per actuator in input order,
-/// `u_j(t) = gait_amplitude[j] cos(GAIT_OMEGA t + 2 pi gait_phase[j])`, in precision `real`;
+/// `u_j(t) = <p>_gait_amplitude[j] cos(<P>_GAIT_OMEGA t + 2 pi <p>_gait_phase[j])`, in precision `real`;
 /// it checks the model header's hash at compile time when the gait records one. Fails when
 /// the gait records other tunable values than `params` (the table would carry the wrong
 /// description and be used at the wrong parameters).

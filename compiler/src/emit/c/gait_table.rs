@@ -1,5 +1,7 @@
 //! A gait as a C99 table (`gait_table.h`) for controllers: the frequency, the target
-//! speed and, per actuator, `u_j(t) = gait_amplitude[j] cos(GAIT_OMEGA t + 2 pi gait_phase[j])`.
+//! speed and, per actuator, `u_j(t) = <p>_gait_amplitude[j] cos(<P>_GAIT_OMEGA t + 2 pi
+//! <p>_gait_phase[j])`, every name prefixed by the model's (`triangular_gait_amplitude`,
+//! `TRIANGULAR_GAIT_OMEGA`), so tables of several models share a translation unit.
 
 use super::keywords;
 use crate::emit::{float_literal, hash, Real};
@@ -59,6 +61,7 @@ struct GaitHeader {
     needs_math: bool,
     problems: Vec<String>,
     up: String,
+    p: String,
     header: String,
     hash: Option<String>,
     real: &'static str,
@@ -115,8 +118,8 @@ pub fn gait_table(t: &GaitTable) -> String {
         Vec::new()
     } else {
         vec![
-            CArray { name: "gait_amplitude", unit: "N m", lines: lines(&t.amplitudes) },
-            CArray { name: "gait_phase", unit: "units of 2 pi, in [0, 1)", lines: lines(&t.phases) },
+            CArray { name: "amplitude", unit: "N m", lines: lines(&t.amplitudes) },
+            CArray { name: "phase", unit: "units of 2 pi, in [0, 1)", lines: lines(&t.phases) },
         ]
     };
     let header = GaitHeader {
@@ -132,6 +135,7 @@ pub fn gait_table(t: &GaitTable) -> String {
         needs_math,
         problems,
         up: prefix.to_uppercase(),
+        p: prefix.clone(),
         header: format!("{prefix}.h"),
         hash: t.model_hash.map(hash::hex),
         real: t.real.c_type(),
@@ -170,55 +174,56 @@ mod tests {
         let expected = "\
 /* Gait table of model `triangular` written by wingc 0.1.0. Do not edit. */
 /* optimal gait, cost effort, inputs both, v_y = 0.4 m/s, parameters k=0.05. */
-/* u_j(t) = gait_amplitude[j] * cos(GAIT_OMEGA * t + 2 pi gait_phase[j]), N m; j in the
-   order of the model's actuated joints. Include the model header triangular.h first: the
-   table checks at compile time that it was made for that model. */
-#ifdef GAIT_TABLE_H
-/* The table's names carry no model prefix, so a translation unit holds one table: the
-   same one included again is skipped, a different one is an error. */
-#if GAIT_TABLE_ID != 0x82770b539cb6f7f6ULL
-#error \"a second, different gait table in one translation unit (each file may include one; for several gaits use a speed schedule, wingc gait schedule)\"
+/* u_j(t) = triangular_gait_amplitude[j] * cos(TRIANGULAR_GAIT_OMEGA * t + 2 pi triangular_gait_phase[j]), N m;
+   j in the order of the model's actuated joints. Include the model header triangular.h
+   first: the table checks at compile time that it was made for that model. */
+#ifdef WINGC_TRIANGULAR_GAIT_H
+/* One gait table of a model per translation unit (tables of other models may sit beside
+   it): the same one included again is skipped, a different one is an error. */
+#if TRIANGULAR_GAIT_ID != 0x82770b539cb6f7f6ULL
+#error \"a second, different gait table of model triangular in one translation unit (each file may include one per model; for several gaits use a speed schedule, wingc gait schedule)\"
 #endif
 #else
-#define GAIT_TABLE_H
-#define GAIT_TABLE_ID 0x82770b539cb6f7f6ULL /* FNV-1a 64 of the table's contents */
+#define WINGC_TRIANGULAR_GAIT_H
+#define TRIANGULAR_GAIT_ID 0x82770b539cb6f7f6ULL /* FNV-1a 64 of the table's contents */
 
 #ifndef TRIANGULAR_MODEL_HASH
 #error \"gait table of model triangular: include the model header triangular.h before this table\"
 #endif
 /* A compile error here (negative array size) means the gait was made for another model, or
    for other parameter defaults, than the included triangular.h: solve the gait again. */
-#define GAIT_MODEL_HASH 0x0123456789abcdefULL /* TRIANGULAR_MODEL_HASH of the model solved for */
-typedef char gait_table_is_for_this_model[(TRIANGULAR_MODEL_HASH == GAIT_MODEL_HASH) ? 1 : -1];
-typedef char gait_table_has_the_model_inputs[(TRIANGULAR_N_INPUTS == 6) ? 1 : -1];
+#define TRIANGULAR_GAIT_MODEL_HASH 0x0123456789abcdefULL /* TRIANGULAR_MODEL_HASH of the model solved for */
+typedef char triangular_gait_is_for_this_model[(TRIANGULAR_MODEL_HASH == TRIANGULAR_GAIT_MODEL_HASH) ? 1 : -1];
+typedef char triangular_gait_has_the_model_inputs[(TRIANGULAR_N_INPUTS == 6) ? 1 : -1];
 
 /* The floating-point type of the table's numbers. */
-typedef double gait_real;
+typedef double triangular_gait_real;
 
-#define GAIT_MODEL \"triangular\"
-#define GAIT_OMEGA 12.5 /* rad/s */
-#define GAIT_N 5 /* actuators (model: 6) */
-#define GAIT_V_Y 0.4 /* target forward speed, m/s */
-#define GAIT_GAMMA 0.001 /* mean cost of the gait */
+#define TRIANGULAR_GAIT_MODEL \"triangular\"
+#define TRIANGULAR_GAIT_OMEGA 12.5 /* rad/s */
+#define TRIANGULAR_GAIT_N 5 /* actuators (model: 6) */
+#define TRIANGULAR_GAIT_V_Y 0.4 /* target forward speed, m/s */
+#define TRIANGULAR_GAIT_GAMMA 0.001 /* mean cost of the gait */
 
 /* N m */
-static const gait_real gait_amplitude[GAIT_N] = {
+static const triangular_gait_real triangular_gait_amplitude[TRIANGULAR_GAIT_N] = {
     1.00000000000000000e0, 5.00000000000000000e-1, 2.50000000000000000e-1, 1.25000000000000000e-1,
     1.99999999999999991e-7,
 };
 
 /* units of 2 pi, in [0, 1) */
-static const gait_real gait_phase[GAIT_N] = {
+static const triangular_gait_real triangular_gait_phase[TRIANGULAR_GAIT_N] = {
     0.00000000000000000e0, 2.50000000000000000e-1, 5.00000000000000000e-1, 7.50000000000000000e-1,
     1.00000000000000006e-1,
 };
 
-#endif /* GAIT_TABLE_H */
+#endif /* WINGC_TRIANGULAR_GAIT_H */
 ";
         assert_eq!(gait_table(&table()), expected);
         // the identity follows the contents, and only them
-        let id =
-            |t: &GaitTable| gait_table(t).lines().find(|l| l.starts_with("#define GAIT_TABLE_ID")).map(String::from);
+        let id = |t: &GaitTable| {
+            gait_table(t).lines().find(|l| l.starts_with("#define TRIANGULAR_GAIT_ID")).map(String::from)
+        };
         let mut other = table();
         other.phases[4] = 0.2;
         assert_ne!(id(&table()), id(&other));
@@ -241,11 +246,14 @@ static const gait_real gait_phase[GAIT_N] = {
         t.omega = f64::NAN;
         let text = gait_table(&t);
         assert!(text.contains("#error \"gait table: 5 amplitudes but 4 phases\""), "{text}");
-        assert!(text.contains("#include <math.h>") && text.contains("#define GAIT_OMEGA NAN"), "{text}");
+        assert!(text.contains("#include <math.h>") && text.contains("#define TRIANGULAR_GAIT_OMEGA NAN"), "{text}");
         t.amplitudes.clear();
         t.phases.clear();
         let text = gait_table(&t);
-        assert!(text.contains("#error \"gait table: the gait has no inputs\"") && !text.contains("gait_phase[GAIT_N]"));
+        assert!(
+            text.contains("#error \"gait table: the gait has no inputs\"")
+                && !text.contains("gait_phase[TRIANGULAR_GAIT_N]")
+        );
     }
 
     #[test]
@@ -254,7 +262,11 @@ static const gait_real gait_phase[GAIT_N] = {
         t.real = Real::Float;
         t.model_hash = None;
         let text = gait_table(&t);
-        assert!(text.contains("typedef float gait_real;") && text.contains("#define GAIT_OMEGA 12.5f"), "{text}");
+        assert!(
+            text.contains("typedef float triangular_gait_real;")
+                && text.contains("#define TRIANGULAR_GAIT_OMEGA 12.5f"),
+            "{text}"
+        );
         assert!(text.contains("    1.00000000e0f, 5.00000000e-1f,"), "{text}");
         assert!(!text.contains("GAIT_MODEL_HASH") && text.contains("TRIANGULAR_N_INPUTS == 6"), "{text}");
         assert!(text.contains("#ifndef TRIANGULAR_MODEL_HASH"), "the model header is still required");
