@@ -23,6 +23,16 @@
 #include <math.h>
 #include <stddef.h>
 
+#ifdef HIGH_ASPECT_PAIR_MODEL_HASH
+/* a plant or state-space header of the model came first: both must be of one model */
+#if HIGH_ASPECT_PAIR_MODEL_HASH != 0x0b008b98b15b9093ULL || HIGH_ASPECT_PAIR_N_INPUTS != 392 || HIGH_ASPECT_PAIR_FORMAT_VERSION != 2
+#error "model high_aspect_pair: a header of another model, of other parameter defaults or of another wingc was included before its model header (make them again from one model file with one wingc)"
+#endif
+#undef HIGH_ASPECT_PAIR_FORMAT_VERSION
+#undef HIGH_ASPECT_PAIR_MODEL_HASH
+#undef HIGH_ASPECT_PAIR_N_INPUTS
+#endif
+
 /* The floating-point type of every number of this header. */
 typedef double high_aspect_pair_real;
 

@@ -23,6 +23,16 @@
 #include <math.h>
 #include <stddef.h>
 
+#ifdef HIGH_ASPECT_SINGLE_MODEL_HASH
+/* a plant or state-space header of the model came first: both must be of one model */
+#if HIGH_ASPECT_SINGLE_MODEL_HASH != 0xddb25b03bed506c4ULL || HIGH_ASPECT_SINGLE_N_INPUTS != 196 || HIGH_ASPECT_SINGLE_FORMAT_VERSION != 2
+#error "model high_aspect_single: a header of another model, of other parameter defaults or of another wingc was included before its model header (make them again from one model file with one wingc)"
+#endif
+#undef HIGH_ASPECT_SINGLE_FORMAT_VERSION
+#undef HIGH_ASPECT_SINGLE_MODEL_HASH
+#undef HIGH_ASPECT_SINGLE_N_INPUTS
+#endif
+
 /* The floating-point type of every number of this header. */
 typedef double high_aspect_single_real;
 

@@ -23,6 +23,16 @@
 #include <math.h>
 #include <stddef.h>
 
+#ifdef LOW_ASPECT_PAIR_MODEL_HASH
+/* a plant or state-space header of the model came first: both must be of one model */
+#if LOW_ASPECT_PAIR_MODEL_HASH != 0xaf1bfa73e83431eaULL || LOW_ASPECT_PAIR_N_INPUTS != 416 || LOW_ASPECT_PAIR_FORMAT_VERSION != 2
+#error "model low_aspect_pair: a header of another model, of other parameter defaults or of another wingc was included before its model header (make them again from one model file with one wingc)"
+#endif
+#undef LOW_ASPECT_PAIR_FORMAT_VERSION
+#undef LOW_ASPECT_PAIR_MODEL_HASH
+#undef LOW_ASPECT_PAIR_N_INPUTS
+#endif
+
 /* The floating-point type of every number of this header. */
 typedef double low_aspect_pair_real;
 

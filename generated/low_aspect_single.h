@@ -23,6 +23,16 @@
 #include <math.h>
 #include <stddef.h>
 
+#ifdef LOW_ASPECT_SINGLE_MODEL_HASH
+/* a plant or state-space header of the model came first: both must be of one model */
+#if LOW_ASPECT_SINGLE_MODEL_HASH != 0x19c86aa5ecdd4ac5ULL || LOW_ASPECT_SINGLE_N_INPUTS != 208 || LOW_ASPECT_SINGLE_FORMAT_VERSION != 2
+#error "model low_aspect_single: a header of another model, of other parameter defaults or of another wingc was included before its model header (make them again from one model file with one wingc)"
+#endif
+#undef LOW_ASPECT_SINGLE_FORMAT_VERSION
+#undef LOW_ASPECT_SINGLE_MODEL_HASH
+#undef LOW_ASPECT_SINGLE_N_INPUTS
+#endif
+
 /* The floating-point type of every number of this header. */
 typedef double low_aspect_single_real;
 

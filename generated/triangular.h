@@ -23,6 +23,16 @@
 #include <math.h>
 #include <stddef.h>
 
+#ifdef TRIANGULAR_MODEL_HASH
+/* a plant or state-space header of the model came first: both must be of one model */
+#if TRIANGULAR_MODEL_HASH != 0x928a5493ffc76433ULL || TRIANGULAR_N_INPUTS != 400 || TRIANGULAR_FORMAT_VERSION != 2
+#error "model triangular: a header of another model, of other parameter defaults or of another wingc was included before its model header (make them again from one model file with one wingc)"
+#endif
+#undef TRIANGULAR_FORMAT_VERSION
+#undef TRIANGULAR_MODEL_HASH
+#undef TRIANGULAR_N_INPUTS
+#endif
+
 /* The floating-point type of every number of this header. */
 typedef double triangular_real;
 

@@ -179,3 +179,21 @@ fn bad_sizes_sample_times_and_equations_fail_before_writing() {
         .collect();
     assert!((runs[0] / runs[1] - 1.0).abs() < 1e-3, "R = 24 {} vs full {}", runs[0], runs[1]);
 }
+
+/// In double the plant file must read back to the last bit (serde_json's default parser
+/// rounds some numbers an ulp off): the header made from plant.json is the one `reduce`
+/// wrote from the numbers in memory.
+#[test]
+fn a_double_plant_header_from_the_plant_file_is_byte_identical() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let dir = tmp.path().join("r24");
+    let o = wingc(&["reduce", "triangular", "--modes", "24", "--omega", "4", "--out", s(&dir), "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let header = tmp.path().join("p.h");
+    let o = wingc(&["compile", "triangular", "--plant", s(&dir.join("plant.json")), "--c", s(&header)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let a = std::fs::read_to_string(&header).expect("header");
+    let b = std::fs::read_to_string(dir.join("triangular_plant.h")).expect("header");
+    assert!(a.contains("typedef double triangular_plant_real;"), "a double header");
+    assert!(a == b, "compile --plant differs from what reduce wrote in double");
+}

@@ -260,7 +260,26 @@ fn the_headers_compile_everywhere_and_a_foreign_gait_table_does_not() {
         let foreign = tu("foreign.c", &["triangular_plant.h", "triangular_ss.h", "gait_foreign.h"]);
         let out = compile("gcc", &[], &foreign);
         assert!(!out.status.success(), "a gait table of another model must not compile ({real})");
-        assert!(String::from_utf8_lossy(&out.stderr).contains("gait_table_is_for_this_model"));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("triangular_gait_is_for_this_model"));
+        // a model header of other parameter defaults beside the plant, in either order: an
+        // #error naming the mix-up (the macros were silently redefined before)
+        let source = wing_models::source("triangular").expect("source");
+        let edited = source.replace("tunable k = 5.692090731e-3", "tunable k = 6e-3");
+        assert_ne!(edited, source);
+        let other =
+            wing_compiler::compile(&wing_dsl::compile_source("t.wing", &edited).expect("parses")).expect("compiles");
+        std::fs::create_dir_all(dir.join("other")).expect("dir");
+        std::fs::write(dir.join("other/triangular.h"), wing_compiler::emit::c::emit(&other)).expect("write");
+        for (name, order) in [
+            ("after.c", ["other/triangular.h", "triangular_plant.h"]),
+            ("before.c", ["triangular_ss.h", "other/triangular.h"]),
+        ] {
+            let out =
+                compile("gcc", &[], &tu(name, &[&order[..], &["triangular_plant.h", "triangular_ss.h"]].concat()));
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(!out.status.success(), "{name}: headers of two models compiled ({real})");
+            assert!(err.contains("of other parameter defaults"), "{name}: {err}");
+        }
         if compilers.len() == 2 {
             let plant_only = tmp.path().join(format!("size_{}", real.c_type()));
             std::fs::create_dir_all(&plant_only).expect("dir");

@@ -230,4 +230,17 @@ fn a_schedule_for_another_model_refuses_to_compile() {
     assert!(!bad.status.success(), "a schedule for another model must not compile");
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("triangular_schedule_is_for_this_model") && err.contains("negative"), "{err}");
+    // the same schedule twice is skipped; a second, different one of the model is an error
+    // (a plain include guard used to drop it without a word)
+    let mut faster = s.clone();
+    faster.points[0].omega += 1.0;
+    let (_, second) = headers(Real::Double, &faster, hash);
+    std::fs::write(dir.path().join("second.h"), second).expect("write");
+    let twice = main.replace("int main", "#include \"triangular_schedule.h\"\nint main");
+    let ok = compile("gcc", &[], dir.path(), &model, &sched, &twice, false);
+    assert!(ok.status.success(), "the same schedule twice:\n{}", String::from_utf8_lossy(&ok.stderr));
+    let two = main.replace("int main", "#include \"second.h\"\nint main");
+    let bad = compile("gcc", &[], dir.path(), &model, &sched, &two, false);
+    assert!(!bad.status.success(), "two different schedules of one model compiled");
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("a second, different speed schedule"));
 }

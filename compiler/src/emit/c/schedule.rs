@@ -75,6 +75,8 @@ struct ScheduleHeader {
     vectors: Vec<Vector>,
     tables: Vec<Table>,
     problems: Vec<String>,
+    /// FNV-1a 64 of the schedule's numbers and model: tells it from another of the model.
+    id: String,
     two_pi: String,
     zero: String,
     fmod: String,
@@ -129,6 +131,14 @@ pub fn schedule_header(t: &ScheduleTable) -> String {
         rows: m.iter().map(|r| lines(r, t.real)).collect(),
     };
     let real = t.real;
+    let id = {
+        let rows = [&t.u_re, &t.u_im, &t.joint_re, &t.joint_im].into_iter().flat_map(|m| m.iter().flatten());
+        let numbers = t.speeds.iter().chain(&t.omegas).chain(rows);
+        let mut bytes: Vec<u8> = numbers.flat_map(|x| x.to_le_bytes()).collect();
+        bytes.extend(t.model.bytes().chain(t.model_hash.to_le_bytes()));
+        bytes.push(u8::from(real == Real::Float));
+        hash::hex(wing_model::data::fnv1a(&bytes))
+    };
     let header = ScheduleHeader {
         model: c_safe(t.model),
         version: c_safe(t.wingc_version),
@@ -155,6 +165,7 @@ pub fn schedule_header(t: &ScheduleTable) -> String {
             table("joint_im", "Im of the scaled joint-angle phasors", "NJ", &t.joint_im),
         ],
         problems: problems(t),
+        id,
         two_pi: real.literal(TAU),
         zero: real.literal(0.0),
         fmod: real.math("fmod"),

@@ -96,6 +96,11 @@ struct CHeader {
     guard: String,
     real: &'static str,
     one: String,
+    /// The model hash literal, the input count and the layout version, which a plant or
+    /// state-space header included first must share.
+    hash: String,
+    n_inputs: usize,
+    format_version: u32,
     defines: Vec<(String, String, String)>,
     fields: Vec<CField>,
     masses: Vec<String>,
@@ -225,6 +230,9 @@ pub(super) fn write(s: &SymbolicBilinear, options: &Options, data_file: &str) ->
         guard,
         real: real.c_type(),
         one: real.literal(1.0),
+        hash: format!("{}ULL", hash::hex(s.model_hash())),
+        n_inputs: s.b.ncols,
+        format_version: FORMAT_VERSION,
         defines: defines.into_iter().map(|(a, b, c)| (format!("{up}_{a}"), b, c)).collect(),
         fields: c_fields(s, &fields, real),
         masses: nonempty(t.masses),
