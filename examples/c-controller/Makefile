@@ -32,7 +32,17 @@ QEMU_FLAGS := -M mps2-an386 -display none -monitor none -serial null
 LOOP_SOURCES := closed_loop.c csv.c
 BUILD := build
 
-.PHONY: run loop arm qemu check size headers clean
+# The headers depend on the settings they are made with and on the wingc that makes them
+# (its path and the binary's time, or the checkout's commit when wingc comes from cargo):
+# the stamp changes when one of those does, so changed settings remake the headers.
+WINGC_ID := $(shell b=$$(command -v $(firstword $(WINGC)) 2>/dev/null) && ls -l --time-style=+%s "$$b" 2>/dev/null | cut -d' ' -f6-) $(shell git rev-parse HEAD 2>/dev/null)
+SETTINGS := $(MODEL) $(MODES) $(SPEEDS) $(GRID) $(OMEGA) $(WINGC) $(WINGC_ID)
+$(BUILD)/settings.stamp: FORCE
+	@mkdir -p $(@D)
+	@echo '$(SETTINGS)' | cmp -s - $@ || echo '$(SETTINGS)' > $@
+FORCE:
+
+.PHONY: run loop arm qemu check size headers clean FORCE
 
 controller: replay.c gait_table.h ../../generated/$(MODEL).h
 	$(CC) $(WARNINGS) -O2 -I../../generated replay.c -o $@ -lm
@@ -41,11 +51,11 @@ run: controller
 	./controller 5
 
 # the headers of one precision: the reduced plant and the speed schedule
-$(BUILD)/%/$(MODEL)_plant.h:
+$(BUILD)/%/$(MODEL)_plant.h: $(BUILD)/settings.stamp
 	mkdir -p $(@D)
 	$(WINGC) compile $(MODEL) --modes $(MODES) --real $* --c $@
 
-$(BUILD)/%/$(MODEL)_schedule.h:
+$(BUILD)/%/$(MODEL)_schedule.h: $(BUILD)/settings.stamp
 	mkdir -p $(@D)
 	$(WINGC) gait schedule $(MODEL) --speeds $(SPEEDS) --n $(GRID) --omega $(OMEGA) --modes $(MODES) --real $* --out $(@D)/schedule --quiet
 	cp $(@D)/schedule/$(MODEL)_schedule.h $@

@@ -39,6 +39,10 @@ typedef triangular_plant_real real;
 #ifndef PRINT_RATE_HZ
 #define PRINT_RATE_HZ 10
 #endif
+/* at most one line a tick: a faster print rate would divide by zero below */
+#if PRINT_RATE_HZ > CONTROL_RATE_HZ || PRINT_RATE_HZ < 1
+#error "PRINT_RATE_HZ must be from 1 to CONTROL_RATE_HZ"
+#endif
 #define STEP_TIME_S 30
 #define END_TIME_S 60
 #define V_CMD_BEFORE 0.2
