@@ -69,6 +69,11 @@ def test_other_bad_requests_are_python_exceptions(models):
         m.gait_optimal(omega=4.0, cost="speed")
     with pytest.raises(KeyError):
         m.matrix("M")
+    # a negative count is a ValueError naming the keyword (the native layer's OverflowError)
+    with pytest.raises(ValueError, match="grid must be a whole number of at least 0"):
+        m.gait_optimal(search=(1.0, 10.0), grid=-1)
+    with pytest.raises(ValueError, match="periods must be a whole number of at least 0"):
+        m.simulate(m.gait_optimal(omega=4.0), periods=-1)
     with pytest.raises(ValueError, match="periods") as info:
         m.simulate(m.gait_optimal(omega=4.0), periods=0)
     # the checks the command line shares name this package's keywords, not its flags

@@ -363,7 +363,8 @@ class Model:
         then unused). Ctrl-C stops a search.
         """
         return Gait(json.loads(self._native.gait_optimal(omega, None if search is None else tuple(search),
-                                                         grid, _cost_weights(cost), branch, surrogate)))
+                                                         _count("grid", grid), _cost_weights(cost), branch,
+                                                         surrogate)))
 
     def simulate(self, gait: Union[Gait, str, os.PathLike], model: str = "nonlinear", *, periods: int = 10,
                  steps_per_period: int = 200, average_periods: Optional[int] = None, amplitude_scale: float = 1.0,
@@ -376,8 +377,12 @@ class Model:
         (``--scheme``). A gait solved for another model or other tunables is refused unless
         ``allow_foreign_gait``. The mean velocity is taken over the last ``average_periods``
         periods (default: 2, or 1 for a run of one period)."""
+        periods = _count("periods", periods)
+        steps_per_period = _count("steps_per_period", steps_per_period)
+        record_every = _count("record_every", record_every)
         if average_periods is None:
             average_periods = min(2, periods)
+        average_periods = _count("average_periods", average_periods)
         if isinstance(gait, Gait):
             text = json.dumps(gait.data)
         else:
@@ -391,6 +396,16 @@ class Model:
 
     def __repr__(self) -> str:
         return f"<wingc.Model {self.name}: {self.n_masses} masses, {self.n_theta} coordinates, {self.n_inputs} inputs>"
+
+
+def _count(name: str, value: Any) -> int:
+    """``value`` as a count: a whole number of at least 0, else ``ValueError`` naming the
+    keyword (the native layer would raise ``OverflowError`` for a negative one)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} must be a whole number, got {value!r}")
+    if value < 0:
+        raise ValueError(f"{name} must be a whole number of at least 0, got {value}")
+    return int(value)
 
 
 def _cost_weights(cost) -> Optional[Tuple[float, float, float]]:

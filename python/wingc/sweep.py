@@ -21,6 +21,7 @@ from typing import Any, Dict, List, Optional, Tuple, Union
 import numpy as np
 
 from . import _native
+from . import _count
 
 __all__ = ["run", "load", "Sweep", "SweepTable", "run_point"]
 
@@ -79,7 +80,7 @@ class Sweep:
 
     def point(self, index: int) -> Dict[str, float]:
         """The varied parameters' values at point ``index``."""
-        return dict(self._native.point(index))
+        return dict(self._native.point(_count("index", index)))
 
     def pending(self, out: Union[str, os.PathLike]) -> List[int]:
         """Points without a current result under ``out``."""
@@ -122,15 +123,15 @@ def run(path: Union[str, os.PathLike], *, out: Union[str, os.PathLike, None] = N
     ``client``: a ``dask.distributed.Client`` to run one task per pending point on its
     cluster (a task that raises is tried ``retries`` times again; one whose worker dies is
     rescheduled by Dask itself, up to its ``distributed.scheduler.allowed-failures``);
-    without one, at most ``jobs`` points at a time on this machine (0: one per core). Points already finished under ``out`` for this same
-    file and model are kept.
+    without one, at most ``jobs`` points at a time on this machine (0: one per core).
+    Points already finished under ``out`` for this same file and model are kept.
     """
     path = os.fspath(path)
     out = os.fspath(out) if out is not None else os.path.splitext(path)[0]
     sweep = load(path)
     n = sweep.n_points
     if client is None:
-        computed, reused, _ = sweep._native.run_local(out, jobs)
+        computed, reused, _ = sweep._native.run_local(out, _count("jobs", jobs))
     else:
         todo = sweep.pending(out)
         computed, reused = len(todo), n - len(todo)
