@@ -21,6 +21,11 @@ mod lowest;
 
 pub use lowest::lowest_modes;
 
+/// What a failed factorization of `J0` means: every mass and inertia is positive (the
+/// compiler checks), so `J0` is positive definite and only rounding can make it fail.
+const J0_ROUNDING: &str = "the inertia matrix J0 (its masses and inertias are positive, so this is rounding: they \
+     span more orders of magnitude than double precision resolves; check the units of `mass` and `density`)";
+
 use crate::bilinear::BilinearModel;
 use crate::gait::linalg::{dense_real, gen_sym_eigen_real};
 use crate::gait::system::{GaitError, Symmetry, MAX_DENSE_THETA};
@@ -222,8 +227,7 @@ fn dense_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
     let k = dense_real(model, &model.parts.k);
     let j0 = Mat::from_fn(n, n, |i, j| 0.5 * (j0[(i, j)] + j0[(j, i)]));
     let k = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
-    let full = gen_sym_eigen_real(&k, &j0, "J0")
-        .map_err(|_| GaitError::NotPositiveDefinite("the inertia matrix J0".into()))?;
+    let full = gen_sym_eigen_real(&k, &j0, "J0").map_err(|_| GaitError::NotPositiveDefinite(J0_ROUNDING.into()))?;
     let rigid_expected = if g.rotation_free { 3 } else { 0 };
     let lmax = full.values.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     let rigid_detected = full.values.iter().filter(|v| v.abs() <= RIGID_TOL * lmax).count();
@@ -247,7 +251,7 @@ fn dense_modes(model: &BilinearModel) -> Result<ModesResult, GaitError> {
                 let ks = Mat::from_fn(ks.nrows(), ks.ncols(), |i, j| 0.5 * (ks[(i, j)] + ks[(j, i)]));
                 let js = Mat::from_fn(js.nrows(), js.ncols(), |i, j| 0.5 * (js[(i, j)] + js[(j, i)]));
                 let e = gen_sym_eigen_real(&ks, &js, "J0 on a mirror subspace")
-                    .map_err(|_| GaitError::NotPositiveDefinite("the inertia matrix J0".into()))?;
+                    .map_err(|_| GaitError::NotPositiveDefinite(J0_ROUNDING.into()))?;
                 let x = basis * &e.vectors;
                 for (c, &v) in e.values.iter().enumerate() {
                     split_values.push(v);
