@@ -204,3 +204,16 @@ fn files_that_are_no_model_text_are_refused_with_their_place() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stdout).contains(&format!("param   {name} = 1")));
 }
+
+/// A UTF-8 byte-order mark before `model` is skipped (it used to make `model NAME` "not
+/// first").
+#[test]
+fn a_byte_order_mark_before_the_model_line_is_skipped() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let src =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/triangular.wing")).expect("model");
+    let path = dir.path().join("bom.wing");
+    std::fs::write(&path, format!("\u{feff}{src}")).expect("write");
+    let out = wingc().arg("check").arg(&path).output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

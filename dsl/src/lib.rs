@@ -159,20 +159,19 @@ fn blocks<'f>(ev: &mut eval::Evaluator<'_, '_>, parsed: &'f parse::Parsed) -> Bl
                 gait_seen = Some(decl.span);
                 out.gait = ev.gait(block).ok();
             }
-            DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. } if out.wings.len() >= MAX_WINGS => {
-                // reported once, at the first wing past the limit
-                if out.wings.len() == MAX_WINGS {
-                    ev.report(
-                        Diagnostic::new(
-                            format!("more than {MAX_WINGS} wings (the limit)"),
-                            name.span,
-                            "this wing is one too many",
-                        )
-                        .with_note("help: a body carries a few wings; model repeated fins as one wing's planform"),
-                    );
-                    out.wings.push((name, None, None));
-                }
+            // reported once, at the first wing past the limit; the ones after it are skipped
+            DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. } if out.wings.len() == MAX_WINGS => {
+                ev.report(
+                    Diagnostic::new(
+                        format!("more than {MAX_WINGS} wings (the limit)"),
+                        name.span,
+                        "this wing is one too many",
+                    )
+                    .with_note("help: a body carries a few wings; model repeated fins as one wing's planform"),
+                );
+                out.wings.push((name, None, None));
             }
+            DeclKind::Wing { .. } | DeclKind::Mirror { .. } if out.wings.len() > MAX_WINGS => {}
             DeclKind::Wing { name, .. } | DeclKind::Mirror { name, .. }
                 if out.wings.iter().any(|w| w.0.name == name.name) =>
             {
@@ -269,7 +268,7 @@ fn dup(what: &str, again: model::Span, first: model::Span) -> Diagnostic {
 
 /// True when something other than whitespace and comments precedes `pos` (a declaration lost to a syntax error).
 fn broken_kw_before(source: &str, pos: usize) -> bool {
-    parse::skip_trivia(source, 0) < pos
+    parse::skip_trivia(source, parse::text_start(source)) < pos
 }
 
 /// Reads and compiles a `.wing` file; an unreadable file is a diagnostic too.

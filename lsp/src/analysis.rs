@@ -67,7 +67,10 @@ pub struct Analysis {
     pub lattice: Option<Lattice>,
     /// Parameter declarations in source order.
     pub params: Vec<ParamDecl>,
-    /// Every name used in an expression (parameters, and words such as `free`).
+    /// The text has syntax errors (declarations lost to them are not in `file`).
+    pub syntax_errors: bool,
+    /// Every name used in an expression as a parameter (declared or not; not the
+    /// coordinates and words of fields).
     pub uses: Vec<Use>,
 }
 
@@ -84,7 +87,8 @@ impl Analysis {
         let mut ignored: Vec<Diagnostic> = Vec::new();
         let file = wing_dsl::parse::parse(&text, &mut ignored).file;
         let (params, uses) = names(&file);
-        Analysis { index: LineIndex::new(&text), text, diagnostics, file, model, lattice, params, uses }
+        let syntax_errors = !ignored.is_empty();
+        Analysis { index: LineIndex::new(&text), text, diagnostics, file, model, lattice, params, syntax_errors, uses }
     }
 
     /// The parameter declared as `name`.
@@ -119,38 +123,52 @@ impl Analysis {
     }
 }
 
-/// The parameter declarations and every name used in an expression.
+/// Whether `name`, written in the value of field `field`, is the language's own and never a
+/// parameter: a coordinate of the wing (`sp`, `y`, `r`, ...; inside a field it hides a
+/// parameter of that name) or a word of a word-valued field (`free`, `effort`).
+fn not_a_parameter(name: &str, field: Option<&str>) -> bool {
+    let Some(field) = field else { return false };
+    wing_dsl::model::Coord::from_name(name).is_some()
+        || crate::docs::WORDS.iter().any(|(f, words)| *f == field && words.contains(&name))
+}
+
+/// The parameter declarations and every name used in an expression as a parameter (not the
+/// coordinates and words of fields, which rename and references must leave alone).
 fn names(file: &File) -> (Vec<ParamDecl>, Vec<Use>) {
     let mut params = Vec::new();
-    let mut exprs: Vec<&Expr> = Vec::new();
-    let mut values: Vec<&Value> = Vec::new();
+    // each with the field it is written in (none in a parameter's declaration)
+    let mut exprs: Vec<(&Expr, Option<&str>)> = Vec::new();
+    let mut values: Vec<(&Value, &str)> = Vec::new();
     for d in &file.decls {
         match &d.kind {
             DeclKind::Param { tunable, name, value } => {
                 params.push(ParamDecl { name: name.clone(), tunable: *tunable, span: d.span });
-                exprs.push(&value.expr);
+                exprs.push((&value.expr, None));
             }
             DeclKind::Body(b) | DeclKind::Gait(b) | DeclKind::Wing { block: b, .. } => {
-                values.extend(b.fields.iter().map(|f| &f.value));
+                values.extend(b.fields.iter().map(|f| (&f.value, f.name.name.as_str())));
             }
             _ => {}
         }
     }
     // Explicit stacks: expressions may be long chains.
-    while let Some(v) = values.pop() {
+    while let Some((v, field)) = values.pop() {
         match &v.kind {
-            ValueKind::Expr(e) => exprs.push(&e.expr),
-            ValueKind::Range(a, b) => exprs.extend([&a.expr, &b.expr]),
-            ValueKind::Tuple(items) | ValueKind::Shape(_, items) => values.extend(items.iter().map(|i| &i.value)),
+            ValueKind::Expr(e) => exprs.push((&e.expr, Some(field))),
+            ValueKind::Range(a, b) => exprs.extend([(&a.expr, Some(field)), (&b.expr, Some(field))]),
+            ValueKind::Tuple(items) | ValueKind::Shape(_, items) => {
+                values.extend(items.iter().map(|i| (&i.value, field)))
+            }
         }
     }
     let mut uses = Vec::new();
-    while let Some(e) = exprs.pop() {
+    while let Some((e, field)) = exprs.pop() {
         match &e.kind {
+            ExprKind::Ref(name) if not_a_parameter(name, field) => {}
             ExprKind::Ref(name) => uses.push(Use { name: name.clone(), span: e.span }),
-            ExprKind::Neg(a) => exprs.push(a),
-            ExprKind::Call(_, args) => exprs.extend(args.iter()),
-            ExprKind::Bin(_, a, b) | ExprKind::Cmp(_, a, b) => exprs.extend([&**a, &**b]),
+            ExprKind::Neg(a) => exprs.push((a, field)),
+            ExprKind::Call(_, args) => exprs.extend(args.iter().map(|a| (a, field))),
+            ExprKind::Bin(_, a, b) | ExprKind::Cmp(_, a, b) => exprs.extend([(&**a, field), (&**b, field)]),
             ExprKind::Num(_) | ExprKind::Quantity(..) | ExprKind::Invalid => {}
         }
     }
@@ -174,6 +192,7 @@ impl Analysis {
             model: None,
             lattice: None,
             params: Vec::new(),
+            syntax_errors: true,
             uses: Vec::new(),
         }
     }

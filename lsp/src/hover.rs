@@ -64,17 +64,23 @@ fn wing(a: &Analysis, name: &str) -> String {
     };
     let Some(w) = model.wings.iter().position(|w| w.name == name) else { return out };
     let wing = &model.wings[w];
-    let (_, n_masses) = lattice.wing_ranges.get(w).copied().unwrap_or((0, 0));
+    let (first, n_masses) = lattice.wing_ranges.get(w).copied().unwrap_or((0, 0));
+    // summed over the lattice at the tunables' defaults: a mass may vary over the planform
+    let defaults: Vec<f64> = model.tunables.iter().map(|t| t.default).collect();
+    let masses: Vec<f64> =
+        lattice.masses.iter().skip(first).take(n_masses).map(|m| m.props.mass.eval(&defaults)).collect();
+    let total: f64 = masses.iter().sum();
+    let (lo, hi) = masses.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &m| (l.min(m), h.max(m)));
+    let each = if lo == hi { format!("{} kg", number(lo)) } else { format!("{} to {} kg", number(lo), number(hi)) };
     let joints = lattice.joints.iter().filter(|j| j.wing == w);
     let chord = joints.clone().filter(|j| j.kind == wing_model::geometry::JointKind::Chord).count();
     let all = joints.clone().count();
     let actuated = joints.filter(|j| j.actuated).count();
     let mirror = wing.mirror_of.as_ref().map(|o| format!(", mirror of `{o}`")).unwrap_or_default();
     out.push_str(&format!(
-        " ({:?}{mirror})\n\n- {n_masses} point masses of {} kg: {} kg in all\n- {} spanwise joints, {chord} chordwise joints\n- {actuated} actuators\n- spacing {} m",
+        " ({:?}{mirror})\n\n- {n_masses} point masses of {each}: {} kg in all\n- {} spanwise joints, {chord} chordwise joints\n- {actuated} actuators\n- spacing {} m",
         wing.side,
-        number(wing.point_mass.value),
-        number(wing.point_mass.value * n_masses as f64),
+        number(total),
         all - chord,
         number(wing.spacing),
     ));
@@ -97,9 +103,15 @@ fn field(block: BlockKind, name: &str) -> Option<String> {
     Some(out)
 }
 
-/// A declaration keyword at `offset`.
+/// A declaration keyword at `offset` (not a word of a comment).
 fn keyword(a: &Analysis, offset: usize) -> Option<(String, Span)> {
     let bytes = a.text.as_bytes();
+    // a comment runs from `#` to the end of its line (the language has no strings)
+    let line_start =
+        bytes[..offset.min(bytes.len())].iter().rposition(|&b| b == b'\n' || b == b'\r').map_or(0, |i| i + 1);
+    if bytes[line_start..offset.min(bytes.len())].contains(&b'#') {
+        return None;
+    }
     let word = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
     let mut start = offset.min(bytes.len());
     while start > 0 && word(bytes[start - 1]) {

@@ -21,7 +21,9 @@ pub use server::{capabilities, serve, ServerError};
 /// Runs the server on standard input and output until the client says `exit`.
 pub fn run_stdio() -> Result<(), ServerError> {
     let (conn, io) = lsp_server::Connection::stdio();
-    serve(&conn)?;
+    let served = serve(&conn);
+    // the writer sends what is queued (an `exit` without `shutdown` still ends cleanly)
     drop(conn);
-    io.join().map_err(|e| ServerError::Protocol(e.to_string()))
+    let joined = io.join().map_err(|e| ServerError::Protocol(e.to_string()));
+    served.and(joined)
 }

@@ -42,6 +42,9 @@ pub enum RenameError {
     InvalidName(String),
     /// Another parameter already has the new name.
     Taken(String),
+    /// The file has syntax errors: a declaration lost to one may hold uses the rename
+    /// would miss.
+    SyntaxErrors,
 }
 
 impl std::fmt::Display for RenameError {
@@ -52,6 +55,9 @@ impl std::fmt::Display for RenameError {
                 write!(f, "`{n}` is not a valid name (a letter or `_`, then letters, digits, `_`; not a keyword)")
             }
             RenameError::Taken(n) => write!(f, "a parameter named `{n}` already exists"),
+            RenameError::SyntaxErrors => {
+                write!(f, "the file has syntax errors, which may hide uses of the name; fix them, then rename")
+            }
         }
     }
 }
@@ -60,6 +66,9 @@ impl std::fmt::Display for RenameError {
 pub fn rename(a: &Analysis, offset: usize, new_name: &str) -> Result<Vec<(Span, String)>, RenameError> {
     let (name, _) = a.name_at(offset).ok_or(RenameError::NotAParameter)?;
     a.param(&name).ok_or(RenameError::NotAParameter)?;
+    if a.syntax_errors {
+        return Err(RenameError::SyntaxErrors);
+    }
     if !valid_name(new_name) {
         return Err(RenameError::InvalidName(new_name.to_string()));
     }
@@ -70,7 +79,8 @@ pub fn rename(a: &Analysis, offset: usize, new_name: &str) -> Result<Vec<(Span, 
 }
 
 /// A name the grammar accepts as a parameter name, and that is not one of the wing's
-/// coordinates (`sp`, `y`, `r`, ...), which a field's expression would read instead.
+/// coordinates (`sp`, `y`, `r`, ...), which a field's expression would read instead, nor a
+/// word of a word-valued field (`free`, `effort`), which reads as the word there.
 fn valid_name(n: &str) -> bool {
     const KEYWORDS: [&str; 7] = ["model", "param", "tunable", "body", "wing", "gait", "mirror"];
     let mut chars = n.chars();
@@ -78,6 +88,7 @@ fn valid_name(n: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
         && !KEYWORDS.contains(&n)
         && wing_dsl::model::Coord::from_name(n).is_none()
+        && !crate::docs::WORDS.iter().any(|(_, words)| words.contains(&n))
 }
 
 /// LSP text edits of span edits.

@@ -1,6 +1,6 @@
 //! The main loop: documents, requests answered one at a time (each under
 //! `catch_unwind`, so a bug answers with an error instead of ending the server), and
-//! diagnostics published once the incoming queue is empty, so a burst of edits is
+//! diagnostics published once no message has come for [`QUIET`], so a burst of edits is
 //! analysed once.
 
 use crate::analysis::Analysis;
@@ -13,18 +13,31 @@ use serde_json::Value;
 use std::collections::HashMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// How long the server waits after an edit for another before it analyses and publishes:
+/// the edits of a burst (typing, a paste replayed, an undo run) come closer. Requests in
+/// between are answered and do not extend the wait. (lsp-server's channel has no
+/// capacity, so "is a message waiting" cannot be asked.)
+pub const QUIET: Duration = Duration::from_millis(50);
+
+/// The longest diagnostics wait under a stream of edits that never pauses for [`QUIET`].
+pub const MAX_DELAY: Duration = Duration::from_millis(500);
 
 /// Why the server stopped without a clean shutdown.
 #[derive(Debug)]
 pub enum ServerError {
     /// The protocol was broken (initialization or shutdown out of order, a closed channel).
     Protocol(String),
+    /// The client sent `exit` without `shutdown` first (the protocol's exit code 1).
+    ExitWithoutShutdown,
 }
 
 impl std::fmt::Display for ServerError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ServerError::Protocol(m) => write!(f, "language server protocol error: {m}"),
+            ServerError::ExitWithoutShutdown => write!(f, "the client sent `exit` without `shutdown`"),
         }
     }
 }
@@ -75,7 +88,18 @@ pub fn serve(conn: &Connection) -> Result<(), ServerError> {
     let caps = serde_json::to_value(capabilities()).map_err(protocol)?;
     conn.initialize(caps).map_err(protocol)?;
     let mut server = Server::default();
-    for msg in &conn.receiver {
+    let mut next: Option<Message> = None;
+    // the first and the last edit not yet published
+    let mut edits: Option<(Instant, Instant)> = None;
+    loop {
+        let msg = match next.take() {
+            Some(m) => m,
+            None => match conn.receiver.recv() {
+                Ok(m) => m,
+                // stdin closed: the client is gone
+                Err(_) => return Ok(()),
+            },
+        };
         match msg {
             Message::Request(r) => {
                 if conn.handle_shutdown(&r).map_err(protocol)? {
@@ -84,16 +108,50 @@ pub fn serve(conn: &Connection) -> Result<(), ServerError> {
                 let resp = server.request(r);
                 conn.sender.send(resp.into()).map_err(protocol)?;
             }
-            Message::Notification(n) => server.notification(n),
+            Message::Notification(n) if n.method == notif::Exit::METHOD => {
+                return Err(ServerError::ExitWithoutShutdown);
+            }
+            Message::Notification(n) => {
+                let edit =
+                    n.method == notif::DidOpenTextDocument::METHOD || n.method == notif::DidChangeTextDocument::METHOD;
+                for out in server.notification(n) {
+                    conn.sender.send(out.into()).map_err(protocol)?;
+                }
+                if edit {
+                    let now = Instant::now();
+                    edits = Some((edits.map_or(now, |(first, _)| first), now));
+                }
+            }
             Message::Response(_) => {}
         }
-        if conn.receiver.is_empty() {
+        if !server.docs.values().any(|d| d.unpublished) {
+            edits = None;
+            continue;
+        }
+        let (first, last) = edits.unwrap_or_else(|| (Instant::now(), Instant::now()));
+        let due = (last + QUIET).min(first + MAX_DELAY);
+        let wait = due.saturating_duration_since(Instant::now());
+        // a message before the time is handled first: an edit replaces the text unanalysed,
+        // a request is answered from the newest text
+        let timed_out = if wait.is_zero() {
+            true
+        } else {
+            match conn.receiver.recv_timeout(wait) {
+                Ok(m) => {
+                    next = Some(m);
+                    false
+                }
+                Err(e) if e.is_timeout() => true,
+                Err(_) => return Ok(()),
+            }
+        };
+        if timed_out {
             for n in server.publish_stale() {
                 conn.sender.send(n.into()).map_err(protocol)?;
             }
+            edits = None;
         }
     }
-    Ok(())
 }
 
 /// Analyses a text; a panic (a bug) becomes one diagnostic instead of ending the server.
@@ -107,12 +165,14 @@ fn analyse(uri: &Uri, text: &str) -> Arc<Analysis> {
 }
 
 impl Server {
-    fn notification(&mut self, n: Notification) {
+    /// Handles a notification; returns what to send at once (the empty diagnostics of a
+    /// closed document).
+    fn notification(&mut self, n: Notification) -> Vec<Notification> {
         // A malformed notification has no one to answer; it is dropped.
-        let _ = catch_unwind(AssertUnwindSafe(|| self.notification_inner(n)));
+        catch_unwind(AssertUnwindSafe(|| self.notification_inner(n))).unwrap_or_default()
     }
 
-    fn notification_inner(&mut self, n: Notification) {
+    fn notification_inner(&mut self, n: Notification) -> Vec<Notification> {
         match n.method.as_str() {
             notif::DidOpenTextDocument::METHOD => {
                 if let Ok(p) = serde_json::from_value::<DidOpenTextDocumentParams>(n.params) {
@@ -138,10 +198,15 @@ impl Server {
             notif::DidCloseTextDocument::METHOD => {
                 if let Ok(p) = serde_json::from_value::<DidCloseTextDocumentParams>(n.params) {
                     self.docs.remove(p.text_document.uri.as_str());
+                    // a closed file's problems leave the editor's problem list with it
+                    let params =
+                        PublishDiagnosticsParams { uri: p.text_document.uri, diagnostics: Vec::new(), version: None };
+                    return vec![Notification::new(notif::PublishDiagnostics::METHOD.to_string(), params)];
                 }
             }
             _ => {}
         }
+        Vec::new()
     }
 
     /// The diagnostics notifications of the documents edited since the last time (analysing them if needed).

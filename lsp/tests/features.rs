@@ -173,3 +173,79 @@ fn symbols_and_formatting() {
     assert_eq!(apply(&messy, edits.as_array().map(Vec::as_slice).unwrap_or(&[])), src);
     c.shutdown();
 }
+
+/// Rename leaves the language's words and a field's coordinates alone, refuses a word as the
+/// new name, and refuses to rename while the file has syntax errors (a declaration lost to
+/// one may hold uses it would miss).
+#[test]
+fn rename_spares_words_and_coordinates_and_waits_for_a_clean_parse() {
+    let src = model("triangular");
+    let mut c = Client::start();
+    c.open("t.wing", &src);
+    let (l, ch) = find(&src, "tunable v_y");
+    let rename = |c: &mut Client, text_name: &str, at: (u32, u32), new: &str| {
+        c.response(
+            "textDocument/rename",
+            json!({ "textDocument": { "uri": support::uri(text_name) },
+                    "position": { "line": at.0, "character": at.1 }, "newName": new }),
+        )
+    };
+    for word in ["effort", "free", "left", "chordwise"] {
+        assert!(rename(&mut c, "t.wing", (l, ch + 8), word).error.is_some(), "renaming to `{word}` is refused");
+    }
+    // a parameter named like a word: its rename does not touch the word in `cost`
+    let worded = src.replace("v_y", "effort");
+    c.change("t.wing", &worded);
+    let (l2, ch2) = find(&worded, "tunable effort");
+    let edit = rename(&mut c, "t.wing", (l2, ch2 + 8), "speed").result.expect("renamed");
+    let edits = edit["changes"][support::uri("t.wing")].as_array().cloned().unwrap_or_default();
+    let renamed = apply(&worded, &edits);
+    assert!(renamed.contains("cost = effort"), "the cost word was renamed:\n{renamed}");
+    assert!(renamed.contains("velocity = speed") && renamed.contains("tunable speed"), "{renamed}");
+    // a syntax error anywhere: refused with the reason
+    let broken = src.replacen("density = rho", "density = rho *", 1);
+    assert_ne!(broken, src);
+    c.change("t.wing", &broken);
+    let (lr, chr) = find(&broken, "param rho");
+    let refused = rename(&mut c, "t.wing", (lr, chr + 7), "RHO");
+    assert!(refused.error.as_ref().is_some_and(|e| e.message.contains("syntax errors")), "{refused:?}");
+    c.shutdown();
+}
+
+/// A wing whose mass varies over the planform shows its total and range, not NaN; a keyword
+/// inside a comment has no hover.
+#[test]
+fn hover_sums_varying_masses_and_ignores_comments() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/designs/graded_fin.wing");
+    let src = std::fs::read_to_string(path).expect("model");
+    let mut c = Client::start();
+    c.open("g.wing", &src);
+    let (l, ch) = find(&src, "wing fin");
+    let hover = c.at("textDocument/hover", "g.wing", l, ch + 6, json!({}));
+    let text = hover["contents"]["value"].as_str().unwrap_or_default().to_string();
+    assert!(!text.contains("NaN") && text.contains(" to ") && text.contains("kg in all"), "{text}");
+    let commented = format!("# the body is a box\n{src}");
+    c.change("g.wing", &commented);
+    let in_comment = c.at("textDocument/hover", "g.wing", 0, 6, json!({}));
+    assert!(in_comment.is_null(), "{in_comment}");
+    c.shutdown();
+}
+
+/// Closing a document clears its diagnostics; `exit` without `shutdown` ends the server with
+/// an error (the protocol's exit code 1).
+#[test]
+fn closing_clears_diagnostics_and_exit_without_shutdown_is_an_error() {
+    let mut c = Client::start();
+    c.open("bad.wing", "model m\nparam a = \n");
+    assert!(!c.diagnostics("bad.wing").is_empty());
+    c.notify("textDocument/didClose", json!({ "textDocument": { "uri": support::uri("bad.wing") } }));
+    c.notifications.clear();
+    // what the server sends next for the closed file: empty diagnostics
+    let _ = c.response("textDocument/documentSymbol", json!({ "textDocument": { "uri": support::uri("other.wing") } }));
+    let cleared = c
+        .notifications
+        .iter()
+        .find(|n| n.method == "textDocument/publishDiagnostics" && n.params["uri"] == json!(support::uri("bad.wing")));
+    assert!(cleared.is_some_and(|n| n.params["diagnostics"] == json!([])), "{:?}", c.notifications);
+    assert!(c.exit_without_shutdown().is_err());
+}

@@ -94,6 +94,10 @@ fn random_edits_never_break_the_server() {
         }
         let resp = c.response(method, params);
         assert!(may_fail || resp.error.is_none(), "step {step}: {method} failed: {:?}", resp.error);
+        // the server publishes once the edits pause: every tenth step pauses for them
+        if step % 10 == 9 {
+            let _ = c.diagnostics_of("r.wing", step as i32 + 2);
+        }
         for method in ["textDocument/documentSymbol", "textDocument/formatting"] {
             let p = json!({ "textDocument": { "uri": uri }, "options": { "tabSize": 2, "insertSpaces": true } });
             let resp = c.response(method, p);

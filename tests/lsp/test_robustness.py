@@ -109,3 +109,34 @@ async def test_latency_per_request_on_the_triangular_model(client: LanguageClien
     with open(LATENCY_FILE, "w") as f:
         json.dump(summary, f, indent=2)
     assert all(len(v) == rounds for v in results.values())
+
+
+class _CountingDiagnostics(dict):
+    """The client's diagnostics table, counting the notifications per document."""
+
+    def __init__(self, base):
+        super().__init__(base)
+        self.published = {}
+
+    def __setitem__(self, uri, diagnostics):
+        self.published[uri] = self.published.get(uri, 0) + 1
+        super().__setitem__(uri, diagnostics)
+
+
+async def test_a_burst_of_edits_is_analysed_once(client: LanguageClient):
+    # over stdio: the server waits for the edits to pause instead of analysing each one
+    counting = _CountingDiagnostics(client.diagnostics)
+    client.diagnostics = counting
+    uri = "file:///tmp/burst.wing"
+    client.text_document_did_open(types.DidOpenTextDocumentParams(
+        text_document=types.TextDocumentItem(uri=uri, language_id="wing", version=1, text=TRIANGULAR)))
+    for v in range(2, 22):
+        client.text_document_did_change(types.DidChangeTextDocumentParams(
+            text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=v),
+            content_changes=[types.TextDocumentContentChangeWholeDocument(text=TRIANGULAR + f"# edit {v}\n")]))
+    deadline = time.monotonic() + ANSWER_BOUND
+    while counting.published.get(uri, 0) == 0 and time.monotonic() < deadline:
+        await asyncio.sleep(0.05)
+    await asyncio.sleep(1.0)
+    published = counting.published.get(uri, 0)
+    assert 1 <= published <= 3, f"{published} publications for 21 versions sent at once"

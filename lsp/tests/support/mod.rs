@@ -86,7 +86,13 @@ impl Client {
 
     /// The diagnostics published for the last version of a document (waiting for them).
     pub fn diagnostics(&mut self, name: &str) -> Vec<Value> {
-        let version = json!(self.versions.get(name).copied().unwrap_or(1));
+        let version = self.versions.get(name).copied().unwrap_or(1);
+        self.diagnostics_of(name, version)
+    }
+
+    /// The diagnostics published for `version` of a document (waiting for them).
+    pub fn diagnostics_of(&mut self, name: &str, version: i32) -> Vec<Value> {
+        let version = json!(version);
         let deadline = std::time::Instant::now() + ANSWER_BOUND;
         loop {
             let found = self.notifications.iter().rev().find(|n| {
@@ -114,6 +120,12 @@ impl Client {
             p.extend(e.clone());
         }
         self.request(method, params)
+    }
+
+    /// Sends `exit` without `shutdown`; what the server ended with.
+    pub fn exit_without_shutdown(mut self) -> Result<(), wing_lsp::ServerError> {
+        self.notify("exit", Value::Null);
+        self.thread.take().expect("thread").join().expect("server thread did not panic")
     }
 
     /// Shuts the server down cleanly and checks it ended without error.

@@ -174,7 +174,8 @@ pub fn scaled_basic(sys: &GaitSystem, basic: &BasicGait, omega: Option<f64>) -> 
     // double precision resolves (a frequency of 1e308, a drag of 1e290)
     if let Some(c) = result.basic.as_ref() {
         let speed = c.speed.unwrap_or(f64::NAN);
-        let off = omega.is_some() && !((speed / sys.v_y - 1.0).abs() <= SPEED_CHECK_TOL);
+        let e = (speed / sys.v_y - 1.0).abs();
+        let off = omega.is_some() && (e.is_nan() || e > SPEED_CHECK_TOL);
         if off || !c.eigen_residual.is_finite() {
             return Err(ReportError::Failed(format!(
                 "no usable basic gait of {}{}: {}; the model's numbers or the frequency are past what double \
