@@ -94,6 +94,7 @@ impl Drop for Scratch {
 /// Compiles the FMU's sources into the Linux shared library (`-std=c99 -O2 -shared -fPIC`,
 /// warnings on) with the compiler `cc`, and returns its bytes.
 pub fn compile_binary(files: &[FmuFile], version: FmiVersion, cc: &str) -> Result<Vec<u8>, ReportError> {
+    check_target(cc)?;
     let dir = std::env::temp_dir().join(format!(
         "wingc-fmu-{}-{}",
         std::process::id(),
@@ -127,6 +128,25 @@ pub fn compile_binary(files: &[FmuFile], version: FmiVersion, cc: &str) -> Resul
         )));
     }
     std::fs::read(&lib).map_err(|e| ReportError::Failed(format!("{}: {e}", lib.display())))
+}
+
+/// Refuses a compiler that does not build for x86-64 Linux, the only platform folder the
+/// archive files its binary under (`binaries/x86_64-linux`, `binaries/linux64`): a cross
+/// compiler or another host would ship a binary under the wrong platform's name. A
+/// compiler that cannot say (`-dumpmachine` unknown to it) is taken at its word.
+fn check_target(cc: &str) -> Result<(), ReportError> {
+    let Ok(out) = Command::new(cc).arg("-dumpmachine").output() else { return Ok(()) };
+    let target = String::from_utf8_lossy(&out.stdout).trim().to_string();
+    if !out.status.success() || target.is_empty() {
+        return Ok(());
+    }
+    if target.starts_with("x86_64") && target.contains("linux") {
+        return Ok(());
+    }
+    Err(ReportError::Failed(format!(
+        "the C compiler `{cc}` builds for `{target}`, but wingc files an FMU's binary as x86-64 Linux only; pass \
+         --source-only and let the importer compile the sources on its platform"
+    )))
 }
 
 /// The FMU archive of `files` and, when given, the Linux binary.

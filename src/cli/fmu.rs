@@ -126,15 +126,35 @@ pub fn run(args: &FmuArgs, color: bool) -> Result<(), CliError> {
 }
 
 /// Refuses a model whose C names would be the FMU glue's own: the glue names its macros
-/// and functions `WF_*` and `wf_*`, and the model header those of model `wf` the same.
+/// and functions `WF_*` and `wf_*`, and the model header those of model `wf` the same; its
+/// headers' guards are `WINGC_FMU_*_H` (a model `fmu_core` has the guard
+/// `WINGC_FMU_CORE_H`), and its files `wingc_fmu_*` and `fmi2*` / `fmi3*` (the model header
+/// `<model>.h` would be one of them).
 fn check_model_name(name: &str) -> Result<(), CliError> {
-    if name.eq_ignore_ascii_case("wf") || name.to_ascii_lowercase().starts_with("wf_") {
-        return Err(CliError::Failed(format!(
-            "model `{name}`: an FMU's C sources name their own code wf_* and WF_*, which a model named \
-             `wf` or `wf_...` would redefine; rename the model (its `model` line) to make an FMU"
-        )));
+    let lower = name.to_ascii_lowercase();
+    let clash = if lower == "wf" || lower.starts_with("wf_") {
+        Some(
+            "an FMU's C sources name their own code wf_* and WF_*, which a model named `wf` or `wf_...` would redefine",
+        )
+    } else if lower.starts_with("fmu_") || lower.starts_with("wingc_fmu") {
+        Some(
+            "an FMU's C sources have the headers wingc_fmu_*.h, guarded by WINGC_FMU_*_H, which the header of a model \
+              named `fmu_...` or `wingc_fmu...` would share",
+        )
+    } else if lower.starts_with("fmi2") || lower.starts_with("fmi3") {
+        Some(
+            "an FMU's sources hold the standard's fmi2*.h and fmi3*.h, which the header of a model named `fmi2...` \
+              or `fmi3...` could replace",
+        )
+    } else {
+        None
+    };
+    match clash {
+        Some(why) => {
+            Err(CliError::Failed(format!("model `{name}`: {why}; rename the model (its `model` line) to make an FMU")))
+        }
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The FMI version of the arguments.

@@ -174,3 +174,33 @@ def test_a_foreign_instantiation_token_is_refused(fmu3):
     with pytest.raises(Exception):
         s.instantiate(loggingOn=True, logMessage=lambda env, status, cat, msg: log(msg))
     assert log.has("does not match"), log.messages
+
+
+@pytest.mark.parametrize("kind", ["fmu3_schedule", "fmu2_schedule"])
+def test_a_scheduled_reduced_fmu_keeps_stiffness_scale_and_starts_at_its_declared_v_cmd(kind, request):
+    """The reduced plant's schedule was solved at the model's stiffness, as the lattice
+    plants' was; and v_cmd reads back its declared start value before any set."""
+    fmu = request.getfixturevalue(kind)
+    log = Log()
+    with pytest.raises(Exception):
+        run(fmu, log, start_values={"stiffness_scale": 1.5})
+    assert log.has("the speed schedule was solved"), log.messages
+    md, s, _ = instance(fmu, Log())
+    v = next(x for x in md.modelVariables if x.name == "v_cmd")
+    got = s.getFloat64([v.valueReference])[0] if md.fmiVersion == "3.0" else s.getReal([v.valueReference])[0]
+    assert got == float(v.start), (got, v.start)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_set_that_fails_part_way_changes_nothing(kind, request):
+    """A Set call with a bad value after good ones returns an error and leaves every
+    variable as it was (the good ones are taken back)."""
+    md, s, _ = instance(request.getfixturevalue(kind), Log())
+    vr = {x.name: x.valueReference for x in md.modelVariables}
+    refs = [vr["u_0"], vr["u_1"]]
+    get = s.getFloat64 if md.fmiVersion == "3.0" else s.getReal
+    put = s.setFloat64 if md.fmiVersion == "3.0" else s.setReal
+    before = list(get(refs))
+    with pytest.raises(Exception):
+        put(refs, [1.0, float("nan")])
+    assert list(get(refs)) == before

@@ -204,6 +204,7 @@ impl FmuSpec<'_> {
             rows: if rows.is_empty() { vec!["0.0".into()] } else { rows },
             tunables: p.tunables.iter().map(|(k, v)| (c_safe(k), element(*v, Real::Double))).collect(),
             n_tunables: p.tunables.len(),
+            vcmd_start: element(self.schedule.as_ref().map_or(0.0, |s| s.v_range.0), Real::Double),
             l,
         };
         cfg.render().unwrap_or_else(|e| format!("#error \"wingc: template error: {}\"\n", c_safe(&e.to_string())))
@@ -489,6 +490,9 @@ struct ConfigHeader {
     rows: Vec<String>,
     tunables: Vec<(String, String)>,
     n_tunables: usize,
+    /// The commanded speed's start value (the schedule's lowest speed; 0 without one), as
+    /// modelDescription.xml declares it.
+    vcmd_start: String,
     l: variables::Layout,
 }
 

@@ -183,14 +183,28 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
 {
     size_t i;
+    double *old;
     if (c == NULL) {
         return fmi2Error;
     }
+    /* all or nothing, as fmi3SetFloat64 */
+    old = (double *)malloc((nvr > 0 ? nvr : 1) * sizeof *old);
+    if (old == NULL) {
+        wf_logf(WF2_CORE(c), 1, "fmi2SetReal: out of memory");
+        return fmi2Error;
+    }
     for (i = 0; i < nvr; ++i) {
+        old[i] = value[i];
+        (void)wf_get(WF2_CORE(c), vr[i], &old[i]);
         if (wf_set(WF2_CORE(c), vr[i], value[i]) != 0) {
+            while (i-- > 0) {
+                (void)wf_set(WF2_CORE(c), vr[i], old[i]);
+            }
+            free(old);
             return fmi2Error;
         }
     }
+    free(old);
     return fmi2OK;
 }
 

@@ -233,6 +233,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
                           const fmi3Float64 values[], size_t nValues)
 {
     size_t i;
+    double *old;
     if (instance == NULL) {
         return fmi3Error;
     }
@@ -241,11 +242,25 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
                 (unsigned)nValues, (unsigned)nValueReferences);
         return fmi3Error;
     }
+    /* all or nothing: each value before the call is kept, and a set that fails puts the
+       earlier ones back in reverse order (a variable set twice returns to its first value) */
+    old = (double *)malloc((nValueReferences > 0 ? nValueReferences : 1) * sizeof *old);
+    if (old == NULL) {
+        wf_logf(WF3_CORE(instance), 1, "fmi3SetFloat64: out of memory");
+        return fmi3Error;
+    }
     for (i = 0; i < nValueReferences; ++i) {
+        old[i] = values[i];
+        (void)wf_get(WF3_CORE(instance), valueReferences[i], &old[i]);
         if (wf_set(WF3_CORE(instance), valueReferences[i], values[i]) != 0) {
+            while (i-- > 0) {
+                (void)wf_set(WF3_CORE(instance), valueReferences[i], old[i]);
+            }
+            free(old);
             return fmi3Error;
         }
     }
+    free(old);
     return fmi3OK;
 }
 

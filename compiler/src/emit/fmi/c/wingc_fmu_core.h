@@ -51,6 +51,9 @@ static wf_instance *wf_new(const char *name, wf_log_fn log, void *env)
     wf_logger_init(&in->lg, name, log, env);
     in->k_scale = 1.0;
     in->v0 = 0.0;
+#if WF_HAS_SCHEDULE
+    in->v_cmd = WF_VCMD_START;
+#endif
     wf_plant_init(&in->s, 0.0);
     return in;
 }
@@ -68,6 +71,9 @@ static void wf_reset(wf_instance *in)
     memset(in, 0, sizeof *in);
     in->lg = lg;
     in->k_scale = 1.0;
+#if WF_HAS_SCHEDULE
+    in->v_cmd = WF_VCMD_START;
+#endif
     wf_plant_init(&in->s, 0.0);
 }
 
@@ -77,6 +83,14 @@ static int wf_check_parameters(wf_instance *in)
     if (wf_check_common(&in->lg, in->k_scale, in->v0) != 0) {
         return -1;
     }
+#if WF_HAS_SCHEDULE
+    /* the schedule's gaits were solved for the plant at its own stiffness */
+    if (in->k_scale != 1.0) {
+        wf_logf(in, 1, "stiffness_scale = %g: the speed schedule was solved for the model's stiffness, and a "
+                "scheduled FMU keeps stiffness_scale = 1", in->k_scale);
+        return -1;
+    }
+#endif
     return 0;
 }
 
