@@ -125,6 +125,16 @@ pub fn complete(a: &Analysis, offset: usize) -> Vec<CompletionItem> {
             out.extend(
                 Func::ALL.iter().map(|f| item(f.name(), CompletionItemKind::FUNCTION, format!("{}(x)", f.name()))),
             );
+            // the functions of more than one argument, and the planform and station forms
+            let forms: &[(&str, &str)] = &[
+                ("min", "min(a, b)"),
+                ("max", "max(a, b)"),
+                ("select", "select(condition, then, else)"),
+                ("rectangle", "rectangle(span, chord)"),
+                ("polygon", "polygon((sp, y), ...)"),
+                ("at", "at(class, sp, y): the one joint of the class at a station"),
+            ];
+            out.extend(forms.iter().map(|(name, form)| item(name, CompletionItemKind::FUNCTION, (*form).into())));
             if let Some((_, name)) = field {
                 if let Some((_, words)) = docs::WORDS.iter().find(|(f, _)| *f == name) {
                     out.extend(words.iter().map(|w| item(w, CompletionItemKind::ENUM_MEMBER, format!("{name} = {w}"))));
