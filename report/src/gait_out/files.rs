@@ -168,10 +168,9 @@ pub fn begin(out: &OutputDir) -> Result<(), ReportError> {
     Ok(())
 }
 
-/// Ends a gait directory: removes the gait files an earlier result left that this one did
-/// not write (a basic gait written over a search has no curve), then writes gait.json.
+/// Ends a gait directory: writes gait.json (an earlier result's files went in [`begin`], so
+/// a basic gait written over a search leaves no curve behind).
 pub fn finish(out: &mut OutputDir, r: &GaitResult, sys: &GaitSystem, extra: &Annotations) -> Result<(), ReportError> {
-    out.remove_unwritten(&OWNED_FILES)?;
     let extra = &with_limits(r, sys, extra)?;
     if extra.is_empty() {
         out.write_json(MANIFEST, r)?;
